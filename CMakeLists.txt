@@ -1,0 +1,24 @@
+cmake_minimum_required(VERSION 3.25)
+project(mrca VERSION 0.1.0 LANGUAGES CXX)
+
+# SystemC 2.3.4 from Debian is built as C++17 (DESIGN.md section 8).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+include(cmake/Dependencies.cmake)
+include(cmake/Warnings.cmake)
+
+enable_testing()
+
+add_subdirectory(tlm)
+add_subdirectory(app)
+add_subdirectory(regress)

@@ -1,0 +1,24 @@
+// The subcommands of `mrca`. Each lives in its own file and registers itself
+// on the top-level CLI11 app; main() runs the one that was parsed.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace mrca::app {
+
+// Exit codes shared by every subcommand (docs/eval.md).
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;  // a bug: an unexpected exception
+constexpr int kExitBadInput = 2;  // bad command line, configuration or input
+
+struct Command {
+    CLI::App* sub = nullptr;   // the parsed subcommand
+    std::function<int()> run;  // runs it after parsing; returns the exit code
+};
+
+// `mrca eval BLOCK ...` (app/eval.cpp).
+Command add_eval_command(CLI::App& app);
+
+}  // namespace mrca::app

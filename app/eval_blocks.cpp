@@ -1,0 +1,252 @@
+#include "app/eval_blocks.hpp"
+
+#include "app/json_line.hpp"
+#include "tlm/config/json_fields.hpp"
+#include "tlm/golden/collision_unit.hpp"
+#include "tlm/golden/cordic.hpp"
+#include "tlm/golden/update_unit.hpp"
+#include "tlm/golden/velocity_selector.hpp"
+
+namespace mrca::app {
+
+using config::ConfigError;
+using config::Fields;
+using fixed::Fix16_13;
+using fixed::Fix16_14;
+using fixed::Q5_11;
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+namespace {
+
+// ---- field readers: one per format of formats.hpp -------------------------
+
+Q5_11 q5_11(const Fields& f, const char* key) { return Q5_11::from_raw(f.int16(key)); }
+
+// CORDIC cartesian input: Fix16_14 restricted to [-1, 1] (PG105).
+Fix16_14 cartesian(const Fields& f, const char* key) {
+    return Fix16_14::from_raw(static_cast<int16_t>(f.integer(key, -16384, 16384)));
+}
+// A magnitude or speed: Fix16_14 in [0, 1].
+Fix16_14 magnitude(const Fields& f, const char* key) {
+    return Fix16_14::from_raw(static_cast<int16_t>(f.integer(key, 0, 16384)));
+}
+// A phase: Fix16_13 radians in [-pi, pi].
+Fix16_13 phase(const Fields& f, const char* key) {
+    return Fix16_13::from_raw(static_cast<int16_t>(f.integer(key, -fixed::kPiRaw, fixed::kPiRaw)));
+}
+
+// ---- um ----------------------------------------------------------------------
+
+std::string eval_um(const json& j, const golden::ControllerParams& p) {
+    Fields f(j, "");
+    f.only({"x", "y", "vx", "vy", "ax", "ay", "t"});
+    golden::UpdateUnitIn in;
+    in.x = q5_11(f, "x");
+    in.y = q5_11(f, "y");
+    in.vx = q5_11(f, "vx");
+    in.vy = q5_11(f, "vy");
+    in.ax = q5_11(f, "ax");
+    in.ay = q5_11(f, "ay");
+    in.t = f.uint16("t");
+    const golden::UpdateUnitOut o = golden::update_unit(in, p.um);
+    return JsonLine()
+        .num("xnew", o.xnew.raw())
+        .num("ynew", o.ynew.raw())
+        .num("vxnew", o.vxnew.raw())
+        .num("vynew", o.vynew.raw())
+        .flag("overflow", o.overflow)
+        .str();
+}
+
+// ---- cd ----------------------------------------------------------------------
+
+std::string eval_cd(const json& j, const golden::ControllerParams& p) {
+    Fields f(j, "");
+    f.only({"x1", "y1", "vx1", "vy1", "x2", "y2", "vx2", "vy2", "r2"});
+    golden::CollisionUnitIn in;
+    in.x1 = q5_11(f, "x1");
+    in.y1 = q5_11(f, "y1");
+    in.vx1 = q5_11(f, "vx1");
+    in.vy1 = q5_11(f, "vy1");
+    in.x2 = q5_11(f, "x2");
+    in.y2 = q5_11(f, "y2");
+    in.vx2 = q5_11(f, "vx2");
+    in.vy2 = q5_11(f, "vy2");
+    in.r2 = fixed::Q10_22::from_raw(f.uint32("r2"));
+    const golden::CollisionUnitOut o = golden::collision_unit(in, p.cd);
+    return JsonLine()
+        .num("r_sq", o.r_sq)
+        .num("vab_sq", o.vab_sq)
+        .num("dot", o.dot)
+        .wide("dot_sq", o.dot_sq)
+        .wide("lhs", o.lhs)
+        .wide("rhs", o.rhs)
+        .flag("in_cone", o.in_cone)
+        .flag("overlap", o.overlap)
+        .flag("approaching", o.approaching)
+        .flag("within_horizon", o.within_horizon)
+        .flag("collision", o.collision)
+        .str();
+}
+
+// ---- cordic ------------------------------------------------------------------
+
+std::string eval_cordic(const json& j, const golden::ControllerParams& p) {
+    Fields f(j, "");
+    const std::string mode = f.string("mode");
+    golden::GoldenCordic cordic(p.cordic);
+    if (mode == "translate") {
+        f.only({"mode", "x", "y"});
+        const Fix16_14 x = cartesian(f, "x");
+        const golden::CordicTranslateOut o = cordic.translate(x, cartesian(f, "y"));
+        return JsonLine()
+            .num("magnitude", o.magnitude.raw())
+            .num("phase", o.phase.raw())
+            .flag("overflow", o.overflow)
+            .str();
+    }
+    if (mode == "rotate") {
+        f.only({"mode", "x", "y", "phase"});
+        const Fix16_14 x = cartesian(f, "x");
+        const Fix16_14 y = cartesian(f, "y");
+        const golden::CordicRotateOut o = cordic.rotate(x, y, phase(f, "phase"));
+        return JsonLine().num("x", o.x.raw()).num("y", o.y.raw()).flag("overflow", o.overflow).str();
+    }
+    throw ConfigError(f.path("mode"), "expected \"translate\" or \"rotate\", got " + config::describe(json(mode)));
+}
+
+// ---- vs ----------------------------------------------------------------------
+
+std::string eval_vs(const json& j, const golden::ControllerParams& p) {
+    Fields f(j, "");
+    golden::VelocitySelectorIn in;
+    const bool thesis = p.policy == golden::Policy::thesis;
+    try {
+        // The two policies' selectors take different inputs: say which one
+        // is active when a key belongs to the other.
+        if (thesis) f.only({"vx", "vy"});
+        else f.only({"speed", "phase", "index"});
+    } catch (const ConfigError& e) {
+        throw ConfigError(e.field(), e.problem() + (thesis ? " under --policy thesis; rvo takes speed, phase, index"
+                                                           : " under --policy rvo; thesis takes vx, vy"));
+    }
+    if (thesis) {
+        in.vx = q5_11(f, "vx");  // the candidate that collided, Q5.11
+        in.vy = q5_11(f, "vy");
+    } else {
+        in.speed = magnitude(f, "speed");  // preferred velocity, polar, and the candidate wanted
+        in.phase = phase(f, "phase");
+        in.index = f.uint16("index");
+    }
+    golden::GoldenCordic cordic(p.cordic);
+    const golden::VelocitySelectorOut o = golden::velocity_selector(in, p.vs, cordic);
+    JsonLine line;
+    line.num("vx", o.vx.raw()).num("vy", o.vy.raw()).flag("overflow", o.overflow);
+    if (!thesis) line.flag("valid", o.valid);
+    return line.str();
+}
+
+// ---- step --------------------------------------------------------------------
+
+golden::RobotState robot_state(const json& j, const std::string& path) {
+    Fields f(j, path);
+    f.only({"x", "y", "vx", "vy", "ax", "ay", "tx", "ty", "free_steps"});
+    golden::RobotState r;
+    r.x = q5_11(f, "x");
+    r.y = q5_11(f, "y");
+    r.vx = q5_11(f, "vx");
+    r.vy = q5_11(f, "vy");
+    r.ax = q5_11(f, "ax");
+    r.ay = q5_11(f, "ay");
+    r.tx = q5_11(f, "tx");
+    r.ty = q5_11(f, "ty");
+    r.free_steps = static_cast<uint16_t>(f.integer_or("free_steps", 0, UINT16_MAX, 0));
+    return r;
+}
+
+std::vector<golden::RobotState> robot_states(const Fields& f) {
+    const json& robots = f.member("robots");
+    if (!robots.is_array() || robots.empty() || robots.size() > kMaxRobots) {
+        throw ConfigError(f.path("robots"), "expected an array of 1 to " + std::to_string(kMaxRobots) +
+                                                " robot objects, got " + config::describe(robots));
+    }
+    std::vector<golden::RobotState> states;
+    states.reserve(robots.size());
+    for (std::size_t i = 0; i < robots.size(); ++i) states.push_back(robot_state(robots[i], config::index("robots", i)));
+    return states;
+}
+
+ordered_json command_json(const golden::RobotCommand& c) {
+    ordered_json j;
+    j["vx"] = c.vx.raw();
+    j["vy"] = c.vy.raw();
+    j["reached"] = c.reached;
+    j["avoided"] = c.avoided;
+    j["fallback"] = c.fallback;
+    j["biased"] = c.biased;
+    j["overflow"] = c.overflow;
+    j["iterations"] = c.iterations;
+    j["free_steps"] = c.free_steps;
+    return j;
+}
+
+ordered_json counters_json(const golden::StepCounters& c) {
+    ordered_json j;
+    j["iterations"] = c.iterations;
+    j["fallbacks"] = c.fallbacks;
+    j["overflows"] = c.overflows;
+    j["reached"] = c.reached;
+    j["avoided"] = c.avoided;
+    j["um_ops"] = c.um_ops;
+    j["cd_ops"] = c.cd_ops;
+    j["vs_ops"] = c.vs_ops;
+    j["cordic_ops"] = c.cordic_ops;
+    return j;
+}
+
+std::string eval_step(const json& j, const golden::ControllerParams& p) {
+    Fields f(j, "");
+    f.only({"robots"});
+    const golden::StepResult r = golden::accelerator_step(robot_states(f), p);
+    ordered_json out;
+    out["commands"] = ordered_json::array();
+    for (const golden::RobotCommand& c : r.commands) out["commands"].push_back(command_json(c));
+    out["counters"] = counters_json(r.counters);
+    return out.dump();
+}
+
+const Block kBlocks[] = {
+    {"um", "update unit: x y vx vy ax ay t -> xnew ynew vxnew vynew overflow", eval_um},
+    {"cd", "collision unit: x1 y1 vx1 vy1 x2 y2 vx2 vy2 r2 -> r_sq vab_sq dot dot_sq lhs rhs\n"
+           "          in_cone overlap approaching within_horizon collision",
+     eval_cd},
+    {"cordic", "CORDIC: mode=translate x y -> magnitude phase overflow; mode=rotate x y phase -> x y overflow",
+     eval_cordic},
+    {"vs", "velocity selector: thesis vx vy -> vx vy overflow; rvo speed phase index -> vx vy overflow valid",
+     eval_vs},
+    {"step", "one control step: robots[{x y vx vy ax ay tx ty free_steps?}] -> commands[] counters", eval_step},
+};
+
+}  // namespace
+
+const Block* find_block(const std::string& name) {
+    for (const Block& b : kBlocks) {
+        if (name == b.name) return &b;
+    }
+    return nullptr;
+}
+
+std::vector<std::string> block_names() {
+    std::vector<std::string> names;
+    for (const Block& b : kBlocks) names.emplace_back(b.name);
+    return names;
+}
+
+std::string blocks_help() {
+    std::string s = "Blocks (raw integers, formats in docs/eval.md):\n";
+    for (const Block& b : kBlocks) s += "  " + std::string(b.name) + std::string(8 - std::string(b.name).size(), ' ') + b.summary + "\n";
+    return s;
+}
+
+}  // namespace mrca::app

@@ -1,0 +1,34 @@
+// The blocks `mrca eval` can evaluate: each turns one parsed input object
+// into one output line (docs/eval.md has the fields and formats).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tlm/golden/robot_controller.hpp"
+
+namespace mrca::app {
+
+// Throws mrca::config::ConfigError naming the offending field.
+using BlockFn = std::string (*)(const nlohmann::json& in, const golden::ControllerParams& p);
+
+struct Block {
+    const char* name;
+    const char* summary;  // one line for --help
+    BlockFn golden;       // the bit-exact golden model
+};
+
+// um, cd, cordic, vs, step; nullptr for an unknown name.
+const Block* find_block(const std::string& name);
+// Names for the --help text and CLI11's check, in order.
+std::vector<std::string> block_names();
+std::string blocks_help();
+
+// Most robots one `step` line may hold: a bound, so that one line (whose cost
+// grows with the square of the robot count) cannot stall a regression.
+constexpr std::size_t kMaxRobots = 1024;
+
+}  // namespace mrca::app

@@ -1,0 +1,12 @@
+# Every dependency comes from Debian 12's packages (cmake/debian-deps.txt).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SystemC REQUIRED IMPORTED_TARGET systemc)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+find_package(verilator REQUIRED HINTS /usr/share/verilator)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(GTest REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+include(GoogleTest)

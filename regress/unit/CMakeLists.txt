@@ -1,0 +1,6 @@
+mrca_add_gtest(fixed_formats_test fixed_formats_test.cpp)
+mrca_add_gtest(update_unit_test update_unit_test.cpp)
+mrca_add_gtest(collision_unit_test collision_unit_test.cpp)
+mrca_add_gtest(cordic_test cordic_test.cpp)
+mrca_add_gtest(velocity_selector_test velocity_selector_test.cpp)
+mrca_add_gtest(robot_controller_test robot_controller_test.cpp)

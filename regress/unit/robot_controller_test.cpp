@@ -1,0 +1,231 @@
+// The whole control step: avoidance, steering, bounds, and invariance to the
+// batch size. Several tests close the loop kinematically (a robot moves at
+// exactly its command for one 0.1 s period), which is the cheapest check that
+// the commands really keep robots apart and bring them home.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "tlm/golden/robot_controller.hpp"
+
+using namespace mrca::golden;
+using mrca::fixed::Overflow;
+using mrca::fixed::Q5_11;
+
+namespace {
+
+Q5_11 q(int v) { return Q5_11::from_raw(static_cast<int16_t>(v)); }
+Q5_11 m(double metres) { Overflow o; return mrca::fixed::metres(metres, o); }
+
+struct Body {
+    double x, y, tx, ty, vx = 0, vy = 0;
+};
+
+struct LoopResult {
+    double min_separation = 1e9;
+    bool all_reached = false;
+    int steps = 0;
+    uint64_t fallbacks = 0;
+};
+
+// Kinematic closed loop: sample, quantise, step the accelerator, move.
+LoopResult run_loop(std::vector<Body> bodies, const ControllerParams& p, int max_steps) {
+    LoopResult r;
+    std::vector<uint16_t> free_steps(bodies.size(), 0);
+    for (r.steps = 0; r.steps < max_steps; ++r.steps) {
+        std::vector<RobotState> s;
+        for (std::size_t i = 0; i < bodies.size(); ++i) {
+            const Body& b = bodies[i];
+            s.push_back({m(b.x), m(b.y), m(b.vx), m(b.vy), q(0), q(0), m(b.tx), m(b.ty), free_steps[i]});
+        }
+        const StepResult out = accelerator_step(s, p);
+        r.fallbacks += out.counters.fallbacks;
+        if (out.counters.reached == bodies.size()) { r.all_reached = true; break; }
+        for (std::size_t i = 0; i < bodies.size(); ++i) {
+            Body& b = bodies[i];
+            b.vx = out.commands[i].vx.raw() / 2048.0;
+            b.vy = out.commands[i].vy.raw() / 2048.0;
+            b.x += b.vx * 0.1;
+            b.y += b.vy * 0.1;
+            free_steps[i] = out.commands[i].free_steps;
+        }
+        for (std::size_t i = 0; i < bodies.size(); ++i)
+            for (std::size_t j = i + 1; j < bodies.size(); ++j)
+                r.min_separation = std::min(r.min_separation, std::hypot(bodies[i].x - bodies[j].x, bodies[i].y - bodies[j].y));
+    }
+    return r;
+}
+
+RobotState at(double x, double y, double vx, double vy, double tx, double ty) {
+    return {m(x), m(y), m(vx), m(vy), q(0), q(0), m(tx), m(ty), 0};
+}
+
+double bearing_deg(double x, double y) { return std::atan2(y, x) * 180.0 / M_PI; }
+
+}  // namespace
+
+TEST(RobotController, HeadOnRvoPairAvoidsAtTheFirstStep) {
+    const ControllerParams p = default_params(Policy::rvo);
+    const std::vector<RobotState> s = {at(-1, 0, 0.4, 0, 2, 0), at(1, 0, -0.4, 0, -2, 0)};
+    const StepResult r = accelerator_step(s, p);
+    for (const RobotCommand& c : r.commands) {
+        EXPECT_TRUE(c.avoided) << "driving straight at each other must be rejected";
+        EXPECT_FALSE(c.fallback);
+    }
+    // Both turn the same way (right), so their paths separate.
+    EXPECT_LT(r.commands[0].vy.raw(), 0);
+    EXPECT_GT(r.commands[1].vy.raw(), 0);
+}
+
+TEST(RobotController, HeadOnRvoPairPassesWithoutContactAndBothArrive) {
+    const LoopResult r = run_loop({{-2, 0, 2, 0}, {2, 0, -2, 0}}, default_params(Policy::rvo), 400);
+    EXPECT_TRUE(r.all_reached) << "after " << r.steps << " steps";
+    EXPECT_GT(r.min_separation, 0.22) << "closer than the sum of the robots' radii";
+}
+
+TEST(RobotController, FourCrossingRobotsUnderRvoKeepApartAndArrive) {
+    const LoopResult r = run_loop({{-2, 0, 2, 0}, {2, 0, -2, 0}, {0, -2, 0, 2}, {0, 2, 0, -2}},
+                                  default_params(Policy::rvo), 600);
+    EXPECT_TRUE(r.all_reached) << "after " << r.steps << " steps";
+    EXPECT_GT(r.min_separation, 0.22);
+}
+
+TEST(RobotController, EightRobotsSwappingOnACircleUnderRvoKeepApartAndArrive) {
+    std::vector<Body> ring;
+    for (int k = 0; k < 8; ++k) {
+        const double a = k * M_PI / 4;
+        ring.push_back({3 * std::cos(a), 3 * std::sin(a), -3 * std::cos(a), -3 * std::sin(a)});
+    }
+    const LoopResult r = run_loop(ring, default_params(Policy::rvo), 1200);
+    EXPECT_TRUE(r.all_reached) << "after " << r.steps << " steps";
+    EXPECT_GT(r.min_separation, 0.22);
+}
+
+TEST(RobotController, FarApartRobotsAreCommandedStraightAtTheirTargets) {
+    // The thesis' cone reaches to infinity and ignores direction, so for it the
+    // robots must also move in parallel; rvo needs only distance.
+    const std::vector<RobotState> crossing = {at(-8, -8, 0, 0, -3, -5), at(8, 8, 0, 0, 2, 8), at(8, -8, 0, 0, 8, -14)};
+    const std::vector<RobotState> parallel = {at(-8, -8, 0, 0, -5, -7), at(8, 8, 0, 0, 11, 9), at(8, -8, 0, 0, 11, -7)};
+    for (Policy policy : {Policy::rvo, Policy::thesis}) {
+        ControllerParams p = default_params(policy);
+        std::vector<RobotState> s = policy == Policy::rvo ? crossing : parallel;
+        for (RobotState& r : s) r.free_steps = p.free_steps_k;  // thesis: planner active
+        const StepResult out = accelerator_step(s, p);
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            const RobotCommand& c = out.commands[i];
+            const double want = bearing_deg(s[i].tx.raw() - s[i].x.raw(), s[i].ty.raw() - s[i].y.raw());
+            EXPECT_NEAR(bearing_deg(c.vx.raw(), c.vy.raw()), want, 0.5) << to_string(policy) << " robot " << i;
+            EXPECT_NEAR(std::hypot(c.vx.raw(), c.vy.raw()), p.planner.v_max.raw(), 3.0) << "far away: top speed";
+            EXPECT_FALSE(c.avoided);
+            EXPECT_EQ(c.iterations, 0);
+        }
+    }
+}
+
+TEST(RobotController, PlannerSlowsDownNearTheTarget) {
+    const ControllerParams p = default_params(Policy::rvo);
+    const StepResult out = accelerator_step({at(0, 0, 0, 0, 0.2, 0)}, p);
+    // speed = gain * distance = 1/s * 0.2 m.
+    EXPECT_NEAR(out.commands[0].vx.raw() / 2048.0, 0.2, 0.003);
+    EXPECT_NEAR(out.commands[0].vy.raw() / 2048.0, 0.0, 0.003);
+}
+
+TEST(RobotController, RobotAtItsTargetIsCommandedToStop) {
+    for (Policy policy : {Policy::rvo, Policy::thesis}) {
+        const ControllerParams p = default_params(policy);
+        const StepResult out = accelerator_step({at(1, 1, 0.3, 0.1, 1.02, 1.03), at(5, 5, 0, 0, 1, 1)}, p);
+        EXPECT_TRUE(out.commands[0].reached);
+        EXPECT_EQ(out.commands[0].vx.raw(), 0);
+        EXPECT_EQ(out.commands[0].vy.raw(), 0);
+        EXPECT_FALSE(out.commands[1].reached);
+        EXPECT_EQ(out.counters.reached, 1u);
+    }
+}
+
+TEST(RobotController, ThesisSelectorLoopStopsAtTheIterationBoundAndFallsBackToStop) {
+    // Overlapping robots always "collide" under the thesis policy: no candidate can be free.
+    ControllerParams p = default_params(Policy::thesis);
+    p.max_iterations = 5;
+    const StepResult out = accelerator_step({at(0, 0, 0.2, 0, 5, 0), at(0.1, 0, 0, 0, -5, 0)}, p);
+    for (const RobotCommand& c : out.commands) {
+        EXPECT_TRUE(c.fallback);
+        EXPECT_EQ(c.iterations, 5);
+        EXPECT_EQ(c.vx.raw(), 0);
+        EXPECT_EQ(c.vy.raw(), 0);
+        EXPECT_EQ(c.free_steps, 0);
+    }
+    EXPECT_EQ(out.counters.fallbacks, 2u);
+    EXPECT_EQ(out.counters.vs_ops, 10u);
+}
+
+TEST(RobotController, RvoWithoutSelectorBudgetFallsBackWhenThePreferredVelocityCollides) {
+    ControllerParams p = default_params(Policy::rvo);
+    p.max_iterations = 0;
+    const StepResult out = accelerator_step({at(-1, 0, 0.4, 0, 2, 0), at(1, 0, -0.4, 0, -2, 0)}, p);
+    EXPECT_TRUE(out.commands[0].fallback);
+    EXPECT_EQ(out.commands[0].iterations, 0);
+    EXPECT_EQ(out.counters.vs_ops, 0u);
+}
+
+TEST(RobotController, ThesisCountsCollisionFreeStepsAndSteersAfterK) {
+    ControllerParams p = default_params(Policy::thesis);
+    // Moving away from its target, alone: keeps its velocity until K free steps.
+    RobotState s = at(0, 0, -0.2, 0, 3, 0);
+    s.free_steps = static_cast<uint16_t>(p.free_steps_k - 1);
+    StepResult out = accelerator_step({s}, p);
+    EXPECT_EQ(out.commands[0].vx.raw(), s.vx.raw()) << "before K: current velocity kept";
+    EXPECT_EQ(out.commands[0].free_steps, p.free_steps_k);
+    s.free_steps = out.commands[0].free_steps;
+    out = accelerator_step({s}, p);
+    EXPECT_GT(out.commands[0].vx.raw(), 0) << "after K: steered back towards the target";
+}
+
+TEST(RobotController, RightHandRuleBiasesOnlyWhenSomeoneIsCloseAhead) {
+    const ControllerParams p = default_params(Policy::rvo);
+    // Robot 1 is 0.8 m ahead of robot 0 on its way; robot 2 is 0.8 m behind robot 3.
+    const StepResult ahead = accelerator_step({at(0, 0, 0, 0, 5, 0), at(0.8, 0.3, 0, 0, 0.8, 0.3)}, p);
+    EXPECT_TRUE(ahead.commands[0].biased);
+    const StepResult behind = accelerator_step({at(0, 0, 0, 0, 5, 0), at(-0.8, 0, 0, 0, -0.8, 0)}, p);
+    EXPECT_FALSE(behind.commands[0].biased);
+    const StepResult far = accelerator_step({at(0, 0, 0, 0, 5, 0), at(1.5, 0, 0, 0, 1.5, 0)}, p);
+    EXPECT_FALSE(far.commands[0].biased);
+}
+
+TEST(RobotController, CandidatesPerBatchChangesNoCommand) {
+    std::mt19937 rng(21);
+    std::uniform_real_distribution<double> pos(-3, 3), vel(-0.4, 0.4);
+    ControllerParams p1 = default_params(Policy::rvo);
+    for (int n = 0; n < 300; ++n) {
+        std::vector<RobotState> s;
+        for (int i = 0; i < 5; ++i) s.push_back(at(pos(rng), pos(rng), vel(rng), vel(rng), pos(rng), pos(rng)));
+        const StepResult a = accelerator_step(s, p1);
+        for (uint16_t batch : {2, 7, 65}) {
+            ControllerParams pb = p1;
+            pb.candidates_per_batch = batch;
+            const StepResult b = accelerator_step(s, pb);
+            for (std::size_t i = 0; i < s.size(); ++i) {
+                ASSERT_EQ(a.commands[i].vx.raw(), b.commands[i].vx.raw()) << "seed 21 state " << n << " batch " << batch;
+                ASSERT_EQ(a.commands[i].vy.raw(), b.commands[i].vy.raw());
+                ASSERT_EQ(a.commands[i].iterations, b.commands[i].iterations);
+            }
+            EXPECT_GE(b.counters.vs_ops, a.counters.vs_ops) << "bigger batches may only do more selector work";
+        }
+    }
+}
+
+TEST(RobotController, StepIsDeterministic) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> pos(-3, 3), vel(-0.4, 0.4);
+    for (Policy policy : {Policy::rvo, Policy::thesis}) {
+        std::vector<RobotState> s;
+        for (int i = 0; i < 8; ++i) s.push_back(at(pos(rng), pos(rng), vel(rng), vel(rng), pos(rng), pos(rng)));
+        const StepResult a = accelerator_step(s, default_params(policy));
+        const StepResult b = accelerator_step(s, default_params(policy));
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            EXPECT_EQ(a.commands[i].vx.raw(), b.commands[i].vx.raw());
+            EXPECT_EQ(a.commands[i].vy.raw(), b.commands[i].vy.raw());
+        }
+        EXPECT_EQ(a.counters.cd_ops, b.counters.cd_ops);
+    }
+}

@@ -1,0 +1,322 @@
+#include "tlm/golden/robot_controller.hpp"
+
+#include <algorithm>
+
+namespace mrca::golden {
+
+using fixed::Fix16_13;
+using fixed::Fix16_14;
+using fixed::Overflow;
+using fixed::Q10_22;
+using fixed::Q5_11;
+
+ControllerParams default_params(Policy policy) {
+    ControllerParams p;
+    p.policy = policy;
+    if (policy == Policy::thesis) {
+        p.t = 1;  // thesis: raw 1 = 1 s, no fractional bits
+        p.um.t_frac_bits = 0;
+        p.r2 = Q10_22::from_raw(0x318FC);  // R = 0.22 m
+        p.right_hand_rule = false;
+    }
+    p.normalise();
+    return p;
+}
+
+// ---------------------------------------------------------------- datapath
+
+GoldenDatapath::GoldenDatapath(const ControllerParams& p) : p_(p), cordic_(p.cordic) { p_.normalise(); }
+
+void GoldenDatapath::update_units(const UpdateUnitIn* in, UpdateUnitOut* out, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) out[k] = update_unit(in[k], p_.um);
+    counts_.um_ops += n;
+}
+
+void GoldenDatapath::collision_units(const CollisionUnitIn* in, CollisionUnitOut* out, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) out[k] = collision_unit(in[k], p_.cd);
+    counts_.cd_ops += n;
+}
+
+void GoldenDatapath::velocity_selectors(const VelocitySelectorIn* in, VelocitySelectorOut* out,
+                                        std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) out[k] = velocity_selector(in[k], p_.vs, *this);
+    counts_.vs_ops += n;
+}
+
+CordicTranslateOut GoldenDatapath::translate(Fix16_14 x, Fix16_14 y) {
+    ++counts_.cordic_ops;
+    return cordic_.translate(x, y);
+}
+
+CordicRotateOut GoldenDatapath::rotate(Fix16_14 x, Fix16_14 y, Fix16_13 phase) {
+    ++counts_.cordic_ops;
+    return cordic_.rotate(x, y, phase);
+}
+
+void GoldenDatapath::drain_counts(StepCounters& c) {
+    c.um_ops += counts_.um_ops;
+    c.cd_ops += counts_.cd_ops;
+    c.vs_ops += counts_.vs_ops;
+    c.cordic_ops += counts_.cordic_ops;
+    counts_ = {};
+}
+
+// --------------------------------------------------------------- scheduler
+
+std::vector<bool> check_targets(const std::vector<RobotState>& robots, const ControllerParams& p) {
+    std::vector<bool> reached(robots.size());
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+        const RobotState& r = robots[i];
+        reached[i] = target_reached(r.x, r.y, r.tx, r.ty, p.target_tolerance);
+    }
+    return reached;
+}
+
+std::vector<UpdateUnitIn> prediction_inputs(const std::vector<RobotState>& robots,
+                                            const std::vector<bool>& reached, const ControllerParams& p) {
+    std::vector<UpdateUnitIn> in(robots.size());
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+        const RobotState& r = robots[i];
+        in[i] = {r.x, r.y, r.vx, r.vy, r.ax, r.ay, p.t};
+        if (reached[i]) in[i].vx = in[i].vy = in[i].ax = in[i].ay = Q5_11{};  // it will stand still
+    }
+    return in;
+}
+
+// ---------------------------------------------------------------- controller
+
+namespace {
+
+struct Velocity {
+    Q5_11 vx, vy;
+};
+
+// One robot's controller for one step: holds what every candidate check needs.
+class Controller {
+  public:
+    Controller(std::size_t i, const std::vector<RobotState>& robots,
+               const std::vector<UpdateUnitOut>& predicted, const std::vector<bool>& reached,
+               const ControllerParams& p, Datapath& dp)
+        : i_(i), me_(robots[i]), robots_(robots), predicted_(predicted), reached_(reached), p_(p), dp_(dp) {
+        for (std::size_t j = 0; j < robots.size(); ++j)
+            if (j != i) others_.push_back(j);
+    }
+
+    RobotCommand run() {
+        if (p_.policy == Policy::thesis) run_thesis();
+        else run_rvo();
+        cmd_.overflow = ovf_.raised();
+        return cmd_;
+    }
+
+  private:
+    // Checks candidates together (one batch of UM, then one batch of CD);
+    // returns the index of the first that collides with nobody, or n.
+    std::size_t first_free(const Velocity* cand, std::size_t n) {
+        std::vector<UpdateUnitIn> um_in(n);
+        std::vector<UpdateUnitOut> um_out(n);
+        for (std::size_t k = 0; k < n; ++k) um_in[k] = {me_.x, me_.y, cand[k].vx, cand[k].vy, me_.ax, me_.ay, p_.t};
+        dp_.update_units(um_in.data(), um_out.data(), n);
+        if (others_.empty()) return 0;
+
+        const std::size_t m = others_.size();
+        std::vector<CollisionUnitIn> cd_in(n * m);
+        std::vector<CollisionUnitOut> cd_out(n * m);
+        for (std::size_t k = 0; k < n; ++k) {
+            if (um_out[k].overflow) ovf_.raise();
+            for (std::size_t o = 0; o < m; ++o) cd_in[k * m + o] = pair_input(um_out[k], others_[o]);
+        }
+        dp_.collision_units(cd_in.data(), cd_out.data(), n * m);
+        for (std::size_t k = 0; k < n; ++k) {
+            const bool hit = std::any_of(cd_out.begin() + static_cast<long>(k * m),
+                                         cd_out.begin() + static_cast<long>((k + 1) * m),
+                                         [](const CollisionUnitOut& o) { return o.collision; });
+            if (!hit) return k;
+        }
+        return n;
+    }
+
+    // The collision unit's input for my candidate state against robot j.
+    CollisionUnitIn pair_input(const UpdateUnitOut& mine, std::size_t j) {
+        const UpdateUnitOut& other = predicted_[j];
+        CollisionUnitIn in{mine.xnew, mine.ynew, mine.vxnew, mine.vynew,
+                           other.xnew, other.ynew, other.vxnew, other.vynew, p_.r2};
+        if (p_.policy == Policy::rvo && !reached_[j]) {
+            // Reciprocal: the CD sees 2 v' - v_i as robot i's velocity, so its
+            // relative velocity is 2 v' - v_i - v_j. A robot at its target
+            // will not take its half, so against it the plain v' stays.
+            const UpdateUnitOut& now = predicted_[i_];
+            in.vx1 = Q5_11::saturate(2 * int64_t{mine.vxnew.raw()} - now.vxnew.raw(), ovf_);
+            in.vy1 = Q5_11::saturate(2 * int64_t{mine.vynew.raw()} - now.vynew.raw(), ovf_);
+        }
+        return in;
+    }
+
+    void commit(Velocity v, bool preferred_collided) {
+        cmd_.vx = v.vx;
+        cmd_.vy = v.vy;
+        cmd_.avoided = preferred_collided;
+        const uint32_t base = preferred_collided ? 0u : me_.free_steps;
+        cmd_.free_steps = static_cast<uint16_t>(std::min<uint32_t>(base + 1, UINT16_MAX));
+    }
+
+    void fall_back() {
+        cmd_.vx = cmd_.vy = Q5_11{};
+        cmd_.fallback = true;
+        cmd_.free_steps = 0;
+    }
+
+    PlannerVelocity plan(bool bias_right) {
+        const PlannerVelocity v = path_planner_velocity(direction(), bias_right, p_.planner, dp_);
+        if (v.overflow) ovf_.raise();
+        return v;
+    }
+
+    const PlannerDirection& direction() {
+        if (!have_direction_) {
+            direction_ = path_planner_direction(me_.x, me_.y, me_.tx, me_.ty, dp_);
+            if (direction_.overflow) ovf_.raise();
+            have_direction_ = true;
+        }
+        return direction_;
+    }
+
+    // Right-hand rule: is another robot within near_r2 and ahead along the
+    // bearing to my target? The collision unit answers it: robot j as robot 1
+    // moving at -direction, me as robot 2 standing still, r2 = near^2; then
+    // overlap = close and approaching = (r_j - r_i) . direction > 0.
+    bool someone_close_ahead() {
+        if (!p_.right_hand_rule || others_.empty()) return false;
+        const PlannerDirection& d = direction();
+        const Q5_11 ux = Q5_11::from_raw(static_cast<int16_t>(-d.dir_x));
+        const Q5_11 uy = Q5_11::from_raw(static_cast<int16_t>(-d.dir_y));
+        std::vector<CollisionUnitIn> in;
+        for (std::size_t j : others_) {
+            const RobotState& r = robots_[j];
+            in.push_back({r.x, r.y, ux, uy, me_.x, me_.y, Q5_11{}, Q5_11{}, p_.near_r2});
+        }
+        std::vector<CollisionUnitOut> out(in.size());
+        dp_.collision_units(in.data(), out.data(), in.size());
+        return std::any_of(out.begin(), out.end(),
+                           [](const CollisionUnitOut& o) { return o.overlap && o.approaching; });
+    }
+
+    void run_thesis() {
+        Velocity cand{me_.vx, me_.vy};
+        if (me_.free_steps >= p_.free_steps_k) {
+            const PlannerVelocity v = plan(false);
+            cand = {v.vx, v.vy};
+        }
+        bool collided = false;
+        for (;;) {
+            if (first_free(&cand, 1) == 0) return commit(cand, collided);
+            collided = true;
+            if (cmd_.iterations >= p_.max_iterations) return fall_back();
+            VelocitySelectorIn in;
+            in.vx = cand.vx;
+            in.vy = cand.vy;
+            VelocitySelectorOut out;
+            dp_.velocity_selectors(&in, &out, 1);
+            ++cmd_.iterations;
+            if (out.overflow) ovf_.raise();
+            cand = {out.vx, out.vy};
+        }
+    }
+
+    void run_rvo() {
+        cmd_.biased = someone_close_ahead();
+        const PlannerVelocity pref = plan(cmd_.biased);
+        // Candidate 0 is the preferred velocity itself; the selector's table
+        // gives the rest, nearest first. Up to max_iterations selector calls.
+        const std::size_t table = rvo_candidate_rom(p_.vs.rvo).size();
+        const std::size_t limit = std::min<std::size_t>(table, std::size_t{p_.max_iterations} + 1);
+        const std::size_t batch = std::max<std::size_t>(1, p_.candidates_per_batch);
+        for (std::size_t first = 0; first < limit; first += batch) {
+            const std::size_t n = std::min(batch, limit - first);
+            std::vector<Velocity> cand(n);
+            std::vector<VelocitySelectorIn> vs_in;
+            for (std::size_t k = 0; k < n; ++k) {
+                if (first + k == 0) { cand[0] = {pref.vx, pref.vy}; continue; }
+                VelocitySelectorIn in;
+                in.speed = pref.speed;
+                in.phase = pref.phase;
+                in.index = static_cast<uint16_t>(first + k);
+                vs_in.push_back(in);
+            }
+            std::vector<VelocitySelectorOut> vs_out(vs_in.size());
+            if (!vs_in.empty()) dp_.velocity_selectors(vs_in.data(), vs_out.data(), vs_in.size());
+            for (std::size_t k = 0, v = 0; k < n; ++k) {
+                if (first + k == 0) continue;
+                if (vs_out[v].overflow) ovf_.raise();
+                cand[k] = {vs_out[v].vx, vs_out[v].vy};
+                ++v;
+            }
+            const std::size_t hit = first_free(cand.data(), n);
+            if (hit < n) {
+                cmd_.iterations = static_cast<uint16_t>(first + hit);
+                return commit(cand[hit], first + hit > 0);
+            }
+        }
+        cmd_.iterations = static_cast<uint16_t>(limit - 1);
+        fall_back();
+    }
+
+    std::size_t i_;
+    const RobotState& me_;
+    const std::vector<RobotState>& robots_;
+    const std::vector<UpdateUnitOut>& predicted_;
+    const std::vector<bool>& reached_;
+    const ControllerParams& p_;
+    Datapath& dp_;
+    std::vector<std::size_t> others_;
+    RobotCommand cmd_;
+    Overflow ovf_;
+    PlannerDirection direction_;
+    bool have_direction_ = false;
+};
+
+}  // namespace
+
+RobotCommand robot_controller(std::size_t i, const std::vector<RobotState>& robots,
+                              const std::vector<UpdateUnitOut>& predicted,
+                              const std::vector<bool>& reached, const ControllerParams& p, Datapath& dp) {
+    if (reached[i]) {
+        RobotCommand idle;  // target checker: zero velocity, controller idles
+        idle.reached = true;
+        idle.free_steps = robots[i].free_steps;
+        return idle;
+    }
+    return Controller(i, robots, predicted, reached, p, dp).run();
+}
+
+StepResult accelerator_step(const std::vector<RobotState>& robots, const ControllerParams& p, Datapath& dp) {
+    StepResult result;
+    const std::vector<bool> reached = check_targets(robots, p);
+    const std::vector<UpdateUnitIn> um_in = prediction_inputs(robots, reached, p);
+    std::vector<UpdateUnitOut> predicted(robots.size());
+    dp.update_units(um_in.data(), predicted.data(), um_in.size());
+    for (const UpdateUnitOut& o : predicted) result.counters.overflows += o.overflow;
+
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+        const RobotCommand c = robot_controller(i, robots, predicted, reached, p, dp);
+        StepCounters& k = result.counters;
+        k.iterations += c.iterations;
+        k.fallbacks += c.fallback;
+        k.overflows += c.overflow;
+        k.reached += c.reached;
+        k.avoided += c.avoided;
+        result.commands.push_back(c);
+    }
+    return result;
+}
+
+StepResult accelerator_step(const std::vector<RobotState>& robots, const ControllerParams& p) {
+    ControllerParams q = p;
+    q.normalise();
+    GoldenDatapath dp(q);
+    StepResult r = accelerator_step(robots, q, dp);
+    dp.drain_counts(r.counters);
+    return r;
+}
+
+}  // namespace mrca::golden

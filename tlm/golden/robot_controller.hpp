@@ -1,0 +1,147 @@
+// One control step of the whole accelerator, for N robots (thesis 3.2.4-3.2.7).
+//
+// scheduler: target checker for every robot; update units predict every
+//            robot's state with its current velocity (zero once it reached);
+//            then one robot controller per robot that has not reached.
+// robot controller (the thesis "integrator"), robot i:
+//   preferred velocity
+//     thesis: the current velocity, or the path planner's after K
+//             collision-free steps;
+//     rvo:    the path planner's, biased right while another robot is close
+//             ahead (sensed by the collision unit: overlap with r2 = near^2
+//             and approaching along the bearing to the target).
+//   candidate loop, at most max_iterations selector calls:
+//     UM(candidate) -> CD against every other robot -> collision? -> VS -> ...
+//     thesis: the CD sees robot i's predicted candidate state against robot
+//             j's prediction;
+//     rvo:    reciprocal: relative velocity 2 v' - v_i - v_j (v_i, v_j the
+//             predictions with current velocities); against a robot that has
+//             reached its target (it will not move) the plain v' - v_j.
+//   no candidate free within the bound: safe fallback, stop (counted).
+//
+// The algorithm is written once, against the Datapath interface: the golden
+// Datapath evaluates each unit at once; the timed model's issues transactions.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "tlm/fixed/formats.hpp"
+#include "tlm/golden/collision_unit.hpp"
+#include "tlm/golden/cordic.hpp"
+#include "tlm/golden/path_planner.hpp"
+#include "tlm/golden/update_unit.hpp"
+#include "tlm/golden/velocity_selector.hpp"
+
+namespace mrca::golden {
+
+struct ControllerParams {
+    Policy policy = Policy::rvo;
+    uint16_t t = 26;                   // UM prediction time (raw)
+    UpdateUnitParams um{8};            // t_frac_bits: rvo default 26/256 s = one 0.1 s period
+    fixed::Q10_22 r2 = fixed::Q10_22::from_raw(429496);  // (0.32 m)^2: 0.22 m + margin
+    CollisionUnitParams cd;            // policy copied from `policy` by normalise()
+    CordicParams cordic;
+    VelocitySelectorParams vs;         // policy copied from `policy` by normalise()
+    PathPlannerParams planner;
+    fixed::Q5_11 target_tolerance = fixed::Q5_11::from_raw(102);  // 5 cm
+    uint16_t free_steps_k = 8;         // thesis: path planner after K collision-free steps
+    uint16_t max_iterations = 80;      // selector calls per robot per step
+    uint16_t candidates_per_batch = 1; // rvo candidates checked together (timing only)
+    bool right_hand_rule = true;       // rvo only
+    fixed::Q10_22 near_r2 = fixed::Q10_22::from_raw(1u << 22);  // (1 m)^2, right-hand rule range
+
+    // Copies `policy` into the sub-blocks' parameters.
+    void normalise() {
+        cd.policy = policy;
+        vs.policy = policy;
+    }
+};
+
+// Defaults of each policy: thesis = the thesis' constants (t = 1 s, R = 0.22 m,
+// K = 8); rvo = ours.
+ControllerParams default_params(Policy policy);
+
+struct RobotState {
+    fixed::Q5_11 x, y, vx, vy, ax, ay;  // sampled state
+    fixed::Q5_11 tx, ty;                // target
+    uint16_t free_steps = 0;            // collision-free steps so far (thesis path planner)
+};
+
+struct RobotCommand {
+    fixed::Q5_11 vx, vy;     // commanded velocity, m/s
+    bool reached = false;    // target checker: robot stopped at its target
+    bool avoided = false;    // the preferred velocity collided; the selector found another
+    bool fallback = false;   // no free candidate within the bound: stop
+    bool biased = false;     // rvo right-hand rule applied
+    bool overflow = false;   // some result saturated while computing this command
+    uint16_t iterations = 0; // selector calls
+    uint16_t free_steps = 0; // updated collision-free step count
+};
+
+struct StepCounters {
+    uint64_t iterations = 0;  // selector calls, all robots
+    uint64_t fallbacks = 0;
+    uint64_t overflows = 0;   // commands or predictions with a saturated result
+    uint64_t reached = 0;
+    uint64_t avoided = 0;
+    uint64_t um_ops = 0, cd_ops = 0, vs_ops = 0, cordic_ops = 0;  // unit transactions
+};
+
+struct StepResult {
+    std::vector<RobotCommand> commands;
+    StepCounters counters;
+};
+
+// The units the controllers run on. A batch call holds independent
+// operations that hardware may run concurrently; results come back in order.
+class Datapath : public CordicPort {
+  public:
+    virtual void update_units(const UpdateUnitIn* in, UpdateUnitOut* out, std::size_t n) = 0;
+    virtual void collision_units(const CollisionUnitIn* in, CollisionUnitOut* out, std::size_t n) = 0;
+    virtual void velocity_selectors(const VelocitySelectorIn* in, VelocitySelectorOut* out,
+                                    std::size_t n) = 0;
+};
+
+// The golden datapath: each unit's golden function, called at once, counted.
+class GoldenDatapath final : public Datapath {
+  public:
+    explicit GoldenDatapath(const ControllerParams& p);
+    void update_units(const UpdateUnitIn* in, UpdateUnitOut* out, std::size_t n) override;
+    void collision_units(const CollisionUnitIn* in, CollisionUnitOut* out, std::size_t n) override;
+    void velocity_selectors(const VelocitySelectorIn* in, VelocitySelectorOut* out,
+                            std::size_t n) override;
+    CordicTranslateOut translate(fixed::Fix16_14 x, fixed::Fix16_14 y) override;
+    CordicRotateOut rotate(fixed::Fix16_14 x, fixed::Fix16_14 y, fixed::Fix16_13 phase) override;
+
+    // Adds this datapath's operation counts to c and clears them.
+    void drain_counts(StepCounters& c);
+
+  private:
+    ControllerParams p_;
+    GoldenCordic cordic_;
+    StepCounters counts_;
+};
+
+// --- the scheduler's pieces, used by the golden step and the timed model ---
+
+// Target checker for every robot.
+std::vector<bool> check_targets(const std::vector<RobotState>& robots, const ControllerParams& p);
+
+// The update-unit inputs of the scheduler's prediction (current velocity; zero
+// velocity and acceleration for a robot that reached its target).
+std::vector<UpdateUnitIn> prediction_inputs(const std::vector<RobotState>& robots,
+                                            const std::vector<bool>& reached, const ControllerParams& p);
+
+// Robot i's controller, given every robot's state, prediction and reached flag.
+RobotCommand robot_controller(std::size_t i, const std::vector<RobotState>& robots,
+                              const std::vector<UpdateUnitOut>& predicted,
+                              const std::vector<bool>& reached, const ControllerParams& p, Datapath& dp);
+
+// The whole step (scheduler + all controllers) on one datapath.
+StepResult accelerator_step(const std::vector<RobotState>& robots, const ControllerParams& p, Datapath& dp);
+// Convenience: the whole step on the golden datapath.
+StepResult accelerator_step(const std::vector<RobotState>& robots, const ControllerParams& p);
+
+}  // namespace mrca::golden
