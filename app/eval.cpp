@@ -3,12 +3,14 @@
 // regressions and for other tools driving a block through a pipe, hence: one
 // output line per input line, flushed at once; the first bad line stops the
 // run with one error line naming it, and nothing is guessed.
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "app/commands.hpp"
@@ -28,6 +30,7 @@ struct EvalOptions {
     std::string config_file;
     bool dump_config = false;
     CLI::Option* policy_opt = nullptr;  // to tell an explicit --policy from the default
+    CLI::Option* config_opt = nullptr;  // given, even as "", means a file must be read
 };
 
 // A usage or configuration problem: reported as "mrca eval: MESSAGE".
@@ -51,7 +54,7 @@ std::string read_file(const std::string& path) {
 golden::ControllerParams load_params(const EvalOptions& o) {
     const bool explicit_policy = o.policy_opt->count() > 0;
     const golden::Policy policy = config::policy_from_text(o.policy, "--policy");
-    if (o.config_file.empty()) return golden::default_params(policy);
+    if (o.config_opt->count() == 0) return golden::default_params(policy);
     try {
         nlohmann::json j = config::parse_strict(read_file(o.config_file));
         if (explicit_policy && j.is_object()) j["policy"] = o.policy;
@@ -93,7 +96,9 @@ int run_lines(const Block& block, const golden::ControllerParams& p) {
 
 int run_eval(const EvalOptions& o) {
     try {
-        if (o.block.empty() && !o.dump_config) throw UsageError("BLOCK is required (one of um, cd, cordic, vs, step)");
+        if (o.block.empty() && !o.dump_config) {
+            throw UsageError("BLOCK is required (one of um, cd, cordic, vs, step)");
+        }
         const golden::ControllerParams params = load_params(o);
         if (o.dump_config) {
             std::cout << config::to_json(params).dump(2) << std::endl;
@@ -122,8 +127,9 @@ Command add_eval_command(CLI::App& app) {
     o->policy_opt = sub->add_option("--policy", o->policy, "Collision-avoidance policy (sets the defaults)")
                         ->check(CLI::IsMember({"thesis", "rvo"}))
                         ->capture_default_str();
-    sub->add_option("--config", o->config_file, "Parameter file (JSON, docs/config.md); --policy overrides its policy")
-        ->type_name("FILE");
+    o->config_opt =
+        sub->add_option("--config", o->config_file, "Parameter file (JSON, docs/config.md); --policy overrides its policy")
+            ->type_name("FILE");
     sub->add_flag("--dump-config", o->dump_config, "Print the effective parameters as JSON and exit");
     sub->footer(blocks_help() +
                 "\nOutput flags are JSON true/false. A bad input line stops the run: one line on stderr,\n"

@@ -173,7 +173,9 @@ std::vector<golden::RobotState> robot_states(const Fields& f) {
     }
     std::vector<golden::RobotState> states;
     states.reserve(robots.size());
-    for (std::size_t i = 0; i < robots.size(); ++i) states.push_back(robot_state(robots[i], config::index("robots", i)));
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+        states.push_back(robot_state(robots[i], config::index("robots", i)));
+    }
     return states;
 }
 
@@ -245,7 +247,11 @@ std::vector<std::string> block_names() {
 
 std::string blocks_help() {
     std::string s = "Blocks (raw integers, formats in docs/eval.md):\n";
-    for (const Block& b : kBlocks) s += "  " + std::string(b.name) + std::string(8 - std::string(b.name).size(), ' ') + b.summary + "\n";
+    for (const Block& b : kBlocks) {
+        std::string name = b.name;
+        name.resize(8, ' ');  // align the summaries
+        s += "  " + name + b.summary + "\n";
+    }
     return s;
 }
 

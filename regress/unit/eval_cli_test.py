@@ -19,7 +19,7 @@ import sys
 import tempfile
 import unittest
 
-HERE = os.path.dirname(os.path.abspath(__file__))
+HERE = os.path.dirname(os.path.realpath(__file__))
 VECTORS = os.path.join(HERE, "..", "vectors")
 MRCA = os.environ.get("MRCA_BIN", "")
 
@@ -503,6 +503,36 @@ class Help(EvalTestCase):
         self.assertEqual(p.returncode, 0)
         for word in ("um", "cd", "cordic", "vs", "step", "--impl", "--policy", "--config", "--dump-config"):
             self.assertIn(word, p.stdout)
+
+
+class Docs(EvalTestCase):
+    def test_docs_eval_md_examples_are_real_outputs(self):
+        # Every "$ command" of a console block in docs/eval.md, run by sh from
+        # the repository root, must print exactly the lines below it.
+        root = os.path.normpath(os.path.join(HERE, "..", ".."))
+        examples = self.console_examples(os.path.join(root, "docs", "eval.md"))
+        self.assertGreater(len(examples), 10)
+        with tempfile.TemporaryDirectory() as bindir:
+            os.symlink(MRCA, os.path.join(bindir, "mrca"))
+            env = dict(os.environ, PATH=bindir + os.pathsep + os.environ.get("PATH", ""))
+            for command, expected in examples:
+                with self.subTest(command=command):
+                    p = subprocess.run(["/bin/sh", "-c", command], cwd=root, env=env,
+                                       capture_output=True, text=True, timeout=60)
+                    self.assertEqual(p.stdout.splitlines(), expected, p.stderr)
+
+    @staticmethod
+    def console_examples(path):
+        examples, in_block = [], False
+        with open(path) as f:
+            for line in f.read().splitlines():
+                if line.startswith("```"):
+                    in_block = line.strip() == "```console"
+                elif in_block and line.startswith("$ "):
+                    examples.append((line[2:], []))
+                elif in_block and examples:
+                    examples[-1][1].append(line)
+        return examples
 
 
 def main():

@@ -63,7 +63,7 @@ struct VelocitySelectorOut {
     bool valid = true;      // false: rvo index beyond the table (no candidate left)
 };
 
-// Adds b to phase a and wraps the sum into [-pi, pi] (Fix16_13 raw).
+// Wraps a phase sum (Fix16_13 raw, any int32) into [-pi, pi].
 fixed::Fix16_13 wrap_phase(int32_t raw);
 
 VelocitySelectorOut velocity_selector(const VelocitySelectorIn& in, const VelocitySelectorParams& p,

@@ -1,0 +1,5 @@
+# The robot world side (DESIGN.md section 6): physics, wheel controllers,
+# scenarios. No SystemC here; the co-simulation builds on these libraries.
+add_subdirectory(world)
+add_subdirectory(control)
+add_subdirectory(scenario)

@@ -1,0 +1,106 @@
+// An approximately-timed TLM-2.0 target for one arithmetic unit (DESIGN.md
+// section 4), modelled on Accellera's examples/tlm/at_4_phase target: the
+// unit owns its timing, two payload event queues schedule END_REQ and
+// BEGIN_RESP, and the base protocol's four phases are used throughout.
+//
+// Timing, with T = clock period, L = latency, II = initiation interval:
+//   accept(n)     = max(first clock edge >= arrival(n), accept(n-1) + II*T)
+//                   END_REQ is sent at accept(n): the unit took the input
+//   ready(n)      = accept(n) + L*T: the result exists
+//   BEGIN_RESP(n) = max(ready(n), end of response n-1): the response channel
+//                   carries one response at a time (base protocol exclusion
+//                   rule); a response ends with the initiator's END_RESP or
+//                   its TLM_COMPLETED / TLM_UPDATED(END_RESP) return.
+// Results wait in an output queue while the response channel is busy; the
+// unit is not stalled by a slow consumer (no back pressure into II).
+// b_transport takes the same accept slot and returns with the delay
+// annotated to ready(n), so simple blocking callers see the same timing.
+//
+// Payload: the stream convention of axis_extension.hpp. The compute callback
+// gets the request bytes and fills the response bytes; it runs when the
+// result is ready (at ready(n)), as at_4_phase executes its memory operation.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/peq_with_get.h>
+#include <tlm_utils/simple_target_socket.h>
+
+namespace mrca::protocol {
+
+struct UnitTiming {
+    sc_core::sc_time clock_period = sc_core::sc_time(10, sc_core::SC_NS);  // one cycle
+    unsigned latency = 1;  // cycles from acceptance (END_REQ) to the result
+    unsigned ii = 1;       // initiation interval: cycles between acceptances, >= 1
+};
+
+struct UnitStats {
+    uint64_t accepted = 0;   // requests accepted (END_REQ sent, or b_transport)
+    uint64_t completed = 0;  // responses finished
+    uint64_t errors = 0;     // requests answered with an error response
+    // Cycles in which the unit held at least one transaction: the union over
+    // transactions of [accept, accept + max(L, II)). Idle = elapsed - busy.
+    uint64_t busy_cycles = 0;
+    sc_core::sc_time total_wait = sc_core::SC_ZERO_TIME;  // sum of END_REQ - BEGIN_REQ arrival
+    sc_core::sc_time max_wait = sc_core::SC_ZERO_TIME;
+};
+
+class TimedTarget : public sc_core::sc_module {
+  public:
+    // in: the request bytes (n of them); out: the response bytes to fill.
+    // Throwing std::exception answers TLM_GENERIC_ERROR_RESPONSE.
+    using Compute = std::function<void(const uint8_t* in, std::size_t n, std::vector<uint8_t>& out)>;
+
+    tlm_utils::simple_target_socket<TimedTarget> socket;
+
+    // request_bytes / response_bytes: the block's beats (axis::request_bytes(unit), ...).
+    TimedTarget(const sc_core::sc_module_name& name, const UnitTiming& timing, std::size_t request_bytes,
+                std::size_t response_bytes, Compute compute);
+
+    const UnitTiming& timing() const { return timing_; }
+    UnitStats stats() const;
+    // Whole clock cycles in t (t / clock period, rounded down).
+    uint64_t cycles(const sc_core::sc_time& t) const;
+
+  private:
+    tlm::tlm_sync_enum nb_transport_fw(tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase,
+                                       sc_core::sc_time& delay);
+    void b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay);
+    unsigned transport_dbg(tlm::tlm_generic_payload& gp);
+
+    sc_core::sc_time reserve_slot(const sc_core::sc_time& arrival);  // returns accept time
+    void execute(tlm::tlm_generic_payload& gp);
+    void end_request_method();
+    void begin_response_method();
+    void end_response_method();
+    void send_next_response();
+    void report(const std::string& what) const;
+
+    UnitTiming timing_;
+    std::size_t request_bytes_;
+    std::size_t response_bytes_;
+    Compute compute_;
+
+    tlm_utils::peq_with_get<tlm::tlm_generic_payload> end_request_peq_;
+    tlm_utils::peq_with_get<tlm::tlm_generic_payload> response_peq_;
+    sc_core::sc_event end_response_event_;
+
+    std::deque<sc_core::sc_time> arrivals_;                // of requests not yet END_REQ'd, in order
+    std::deque<tlm::tlm_generic_payload*> ready_;          // results waiting for the response channel
+    tlm::tlm_generic_payload* response_in_progress_ = nullptr;
+
+    sc_core::sc_time next_accept_ = sc_core::SC_ZERO_TIME;  // earliest time of the next acceptance
+    sc_core::sc_time busy_until_ = sc_core::SC_ZERO_TIME;
+    sc_core::sc_time busy_time_ = sc_core::SC_ZERO_TIME;
+    UnitStats stats_;
+    std::vector<uint8_t> out_;  // response scratch, reused
+};
+
+}  // namespace mrca::protocol
