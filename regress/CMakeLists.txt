@@ -8,3 +8,6 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(bench)
+add_subdirectory(env)
+add_subdirectory(equiv)
+add_subdirectory(tlm)

@@ -11,3 +11,6 @@ add_library(mrca_golden STATIC
 target_include_directories(mrca_golden PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mrca_golden PRIVATE mrca_warnings)
 add_subdirectory(config)
+add_subdirectory(protocol)
+add_subdirectory(blocks)
+add_subdirectory(system)

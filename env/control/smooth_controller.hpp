@@ -11,7 +11,10 @@
 namespace mrca::control {
 
 struct SmoothParams {
-    double heading_gain_per_s = 4.0;  // k: a heading error decays with 0.25 s
+    // k: a heading error decays with 0.17 s. Measured (docs/world.md): no
+    // overshoot for k = 2..12; lag behind a 90 degree command change 0.31 m at
+    // k = 2, 0.19 at 4, 0.17 at 6, 0.15 at 12: little gain above 6.
+    double heading_gain_per_s = 6.0;
     double deadband_m_s = 1e-3;
 };
 

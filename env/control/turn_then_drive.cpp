@@ -24,8 +24,10 @@ WheelCommand TurnThenDrive::update(const Eigen::Vector2d& v_world, double headin
     if (turning_) {
         // Pivot about the inner wheel: the outer wheel's centre moves on a
         // circle of radius `track`, so the chassis turns at w r / track.
+        const double full = drive_.max_wheel_rad_s();
+        const double slowing = full * abs_error / p_.slow_zone_rad;
         const double closing = abs_error * drive_.track_m() / (drive_.wheel_radius_m() * p_.update_period_s);
-        const double outer = std::min(drive_.max_wheel_rad_s(), closing);
+        const double outer = std::min({full, slowing, closing});
         if (error > 0) c.right_rad_s = outer;  // left turn: left wheel stopped
         else c.left_rad_s = outer;
         return c;

@@ -6,10 +6,18 @@
 // The thesis turns open loop for t = axle * psi / (r * 15.7) and assumes the
 // turn was exact; here the turn is closed on the measured heading: pivot while
 // the error exceeds `start_turn_rad` (entered) until it is below
-// `aligned_rad` (left), drive straight otherwise. So that a turn never
-// overshoots when update() is called slowly, the outer wheel runs at the
-// speed that closes the remaining error in one `update_period_s` if that is
-// below full speed (the thesis' t formula solved for the speed).
+// `aligned_rad` (left), drive straight otherwise.
+//
+// The outer wheel runs at full speed (the thesis' 15.7 rad/s) until the error
+// is inside `slow_zone_rad`, then proportionally slower. Why: the motors have
+// finite torque, so when the pivot ends the stopped inner wheel needs ~0.15 s
+// to reach driving speed while the outer one keeps turning the robot. From a
+// full-speed pivot that overshoots by ~10 degrees, more than the 5 degrees that
+// start the next turn, and the robot wobbles from turn to turn (measured: a
+// 20 degree command change took five turns and 1.3 s to settle). Ending the
+// pivot slowly leaves nothing to overshoot. The speed is also capped so that
+// one `update_period_s` cannot turn past the target when update() is called
+// slowly (the thesis' t formula solved for the speed).
 #pragma once
 
 #include "env/control/wheel_controller.hpp"
@@ -19,6 +27,7 @@ namespace mrca::control {
 struct TurnThenDriveParams {
     double start_turn_rad = 0.0872664626;  // 5 degrees
     double aligned_rad = 0.0087266463;     // 0.5 degrees
+    double slow_zone_rad = 0.3490658504;   // 20 degrees
     double update_period_s = 0.001;        // how often update() is called
     double deadband_m_s = 1e-3;
 };

@@ -5,7 +5,7 @@
 namespace mrca::world {
 
 void ContactMonitor::robot_contact(int a, int b, double depth_m, double t_s) {
-    const auto key = std::minmax(a, b);
+    const std::pair<int, int> key = std::minmax(a, b);  // a copy: minmax returns references
     auto it = open_.find(key);
     if (it == open_.end()) {
         ContactEvent e;

@@ -74,6 +74,14 @@ OdeRobot build_robot(dWorldID world, dSpaceID parent, const RobotModel& m, Robot
         dGeomID g = dCreateCylinder(r.space, m.wheel_radius_m, m.wheel_width_m);
         dGeomSetBody(g, w);
         dGeomSetData(g, &tags.wheel);
+        // The floor sees a sphere of the wheel's radius instead: one contact
+        // point in the wheel's mid-plane, as under a narrow tyre. A cylinder
+        // on a plane touches at both rims, and turning in place then scrubs
+        // with the outer rims as the effective track (measured: 8% slower
+        // turns than the 11.9 cm axle gives).
+        dGeomID tread = dCreateSphere(r.space, m.wheel_radius_m);
+        dGeomSetBody(tread, w);
+        dGeomSetData(tread, &tags.tread);
 
         // ODE's hinge rate is axis . (w_body1 - w_body2). With the wheel as body
         // 1 and the chassis as body 2 on the +lateral axis, a positive rate is

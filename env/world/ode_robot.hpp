@@ -12,14 +12,16 @@ namespace mrca::world::detail {
 
 // What a geom is, for the near callback (stored through dGeomSetData).
 struct GeomTag {
-    enum class Kind { floor, chassis, wheel, caster };
+    // wheel: the cylinder other robots hit; tread: the same wheel as the floor
+    // sees it (ode_robot.cpp says why they differ).
+    enum class Kind { floor, chassis, wheel, tread, caster };
     Kind kind = Kind::floor;
     int robot = -1;
 };
 
 // The three tags a robot's geoms point to; owned by the world, stable addresses.
 struct RobotTags {
-    GeomTag chassis, wheel, caster;
+    GeomTag chassis, wheel, tread, caster;
 };
 
 struct OdeRobot {

@@ -85,7 +85,10 @@ struct World::Impl {
         double mu = c.robot_mu;
         if (floor) {
             const GeomTag::Kind part = ta->kind == GeomTag::Kind::floor ? tb->kind : ta->kind;
-            mu = part == GeomTag::Kind::wheel ? c.wheel_mu : part == GeomTag::Kind::caster ? c.caster_mu : c.chassis_mu;
+            if (part == GeomTag::Kind::wheel) return;  // the floor touches the tread instead
+            mu = part == GeomTag::Kind::tread ? c.wheel_mu : part == GeomTag::Kind::caster ? c.caster_mu : c.chassis_mu;
+        } else if (ta->kind == GeomTag::Kind::tread || tb->kind == GeomTag::Kind::tread) {
+            return;  // robots touch the wheel cylinder, not the floor-only tread
         }
 
         points.resize(static_cast<std::size_t>(std::max(1, c.max_points_per_pair)));
@@ -142,6 +145,7 @@ int World::add_robot(double x, double y, double heading_rad, double forward_spee
     detail::RobotTags& t = w.tags.emplace_back();
     t.chassis = {GeomTag::Kind::chassis, id};
     t.wheel = {GeomTag::Kind::wheel, id};
+    t.tread = {GeomTag::Kind::tread, id};
     t.caster = {GeomTag::Kind::caster, id};
     const double top = w.p.robot.top_speed_m_s();
     const double speed = std::clamp(forward_speed_m_s, -top, top);
@@ -177,6 +181,9 @@ void World::step() {
     dRandSetSeed(w.rand_seed);
     dSpaceCollide(w.space, &w, &Impl::near_callback);
     w.monitor.end_step(w.now());
+    // The exact stepper: each robot is a tiny island (3 bodies, ~16 rows), where
+    // dWorldQuickStep was measured no faster (64 robots: 0.49 ms per step
+    // exact, 0.43-0.69 ms quick with 10-20 iterations) and is less exact.
     dWorldStep(w.world, w.p.step_s);
     dJointGroupEmpty(w.contact_group);
     ++w.steps;

@@ -109,15 +109,24 @@ void check_range(const Channel& c, const PlacedField& p, Wide v) {
 
 // Writes the low `bits` bits of v at bit position lsb of the byte array.
 void put_bits(uint8_t* out, unsigned lsb, unsigned bits, UWide v) {
-    for (unsigned i = 0; i < bits; ++i) {
+    // Whole bytes at a time where the field is byte aligned (every field but
+    // the flags): this runs for every transaction of the timed model.
+    unsigned i = 0;
+    if (lsb % 8 == 0) {
+        for (; i + 8 <= bits; i += 8) out[(lsb + i) / 8] = static_cast<uint8_t>(out[(lsb + i) / 8] | static_cast<uint8_t>(v >> i));
+    }
+    for (; i < bits; ++i) {
         const unsigned pos = lsb + i;
         if ((v >> i) & 1u) out[pos / 8] = static_cast<uint8_t>(out[pos / 8] | (1u << (pos % 8)));
     }
 }
-
 UWide get_bits(const uint8_t* in, unsigned lsb, unsigned bits) {
     UWide v = 0;
-    for (unsigned i = 0; i < bits; ++i) {
+    unsigned i = 0;
+    if (lsb % 8 == 0) {
+        for (; i + 8 <= bits; i += 8) v |= UWide{in[(lsb + i) / 8]} << i;
+    }
+    for (; i < bits; ++i) {
         const unsigned pos = lsb + i;
         if ((in[pos / 8] >> (pos % 8)) & 1u) v |= UWide{1} << i;
     }

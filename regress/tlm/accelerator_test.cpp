@@ -1,0 +1,269 @@
+// The whole timed accelerator: it returns exactly the golden controller's
+// commands (and does exactly the golden number of unit operations) for random
+// N-robot states under both policies and three architectures; shared and
+// parallel units give the same commands at the latency the configuration
+// implies; it neither deadlocks nor hangs; its trace has one event per
+// transaction.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <systemc>
+
+#include "tlm/golden/robot_controller.hpp"
+#include "tlm/system/architecture.hpp"
+#include "tlm/system/timed_session.hpp"
+#include "tlm/system/trace_recorder.hpp"
+#include "regress/common/random_states.hpp"
+
+using namespace mrca;
+using golden::Policy;
+using golden::RobotState;
+using system::ArchitectureConfig;
+using system::Mapping;
+using system::TimedSession;
+
+namespace {
+
+using test::random_states;
+
+fixed::Q5_11 m(double metres) { return test::metres(metres); }
+
+ArchitectureConfig arch(const std::string& kind) {
+    const golden::CordicParams cp;
+    ArchitectureConfig a = system::default_architecture(cp);  // all parallel (the thesis)
+    a.name = kind;
+    if (kind == "shared") {  // one unit of each kind for everybody
+        for (system::UnitConfig* u : {&a.update_unit, &a.collision_unit, &a.velocity_selector, &a.cordic}) {
+            u->mapping = Mapping::shared;
+            u->count = 1;
+            u->count_n_minus_1 = false;
+        }
+    } else if (kind == "mixed") {
+        a.update_unit.mapping = Mapping::shared;
+        a.update_unit.count = 1;
+        a.update_unit.micro_architecture = "pipelined";
+        system::apply_micro_architecture("update_unit", a.update_unit, cp);
+        a.collision_unit.count_n_minus_1 = false;
+        a.collision_unit.count = 2;
+        a.collision_unit.micro_architecture = "pipelined";
+        system::apply_micro_architecture("collision_unit", a.collision_unit, cp);
+        a.cordic.mapping = Mapping::shared;
+        a.cordic.count = 2;
+        a.cordic.micro_architecture = "word_serial";
+        system::apply_micro_architecture("cordic", a.cordic, cp);
+    }
+    return a;
+}
+
+void expect_same(const golden::StepResult& want, const system::StepOutcome& got, const std::string& where) {
+    ASSERT_TRUE(got.ok) << where;
+    ASSERT_EQ(got.result.commands.size(), want.commands.size()) << where;
+    for (std::size_t i = 0; i < want.commands.size(); ++i) {
+        const golden::RobotCommand &a = want.commands[i], &b = got.result.commands[i];
+        ASSERT_EQ(a.vx.raw(), b.vx.raw()) << where << " robot " << i;
+        ASSERT_EQ(a.vy.raw(), b.vy.raw()) << where << " robot " << i;
+        ASSERT_EQ(a.iterations, b.iterations) << where << " robot " << i;
+        ASSERT_EQ(a.free_steps, b.free_steps) << where << " robot " << i;
+        ASSERT_EQ(a.reached, b.reached) << where << " robot " << i;
+        ASSERT_EQ(a.fallback, b.fallback) << where << " robot " << i;
+        ASSERT_EQ(a.avoided, b.avoided) << where << " robot " << i;
+        ASSERT_EQ(a.biased, b.biased) << where << " robot " << i;
+        ASSERT_EQ(a.overflow, b.overflow) << where << " robot " << i;
+    }
+    const golden::StepCounters &x = want.counters, &y = got.result.counters;
+    ASSERT_EQ(x.um_ops, y.um_ops) << where;
+    ASSERT_EQ(x.cd_ops, y.cd_ops) << where;
+    ASSERT_EQ(x.vs_ops, y.vs_ops) << where;
+    ASSERT_EQ(x.cordic_ops, y.cordic_ops) << where;
+    ASSERT_EQ(x.iterations, y.iterations) << where;
+    ASSERT_EQ(x.fallbacks, y.fallbacks) << where;
+    ASSERT_EQ(x.overflows, y.overflows) << where;
+}
+
+class TimedEqualsGolden : public ::testing::TestWithParam<std::tuple<int, Policy, int>> {};
+
+}  // namespace
+
+// One process per (N, policy, shard); the three architectures run side by
+// side. N = 32 runs in 4 shards of 250 states, in a sparser box (the
+// thesis policy's unbounded cone makes crowded 32-robot steps very long).
+TEST_P(TimedEqualsGolden, CommandsAndUnitOperationsEqualTheGoldenStepInThreeArchitectures) {
+    const std::size_t n = static_cast<std::size_t>(std::get<0>(GetParam()));
+    const Policy policy = std::get<1>(GetParam());
+    const int shard = std::get<2>(GetParam());
+    const golden::ControllerParams p = golden::default_params(policy);
+    const int steps = n >= 32 ? 250 : 1000;
+    const double spacing = n >= 32 ? 2.5 : 1.2;
+    std::vector<std::unique_ptr<TimedSession>> sessions;
+    for (const char* kind : {"parallel", "shared", "mixed"})
+        sessions.push_back(std::make_unique<TimedSession>(n, p, arch(kind), nullptr, kind));
+    const uint64_t seed = 1000 + n * 10 + (policy == Policy::rvo) + 100000 * static_cast<uint64_t>(shard);
+    std::mt19937_64 rng(seed);
+    for (int k = 0; k < steps; ++k) {
+        const std::vector<RobotState> s = random_states(rng, n, spacing);
+        const golden::StepResult want = golden::accelerator_step(s, p);
+        for (auto& session : sessions) {
+            const std::string where = std::string(session->accelerator().architecture().name) + " " +
+                                      to_string(policy) + " N=" + std::to_string(n) + " seed " +
+                                      std::to_string(seed) + " step " + std::to_string(k);
+            expect_same(want, session->step(s), where);
+            if (HasFatalFailure()) return;
+        }
+    }
+}
+
+namespace {
+std::string param_name(const ::testing::TestParamInfo<std::tuple<int, Policy, int>>& param_info) {
+    const auto& [n, policy, shard] = param_info.param;
+    return "N" + std::to_string(n) + "_" + golden::to_string(policy) + (n >= 32 ? "_shard" + std::to_string(shard) : "");
+}
+}  // namespace
+
+INSTANTIATE_TEST_SUITE_P(Robots, TimedEqualsGolden,
+                         ::testing::Combine(::testing::Values(2, 3, 8), ::testing::Values(Policy::thesis, Policy::rvo),
+                                            ::testing::Values(0)),
+                         param_name);
+INSTANTIATE_TEST_SUITE_P(ManyRobots, TimedEqualsGolden,
+                         ::testing::Combine(::testing::Values(32), ::testing::Values(Policy::thesis, Policy::rvo),
+                                            ::testing::Values(0, 1, 2, 3)),
+                         param_name);
+
+namespace {
+
+// Robots far apart, all moving the same way: no pair can collide, so every
+// controller does one UM and N-1 CD checks (thesis policy, no planner yet).
+std::vector<RobotState> parallel_movers(std::size_t n) {
+    std::vector<RobotState> s(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        s[i].x = m(-10.0 + 2.5 * static_cast<double>(i));
+        s[i].y = m(0);
+        s[i].vx = m(0);
+        s[i].vy = m(0.3);
+        s[i].tx = s[i].x;
+        s[i].ty = m(10);
+    }
+    return s;
+}
+
+}  // namespace
+
+TEST(SharedVsParallel, OneSharedCollisionUnitSerialisesTheNTimesNMinus1PairChecks) {
+    const std::size_t n = 6;
+    const golden::ControllerParams p = golden::default_params(Policy::thesis);
+    ArchitectureConfig par = arch("parallel"), one = arch("parallel");
+    one.name = "one-cd";
+    one.collision_unit.mapping = Mapping::shared;
+    one.collision_unit.count = 1;
+    one.collision_unit.count_n_minus_1 = false;
+    TimedSession a(n, p, par, nullptr, "par"), b(n, p, one, nullptr, "one");
+    const std::vector<RobotState> s = parallel_movers(n);
+    const system::StepOutcome x = a.step(s), y = b.step(s);
+    expect_same(golden::accelerator_step(s, p), x, "parallel");
+    expect_same(golden::accelerator_step(s, p), y, "one shared collision unit");
+    const uint64_t sched = par.scheduler_cycles, um = par.update_unit.latency, cd = par.collision_unit.latency,
+                   ii = par.collision_unit.ii, decide = par.controller_cycles;
+    // Parallel: target check, prediction, candidate UM, all N-1 CDs at once, decision.
+    EXPECT_EQ(x.latency_cycles, sched + um + um + cd + decide);
+    // One unit: the N(N-1) checks go through it one II apart.
+    EXPECT_EQ(y.latency_cycles, sched + um + um + (n * (n - 1) - 1) * ii + cd + decide);
+}
+
+// More units never make a run slower, and a step at most by a hair: greedy
+// round-robin arbitration with data-dependent controller chains is list
+// scheduling, which has Graham's anomalies; this suite found one (seed 77
+// step 25: 2784 cycles with 10 shared collision units, 2777 with 5), so the
+// per-step bound is one unit latency, and it must stay that rare.
+TEST(SharedVsParallel, MoreCollisionUnitsNeverSlowARunAndAStepByAtMostOneUnitLatency) {
+    const std::size_t n = 6;
+    const golden::ControllerParams p = golden::default_params(Policy::rvo);
+    std::vector<std::unique_ptr<TimedSession>> sessions;
+    const unsigned counts[] = {1, 2, 3, 5, 10, 30};
+    for (unsigned c : counts) {
+        ArchitectureConfig a = arch("parallel");
+        a.collision_unit.mapping = Mapping::shared;
+        a.collision_unit.count = c;
+        a.collision_unit.count_n_minus_1 = false;
+        a.name = "cd" + std::to_string(c);
+        sessions.push_back(std::make_unique<TimedSession>(n, p, a, nullptr, a.name));
+    }
+    const uint64_t cd_latency = arch("parallel").collision_unit.latency;
+    std::vector<uint64_t> total(sessions.size(), 0);
+    int slower_steps = 0;
+    std::mt19937_64 rng(77);
+    for (int k = 0; k < 100; ++k) {
+        const std::vector<RobotState> s = random_states(rng, n);
+        const golden::StepResult want = golden::accelerator_step(s, p);
+        uint64_t previous = 0, first = 0;
+        for (std::size_t c = 0; c < sessions.size(); ++c) {
+            const system::StepOutcome o = sessions[c]->step(s);
+            expect_same(want, o, "cd count " + std::to_string(counts[c]) + " seed 77 step " + std::to_string(k));
+            if (c == 0) first = o.latency_cycles;
+            EXPECT_LE(o.latency_cycles, first) << counts[c] << " units slower than 1, seed 77 step " << k;
+            if (c > 0) {
+                EXPECT_LE(o.latency_cycles, previous + cd_latency) << counts[c] << " shared collision units, seed 77 step " << k;
+                slower_steps += o.latency_cycles > previous;
+            }
+            previous = o.latency_cycles;
+            total[c] += o.latency_cycles;
+        }
+    }
+    for (std::size_t c = 1; c < total.size(); ++c)
+        EXPECT_LE(total[c], total[c - 1]) << counts[c] << " shared collision units made the run slower";
+    EXPECT_LE(slower_steps, 5) << "of 500 comparisons";
+}
+
+TEST(Robustness, SixtyFourRobotsOnOneUnitOfEachKindNeitherDeadlockNorStarve) {
+    const std::size_t n = 64;
+    const golden::ControllerParams p = golden::default_params(Policy::rvo);
+    TimedSession s(n, p, arch("shared"));
+    std::mt19937_64 rng(64);
+    for (int k = 0; k < 3; ++k) {
+        const std::vector<RobotState> st = random_states(rng, n);
+        const system::StepOutcome o = s.step(st);
+        expect_same(golden::accelerator_step(st, p), o, "64 robots shared seed 64 step " + std::to_string(k));
+    }
+    EXPECT_EQ(s.accelerator().scheduler().watchdog_trips(), 0u);
+}
+
+TEST(Robustness, StepThatCannotFinishReportsItselfInsteadOfHanging) {
+    const golden::ControllerParams p = golden::default_params(Policy::rvo);
+    ArchitectureConfig a = arch("shared");
+    a.watchdog_cycles = 20;  // far too short for any step
+    sc_core::sc_report_handler::set_actions("/mrca", sc_core::SC_WARNING, sc_core::SC_LOG);
+    TimedSession s(4, p, a);
+    std::mt19937_64 rng(9);
+    const system::StepOutcome o = s.step(random_states(rng, 4));
+    EXPECT_FALSE(o.ok);
+    EXPECT_EQ(s.accelerator().scheduler().watchdog_trips(), 1u);
+    EXPECT_FALSE(s.step(random_states(rng, 4)).ok) << "a stuck accelerator refuses later steps";
+}
+
+TEST(Trace, PerfettoTraceIsValidJsonWithOneEventPerTransaction) {
+    const golden::ControllerParams p = golden::default_params(Policy::rvo);
+    system::TraceRecorder trace;
+    TimedSession s(5, p, arch("mixed"), &trace);
+    std::mt19937_64 rng(3);
+    for (int k = 0; k < 20; ++k) ASSERT_TRUE(s.step(random_states(rng, 5)).ok);
+    const nlohmann::json t = nlohmann::json::parse(trace.to_json());
+    ASSERT_TRUE(t.contains("traceEvents"));
+    uint64_t events = 0;
+    for (const auto& e : t["traceEvents"]) {
+        if (e["ph"] != "X") continue;
+        ++events;
+        ASSERT_TRUE(e["pid"].is_number_integer());
+        ASSERT_TRUE(e["tid"].is_number_integer());
+        ASSERT_GE(e["dur"].get<double>(), 0.0);
+    }
+    const nlohmann::ordered_json r = s.accelerator().report();
+    uint64_t transactions = r["steps"].get<uint64_t>();  // the scheduler's
+    for (const auto& u : r["units"]) transactions += u["transactions"].get<uint64_t>();
+    EXPECT_EQ(events, transactions);
+    EXPECT_EQ(events, trace.size());
+}

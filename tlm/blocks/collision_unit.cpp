@@ -1,0 +1,15 @@
+#include "tlm/blocks/collision_unit.hpp"
+
+#include "tlm/protocol/axis_fields.hpp"
+
+namespace mrca::blocks {
+
+CollisionUnit::CollisionUnit(const sc_core::sc_module_name& name, const protocol::UnitTiming& timing,
+                             const golden::CollisionUnitParams& params)
+    : TimedTarget(name, timing, axis::request_bytes(axis::Unit::collision_unit),
+                  axis::response_bytes(axis::Unit::collision_unit),
+                  [params](const uint8_t* in, std::size_t n, std::vector<uint8_t>& out) {
+                      out = axis::pack(golden::collision_unit(axis::unpack_collision_unit_in(in, n), params));
+                  }) {}
+
+}  // namespace mrca::blocks

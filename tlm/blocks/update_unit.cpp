@@ -1,0 +1,15 @@
+#include "tlm/blocks/update_unit.hpp"
+
+#include "tlm/protocol/axis_fields.hpp"
+
+namespace mrca::blocks {
+
+UpdateUnit::UpdateUnit(const sc_core::sc_module_name& name, const protocol::UnitTiming& timing,
+                       const golden::UpdateUnitParams& params)
+    : TimedTarget(name, timing, axis::request_bytes(axis::Unit::update_unit),
+                  axis::response_bytes(axis::Unit::update_unit),
+                  [params](const uint8_t* in, std::size_t n, std::vector<uint8_t>& out) {
+                      out = axis::pack(golden::update_unit(axis::unpack_update_unit_in(in, n), params));
+                  }) {}
+
+}  // namespace mrca::blocks

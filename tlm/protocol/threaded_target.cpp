@@ -1,0 +1,72 @@
+#include "tlm/protocol/threaded_target.hpp"
+
+#include "tlm/protocol/axis_extension.hpp"
+
+namespace mrca::protocol {
+
+using sc_core::sc_time;
+using sc_core::SC_ZERO_TIME;
+
+ThreadedTarget::ThreadedTarget(const sc_core::sc_module_name& name) : sc_module(name), socket("socket") {
+    socket.register_nb_transport_fw(this, &ThreadedTarget::nb_transport_fw);
+    SC_HAS_PROCESS(ThreadedTarget);
+    SC_THREAD(worker);
+}
+
+tlm::tlm_sync_enum ThreadedTarget::nb_transport_fw(tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase,
+                                                   sc_time& delay) {
+    if (phase == tlm::BEGIN_REQ) {
+        if (gp.has_mm()) gp.acquire();
+        queue_.push_back(&gp);
+        arrived_.notify(delay);
+        return tlm::TLM_ACCEPTED;  // END_REQ comes when the worker takes it
+    }
+    if (phase == tlm::END_RESP) {
+        response_open_ = false;
+        response_done_.notify(delay);
+        return tlm::TLM_COMPLETED;
+    }
+    SC_REPORT_ERROR(name(), "illegal phase on the forward path");
+    return tlm::TLM_COMPLETED;
+}
+
+void ThreadedTarget::worker() {
+    for (;;) {
+        while (queue_.empty()) wait(arrived_);
+        tlm::tlm_generic_payload* gp = queue_.front();
+        queue_.pop_front();
+        ++accepted_;
+        const sc_time start = sc_core::sc_time_stamp();
+
+        tlm::tlm_phase phase = tlm::END_REQ;
+        sc_time t = SC_ZERO_TIME;
+        socket->nb_transport_bw(*gp, phase, t);
+
+        serve(*gp);
+        busy_ += sc_core::sc_time_stamp() - start;
+        if (observer_) {
+            TransactionTiming tt;
+            tt.arrival = tt.accept = start;
+            tt.ready = tt.begin_resp = sc_core::sc_time_stamp();
+            const AxisExtension* ext = axis_of(*gp);
+            tt.tuser = ext ? ext->tuser : 0;
+            tt.ok = gp->is_response_ok();
+            observer_(tt);
+        }
+
+        // One response at a time: wait for END_RESP (it may come inside the call).
+        phase = tlm::BEGIN_RESP;
+        t = SC_ZERO_TIME;
+        response_open_ = true;
+        const tlm::tlm_sync_enum s = socket->nb_transport_bw(*gp, phase, t);
+        if (s == tlm::TLM_COMPLETED || (s == tlm::TLM_UPDATED && phase == tlm::END_RESP)) {
+            response_open_ = false;
+            if (t != SC_ZERO_TIME) wait(t);
+        }
+        while (response_open_) wait(response_done_);
+        ++completed_;
+        if (gp->has_mm()) gp->release();
+    }
+}
+
+}  // namespace mrca::protocol

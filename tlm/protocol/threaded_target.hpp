@@ -1,0 +1,53 @@
+// An AT target whose work takes a thread: it serves one request at a time
+// and may itself wait on other units while doing so (the velocity selector
+// calls its CORDIC channels, the scheduler runs a whole control step).
+// Base protocol, 4 phases: BEGIN_REQ is queued; END_REQ is sent when the
+// worker takes the request (so a busy target back-pressures its initiator);
+// BEGIN_RESP when serve() returns; the next request waits for END_RESP (or a
+// TLM_COMPLETED return), the response-channel exclusion rule.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_target_socket.h>
+
+#include "tlm/protocol/timed_target.hpp"
+
+namespace mrca::protocol {
+
+class ThreadedTarget : public sc_core::sc_module {
+  public:
+    tlm_utils::simple_target_socket<ThreadedTarget> socket;
+
+    explicit ThreadedTarget(const sc_core::sc_module_name& name);
+
+    uint64_t accepted() const { return accepted_; }
+    uint64_t completed() const { return completed_; }
+    sc_core::sc_time busy_time() const { return busy_; }
+    // Called once per transaction when its response starts (traces, reports).
+    void set_observer(TimedTarget::Observer observer) { observer_ = std::move(observer); }
+
+  protected:
+    // Serves one request in the worker thread (may call wait()): reads the
+    // request bytes, writes the response bytes, sets the response status.
+    virtual void serve(tlm::tlm_generic_payload& gp) = 0;
+
+  private:
+    tlm::tlm_sync_enum nb_transport_fw(tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase, sc_core::sc_time& delay);
+    void worker();
+
+    std::deque<tlm::tlm_generic_payload*> queue_;
+    sc_core::sc_event arrived_;
+    sc_core::sc_event response_done_;
+    bool response_open_ = false;
+    uint64_t accepted_ = 0;
+    uint64_t completed_ = 0;
+    sc_core::sc_time busy_ = sc_core::SC_ZERO_TIME;
+    TimedTarget::Observer observer_;
+};
+
+}  // namespace mrca::protocol

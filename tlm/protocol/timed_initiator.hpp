@@ -1,0 +1,132 @@
+// The initiator side of an AXI4-Stream unit, for an SC_THREAD of a
+// controller: issues transactions the approximately-timed way (base
+// protocol, 4 phases) and blocks the calling thread until their responses.
+//
+//   auto out = um.call(golden::UpdateUnitIn{...}, robot_id);   // one beat
+//   um.call_batch(in, out, n, robot_id);   // n beats back-to-back: each
+//       BEGIN_REQ follows the previous END_REQ (one request in flight per
+//       socket, as the base protocol requires), then all responses are
+//       awaited, so a pipelined unit (II 1) stays full.
+//
+// Every payload comes from a MemoryManager and carries an AxisExtension
+// (TUSER = robot id, TLAST = 1). A response is taken at BEGIN_RESP: its
+// bytes are copied out and END_RESP is sent (after end_resp_delay, default
+// 0) on the forward path. Several threads may share one initiator: they take
+// turns on the request channel.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/peq_with_cb_and_phase.h>
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include "tlm/protocol/axis_fields.hpp"
+#include "tlm/protocol/memory_manager.hpp"
+
+namespace mrca::protocol {
+
+struct AxisRequest {
+    axis::Bytes tdata;   // the request beats (axis::pack)
+    uint16_t tuser = 0;  // robot id
+};
+
+struct InitiatorStats {
+    uint64_t transactions = 0;  // responses received
+    uint64_t errors = 0;        // responses with an error status
+    // Round trip: BEGIN_REQ sent -> BEGIN_RESP received.
+    sc_core::sc_time total_latency = sc_core::SC_ZERO_TIME;
+    sc_core::sc_time max_latency = sc_core::SC_ZERO_TIME;
+};
+
+class TimedInitiator : public sc_core::sc_module {
+  public:
+    tlm_utils::simple_initiator_socket<TimedInitiator> socket;
+
+    // mm: the payload pool to use; nullptr makes a private one.
+    explicit TimedInitiator(const sc_core::sc_module_name& name, MemoryManager* mm = nullptr);
+
+    // One transaction; returns the response bytes (response_bytes of them).
+    // Call from an SC_THREAD. An error response is reported as SC_ERROR.
+    axis::Bytes transport(const axis::Bytes& request, std::size_t response_bytes, uint16_t tuser);
+    // Several transactions back-to-back; responses in request order.
+    std::vector<axis::Bytes> transport_batch(const std::vector<AxisRequest>& requests, std::size_t response_bytes);
+
+    // Typed forms: In is a request struct of axis::UnitTraits.
+    template <class In>
+    typename axis::UnitTraits<In>::Out call(const In& in, uint16_t tuser);
+    template <class In>
+    void call_batch(const In* in, typename axis::UnitTraits<In>::Out* out, std::size_t n, uint16_t tuser);
+
+    // How long this initiator takes to accept a response (END_RESP is
+    // annotated with it). Models a slow consumer; default 0.
+    void set_end_resp_delay(const sc_core::sc_time& d) { end_resp_delay_ = d; }
+    // Answer BEGIN_RESP with TLM_COMPLETED on the return path instead of a
+    // separate END_RESP call (same timing when end_resp_delay is 0).
+    void set_complete_on_begin_resp(bool on) { complete_on_begin_resp_ = on; }
+
+    // An error response is an SC_ERROR by default (a unit bound to the wrong
+    // block is a bug); a caller that handles failures itself (the world port,
+    // whose steps may time out) turns that off and reads stats().errors.
+    void set_errors_are_fatal(bool on) { errors_are_fatal_ = on; }
+    const std::string& last_error() const { return last_error_; }
+
+    const InitiatorStats& stats() const { return stats_; }
+    MemoryManager& memory_manager() { return *mm_; }
+
+  private:
+    struct Slot {
+        tlm::tlm_generic_payload* gp = nullptr;
+        std::size_t request_bytes = 0;
+        axis::Bytes* out = nullptr;
+        sc_core::sc_time issued;
+        bool request_done = false;
+        bool response_done = false;
+        bool completed_by_return = false;  // no END_RESP to send
+    };
+
+    tlm::tlm_sync_enum nb_transport_bw(tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase,
+                                       sc_core::sc_time& delay);
+    void peq_callback(tlm::tlm_generic_payload& gp, const tlm::tlm_phase& phase);
+    void issue(Slot& slot, const AxisRequest& request, std::size_t response_bytes);
+    void end_request(Slot& slot);
+    void begin_response(Slot& slot);
+    Slot& slot_of(tlm::tlm_generic_payload& gp);
+
+    std::unique_ptr<MemoryManager> own_mm_;
+    MemoryManager* mm_;
+    tlm_utils::peq_with_cb_and_phase<TimedInitiator> peq_;
+    std::unordered_map<const tlm::tlm_generic_payload*, Slot*> active_;
+    bool request_busy_ = false;
+    sc_core::sc_event changed_;
+    sc_core::sc_time end_resp_delay_ = sc_core::SC_ZERO_TIME;
+    bool complete_on_begin_resp_ = false;
+    bool errors_are_fatal_ = true;
+    std::string last_error_;
+    InitiatorStats stats_;
+};
+
+template <class In>
+typename axis::UnitTraits<In>::Out TimedInitiator::call(const In& in, uint16_t tuser) {
+    using Traits = axis::UnitTraits<In>;
+    const axis::Bytes r = transport(axis::pack(in), axis::response_bytes(Traits::unit), tuser);
+    return Traits::unpack_out(r.data(), r.size());
+}
+
+template <class In>
+void TimedInitiator::call_batch(const In* in, typename axis::UnitTraits<In>::Out* out, std::size_t n,
+                                uint16_t tuser) {
+    using Traits = axis::UnitTraits<In>;
+    std::vector<AxisRequest> requests(n);
+    for (std::size_t i = 0; i < n; ++i) requests[i] = {axis::pack(in[i]), tuser};
+    const std::vector<axis::Bytes> r = transport_batch(requests, axis::response_bytes(Traits::unit));
+    for (std::size_t i = 0; i < n; ++i) out[i] = Traits::unpack_out(r[i].data(), r[i].size());
+}
+
+}  // namespace mrca::protocol

@@ -1,0 +1,254 @@
+#include "tlm/system/accelerator.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "tlm/config/json_fields.hpp"
+#include "tlm/system/latency_stats.hpp"
+
+namespace mrca::system {
+
+using protocol::RoundRobinArbiter;
+using protocol::UnitTiming;
+using sc_core::sc_time;
+
+namespace {
+
+template <class U>
+struct Pool {
+    std::unique_ptr<RoundRobinArbiter> arbiter;
+    std::vector<std::unique_ptr<U>> units;
+};
+
+struct CordicPool {
+    std::unique_ptr<RoundRobinArbiter> translate, rotate;
+    std::vector<std::unique_ptr<blocks::Cordic>> units;
+};
+
+UnitTiming timing_of(const UnitConfig& u, const sc_time& clock) { return UnitTiming{clock, u.latency, u.ii}; }
+
+std::string pool_name(const char* kind, Mapping m, std::size_t pool) {
+    return m == Mapping::shared ? std::string(kind) + "_shared" : "r" + std::to_string(pool) + "_" + kind;
+}
+
+// The arbiter client that robot i's controller uses in a pool of mapping m.
+std::size_t pool_of(Mapping m, std::size_t i) { return m == Mapping::shared ? 0 : i; }
+std::size_t client_of(Mapping m, std::size_t i) { return m == Mapping::shared ? i : 0; }
+
+}  // namespace
+
+struct Accelerator::Pools {
+    std::vector<Pool<blocks::UpdateUnit>> um;
+    std::vector<Pool<blocks::CollisionUnit>> cd;
+    std::vector<Pool<blocks::VelocitySelector>> vs;
+    std::vector<CordicPool> cordic;
+};
+
+Accelerator::Accelerator(const sc_core::sc_module_name& name, std::size_t robots,
+                         const golden::ControllerParams& params, const ArchitectureConfig& arch, TraceRecorder* trace)
+    : sc_module(name), params_(params), arch_(arch), clock_(arch.clock_ns, sc_core::SC_NS), trace_(trace) {
+    if (robots == 0) throw std::invalid_argument("an accelerator needs at least one robot");
+    if (arch_.cordic.mapping == Mapping::per_robot && arch_.velocity_selector.mapping == Mapping::shared)
+        throw config::ConfigError("cordic.mapping",
+                                  "per_robot CORDIC needs per_robot velocity selectors (a shared selector has no robot)");
+    params_.normalise();
+    std::vector<RobotController*> raw;
+    for (std::size_t i = 0; i < robots; ++i) {
+        controllers_.push_back(
+            std::make_unique<RobotController>(("robot" + std::to_string(i)).c_str(), i, params_, arch_, &mm_));
+        raw.push_back(controllers_.back().get());
+    }
+    scheduler_ = std::make_unique<Scheduler>("scheduler", params_, arch_, raw);
+    build_pools();
+    Pools* pools = pools_.get();
+    scheduler_->set_selector_cordic_calls([pools] {
+        uint64_t n = 0;
+        for (const auto& p : pools->vs)
+            for (const auto& u : p.units) n += u->cordic_calls();
+        return n;
+    });
+}
+
+Accelerator::~Accelerator() = default;
+
+void Accelerator::build_pools() {
+    pools_ = std::make_unique<Pools>();
+    Pools& P = *pools_;
+    const std::size_t n = controllers_.size();
+
+    // One trace event per transaction: pid = block kind, tid = unit instance.
+    auto observe = [this](auto& t, const char* kind) {
+        if (trace_ == nullptr) return;
+        TraceRecorder* tr = trace_;
+        const std::string instance = t.name();
+        const std::string k = kind;
+        t.set_observer([tr, instance, k](const protocol::TransactionTiming& x) {
+            tr->record(k, instance, k, x.accept.value(), (x.ready - x.accept).value(), x.tuser);
+        });
+    };
+
+    // Update and collision units: clients are the controllers.
+    auto build = [&](auto& pools, const UnitConfig& u, const char* kind, auto make_unit, auto initiator_of) {
+        const std::size_t npools = u.mapping == Mapping::shared ? 1 : n;
+        const std::size_t clients = u.mapping == Mapping::shared ? n : 1;
+        const std::size_t k = u.units(static_cast<unsigned>(n));
+        pools.resize(npools);
+        for (std::size_t p = 0; p < npools; ++p) {
+            const std::string base = pool_name(kind, u.mapping, p);
+            pools[p].arbiter = std::make_unique<RoundRobinArbiter>((base + "_arbiter").c_str(), clients, k);
+            for (std::size_t j = 0; j < k; ++j) {
+                pools[p].units.push_back(make_unit((base + std::to_string(j)).c_str()));
+                pools[p].arbiter->unit_socket(j).bind(pools[p].units.back()->socket);
+                observe(*pools[p].units.back(), kind);
+            }
+        }
+        for (std::size_t i = 0; i < n; ++i)
+            initiator_of(*controllers_[i]).socket.bind(pools[pool_of(u.mapping, i)].arbiter->client_socket(client_of(u.mapping, i)));
+    };
+    observe(*scheduler_, "scheduler");
+    build(P.um, arch_.update_unit, "update_unit",
+          [&](const char* nm) { return std::make_unique<blocks::UpdateUnit>(nm, timing_of(arch_.update_unit, clock_), params_.um); },
+          [](RobotController& c) -> protocol::TimedInitiator& { return c.um; });
+    build(P.cd, arch_.collision_unit, "collision_unit",
+          [&](const char* nm) { return std::make_unique<blocks::CollisionUnit>(nm, timing_of(arch_.collision_unit, clock_), params_.cd); },
+          [](RobotController& c) -> protocol::TimedInitiator& { return c.cd; });
+
+    // Velocity selectors: clients are the controllers; they are CORDIC clients themselves.
+    {
+        const UnitConfig& u = arch_.velocity_selector;
+        const std::size_t npools = u.mapping == Mapping::shared ? 1 : n;
+        const std::size_t clients = u.mapping == Mapping::shared ? n : 1;
+        const std::size_t k = u.units(static_cast<unsigned>(n));
+        P.vs.resize(npools);
+        for (std::size_t p = 0; p < npools; ++p) {
+            const std::string base = pool_name("velocity_selector", u.mapping, p);
+            P.vs[p].arbiter = std::make_unique<RoundRobinArbiter>((base + "_arbiter").c_str(), clients, k);
+            for (std::size_t j = 0; j < k; ++j) {
+                P.vs[p].units.push_back(std::make_unique<blocks::VelocitySelector>(
+                    (base + std::to_string(j)).c_str(), timing_of(u, clock_), params_.vs, &mm_));
+                P.vs[p].arbiter->unit_socket(j).bind(P.vs[p].units.back()->socket);
+                observe(*P.vs[p].units.back(), "velocity_selector");
+            }
+        }
+        for (std::size_t i = 0; i < n; ++i)
+            controllers_[i]->vs.socket.bind(P.vs[pool_of(u.mapping, i)].arbiter->client_socket(client_of(u.mapping, i)));
+    }
+
+    // CORDIC: clients are the controllers' path planners and the selectors.
+    {
+        const UnitConfig& u = arch_.cordic;
+        const bool shared = u.mapping == Mapping::shared;
+        const std::size_t npools = shared ? 1 : n;
+        const std::size_t k = u.units(static_cast<unsigned>(n));
+        P.cordic.resize(npools);
+        for (std::size_t p = 0; p < npools; ++p) {
+            // Clients: the controller(s) first, then the selectors of this pool.
+            std::vector<protocol::TimedInitiator*> tr, rot;
+            for (std::size_t i = 0; i < n; ++i) {
+                if (!shared && i != p) continue;
+                tr.push_back(&controllers_[i]->translate);
+                rot.push_back(&controllers_[i]->rotate);
+            }
+            for (std::size_t q = 0; q < P.vs.size(); ++q) {
+                if (!shared && q != p) continue;
+                for (auto& sel : P.vs[q].units) {
+                    tr.push_back(&sel->translate);
+                    rot.push_back(&sel->rotate);
+                }
+            }
+            const std::string base = pool_name("cordic", u.mapping, p);
+            CordicPool& cp = P.cordic[p];
+            cp.translate = std::make_unique<RoundRobinArbiter>((base + "_translate_arbiter").c_str(), tr.size(), k);
+            cp.rotate = std::make_unique<RoundRobinArbiter>((base + "_rotate_arbiter").c_str(), rot.size(), k);
+            for (std::size_t j = 0; j < k; ++j) {
+                cp.units.push_back(std::make_unique<blocks::Cordic>((base + std::to_string(j)).c_str(),
+                                                                    timing_of(u, clock_), params_.cordic));
+                cp.translate->unit_socket(j).bind(cp.units.back()->translate.socket);
+                cp.rotate->unit_socket(j).bind(cp.units.back()->rotate.socket);
+                observe(cp.units.back()->translate, "cordic");
+                observe(cp.units.back()->rotate, "cordic");
+            }
+            for (std::size_t c = 0; c < tr.size(); ++c) {
+                tr[c]->socket.bind(cp.translate->client_socket(c));
+                rot[c]->socket.bind(cp.rotate->client_socket(c));
+            }
+        }
+    }
+}
+
+nlohmann::ordered_json Accelerator::report() const {
+    using nlohmann::ordered_json;
+    const double now_cycles = sc_core::sc_time_stamp() / clock_;
+    auto unit_json = [&](const protocol::TimedTarget& t) {
+        const protocol::UnitStats s = t.stats();
+        ordered_json j;
+        j["instance"] = t.name();
+        j["transactions"] = s.accepted;
+        j["busy_cycles"] = s.busy_cycles;
+        j["idle_cycles"] = static_cast<uint64_t>(std::max(0.0, now_cycles - static_cast<double>(s.busy_cycles)));
+        j["utilisation"] = now_cycles > 0 ? static_cast<double>(s.busy_cycles) / now_cycles : 0.0;
+        j["unit_wait_cycles"] = static_cast<uint64_t>(s.total_wait / clock_);
+        return j;
+    };
+    auto arbiter_json = [&](const RoundRobinArbiter& a) {
+        ordered_json j;
+        j["arbiter"] = a.name();
+        uint64_t total = 0, max = 0;
+        for (std::size_t c = 0; c < a.clients(); ++c) {
+            const protocol::ClientStats& s = a.client_stats(c);
+            total += static_cast<uint64_t>(s.total_arbitration_wait / clock_);
+            max = std::max(max, static_cast<uint64_t>(s.max_arbitration_wait / clock_));
+        }
+        j["clients"] = a.clients();
+        j["arbitration_wait_cycles"] = total;
+        j["max_arbitration_wait_cycles"] = max;
+        return j;
+    };
+    ordered_json units = ordered_json::array(), arbiters = ordered_json::array();
+    for (const auto& p : pools_->um) {
+        arbiters.push_back(arbiter_json(*p.arbiter));
+        for (const auto& u : p.units) units.push_back(unit_json(*u));
+    }
+    for (const auto& p : pools_->cd) {
+        arbiters.push_back(arbiter_json(*p.arbiter));
+        for (const auto& u : p.units) units.push_back(unit_json(*u));
+    }
+    for (const auto& p : pools_->vs) {
+        arbiters.push_back(arbiter_json(*p.arbiter));
+        for (const auto& u : p.units) {
+            ordered_json j;
+            j["instance"] = u->name();
+            j["transactions"] = u->accepted();
+            j["busy_cycles"] = u->busy_cycles();
+            j["idle_cycles"] = static_cast<uint64_t>(std::max(0.0, now_cycles - static_cast<double>(u->busy_cycles())));
+            j["utilisation"] = now_cycles > 0 ? static_cast<double>(u->busy_cycles()) / now_cycles : 0.0;
+            units.push_back(j);
+        }
+    }
+    for (const auto& p : pools_->cordic) {
+        arbiters.push_back(arbiter_json(*p.translate));
+        arbiters.push_back(arbiter_json(*p.rotate));
+        for (const auto& u : p.units) {
+            units.push_back(unit_json(u->translate));
+            units.push_back(unit_json(u->rotate));
+        }
+    }
+    std::vector<uint64_t> latencies;
+    for (const StepRecord& r : scheduler_->steps())
+        if (r.completed) latencies.push_back(r.latency_cycles);
+    const LatencySummary l = summarise(latencies);
+    const double ns = arch_.clock_ns;
+    ordered_json j;
+    j["architecture"] = arch_.name;
+    j["robots"] = controllers_.size();
+    j["clock_ns"] = ns;
+    j["steps"] = scheduler_->steps().size();
+    j["watchdog_trips"] = scheduler_->watchdog_trips();
+    j["latency_cycles"] = {{"min", l.min}, {"p50", l.p50}, {"p99", l.p99}, {"max", l.max}, {"mean", l.mean}};
+    j["latency_ns"] = {{"min", l.min * ns}, {"p50", l.p50 * ns}, {"p99", l.p99 * ns}, {"max", l.max * ns}};
+    j["units"] = units;
+    j["arbiters"] = arbiters;
+    return j;
+}
+
+}  // namespace mrca::system

@@ -1,0 +1,67 @@
+// The whole accelerator (DESIGN.md sections 1 and 4): N robot controllers,
+// the scheduler with the port towards the world, and the unit pools the
+// architecture asks for, each pool behind a round-robin arbiter:
+//   per_robot: robot i's controller (and its selectors) own `count` units;
+//   shared:    one pool of `count` units serves every controller.
+// CORDIC channels serve the controllers' path planners and the velocity
+// selectors; per_robot CORDIC needs per_robot selectors (each robot's
+// selectors use that robot's CORDIC pool).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <systemc>
+
+#include "tlm/blocks/collision_unit.hpp"
+#include "tlm/blocks/cordic.hpp"
+#include "tlm/blocks/update_unit.hpp"
+#include "tlm/blocks/velocity_selector.hpp"
+#include "tlm/golden/robot_controller.hpp"
+#include "tlm/protocol/memory_manager.hpp"
+#include "tlm/protocol/round_robin_arbiter.hpp"
+#include "tlm/system/architecture.hpp"
+#include "tlm/system/robot_controller.hpp"
+#include "tlm/system/scheduler.hpp"
+#include "tlm/system/trace_recorder.hpp"
+
+namespace mrca::system {
+
+class Accelerator : public sc_core::sc_module {
+  public:
+    // trace may be nullptr (no transaction trace).
+    Accelerator(const sc_core::sc_module_name& name, std::size_t robots, const golden::ControllerParams& params,
+                const ArchitectureConfig& arch, TraceRecorder* trace = nullptr);
+    ~Accelerator() override;
+
+    // The port towards the world: one step per transaction (step_payload.hpp).
+    tlm_utils::simple_target_socket<protocol::ThreadedTarget>& socket() { return scheduler_->socket; }
+
+    std::size_t robots() const { return controllers_.size(); }
+    const Scheduler& scheduler() const { return *scheduler_; }
+    const ArchitectureConfig& architecture() const { return arch_; }
+    sc_core::sc_time clock() const { return clock_; }
+
+    // Per unit: transactions, busy and idle cycles, arbitration wait; step
+    // latencies; as JSON (the latency report).
+    nlohmann::ordered_json report() const;
+
+  private:
+    struct Pools;
+    void build_pools();
+
+    golden::ControllerParams params_;
+    ArchitectureConfig arch_;
+    sc_core::sc_time clock_;
+    TraceRecorder* trace_;
+    protocol::MemoryManager mm_;
+    std::vector<std::unique_ptr<RobotController>> controllers_;
+    std::unique_ptr<Scheduler> scheduler_;
+    std::unique_ptr<Pools> pools_;
+};
+
+}  // namespace mrca::system

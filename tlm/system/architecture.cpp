@@ -1,0 +1,140 @@
+#include "tlm/system/architecture.hpp"
+
+#include <cstring>
+
+#include "tlm/config/json_fields.hpp"
+
+namespace mrca::system {
+
+using config::ConfigError;
+using config::Fields;
+
+const char* to_string(Mapping m) { return m == Mapping::shared ? "shared" : "per_robot"; }
+
+void apply_micro_architecture(const char* block, UnitConfig& u, const golden::CordicParams& cordic) {
+    const std::string& m = u.micro_architecture;
+    const std::string b = block;
+    if (b == "update_unit") {
+        if (m == "iterative") { u.latency = 8; u.ii = 8; return; }
+        if (m == "pipelined") { u.latency = 4; u.ii = 1; return; }
+    } else if (b == "collision_unit") {
+        if (m == "iterative") { u.latency = 10; u.ii = 10; return; }
+        if (m == "pipelined") { u.latency = 6; u.ii = 1; return; }
+    } else if (b == "cordic") {
+        if (m == "parallel") { u.latency = cordic.iterations + 2; u.ii = 1; return; }
+        if (m == "word_serial") { u.latency = cordic.iterations + 2; u.ii = cordic.iterations; return; }
+    } else if (b == "velocity_selector") {
+        if (m == "fsm") { u.latency = 2; u.ii = 2; return; }  // own cycles; CORDIC calls come on top
+    }
+    throw ConfigError(b + ".micro_architecture", "unknown micro-architecture '" + m + "'");
+}
+
+namespace {
+
+UnitConfig unit(const char* block, Mapping mapping, unsigned count, const char* uarch,
+                const golden::CordicParams& cordic) {
+    UnitConfig u;
+    u.mapping = mapping;
+    u.count = count;
+    u.micro_architecture = uarch;
+    apply_micro_architecture(block, u, cordic);
+    return u;
+}
+
+void read_unit(const Fields& top, const char* block, UnitConfig& u, const golden::CordicParams& cordic) {
+    if (!top.has(block)) return;
+    const Fields f(top.member(block), top.path(block));
+    f.only({"mapping", "count", "micro_architecture", "latency", "ii"});
+    if (f.has("mapping")) {
+        const std::string m = f.string("mapping");
+        if (m == "per_robot") u.mapping = Mapping::per_robot;
+        else if (m == "shared") u.mapping = Mapping::shared;
+        else throw ConfigError(f.path("mapping"), "expected \"per_robot\" or \"shared\", got \"" + m + "\"");
+    }
+    if (f.has("count")) {
+        const nlohmann::json& c = f.member("count");
+        if (c.is_string()) {
+            if (c.get<std::string>() != "n-1")
+                throw ConfigError(f.path("count"), "expected a positive integer or \"n-1\", got " + config::describe(c));
+            u.count_n_minus_1 = true;
+        } else {
+            u.count = static_cast<unsigned>(f.integer("count", 1, 4096));
+            u.count_n_minus_1 = false;
+        }
+    }
+    if (f.has("micro_architecture")) {
+        u.micro_architecture = f.string("micro_architecture");
+        try {
+            apply_micro_architecture(block, u, cordic);
+        } catch (const ConfigError&) {
+            throw ConfigError(f.path("micro_architecture"), "unknown micro-architecture '" + u.micro_architecture + "'");
+        }
+    }
+    if (f.has("latency")) u.latency = static_cast<unsigned>(f.integer("latency", 1, 100000));
+    if (f.has("ii")) u.ii = static_cast<unsigned>(f.integer("ii", 1, 100000));
+    if (u.mapping == Mapping::shared && u.count_n_minus_1)
+        throw ConfigError(f.path("count"), "\"n-1\" is a per_robot count; give a shared pool an integer");
+}
+
+nlohmann::ordered_json unit_json(const UnitConfig& u) {
+    nlohmann::ordered_json j;
+    j["mapping"] = to_string(u.mapping);
+    if (u.count_n_minus_1) j["count"] = "n-1";
+    else j["count"] = u.count;
+    j["micro_architecture"] = u.micro_architecture;
+    j["latency"] = u.latency;
+    j["ii"] = u.ii;
+    return j;
+}
+
+}  // namespace
+
+ArchitectureConfig default_architecture(const golden::CordicParams& cordic) {
+    ArchitectureConfig a;
+    a.name = "thesis-parallel";
+    a.update_unit = unit("update_unit", Mapping::per_robot, 1, "iterative", cordic);
+    a.collision_unit = unit("collision_unit", Mapping::per_robot, 1, "iterative", cordic);
+    a.collision_unit.count_n_minus_1 = true;
+    a.velocity_selector = unit("velocity_selector", Mapping::per_robot, 1, "fsm", cordic);
+    a.cordic = unit("cordic", Mapping::per_robot, 1, "parallel", cordic);
+    return a;
+}
+
+ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden::CordicParams& cordic) {
+    ArchitectureConfig a = default_architecture(cordic);
+    const Fields f(j, "");
+    f.only({"name", "clock_ns", "update_unit", "collision_unit", "velocity_selector", "cordic",
+            "scheduler_cycles", "controller_cycles", "watchdog_cycles"});
+    if (f.has("name")) a.name = f.string("name");
+    if (f.has("clock_ns")) {
+        const nlohmann::json& c = f.member("clock_ns");
+        if (!c.is_number() || c.get<double>() <= 0.0 || c.get<double>() > 1e6)
+            throw ConfigError(f.path("clock_ns"), "expected a clock period in (0, 1e6] ns, got " + config::describe(c));
+        a.clock_ns = c.get<double>();
+    }
+    read_unit(f, "update_unit", a.update_unit, cordic);
+    read_unit(f, "collision_unit", a.collision_unit, cordic);
+    read_unit(f, "velocity_selector", a.velocity_selector, cordic);
+    read_unit(f, "cordic", a.cordic, cordic);
+    if (f.has("scheduler_cycles")) a.scheduler_cycles = static_cast<unsigned>(f.integer("scheduler_cycles", 0, 1000));
+    if (f.has("controller_cycles")) a.controller_cycles = static_cast<unsigned>(f.integer("controller_cycles", 0, 1000));
+    if (f.has("watchdog_cycles"))
+        a.watchdog_cycles = static_cast<uint64_t>(f.integer("watchdog_cycles", 1, INT64_MAX / 1000));
+    return a;
+}
+
+nlohmann::ordered_json to_json(const ArchitectureConfig& a) {
+    nlohmann::ordered_json j;
+    j["name"] = a.name;
+    j["clock_ns"] = a.clock_ns;
+    j["update_unit"] = unit_json(a.update_unit);
+    j["collision_unit"] = unit_json(a.collision_unit);
+    j["velocity_selector"] = unit_json(a.velocity_selector);
+    j["cordic"] = unit_json(a.cordic);
+    j["scheduler_cycles"] = a.scheduler_cycles;
+    j["controller_cycles"] = a.controller_cycles;
+    j["watchdog_cycles"] = a.watchdog_cycles;
+    return j;
+}
+
+}  // namespace mrca::system

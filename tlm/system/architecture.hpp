@@ -1,0 +1,79 @@
+// The accelerator's micro-architecture as configuration (DESIGN.md section 4):
+// how many units of each kind, private to each robot's controller or shared
+// by all through a round-robin arbiter, and each unit's timing. Changing the
+// architecture is editing a JSON file, never the code.
+//
+// {
+//   "name": "thesis-parallel",
+//   "clock_ns": 10,
+//   "update_unit":       {"mapping": "per_robot", "count": 1,     "micro_architecture": "iterative"},
+//   "collision_unit":    {"mapping": "per_robot", "count": "n-1", "micro_architecture": "iterative"},
+//   "velocity_selector": {"mapping": "per_robot", "count": 1},
+//   "cordic":            {"mapping": "per_robot", "count": 1,     "micro_architecture": "parallel"},
+//   "scheduler_cycles": 2, "controller_cycles": 1, "watchdog_cycles": 10000000
+// }
+// Every unit accepts optional "latency" and "ii" (cycles) that override the
+// micro-architecture's; the RTL must then be given the same.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tlm/golden/cordic.hpp"
+
+namespace mrca::system {
+
+enum class Mapping { per_robot, shared };
+
+struct UnitConfig {
+    Mapping mapping = Mapping::per_robot;
+    unsigned count = 1;           // units per robot, or in the shared pool
+    bool count_n_minus_1 = false; // "count": "n-1": one per other robot (the thesis' parallel CDs)
+    std::string micro_architecture;
+    unsigned latency = 1;         // cycles from acceptance to result
+    unsigned ii = 1;              // initiation interval, cycles
+
+    // Units per pool for n robots.
+    unsigned units(unsigned n_robots) const {
+        const unsigned c = count_n_minus_1 ? (n_robots > 1 ? n_robots - 1 : 1) : count;
+        return c == 0 ? 1 : c;
+    }
+};
+
+struct ArchitectureConfig {
+    std::string name = "default";
+    double clock_ns = 10.0;  // 100 MHz
+    UnitConfig update_unit;
+    UnitConfig collision_unit;
+    UnitConfig velocity_selector;
+    UnitConfig cordic;
+    unsigned scheduler_cycles = 2;     // target checker: subtract, square-sum and compare
+    unsigned controller_cycles = 1;    // per candidate decision (OR of the CD flags, next state)
+    uint64_t watchdog_cycles = 10'000'000;  // a step longer than this reports itself
+};
+
+// Timing of each micro-architecture (cycles). The RTL implements exactly these.
+//   update_unit    iterative: latency 8,  II 8 (two shared multipliers, thesis)
+//                  pipelined: latency 4,  II 1
+//   collision_unit iterative: latency 10, II 10 (thesis)
+//                  pipelined: latency 6,  II 1
+//   cordic         parallel:    latency iterations + 2, II 1
+//                  word_serial: latency iterations + 2, II iterations
+//   velocity_selector: an FSM around its CORDIC calls: thesis 2 own cycles,
+//                  rvo 1 (II = one whole selection).
+void apply_micro_architecture(const char* block, UnitConfig& u, const golden::CordicParams& cordic);
+
+// The default: the thesis' parallel architecture (every robot owns its units,
+// n-1 collision units each, iterative UM/CD, pipelined CORDIC).
+ArchitectureConfig default_architecture(const golden::CordicParams& cordic);
+
+// Parses an architecture document; unknown keys, wrong types and bad values
+// throw config::ConfigError naming the field.
+ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden::CordicParams& cordic);
+nlohmann::ordered_json to_json(const ArchitectureConfig& a);
+
+const char* to_string(Mapping m);
+
+}  // namespace mrca::system

@@ -1,0 +1,86 @@
+#include "tlm/system/scheduler.hpp"
+
+#include <cstring>
+#include <string>
+
+#include "tlm/system/step_payload.hpp"
+
+namespace mrca::system {
+
+using sc_core::sc_time;
+
+Scheduler::Scheduler(const sc_core::sc_module_name& name, const golden::ControllerParams& params,
+                     const ArchitectureConfig& arch, std::vector<RobotController*> controllers)
+    : ThreadedTarget(name),
+      params_(params),
+      arch_(arch),
+      clock_(arch.clock_ns, sc_core::SC_NS),
+      controllers_(std::move(controllers)) {
+    params_.normalise();
+}
+
+void Scheduler::serve(tlm::tlm_generic_payload& gp) {
+    const std::size_t n = controllers_.size();
+    const std::size_t req = n * kStateBytes, resp = n * kCommandBytes;
+    if (gp.get_data_length() != req + resp) {
+        SC_REPORT_WARNING(name(), ("step request of " + std::to_string(gp.get_data_length()) + " bytes; this " +
+                                   "accelerator has " + std::to_string(n) + " robots")
+                                      .c_str());
+        gp.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
+        return;
+    }
+    if (watchdog_trips_ > 0) {
+        gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
+        return;
+    }
+    const sc_time start = sc_core::sc_time_stamp();
+    const uint64_t selector_cordic_before = selector_cordic_calls_ ? selector_cordic_calls_() : 0;
+    StepContext& s = ctx_;
+    s.robots = unpack_states(gp.get_data_ptr(), req);
+    s.commands.assign(n, golden::RobotCommand{});
+    s.predicted.assign(n, golden::UpdateUnitOut{});
+    s.counters = {};
+
+    wait(clock_ * arch_.scheduler_cycles);  // target checker, all robots in parallel
+    s.reached = golden::check_targets(s.robots, params_);
+    s.prediction_in = golden::prediction_inputs(s.robots, s.reached, params_);
+    s.predictions_pending = n;
+    s.controllers_pending = n;
+    for (RobotController* c : controllers_) c->start(s);
+
+    const sc_time watchdog = clock_ * static_cast<double>(arch_.watchdog_cycles);
+    const sc_time deadline = start + watchdog;
+    while (s.controllers_pending > 0 && sc_core::sc_time_stamp() < deadline)
+        wait(deadline - sc_core::sc_time_stamp(), s.all_done);
+
+    StepRecord rec;
+    rec.latency_cycles = static_cast<uint64_t>((sc_core::sc_time_stamp() - start) / clock_);
+    if (s.controllers_pending > 0) {
+        // The controllers are still stuck in their step; report instead of hanging.
+        ++watchdog_trips_;
+        rec.completed = false;
+        SC_REPORT_WARNING(name(), ("control step " + std::to_string(steps_.size()) + " did not finish within " +
+                                   std::to_string(arch_.watchdog_cycles) + " cycles (watchdog)")
+                                      .c_str());
+        gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
+        steps_.push_back(rec);
+        return;
+    }
+    golden::StepCounters& k = s.counters;
+    if (selector_cordic_calls_) k.cordic_ops += selector_cordic_calls_() - selector_cordic_before;
+    for (const golden::UpdateUnitOut& o : s.predicted) k.overflows += o.overflow;
+    for (const golden::RobotCommand& c : s.commands) {
+        k.iterations += c.iterations;
+        k.fallbacks += c.fallback;
+        k.overflows += c.overflow;
+        k.reached += c.reached;
+        k.avoided += c.avoided;
+    }
+    rec.counters = k;
+    steps_.push_back(rec);
+    const std::vector<uint8_t> out = pack_commands(s.commands);
+    std::memcpy(gp.get_data_ptr() + req, out.data(), out.size());
+    gp.set_response_status(tlm::TLM_OK_RESPONSE);
+}
+
+}  // namespace mrca::system
