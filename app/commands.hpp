@@ -20,5 +20,7 @@ struct Command {
 
 // `mrca eval BLOCK ...` (app/eval.cpp).
 Command add_eval_command(CLI::App& app);
+// `mrca accel --states FILE ...` (app/accel.cpp).
+Command add_accel_command(CLI::App& app);
 
 }  // namespace mrca::app

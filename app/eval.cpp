@@ -5,6 +5,7 @@
 // run with one error line naming it, and nothing is guessed.
 #include <cerrno>
 #include <cstring>
+#include <functional>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -15,6 +16,8 @@
 
 #include "app/commands.hpp"
 #include "app/eval_blocks.hpp"
+#include "app/eval_tlm.hpp"
+#include "app/options.hpp"
 #include "tlm/config/params_json.hpp"
 
 namespace mrca::app {
@@ -31,44 +34,24 @@ struct EvalOptions {
     bool dump_config = false;
     CLI::Option* policy_opt = nullptr;  // to tell an explicit --policy from the default
     CLI::Option* config_opt = nullptr;  // given, even as "", means a file must be read
+    std::string arch_file, trace_file;
+    CLI::Option* arch_opt = nullptr;
+    CLI::Option* trace_opt = nullptr;
 };
-
-// A usage or configuration problem: reported as "mrca eval: MESSAGE".
-struct UsageError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
-
-std::string read_file(const std::string& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw UsageError("--config " + path + ": is a directory");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw UsageError("--config " + path + ": cannot read: " + std::strerror(errno));
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) throw UsageError("--config " + path + ": read error");
-    return text.str();
-}
 
 // The effective parameters: defaults of the policy, then the --config file;
 // an explicit --policy wins over the file's "policy".
 golden::ControllerParams load_params(const EvalOptions& o) {
-    const bool explicit_policy = o.policy_opt->count() > 0;
-    const golden::Policy policy = config::policy_from_text(o.policy, "--policy");
-    if (o.config_opt->count() == 0) return golden::default_params(policy);
-    try {
-        nlohmann::json j = config::parse_strict(read_file(o.config_file));
-        if (explicit_policy && j.is_object()) j["policy"] = o.policy;
-        return config::params_from_json(j, policy);
-    } catch (const ConfigError& e) {
-        throw UsageError("--config " + o.config_file + ": " + e.what());
-    }
+    return app::load_params(o.policy, o.policy_opt->count() > 0, o.config_opt->count() > 0 ? &o.config_file : nullptr);
 }
 
 const Block& choose_block(const EvalOptions& o) {
-    if (o.impl != "golden") {
-        throw UsageError("--impl " + o.impl +
-                         ": not available in this build (only golden; the timed model and RTL come later)");
-    }
+    if (o.impl == "rtl") throw UsageError("--impl rtl: not available in this build (the RTL comes with issue 5)");
+    if (o.impl == "tlm" && o.block != "step")
+        throw UsageError("--impl tlm: available for 'step' (the timed blocks compute through the golden model; "
+                         "their timing is in 'mrca accel')");
+    if (o.impl != "tlm" && (o.arch_opt->count() > 0 || o.trace_opt->count() > 0))
+        throw UsageError("--arch and --trace need --impl tlm");
     const Block* b = find_block(o.block);
     if (b == nullptr) throw UsageError("unknown BLOCK '" + o.block + "'");  // CLI11 checks it first
     return *b;
@@ -77,13 +60,13 @@ const Block& choose_block(const EvalOptions& o) {
 bool blank(const std::string& line) { return line.find_first_not_of(" \t\r\n") == std::string::npos; }
 
 // The line loop. Returns the exit code.
-int run_lines(const Block& block, const golden::ControllerParams& p) {
+int run_lines(const std::function<std::string(const nlohmann::json&)>& eval) {
     std::string line;
     for (std::size_t number = 1; std::getline(std::cin, line); ++number) {
         if (blank(line)) continue;
         std::string out;
         try {
-            out = block.golden(config::parse_strict(line), p);
+            out = eval(config::parse_strict(line));
         } catch (const ConfigError& e) {
             std::cerr << "mrca eval: line " << number << ": " << e.what() << "\n";
             return kExitBadInput;
@@ -104,7 +87,12 @@ int run_eval(const EvalOptions& o) {
             std::cout << config::to_json(params).dump(2) << std::endl;
             return kExitOk;
         }
-        return run_lines(choose_block(o), params);
+        const Block& block = choose_block(o);
+        if (o.impl != "tlm") return run_lines([&](const nlohmann::json& j) { return block.golden(j, params); });
+        TimedStepRunner runner(params, load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic));
+        const int rc = run_lines([&](const nlohmann::json& j) { return runner.eval(j); });
+        if (!o.trace_file.empty()) runner.trace().write(o.trace_file);
+        return rc;
     } catch (const UsageError& e) {
         std::cerr << "mrca eval: " << e.what() << "\n";
         return kExitBadInput;
@@ -121,7 +109,7 @@ Command add_eval_command(CLI::App& app) {
     CLI::App* sub = app.add_subcommand(
         "eval", "Evaluate one block on JSON Lines of raw integer inputs (stdin -> stdout, one line each)");
     sub->add_option("BLOCK", o->block, "Block to evaluate")->check(CLI::IsMember(block_names()));
-    sub->add_option("--impl", o->impl, "Implementation: golden (tlm and rtl are not in this build yet)")
+    sub->add_option("--impl", o->impl, "Implementation: golden, or tlm (the timed model; step only, adds cycles)")
         ->check(CLI::IsMember({"golden", "tlm", "rtl"}))
         ->capture_default_str();
     o->policy_opt = sub->add_option("--policy", o->policy, "Collision-avoidance policy (sets the defaults)")
@@ -131,6 +119,10 @@ Command add_eval_command(CLI::App& app) {
         sub->add_option("--config", o->config_file, "Parameter file (JSON, docs/config.md); --policy overrides its policy")
             ->type_name("FILE");
     sub->add_flag("--dump-config", o->dump_config, "Print the effective parameters as JSON and exit");
+    o->arch_opt = sub->add_option("--arch", o->arch_file, "Architecture file (JSON, docs/timing.md); --impl tlm")
+                      ->type_name("FILE");
+    o->trace_opt = sub->add_option("--trace", o->trace_file, "Write a Perfetto trace of the transactions; --impl tlm")
+                       ->type_name("FILE");
     sub->footer(blocks_help() +
                 "\nOutput flags are JSON true/false. A bad input line stops the run: one line on stderr,\n"
                 "'mrca eval: line N: FIELD: problem', exit code 2; earlier outputs stay written.\n"

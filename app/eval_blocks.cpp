@@ -208,15 +208,26 @@ ordered_json counters_json(const golden::StepCounters& c) {
 }
 
 std::string eval_step(const json& j, const golden::ControllerParams& p) {
+    return step_output(golden::accelerator_step(step_input(j), p)).dump();
+}
+
+}  // namespace
+
+std::vector<golden::RobotState> step_input(const json& j) {
     Fields f(j, "");
     f.only({"robots"});
-    const golden::StepResult r = golden::accelerator_step(robot_states(f), p);
+    return robot_states(f);
+}
+
+ordered_json step_output(const golden::StepResult& r) {
     ordered_json out;
     out["commands"] = ordered_json::array();
     for (const golden::RobotCommand& c : r.commands) out["commands"].push_back(command_json(c));
     out["counters"] = counters_json(r.counters);
-    return out.dump();
+    return out;
 }
+
+namespace {
 
 const Block kBlocks[] = {
     {"um", "update unit: x y vx vy ax ay t -> xnew ynew vxnew vynew overflow", eval_um},

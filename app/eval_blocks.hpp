@@ -27,6 +27,11 @@ const Block* find_block(const std::string& name);
 std::vector<std::string> block_names();
 std::string blocks_help();
 
+// The `step` block's input and output, shared with the timed model's runner
+// (app/eval_tlm.cpp). Throws ConfigError naming the field.
+std::vector<golden::RobotState> step_input(const nlohmann::json& in);
+nlohmann::ordered_json step_output(const golden::StepResult& r);
+
 // Most robots one `step` line may hold: a bound, so that one line (whose cost
 // grows with the square of the robot count) cannot stall a regression.
 constexpr std::size_t kMaxRobots = 1024;

@@ -1,6 +1,7 @@
 // mrca: command-line front end of the virtual prototype (DESIGN.md section 5).
 // Each subcommand lives in its own file (see commands.hpp); this file only
 // parses the command line and reports usage errors on one line.
+#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -12,6 +13,10 @@
 #endif
 
 namespace {
+
+// Before main(): SystemC prints a banner on stdout unless this is set, and
+// stdout carries the JSON Lines of `mrca eval`.
+const int kQuietBanner = setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);
 
 // CLI11 reports "mrca bogus" as a missing subcommand; name the word instead.
 std::string describe_error(const CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
@@ -31,8 +36,10 @@ std::string error_prefix(const CLI::App& app) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// SystemC owns main() (the timed model links its kernel) and calls sc_main.
+extern "C" int sc_main(int argc, char** argv) {
     using namespace mrca::app;
+    (void)kQuietBanner;
     CLI::App app{"mrca: virtual prototype of a multi-robot collision-avoidance accelerator\n"
                  "(SystemC/TLM-2.0 model, bit-exact integer golden model, RTL).",
                  "mrca"};
@@ -42,6 +49,7 @@ int main(int argc, char** argv) {
 
     std::vector<Command> commands;
     commands.push_back(add_eval_command(app));
+    commands.push_back(add_accel_command(app));
 
     try {
         app.parse(argc, argv);

@@ -399,10 +399,10 @@ class BadUsage(EvalTestCase):
     def test_error_bad_impl(self):
         self.assert_one_error_line(run(["eval", "um", "--impl", "fpga"], [UM_4_1]), "--impl", "fpga")
 
-    def test_error_impl_tlm_and_rtl_are_not_in_this_build(self):
-        for impl in ("tlm", "rtl"):
+    def test_error_impl_tlm_is_for_step_and_rtl_is_not_in_this_build(self):
+        for impl, needle in (("tlm", "step"), ("rtl", "not available")):
             p = run(["eval", "um", "--impl", impl], [UM_4_1])
-            self.assert_one_error_line(p, "--impl " + impl, "not available")
+            self.assert_one_error_line(p, "--impl " + impl, needle)
             self.assertEqual(p.stdout, "")
 
     def test_error_unreadable_config(self):

@@ -179,6 +179,11 @@ void Accelerator::build_pools() {
 nlohmann::ordered_json Accelerator::report() const {
     using nlohmann::ordered_json;
     const double now_cycles = sc_core::sc_time_stamp() / clock_;
+    // Busy share of the time the accelerator was working on steps (between
+    // steps it idles by design, so the share of all elapsed time says little).
+    double step_cycles = 0;
+    for (const StepRecord& r : scheduler_->steps()) step_cycles += static_cast<double>(r.latency_cycles);
+    auto in_steps = [step_cycles](uint64_t busy) { return step_cycles > 0 ? static_cast<double>(busy) / step_cycles : 0.0; };
     auto unit_json = [&](const protocol::TimedTarget& t) {
         const protocol::UnitStats s = t.stats();
         ordered_json j;
@@ -187,6 +192,7 @@ nlohmann::ordered_json Accelerator::report() const {
         j["busy_cycles"] = s.busy_cycles;
         j["idle_cycles"] = static_cast<uint64_t>(std::max(0.0, now_cycles - static_cast<double>(s.busy_cycles)));
         j["utilisation"] = now_cycles > 0 ? static_cast<double>(s.busy_cycles) / now_cycles : 0.0;
+        j["utilisation_in_steps"] = in_steps(s.busy_cycles);
         j["unit_wait_cycles"] = static_cast<uint64_t>(s.total_wait / clock_);
         return j;
     };
@@ -222,6 +228,7 @@ nlohmann::ordered_json Accelerator::report() const {
             j["busy_cycles"] = u->busy_cycles();
             j["idle_cycles"] = static_cast<uint64_t>(std::max(0.0, now_cycles - static_cast<double>(u->busy_cycles())));
             j["utilisation"] = now_cycles > 0 ? static_cast<double>(u->busy_cycles()) / now_cycles : 0.0;
+            j["utilisation_in_steps"] = in_steps(u->busy_cycles());
             units.push_back(j);
         }
     }

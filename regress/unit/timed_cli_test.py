@@ -1,0 +1,161 @@
+#!/usr/bin/env python3
+"""Tests of the timed model through the real binary: `mrca eval step --impl tlm`
+and `mrca accel` (docs/timing.md).
+
+Usage: timed_cli_test.py MRCA_BINARY [TEST_NAME ...]
+Python standard library only; ctest runs each test method on its own
+(regress/unit/cli.cmake).
+"""
+
+import json
+import os
+import random
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.realpath(__file__))
+ARCH = os.path.join(HERE, "..", "arch")
+MRCA = os.environ.get("MRCA_BIN", "")
+
+
+def run(args, stdin_text="", timeout=120):
+    return subprocess.run([MRCA] + args, input=stdin_text, capture_output=True, text=True, timeout=timeout)
+
+
+def random_step(rng, n):
+    side = int((1.0 + 1.2 * n ** 0.5) * 2048)
+    def r(lo, hi):
+        return rng.randint(lo, hi)
+    return {"robots": [{"x": r(-side // 2, side // 2), "y": r(-side // 2, side // 2),
+                        "vx": r(-819, 819), "vy": r(-819, 819), "ax": r(-200, 200), "ay": r(-200, 200),
+                        "tx": r(-side // 2, side // 2), "ty": r(-side // 2, side // 2),
+                        "free_steps": r(0, 11)} for _ in range(n)]}
+
+
+def lines_of(steps):
+    return "".join(json.dumps(s) + "\n" for s in steps)
+
+
+def write_temp(text, suffix=".jsonl"):
+    fd, path = tempfile.mkstemp(suffix=suffix)
+    with os.fdopen(fd, "w") as f:
+        f.write(text)
+    return path
+
+
+class TimedCli(unittest.TestCase):
+    def test_eval_step_tlm_equals_golden_and_adds_cycles(self):
+        rng = random.Random(5)
+        steps = [random_step(rng, 4) for _ in range(40)]
+        for policy in ("rvo", "thesis"):
+            g = run(["eval", "step", "--policy", policy], lines_of(steps))
+            t = run(["eval", "step", "--impl", "tlm", "--policy", policy], lines_of(steps))
+            self.assertEqual(g.returncode, 0, g.stderr)
+            self.assertEqual(t.returncode, 0, t.stderr)
+            gl, tl = g.stdout.splitlines(), t.stdout.splitlines()
+            self.assertEqual(len(gl), len(tl))
+            for a, b in zip(gl, tl):
+                a, b = json.loads(a), json.loads(b)
+                self.assertGreater(b.pop("cycles"), 0)
+                self.assertGreater(b.pop("latency_ns"), 0)
+                self.assertEqual(a, b, "timed step differs from the golden step (%s)" % policy)
+
+    def test_eval_step_tlm_shared_architecture_is_slower_with_same_commands(self):
+        rng = random.Random(6)
+        steps = lines_of([random_step(rng, 5) for _ in range(10)])
+        par = [json.loads(l) for l in run(["eval", "step", "--impl", "tlm"], steps).stdout.splitlines()]
+        one = [json.loads(l) for l in run(["eval", "step", "--impl", "tlm", "--arch",
+                                           os.path.join(ARCH, "all_shared.json")], steps).stdout.splitlines()]
+        self.assertEqual(len(par), 10)
+        for a, b in zip(par, one):
+            self.assertEqual(a["commands"], b["commands"])
+            self.assertLess(a["cycles"], b["cycles"], "one shared unit of each kind must be slower")
+
+    def test_eval_step_tlm_rejects_a_line_with_another_robot_count(self):
+        rng = random.Random(7)
+        p = run(["eval", "step", "--impl", "tlm"], lines_of([random_step(rng, 3), random_step(rng, 4)]))
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(len(p.stdout.splitlines()), 1, "the first line's output stays written")
+        err = p.stderr.splitlines()
+        self.assertEqual(len(err), 1, p.stderr)
+        self.assertIn("line 2", err[0])
+        self.assertIn("robots", err[0])
+
+    def test_eval_bad_architecture_file_names_the_field(self):
+        bad = write_temp('{"collision_unit": {"mapping": "everywhere"}}', ".json")
+        p = run(["eval", "step", "--impl", "tlm", "--arch", bad], "")
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+        self.assertIn("collision_unit.mapping", p.stderr)
+        unknown = write_temp('{"colision_unit": {}}', ".json")
+        p = run(["eval", "step", "--impl", "tlm", "--arch", unknown], "")
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("colision_unit", p.stderr)
+
+    def test_arch_needs_impl_tlm(self):
+        p = run(["eval", "step", "--arch", os.path.join(ARCH, "all_shared.json")], "")
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("--impl tlm", p.stderr)
+
+    def test_accel_replays_states_and_reports_latency_and_utilisation(self):
+        rng = random.Random(8)
+        states = write_temp(lines_of([random_step(rng, 3) for _ in range(25)]))
+        out = tempfile.mkdtemp()
+        p = run(["accel", "--states", states, "--arch", os.path.join(ARCH, "all_shared.json"), "--out", out])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        lines = [json.loads(l) for l in p.stdout.splitlines()]
+        self.assertEqual(len(lines), 26)
+        self.assertEqual([l["step"] for l in lines[:-1]], list(range(25)))
+        report = lines[-1]["report"]
+        self.assertEqual(report["steps"], 25)
+        lat = report["latency_cycles"]
+        self.assertLessEqual(lat["min"], lat["p50"])
+        self.assertLessEqual(lat["p50"], lat["p99"])
+        self.assertLessEqual(lat["p99"], lat["max"])
+        self.assertEqual(lat["max"], max(l["cycles"] for l in lines[:-1]))
+        self.assertEqual(report["deadline_misses"], 0)
+        for u in report["units"]:
+            self.assertLessEqual(u["utilisation_in_steps"], 1.0 + 1e-9, u["instance"])
+        for name in ("report.json", "config.json", "trace.json"):
+            self.assertTrue(os.path.exists(os.path.join(out, name)), name)
+        cfg = json.load(open(os.path.join(out, "config.json")))
+        self.assertEqual(cfg["architecture"]["name"], "all-shared")
+        self.assertIn("cordic", cfg["accelerator"])
+        trace = json.load(open(os.path.join(out, "trace.json")))
+        events = [e for e in trace["traceEvents"] if e["ph"] == "X"]
+        self.assertEqual(len(events), report["steps"] + sum(u["transactions"] for u in report["units"]))
+
+    def test_accel_counts_a_deadline_miss_when_the_period_is_too_short(self):
+        rng = random.Random(9)
+        states = write_temp(lines_of([random_step(rng, 6) for _ in range(10)]))
+        p = run(["accel", "--states", states, "--arch", os.path.join(ARCH, "all_shared.json"), "--period", "1e-7"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        report = json.loads(p.stdout.splitlines()[-1])["report"]
+        self.assertGreater(report["deadline_misses"], 0, "100 ns periods cannot be met by one shared unit")
+
+    def test_accel_bad_states_file_names_line_and_field(self):
+        rng = random.Random(10)
+        states = write_temp(json.dumps(random_step(rng, 2)) + "\n" + '{"robots": [{"x": 1}]}\n')
+        p = run(["accel", "--states", states])
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+        self.assertIn("line 2", p.stderr)
+        self.assertIn("robots[0]", p.stderr)
+        p = run(["accel", "--states", "/no/such/states.jsonl"])
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("cannot read", p.stderr)
+
+
+if __name__ == "__main__":
+    args = sys.argv[1:]
+    if args and not args[0].startswith("test_"):
+        MRCA = os.path.abspath(args.pop(0))
+    if not MRCA:
+        sys.exit("usage: timed_cli_test.py MRCA_BINARY [TEST_NAME ...]")
+    names = ["TimedCli." + a for a in args] if args else None
+    suite = (unittest.defaultTestLoader.loadTestsFromNames(names, sys.modules[__name__]) if names
+             else unittest.defaultTestLoader.loadTestsFromTestCase(TimedCli))
+    result = unittest.TextTestRunner(verbosity=2).run(suite)
+    sys.exit(0 if result.wasSuccessful() else 1)
