@@ -20,6 +20,7 @@ include(cmake/Warnings.cmake)
 enable_testing()
 
 add_subdirectory(tlm)
+add_subdirectory(rtl)
 add_subdirectory(app)
 add_subdirectory(regress)
 add_subdirectory(env)

@@ -4,8 +4,16 @@ add_executable(mrca
   eval.cpp
   eval_blocks.cpp
   eval_tlm.cpp
+  eval_rtl.cpp
   options.cpp
   accel.cpp
+  synth.cpp
+  run.cpp
+  scenario_cmd.cpp
 )
-target_compile_definitions(mrca PRIVATE MRCA_VERSION="${PROJECT_VERSION}")
-target_link_libraries(mrca PRIVATE mrca_system mrca_golden mrca_config mrca_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(mrca PRIVATE MRCA_VERSION="${PROJECT_VERSION}" MRCA_RTL_DIR="${PROJECT_SOURCE_DIR}/rtl/src")
+target_link_libraries(mrca PRIVATE mrca_rtl mrca_cosim mrca_scenario mrca_system mrca_golden mrca_config mrca_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
+# `mrca run` draws its plot with this script, found beside the binary (or,
+# failing that, in the source tree through the definition below).
+configure_file(plot_trajectories.py ${CMAKE_CURRENT_BINARY_DIR}/plot_trajectories.py COPYONLY)
+target_compile_definitions(mrca PRIVATE MRCA_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_trajectories.py")

@@ -27,6 +27,7 @@ namespace {
 struct AccelOptions {
     std::string states_file, arch_file, config_file, policy = "rvo", out_dir;
     double period_s = 0.1;
+    std::string log_level = "warning";
     CLI::Option* policy_opt = nullptr;
     CLI::Option* config_opt = nullptr;
     CLI::Option* arch_opt = nullptr;
@@ -60,6 +61,7 @@ void write_json(const std::filesystem::path& path, const nlohmann::ordered_json&
 
 int run_accel(const AccelOptions& o) {
     try {
+        apply_log_level(o.log_level);
         const golden::ControllerParams params =
             load_params(o.policy, o.policy_opt->count() > 0, o.config_opt->count() > 0 ? &o.config_file : nullptr);
         const system::ArchitectureConfig arch =
@@ -127,6 +129,9 @@ Command add_accel_command(CLI::App& app) {
                         ->capture_default_str();
     o->config_opt = sub->add_option("--config", o->config_file, "Parameter file (JSON, docs/config.md)")->type_name("FILE");
     sub->add_option("--period", o->period_s, "Control period: steps are issued this far apart, s")->capture_default_str();
+    sub->add_option("--log-level", o->log_level, "SystemC report level on stderr")
+        ->check(CLI::IsMember(log_levels()))
+        ->capture_default_str();
     sub->add_option("--out", o->out_dir, "Also write report.json, config.json and trace.json here")->type_name("DIR");
     return {sub, [o] { return run_accel(*o); }};
 }

@@ -20,7 +20,13 @@ struct Command {
 
 // `mrca eval BLOCK ...` (app/eval.cpp).
 Command add_eval_command(CLI::App& app);
+// `mrca synth [BLOCK|all] ...` (app/synth.cpp): area through Yosys.
+Command add_synth_command(CLI::App& app);
 // `mrca accel --states FILE ...` (app/accel.cpp).
 Command add_accel_command(CLI::App& app);
+// `mrca run [SCENARIO.json] ...` (app/run.cpp): the closed loop.
+Command add_run_command(CLI::App& app);
+// `mrca scenario KIND ...` (app/scenario_cmd.cpp): writes a scenario file.
+Command add_scenario_command(CLI::App& app);
 
 }  // namespace mrca::app

@@ -16,6 +16,7 @@
 
 #include "app/commands.hpp"
 #include "app/eval_blocks.hpp"
+#include "app/eval_rtl.hpp"
 #include "app/eval_tlm.hpp"
 #include "app/options.hpp"
 #include "tlm/config/params_json.hpp"
@@ -34,7 +35,7 @@ struct EvalOptions {
     bool dump_config = false;
     CLI::Option* policy_opt = nullptr;  // to tell an explicit --policy from the default
     CLI::Option* config_opt = nullptr;  // given, even as "", means a file must be read
-    std::string arch_file, trace_file;
+    std::string arch_file, trace_file, log_level = "warning";
     CLI::Option* arch_opt = nullptr;
     CLI::Option* trace_opt = nullptr;
 };
@@ -46,12 +47,15 @@ golden::ControllerParams load_params(const EvalOptions& o) {
 }
 
 const Block& choose_block(const EvalOptions& o) {
-    if (o.impl == "rtl") throw UsageError("--impl rtl: not available in this build (the RTL comes with issue 5)");
+    if (o.impl == "rtl" && !RtlBlockRunner::supports(o.block))
+        throw UsageError("--impl rtl: not available in this build for '" + o.block +
+                         "' (the RTL comes with issue 5; um and cd have it)");
     if (o.impl == "tlm" && o.block != "step")
         throw UsageError("--impl tlm: available for 'step' (the timed blocks compute through the golden model; "
                          "their timing is in 'mrca accel')");
-    if (o.impl != "tlm" && (o.arch_opt->count() > 0 || o.trace_opt->count() > 0))
-        throw UsageError("--arch and --trace need --impl tlm");
+    if (o.impl == "rtl" && o.trace_opt->count() > 0) throw UsageError("--trace needs --impl tlm");
+    if (o.impl == "golden" && (o.arch_opt->count() > 0 || o.trace_opt->count() > 0))
+        throw UsageError("--arch and --trace need --impl tlm (or --arch with --impl rtl)");
     const Block* b = find_block(o.block);
     if (b == nullptr) throw UsageError("unknown BLOCK '" + o.block + "'");  // CLI11 checks it first
     return *b;
@@ -88,7 +92,13 @@ int run_eval(const EvalOptions& o) {
             return kExitOk;
         }
         const Block& block = choose_block(o);
-        if (o.impl != "tlm") return run_lines([&](const nlohmann::json& j) { return block.golden(j, params); });
+        apply_log_level(o.log_level);
+        if (o.impl == "golden") return run_lines([&](const nlohmann::json& j) { return block.golden(j, params); });
+        if (o.impl == "rtl") {
+            RtlBlockRunner rtl(o.block, params,
+                               load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic));
+            return run_lines([&](const nlohmann::json& j) { return rtl.eval(j); });
+        }
         TimedStepRunner runner(params, load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic));
         const int rc = run_lines([&](const nlohmann::json& j) { return runner.eval(j); });
         if (!o.trace_file.empty()) runner.trace().write(o.trace_file);
@@ -109,7 +119,7 @@ Command add_eval_command(CLI::App& app) {
     CLI::App* sub = app.add_subcommand(
         "eval", "Evaluate one block on JSON Lines of raw integer inputs (stdin -> stdout, one line each)");
     sub->add_option("BLOCK", o->block, "Block to evaluate")->check(CLI::IsMember(block_names()));
-    sub->add_option("--impl", o->impl, "Implementation: golden, or tlm (the timed model; step only, adds cycles)")
+    sub->add_option("--impl", o->impl, "Implementation: golden, tlm (the timed model; step only, adds cycles) or rtl (the Verilated RTL; um, cd; adds cycles)")
         ->check(CLI::IsMember({"golden", "tlm", "rtl"}))
         ->capture_default_str();
     o->policy_opt = sub->add_option("--policy", o->policy, "Collision-avoidance policy (sets the defaults)")
@@ -119,8 +129,11 @@ Command add_eval_command(CLI::App& app) {
         sub->add_option("--config", o->config_file, "Parameter file (JSON, docs/config.md); --policy overrides its policy")
             ->type_name("FILE");
     sub->add_flag("--dump-config", o->dump_config, "Print the effective parameters as JSON and exit");
-    o->arch_opt = sub->add_option("--arch", o->arch_file, "Architecture file (JSON, docs/timing.md); --impl tlm")
+    o->arch_opt = sub->add_option("--arch", o->arch_file, "Architecture file (JSON, docs/timing.md); --impl tlm or rtl")
                       ->type_name("FILE");
+    sub->add_option("--log-level", o->log_level, "SystemC report level on stderr (--impl tlm)")
+        ->check(CLI::IsMember(log_levels()))
+        ->capture_default_str();
     o->trace_opt = sub->add_option("--trace", o->trace_file, "Write a Perfetto trace of the transactions; --impl tlm")
                        ->type_name("FILE");
     sub->footer(blocks_help() +

@@ -50,6 +50,9 @@ extern "C" int sc_main(int argc, char** argv) {
     std::vector<Command> commands;
     commands.push_back(add_eval_command(app));
     commands.push_back(add_accel_command(app));
+    commands.push_back(add_synth_command(app));
+    commands.push_back(add_run_command(app));
+    commands.push_back(add_scenario_command(app));
 
     try {
         app.parse(argc, argv);

@@ -6,6 +6,10 @@
 #include <fstream>
 #include <sstream>
 
+#include <iostream>
+
+#include <systemc>
+
 #include "tlm/config/json_fields.hpp"
 #include "tlm/config/params_json.hpp"
 
@@ -45,6 +49,30 @@ system::ArchitectureConfig load_architecture(const std::string* arch_file, const
     } catch (const ConfigError& e) {
         throw UsageError("--arch " + *arch_file + ": " + e.what());
     }
+}
+
+namespace {
+
+// The default handler prints to stdout; ours prints the same one-line
+// message to stderr and keeps the default's other actions (throw, stop, abort).
+void stderr_handler(const sc_core::sc_report& report, const sc_core::sc_actions& actions) {
+    if (actions & sc_core::SC_DISPLAY)
+        std::cerr << sc_core::sc_report_compose_message(report) << "\n";
+    sc_core::sc_report_handler::default_handler(report, actions & ~sc_core::SC_DISPLAY);
+}
+
+}  // namespace
+
+std::vector<std::string> log_levels() { return {"error", "warning", "info", "debug"}; }
+
+void apply_log_level(const std::string& level) {
+    using sc_core::sc_report_handler;
+    sc_report_handler::set_handler(stderr_handler);
+    const bool info = level == "info" || level == "debug";
+    const bool warning = info || level == "warning";
+    sc_report_handler::set_actions(sc_core::SC_INFO, info ? sc_core::SC_DISPLAY : sc_core::SC_DO_NOTHING);
+    sc_report_handler::set_actions(sc_core::SC_WARNING, warning ? sc_core::SC_DISPLAY : sc_core::SC_DO_NOTHING);
+    sc_report_handler::set_verbosity_level(level == "debug" ? sc_core::SC_DEBUG : sc_core::SC_MEDIUM);
 }
 
 }  // namespace mrca::app

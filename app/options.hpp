@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "tlm/golden/robot_controller.hpp"
 #include "tlm/system/architecture.hpp"
@@ -25,5 +26,11 @@ golden::ControllerParams load_params(const std::string& policy, bool policy_expl
 
 // The default architecture (the thesis' parallel one), or the file's.
 system::ArchitectureConfig load_architecture(const std::string* arch_file, const golden::CordicParams& cordic);
+
+// SystemC's reports (SC_REPORT_*) go to stderr, filtered by level: error,
+// warning (default), info, debug. stdout stays for the commands' JSON.
+void apply_log_level(const std::string& level);
+// The names, for CLI11's check.
+std::vector<std::string> log_levels();
 
 }  // namespace mrca::app

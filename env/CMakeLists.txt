@@ -3,3 +3,4 @@
 add_subdirectory(world)
 add_subdirectory(control)
 add_subdirectory(scenario)
+add_subdirectory(cosim)

@@ -1,18 +1,34 @@
 #!/bin/sh
-# `make demo` until the closed loop exists: the thesis' test tables through
-# `mrca eval`, printed beside the values the thesis expects.
+# `make demo`: the closed loop on the built-in default scene (6 ODE robots
+# swapping across a 2.5 m ring, driven by the timed accelerator), then the
+# thesis' test tables through the golden model. Usage: demo.sh MRCA [OUT_DIR]
 set -eu
 mrca=$1
+out=${2:-out/demo}
 here=$(dirname "$0")
-show() {
-    block=$1; shift
-    echo "== mrca eval $block $* < regress/vectors/thesis_$block.jsonl"
-    "$mrca" eval "$block" "$@" < "$here/vectors/thesis_$block.jsonl"
-    echo "-- expected (thesis tables):"
-    cat "$here/vectors/thesis_$block.expected.jsonl"
-}
-show um --policy thesis
-show cd --policy thesis
+
+echo "== mrca run --out $out   (built-in default scene, policy rvo, thesis-parallel architecture)"
+"$mrca" run --out "$out"
 echo
-echo "The closed-loop demo (ODE robots driven by the accelerator) is not built yet;"
-echo "these are the thesis' Table 4.1-4.5 vectors through the golden model."
+echo "summary: $out/summary.json"
+if [ -f "$out/trajectories.png" ]; then
+    echo "plot:    $out/trajectories.png"
+else
+    echo "plot:    (not drawn: see the note above)"
+fi
+echo "trace:   $out/trace.json (open in https://ui.perfetto.dev)"
+echo
+
+echo "== the thesis' Tables 4.1-4.5 through the golden model (mrca eval --policy thesis)"
+for block in um cd; do
+    got=$("$mrca" eval "$block" --policy thesis < "$here/vectors/thesis_$block.jsonl")
+    want=$(cat "$here/vectors/thesis_$block.expected.jsonl")
+    if [ "$got" = "$want" ]; then
+        echo "  $block: $(echo "$got" | wc -l) vectors, every output as in the thesis"
+    else
+        echo "  $block: MISMATCH"
+        echo "  got:      $got"
+        echo "  expected: $want"
+        exit 1
+    fi
+done

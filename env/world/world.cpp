@@ -3,6 +3,8 @@
 #include <ode/ode.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdarg>
 #include <cmath>
 #include <deque>
 #include <mutex>
@@ -19,11 +21,21 @@ using detail::GeomTag;
 
 namespace {
 
+std::atomic<uint64_t> g_solver_messages{0};
+
+// ODE prints solver notes ("LCP internal error, s <= 0") on stderr, from
+// which it recovers; they would clutter the command line's one-line errors,
+// so they are counted instead (World::solver_messages) and not printed.
+void count_message(int, const char*, va_list) { ++g_solver_messages; }
+
 void init_ode_once() {
     // ODE's global state is initialised once per process and never closed:
     // worlds come and go (one per test), the library stays.
     static std::once_flag once;
-    std::call_once(once, [] { dInitODE2(0); });
+    std::call_once(once, [] {
+        dInitODE2(0);
+        dSetMessageHandler(count_message);
+    });
 }
 
 constexpr double kPi = 3.14159265358979323846;
@@ -34,6 +46,8 @@ double wrap(double a) {
 }
 
 }  // namespace
+
+uint64_t World::solver_messages() { return g_solver_messages.load(); }
 
 struct World::Impl {
     WorldParams p;

@@ -98,6 +98,8 @@ class World {
     uint64_t steps() const;
     int robot_count() const;
     uint64_t wheel_clip_count() const;  // over all robots
+    // ODE solver messages (recoverable notes) so far, in this process.
+    static uint64_t solver_messages();
     const std::vector<TargetMarker>& markers() const;
     const WorldParams& params() const;
 

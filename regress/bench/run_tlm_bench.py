@@ -59,7 +59,7 @@ def main():
             results.append({"robots": n, "architecture": arch, "steps_per_run": STEPS.get(n, 20),
                             "repeats": args.repeats, "median_steps_per_s": statistics.median(rates),
                             "steps_per_s": rates, "median_mean_latency_cycles": statistics.median(lat)})
-            print(f"N={n:4d} {arch:13s} {statistics.median(rates):10.1f} steps/s   "
+            print(f"N={n:4d} {arch:13s} {statistics.median(rates):10.4g} steps/s   "
                   f"latency {statistics.median(lat):10.0f} cycles", flush=True)
     doc = {"benchmark": "tlm_step_rate", "policy": "rvo", "machine": machine(), "results": results}
     out = args.out or os.path.join(args.build, "bench", "tlm_step_rate.json")

@@ -147,6 +147,24 @@ class TimedCli(unittest.TestCase):
         self.assertEqual(p.returncode, 2)
         self.assertIn("cannot read", p.stderr)
 
+    def test_synth_update_unit_reports_area_from_yosys(self):
+        p = run(["synth", "update_unit", "--policy", "thesis"], timeout=300)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        r = json.loads(p.stdout)
+        self.assertEqual(r["target"], "xilinx")
+        (b,) = r["blocks"]
+        self.assertEqual(b["block"], "update_unit")
+        self.assertEqual(b["parameters"], {"Pipelined": 0, "TFracBits": 0})
+        self.assertGreater(b["lut"], 50)
+        self.assertGreater(b["ff"], 50)
+        self.assertEqual(b["dsp"], 2, "the iterative update unit reuses two multipliers")
+
+    def test_synth_unknown_block_is_one_error_line(self):
+        p = run(["synth", "warp_drive"])
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+        self.assertIn("warp_drive", p.stderr)
+
 
 if __name__ == "__main__":
     args = sys.argv[1:]

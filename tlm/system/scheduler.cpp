@@ -78,6 +78,12 @@ void Scheduler::serve(tlm::tlm_generic_payload& gp) {
     }
     rec.counters = k;
     steps_.push_back(rec);
+    SC_REPORT_INFO_VERB(name(), ("step " + std::to_string(steps_.size() - 1) + ": " + std::to_string(n) +
+                                 " robots, " + std::to_string(rec.latency_cycles) + " cycles, " +
+                                 std::to_string(k.iterations) + " selector calls, " + std::to_string(k.fallbacks) +
+                                 " fallbacks")
+                                    .c_str(),
+                        sc_core::SC_DEBUG);
     const std::vector<uint8_t> out = pack_commands(s.commands);
     std::memcpy(gp.get_data_ptr() + req, out.data(), out.size());
     gp.set_response_status(tlm::TLM_OK_RESPONSE);

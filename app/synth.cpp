@@ -1,0 +1,159 @@
+// `mrca synth [BLOCK|all] [--target xilinx|ice40]`: area of the RTL blocks
+// with the architecture's and the parameters' settings, through Yosys
+// (synth_xilinx / synth_ice40; seconds to minutes). Prints one JSON object:
+// LUT, FF, DSP and BRAM per block (Yosys' cell counts: LUT1-6 or SB_LUT4;
+// FD* or SB_DFF*; DSP48E1 or SB_MAC16; RAMB* or SB_RAM40_4K).
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "app/options.hpp"
+
+#ifndef MRCA_RTL_DIR
+#define MRCA_RTL_DIR "rtl/src"
+#endif
+
+namespace mrca::app {
+
+namespace {
+
+struct SynthOptions {
+    std::string block = "all", target = "xilinx", arch_file, config_file, policy = "rvo", yosys = "yosys";
+    CLI::Option* policy_opt = nullptr;
+    CLI::Option* config_opt = nullptr;
+    CLI::Option* arch_opt = nullptr;
+};
+
+struct Job {
+    std::string name;                   // block (and variant) as reported
+    std::string top;                    // Verilog module
+    std::vector<std::string> files;     // under rtl/src
+    std::vector<std::pair<std::string, long>> params;
+};
+
+std::vector<std::string> cordic_files() {
+    return {"cordic.v", "cordic_pre_translate.v", "cordic_pre_rotate.v", "cordic_micro.v",
+            "cordic_pipe.v", "cordic_serial.v", "cordic_phase_post.v", "cordic_round.v"};
+}
+
+std::vector<Job> jobs_for(const std::string& block, const golden::ControllerParams& p,
+                          const system::ArchitectureConfig& a) {
+    std::vector<Job> all;
+    all.push_back({"update_unit", "update_unit", {"update_unit.v"},
+                   {{"Pipelined", a.update_unit.micro_architecture == "pipelined"}, {"TFracBits", p.um.t_frac_bits}}});
+    all.push_back({"collision_unit", "collision_unit", {"collision_unit.v"},
+                   {{"Pipelined", a.collision_unit.micro_architecture == "pipelined"},
+                    {"Policy", p.policy == golden::Policy::rvo},
+                    {"TauQ8_8", p.cd.tau.raw()}}});
+    for (int function : {0, 1}) {
+        all.push_back({function == 0 ? "cordic_translate" : "cordic_rotate", "cordic", cordic_files(),
+                       {{"Function", function}, {"Iterations", p.cordic.iterations}, {"GuardBits", p.cordic.guard_bits},
+                        {"Serial", a.cordic.micro_architecture == "word_serial"},
+                        {"CoarseRotation", p.cordic.coarse_rotation}, {"GainCompensation", p.cordic.gain_compensation}}});
+    }
+    if (block == "all") return all;
+    std::vector<Job> chosen;
+    for (const Job& j : all)
+        if (j.name == block || j.top == block) chosen.push_back(j);
+    if (chosen.empty())
+        throw UsageError("BLOCK '" + block + "': no RTL (have update_unit, collision_unit, cordic; " +
+                         "velocity_selector, robot_controller and scheduler are not written yet)");
+    return chosen;
+}
+
+// Sums the cells of the design whose type starts with one of the prefixes.
+long count(const nlohmann::json& cells, std::initializer_list<const char*> prefixes) {
+    long n = 0;
+    for (auto it = cells.begin(); it != cells.end(); ++it)
+        for (const char* p : prefixes)
+            if (it.key().rfind(p, 0) == 0) n += it.value().get<long>();
+    return n;
+}
+
+nlohmann::ordered_json synthesise(const Job& job, const SynthOptions& o) {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::temp_directory_path() / ("mrca-synth-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const fs::path script = dir / (job.name + ".ys"), stat = dir / (job.name + ".json"), log = dir / (job.name + ".log");
+    {
+        std::ofstream ys(script);
+        for (const std::string& f : job.files) ys << "read_verilog -sv " << (fs::path(MRCA_RTL_DIR) / f).string() << "\n";
+        for (const auto& [k, v] : job.params) ys << "chparam -set " << k << " " << v << " " << job.top << "\n";
+        ys << "synth_" << o.target << " -flatten -top " << job.top << "\n";
+        ys << "tee -q -o " << stat.string() << " stat -json\n";
+    }
+    const std::string cmd = o.yosys + " -q -l " + log.string() + " -s " + script.string() + " > /dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0)
+        throw UsageError(job.name + ": yosys failed (log: " + log.string() + ")");
+    std::ifstream in(stat);
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_discarded() || !j.contains("design"))
+        throw UsageError(job.name + ": cannot read yosys statistics " + stat.string());
+    const nlohmann::json& cells = j["design"]["num_cells_by_type"];
+    nlohmann::ordered_json r;
+    r["block"] = job.name;
+    nlohmann::ordered_json params;
+    for (const auto& [k, v] : job.params) params[k] = v;
+    r["parameters"] = params;
+    const bool x = o.target == "xilinx";
+    r["lut"] = x ? count(cells, {"LUT"}) : count(cells, {"SB_LUT4"});
+    r["ff"] = x ? count(cells, {"FD"}) : count(cells, {"SB_DFF"});
+    r["dsp"] = x ? count(cells, {"DSP48"}) : count(cells, {"SB_MAC16"});
+    r["bram"] = x ? count(cells, {"RAMB"}) : count(cells, {"SB_RAM40"});
+    r["cells"] = j["design"]["num_cells"];
+    fs::remove_all(dir);
+    return r;
+}
+
+int run_synth(const SynthOptions& o) {
+    try {
+        const golden::ControllerParams p =
+            load_params(o.policy, o.policy_opt->count() > 0, o.config_opt->count() > 0 ? &o.config_file : nullptr);
+        const system::ArchitectureConfig a =
+            load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, p.cordic);
+        nlohmann::ordered_json out;
+        out["target"] = o.target;
+        out["architecture"] = a.name;
+        out["blocks"] = nlohmann::ordered_json::array();
+        for (const Job& job : jobs_for(o.block, p, a)) {
+            std::cerr << "mrca synth: " << job.name << " (synth_" << o.target << ") ...\n";
+            out["blocks"].push_back(synthesise(job, o));
+        }
+        std::cout << out.dump(2) << std::endl;
+        return kExitOk;
+    } catch (const UsageError& e) {
+        std::cerr << "mrca synth: " << e.what() << "\n";
+        return kExitBadInput;
+    }
+}
+
+}  // namespace
+
+Command add_synth_command(CLI::App& app) {
+    auto o = std::make_shared<SynthOptions>();
+    CLI::App* sub = app.add_subcommand("synth", "Area of the RTL blocks (LUT, FF, DSP, BRAM) through Yosys");
+    sub->add_option("BLOCK", o->block, "update_unit, collision_unit, cordic, cordic_translate, cordic_rotate or all")
+        ->capture_default_str();
+    sub->add_option("--target", o->target, "FPGA family")->check(CLI::IsMember({"xilinx", "ice40"}))->capture_default_str();
+    o->arch_opt = sub->add_option("--arch", o->arch_file, "Architecture file: micro-architectures (docs/timing.md)")
+                      ->type_name("FILE");
+    o->policy_opt = sub->add_option("--policy", o->policy, "Policy (collision unit's rule, parameter defaults)")
+                        ->check(CLI::IsMember({"thesis", "rvo"}))
+                        ->capture_default_str();
+    o->config_opt = sub->add_option("--config", o->config_file, "Parameter file (docs/config.md)")->type_name("FILE");
+    sub->add_option("--yosys", o->yosys, "Yosys executable")->capture_default_str();
+    return {sub, [o] { return run_synth(*o); }};
+}
+
+}  // namespace mrca::app

@@ -1,0 +1,151 @@
+#!/usr/bin/env python3
+"""Benchmark (not a test): real-time factor of the closed loop, all TLM.
+
+Runs `mrca run` on the circle scene (robots on a ring swapping to the
+antipodal point, `mrca scenario circle --robots N`) for each N, several
+repetitions each, with the default thesis-parallel architecture and the rvo
+policy, and writes one JSON document with the medians and the machine it ran
+on; prints a table. The real-time factor is robot seconds per wall second
+(summary.json's real_time_factor); cpu_rtf is robot seconds per CPU second of
+the mrca process, which a machine shared with other jobs disturbs less.
+
+Usage: run_closed_loop_bench.py --mrca PATH [--robots 3,16,64] [--reps 3]
+                                [--duration S] [--out FILE.json]
+"""
+
+import argparse
+import json
+import os
+import platform
+import resource
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def children_cpu_s():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def run_once(mrca, scene, out_dir, duration):
+    args = [mrca, "run", scene, "--out", out_dir, "--no-plot", "--trace-steps", "0", "--log-level", "error"]
+    if duration:
+        args += ["--duration", str(duration)]
+    cpu0 = children_cpu_s()
+    t0 = time.monotonic()
+    p = subprocess.run(args, capture_output=True, text=True)
+    wall = time.monotonic() - t0
+    cpu = children_cpu_s() - cpu0
+    if p.returncode != 0:
+        sys.exit("mrca run failed (%d): %s" % (p.returncode, p.stderr.strip()))
+    with open(os.path.join(out_dir, "summary.json")) as f:
+        s = json.load(f)
+    return {
+        "real_time_factor": s["real_time_factor"],
+        "cpu_rtf": s["end_s"] / cpu if cpu > 0 else None,
+        "robot_s": s["end_s"],
+        "wall_s": s["wall_s"],
+        "process_wall_s": wall,
+        "cpu_s": cpu,
+        "all_reached": s["all_reached"],
+        "reached": s["reached_count"],
+        "contacts": s["safety"]["physical_contacts"],
+        "min_separation_m": s["safety"]["min_separation_m"],
+        "latency_p50_cycles": s["accelerator"]["latency_cycles"]["p50"],
+        "latency_p99_cycles": s["accelerator"]["latency_cycles"]["p99"],
+        "steps": s["accelerator"]["steps"],
+        "deadline_misses": s["accelerator"]["deadline_misses"],
+        "fallbacks": s["accelerator"]["fallbacks"],
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--mrca", default=os.environ.get("MRCA_BIN", ""), help="the mrca binary")
+    ap.add_argument("--robots", default="3,16,64", help="comma-separated robot counts")
+    ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--duration", type=float, default=0, help="robot-time limit (default: the scene's)")
+    ap.add_argument("--out", default="", help="write the JSON here (default: stdout only)")
+    o = ap.parse_args()
+    if not o.mrca or not os.path.isfile(o.mrca):
+        sys.exit("run_closed_loop_bench.py: --mrca PATH to the mrca binary is required")
+    counts = [int(x) for x in o.robots.split(",") if x]
+    tmp = tempfile.mkdtemp(prefix="mrca-closed-loop-bench-")
+    try:
+        machine = {
+            "nproc": os.cpu_count(),
+            "cpu_model": cpu_model(),
+            "platform": platform.platform(),
+            "loadavg_at_start": list(os.getloadavg()),
+        }
+        results = []
+        for n in counts:
+            scene = os.path.join(tmp, "circle%d.json" % n)
+            p = subprocess.run([o.mrca, "scenario", "circle", "--robots", str(n), "-o", scene],
+                               capture_output=True, text=True)
+            if p.returncode != 0:
+                sys.exit("mrca scenario failed: " + p.stderr.strip())
+            runs = []
+            for k in range(o.reps):
+                runs.append(run_once(o.mrca, scene, os.path.join(tmp, "run%d_%d" % (n, k)), o.duration))
+                print("  circle %d, run %d: RTF %.3f (cpu %.3f), %.1f s robot time in %.1f s"
+                      % (n, k + 1, runs[-1]["real_time_factor"], runs[-1]["cpu_rtf"], runs[-1]["robot_s"],
+                         runs[-1]["wall_s"]), file=sys.stderr)
+            results.append({
+                "scene": "circle",
+                "robots": n,
+                "repetitions": o.reps,
+                "median_real_time_factor": statistics.median(r["real_time_factor"] for r in runs),
+                "median_cpu_rtf": statistics.median(r["cpu_rtf"] for r in runs),
+                "median_wall_s": statistics.median(r["wall_s"] for r in runs),
+                "robot_s": runs[0]["robot_s"],
+                "all_reached": runs[0]["all_reached"],
+                "contacts": runs[0]["contacts"],
+                "min_separation_m": runs[0]["min_separation_m"],
+                "latency_p50_cycles": runs[0]["latency_p50_cycles"],
+                "latency_p99_cycles": runs[0]["latency_p99_cycles"],
+                "runs": runs,
+            })
+        doc = {
+            "benchmark": "closed-loop real-time factor (mrca run, circle scene, rvo, thesis-parallel, all TLM)",
+            "machine": machine,
+            "results": results,
+        }
+        text = json.dumps(doc, indent=2) + "\n"
+        if o.out:
+            with open(o.out, "w") as f:
+                f.write(text)
+        else:
+            sys.stdout.write(text)
+        print("\n%7s %10s %10s %10s %9s %8s %9s %10s" % ("robots", "RTF", "cpu RTF", "robot s", "wall s",
+                                                       "reached", "contacts", "p99 cyc"), file=sys.stderr)
+        for r in results:
+            print("%7d %10.3f %10.3f %10.1f %9.1f %8s %9d %10d"
+                  % (r["robots"], r["median_real_time_factor"], r["median_cpu_rtf"], r["robot_s"],
+                     r["median_wall_s"], "%d/%d" % (r["runs"][0]["reached"], r["robots"]), r["contacts"],
+                     r["latency_p99_cycles"]), file=sys.stderr)
+        print("(medians of %d runs; %d CPUs, %s)" % (o.reps, machine["nproc"], machine["cpu_model"]),
+              file=sys.stderr)
+        if o.out:
+            print("wrote " + o.out, file=sys.stderr)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""`mrca eval um|cd --impl rtl` (docs/eval.md, docs/bridge.md) through the binary.
+
+Usage: eval_rtl_cli_test.py MRCA_BINARY [TEST_NAME ...]
+The output of a line is the golden line plus "cycles", the latency seen at the
+RTL's pins. Python standard library only.
+"""
+
+import json
+import os
+import subprocess
+import sys
+import unittest
+
+HERE = os.path.dirname(os.path.realpath(__file__))
+VECTORS = os.path.join(HERE, "..", "vectors")
+ARCH = os.path.join(HERE, "..", "arch")
+MRCA = ""
+
+UM_4_1 = {"x": 4096, "y": 6144, "vx": 819, "vy": 819, "ax": 20, "ay": 20, "t": 1}
+
+
+def run(args, text):
+    return subprocess.run([MRCA] + args, input=text, capture_output=True, text=True, timeout=60)
+
+
+def read(name):
+    with open(os.path.join(VECTORS, name)) as f:
+        return f.read()
+
+
+def with_cycles(expected_text, cycles):
+    return [dict(json.loads(l), cycles=cycles) for l in expected_text.splitlines() if l.strip()]
+
+
+class EvalRtl(unittest.TestCase):
+    def check(self, args, vectors, expected, cycles):
+        p = run(args, read(vectors))
+        self.assertEqual(p.returncode, 0, p.stderr)
+        got = [json.loads(l) for l in p.stdout.splitlines()]
+        self.assertEqual(got, with_cycles(read(expected), cycles))
+        # Key order too: the golden keys, then cycles.
+        self.assertEqual(list(got[0].keys())[-1], "cycles")
+
+    def test_um_thesis_table_4_1_through_the_rtl(self):
+        p = run(["eval", "um", "--impl", "rtl", "--policy", "thesis"], json.dumps(UM_4_1) + "\n")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(p.stdout.strip(),
+                         '{"xnew":4925,"ynew":6973,"vxnew":839,"vynew":839,"overflow":false,"cycles":8}')
+
+    def test_um_thesis_vectors_iterative(self):
+        self.check(["eval", "um", "--impl", "rtl", "--policy", "thesis"], "thesis_um.jsonl",
+                   "thesis_um.expected.jsonl", 8)
+
+    def test_cd_thesis_vectors_iterative(self):
+        self.check(["eval", "cd", "--impl", "rtl", "--policy", "thesis"], "thesis_cd.jsonl",
+                   "thesis_cd.expected.jsonl", 10)
+
+    def test_um_and_cd_pipelined_through_arch(self):
+        arch = os.path.join(ARCH, "pipelined_shared.json")
+        self.check(["eval", "um", "--impl", "rtl", "--policy", "thesis", "--arch", arch], "thesis_um.jsonl",
+                   "thesis_um.expected.jsonl", 4)
+        self.check(["eval", "cd", "--impl", "rtl", "--policy", "thesis", "--arch", arch], "thesis_cd.jsonl",
+                   "thesis_cd.expected.jsonl", 6)
+
+    def test_rtl_equals_golden_on_many_lines(self):
+        import random
+        rng = random.Random(5)
+        lines = []
+        for _ in range(300):
+            lines.append({k: rng.randint(-32768, 32767) for k in ("x", "y", "vx", "vy", "ax", "ay")})
+            lines[-1]["t"] = rng.randint(0, 7)
+        text = "".join(json.dumps(l) + "\n" for l in lines)
+        g = run(["eval", "um"], text)
+        r = run(["eval", "um", "--impl", "rtl"], text)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual([dict(json.loads(l), cycles=8) for l in g.stdout.splitlines()],
+                         [json.loads(l) for l in r.stdout.splitlines()])
+
+    def test_unsupported_block_and_parameters_are_refused(self):
+        p = run(["eval", "cordic", "--impl", "rtl"], '{"mode":"translate","x":1,"y":1}\n')
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("not available", p.stderr)
+        self.assertEqual(p.stdout, "")
+        p = run(["eval", "um", "--impl", "rtl", "--trace", "x.json"], json.dumps(UM_4_1) + "\n")
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("--trace", p.stderr)
+
+    def test_bad_line_names_the_field(self):
+        p = run(["eval", "um", "--impl", "rtl"], json.dumps(UM_4_1) + "\n" + '{"x":1}\n')
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(len(p.stdout.splitlines()), 1)
+        self.assertIn("line 2", p.stderr)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    MRCA = sys.argv[1]
+    unittest.main(argv=[sys.argv[0]] + ["EvalRtl." + n for n in sys.argv[2:]], verbosity=2)

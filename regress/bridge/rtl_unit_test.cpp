@@ -1,0 +1,336 @@
+// The generic transactor (rtl/bridge) against the TLM twin: the same seeded
+// random traffic goes through TimedInitiator -> RtlUnit (the Verilated RTL)
+// and TimedInitiator -> protocol::TimedTarget (the golden model with the
+// architecture's latency and II), side by side in one simulation.
+//   - every RTL response equals the golden response byte for byte;
+//   - every transaction's TransactionTiming (arrival, END_REQ, ready,
+//     BEGIN_RESP, TUSER, status) is the same on both sides: RTL cycles ==
+//     TLM claims, back-to-back, with gaps (at and between edges, including
+//     zero-time reactions to a response), and with a slow consumer;
+//   - an idle unit costs no model clock cycle.
+// A failure names the block, the seed and the vector (index, TDATA hex).
+// MRCA_BRIDGE_SEED replays another seed.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <functional>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <systemc>
+
+#include "rtl/bridge/rtl_unit.hpp"
+#include "tlm/golden/collision_unit.hpp"
+#include "tlm/golden/robot_controller.hpp"
+#include "tlm/golden/update_unit.hpp"
+#include "tlm/protocol/axis_fields.hpp"
+#include "tlm/protocol/timed_initiator.hpp"
+#include "tlm/protocol/timed_target.hpp"
+#include "tlm/system/architecture.hpp"
+
+namespace {
+
+using mrca::axis::Bytes;
+using mrca::protocol::TransactionTiming;
+using mrca::rtl::RtlBlock;
+using sc_core::sc_time;
+using sc_core::SC_NS;
+
+constexpr std::size_t kVectors = 10000;
+const sc_time kPeriod(10, SC_NS);
+
+uint64_t seed_or(uint64_t fallback) {
+    const char* s = std::getenv("MRCA_BRIDGE_SEED");
+    return s != nullptr ? std::strtoull(s, nullptr, 0) : fallback;
+}
+
+struct Case {
+    RtlBlock block;
+    std::string micro_architecture;
+    mrca::golden::Policy policy;
+    std::string title() const {
+        return std::string(block == RtlBlock::update_unit ? "update_unit " : "collision_unit ") + micro_architecture +
+               " " + mrca::golden::to_string(policy) + " defaults";
+    }
+    mrca::axis::Unit unit() const {
+        return block == RtlBlock::update_unit ? mrca::axis::Unit::update_unit : mrca::axis::Unit::collision_unit;
+    }
+};
+
+mrca::golden::ControllerParams params_of(const Case& c) {
+    mrca::golden::ControllerParams p = mrca::golden::default_params(c.policy);
+    p.normalise();
+    return p;
+}
+
+mrca::protocol::UnitTiming tlm_timing(const Case& c, const mrca::golden::ControllerParams& p) {
+    mrca::system::UnitConfig u;
+    u.micro_architecture = c.micro_architecture;
+    mrca::system::apply_micro_architecture(c.block == RtlBlock::update_unit ? "update_unit" : "collision_unit", u,
+                                           p.cordic);
+    mrca::protocol::UnitTiming t;
+    t.clock_period = kPeriod;
+    t.latency = u.latency;
+    t.ii = u.ii;
+    return t;
+}
+
+int16_t any16(std::mt19937_64& rng) {
+    // Mostly anything, sometimes the extremes and zero (saturation, edges).
+    switch (rng() % 8) {
+        case 0: return INT16_MAX;
+        case 1: return INT16_MIN;
+        case 2: return 0;
+        default: return static_cast<int16_t>(rng());
+    }
+}
+
+Bytes random_request(const Case& c, std::mt19937_64& rng) {
+    using mrca::fixed::Q5_11;
+    if (c.block == RtlBlock::update_unit) {
+        mrca::golden::UpdateUnitIn in;
+        in.x = Q5_11::from_raw(any16(rng));
+        in.y = Q5_11::from_raw(any16(rng));
+        in.vx = Q5_11::from_raw(any16(rng));
+        in.vy = Q5_11::from_raw(any16(rng));
+        in.ax = Q5_11::from_raw(any16(rng));
+        in.ay = Q5_11::from_raw(any16(rng));
+        in.t = rng() % 2 ? static_cast<uint16_t>(rng() % 8) : static_cast<uint16_t>(rng());
+        return mrca::axis::pack(in);
+    }
+    mrca::golden::CollisionUnitIn in;
+    in.x1 = Q5_11::from_raw(any16(rng));
+    in.y1 = Q5_11::from_raw(any16(rng));
+    in.vx1 = Q5_11::from_raw(any16(rng));
+    in.vy1 = Q5_11::from_raw(any16(rng));
+    in.x2 = Q5_11::from_raw(any16(rng));
+    in.y2 = Q5_11::from_raw(any16(rng));
+    in.vx2 = Q5_11::from_raw(any16(rng));
+    in.vy2 = Q5_11::from_raw(any16(rng));
+    in.r2 = mrca::fixed::Q10_22::from_raw(rng() % 4 ? static_cast<uint32_t>(rng() % 400000) : static_cast<uint32_t>(rng()));
+    return mrca::axis::pack(in);
+}
+
+Bytes golden_response(const Case& c, const mrca::golden::ControllerParams& p, const uint8_t* in, std::size_t n) {
+    if (c.block == RtlBlock::update_unit)
+        return mrca::axis::pack(mrca::golden::update_unit(mrca::axis::unpack_update_unit_in(in, n), p.um));
+    return mrca::axis::pack(mrca::golden::collision_unit(mrca::axis::unpack_collision_unit_in(in, n), p.cd));
+}
+
+// The traffic: groups of requests, each group sent back-to-back
+// (transport_batch: each BEGIN_REQ right after the previous END_REQ), after a
+// gap from the previous group's last response.
+struct Group {
+    sc_time gap;
+    std::vector<mrca::protocol::AxisRequest> requests;
+    sc_time end_resp_delay;      // the consumer's speed for this group
+    bool complete_on_begin_resp = false;
+};
+
+std::vector<Group> random_traffic(const Case& c, uint64_t seed, std::size_t n) {
+    std::mt19937_64 rng(seed);
+    std::vector<Group> groups;
+    std::size_t made = 0;
+    while (made < n) {
+        Group g;
+        const std::size_t phase = 4 * made / n;  // four kinds of traffic, a quarter each
+        std::size_t size = 1;
+        switch (phase) {
+            case 0:  // back-to-back batches, no gap
+                size = 1 + rng() % 48;
+                break;
+            case 1:  // single requests with gaps: none (a zero-time reaction), off-edge, whole cycles, long idle
+                switch (rng() % 4) {
+                    case 0: break;
+                    case 1: g.gap = sc_time::from_value(rng() % (3 * kPeriod.value())); break;
+                    case 2: g.gap = kPeriod * static_cast<double>(1 + rng() % 20); break;
+                    default: g.gap = kPeriod * static_cast<double>(1000 + rng() % 5000); break;
+                }
+                break;
+            case 2:  // batches to a slow consumer (the response channel is the bottleneck)
+                size = 1 + rng() % 16;
+                g.end_resp_delay = sc_time::from_value(rng() % (4 * kPeriod.value()));
+                g.gap = sc_time::from_value(rng() % (2 * kPeriod.value()));
+                break;
+            default:  // small batches after short gaps, responses completed on the return path
+                size = 1 + rng() % 4;
+                g.gap = sc_time::from_value((rng() % 3) * kPeriod.value() + (rng() % 2) * (rng() % kPeriod.value()));
+                g.complete_on_begin_resp = true;
+                break;
+        }
+        for (std::size_t i = 0; i < size && made < n; ++i, ++made)
+            g.requests.push_back({random_request(c, rng), static_cast<uint16_t>(rng())});
+        groups.push_back(std::move(g));
+    }
+    return groups;
+}
+
+// Sends the traffic through one initiator, keeps every response.
+class Driver : public sc_core::sc_module {
+  public:
+    mrca::protocol::TimedInitiator port;
+    Driver(const sc_core::sc_module_name& name, const std::vector<Group>& traffic, std::size_t response_bytes)
+        : sc_module(name), port("port"), traffic_(traffic), response_bytes_(response_bytes) {
+        SC_HAS_PROCESS(Driver);
+        SC_THREAD(run);
+    }
+    std::vector<Bytes> responses;
+    bool finished = false;
+
+  private:
+    void run() {
+        for (const Group& g : traffic_) {
+            if (g.gap > sc_core::SC_ZERO_TIME) wait(g.gap);
+            port.set_end_resp_delay(g.end_resp_delay);
+            port.set_complete_on_begin_resp(g.complete_on_begin_resp);
+            for (Bytes& r : port.transport_batch(g.requests, response_bytes_)) responses.push_back(std::move(r));
+        }
+        finished = true;
+    }
+    const std::vector<Group>& traffic_;
+    std::size_t response_bytes_;
+};
+
+std::string describe(const TransactionTiming& t) {
+    std::ostringstream s;
+    s << "arrival " << t.arrival << ", accept " << t.accept << ", ready " << t.ready << ", begin_resp "
+      << t.begin_resp << ", tuser " << t.tuser << ", ok " << t.ok;
+    return s.str();
+}
+
+void run_case(const Case& c, uint64_t default_seed) {
+    const uint64_t seed = seed_or(default_seed);
+    const mrca::golden::ControllerParams p = params_of(c);
+    const mrca::protocol::UnitTiming timing = tlm_timing(c, p);
+    const std::vector<Group> traffic = random_traffic(c, seed, kVectors);
+    const std::size_t req = mrca::axis::request_bytes(c.unit()), resp = mrca::axis::response_bytes(c.unit());
+
+    mrca::rtl::RtlUnit rtl("rtl", kPeriod, mrca::rtl::make_pins(c.block, c.micro_architecture, p));
+    mrca::protocol::TimedTarget tlm("tlm", timing, req, resp,
+                                    [&](const uint8_t* in, std::size_t n, std::vector<uint8_t>& out) {
+                                        out = golden_response(c, p, in, n);
+                                    });
+    Driver rtl_driver("rtl_driver", traffic, resp), tlm_driver("tlm_driver", traffic, resp);
+    rtl_driver.port.socket.bind(rtl.socket);
+    tlm_driver.port.socket.bind(tlm.socket);
+    std::vector<TransactionTiming> rtl_t, tlm_t;
+    rtl.set_observer([&](const TransactionTiming& t) { rtl_t.push_back(t); });
+    tlm.set_observer([&](const TransactionTiming& t) { tlm_t.push_back(t); });
+
+    sc_core::sc_start();
+
+    const std::string what = c.title() + ", seed " + std::to_string(seed);
+    ASSERT_TRUE(rtl_driver.finished && tlm_driver.finished) << what;
+    ASSERT_EQ(rtl_driver.responses.size(), kVectors) << what;
+    ASSERT_EQ(rtl_t.size(), kVectors) << what;
+    ASSERT_EQ(tlm_t.size(), kVectors) << what;
+    std::size_t index = 0;
+    for (const Group& g : traffic) {
+        for (const auto& r : g.requests) {
+            const Bytes expected = golden_response(c, p, r.tdata.data(), r.tdata.size());
+            const std::string vec = what + ", vector " + std::to_string(index) + " TDATA " +
+                                    mrca::axis::tdata_hex(r.tdata.data(), r.tdata.size());
+            ASSERT_EQ(rtl_driver.responses[index], expected)
+                << vec << ": RTL " << mrca::axis::tdata_hex(rtl_driver.responses[index].data(), resp) << ", golden "
+                << mrca::axis::tdata_hex(expected.data(), resp);
+            ASSERT_EQ(tlm_driver.responses[index], expected) << vec;
+            const TransactionTiming& a = rtl_t[index];
+            const TransactionTiming& b = tlm_t[index];
+            ASSERT_TRUE(a.arrival == b.arrival && a.accept == b.accept && a.ready == b.ready &&
+                        a.begin_resp == b.begin_resp && a.tuser == b.tuser && a.ok == b.ok)
+                << vec << "\n  RTL: " << describe(a) << "\n  TLM: " << describe(b);
+            ++index;
+        }
+    }
+    const mrca::rtl::RtlUnitStats rs = rtl.stats();
+    const mrca::protocol::UnitStats ts = tlm.stats();
+    EXPECT_EQ(rs.unit.accepted, ts.accepted);
+    EXPECT_EQ(rs.unit.completed, ts.completed);
+    EXPECT_EQ(rs.unit.errors, 0u);
+    EXPECT_EQ(rs.unit.total_wait, ts.total_wait);
+    EXPECT_EQ(rs.unit.max_wait, ts.max_wait);
+    // Busy: TimedTarget counts [accept, accept + max(L, II)), the RTL side
+    // [accept, ready); equal for these units (II <= L).
+    EXPECT_EQ(rs.unit.busy_cycles, ts.busy_cycles);
+    // Clocked only while busy: at most L + 1 edges per transaction, and
+    // far fewer than the elapsed cycles (the traffic has long idle gaps).
+    const uint64_t elapsed = rtl.cycles(sc_core::sc_time_stamp());
+    EXPECT_LE(rs.model_cycles, kVectors * (timing.latency + 1));
+    EXPECT_LT(rs.model_cycles, elapsed / 4);
+    EXPECT_EQ(rs.model_cycles + rs.skipped_cycles, rtl.cycles(rtl_t.back().ready) + 1);
+    std::cout << what << ": " << kVectors << " vectors, " << rs.model_cycles << " model cycles of " << elapsed
+              << " elapsed, " << rs.replays << " late arrivals replayed\n";
+}
+
+// A few requests a millisecond apart: each costs exactly L + 1 edges (the
+// accepting edge, then L up to the output), the idle time none.
+void run_idle(const Case& c) {
+    const mrca::golden::ControllerParams p = params_of(c);
+    const mrca::protocol::UnitTiming timing = tlm_timing(c, p);
+    std::mt19937_64 rng(7);
+    std::vector<Group> traffic;
+    constexpr std::size_t kRequests = 20;
+    for (std::size_t i = 0; i < kRequests; ++i) {
+        Group g;
+        g.gap = sc_time(1, sc_core::SC_MS) + sc_time::from_value(rng() % kPeriod.value());
+        g.requests.push_back({random_request(c, rng), static_cast<uint16_t>(i)});
+        traffic.push_back(std::move(g));
+    }
+    const std::size_t resp = mrca::axis::response_bytes(c.unit());
+    mrca::rtl::RtlUnit rtl("rtl", kPeriod, mrca::rtl::make_pins(c.block, c.micro_architecture, p));
+    Driver driver("driver", traffic, resp);
+    driver.port.socket.bind(rtl.socket);
+    std::vector<TransactionTiming> t;
+    rtl.set_observer([&](const TransactionTiming& x) { t.push_back(x); });
+    sc_core::sc_start();
+    ASSERT_TRUE(driver.finished);
+    ASSERT_EQ(t.size(), kRequests);
+    const mrca::rtl::RtlUnitStats s = rtl.stats();
+    EXPECT_EQ(s.model_cycles, kRequests * (timing.latency + 1)) << c.title();
+    EXPECT_GT(s.skipped_cycles, kRequests * 99000) << c.title();
+    for (const TransactionTiming& x : t) EXPECT_EQ(rtl.cycles(x.ready - x.accept), timing.latency) << c.title();
+    std::cout << c.title() << ": " << kRequests << " requests in " << sc_core::sc_time_stamp() << ", "
+              << s.model_cycles << " model cycles, " << s.skipped_cycles << " skipped\n";
+}
+
+using mrca::golden::Policy;
+
+TEST(UpdateUnit, IterativeMatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::update_unit, "iterative", Policy::thesis}, 0x0b1d6e01);
+}
+TEST(UpdateUnit, PipelinedMatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::update_unit, "pipelined", Policy::thesis}, 0x0b1d6e02);
+}
+TEST(UpdateUnit, IterativeRvoTFracBits8MatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::update_unit, "iterative", Policy::rvo}, 0x0b1d6e07);
+}
+TEST(UpdateUnit, PipelinedRvoTFracBits8MatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::update_unit, "pipelined", Policy::rvo}, 0x0b1d6e08);
+}
+TEST(CollisionUnit, IterativeThesisMatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::collision_unit, "iterative", Policy::thesis}, 0x0b1d6e03);
+}
+TEST(CollisionUnit, IterativeRvoMatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::collision_unit, "iterative", Policy::rvo}, 0x0b1d6e04);
+}
+TEST(CollisionUnit, PipelinedThesisMatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::collision_unit, "pipelined", Policy::thesis}, 0x0b1d6e05);
+}
+TEST(CollisionUnit, PipelinedRvoMatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::collision_unit, "pipelined", Policy::rvo}, 0x0b1d6e06);
+}
+TEST(UpdateUnit, IdleCostsNoCycles) { run_idle({RtlBlock::update_unit, "iterative", Policy::thesis}); }
+TEST(CollisionUnit, IdleCostsNoCycles) { run_idle({RtlBlock::collision_unit, "pipelined", Policy::rvo}); }
+
+TEST(Pins, UnbuiltVariantIsRefusedByName) {
+    mrca::golden::ControllerParams p = mrca::golden::default_params(Policy::rvo);
+    p.um.t_frac_bits = 4;
+    EXPECT_THROW(mrca::rtl::make_pins(RtlBlock::update_unit, "iterative", p), std::invalid_argument);
+    p = mrca::golden::default_params(Policy::rvo);
+    EXPECT_THROW(mrca::rtl::make_pins(RtlBlock::collision_unit, "word_serial", p), std::invalid_argument);
+}
+
+}  // namespace

@@ -1,0 +1,443 @@
+#!/usr/bin/env python3
+"""Closed-loop scenario tests: `mrca run` on real scenes (docs/closed_loop.md).
+
+Usage: closed_loop_test.py MRCA_BINARY [TEST_NAME ...]
+       (or MRCA_BIN=... closed_loop_test.py [TEST_NAME ...])
+
+ctest runs each test method as its own test (regress/scenarios/CMakeLists.txt),
+so a failure is named by its reason. Every run goes through the same honesty
+check (check_report): whatever the outcome, what summary.json claims must
+agree with trajectories.csv and with itself. Python standard library only.
+Durations are the scenes' defaults; runs end early once everyone is home.
+"""
+
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+MRCA = os.environ.get("MRCA_BIN", "")
+SUM_OF_RADII_M = 0.22   # thesis R: two robots closer than this may touch
+Q = 2048.0              # Q5.11: 1.0 = 2048
+WALL_FIELDS = ("wall_s", "real_time_factor")
+
+
+def mrca(args, timeout=300):
+    return subprocess.run([MRCA] + args, capture_output=True, text=True, timeout=timeout)
+
+
+def read_rows(path):
+    rows = []
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            rows.append(r)
+    return rows
+
+
+def num(row, key):
+    return float(row[key])
+
+
+class Run:
+    """One `mrca run`: its summary, trajectory rows and files."""
+
+    def __init__(self, out_dir, proc):
+        self.dir = out_dir
+        self.proc = proc
+        with open(os.path.join(out_dir, "summary.json")) as f:
+            self.summary = json.load(f)
+        self.rows = read_rows(os.path.join(out_dir, "trajectories.csv"))
+
+    def robot_rows(self, index):
+        return [r for r in self.rows if int(r["index"]) == index]
+
+
+class ClosedLoopTestCase(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="mrca-scenarios-")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    # ------------------------------------------------------------ helpers
+
+    def scene(self, kind, *options):
+        path = os.path.join(self.tmp, "%s%s.json" % (kind, "".join(options).replace("-", "_")))
+        p = mrca(["scenario", kind] + list(options) + ["-o", path])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        return path
+
+    def write_scene(self, doc, name="scene.json"):
+        path = os.path.join(self.tmp, name)
+        with open(path, "w") as f:
+            f.write(doc if isinstance(doc, str) else json.dumps(doc))
+        return path
+
+    def run_ok(self, scenario, *args, out=None, trace_steps=0):
+        out = out or os.path.join(self.tmp, "run%d" % len(os.listdir(self.tmp)))
+        argv = ["run", scenario, "--out", out, "--no-plot", "--log-level", "warning",
+                "--trace-steps", str(trace_steps)] + list(args)
+        p = mrca(argv)
+        self.assertEqual(p.returncode, 0, "mrca %s\n%s" % (" ".join(argv), p.stderr))
+        run = Run(out, p)
+        self.check_report(run)
+        return run
+
+    def check_report(self, run):
+        """The summary never claims what the trajectories do not show."""
+        s, rows = run.summary, run.rows
+        robots = s["robots"]
+        n = len(robots)
+        period = s["control_period_s"]
+        tol = s["arrival_rule"]["tolerance_m"]
+        stopped_tol = s["arrival_rule"]["stopped_tolerance_m"]
+        self.assertEqual(s["robot_count"], n)
+        self.assertEqual(s["reached_count"], sum(r["reached"] for r in robots))
+        self.assertEqual(s["all_reached"], all(r["reached"] for r in robots))
+        # Rows: every control-period boundary from 0 to end_s, every robot.
+        times = sorted({num(r, "t_s") for r in rows})
+        self.assertEqual(len(rows), len(times) * n)
+        self.assertAlmostEqual(times[0], 0.0)
+        self.assertAlmostEqual(times[-1], s["end_s"], places=9)
+        self.assertEqual(s["stopped_early"], s["end_s"] < s["duration_s"] - 1e-9)
+        for r in robots:
+            mine = run.robot_rows(r["index"])
+            self.assertEqual(len(mine), len(times))
+            last = mine[-1]
+            d_final = math.hypot(num(last, "x_m") - r["target"][0], num(last, "y_m") - r["target"][1])
+            self.assertAlmostEqual(d_final, r["final_distance_m"], places=9)
+            self.assertAlmostEqual(num(last, "x_m"), r["final"][0], places=12)
+            if r["reached"]:
+                # Within the tolerance, or within twice it while told to stop.
+                answered = [x for x in mine if x["answered_s"] != "" and num(x, "answered_s") < s["end_s"]]
+                told_to_stop = bool(answered) and answered[-1]["reached"] == "1"
+                self.assertTrue(d_final <= tol or (told_to_stop and d_final <= stopped_tol),
+                                "robot %d claimed reached at %.4f m" % (r["id"], d_final))
+                self.assertIsNotNone(r["arrival_s"])
+                self.assertLessEqual(r["arrival_s"], s["end_s"] + 1e-9)
+            else:
+                self.assertGreater(d_final, tol, "robot %d within tolerance but not reached" % r["id"])
+            # The rows are instants the physics checked: none before the
+            # arrival time (or none at all, if it never arrived) is within tolerance.
+            for x in mine:
+                if r["arrival_s"] is None or num(x, "t_s") < r["arrival_s"] - 1e-9:
+                    d = math.hypot(num(x, "x_m") - r["target"][0], num(x, "y_m") - r["target"][1])
+                    self.assertGreater(d, tol, "robot %d at %.3f m from its target at t = %s before its arrival"
+                                       % (r["id"], d, x["t_s"]))
+            # The 1 ms path is at least the 100 ms polyline through the same points.
+            poly = sum(math.hypot(num(b, "x_m") - num(a, "x_m"), num(b, "y_m") - num(a, "y_m"))
+                       for a, b in zip(mine, mine[1:]))
+            self.assertGreaterEqual(r["path_length_m"] + 1e-9, poly)
+        # Separation measured every 1 ms is at most what the rows show.
+        by_time = {}
+        for x in rows:
+            by_time.setdefault(x["t_s"], []).append((num(x, "x_m"), num(x, "y_m"), int(x["index"])))
+        row_min = math.inf
+        per_robot = [math.inf] * n
+        for pts in by_time.values():
+            for i in range(len(pts)):
+                for j in range(i + 1, len(pts)):
+                    d = math.hypot(pts[i][0] - pts[j][0], pts[i][1] - pts[j][1])
+                    row_min = min(row_min, d)
+                    per_robot[pts[i][2]] = min(per_robot[pts[i][2]], d)
+                    per_robot[pts[j][2]] = min(per_robot[pts[j][2]], d)
+        safety = s["safety"]
+        if n > 1:
+            self.assertLessEqual(safety["min_separation_m"], row_min + 1e-12)
+            self.assertAlmostEqual(safety["min_separation_m"], min(r["min_separation_m"] for r in robots), places=12)
+            for r in robots:
+                self.assertLessEqual(r["min_separation_m"], per_robot[r["index"]] + 1e-12)
+        # Contacts: the count is the events list; a pair never closer than the
+        # footprint cannot have touched.
+        self.assertEqual(safety["physical_contacts"], len(safety["contact_events"]))
+        ids = {r["id"] for r in robots}
+        for e in safety["contact_events"]:
+            self.assertIn(e["pair"][0], ids)
+            self.assertIn(e["pair"][1], ids)
+            self.assertGreaterEqual(e["last_s"], e["start_s"])
+        if n > 1 and safety["min_separation_m"] > safety["footprint_m"]:
+            self.assertEqual(safety["physical_contacts"], 0)
+        # Accelerator counters agree with the rows.
+        acc = s["accelerator"]
+        sent_steps = {x["t_s"] for x in rows if x["sent"] == "1"}
+        answered_steps = {x["t_s"] for x in rows if x["answered_s"] != ""}
+        self.assertEqual(acc["steps_sent"], len(sent_steps))
+        self.assertEqual(acc["steps"], len(answered_steps))
+        late = {x["t_s"] for x in rows if x["answered_s"] != ""
+                and num(x, "answered_s") >= num(x, "t_s") + period - 1e-12}
+        self.assertEqual(acc["deadline_misses"], len(late))
+        unsent = {x["t_s"] for x in rows if x["sent"] == "0"}
+        self.assertEqual(acc["skipped_periods"], len(unsent) - 1)  # the final boundary sends nothing
+        self.assertEqual(s["impl"]["update_unit"], "tlm")
+
+    def assert_success(self, run, what):
+        s = run.summary
+        self.assertTrue(s["all_reached"], "%s: not every robot reached: %s" % (what, [
+            (r["id"], r["final_distance_m"]) for r in s["robots"] if not r["reached"]]))
+        self.assertEqual(s["safety"]["physical_contacts"], 0, "%s: contacts %s" % (what, s["safety"]["contact_events"]))
+        self.assertGreater(s["safety"]["min_separation_m"], SUM_OF_RADII_M, what)
+        for r in s["robots"]:
+            self.assertLessEqual(r["arrival_s"], s["duration_s"])
+        print("[measured] %s: arrivals %s s, min separation %.4f m, contacts %d, p99 latency %d cycles, RTF %.1f"
+              % (what, ", ".join("%.2f" % r["arrival_s"] for r in s["robots"]), s["safety"]["min_separation_m"],
+                 s["safety"]["physical_contacts"], s["accelerator"]["latency_cycles"]["p99"], s["real_time_factor"]))
+
+    def assert_rejected(self, scenario, *needles, args=()):
+        out = os.path.join(self.tmp, "rejected")
+        p = mrca(["run", scenario, "--out", out, "--no-plot"] + list(args))
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertNotIn("Traceback", p.stderr)
+        lines = p.stderr.splitlines()
+        self.assertEqual(len(lines), 1, "one error line expected: %r" % p.stderr)
+        self.assertTrue(lines[0].startswith("mrca run: "), lines[0])
+        for n in needles:
+            self.assertIn(n, lines[0])
+        self.assertFalse(os.path.exists(os.path.join(out, "summary.json")))
+        return lines[0]
+
+    # ------------------------------------------------------------ one robot
+
+    def one_robot(self, controller):
+        for heading, name in ((None, "facing its target"), (-90, "starting 125 degrees off")):
+            robot = {"id": 7, "start": [-2, -1], "target": [1.5, 1.5]}
+            if heading is not None:
+                robot["heading_deg"] = heading
+            scene = self.write_scene({"name": "alone", "duration_s": 30, "control_period_s": 0.1,
+                                      "robots": [robot]}, "alone%s.json" % heading)
+            run = self.run_ok(scene, "--controller", controller)
+            r = run.summary["robots"][0]
+            self.assertTrue(r["reached"])
+            # Straight-line time: cruise at v_max, then the planner's v = d / 1 s
+            # slow-down inside v_max metres (ln(v_max / tolerance) s instead of 1 s).
+            v = 819 / Q
+            ideal = (r["straight_line_m"] - v) / v + math.log(v / 0.05)
+            self.assertLess(r["path_length_m"] / r["straight_line_m"], 1.2)
+            self.assertGreater(r["arrival_s"], 0.95 * ideal)
+            self.assertLess(r["arrival_s"], 1.15 * ideal)
+            print("[measured] one robot, %s, %s: arrival %.3f s (straight-line %.3f s), path ratio %.4f"
+                  % (controller, name, r["arrival_s"], ideal, r["path_length_m"] / r["straight_line_m"]))
+
+    def test_one_robot_alone_smooth_reaches_target_in_straight_line_time_path_ratio_below_1_2(self):
+        self.one_robot("smooth")
+
+    def test_one_robot_alone_turn_then_drive_reaches_target_in_straight_line_time_path_ratio_below_1_2(self):
+        self.one_robot("turn_then_drive")
+
+    # ------------------------------------------------------------ rvo: success
+
+    def test_head_on_rvo_both_reach_no_contact_separation_above_radii(self):
+        self.assert_success(self.run_ok(self.scene("head_on"), "--policy", "rvo"), "head_on rvo")
+
+    def test_crossing_four_rvo_all_reach_no_contact_separation_above_radii(self):
+        self.assert_success(self.run_ok(self.scene("crossing"), "--policy", "rvo"), "crossing rvo")
+
+    def test_circle_4_rvo_no_contacts_all_arrive_within_duration(self):
+        self.assert_success(self.run_ok(self.scene("circle", "--robots", "4"), "--policy", "rvo"), "circle 4 rvo")
+
+    def test_circle_8_rvo_no_contacts_all_arrive_within_duration(self):
+        self.assert_success(self.run_ok(self.scene("circle", "--robots", "8"), "--policy", "rvo"), "circle 8 rvo")
+
+    def test_head_on_rvo_turn_then_drive_wheels_no_contact(self):
+        # The thesis' wheel controller stops to turn at every command change:
+        # measured 23.3 s against 11.7 s with the smooth one, so a longer limit.
+        self.assert_success(self.run_ok(self.scene("head_on", "--duration", "40"), "--controller", "turn_then_drive"),
+                            "head_on rvo turn_then_drive")
+
+    # ------------------------------------------------------------ thesis: honest
+
+    def thesis(self, kind, *options):
+        run = self.run_ok(self.scene(kind, *options), "--policy", "thesis")
+        s = run.summary
+        self.assertEqual(s["policy"], "thesis")
+        print("[measured] %s %s thesis: %d/%d reached, %d contacts, min separation %.4f m, fallbacks %d, "
+              "wheel clips %d, ended at %.1f s" % (kind, " ".join(options), s["reached_count"], s["robot_count"],
+                                                   s["safety"]["physical_contacts"], s["safety"]["min_separation_m"],
+                                                   s["accelerator"]["fallbacks"], s["wheel_clips"], s["end_s"]))
+
+    def test_head_on_thesis_runs_to_completion_and_reports_honestly(self):
+        self.thesis("head_on")
+
+    def test_crossing_thesis_runs_to_completion_and_reports_honestly(self):
+        self.thesis("crossing")
+
+    def test_circle_4_thesis_runs_to_completion_and_reports_honestly(self):
+        self.thesis("circle", "--robots", "4")
+
+    def test_circle_8_thesis_runs_to_completion_and_reports_honestly(self):
+        self.thesis("circle", "--robots", "8")
+
+    # ------------------------------------------------------------ determinism
+
+    def test_same_scenario_and_seed_give_identical_summary_and_trajectory_bytes(self):
+        scene = self.scene("crossing")
+        a = self.run_ok(scene, "--seed", "5", trace_steps=20)
+        b = self.run_ok(scene, "--seed", "5", trace_steps=20)
+        sa = {k: v for k, v in a.summary.items() if k not in WALL_FIELDS}
+        sb = {k: v for k, v in b.summary.items() if k not in WALL_FIELDS}
+        self.assertEqual(sa, sb)
+        self.assertEqual(sa["seed"], 5)
+        for name in ("trajectories.csv", "trace.json", "config.json"):
+            with open(os.path.join(a.dir, name), "rb") as f:
+                ba = f.read()
+            with open(os.path.join(b.dir, name), "rb") as f:
+                bb = f.read()
+            self.assertEqual(ba, bb, name + " differs between two identical runs")
+
+    # ------------------------------------------------------------ quantisation
+
+    def test_quantised_states_seen_by_accelerator_equal_ode_states_within_one_lsb(self):
+        run = self.run_ok(self.scene("crossing"))
+        worst = 0.0
+        checked = 0
+        for x in run.rows:
+            if x["sent"] != "1":
+                continue
+            for q, f in (("q_x", "x_m"), ("q_y", "y_m"), ("q_vx", "vx_m_s"), ("q_vy", "vy_m_s"),
+                         ("q_ax", "ax_m_s2"), ("q_ay", "ay_m_s2")):
+                err = abs(int(x[q]) / Q - num(x, f)) * Q
+                worst = max(worst, err)
+                self.assertLessEqual(err, 1.0, "%s at t = %s: %s vs %s" % (q, x["t_s"], x[q], x[f]))
+                checked += 1
+        self.assertGreater(checked, 1000)
+        self.assertEqual(run.summary["quantisation_saturations"], 0)
+        print("[measured] %d quantised values, worst error %.3f LSB" % (checked, worst))
+
+    # ------------------------------------------------------------ timing in the loop
+
+    def test_slow_accelerator_deadline_misses_and_skipped_periods_are_counted(self):
+        # A 1 ms accelerator clock: 76-154 cycle steps take 76-154 ms, longer
+        # than the 100 ms period. The loop keeps running and counts.
+        arch = self.write_scene({"name": "slow-clock", "clock_ns": 1000000}, "slow.json")
+        run = self.run_ok(self.scene("head_on"), "--arch", arch)
+        acc = run.summary["accelerator"]
+        self.assertGreater(acc["deadline_misses"], 0)
+        self.assertGreater(acc["skipped_periods"], 0)
+        print("[measured] 1 ms clock: %d deadline misses, %d skipped periods of %d, max response %.3f s"
+              % (acc["deadline_misses"], acc["skipped_periods"], len(run.rows) // 2, acc["max_response_s"]))
+
+    # ------------------------------------------------------------ files
+
+    def test_default_scene_writes_summary_config_trajectories_trace_and_plot(self):
+        out = os.path.join(self.tmp, "default")
+        p = mrca(["run", "--out", out, "--duration", "20", "--trace-steps", "5"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        run = Run(out, p)
+        self.check_report(run)
+        s = run.summary
+        for field in ("all_reached", "robots", "safety", "accelerator", "impl", "policy", "wall_s",
+                      "real_time_factor", "duration_s", "wheel_clips", "quantisation_saturations"):
+            self.assertIn(field, s)
+        for field in ("latency_cycles", "deadline_misses", "overflows", "fallbacks", "steps"):
+            self.assertIn(field, s["accelerator"])
+        self.assertEqual(set(s["accelerator"]["latency_cycles"]) >= {"min", "p50", "p99", "max"}, True)
+        self.assertEqual(s["scenario"], "default")
+        self.assertEqual(s["trace"]["steps_recorded"], 5)
+        with open(os.path.join(out, "trace.json")) as f:
+            trace = json.load(f)
+        complete = [e for e in trace["traceEvents"] if e["ph"] == "X"]
+        self.assertEqual(len(complete), s["trace"]["events"])
+        self.assertEqual(len([e for e in complete if e["name"] == "scheduler"]), 5)
+        with open(os.path.join(out, "config.json")) as f:
+            config = json.load(f)
+        self.assertEqual(set(config) >= {"accelerator", "architecture", "scenario"}, True)
+        self.assertEqual(config["scenario"]["duration_s"], 20)
+        png = os.path.join(out, "trajectories.png")
+        if os.path.exists(png):
+            with open(png, "rb") as f:
+                self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+            self.assertIn(png, p.stdout)
+        else:
+            self.assertIn("no plot:", p.stderr)  # said so, in one line
+        self.assertIn(os.path.join(out, "summary.json"), p.stdout)
+
+    # ------------------------------------------------------------ bad input
+
+    def test_bad_scenario_unknown_field_rejected_naming_it(self):
+        self.assert_rejected(self.write_scene('{"name": "x", "duration_s": 5, "control_period_s": 0.1, '
+                                              '"robots": [{"id": 0, "start": [0, 0], "target": [1, 0], '
+                                              '"colour": "red"}]}'), "robots[0].colour", "unknown field")
+
+    def test_bad_scenario_wrong_type_rejected_naming_it(self):
+        self.assert_rejected(self.write_scene('{"name": "x", "duration_s": "ten", "control_period_s": 0.1, '
+                                              '"robots": [{"id": 0, "start": [0, 0], "target": [1, 0]}]}'),
+                             "duration_s", "expected a number")
+
+    def test_bad_scenario_start_off_floor_rejected_naming_it(self):
+        self.assert_rejected(self.write_scene('{"name": "x", "duration_s": 5, "control_period_s": 0.1, '
+                                              '"robots": [{"id": 0, "start": [13.1, 0], "target": [1, 0]}]}'),
+                             "robots[0].start[0]", "off the 25 m floor")
+
+    def test_bad_scenario_overlapping_starts_rejected_naming_it(self):
+        self.assert_rejected(self.write_scene('{"name": "x", "duration_s": 5, "control_period_s": 0.1, '
+                                              '"robots": [{"id": 0, "start": [0, 0], "target": [1, 0]}, '
+                                              '{"id": 1, "start": [0.1, 0.1], "target": [-1, 0]}]}'),
+                             "robots[1].start", "overlap")
+
+    def test_bad_scenario_duplicate_ids_rejected_naming_it(self):
+        self.assert_rejected(self.write_scene('{"name": "x", "duration_s": 5, "control_period_s": 0.1, '
+                                              '"robots": [{"id": 3, "start": [0, 0], "target": [1, 0]}, '
+                                              '{"id": 3, "start": [0, 2], "target": [1, 2]}]}'),
+                             "robots[1].id", "also the id")
+
+    def test_bad_scenario_no_robots_rejected_naming_it(self):
+        self.assert_rejected(self.write_scene('{"name": "x", "duration_s": 5, "control_period_s": 0.1, '
+                                              '"robots": []}'), "robots", "no robots")
+
+    def test_bad_scenario_invalid_json_and_missing_file_rejected(self):
+        self.assert_rejected(self.write_scene('{"name": "x", '), "not valid JSON")
+        self.assert_rejected(os.path.join(self.tmp, "missing.json"), "missing.json", "cannot read")
+
+    def test_bad_scenario_accelerator_parameter_rejected_naming_it(self):
+        self.assert_rejected(self.write_scene('{"name": "x", "duration_s": 5, "control_period_s": 0.1, '
+                                              '"robots": [{"id": 0, "start": [0, 0], "target": [1, 0]}], '
+                                              '"accelerator": {"r2": 1.5}}'), "accelerator.r2")
+        self.assert_rejected(self.write_scene('{"name": "x", "duration_s": 5, "control_period_s": 0.1, '
+                                              '"robots": [{"id": 0, "start": [0, 0], "target": [1, 0]}], '
+                                              '"accelerator": {"cordic": {"stages": 3}}}'), "accelerator.cordic.stages")
+
+    def test_bad_options_duration_arch_and_config_rejected_naming_them(self):
+        scene = self.scene("head_on")
+        self.assert_rejected(scene, "--duration", "must be > 0", args=["--duration", "0"])
+        self.assert_rejected(scene, "--duration", "limit", args=["--duration", "7200"])
+        arch = self.write_scene('{"clock_ns": -1}', "arch.json")
+        self.assert_rejected(scene, "--arch", "clock_ns", args=["--arch", arch])
+        config = self.write_scene('{"tau_q8_8": "long"}', "config.json")
+        self.assert_rejected(scene, "--config", "tau_q8_8", args=["--config", config])
+
+    def test_scenario_command_rejects_option_that_does_not_apply(self):
+        p = mrca(["scenario", "thesis1", "--robots", "5"])
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+        self.assertIn("--robots", p.stderr)
+        self.assertEqual(p.stdout, "")
+        p = mrca(["scenario", "spiral"])
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+
+
+def main():
+    global MRCA
+    args = sys.argv[1:]
+    if args and os.path.isfile(args[0]):
+        MRCA = os.path.abspath(args.pop(0))
+    if not MRCA:
+        sys.exit("usage: closed_loop_test.py MRCA_BINARY [TEST_NAME ...] (or set MRCA_BIN)")
+    suite = unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
+    tests = [t for s in suite for t in s]
+    if args:
+        chosen = [t for t in tests if t._testMethodName in args]
+        unknown = set(args) - {t._testMethodName for t in chosen}
+        if unknown:
+            sys.exit("unknown test(s): " + ", ".join(sorted(unknown)))
+        tests = chosen
+    result = unittest.TextTestRunner(verbosity=2).run(unittest.TestSuite(tests))
+    sys.exit(0 if result.wasSuccessful() else 1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,82 @@
+// The pins of one Verilated AXI4-Stream block, behind a pure C++ interface
+// (no SystemC, no Verilator headers), so that the SystemC transactor
+// (rtl_unit.hpp) never meets a --cc model header: including <systemc> before
+// a Verilated header fails on sc_time_stamp (DESIGN.md section 8). Each
+// block's adapter (update_unit_pins.cpp, collision_unit_pins.cpp) includes
+// its Verilated models and implements this interface for them.
+//
+// A block here has one input channel (s_axis_<chan>) and one output channel
+// (m_axis_<chan>), each with TVALID/TREADY/TDATA/TUSER/TLAST. TDATA is the
+// byte vector of axis_fields.hpp: byte 0 holds TDATA[7:0].
+//
+// Use, once per rising edge of aclk:
+//   set_input(...); set_output_ready(true);   drive the inputs of the cycle
+//   bool took = input_ready();                s_tready before the edge
+//   tick();                                   the rising edge
+//   if (output_valid()) read_output(...);     the registered output after it
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mrca::rtl {
+
+class AxisPins {
+  public:
+    virtual ~AxisPins() = default;
+
+    virtual const std::string& variant() const = 0;  // e.g. "update_unit iterative TFracBits=0"
+    virtual std::size_t input_bytes() const = 0;     // TDATA bytes of the input channel
+    virtual std::size_t output_bytes() const = 0;    // TDATA bytes of the output channel
+
+    // Drives s_axis_*; tdata holds input_bytes() bytes (ignored when !tvalid:
+    // the previous TDATA stays on the pins).
+    virtual void set_input(bool tvalid, const uint8_t* tdata, uint16_t tuser, bool tlast) = 0;
+    virtual void set_output_ready(bool tready) = 0;  // m_axis_*_tready
+    // s_axis_*_tready as the current inputs and state give it (settles the
+    // combinational logic first).
+    virtual bool input_ready() = 0;
+    virtual bool output_valid() const = 0;  // m_axis_*_tvalid
+    // m_axis_*_tdata (output_bytes() bytes), _tuser, _tlast.
+    virtual void read_output(uint8_t* tdata, uint16_t& tuser, bool& tlast) const = 0;
+
+    // One rising edge of aclk (and the falling edge after it).
+    virtual void tick() = 0;
+    // Synchronous reset: aresetn low over `cycles` edges, inputs idle. Not
+    // counted in cycles().
+    virtual void reset(unsigned cycles = 2) = 0;
+    // Rising edges simulated since construction, reset excluded.
+    virtual uint64_t cycles() const = 0;
+
+    // The whole model state, saved before an edge and restored to evaluate
+    // that edge again with other inputs (rtl_unit.cpp, "late arrivals").
+    virtual void save() = 0;
+    virtual void restore() = 0;
+};
+
+// The built variants of each block. Throw std::invalid_argument naming the
+// variants that exist when the requested one was not built (rtl/CMakeLists.txt
+// verilates one model per parameter set).
+//   micro_architecture: "iterative" or "pipelined" (tlm/system/architecture.hpp)
+std::unique_ptr<AxisPins> make_update_unit_pins(const std::string& micro_architecture, unsigned t_frac_bits);
+// policy: "thesis" or "rvo"; tau_q8_8: the horizon, raw Q8.8 seconds.
+std::unique_ptr<AxisPins> make_collision_unit_pins(const std::string& micro_architecture, const std::string& policy,
+                                                   unsigned tau_q8_8);
+
+}  // namespace mrca::rtl
+
+namespace mrca::golden {
+struct ControllerParams;
+}
+
+namespace mrca::rtl {
+// The pins of update_unit or collision_unit (unit) for a micro-architecture
+// name and the parameters the RTL is built with (t_frac_bits; policy and
+// tau). Throws std::invalid_argument for another unit or an unbuilt variant.
+enum class RtlBlock { update_unit, collision_unit };
+std::unique_ptr<AxisPins> make_pins(RtlBlock block, const std::string& micro_architecture,
+                                    const golden::ControllerParams& params);
+}  // namespace mrca::rtl

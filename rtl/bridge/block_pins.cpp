@@ -1,0 +1,22 @@
+// Picks the Verilated variant for a block's parameters (no SystemC, no
+// Verilator headers: the adapters do that).
+#include <stdexcept>
+
+#include "rtl/bridge/axis_pins.hpp"
+#include "tlm/golden/robot_controller.hpp"
+
+namespace mrca::rtl {
+
+std::unique_ptr<AxisPins> make_pins(RtlBlock block, const std::string& micro_architecture,
+                                    const golden::ControllerParams& params) {
+    switch (block) {
+        case RtlBlock::update_unit:
+            return make_update_unit_pins(micro_architecture, params.um.t_frac_bits);
+        case RtlBlock::collision_unit:
+            return make_collision_unit_pins(micro_architecture, golden::to_string(params.cd.policy),
+                                            params.cd.tau.raw());
+    }
+    throw std::invalid_argument("no RTL for this block");
+}
+
+}  // namespace mrca::rtl

@@ -1,0 +1,330 @@
+#include "rtl/bridge/rtl_unit.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <utility>
+
+#include "tlm/protocol/axis_extension.hpp"
+
+namespace mrca::rtl {
+
+using sc_core::sc_time;
+using sc_core::SC_ZERO_TIME;
+
+namespace {
+// The first clock edge at or after t (edges at multiples of the period, as
+// TimedTarget has them).
+sc_time next_edge(const sc_time& t, const sc_time& period) {
+    const sc_time::value_type p = period.value();
+    return sc_time::from_value((t.value() + p - 1) / p * p);
+}
+}  // namespace
+
+RtlUnit::RtlUnit(const sc_core::sc_module_name& name, const sc_time& clock_period, std::unique_ptr<AxisPins> pins)
+    : sc_core::sc_module(name),
+      socket("socket"),
+      period_(clock_period),
+      pins_(std::move(pins)),
+      request_bytes_(pins_->input_bytes()),
+      response_bytes_(pins_->output_bytes()),
+      last_out_(response_bytes_),
+      scratch_(response_bytes_) {
+    if (period_ == SC_ZERO_TIME) SC_REPORT_ERROR("mrca/rtl/rtl_unit", "clock period is zero");
+    socket.register_nb_transport_fw(this, &RtlUnit::nb_transport_fw);
+    socket.register_b_transport(this, &RtlUnit::b_transport);
+    socket.register_transport_dbg(this, &RtlUnit::transport_dbg);
+
+    SC_HAS_PROCESS(RtlUnit);
+    SC_THREAD(clock_thread);
+    SC_METHOD(end_request_method);
+    sensitive << end_req_event_;
+    dont_initialize();
+    SC_METHOD(end_response_method);
+    sensitive << end_response_event_;
+    dont_initialize();
+    SC_METHOD(invalid_method);
+    sensitive << invalid_event_;
+    dont_initialize();
+}
+
+RtlUnitStats RtlUnit::stats() const {
+    RtlUnitStats s;
+    s.unit = stats_;
+    s.unit.busy_cycles = cycles(busy_time_);
+    s.model_cycles = pins_->cycles();
+    s.skipped_cycles = skipped_;
+    s.replays = replays_;
+    return s;
+}
+
+void RtlUnit::report(const std::string& what) const {
+    SC_REPORT_ERROR("mrca/rtl/rtl_unit", (std::string(name()) + " (" + pins_->variant() + "): " + what).c_str());
+}
+
+// ---- requests ----------------------------------------------------------------
+
+void RtlUnit::enqueue(tlm::tlm_generic_payload& gp, const sc_time& arrival, sc_core::sc_event* done) {
+    Request r;
+    r.gp = &gp;
+    r.timing.arrival = arrival;
+    r.timing.blocking = done != nullptr;
+    r.done = done;
+    const protocol::AxisExtension* ext = protocol::axis_of(gp);
+    r.timing.tuser = ext != nullptr ? ext->tuser : 0;
+    // The checks of TimedTarget::execute; a malformed payload never reaches the pins.
+    if (gp.get_command() != tlm::TLM_WRITE_COMMAND) {
+        gp.set_response_status(tlm::TLM_COMMAND_ERROR_RESPONSE);
+        r.valid = false;
+    } else if (gp.get_byte_enable_ptr() != nullptr) {
+        gp.set_response_status(tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE);
+        r.valid = false;
+    } else if (gp.get_data_ptr() == nullptr || gp.get_data_length() != request_bytes_ + response_bytes_ ||
+               gp.get_streaming_width() < gp.get_data_length()) {
+        gp.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
+        r.valid = false;
+    }
+    const sc_time now = sc_core::sc_time_stamp();
+    if (!r.valid) {
+        r.timing.accept = std::max(next_edge(arrival, period_), now);
+        invalid_.push_back(r);
+        invalid_event_.notify(r.timing.accept - now);
+        return;
+    }
+    queue_.push_back(r);
+    // A late arrival: the edge at this very time was already simulated (its
+    // output made an initiator send this request in zero time), without a
+    // beat offered to it. The request arrived at the edge, so it belongs to
+    // it, as in TimedTarget: evaluate the edge again from the state saved
+    // before it, now with TVALID high. Its output cannot change (every
+    // output is registered, latency >= 1); edge() checks that.
+    if (ticked_ && arrival == last_edge_ && now == last_edge_ && !last_edge_offered_ && queue_.size() == 1) {
+        edge(true);
+    }
+    work_event_.notify(SC_ZERO_TIME);
+}
+
+tlm::tlm_sync_enum RtlUnit::nb_transport_fw(tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase, sc_time& delay) {
+    const sc_time now = sc_core::sc_time_stamp();
+    if (phase == tlm::BEGIN_REQ) {
+        if (gp.has_mm()) gp.acquire();
+        enqueue(gp, now + delay, nullptr);
+        return tlm::TLM_ACCEPTED;
+    }
+    if (phase == tlm::END_RESP) {
+        if (&gp != response_in_progress_ || !response_open_) {
+            report("END_RESP for a transaction whose response is not in progress");
+            return tlm::TLM_COMPLETED;
+        }
+        finish_response(gp, delay);
+        return tlm::TLM_COMPLETED;
+    }
+    report(std::string("illegal phase on the forward path: ") + phase.get_name());
+    return tlm::TLM_COMPLETED;
+}
+
+void RtlUnit::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay) {
+    // The pins take real simulated time: the caller's thread waits for it.
+    sc_core::sc_event done;
+    enqueue(gp, sc_core::sc_time_stamp() + delay, &done);
+    sc_core::wait(done);
+    delay = SC_ZERO_TIME;
+}
+
+unsigned RtlUnit::transport_dbg(tlm::tlm_generic_payload&) {
+    // Evaluating through the pins would disturb the model's state and take
+    // cycles: the RTL offers no debug transport.
+    return 0;
+}
+
+// ---- the clock -----------------------------------------------------------------
+
+sc_time RtlUnit::next_tick_time() const {
+    const sc_time now = sc_core::sc_time_stamp();
+    sc_time t = next_edge(now, period_);
+    if (ticked_ && t <= last_edge_) t = last_edge_ + period_;
+    // Nothing inside the model: its state is at rest, so the edges up to the
+    // head's arrival would change nothing; skip them.
+    if (in_flight_.empty() && !queue_.empty()) t = std::max(t, next_edge(queue_.front().timing.arrival, period_));
+    return t;
+}
+
+void RtlUnit::clock_thread() {
+    for (;;) {
+        if (!has_work()) {
+            sc_core::wait(work_event_);  // idle: nothing scheduled, no cycle spent
+            continue;
+        }
+        const sc_time e = next_tick_time();
+        const sc_time now = sc_core::sc_time_stamp();
+        if (e > now) {
+            sc_core::wait(e - now, work_event_);
+            continue;
+        }
+        edge(false);
+    }
+}
+
+void RtlUnit::edge(bool replay) {
+    const sc_time e = sc_core::sc_time_stamp();
+    if (replay) {
+        pins_->restore();
+        ++replays_;
+    } else {
+        skipped_ += ticked_ ? cycles(e - last_edge_) - 1 : cycles(e);
+        pins_->save();
+    }
+    Request* head = (!queue_.empty() && queue_.front().timing.arrival <= e) ? &queue_.front() : nullptr;
+    if (head != nullptr) {
+        const protocol::AxisExtension* ext = protocol::axis_of(*head->gp);
+        pins_->set_input(true, head->gp->get_data_ptr(), head->timing.tuser, ext != nullptr ? ext->tlast : true);
+    } else {
+        pins_->set_input(false, nullptr, 0, false);
+    }
+    pins_->set_output_ready(true);  // results are always taken (TimedTarget: no back pressure into II)
+    const bool took = head != nullptr && pins_->input_ready();
+    pins_->tick();
+    ticked_ = true;
+    last_edge_ = e;
+    last_edge_offered_ = head != nullptr;
+
+    if (took) {
+        Request r = queue_.front();
+        queue_.pop_front();
+        r.timing.accept = e;
+        accepted(std::move(r));
+    }
+
+    const bool out = pins_->output_valid();
+    uint16_t tuser = 0;
+    bool tlast = false;
+    if (out) pins_->read_output(scratch_.data(), tuser, tlast);
+    if (replay) {
+        if (out != last_edge_output_ || (out && (scratch_ != last_out_ || tuser != last_out_user_)))
+            report("the output after an edge changed with the input sampled at that edge");
+        return;
+    }
+    last_edge_output_ = out;
+    if (!out) return;
+    last_out_ = scratch_;
+    last_out_user_ = tuser;
+    if (in_flight_.empty()) {
+        report("an output beat came out with no beat inside the model");
+        return;
+    }
+    Request r = in_flight_.front();
+    in_flight_.pop_front();
+    if (tuser != r.timing.tuser) report("TUSER of the output beat is not the input beat's");
+    std::memcpy(r.gp->get_data_ptr() + request_bytes_, scratch_.data(), response_bytes_);
+    r.gp->set_response_status(tlm::TLM_OK_RESPONSE);
+    r.timing.ready = e;
+    result_ready(std::move(r));
+}
+
+void RtlUnit::accepted(Request r) {
+    ++stats_.accepted;
+    const sc_time wait = r.timing.accept - r.timing.arrival;
+    stats_.total_wait += wait;
+    stats_.max_wait = std::max(stats_.max_wait, wait);
+    if (r.done == nullptr) {
+        end_req_.push_back(r);
+        end_req_event_.notify(SC_ZERO_TIME);
+    }
+    in_flight_.push_back(std::move(r));
+}
+
+void RtlUnit::end_request_method() {
+    while (!end_req_.empty()) {
+        tlm::tlm_generic_payload* gp = end_req_.front().gp;
+        end_req_.pop_front();
+        tlm::tlm_phase phase = tlm::END_REQ;
+        sc_time delay = SC_ZERO_TIME;
+        if (socket->nb_transport_bw(*gp, phase, delay) == tlm::TLM_COMPLETED) {
+            // The initiator ended the transaction early: drop its result.
+            for (Request& f : in_flight_)
+                if (f.gp == gp) f.discard = true;
+        }
+    }
+}
+
+void RtlUnit::invalid_method() {
+    const sc_time now = sc_core::sc_time_stamp();
+    while (!invalid_.empty() && invalid_.front().timing.accept <= now) {
+        Request r = invalid_.front();
+        invalid_.pop_front();
+        ++stats_.accepted;
+        ++stats_.errors;
+        r.timing.ready = now;
+        if (r.done == nullptr) {
+            tlm::tlm_phase phase = tlm::END_REQ;
+            sc_time delay = SC_ZERO_TIME;
+            if (socket->nb_transport_bw(*r.gp, phase, delay) == tlm::TLM_COMPLETED) r.discard = true;
+        }
+        result_ready(std::move(r));
+    }
+    if (!invalid_.empty()) invalid_event_.notify(invalid_.front().timing.accept - now);
+}
+
+// ---- responses (as TimedTarget) ---------------------------------------------------
+
+void RtlUnit::result_ready(Request r) {
+    const sc_time end = r.timing.ready;
+    if (r.valid) {
+        if (r.timing.accept >= busy_until_) {
+            busy_time_ += end - r.timing.accept;
+        } else if (end > busy_until_) {
+            busy_time_ += end - busy_until_;
+        }
+        busy_until_ = std::max(busy_until_, end);
+    }
+    if (r.discard) {
+        if (r.gp->has_mm()) r.gp->release();
+        return;
+    }
+    if (r.done != nullptr) {
+        r.timing.begin_resp = r.timing.ready;
+        ++stats_.completed;
+        notify_observer(r.timing, *r.gp);
+        r.done->notify();
+        return;
+    }
+    ready_.push_back(std::move(r));
+    if (response_in_progress_ == nullptr) send_next_response();
+}
+
+void RtlUnit::send_next_response() {
+    if (ready_.empty()) return;
+    Request r = ready_.front();
+    ready_.pop_front();
+    r.timing.begin_resp = sc_core::sc_time_stamp();
+    notify_observer(r.timing, *r.gp);
+    response_in_progress_ = r.gp;
+    response_open_ = true;
+    tlm::tlm_phase phase = tlm::BEGIN_RESP;
+    sc_time delay = SC_ZERO_TIME;
+    const tlm::tlm_sync_enum status = socket->nb_transport_bw(*r.gp, phase, delay);
+    if (status == tlm::TLM_COMPLETED || (status == tlm::TLM_UPDATED && phase == tlm::END_RESP)) {
+        finish_response(*r.gp, delay);
+    } else if (status == tlm::TLM_UPDATED) {
+        report(std::string("illegal phase returned to BEGIN_RESP: ") + phase.get_name());
+    }
+}
+
+void RtlUnit::finish_response(tlm::tlm_generic_payload& gp, const sc_time& delay) {
+    response_open_ = false;
+    ++stats_.completed;
+    if (gp.has_mm()) gp.release();
+    end_response_event_.notify(delay);
+}
+
+void RtlUnit::end_response_method() {
+    response_in_progress_ = nullptr;
+    send_next_response();
+}
+
+void RtlUnit::notify_observer(protocol::TransactionTiming& t, const tlm::tlm_generic_payload& gp) const {
+    if (!observer_) return;
+    t.ok = gp.is_response_ok();
+    observer_(t);
+}
+
+}  // namespace mrca::rtl

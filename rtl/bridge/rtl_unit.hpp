@@ -1,0 +1,122 @@
+// The generic AT transactor between a TLM-2.0 target socket and the
+// AXI4-Stream pins of one Verilated block (DESIGN.md section 4, issue 5 item
+// 2; docs/bridge.md). It offers what protocol::TimedTarget offers (the same
+// socket, the 4-phase base protocol, the payload convention of
+// axis_extension.hpp, the observer with TransactionTiming, UnitStats), but
+// the result and the timing come from the RTL:
+//   - requests queue in arrival order; the head drives s_axis_* (TVALID,
+//     TDATA, TUSER, TLAST) from its arrival on;
+//   - the model is clocked edge by edge (edges at multiples of the clock
+//     period) only while a request is queued or a beat is inside it; an idle
+//     unit has no process scheduled, so idle time costs no cycle at all, and
+//     the first edge after an idle period is the first edge at or after the
+//     new request's arrival;
+//   - END_REQ at the edge that samples TVALID && TREADY on the input;
+//   - m_axis_*_tready is held high: a result is taken at the edge after which
+//     TVALID shows it (TransactionTiming::ready); BEGIN_RESP then, or when
+//     the response channel frees (one response at a time, as TimedTarget).
+// So the RTL's cycles are the transaction's timing; TimedTarget with the
+// micro-architecture's latency and II must give the same (regress/bridge).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/peq_with_get.h>
+#include <tlm_utils/simple_target_socket.h>
+
+#include "rtl/bridge/axis_pins.hpp"
+#include "tlm/protocol/timed_target.hpp"
+
+namespace mrca::rtl {
+
+struct RtlUnitStats {
+    protocol::UnitStats unit;  // as TimedTarget's (busy = union of [accept, ready))
+    uint64_t model_cycles = 0;  // rising edges the model was clocked (reset excluded)
+    uint64_t skipped_cycles = 0;  // edges of idle periods that were not simulated
+    uint64_t replays = 0;        // edges evaluated again for a late arrival (rtl_unit.cpp)
+};
+
+class RtlUnit : public sc_core::sc_module {
+  public:
+    using Observer = protocol::TimedTarget::Observer;
+
+    tlm_utils::simple_target_socket<RtlUnit> socket;
+
+    // pins: the block's model (make_*_pins); its input/output bytes are the
+    // payload's request/response bytes.
+    RtlUnit(const sc_core::sc_module_name& name, const sc_core::sc_time& clock_period, std::unique_ptr<AxisPins> pins);
+
+    // Called once per transaction at its BEGIN_RESP (b_transport: on return).
+    void set_observer(Observer observer) { observer_ = std::move(observer); }
+
+    const sc_core::sc_time& clock_period() const { return period_; }
+    RtlUnitStats stats() const;
+    uint64_t cycles(const sc_core::sc_time& t) const { return t.value() / period_.value(); }
+    AxisPins& pins() { return *pins_; }
+
+  private:
+    struct Request {
+        tlm::tlm_generic_payload* gp;
+        protocol::TransactionTiming timing;
+        bool valid = true;         // a well-formed payload (else answered with an error, bypassing the pins)
+        bool discard = false;      // the initiator completed it at END_REQ: drop the result
+        sc_core::sc_event* done = nullptr;  // b_transport waits on it
+    };
+
+    tlm::tlm_sync_enum nb_transport_fw(tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase,
+                                       sc_core::sc_time& delay);
+    void b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay);
+    unsigned transport_dbg(tlm::tlm_generic_payload& gp);
+
+    void enqueue(tlm::tlm_generic_payload& gp, const sc_core::sc_time& arrival, sc_core::sc_event* done);
+    bool has_work() const { return !queue_.empty() || !in_flight_.empty(); }
+    sc_core::sc_time next_tick_time() const;
+    void clock_thread();
+    void edge(bool replay);
+    void accepted(Request r);
+    void end_request_method();
+    void result_ready(Request r);
+    void send_next_response();
+    void finish_response(tlm::tlm_generic_payload& gp, const sc_core::sc_time& delay);
+    void end_response_method();
+    void notify_observer(protocol::TransactionTiming& t, const tlm::tlm_generic_payload& gp) const;
+    void report(const std::string& what) const;
+
+    sc_core::sc_time period_;
+    std::unique_ptr<AxisPins> pins_;
+    std::size_t request_bytes_, response_bytes_;
+    Observer observer_;
+
+    std::deque<Request> queue_;      // not yet accepted by the model, in arrival order
+    std::deque<Request> in_flight_;  // accepted, result not out yet
+    std::deque<Request> end_req_;    // accepted, END_REQ to send
+    std::deque<Request> ready_;      // results waiting for the response channel
+    std::deque<Request> invalid_;    // malformed payloads: END_REQ and error response at their edge
+    sc_core::sc_event work_event_, end_req_event_, end_response_event_, invalid_event_;
+    tlm::tlm_generic_payload* response_in_progress_ = nullptr;
+    bool response_open_ = false;
+
+    // The last edge simulated, and what it did (for late arrivals).
+    bool ticked_ = false;
+    sc_core::sc_time last_edge_;
+    bool last_edge_offered_ = false;   // TVALID was high at it
+    bool last_edge_output_ = false;    // TVALID of the output was high after it
+    std::vector<uint8_t> last_out_, scratch_;
+    uint16_t last_out_user_ = 0;
+
+    protocol::UnitStats stats_;
+    sc_core::sc_time busy_until_, busy_time_;
+    uint64_t skipped_ = 0, replays_ = 0;
+
+    void invalid_method();
+};
+
+}  // namespace mrca::rtl

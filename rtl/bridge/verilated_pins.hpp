@@ -1,0 +1,151 @@
+// AxisPins over one Verilated --cc model: the common code of the per-block
+// adapters. Include it only from an adapter .cpp, after the model headers and
+// never together with SystemC (axis_pins.hpp says why).
+//
+// Ports: a struct with static accessors of the model's two channels, made by
+// MRCA_AXIS_PORTS(Name, s_axis_<chan>, m_axis_<chan>).
+#pragma once
+
+#include <verilated.h>
+
+#include <cstring>
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "rtl/bridge/axis_pins.hpp"
+
+namespace mrca::rtl::detail {
+
+// TDATA bytes <-> Verilator port types (CData..QData, VlWide<N>).
+template <std::size_t N>
+void to_port(VlWide<N>& w, const uint8_t* b, std::size_t n) {
+    for (std::size_t i = 0; i < N; ++i) {
+        uint32_t word = 0;
+        for (std::size_t k = 0; k < 4; ++k) {
+            const std::size_t j = 4 * i + k;
+            if (j < n) word |= static_cast<uint32_t>(b[j]) << (8 * k);
+        }
+        w[i] = word;
+    }
+}
+template <class T, class = std::enable_if_t<std::is_integral_v<T>>>
+void to_port(T& p, const uint8_t* b, std::size_t n) {
+    uint64_t v = 0;
+    for (std::size_t j = 0; j < n && j < sizeof(T); ++j) v |= static_cast<uint64_t>(b[j]) << (8 * j);
+    p = static_cast<T>(v);
+}
+template <std::size_t N>
+void from_port(const VlWide<N>& w, uint8_t* b, std::size_t n) {
+    for (std::size_t j = 0; j < n; ++j) b[j] = static_cast<uint8_t>(w[j / 4] >> (8 * (j % 4)));
+}
+template <class T, class = std::enable_if_t<std::is_integral_v<T>>>
+void from_port(const T& p, uint8_t* b, std::size_t n) {
+    const uint64_t v = p;
+    for (std::size_t j = 0; j < n; ++j) b[j] = j < 8 ? static_cast<uint8_t>(v >> (8 * j)) : 0;
+}
+
+#define MRCA_AXIS_PORTS(Name, S, M)                                             \
+    struct Name {                                                               \
+        template <class T> static auto& s_valid(T& t) { return t.S##_tvalid; }  \
+        template <class T> static auto& s_ready(T& t) { return t.S##_tready; }  \
+        template <class T> static auto& s_data(T& t) { return t.S##_tdata; }    \
+        template <class T> static auto& s_user(T& t) { return t.S##_tuser; }    \
+        template <class T> static auto& s_last(T& t) { return t.S##_tlast; }    \
+        template <class T> static auto& m_valid(T& t) { return t.M##_tvalid; }  \
+        template <class T> static auto& m_ready(T& t) { return t.M##_tready; }  \
+        template <class T> static auto& m_data(T& t) { return t.M##_tdata; }    \
+        template <class T> static auto& m_user(T& t) { return t.M##_tuser; }    \
+        template <class T> static auto& m_last(T& t) { return t.M##_tlast; }    \
+    }
+
+// Root: the model's ___024root class (its complete state); the save/restore
+// copy its bytes in place (same object, so its pointers stay valid).
+template <class Model, class Root, class Ports>
+class VerilatedPins final : public AxisPins {
+  public:
+    VerilatedPins(std::string variant, std::size_t in_bytes, std::size_t out_bytes)
+        : variant_(std::move(variant)), in_bytes_(in_bytes), out_bytes_(out_bytes) {
+        ctx_ = std::make_unique<VerilatedContext>();
+        ctx_->timeunit(-12);       // 1 ps, as SystemC's resolution (DESIGN.md section 8)
+        ctx_->timeprecision(-12);
+        m_ = std::make_unique<Model>(ctx_.get(), "dut");
+        m_->aclk = 0;
+        m_->aresetn = 0;
+        m_->eval();
+        snapshot_.resize(sizeof(Root));
+        reset(2);
+    }
+    ~VerilatedPins() override { m_->final(); }
+
+    const std::string& variant() const override { return variant_; }
+    std::size_t input_bytes() const override { return in_bytes_; }
+    std::size_t output_bytes() const override { return out_bytes_; }
+
+    void set_input(bool tvalid, const uint8_t* tdata, uint16_t tuser, bool tlast) override {
+        Model& m = *m_;
+        Ports::s_valid(m) = tvalid ? 1 : 0;
+        if (tvalid) {
+            to_port(Ports::s_data(m), tdata, in_bytes_);
+            Ports::s_user(m) = tuser;
+            Ports::s_last(m) = tlast ? 1 : 0;
+        }
+    }
+    void set_output_ready(bool tready) override { Ports::m_ready(*m_) = tready ? 1 : 0; }
+    bool input_ready() override {
+        m_->eval();
+        return Ports::s_ready(*m_) != 0;
+    }
+    bool output_valid() const override { return Ports::m_valid(*m_) != 0; }
+    void read_output(uint8_t* tdata, uint16_t& tuser, bool& tlast) const override {
+        const Model& m = *m_;
+        from_port(Ports::m_data(m), tdata, out_bytes_);
+        tuser = static_cast<uint16_t>(Ports::m_user(m));
+        tlast = Ports::m_last(m) != 0;
+    }
+
+    void tick() override {
+        edge();
+        ++cycles_;
+    }
+    void reset(unsigned cycles) override {
+        Model& m = *m_;
+        Ports::s_valid(m) = 0;
+        Ports::m_ready(m) = 0;
+        m.aresetn = 0;
+        for (unsigned i = 0; i < cycles; ++i) edge();
+        m.aresetn = 1;
+        m.eval();
+    }
+    uint64_t cycles() const override { return cycles_; }
+
+    void save() override {
+        std::memcpy(snapshot_.data(), static_cast<const void*>(m_->rootp), sizeof(Root));
+        saved_cycles_ = cycles_;
+    }
+    void restore() override {
+        std::memcpy(static_cast<void*>(m_->rootp), snapshot_.data(), sizeof(Root));
+        cycles_ = saved_cycles_;  // the edge is evaluated again, not once more
+    }
+
+  private:
+    void edge() {
+        Model& m = *m_;
+        m.aclk = 1;
+        m.eval();
+        m.aclk = 0;
+        m.eval();
+    }
+
+    std::string variant_;
+    std::size_t in_bytes_, out_bytes_;
+    std::unique_ptr<VerilatedContext> ctx_;
+    std::unique_ptr<Model> m_;
+    std::vector<uint8_t> snapshot_;
+    uint64_t cycles_ = 0, saved_cycles_ = 0;
+};
+
+
+}  // namespace mrca::rtl::detail

@@ -1,0 +1,518 @@
+// Collision unit (CD, thesis 3.2.2): velocity-obstacle test of one robot
+// pair, bit-exact with tlm/golden/collision_unit.cpp:
+//
+//   a = x1 - x2, b = y1 - y2, c = vx1 - vx2, d = vy1 - vy2      (17 bits)
+//   r_sq = a^2 + b^2, vab_sq = c^2 + d^2, dot = a c + b d       (34/34/35)
+//   dot_sq = dot^2, lhs = r_sq vab_sq - dot_sq, rhs = vab_sq r2 (68/68/66)
+//   in_cone = lhs < rhs, overlap = r_sq < r2, approaching = dot < 0,
+//   within_horizon = -dot * 256 <= TauQ8_8 * vab_sq
+//   collision = Policy 0 (thesis): in_cone | overlap
+//               Policy 1 (rvo):    approaching & (overlap | (in_cone & within_horizon))
+//
+// Every value is exact for any int16 input. Two facts keep the multipliers
+// at 34x34 bits: |dot| <= 2 * 65535^2 < 2^33 fits 34 signed bits (the 35-bit
+// field is the spec's safe width), and r_sq, vab_sq < 2^33.
+//
+// Two micro-architectures (docs/rtl_update_collision.md has the cycle tables):
+//   Pipelined = 0: iterative, two shared 34x34 signed multipliers,
+//                  latency 10, II 10 (the thesis' unit);
+//   Pipelined = 1: a 6-stage pipeline, latency 6, II 1.
+// Latency L: an input beat accepted at rising edge k gives an output beat
+// whose TVALID is high from edge k+L on, unless the output is stalled.
+//
+// Ports are AXI4-Stream in PG105 naming. TDATA packing follows
+// tlm/protocol/axis_fields.cpp (fields little-end first, byte aligned,
+// signed fields sign-extended into their pad, unsigned ones zero-extended):
+//   s_axis_pair_tdata   [15:0] x1, [31:16] y1, [47:32] vx1, [63:48] vy1,
+//                       [79:64] x2, [95:80] y2, [111:96] vx2, [127:112] vy2,
+//                       [159:128] r2 (unsigned Q10.22)
+//   m_axis_result_tdata [39:0] r_sq, [79:40] vab_sq, [119:80] dot (signed),
+//                       [191:120] dot_sq, [263:192] lhs, [335:264] rhs,
+//                       [336] in_cone, [337] overlap, [338] approaching,
+//                       [339] within_horizon, [340] collision, [343:341] 0
+// TUSER (robot id) and TLAST travel with their beat to the output.
+//
+// Flow control: a beat moves into a register when that register is empty or
+// is itself being emptied in the same cycle. The output register is emptied
+// when m_axis_result_tready is high, so s_axis_pair_tready depends
+// combinationally on m_axis_result_tready (never on any TVALID); a stalled
+// output holds TVALID, TDATA, TUSER and TLAST stable until it is taken.
+// Reset: synchronous, active low, clears every register.
+module collision_unit #(
+  parameter integer Pipelined = 0,     // 0: iterative (10/10), 1: pipelined (6/1)
+  parameter integer Policy    = 1,     // 0: thesis, 1: rvo (the default, as in golden)
+  parameter integer TauQ8_8   = 1024   // rvo horizon, unsigned Q8.8 s (4 s)
+) (
+  input  wire         aclk,
+  input  wire         aresetn,
+
+  input  wire         s_axis_pair_tvalid,
+  output wire         s_axis_pair_tready,
+  input  wire [159:0] s_axis_pair_tdata,
+  input  wire [15:0]  s_axis_pair_tuser,
+  input  wire         s_axis_pair_tlast,
+
+  output wire         m_axis_result_tvalid,
+  input  wire         m_axis_result_tready,
+  output wire [343:0] m_axis_result_tdata,
+  output wire [15:0]  m_axis_result_tuser,
+  output wire         m_axis_result_tlast
+);
+
+  localparam [15:0] Tau = TauQ8_8[15:0];
+
+  // The decision under the configured policy.
+  function automatic decide;
+    input in_cone, overlap, approaching, in_horizon;
+    begin
+      if (Policy == 0) begin
+        decide = in_cone | overlap;
+      end else begin
+        decide = approaching & (overlap | (in_cone & in_horizon));
+      end
+    end
+  endfunction
+
+  // Differences of two int16 fields of the input beat (17 bits, exact).
+  function automatic [16:0] diff17;
+    input [15:0] p;
+    input [15:0] q;
+    begin
+      diff17 = {p[15], p} - {q[15], q};
+    end
+  endfunction
+
+  // The result beat: fields at their places, pads extended.
+  function automatic [343:0] pack_result;
+    input [33:0] r_sq;
+    input [33:0] vab_sq;
+    input [34:0] dot;
+    input [67:0] dot_sq;
+    input [67:0] lhs;
+    input [65:0] rhs;
+    input [4:0]  flags;  // {collision, within, approaching, overlap, in_cone}
+    begin
+      pack_result = {3'd0, flags, 6'd0, rhs, 4'd0, lhs, 4'd0, dot_sq,
+                     {5{dot[34]}}, dot, 6'd0, vab_sq, 6'd0, r_sq};
+    end
+  endfunction
+
+  // The output register, common to both micro-architectures.
+  reg         out_valid_q;
+  reg [343:0] out_data_q;
+  reg [15:0]  out_user_q;
+  reg         out_last_q;
+  wire        out_en = !out_valid_q || m_axis_result_tready;  // may load
+  wire        out_load;    // a result enters the output register
+  wire [343:0] out_data_d;
+  wire [15:0]  out_user_d;
+  wire         out_last_d;
+
+  always @(posedge aclk) begin
+    if (!aresetn) begin
+      out_valid_q <= 1'b0;
+      out_data_q  <= 344'd0;
+      out_user_q  <= 16'd0;
+      out_last_q  <= 1'b0;
+    end else if (out_en) begin
+      out_valid_q <= out_load;
+      if (out_load) begin
+        out_data_q <= out_data_d;
+        out_user_q <= out_user_d;
+        out_last_q <= out_last_d;
+      end
+    end
+  end
+
+  assign m_axis_result_tvalid = out_valid_q;
+  assign m_axis_result_tdata  = out_data_q;
+  assign m_axis_result_tuser  = out_user_q;
+  assign m_axis_result_tlast  = out_last_q;
+
+  if (Pipelined == 0) begin : gen_iterative
+    // ---------------------------------------------------------------------
+    // Iterative: the differences are registered at acceptance, then a cycle
+    // counter (1..10) steps two shared 34x34 signed multipliers (registered
+    // products p0, p1) and one shared adder p0 + p1 through:
+    //   c1  p0 = a*a,           p1 = b*b
+    //   c2  p0 = c*c,           p1 = d*d,          r_sq   = p0 + p1
+    //   c3  p0 = a*c,           p1 = b*d,          vab_sq = p0 + p1, overlap
+    //   c4  p0 = r_sq*vab_sq,   p1 = vab_sq*r2,    dot    = p0 + p1
+    //   c5  p0 = dot*dot,       p1 = vab_sq*tau,   lhs = p0, rhs = p1, approaching
+    //   c6  dot_sq = p0, lhs = lhs - p0, within_horizon from p1
+    //   c7  in_cone = lhs < rhs
+    //   c8, c9  idle: the schedule needs 7 of the 10 cycles of the contract
+    //   c10 result -> output register (waits here while it is full)
+    // ---------------------------------------------------------------------
+    localparam [3:0] LastCycle = 4'd10;
+
+    reg [3:0]  cnt_q;  // 0: idle, 1..10: cycle of the schedule
+    reg [15:0] user_q;
+    reg        last_q;
+
+    wire done = (cnt_q == LastCycle) && out_en;
+    assign s_axis_pair_tready = (cnt_q == 4'd0) || done;
+    wire accept = s_axis_pair_tvalid && s_axis_pair_tready;
+
+    always @(posedge aclk) begin
+      if (!aresetn) begin
+        cnt_q  <= 4'd0;
+        user_q <= 16'd0;
+        last_q <= 1'b0;
+      end else begin
+        if (accept) begin
+          cnt_q  <= 4'd1;
+          user_q <= s_axis_pair_tuser;
+          last_q <= s_axis_pair_tlast;
+        end else if (done) begin
+          cnt_q <= 4'd0;
+        end else if (cnt_q != 4'd0 && cnt_q != LastCycle) begin
+          cnt_q <= cnt_q + 4'd1;
+        end
+      end
+    end
+
+    // Input fields.
+    wire [15:0] in_x1  = s_axis_pair_tdata[15:0];
+    wire [15:0] in_y1  = s_axis_pair_tdata[31:16];
+    wire [15:0] in_vx1 = s_axis_pair_tdata[47:32];
+    wire [15:0] in_vy1 = s_axis_pair_tdata[63:48];
+    wire [15:0] in_x2  = s_axis_pair_tdata[79:64];
+    wire [15:0] in_y2  = s_axis_pair_tdata[95:80];
+    wire [15:0] in_vx2 = s_axis_pair_tdata[111:96];
+    wire [15:0] in_vy2 = s_axis_pair_tdata[127:112];
+    wire [31:0] in_r2  = s_axis_pair_tdata[159:128];
+
+    reg signed [16:0] a_q, b_q, c_q, d_q;
+    reg        [31:0] r2_q;
+    reg signed [67:0] p0_q, p1_q;
+    reg        [33:0] r_sq_q, vab_sq_q;
+    reg signed [34:0] dot_q;
+    reg        [67:0] dot_sq_q, lhs_q;
+    reg        [65:0] rhs_q;
+    reg               in_cone_q, overlap_q, approaching_q, within_q;
+
+    // Operand selection of the two multipliers.
+    reg signed [33:0] m0_x, m0_y, m1_x, m1_y;
+    always @(*) begin
+      case (cnt_q)
+        4'd1: begin
+          m0_x = {{17{a_q[16]}}, a_q};
+          m0_y = {{17{a_q[16]}}, a_q};
+          m1_x = {{17{b_q[16]}}, b_q};
+          m1_y = {{17{b_q[16]}}, b_q};
+        end
+        4'd2: begin
+          m0_x = {{17{c_q[16]}}, c_q};
+          m0_y = {{17{c_q[16]}}, c_q};
+          m1_x = {{17{d_q[16]}}, d_q};
+          m1_y = {{17{d_q[16]}}, d_q};
+        end
+        4'd3: begin
+          m0_x = {{17{a_q[16]}}, a_q};
+          m0_y = {{17{c_q[16]}}, c_q};
+          m1_x = {{17{b_q[16]}}, b_q};
+          m1_y = {{17{d_q[16]}}, d_q};
+        end
+        4'd4: begin
+          m0_x = r_sq_q;
+          m0_y = vab_sq_q;
+          m1_x = vab_sq_q;
+          m1_y = {2'd0, r2_q};
+        end
+        default: begin
+          m0_x = dot_q[33:0];
+          m0_y = dot_q[33:0];
+          m1_x = vab_sq_q;
+          m1_y = {18'd0, Tau};
+        end
+      endcase
+    end
+    wire signed [67:0] m0_p = m0_x * m0_y;
+    wire signed [67:0] m1_p = m1_x * m1_y;
+
+    // The shared adder: the sum of two 17x17 products (exact in 35 bits).
+    wire signed [34:0] p_sum = {p0_q[33], p0_q[33:0]} + {p1_q[33], p1_q[33:0]};
+    // -dot * 256 <= tau * vab_sq (p1 in c6), both exact in 68 bits.
+    wire signed [34:0] neg_dot = -dot_q;
+    wire signed [67:0] neg_dot_256 = {{25{neg_dot[34]}}, neg_dot, 8'd0};
+
+    always @(posedge aclk) begin
+      if (!aresetn) begin
+        a_q           <= 17'sd0;
+        b_q           <= 17'sd0;
+        c_q           <= 17'sd0;
+        d_q           <= 17'sd0;
+        r2_q          <= 32'd0;
+        p0_q          <= 68'sd0;
+        p1_q          <= 68'sd0;
+        r_sq_q        <= 34'd0;
+        vab_sq_q      <= 34'd0;
+        dot_q         <= 35'sd0;
+        dot_sq_q      <= 68'd0;
+        lhs_q         <= 68'd0;
+        rhs_q         <= 66'd0;
+        in_cone_q     <= 1'b0;
+        overlap_q     <= 1'b0;
+        approaching_q <= 1'b0;
+        within_q      <= 1'b0;
+      end else if (accept) begin
+        a_q  <= diff17(in_x1, in_x2);
+        b_q  <= diff17(in_y1, in_y2);
+        c_q  <= diff17(in_vx1, in_vx2);
+        d_q  <= diff17(in_vy1, in_vy2);
+        r2_q <= in_r2;
+      end else begin
+        if (cnt_q >= 4'd1 && cnt_q <= 4'd5) begin
+          p0_q <= m0_p;
+          p1_q <= m1_p;
+        end
+        case (cnt_q)
+          4'd2: begin
+            r_sq_q <= p_sum[33:0];
+          end
+          4'd3: begin
+            vab_sq_q  <= p_sum[33:0];
+            overlap_q <= r_sq_q < {2'd0, r2_q};
+          end
+          4'd4: begin
+            dot_q <= p_sum;
+          end
+          4'd5: begin
+            lhs_q         <= p0_q;
+            rhs_q         <= p1_q[65:0];
+            approaching_q <= dot_q[34];
+          end
+          4'd6: begin
+            dot_sq_q <= p0_q;
+            lhs_q    <= lhs_q - p0_q;
+            within_q <= neg_dot_256 <= p1_q;
+          end
+          4'd7: begin
+            in_cone_q <= lhs_q < {2'd0, rhs_q};
+          end
+          default: begin
+          end
+        endcase
+      end
+    end
+
+    assign out_load   = done;
+    assign out_data_d = pack_result(r_sq_q, vab_sq_q, dot_q, dot_sq_q, lhs_q, rhs_q,
+                                    {decide(in_cone_q, overlap_q, approaching_q, within_q),
+                                     within_q, approaching_q, overlap_q, in_cone_q});
+    assign out_user_d = user_q;
+    assign out_last_d = last_q;
+
+  end else begin : gen_pipelined
+    // ---------------------------------------------------------------------
+    // Pipelined: an input register (s0) and five stages in front of the
+    // output register; a stage loads when it is empty or is being emptied
+    // (bubbles collapse; the unit stalls only when every stage is full).
+    //   s0 -> s1: a, b, c, d
+    //   s1 -> s2: a^2, b^2, c^2, d^2, a c, b d    (six 17x17)
+    //   s2 -> s3: r_sq, vab_sq, dot
+    //   s3 -> s4: r_sq vab_sq, dot^2, vab_sq r2, tau vab_sq; overlap, approaching
+    //   s4 -> s5: lhs, within_horizon
+    //   s5 -> out: in_cone, collision
+    // ---------------------------------------------------------------------
+    reg s0_valid_q, s1_valid_q, s2_valid_q, s3_valid_q, s4_valid_q, s5_valid_q;
+    wire s5_en = !s5_valid_q || out_en;
+    wire s4_en = !s4_valid_q || s5_en;
+    wire s3_en = !s3_valid_q || s4_en;
+    wire s2_en = !s2_valid_q || s3_en;
+    wire s1_en = !s1_valid_q || s2_en;
+    wire s0_en = !s0_valid_q || s1_en;
+    assign s_axis_pair_tready = s0_en;
+
+    always @(posedge aclk) begin
+      if (!aresetn) begin
+        s0_valid_q <= 1'b0;
+        s1_valid_q <= 1'b0;
+        s2_valid_q <= 1'b0;
+        s3_valid_q <= 1'b0;
+        s4_valid_q <= 1'b0;
+        s5_valid_q <= 1'b0;
+      end else begin
+        if (s0_en) s0_valid_q <= s_axis_pair_tvalid;
+        if (s1_en) s1_valid_q <= s0_valid_q;
+        if (s2_en) s2_valid_q <= s1_valid_q;
+        if (s3_en) s3_valid_q <= s2_valid_q;
+        if (s4_en) s4_valid_q <= s3_valid_q;
+        if (s5_en) s5_valid_q <= s4_valid_q;
+      end
+    end
+    wire s0_load = s0_en && s_axis_pair_tvalid;
+    wire s1_load = s1_en && s0_valid_q;
+    wire s2_load = s2_en && s1_valid_q;
+    wire s3_load = s3_en && s2_valid_q;
+    wire s4_load = s4_en && s3_valid_q;
+    wire s5_load = s5_en && s4_valid_q;
+
+    // TUSER/TLAST ride along every stage.
+    reg [16:0] s0_side_q, s1_side_q, s2_side_q, s3_side_q, s4_side_q, s5_side_q;
+    always @(posedge aclk) begin
+      if (!aresetn) begin
+        s0_side_q <= 17'd0;
+        s1_side_q <= 17'd0;
+        s2_side_q <= 17'd0;
+        s3_side_q <= 17'd0;
+        s4_side_q <= 17'd0;
+        s5_side_q <= 17'd0;
+      end else begin
+        if (s0_load) s0_side_q <= {s_axis_pair_tlast, s_axis_pair_tuser};
+        if (s1_load) s1_side_q <= s0_side_q;
+        if (s2_load) s2_side_q <= s1_side_q;
+        if (s3_load) s3_side_q <= s2_side_q;
+        if (s4_load) s4_side_q <= s3_side_q;
+        if (s5_load) s5_side_q <= s4_side_q;
+      end
+    end
+
+    // s0: the input register.
+    reg [159:0] s0_data_q;
+    always @(posedge aclk) begin
+      if (!aresetn) begin
+        s0_data_q <= 160'd0;
+      end else if (s0_load) begin
+        s0_data_q <= s_axis_pair_tdata;
+      end
+    end
+
+    // s1: differences.
+    reg signed [16:0] s1_a_q, s1_b_q, s1_c_q, s1_d_q;
+    reg        [31:0] s1_r2_q;
+    // s2: products of the differences (each fits 34 bits signed).
+    reg signed [33:0] s2_aa_q, s2_bb_q, s2_cc_q, s2_dd_q, s2_ac_q, s2_bd_q;
+    reg        [31:0] s2_r2_q;
+    // s3: sums.
+    reg        [33:0] s3_r_sq_q, s3_vab_sq_q;
+    reg signed [34:0] s3_dot_q;
+    reg        [31:0] s3_r2_q;
+    // s4: wide products and two flags.
+    reg        [33:0] s4_r_sq_q, s4_vab_sq_q;
+    reg signed [34:0] s4_dot_q;
+    reg        [67:0] s4_rsv_q, s4_dot_sq_q;
+    reg        [65:0] s4_rhs_q;
+    reg        [49:0] s4_tv_q;
+    reg               s4_overlap_q, s4_approaching_q;
+    // s5: lhs and within_horizon.
+    reg        [33:0] s5_r_sq_q, s5_vab_sq_q;
+    reg signed [34:0] s5_dot_q;
+    reg        [67:0] s5_dot_sq_q, s5_lhs_q;
+    reg        [65:0] s5_rhs_q;
+    reg               s5_overlap_q, s5_approaching_q, s5_within_q;
+
+    // s2 -> s3 sums (exact: squares < 2^32, |a c| < 2^32).
+    wire [33:0] r_sq_sum   = s2_aa_q + s2_bb_q;
+    wire [33:0] vab_sq_sum = s2_cc_q + s2_dd_q;
+    wire signed [34:0] dot_sum = {s2_ac_q[33], s2_ac_q} + {s2_bd_q[33], s2_bd_q};
+    // s3 -> s4 products, on 34-bit signed operands (all values fit).
+    wire signed [33:0] s3_rs  = $signed(s3_r_sq_q);
+    wire signed [33:0] s3_vs  = $signed(s3_vab_sq_q);
+    wire signed [33:0] s3_dt  = s3_dot_q[33:0];
+    wire signed [67:0] rsv_p    = s3_rs * s3_vs;
+    wire signed [67:0] dot_sq_p = s3_dt * s3_dt;
+    wire        [65:0] rhs_p    = s3_vab_sq_q * s3_r2_q;
+    wire        [49:0] tv_p     = s3_vab_sq_q * Tau;
+    // s4 -> s5: -dot * 256 <= tau * vab_sq.
+    wire signed [34:0] neg_dot = -s4_dot_q;
+    wire signed [50:0] neg_dot_256 = {{8{neg_dot[34]}}, neg_dot, 8'd0};
+    wire in_horizon = neg_dot_256 <= $signed({1'b0, s4_tv_q});
+    // s5 -> out.
+    wire in_cone = s5_lhs_q < {2'd0, s5_rhs_q};
+
+    always @(posedge aclk) begin
+      if (!aresetn) begin
+        s1_a_q <= 17'sd0;
+        s1_b_q <= 17'sd0;
+        s1_c_q <= 17'sd0;
+        s1_d_q <= 17'sd0;
+        s1_r2_q <= 32'd0;
+        s2_aa_q <= 34'sd0;
+        s2_bb_q <= 34'sd0;
+        s2_cc_q <= 34'sd0;
+        s2_dd_q <= 34'sd0;
+        s2_ac_q <= 34'sd0;
+        s2_bd_q <= 34'sd0;
+        s2_r2_q <= 32'd0;
+        s3_r_sq_q <= 34'd0;
+        s3_vab_sq_q <= 34'd0;
+        s3_dot_q <= 35'sd0;
+        s3_r2_q <= 32'd0;
+        s4_r_sq_q <= 34'd0;
+        s4_vab_sq_q <= 34'd0;
+        s4_dot_q <= 35'sd0;
+        s4_rsv_q <= 68'd0;
+        s4_dot_sq_q <= 68'd0;
+        s4_rhs_q <= 66'd0;
+        s4_tv_q <= 50'd0;
+        s4_overlap_q <= 1'b0;
+        s4_approaching_q <= 1'b0;
+        s5_r_sq_q <= 34'd0;
+        s5_vab_sq_q <= 34'd0;
+        s5_dot_q <= 35'sd0;
+        s5_dot_sq_q <= 68'd0;
+        s5_lhs_q <= 68'd0;
+        s5_rhs_q <= 66'd0;
+        s5_overlap_q <= 1'b0;
+        s5_approaching_q <= 1'b0;
+        s5_within_q <= 1'b0;
+      end else begin
+        if (s1_load) begin
+          s1_a_q  <= diff17(s0_data_q[15:0], s0_data_q[79:64]);
+          s1_b_q  <= diff17(s0_data_q[31:16], s0_data_q[95:80]);
+          s1_c_q  <= diff17(s0_data_q[47:32], s0_data_q[111:96]);
+          s1_d_q  <= diff17(s0_data_q[63:48], s0_data_q[127:112]);
+          s1_r2_q <= s0_data_q[159:128];
+        end
+        if (s2_load) begin
+          s2_aa_q <= s1_a_q * s1_a_q;
+          s2_bb_q <= s1_b_q * s1_b_q;
+          s2_cc_q <= s1_c_q * s1_c_q;
+          s2_dd_q <= s1_d_q * s1_d_q;
+          s2_ac_q <= s1_a_q * s1_c_q;
+          s2_bd_q <= s1_b_q * s1_d_q;
+          s2_r2_q <= s1_r2_q;
+        end
+        if (s3_load) begin
+          s3_r_sq_q   <= r_sq_sum;
+          s3_vab_sq_q <= vab_sq_sum;
+          s3_dot_q    <= dot_sum;
+          s3_r2_q     <= s2_r2_q;
+        end
+        if (s4_load) begin
+          s4_r_sq_q        <= s3_r_sq_q;
+          s4_vab_sq_q      <= s3_vab_sq_q;
+          s4_dot_q         <= s3_dot_q;
+          s4_rsv_q         <= rsv_p;
+          s4_dot_sq_q      <= dot_sq_p;
+          s4_rhs_q         <= rhs_p;
+          s4_tv_q          <= tv_p;
+          s4_overlap_q     <= s3_r_sq_q < {2'd0, s3_r2_q};
+          s4_approaching_q <= s3_dot_q[34];
+        end
+        if (s5_load) begin
+          s5_r_sq_q        <= s4_r_sq_q;
+          s5_vab_sq_q      <= s4_vab_sq_q;
+          s5_dot_q         <= s4_dot_q;
+          s5_dot_sq_q      <= s4_dot_sq_q;
+          s5_lhs_q         <= s4_rsv_q - s4_dot_sq_q;
+          s5_rhs_q         <= s4_rhs_q;
+          s5_overlap_q     <= s4_overlap_q;
+          s5_approaching_q <= s4_approaching_q;
+          s5_within_q      <= in_horizon;
+        end
+      end
+    end
+
+    assign out_load   = s5_valid_q;
+    assign out_data_d = pack_result(s5_r_sq_q, s5_vab_sq_q, s5_dot_q, s5_dot_sq_q, s5_lhs_q,
+                                    s5_rhs_q,
+                                    {decide(in_cone, s5_overlap_q, s5_approaching_q, s5_within_q),
+                                     s5_within_q, s5_approaching_q, s5_overlap_q, in_cone});
+    assign out_user_d = s5_side_q[15:0];
+    assign out_last_d = s5_side_q[16];
+  end
+
+endmodule
