@@ -251,6 +251,17 @@ nlohmann::ordered_json Accelerator::report() const {
     j["clock_ns"] = ns;
     j["steps"] = scheduler_->steps().size();
     j["watchdog_trips"] = scheduler_->watchdog_trips();
+    golden::StepCounters total;
+    for (const StepRecord& r : scheduler_->steps()) {
+        total.iterations += r.counters.iterations;
+        total.fallbacks += r.counters.fallbacks;
+        total.overflows += r.counters.overflows;
+        total.avoided += r.counters.avoided;
+    }
+    j["selector_iterations"] = total.iterations;
+    j["fallbacks"] = total.fallbacks;
+    j["overflows"] = total.overflows;
+    j["avoided"] = total.avoided;
     j["latency_cycles"] = {{"min", l.min}, {"p50", l.p50}, {"p99", l.p99}, {"max", l.max}, {"mean", l.mean}};
     j["latency_ns"] = {{"min", l.min * ns}, {"p50", l.p50 * ns}, {"p99", l.p99 * ns}, {"max", l.max * ns}};
     j["units"] = units;
