@@ -36,58 +36,14 @@ Fix16_13 phase(const Fields& f, const char* key) {
     return Fix16_13::from_raw(static_cast<int16_t>(f.integer(key, -fixed::kPiRaw, fixed::kPiRaw)));
 }
 
-// ---- um ----------------------------------------------------------------------
+// ---- um, cd: input and output, shared with the RTL runner (eval_rtl.cpp) ----
 
 std::string eval_um(const json& j, const golden::ControllerParams& p) {
-    Fields f(j, "");
-    f.only({"x", "y", "vx", "vy", "ax", "ay", "t"});
-    golden::UpdateUnitIn in;
-    in.x = q5_11(f, "x");
-    in.y = q5_11(f, "y");
-    in.vx = q5_11(f, "vx");
-    in.vy = q5_11(f, "vy");
-    in.ax = q5_11(f, "ax");
-    in.ay = q5_11(f, "ay");
-    in.t = f.uint16("t");
-    const golden::UpdateUnitOut o = golden::update_unit(in, p.um);
-    return JsonLine()
-        .num("xnew", o.xnew.raw())
-        .num("ynew", o.ynew.raw())
-        .num("vxnew", o.vxnew.raw())
-        .num("vynew", o.vynew.raw())
-        .flag("overflow", o.overflow)
-        .str();
+    return um_output(golden::update_unit(um_input(j), p.um)).str();
 }
 
-// ---- cd ----------------------------------------------------------------------
-
 std::string eval_cd(const json& j, const golden::ControllerParams& p) {
-    Fields f(j, "");
-    f.only({"x1", "y1", "vx1", "vy1", "x2", "y2", "vx2", "vy2", "r2"});
-    golden::CollisionUnitIn in;
-    in.x1 = q5_11(f, "x1");
-    in.y1 = q5_11(f, "y1");
-    in.vx1 = q5_11(f, "vx1");
-    in.vy1 = q5_11(f, "vy1");
-    in.x2 = q5_11(f, "x2");
-    in.y2 = q5_11(f, "y2");
-    in.vx2 = q5_11(f, "vx2");
-    in.vy2 = q5_11(f, "vy2");
-    in.r2 = fixed::Q10_22::from_raw(f.uint32("r2"));
-    const golden::CollisionUnitOut o = golden::collision_unit(in, p.cd);
-    return JsonLine()
-        .num("r_sq", o.r_sq)
-        .num("vab_sq", o.vab_sq)
-        .num("dot", o.dot)
-        .wide("dot_sq", o.dot_sq)
-        .wide("lhs", o.lhs)
-        .wide("rhs", o.rhs)
-        .flag("in_cone", o.in_cone)
-        .flag("overlap", o.overlap)
-        .flag("approaching", o.approaching)
-        .flag("within_horizon", o.within_horizon)
-        .flag("collision", o.collision)
-        .str();
+    return cd_output(golden::collision_unit(cd_input(j), p.cd)).str();
 }
 
 // ---- cordic ------------------------------------------------------------------
@@ -212,6 +168,60 @@ std::string eval_step(const json& j, const golden::ControllerParams& p) {
 }
 
 }  // namespace
+
+golden::UpdateUnitIn um_input(const json& j) {
+    Fields f(j, "");
+    f.only({"x", "y", "vx", "vy", "ax", "ay", "t"});
+    golden::UpdateUnitIn in;
+    in.x = q5_11(f, "x");
+    in.y = q5_11(f, "y");
+    in.vx = q5_11(f, "vx");
+    in.vy = q5_11(f, "vy");
+    in.ax = q5_11(f, "ax");
+    in.ay = q5_11(f, "ay");
+    in.t = f.uint16("t");
+    return in;
+}
+
+golden::CollisionUnitIn cd_input(const json& j) {
+    Fields f(j, "");
+    f.only({"x1", "y1", "vx1", "vy1", "x2", "y2", "vx2", "vy2", "r2"});
+    golden::CollisionUnitIn in;
+    in.x1 = q5_11(f, "x1");
+    in.y1 = q5_11(f, "y1");
+    in.vx1 = q5_11(f, "vx1");
+    in.vy1 = q5_11(f, "vy1");
+    in.x2 = q5_11(f, "x2");
+    in.y2 = q5_11(f, "y2");
+    in.vx2 = q5_11(f, "vx2");
+    in.vy2 = q5_11(f, "vy2");
+    in.r2 = fixed::Q10_22::from_raw(f.uint32("r2"));
+    return in;
+}
+
+JsonLine um_output(const golden::UpdateUnitOut& o) {
+    return JsonLine()
+        .num("xnew", o.xnew.raw())
+        .num("ynew", o.ynew.raw())
+        .num("vxnew", o.vxnew.raw())
+        .num("vynew", o.vynew.raw())
+        .flag("overflow", o.overflow);
+}
+
+JsonLine cd_output(const golden::CollisionUnitOut& o) {
+    return JsonLine()
+        .num("r_sq", o.r_sq)
+        .num("vab_sq", o.vab_sq)
+        .num("dot", o.dot)
+        .wide("dot_sq", o.dot_sq)
+        .wide("lhs", o.lhs)
+        .wide("rhs", o.rhs)
+        .flag("in_cone", o.in_cone)
+        .flag("overlap", o.overlap)
+        .flag("approaching", o.approaching)
+        .flag("within_horizon", o.within_horizon)
+        .flag("collision", o.collision);
+}
 
 std::vector<golden::RobotState> step_input(const json& j) {
     Fields f(j, "");

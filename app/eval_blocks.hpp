@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/json_line.hpp"
 #include "tlm/golden/robot_controller.hpp"
 
 namespace mrca::app {
@@ -26,6 +27,13 @@ const Block* find_block(const std::string& name);
 // Names for the --help text and CLI11's check, in order.
 std::vector<std::string> block_names();
 std::string blocks_help();
+
+// The `um` and `cd` blocks' input fields and output lines, shared with the
+// RTL runner (app/eval_rtl.cpp). Throw ConfigError naming the field.
+golden::UpdateUnitIn um_input(const nlohmann::json& in);
+golden::CollisionUnitIn cd_input(const nlohmann::json& in);
+JsonLine um_output(const golden::UpdateUnitOut& o);
+JsonLine cd_output(const golden::CollisionUnitOut& o);
 
 // The `step` block's input and output, shared with the timed model's runner
 // (app/eval_tlm.cpp). Throws ConfigError naming the field.

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "app/eval_blocks.hpp"
 #include "app/json_line.hpp"
 #include "app/options.hpp"
 #include "rtl/bridge/rtl_unit.hpp"
@@ -12,70 +13,7 @@
 
 namespace mrca::app {
 
-using config::Fields;
-using fixed::Q5_11;
 using nlohmann::json;
-
-namespace {
-
-Q5_11 q5_11(const Fields& f, const char* key) { return Q5_11::from_raw(f.int16(key)); }
-
-// The input fields as `mrca eval um` / `cd` read them (app/eval_blocks.cpp).
-golden::UpdateUnitIn um_input(const json& j) {
-    Fields f(j, "");
-    f.only({"x", "y", "vx", "vy", "ax", "ay", "t"});
-    golden::UpdateUnitIn in;
-    in.x = q5_11(f, "x");
-    in.y = q5_11(f, "y");
-    in.vx = q5_11(f, "vx");
-    in.vy = q5_11(f, "vy");
-    in.ax = q5_11(f, "ax");
-    in.ay = q5_11(f, "ay");
-    in.t = f.uint16("t");
-    return in;
-}
-
-golden::CollisionUnitIn cd_input(const json& j) {
-    Fields f(j, "");
-    f.only({"x1", "y1", "vx1", "vy1", "x2", "y2", "vx2", "vy2", "r2"});
-    golden::CollisionUnitIn in;
-    in.x1 = q5_11(f, "x1");
-    in.y1 = q5_11(f, "y1");
-    in.vx1 = q5_11(f, "vx1");
-    in.vy1 = q5_11(f, "vy1");
-    in.x2 = q5_11(f, "x2");
-    in.y2 = q5_11(f, "y2");
-    in.vx2 = q5_11(f, "vx2");
-    in.vy2 = q5_11(f, "vy2");
-    in.r2 = fixed::Q10_22::from_raw(f.uint32("r2"));
-    return in;
-}
-
-JsonLine um_output(const golden::UpdateUnitOut& o) {
-    return JsonLine()
-        .num("xnew", o.xnew.raw())
-        .num("ynew", o.ynew.raw())
-        .num("vxnew", o.vxnew.raw())
-        .num("vynew", o.vynew.raw())
-        .flag("overflow", o.overflow);
-}
-
-JsonLine cd_output(const golden::CollisionUnitOut& o) {
-    return JsonLine()
-        .num("r_sq", o.r_sq)
-        .num("vab_sq", o.vab_sq)
-        .num("dot", o.dot)
-        .wide("dot_sq", o.dot_sq)
-        .wide("lhs", o.lhs)
-        .wide("rhs", o.rhs)
-        .flag("in_cone", o.in_cone)
-        .flag("overlap", o.overlap)
-        .flag("approaching", o.approaching)
-        .flag("within_horizon", o.within_horizon)
-        .flag("collision", o.collision);
-}
-
-}  // namespace
 
 // One initiator thread and the RtlUnit; each eval() simulates until the
 // response (simulated time runs on from line to line).
