@@ -16,6 +16,7 @@
 #include "app/commands.hpp"
 #include "app/eval_blocks.hpp"
 #include "app/options.hpp"
+#include "rtl/bridge/rtl_swap.hpp"
 #include "tlm/config/json_fields.hpp"
 #include "tlm/config/params_json.hpp"
 #include "tlm/system/timed_session.hpp"
@@ -28,6 +29,7 @@ struct AccelOptions {
     std::string states_file, arch_file, config_file, policy = "rvo", out_dir;
     double period_s = 0.1;
     std::string log_level = "warning";
+    std::string rtl;  // --rtl LIST
     CLI::Option* policy_opt = nullptr;
     CLI::Option* config_opt = nullptr;
     CLI::Option* arch_opt = nullptr;
@@ -67,10 +69,20 @@ int run_accel(const AccelOptions& o) {
         const system::ArchitectureConfig arch =
             load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic);
         if (!(o.period_s > 0.0) || o.period_s > 3600.0) throw UsageError("--period: expected (0, 3600] s");
+        rtl::ImplChoice swap;
+        if (!o.rtl.empty()) {
+            try {
+                swap = rtl::parse_rtl_list(o.rtl);
+                rtl::check_rtl_supported(swap, arch, params);
+            } catch (const std::invalid_argument& e) {
+                throw UsageError(e.what());
+            }
+        }
         const auto steps = read_states(o.states_file);
 
         system::TraceRecorder trace;
-        system::TimedSession session(steps.front().size(), params, arch, o.out_dir.empty() ? nullptr : &trace);
+        system::TimedSession session(steps.front().size(), params, arch, o.out_dir.empty() ? nullptr : &trace,
+                                     "accelerator", rtl::rtl_unit_factories(swap));
         const sc_core::sc_time period(o.period_s, sc_core::SC_SEC);
         uint64_t deadline_misses = 0, failed = 0;
         for (std::size_t k = 0; k < steps.size(); ++k) {
@@ -95,6 +107,8 @@ int run_accel(const AccelOptions& o) {
         report["deadline_misses"] = deadline_misses;
         report["failed_steps"] = failed;
         report["control_period_s"] = o.period_s;
+        report["impl"] = {{"update_unit", rtl::impl_name(swap.update_unit_rtl)},
+                          {"collision_unit", rtl::impl_name(swap.collision_unit_rtl)}};
         std::cout << nlohmann::ordered_json{{"report", report}}.dump() << std::endl;
         if (!o.out_dir.empty()) {
             std::filesystem::create_directories(o.out_dir);
@@ -124,6 +138,7 @@ Command add_accel_command(CLI::App& app) {
         ->required()
         ->type_name("FILE");
     o->arch_opt = sub->add_option("--arch", o->arch_file, "Architecture file (JSON, docs/timing.md)")->type_name("FILE");
+    sub->add_option("--rtl", o->rtl, "Blocks to run as their RTL twins (um, cd; as mrca run --rtl)")->type_name("LIST");
     o->policy_opt = sub->add_option("--policy", o->policy, "Collision-avoidance policy (sets the defaults)")
                         ->check(CLI::IsMember({"thesis", "rvo"}))
                         ->capture_default_str();

@@ -19,6 +19,7 @@
 #include "app/eval_rtl.hpp"
 #include "app/eval_tlm.hpp"
 #include "app/options.hpp"
+#include "rtl/bridge/rtl_swap.hpp"
 #include "tlm/config/params_json.hpp"
 
 namespace mrca::app {
@@ -30,6 +31,7 @@ namespace {
 struct EvalOptions {
     std::string block;
     std::string impl = "golden";
+    std::string rtl;  // --rtl LIST (--impl tlm, step)
     std::string policy = "rvo";
     std::string config_file;
     bool dump_config = false;
@@ -93,13 +95,25 @@ int run_eval(const EvalOptions& o) {
         }
         const Block& block = choose_block(o);
         apply_log_level(o.log_level);
+        if (!o.rtl.empty() && o.impl != "tlm") throw UsageError("--rtl needs --impl tlm (step)");
         if (o.impl == "golden") return run_lines([&](const nlohmann::json& j) { return block.golden(j, params); });
         if (o.impl == "rtl") {
             RtlBlockRunner rtl(o.block, params,
                                load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic));
             return run_lines([&](const nlohmann::json& j) { return rtl.eval(j); });
         }
-        TimedStepRunner runner(params, load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic));
+        const system::ArchitectureConfig arch =
+            load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic);
+        rtl::ImplChoice swap;
+        if (!o.rtl.empty()) {
+            try {
+                swap = rtl::parse_rtl_list(o.rtl);
+                rtl::check_rtl_supported(swap, arch, params);
+            } catch (const std::invalid_argument& e) {
+                throw UsageError(e.what());
+            }
+        }
+        TimedStepRunner runner(params, arch, rtl::rtl_unit_factories(swap));
         const int rc = run_lines([&](const nlohmann::json& j) { return runner.eval(j); });
         if (!o.trace_file.empty()) runner.trace().write(o.trace_file);
         return rc;
@@ -134,6 +148,8 @@ Command add_eval_command(CLI::App& app) {
     sub->add_option("--log-level", o->log_level, "SystemC report level on stderr (--impl tlm)")
         ->check(CLI::IsMember(log_levels()))
         ->capture_default_str();
+    sub->add_option("--rtl", o->rtl, "With --impl tlm: blocks of the timed step run as their RTL twins (um, cd; as mrca run --rtl)")
+        ->type_name("LIST");
     o->trace_opt = sub->add_option("--trace", o->trace_file, "Write a Perfetto trace of the transactions; --impl tlm")
                        ->type_name("FILE");
     sub->footer(blocks_help() +

@@ -5,12 +5,13 @@
 
 namespace mrca::app {
 
-TimedStepRunner::TimedStepRunner(const golden::ControllerParams& params, const system::ArchitectureConfig& arch)
-    : params_(params), arch_(arch) {}
+TimedStepRunner::TimedStepRunner(const golden::ControllerParams& params, const system::ArchitectureConfig& arch,
+                                 system::UnitFactories units)
+    : params_(params), arch_(arch), units_(std::move(units)) {}
 
 std::string TimedStepRunner::eval(const nlohmann::json& line) {
     const std::vector<golden::RobotState> robots = step_input(line);
-    if (!session_) session_ = std::make_unique<system::TimedSession>(robots.size(), params_, arch_, &trace_);
+    if (!session_) session_ = std::make_unique<system::TimedSession>(robots.size(), params_, arch_, &trace_, "accelerator", units_);
     const std::size_t n = session_->accelerator().robots();
     if (robots.size() != n)
         throw config::ConfigError("robots", "this run's accelerator was elaborated for " + std::to_string(n) +

@@ -18,7 +18,9 @@ namespace mrca::app {
 
 class TimedStepRunner {
   public:
-    TimedStepRunner(const golden::ControllerParams& params, const system::ArchitectureConfig& arch);
+    // units: the pools' unit factories (empty: TLM; --rtl, rtl/bridge/rtl_swap.hpp).
+    TimedStepRunner(const golden::ControllerParams& params, const system::ArchitectureConfig& arch,
+                    system::UnitFactories units = {});
     // Throws config::ConfigError naming the field.
     std::string eval(const nlohmann::json& line);
     system::TimedSession* session() { return session_.get(); }
@@ -27,6 +29,7 @@ class TimedStepRunner {
   private:
     golden::ControllerParams params_;
     system::ArchitectureConfig arch_;
+    system::UnitFactories units_;
     system::TraceRecorder trace_;
     std::unique_ptr<system::TimedSession> session_;
 };

@@ -30,6 +30,7 @@
 #include "app/options.hpp"
 #include "env/cosim/closed_loop.hpp"
 #include "env/cosim/report.hpp"
+#include "rtl/bridge/rtl_swap.hpp"
 #include "env/scenario/generators.hpp"
 #include "env/scenario/scenario_json.hpp"
 #include "env/scenario/validate.hpp"
@@ -52,6 +53,7 @@ enum class LogLevel { error, warning, info, debug };
 struct RunOptions {
     std::string scenario_file, out_dir = "out/run", policy = "rvo", arch_file, config_file;
     std::string controller, log_level = "info";
+    std::string rtl;  // --rtl LIST ("" : all TLM)
     double duration_s = 0;
     uint64_t seed = 0;
     std::size_t trace_steps = 100;
@@ -273,11 +275,20 @@ int run(const RunOptions& o) {
     scenario::Scenario s;
     golden::ControllerParams params;
     system::ArchitectureConfig arch;
+    rtl::ImplChoice impl;
     ordered_json params_json;
     try {
         s = load_scenario(o);
         params = load_params(o, s, &params_json);
         arch = load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic);
+        if (!o.rtl.empty()) {
+            try {
+                impl = rtl::parse_rtl_list(o.rtl);
+                rtl::check_rtl_supported(impl, arch, params);
+            } catch (const std::invalid_argument& e) {
+                throw UsageError(e.what());
+            }
+        }
         dir = o.out_dir;
         std::error_code ec;
         fs::create_directories(dir, ec);
@@ -303,6 +314,7 @@ int run(const RunOptions& o) {
     cfg.params = params;
     cfg.arch = arch;
     cfg.trace_steps = o.trace_steps;
+    cfg.units = rtl::rtl_unit_factories(impl);
     const auto wall0 = std::chrono::steady_clock::now();
     auto last_print = wall0;
     bool printed = false;
@@ -412,6 +424,10 @@ Command add_run_command(CLI::App& app) {
         ->type_name("N")
         ->check(CLI::Range(0, 1000000000))
         ->capture_default_str();
+    sub->add_option("--rtl", o->rtl,
+                    "Blocks to run as their Verilated RTL twins: comma-separated of um, cd, cordic, vs, controller,\n"
+                    "scheduler, or all (this build has um and cd; summary.json's impl says what ran)")
+        ->type_name("LIST");
     sub->add_flag("--no-plot", o->no_plot, "Do not draw trajectories.png");
     sub->add_option("--log-level", o->log_level, "stderr: error, warning, info (progress lines), debug")
         ->check(CLI::IsMember({"error", "warning", "info", "debug"}))

@@ -62,13 +62,25 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
                         {"Serial", a.cordic.micro_architecture == "word_serial"},
                         {"CoarseRotation", p.cordic.coarse_rotation}, {"GainCompensation", p.cordic.gain_compensation}}});
     }
+    std::vector<std::string> vs_files = {"velocity_selector.v", "velocity_selector_rom.v"};
+    for (const std::string& f : cordic_files()) vs_files.push_back(f);
+    all.push_back({"velocity_selector", "velocity_selector", vs_files,
+                   {{"Policy", p.policy == golden::Policy::rvo},
+                    {"MagnitudeStep", p.vs.thesis.magnitude_step.raw()},
+                    {"MagnitudeMin", p.vs.thesis.magnitude_min.raw()},
+                    {"MagnitudeReset", p.vs.thesis.magnitude_reset.raw()},
+                    {"PhaseStep", p.vs.thesis.phase_step.raw()},
+                    {"Speeds", p.vs.rvo.speeds}, {"Headings", p.vs.rvo.headings},
+                    {"Iterations", p.cordic.iterations}, {"GuardBits", p.cordic.guard_bits},
+                    {"Serial", a.cordic.micro_architecture == "word_serial"},
+                    {"CoarseRotation", p.cordic.coarse_rotation}, {"GainCompensation", p.cordic.gain_compensation}}});
     if (block == "all") return all;
     std::vector<Job> chosen;
     for (const Job& j : all)
         if (j.name == block || j.top == block) chosen.push_back(j);
     if (chosen.empty())
-        throw UsageError("BLOCK '" + block + "': no RTL (have update_unit, collision_unit, cordic; " +
-                         "velocity_selector, robot_controller and scheduler are not written yet)");
+        throw UsageError("BLOCK '" + block + "': no RTL (have update_unit, collision_unit, cordic, " +
+                         "velocity_selector; robot_controller and scheduler are not written yet)");
     return chosen;
 }
 
@@ -143,7 +155,8 @@ int run_synth(const SynthOptions& o) {
 Command add_synth_command(CLI::App& app) {
     auto o = std::make_shared<SynthOptions>();
     CLI::App* sub = app.add_subcommand("synth", "Area of the RTL blocks (LUT, FF, DSP, BRAM) through Yosys");
-    sub->add_option("BLOCK", o->block, "update_unit, collision_unit, cordic, cordic_translate, cordic_rotate or all")
+    sub->add_option("BLOCK", o->block,
+                    "update_unit, collision_unit, cordic, cordic_translate, cordic_rotate, velocity_selector or all")
         ->capture_default_str();
     sub->add_option("--target", o->target, "FPGA family")->check(CLI::IsMember({"xilinx", "ice40"}))->capture_default_str();
     o->arch_opt = sub->add_option("--arch", o->arch_file, "Architecture file: micro-architectures (docs/timing.md)")

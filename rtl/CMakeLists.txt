@@ -9,10 +9,11 @@ set(MRCA_RTL_BRIDGE_SOURCES
   bridge/block_pins.cpp
   bridge/update_unit_pins.cpp
   bridge/collision_unit_pins.cpp
+  bridge/rtl_swap.cpp
 )
 add_library(mrca_rtl STATIC ${MRCA_RTL_BRIDGE_SOURCES})
 target_include_directories(mrca_rtl PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mrca_rtl PUBLIC mrca_protocol mrca_golden)
+target_link_libraries(mrca_rtl PUBLIC mrca_protocol mrca_golden mrca_system)
 # Verilator's headers are not ours to warn about (SYSTEM wins over verilate()'s -I).
 target_include_directories(mrca_rtl SYSTEM PUBLIC ${VERILATOR_ROOT}/include ${VERILATOR_ROOT}/include/vltstd)
 # Our warnings on our files only; Verilator's generated code is not ours.

@@ -333,12 +333,15 @@ void RobotWorld::finish() {
 
 LoopResult run_closed_loop(const LoopConfig& config, system::TraceRecorder* trace) {
     const std::size_t n = config.scenario.robots.size();
-    system::Accelerator accelerator("accelerator", n, config.params, config.arch, trace);
+    system::Accelerator accelerator("accelerator", n, config.params, config.arch, trace, config.units);
     RobotWorld world("world", config, accelerator, trace);
     world.port.socket.bind(accelerator.socket());
     sc_core::sc_start();
     if (!world.finished()) throw std::runtime_error("the simulation stopped before the end of the run");
-    return std::move(world.result());
+    LoopResult r = std::move(world.result());
+    r.impl_update_unit = accelerator.impl(system::PoolBlock::update_unit);
+    r.impl_collision_unit = accelerator.impl(system::PoolBlock::collision_unit);
+    return r;
 }
 
 }  // namespace mrca::cosim

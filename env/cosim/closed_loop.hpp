@@ -62,6 +62,9 @@ struct LoopConfig {
     std::size_t trace_steps = 100;
     // Called at every control-period boundary (for a progress line).
     std::function<void(const LoopProgress&)> progress;
+    // The update_unit / collision_unit pools' units (empty: TLM; the RTL
+    // twins: rtl::rtl_unit_factories, rtl/bridge/rtl_swap.hpp).
+    system::UnitFactories units;
 };
 
 // One robot at one control-period boundary (a row of trajectories.csv).
@@ -125,6 +128,8 @@ struct LoopResult {
     uint64_t physics_steps = 0;
     std::size_t trace_steps_recorded = 0;
     nlohmann::ordered_json accelerator_report;  // system::Accelerator::report()
+    // What the pools ran as (system::Accelerator::impl): "tlm" or "rtl (variant)".
+    std::string impl_update_unit = "tlm", impl_collision_unit = "tlm";
 };
 
 // The robot world as a SystemC module. Construct, bind `port.socket` to the

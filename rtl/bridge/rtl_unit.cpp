@@ -227,7 +227,10 @@ void RtlUnit::accepted(Request r) {
     stats_.max_wait = std::max(stats_.max_wait, wait);
     if (r.done == nullptr) {
         end_req_.push_back(r);
-        end_req_event_.notify(SC_ZERO_TIME);
+        // Immediate, in the delta of the accepting edge, as TimedTarget's
+        // END_REQ: a delta later, a shared pool's arbiter grants simultaneous
+        // requests in another order than with the TLM unit (rtl_swap_test.py).
+        end_req_event_.notify();
     }
     in_flight_.push_back(std::move(r));
 }

@@ -38,15 +38,21 @@ std::size_t client_of(Mapping m, std::size_t i) { return m == Mapping::shared ? 
 }  // namespace
 
 struct Accelerator::Pools {
-    std::vector<Pool<blocks::UpdateUnit>> um;
-    std::vector<Pool<blocks::CollisionUnit>> cd;
+    std::vector<Pool<PoolUnit>> um;
+    std::vector<Pool<PoolUnit>> cd;
     std::vector<Pool<blocks::VelocitySelector>> vs;
     std::vector<CordicPool> cordic;
 };
 
 Accelerator::Accelerator(const sc_core::sc_module_name& name, std::size_t robots,
-                         const golden::ControllerParams& params, const ArchitectureConfig& arch, TraceRecorder* trace)
-    : sc_module(name), params_(params), arch_(arch), clock_(arch.clock_ns, sc_core::SC_NS), trace_(trace) {
+                         const golden::ControllerParams& params, const ArchitectureConfig& arch, TraceRecorder* trace,
+                         const UnitFactories& units)
+    : sc_module(name),
+      params_(params),
+      arch_(arch),
+      clock_(arch.clock_ns, sc_core::SC_NS),
+      trace_(trace),
+      factories_(units) {
     if (robots == 0) throw std::invalid_argument("an accelerator needs at least one robot");
     if (arch_.cordic.mapping == Mapping::per_robot && arch_.velocity_selector.mapping == Mapping::shared)
         throw config::ConfigError("cordic.mapping",
@@ -98,7 +104,7 @@ void Accelerator::build_pools() {
             pools[p].arbiter = std::make_unique<RoundRobinArbiter>((base + "_arbiter").c_str(), clients, k);
             for (std::size_t j = 0; j < k; ++j) {
                 pools[p].units.push_back(make_unit((base + std::to_string(j)).c_str()));
-                pools[p].arbiter->unit_socket(j).bind(pools[p].units.back()->socket);
+                pools[p].arbiter->unit_socket(j).bind(pools[p].units.back()->socket());
                 observe(*pools[p].units.back(), kind);
             }
         }
@@ -107,10 +113,19 @@ void Accelerator::build_pools() {
     };
     observe(*scheduler_, "scheduler");
     build(P.um, arch_.update_unit, "update_unit",
-          [&](const char* nm) { return std::make_unique<blocks::UpdateUnit>(nm, timing_of(arch_.update_unit, clock_), params_.um); },
+          [&](const char* nm) -> std::unique_ptr<PoolUnit> {
+              if (factories_.update_unit) return factories_.update_unit(PoolBlock::update_unit, nm, clock_, arch_.update_unit, params_);
+              return make_pool_unit(std::make_unique<blocks::UpdateUnit>(nm, timing_of(arch_.update_unit, clock_), params_.um),
+                                    "tlm", [](const blocks::UpdateUnit& t) { return t.stats(); });
+          },
           [](RobotController& c) -> protocol::TimedInitiator& { return c.um; });
     build(P.cd, arch_.collision_unit, "collision_unit",
-          [&](const char* nm) { return std::make_unique<blocks::CollisionUnit>(nm, timing_of(arch_.collision_unit, clock_), params_.cd); },
+          [&](const char* nm) -> std::unique_ptr<PoolUnit> {
+              if (factories_.collision_unit)
+                  return factories_.collision_unit(PoolBlock::collision_unit, nm, clock_, arch_.collision_unit, params_);
+              return make_pool_unit(std::make_unique<blocks::CollisionUnit>(nm, timing_of(arch_.collision_unit, clock_), params_.cd),
+                                    "tlm", [](const blocks::CollisionUnit& t) { return t.stats(); });
+          },
           [](RobotController& c) -> protocol::TimedInitiator& { return c.cd; });
 
     // Velocity selectors: clients are the controllers; they are CORDIC clients themselves.
@@ -176,6 +191,13 @@ void Accelerator::build_pools() {
     }
 }
 
+std::string Accelerator::impl(PoolBlock block) const {
+    const auto& pools = block == PoolBlock::update_unit ? pools_->um : pools_->cd;
+    for (const auto& p : pools)
+        for (const auto& u : p.units) return u->impl();
+    return "tlm";
+}
+
 nlohmann::ordered_json Accelerator::report() const {
     using nlohmann::ordered_json;
     const double now_cycles = sc_core::sc_time_stamp() / clock_;
@@ -184,7 +206,7 @@ nlohmann::ordered_json Accelerator::report() const {
     double step_cycles = 0;
     for (const StepRecord& r : scheduler_->steps()) step_cycles += static_cast<double>(r.latency_cycles);
     auto in_steps = [step_cycles](uint64_t busy) { return step_cycles > 0 ? static_cast<double>(busy) / step_cycles : 0.0; };
-    auto unit_json = [&](const protocol::TimedTarget& t) {
+    auto unit_json = [&](const auto& t) {
         const protocol::UnitStats s = t.stats();
         ordered_json j;
         j["instance"] = t.name();

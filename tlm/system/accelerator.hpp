@@ -25,6 +25,7 @@
 #include "tlm/protocol/memory_manager.hpp"
 #include "tlm/protocol/round_robin_arbiter.hpp"
 #include "tlm/system/architecture.hpp"
+#include "tlm/system/pool_unit.hpp"
 #include "tlm/system/robot_controller.hpp"
 #include "tlm/system/scheduler.hpp"
 #include "tlm/system/trace_recorder.hpp"
@@ -33,9 +34,10 @@ namespace mrca::system {
 
 class Accelerator : public sc_core::sc_module {
   public:
-    // trace may be nullptr (no transaction trace).
+    // trace may be nullptr (no transaction trace). units: per pool, a factory
+    // for its units (e.g. the RTL twins, rtl/bridge/rtl_swap.hpp); empty: TLM.
     Accelerator(const sc_core::sc_module_name& name, std::size_t robots, const golden::ControllerParams& params,
-                const ArchitectureConfig& arch, TraceRecorder* trace = nullptr);
+                const ArchitectureConfig& arch, TraceRecorder* trace = nullptr, const UnitFactories& units = {});
     ~Accelerator() override;
 
     // The port towards the world: one step per transaction (step_payload.hpp).
@@ -44,6 +46,9 @@ class Accelerator : public sc_core::sc_module {
     std::size_t robots() const { return controllers_.size(); }
     const Scheduler& scheduler() const { return *scheduler_; }
     const ArchitectureConfig& architecture() const { return arch_; }
+    // What the update_unit / collision_unit pools run as: "tlm", or "rtl" and
+    // the Verilated variant (PoolUnit::impl of the first unit).
+    std::string impl(PoolBlock block) const;
     sc_core::sc_time clock() const { return clock_; }
 
     // Per unit: transactions, busy and idle cycles, arbitration wait; step
@@ -58,6 +63,7 @@ class Accelerator : public sc_core::sc_module {
     ArchitectureConfig arch_;
     sc_core::sc_time clock_;
     TraceRecorder* trace_;
+    UnitFactories factories_;
     protocol::MemoryManager mm_;
     std::vector<std::unique_ptr<RobotController>> controllers_;
     std::unique_ptr<Scheduler> scheduler_;

@@ -58,8 +58,8 @@ class TimedSession::Driver : public sc_core::sc_module {
 };
 
 TimedSession::TimedSession(std::size_t robots, const golden::ControllerParams& params, const ArchitectureConfig& arch,
-                           TraceRecorder* trace, const std::string& name)
-    : accelerator_(std::make_unique<Accelerator>(name.c_str(), robots, params, arch, trace)),
+                           TraceRecorder* trace, const std::string& name, const UnitFactories& units)
+    : accelerator_(std::make_unique<Accelerator>(name.c_str(), robots, params, arch, trace, units)),
       driver_(std::make_unique<Driver>((name + "_world").c_str(), robots)) {
     driver_->port.socket.bind(accelerator_->socket());
 }

@@ -27,7 +27,8 @@ class TimedSession {
     // Several sessions may live in one process if all are built before the
     // first step; `name` keeps their modules apart.
     TimedSession(std::size_t robots, const golden::ControllerParams& params, const ArchitectureConfig& arch,
-                 TraceRecorder* trace = nullptr, const std::string& name = "accelerator");
+                 TraceRecorder* trace = nullptr, const std::string& name = "accelerator",
+                 const UnitFactories& units = {});
     ~TimedSession();
 
     StepOutcome step(const std::vector<golden::RobotState>& robots);

@@ -1,0 +1,239 @@
+#!/usr/bin/env python3
+"""RTL swap in the closed loop (issue 5 item 3, docs/bridge.md "Swapping RTL into a run").
+
+Usage: rtl_swap_test.py MRCA_BINARY [TEST_NAME ...]
+       (or MRCA_BIN=... rtl_swap_test.py [TEST_NAME ...])
+
+`mrca run --rtl um,cd` runs the update and collision units as their Verilated
+twins behind the AT transactor (rtl::RtlUnit). The RTL is bit- and
+cycle-exact with the TLM for these blocks, so the closed loop must not see
+the swap at all: all-TLM, --rtl um, --rtl cd and --rtl um,cd give the same
+trajectories.csv bytes (positions, commands and the time each answer came
+back), the same summary.json but for impl and the wall-clock fields, and
+the same transaction trace (every unit transaction's start and duration).
+Python standard library only.
+"""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+MRCA = os.environ.get("MRCA_BIN", "")
+HERE = os.path.dirname(os.path.abspath(__file__))
+ARCH = os.path.join(HERE, "..", "arch")
+WALL_FIELDS = ("wall_s", "real_time_factor")
+MIXES = ("um", "cd", "um,cd")
+
+
+def mrca(args, timeout=300):
+    return subprocess.run([MRCA] + args, capture_output=True, text=True, timeout=timeout)
+
+
+def trace_events(path):
+    """The trace's transactions as a sorted list, thread ids replaced by unit names
+    (ids are handed out in order of first record, which is not part of the timing)."""
+    with open(path) as f:
+        ev = json.load(f)["traceEvents"]
+    names = {(e["pid"], e["tid"]): e["args"]["name"] for e in ev if e.get("name") == "thread_name"}
+    procs = {e["pid"]: e["args"]["name"] for e in ev if e.get("name") == "process_name"}
+    out = []
+    for e in ev:
+        if e.get("ph") == "M":
+            continue
+        e = dict(e)
+        e["tid"] = names.get((e["pid"], e["tid"]))
+        e["pid"] = procs.get(e["pid"], e["pid"])
+        out.append(json.dumps(e, sort_keys=True))
+    return sorted(out)
+
+
+class RtlSwapTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="mrca-rtl-swap-")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def scene(self, kind, *options):
+        path = os.path.join(self.tmp, "%s%s.json" % (kind, "".join(options).replace("-", "_")))
+        p = mrca(["scenario", kind] + list(options) + ["-o", path])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        return path
+
+    def run_one(self, tag, scene, extra):
+        out = os.path.join(self.tmp, tag.replace(",", "_"))
+        args = ["run"] + ([scene] if scene else []) + ["--out", out, "--no-plot", "--log-level", "error"] + extra
+        p = mrca(args)
+        self.assertEqual(p.returncode, 0, "mrca %s: %s" % (" ".join(args), p.stderr))
+        with open(os.path.join(out, "summary.json")) as f:
+            summary = json.load(f)
+        with open(os.path.join(out, "trajectories.csv"), "rb") as f:
+            csv = f.read()
+        return summary, csv, trace_events(os.path.join(out, "trace.json"))
+
+    def assert_swap_invisible(self, scene=None, extra=(), mixes=MIXES):
+        extra = list(extra)
+        ref_sum, ref_csv, ref_trace = self.run_one("tlm", scene, extra)
+        self.assertEqual(set(ref_sum["impl"].values()), {"tlm"})
+        self.assertGreater(len(ref_trace), 0)
+        for mix in mixes:
+            s, csv, trace = self.run_one("rtl_" + mix, scene, extra + ["--rtl", mix])
+            blocks = mix.split(",")
+            self.assertEqual(s["impl"]["update_unit"], "rtl" if "um" in blocks else "tlm", mix)
+            self.assertEqual(s["impl"]["collision_unit"], "rtl" if "cd" in blocks else "tlm", mix)
+            for other in ("cordic", "velocity_selector", "robot_controller", "scheduler"):
+                self.assertEqual(s["impl"][other], "tlm", mix)
+            self.assertTrue(csv == ref_csv, "--rtl %s: trajectories.csv differs from all-TLM" % mix)
+            a = {k: v for k, v in ref_sum.items() if k not in WALL_FIELDS + ("impl",)}
+            b = {k: v for k, v in s.items() if k not in WALL_FIELDS + ("impl",)}
+            self.assertEqual(a, b, "--rtl %s: summary.json differs from all-TLM" % mix)
+            self.assertTrue(trace == ref_trace, "--rtl %s: transaction trace differs from all-TLM" % mix)
+
+    # ------------------------------------------------------------ equivalence
+
+    def test_rtl_swap_default_scene_identical_trajectories(self):
+        self.assert_swap_invisible()
+
+    def test_rtl_swap_circle_8_rvo_identical_trajectories(self):
+        self.assert_swap_invisible(self.scene("circle", "--robots", "8"), ["--policy", "rvo"])
+
+    def test_rtl_swap_circle_4_thesis_identical_trajectories(self):
+        self.assert_swap_invisible(self.scene("circle", "--robots", "4"), ["--policy", "thesis"])
+
+    def test_rtl_swap_pipelined_shared_pools_identical_trajectories(self):
+        # Shared pools of II-1 units: the arbiter sees END_REQ in the same delta as with TLM.
+        self.assert_swap_invisible(self.scene("circle", "--robots", "8"),
+                                   ["--arch", os.path.join(ARCH, "pipelined_shared.json")], mixes=("um,cd",))
+
+    def test_rtl_swap_all_shared_identical_trajectories(self):
+        self.assert_swap_invisible(self.scene("circle", "--robots", "8"),
+                                   ["--arch", os.path.join(ARCH, "all_shared.json")], mixes=("um,cd",))
+
+    # ------------------------------------------------------------ eval step, accel
+
+    @staticmethod
+    def random_steps(seed, n, count):
+        import random
+        rng = random.Random(seed)
+        side = int((1.0 + 1.2 * n ** 0.5) * 2048)
+        r = rng.randint
+        return "".join(json.dumps({"robots": [
+            {"x": r(-side // 2, side // 2), "y": r(-side // 2, side // 2), "vx": r(-819, 819), "vy": r(-819, 819),
+             "ax": r(-200, 200), "ay": r(-200, 200), "tx": r(-side // 2, side // 2), "ty": r(-side // 2, side // 2),
+             "free_steps": r(0, 11)} for _ in range(n)]}) + "\n" for _ in range(count))
+
+    def test_rtl_swap_eval_step_identical_results_and_cycles(self):
+        # Each line: the step's commands and counters and its cycles; seed 5000 + n replays.
+        for policy in ("rvo", "thesis"):
+            for n in (2, 3, 8):
+                lines = self.random_steps(5000 + n, n, 150)
+                ref = subprocess.run([MRCA, "eval", "step", "--impl", "tlm", "--policy", policy], input=lines,
+                                     capture_output=True, text=True, timeout=300)
+                self.assertEqual(ref.returncode, 0, ref.stderr)
+                for mix in MIXES:
+                    p = subprocess.run([MRCA, "eval", "step", "--impl", "tlm", "--policy", policy, "--rtl", mix],
+                                       input=lines, capture_output=True, text=True, timeout=300)
+                    self.assertEqual(p.returncode, 0, p.stderr)
+                    a, b = ref.stdout.splitlines(), p.stdout.splitlines()
+                    self.assertEqual(len(a), 150)
+                    for k, (x, y) in enumerate(zip(a, b)):
+                        self.assertEqual(x, y, "%s n=%d seed %d --rtl %s: step line %d differs" %
+                                         (policy, n, 5000 + n, mix, k + 1))
+
+    def test_rtl_swap_accel_identical_report(self):
+        states = os.path.join(self.tmp, "states.jsonl")
+        with open(states, "w") as f:
+            f.write(self.random_steps(77, 4, 100))
+        outs = {}
+        for mix in ("", "um,cd"):
+            p = mrca(["accel", "--states", states] + (["--rtl", mix] if mix else []))
+            self.assertEqual(p.returncode, 0, p.stderr)
+            lines = p.stdout.splitlines()
+            report = json.loads(lines[-1])["report"]
+            self.assertEqual(report["impl"], {"update_unit": "rtl" if mix else "tlm",
+                                              "collision_unit": "rtl" if mix else "tlm"})
+            del report["impl"]
+            outs[mix] = (lines[:-1], report)
+        self.assertEqual(outs[""], outs["um,cd"])
+
+    def test_rtl_swap_error_eval_and_accel(self):
+        p = subprocess.run([MRCA, "eval", "step", "--impl", "tlm", "--rtl", "vs"], input="", capture_output=True,
+                           text=True, timeout=60)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(p.stderr.strip(), "mrca eval: --rtl vs: no RTL twin in this build yet (um, cd)")
+        p = subprocess.run([MRCA, "eval", "step", "--rtl", "um"], input="", capture_output=True, text=True, timeout=60)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("--rtl needs --impl tlm", p.stderr)
+        states = os.path.join(self.tmp, "states.jsonl")
+        with open(states, "w") as f:
+            f.write(self.random_steps(1, 2, 1))
+        p = mrca(["accel", "--states", states, "--rtl", "all"])
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+
+    # ------------------------------------------------------------ errors
+
+    def assert_bad(self, args, *needles):
+        out = os.path.join(self.tmp, "bad")
+        p = mrca(["run", "--out", out, "--no-plot", "--log-level", "error"] + args)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        lines = p.stderr.splitlines()
+        self.assertEqual(len(lines), 1, p.stderr)
+        for n in needles:
+            self.assertIn(n, lines[0])
+
+    def test_rtl_swap_error_block_without_twin(self):
+        self.assert_bad(["--rtl", "cordic"], "--rtl cordic: no RTL twin in this build yet (um, cd)")
+        self.assert_bad(["--rtl", "um,vs"], "--rtl vs: no RTL twin")
+
+    def test_rtl_swap_error_all_names_what_is_missing(self):
+        self.assert_bad(["--rtl", "all"], "--rtl cordic,vs,controller,scheduler: no RTL twin in this build yet (um, cd)")
+
+    def test_rtl_swap_error_unknown_block(self):
+        self.assert_bad(["--rtl", "alu"], "--rtl alu: unknown block")
+        self.assert_bad(["--rtl", ","], "--rtl")
+
+    def test_rtl_swap_error_unsupported_parameters(self):
+        # latency/ii overrides: the RTL has the micro-architecture's own timing.
+        arch = {"name": "slow-um", "update_unit": {"micro_architecture": "iterative", "latency": 12, "ii": 12}}
+        path = os.path.join(self.tmp, "slow.json")
+        with open(path, "w") as f:
+            json.dump(arch, f)
+        self.assert_bad(["--arch", path, "--rtl", "um"], "--rtl um:", "latency 12", "overrides")
+        # tau not 1024, t_frac_bits not 0/8: no Verilated variant for them.
+        for doc, opt, needle in (({"tau_q8_8": 512}, "cd", "tau 512"), ({"t_frac_bits": 4}, "um", "t_frac_bits 4")):
+            cfg = os.path.join(self.tmp, "params.json")
+            with open(cfg, "w") as f:
+                json.dump(doc, f)
+            self.assert_bad(["--config", cfg, "--rtl", opt], "--rtl %s:" % opt, needle)
+            # the same parameters run all-TLM
+            p = mrca(["run", "--out", os.path.join(self.tmp, "ok"), "--no-plot", "--log-level", "error",
+                      "--config", cfg, "--duration", "0.5"])
+            self.assertEqual(p.returncode, 0, p.stderr)
+
+
+def main():
+    global MRCA
+    args = sys.argv[1:]
+    if args and os.path.isfile(args[0]):
+        MRCA = os.path.abspath(args.pop(0))
+    if not MRCA:
+        sys.exit("usage: rtl_swap_test.py MRCA_BINARY [TEST_NAME ...] (or set MRCA_BIN)")
+    suite = unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
+    tests = [t for s in suite for t in s]
+    if args:
+        chosen = [t for t in tests if t._testMethodName in args]
+        unknown = set(args) - {t._testMethodName for t in chosen}
+        if unknown:
+            sys.exit("unknown test(s): " + ", ".join(sorted(unknown)))
+        tests = chosen
+    result = unittest.TextTestRunner(verbosity=2).run(unittest.TestSuite(tests))
+    sys.exit(0 if result.wasSuccessful() else 1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,41 @@
+// The RTL twins as units of the timed accelerator's pools (issue 5 item 3,
+// docs/bridge.md "Swapping RTL into a run"): a system::UnitFactory that
+// builds an rtl::RtlUnit over the Verilated variant for the architecture's
+// micro-architecture and the run's parameters, instead of the TLM block.
+// SystemC only (RtlUnit's header): no Verilator header.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tlm/golden/robot_controller.hpp"
+#include "tlm/system/architecture.hpp"
+#include "tlm/system/pool_unit.hpp"
+
+namespace mrca::rtl {
+
+// Blocks swappable into a run, by their --rtl names.
+struct ImplChoice {
+    bool update_unit_rtl = false;     // "um"
+    bool collision_unit_rtl = false;  // "cd"
+};
+
+// --rtl LIST: comma-separated of um, cd, cordic, vs, controller, scheduler, or
+// all. Throws std::invalid_argument with a one-line message starting "--rtl"
+// for a name that is unknown or has no RTL twin in this build.
+ImplChoice parse_rtl_list(const std::string& list);
+
+// Throws std::invalid_argument (one line, "--rtl um: ...") when the chosen
+// blocks have no Verilated variant for these parameters: another
+// t_frac_bits / tau, an unknown micro-architecture, latency or ii overrides.
+void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureConfig& arch,
+                         const golden::ControllerParams& params);
+
+// The factories for the accelerator (empty for a TLM block).
+system::UnitFactories rtl_unit_factories(const ImplChoice& choice);
+
+// "tlm" or "rtl", per block of summary.json's "impl".
+inline const char* impl_name(bool rtl) { return rtl ? "rtl" : "tlm"; }
+
+}  // namespace mrca::rtl

@@ -1,0 +1,69 @@
+// One unit of the update_unit or collision_unit pool behind a small common
+// interface, so that a pool holds the TLM block (blocks::UpdateUnit,
+// blocks::CollisionUnit, both protocol::TimedTarget) or its RTL twin
+// (rtl::RtlUnit, rtl/bridge/rtl_swap.hpp) alike: the same socket, observer
+// and stats (issue 5 item 3, docs/bridge.md "Swapping RTL into a run").
+// SystemC only: no Verilator header reaches tlm/system.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include <systemc>
+#include <tlm>
+
+#include "tlm/golden/robot_controller.hpp"
+#include "tlm/protocol/timed_target.hpp"
+#include "tlm/system/architecture.hpp"
+
+namespace mrca::system {
+
+class PoolUnit {
+  public:
+    virtual ~PoolUnit() = default;
+    virtual const char* name() const = 0;
+    virtual tlm::tlm_target_socket<>& socket() = 0;
+    virtual protocol::UnitStats stats() const = 0;
+    virtual void set_observer(protocol::TimedTarget::Observer observer) = 0;
+    virtual std::string impl() const = 0;  // "tlm", or "rtl" and the Verilated variant
+};
+
+// PoolUnit over a module T with socket, set_observer(), and Stats(T&)
+// giving its protocol::UnitStats.
+template <class T, class Stats>
+class PoolUnitOf final : public PoolUnit {
+  public:
+    PoolUnitOf(std::unique_ptr<T> unit, std::string impl, Stats stats)
+        : unit_(std::move(unit)), impl_(std::move(impl)), stats_(std::move(stats)) {}
+    const char* name() const override { return unit_->name(); }
+    tlm::tlm_target_socket<>& socket() override { return unit_->socket; }
+    protocol::UnitStats stats() const override { return stats_(*unit_); }
+    void set_observer(protocol::TimedTarget::Observer o) override { unit_->set_observer(std::move(o)); }
+    std::string impl() const override { return impl_; }
+    T& unit() { return *unit_; }
+
+  private:
+    std::unique_ptr<T> unit_;
+    std::string impl_;
+    Stats stats_;
+};
+
+template <class T, class Stats>
+std::unique_ptr<PoolUnit> make_pool_unit(std::unique_ptr<T> unit, std::string impl, Stats stats) {
+    return std::make_unique<PoolUnitOf<T, Stats>>(std::move(unit), std::move(impl), std::move(stats));
+}
+
+enum class PoolBlock { update_unit, collision_unit };
+
+// Builds one unit of a pool: its instance name, the accelerator clock, the
+// architecture's unit entry and the (normalised) controller parameters.
+using UnitFactory = std::function<std::unique_ptr<PoolUnit>(PoolBlock block, const char* name, const sc_core::sc_time& clock,
+                                                            const UnitConfig& unit, const golden::ControllerParams& params)>;
+
+// Per pool: empty -> the TLM block.
+struct UnitFactories {
+    UnitFactory update_unit, collision_unit;
+};
+
+}  // namespace mrca::system
