@@ -11,6 +11,8 @@ import os
 import subprocess
 import sys
 import unittest
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "common"))
+import mrca_unittest  # noqa: E402
 
 HERE = os.path.dirname(os.path.realpath(__file__))
 VECTORS = os.path.join(HERE, "..", "vectors")
@@ -94,7 +96,4 @@ class EvalRtl(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 2:
-        sys.exit(__doc__)
-    MRCA = sys.argv[1]
-    unittest.main(argv=[sys.argv[0]] + ["EvalRtl." + n for n in sys.argv[2:]], verbosity=2)
+    mrca_unittest.main(__name__)

@@ -21,6 +21,8 @@ import subprocess
 import sys
 import tempfile
 import unittest
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "common"))
+import mrca_unittest  # noqa: E402
 
 MRCA = os.environ.get("MRCA_BIN", "")
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -216,24 +218,5 @@ class RtlSwapTest(unittest.TestCase):
             self.assertEqual(p.returncode, 0, p.stderr)
 
 
-def main():
-    global MRCA
-    args = sys.argv[1:]
-    if args and os.path.isfile(args[0]):
-        MRCA = os.path.abspath(args.pop(0))
-    if not MRCA:
-        sys.exit("usage: rtl_swap_test.py MRCA_BINARY [TEST_NAME ...] (or set MRCA_BIN)")
-    suite = unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
-    tests = [t for s in suite for t in s]
-    if args:
-        chosen = [t for t in tests if t._testMethodName in args]
-        unknown = set(args) - {t._testMethodName for t in chosen}
-        if unknown:
-            sys.exit("unknown test(s): " + ", ".join(sorted(unknown)))
-        tests = chosen
-    result = unittest.TextTestRunner(verbosity=2).run(unittest.TestSuite(tests))
-    sys.exit(0 if result.wasSuccessful() else 1)
-
-
 if __name__ == "__main__":
-    main()
+    mrca_unittest.main(__name__)

@@ -14,6 +14,8 @@ import subprocess
 import sys
 import tempfile
 import unittest
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "common"))
+import mrca_unittest  # noqa: E402
 
 HERE = os.path.dirname(os.path.realpath(__file__))
 ARCH = os.path.join(HERE, "..", "arch")
@@ -167,13 +169,4 @@ class TimedCli(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    if args and not args[0].startswith("test_"):
-        MRCA = os.path.abspath(args.pop(0))
-    if not MRCA:
-        sys.exit("usage: timed_cli_test.py MRCA_BINARY [TEST_NAME ...]")
-    names = ["TimedCli." + a for a in args] if args else None
-    suite = (unittest.defaultTestLoader.loadTestsFromNames(names, sys.modules[__name__]) if names
-             else unittest.defaultTestLoader.loadTestsFromTestCase(TimedCli))
-    result = unittest.TextTestRunner(verbosity=2).run(suite)
-    sys.exit(0 if result.wasSuccessful() else 1)
+    mrca_unittest.main(__name__)

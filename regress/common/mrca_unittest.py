@@ -1,0 +1,30 @@
+"""The runner of the Python suites that drive the `mrca` binary.
+
+    SUITE.py MRCA_BINARY [TEST_NAME ...]     (or MRCA_BIN=... SUITE.py [TEST_NAME ...])
+
+Sets the suite module's MRCA to the binary and runs the named test methods
+(all when none is named). Names must match exactly, so that a renamed test
+cannot pass by matching nothing. ctest runs one method per test
+(mrca_add_python_tests in regress/CMakeLists.txt).
+"""
+import os
+import sys
+import unittest
+
+
+def main(module_name):
+    module = sys.modules[module_name]
+    args = sys.argv[1:]
+    if args and os.path.isfile(args[0]):
+        module.MRCA = os.path.abspath(args.pop(0))
+    if not getattr(module, "MRCA", ""):
+        sys.exit("usage: %s MRCA_BINARY [TEST_NAME ...] (or set MRCA_BIN)" % os.path.basename(sys.argv[0]))
+    tests = [t for s in unittest.defaultTestLoader.loadTestsFromModule(module) for t in s]
+    if args:
+        chosen = [t for t in tests if t._testMethodName in args]
+        unknown = set(args) - {t._testMethodName for t in chosen}
+        if unknown:
+            sys.exit("unknown test(s): " + ", ".join(sorted(unknown)))
+        tests = chosen
+    result = unittest.TextTestRunner(verbosity=2).run(unittest.TestSuite(tests))
+    sys.exit(0 if result.wasSuccessful() else 1)
