@@ -107,8 +107,7 @@ int run_accel(const AccelOptions& o) {
         report["deadline_misses"] = deadline_misses;
         report["failed_steps"] = failed;
         report["control_period_s"] = o.period_s;
-        report["impl"] = {{"update_unit", rtl::impl_name(swap.update_unit_rtl)},
-                          {"collision_unit", rtl::impl_name(swap.collision_unit_rtl)}};
+        report["impl"] = session.accelerator().impl_summary();
         std::cout << nlohmann::ordered_json{{"report", report}}.dump() << std::endl;
         if (!o.out_dir.empty()) {
             std::filesystem::create_directories(o.out_dir);
@@ -138,7 +137,7 @@ Command add_accel_command(CLI::App& app) {
         ->required()
         ->type_name("FILE");
     o->arch_opt = sub->add_option("--arch", o->arch_file, "Architecture file (JSON, docs/timing.md)")->type_name("FILE");
-    sub->add_option("--rtl", o->rtl, "Blocks to run as their RTL twins (um, cd; as mrca run --rtl)")->type_name("LIST");
+    sub->add_option("--rtl", o->rtl, "Blocks to run as their RTL twins (um, cd, cordic, vs; as mrca run --rtl)")->type_name("LIST");
     o->policy_opt = sub->add_option("--policy", o->policy, "Collision-avoidance policy (sets the defaults)")
                         ->check(CLI::IsMember({"thesis", "rvo"}))
                         ->capture_default_str();

@@ -50,8 +50,8 @@ golden::ControllerParams load_params(const EvalOptions& o) {
 
 const Block& choose_block(const EvalOptions& o) {
     if (o.impl == "rtl" && !RtlBlockRunner::supports(o.block))
-        throw UsageError("--impl rtl: not available in this build for '" + o.block +
-                         "' (the RTL comes with issue 5; um and cd have it)");
+        throw UsageError("--impl rtl: not available for '" + o.block +
+                         "' (um, cd, cordic and vs have an RTL; the step's controller and scheduler do not yet)");
     if (o.impl == "tlm" && o.block != "step")
         throw UsageError("--impl tlm: available for 'step' (the timed blocks compute through the golden model; "
                          "their timing is in 'mrca accel')");
@@ -133,7 +133,7 @@ Command add_eval_command(CLI::App& app) {
     CLI::App* sub = app.add_subcommand(
         "eval", "Evaluate one block on JSON Lines of raw integer inputs (stdin -> stdout, one line each)");
     sub->add_option("BLOCK", o->block, "Block to evaluate")->check(CLI::IsMember(block_names()));
-    sub->add_option("--impl", o->impl, "Implementation: golden, tlm (the timed model; step only, adds cycles) or rtl (the Verilated RTL; um, cd; adds cycles)")
+    sub->add_option("--impl", o->impl, "Implementation: golden, tlm (the timed model; step only, adds cycles) or rtl (the Verilated RTL; um, cd, cordic, vs; adds cycles)")
         ->check(CLI::IsMember({"golden", "tlm", "rtl"}))
         ->capture_default_str();
     o->policy_opt = sub->add_option("--policy", o->policy, "Collision-avoidance policy (sets the defaults)")
@@ -148,7 +148,7 @@ Command add_eval_command(CLI::App& app) {
     sub->add_option("--log-level", o->log_level, "SystemC report level on stderr (--impl tlm)")
         ->check(CLI::IsMember(log_levels()))
         ->capture_default_str();
-    sub->add_option("--rtl", o->rtl, "With --impl tlm: blocks of the timed step run as their RTL twins (um, cd; as mrca run --rtl)")
+    sub->add_option("--rtl", o->rtl, "With --impl tlm: blocks of the timed step run as their RTL twins (um, cd, cordic, vs; as mrca run --rtl)")
         ->type_name("LIST");
     o->trace_opt = sub->add_option("--trace", o->trace_file, "Write a Perfetto trace of the transactions; --impl tlm")
                        ->type_name("FILE");

@@ -48,33 +48,51 @@ std::string eval_cd(const json& j, const golden::ControllerParams& p) {
 
 // ---- cordic ------------------------------------------------------------------
 
-std::string eval_cordic(const json& j, const golden::ControllerParams& p) {
+}  // namespace
+
+CordicInput cordic_input(const json& j) {
     Fields f(j, "");
     const std::string mode = f.string("mode");
-    golden::GoldenCordic cordic(p.cordic);
+    CordicInput in;
     if (mode == "translate") {
         f.only({"mode", "x", "y"});
-        const Fix16_14 x = cartesian(f, "x");
-        const golden::CordicTranslateOut o = cordic.translate(x, cartesian(f, "y"));
-        return JsonLine()
-            .num("magnitude", o.magnitude.raw())
-            .num("phase", o.phase.raw())
-            .flag("overflow", o.overflow)
-            .str();
+        in.translate.x = cartesian(f, "x");
+        in.translate.y = cartesian(f, "y");
+        return in;
     }
     if (mode == "rotate") {
         f.only({"mode", "x", "y", "phase"});
-        const Fix16_14 x = cartesian(f, "x");
-        const Fix16_14 y = cartesian(f, "y");
-        const golden::CordicRotateOut o = cordic.rotate(x, y, phase(f, "phase"));
-        return JsonLine().num("x", o.x.raw()).num("y", o.y.raw()).flag("overflow", o.overflow).str();
+        in.rotate = true;
+        in.rotation.x = cartesian(f, "x");
+        in.rotation.y = cartesian(f, "y");
+        in.rotation.phase = phase(f, "phase");
+        return in;
     }
     throw ConfigError(f.path("mode"), "expected \"translate\" or \"rotate\", got " + config::describe(json(mode)));
 }
 
+JsonLine cordic_output(const golden::CordicTranslateOut& o) {
+    return JsonLine().num("magnitude", o.magnitude.raw()).num("phase", o.phase.raw()).flag("overflow", o.overflow);
+}
+
+JsonLine cordic_output(const golden::CordicRotateOut& o) {
+    return JsonLine().num("x", o.x.raw()).num("y", o.y.raw()).flag("overflow", o.overflow);
+}
+
+namespace {
+
+std::string eval_cordic(const json& j, const golden::ControllerParams& p) {
+    const CordicInput in = cordic_input(j);
+    golden::GoldenCordic cordic(p.cordic);
+    if (in.rotate) return cordic_output(cordic.rotate(in.rotation.x, in.rotation.y, in.rotation.phase)).str();
+    return cordic_output(cordic.translate(in.translate.x, in.translate.y)).str();
+}
+
 // ---- vs ----------------------------------------------------------------------
 
-std::string eval_vs(const json& j, const golden::ControllerParams& p) {
+}  // namespace
+
+golden::VelocitySelectorIn vs_input(const json& j, const golden::ControllerParams& p) {
     Fields f(j, "");
     golden::VelocitySelectorIn in;
     const bool thesis = p.policy == golden::Policy::thesis;
@@ -95,12 +113,21 @@ std::string eval_vs(const json& j, const golden::ControllerParams& p) {
         in.phase = phase(f, "phase");
         in.index = f.uint16("index");
     }
-    golden::GoldenCordic cordic(p.cordic);
-    const golden::VelocitySelectorOut o = golden::velocity_selector(in, p.vs, cordic);
+    return in;
+}
+
+JsonLine vs_output(const golden::VelocitySelectorOut& o, const golden::ControllerParams& p) {
     JsonLine line;
     line.num("vx", o.vx.raw()).num("vy", o.vy.raw()).flag("overflow", o.overflow);
-    if (!thesis) line.flag("valid", o.valid);
-    return line.str();
+    if (p.policy != golden::Policy::thesis) line.flag("valid", o.valid);
+    return line;
+}
+
+namespace {
+
+std::string eval_vs(const json& j, const golden::ControllerParams& p) {
+    golden::GoldenCordic cordic(p.cordic);
+    return vs_output(golden::velocity_selector(vs_input(j, p), p.vs, cordic), p).str();
 }
 
 // ---- step --------------------------------------------------------------------

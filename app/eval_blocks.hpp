@@ -10,6 +10,7 @@
 
 #include "app/json_line.hpp"
 #include "tlm/golden/robot_controller.hpp"
+#include "tlm/protocol/axis_fields.hpp"
 
 namespace mrca::app {
 
@@ -34,6 +35,18 @@ golden::UpdateUnitIn um_input(const nlohmann::json& in);
 golden::CollisionUnitIn cd_input(const nlohmann::json& in);
 JsonLine um_output(const golden::UpdateUnitOut& o);
 JsonLine cd_output(const golden::CollisionUnitOut& o);
+
+// The `cordic` and `vs` blocks' input fields and output lines, likewise.
+struct CordicInput {
+    bool rotate = false;  // "mode": "rotate" (else "translate")
+    axis::CordicTranslateIn translate;
+    axis::CordicRotateIn rotation;
+};
+CordicInput cordic_input(const nlohmann::json& in);
+JsonLine cordic_output(const golden::CordicTranslateOut& o);
+JsonLine cordic_output(const golden::CordicRotateOut& o);
+golden::VelocitySelectorIn vs_input(const nlohmann::json& in, const golden::ControllerParams& p);
+JsonLine vs_output(const golden::VelocitySelectorOut& o, const golden::ControllerParams& p);
 
 // The `step` block's input and output, shared with the timed model's runner
 // (app/eval_tlm.cpp). Throws ConfigError naming the field.

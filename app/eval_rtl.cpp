@@ -59,49 +59,80 @@ class RtlBlockRunner::Session : public sc_core::sc_module {
     protocol::TransactionTiming last_;
 };
 
-bool RtlBlockRunner::supports(const std::string& block) { return block == "um" || block == "cd"; }
+bool RtlBlockRunner::supports(const std::string& block) {
+    return block == "um" || block == "cd" || block == "cordic" || block == "vs";
+}
 
 RtlBlockRunner::RtlBlockRunner(const std::string& block, const golden::ControllerParams& params,
                                const system::ArchitectureConfig& arch)
     : block_(block), params_(params) {
     if (!supports(block)) throw UsageError("--impl rtl: no RTL for '" + block + "' in this build");
-    const bool um = block == "um";
-    const char* name = um ? "update_unit" : "collision_unit";
-    const system::UnitConfig& u = um ? arch.update_unit : arch.collision_unit;
+    params_.normalise();
+    const char* name = block == "um" ? "update_unit" : block == "cd" ? "collision_unit" : block == "cordic"
+                                                                                           ? "cordic"
+                                                                                           : "velocity_selector";
+    const system::UnitConfig& u = block == "um"       ? arch.update_unit
+                                  : block == "cd"     ? arch.collision_unit
+                                  : block == "cordic" ? arch.cordic
+                                                      : arch.velocity_selector;
     // The RTL has the micro-architecture's timing; an architecture that
     // overrides latency or II describes hardware that does not exist.
     system::UnitConfig standard = u;
-    system::apply_micro_architecture(name, standard, params.cordic);
+    system::apply_micro_architecture(name, standard, params_.cordic);
     if (standard.latency != u.latency || standard.ii != u.ii)
         throw UsageError(std::string("--impl rtl: the architecture sets ") + name + " latency " +
                          std::to_string(u.latency) + ", II " + std::to_string(u.ii) + "; the '" +
                          u.micro_architecture + "' RTL has latency " + std::to_string(standard.latency) + ", II " +
                          std::to_string(standard.ii));
-    std::unique_ptr<rtl::AxisPins> pins;
-    try {
-        pins = rtl::make_pins(um ? rtl::RtlBlock::update_unit : rtl::RtlBlock::collision_unit, u.micro_architecture,
-                              params);
-    } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--impl rtl: ") + e.what());
-    }
+    // One model per channel: the CORDIC's translate and rotate are two cores.
+    std::vector<std::pair<rtl::RtlBlock, std::string>> models;
+    if (block == "um") models = {{rtl::RtlBlock::update_unit, u.micro_architecture}};
+    if (block == "cd") models = {{rtl::RtlBlock::collision_unit, u.micro_architecture}};
+    if (block == "cordic")
+        models = {{rtl::RtlBlock::cordic_translate, u.micro_architecture},
+                  {rtl::RtlBlock::cordic_rotate, u.micro_architecture}};
+    if (block == "vs") models = {{rtl::RtlBlock::velocity_selector, arch.cordic.micro_architecture}};
     const sc_core::sc_time period = sc_core::sc_time::from_value(
         static_cast<sc_core::sc_time::value_type>(arch.clock_ns * 1000.0 + 0.5));  // ps
-    session_ = std::make_unique<Session>("rtl_eval", period, std::move(pins));
+    for (const auto& [b, micro] : models) {
+        std::unique_ptr<rtl::AxisPins> pins;
+        try {
+            pins = rtl::make_pins(b, micro, params_);
+        } catch (const std::invalid_argument& e) {
+            throw UsageError(std::string("--impl rtl: ") + e.what());
+        }
+        sessions_.push_back(
+            std::make_unique<Session>(("rtl_eval" + std::to_string(sessions_.size())).c_str(), period, std::move(pins)));
+    }
 }
 
 RtlBlockRunner::~RtlBlockRunner() = default;
 
 std::string RtlBlockRunner::eval(const json& line) {
     protocol::TransactionTiming t;
+    std::size_t used = 0;
     std::string out;
     if (block_ == "um") {
-        const axis::Bytes r = session_->call(axis::pack(um_input(line)), t);
+        const axis::Bytes r = sessions_[0]->call(axis::pack(um_input(line)), t);
         out = um_output(axis::unpack_update_unit_out(r.data(), r.size())).str();
-    } else {
-        const axis::Bytes r = session_->call(axis::pack(cd_input(line)), t);
+    } else if (block_ == "cd") {
+        const axis::Bytes r = sessions_[0]->call(axis::pack(cd_input(line)), t);
         out = cd_output(axis::unpack_collision_unit_out(r.data(), r.size())).str();
+    } else if (block_ == "cordic") {
+        const CordicInput in = cordic_input(line);
+        used = in.rotate ? 1 : 0;
+        if (in.rotate) {
+            const axis::Bytes r = sessions_[1]->call(axis::pack(in.rotation), t);
+            out = cordic_output(axis::unpack_cordic_rotate_out(r.data(), r.size())).str();
+        } else {
+            const axis::Bytes r = sessions_[0]->call(axis::pack(in.translate), t);
+            out = cordic_output(axis::unpack_cordic_translate_out(r.data(), r.size())).str();
+        }
+    } else {
+        const axis::Bytes r = sessions_[0]->call(axis::pack(vs_input(line, params_)), t);
+        out = vs_output(axis::unpack_velocity_selector_out(r.data(), r.size()), params_).str();
     }
-    const uint64_t cycles = session_->unit.cycles(t.ready - t.accept);
+    const uint64_t cycles = sessions_[used]->unit.cycles(t.ready - t.accept);
     out.insert(out.size() - 1, ",\"cycles\":" + std::to_string(cycles));
     return out;
 }

@@ -1,4 +1,4 @@
-// `mrca eval um|cd --impl rtl`: each input line goes through the block's
+// `mrca eval um|cd|cordic|vs --impl rtl`: each input line goes through the block's
 // Verilated RTL (rtl/src) behind the generic AT transactor (rtl/bridge,
 // docs/bridge.md), in a small SystemC session: a TimedInitiator sends the
 // packed beat to an RtlUnit, which clocks the model until the result comes
@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -34,7 +35,7 @@ class RtlBlockRunner {
     class Session;
     std::string block_;
     golden::ControllerParams params_;
-    std::unique_ptr<Session> session_;
+    std::vector<std::unique_ptr<Session>> sessions_;  // one per model (cordic: translate, rotate)
 };
 
 }  // namespace mrca::app

@@ -426,7 +426,7 @@ Command add_run_command(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--rtl", o->rtl,
                     "Blocks to run as their Verilated RTL twins: comma-separated of um, cd, cordic, vs, controller,\n"
-                    "scheduler, or all (this build has um and cd; summary.json's impl says what ran)")
+                    "scheduler, or all (this build has um, cd, cordic and vs; summary.json's impl says what ran)")
         ->type_name("LIST");
     sub->add_flag("--no-plot", o->no_plot, "Do not draw trajectories.png");
     sub->add_option("--log-level", o->log_level, "stderr: error, warning, info (progress lines), debug")

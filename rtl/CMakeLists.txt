@@ -9,6 +9,8 @@ set(MRCA_RTL_BRIDGE_SOURCES
   bridge/block_pins.cpp
   bridge/update_unit_pins.cpp
   bridge/collision_unit_pins.cpp
+  bridge/cordic_pins.cpp
+  bridge/velocity_selector_pins.cpp
   bridge/rtl_swap.cpp
 )
 add_library(mrca_rtl STATIC ${MRCA_RTL_BRIDGE_SOURCES})
@@ -24,7 +26,7 @@ set_source_files_properties(${MRCA_RTL_BRIDGE_SOURCES} PROPERTIES COMPILE_OPTION
 function(mrca_rtl_model source prefix)
   get_filename_component(top ${source} NAME_WE)
   verilate(mrca_rtl SOURCES ${MRCA_RTL_SRC}/${source} PREFIX ${prefix} TOP_MODULE ${top}
-    VERILATOR_ARGS -Wall --timescale 1ps/1ps ${ARGN}
+    VERILATOR_ARGS -Wall --timescale 1ps/1ps -y ${MRCA_RTL_SRC} ${ARGN}
     OPT_FAST -O2)
 endfunction()
 
@@ -37,3 +39,13 @@ mrca_rtl_model(collision_unit.v Vcollision_unit_iter_thesis -GPipelined=0 -GPoli
 mrca_rtl_model(collision_unit.v Vcollision_unit_iter_rvo    -GPipelined=0 -GPolicy=1 -GTauQ8_8=1024)
 mrca_rtl_model(collision_unit.v Vcollision_unit_pipe_thesis -GPipelined=1 -GPolicy=0 -GTauQ8_8=1024)
 mrca_rtl_model(collision_unit.v Vcollision_unit_pipe_rvo    -GPipelined=1 -GPolicy=1 -GTauQ8_8=1024)
+# CORDIC and selector at the default CordicParams (16 iterations, 13 guard
+# bits, coarse rotation, gain compensation), both micro-architectures.
+mrca_rtl_model(cordic.v Vcordic_translate_par -GFunction=0 -GSerial=0)
+mrca_rtl_model(cordic.v Vcordic_translate_ser -GFunction=0 -GSerial=1)
+mrca_rtl_model(cordic.v Vcordic_rotate_par    -GFunction=1 -GSerial=0)
+mrca_rtl_model(cordic.v Vcordic_rotate_ser    -GFunction=1 -GSerial=1)
+mrca_rtl_model(velocity_selector.v Vvelocity_selector_thesis_par -GPolicy=0 -GSerial=0)
+mrca_rtl_model(velocity_selector.v Vvelocity_selector_thesis_ser -GPolicy=0 -GSerial=1)
+mrca_rtl_model(velocity_selector.v Vvelocity_selector_rvo_par    -GPolicy=1 -GSerial=0)
+mrca_rtl_model(velocity_selector.v Vvelocity_selector_rvo_ser    -GPolicy=1 -GSerial=1)

@@ -339,8 +339,7 @@ LoopResult run_closed_loop(const LoopConfig& config, system::TraceRecorder* trac
     sc_core::sc_start();
     if (!world.finished()) throw std::runtime_error("the simulation stopped before the end of the run");
     LoopResult r = std::move(world.result());
-    r.impl_update_unit = accelerator.impl(system::PoolBlock::update_unit);
-    r.impl_collision_unit = accelerator.impl(system::PoolBlock::collision_unit);
+    r.impl = accelerator.impl_summary();
     return r;
 }
 

@@ -128,8 +128,8 @@ struct LoopResult {
     uint64_t physics_steps = 0;
     std::size_t trace_steps_recorded = 0;
     nlohmann::ordered_json accelerator_report;  // system::Accelerator::report()
-    // What the pools ran as (system::Accelerator::impl): "tlm" or "rtl (variant)".
-    std::string impl_update_unit = "tlm", impl_collision_unit = "tlm";
+    // What each block ran as, "tlm" or "rtl" (system::Accelerator::impl_summary).
+    nlohmann::ordered_json impl;
 };
 
 // The robot world as a SystemC module. Construct, bind `port.socket` to the

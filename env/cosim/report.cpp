@@ -125,9 +125,7 @@ ordered_json summary_json(const LoopResult& r, const RunInfo& info) {
                        {"cordic", r.counters.cordic_ops}};
     j["accelerator"] = acc;
 
-    auto kind = [](const std::string& impl) { return impl.rfind("rtl", 0) == 0 ? "rtl" : "tlm"; };
-    j["impl"] = {{"update_unit", kind(r.impl_update_unit)}, {"collision_unit", kind(r.impl_collision_unit)}, {"cordic", "tlm"},
-                 {"velocity_selector", "tlm"}, {"robot_controller", "tlm"}, {"scheduler", "tlm"}};
+    j["impl"] = r.impl;
     j["wheel_clips"] = r.wheel_clips;
     j["wheel_clipped_updates"] = r.wheel_clipped_updates;
     j["motor_clips"] = r.motor_clips;

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""`mrca eval um|cd --impl rtl` (docs/eval.md, docs/bridge.md) through the binary.
+"""`mrca eval um|cd|cordic|vs --impl rtl` (docs/eval.md, docs/bridge.md) through the binary.
 
 Usage: eval_rtl_cli_test.py MRCA_BINARY [TEST_NAME ...]
 The output of a line is the golden line plus "cycles", the latency seen at the
@@ -79,11 +79,71 @@ class EvalRtl(unittest.TestCase):
         self.assertEqual([dict(json.loads(l), cycles=8) for l in g.stdout.splitlines()],
                          [json.loads(l) for l in r.stdout.splitlines()])
 
+    def random_against_golden(self, block, lines, cycles_of, args=(), rtl_args=()):
+        text = "".join(json.dumps(l) + "\n" for l in lines)
+        g = run(["eval", block] + list(args), text)
+        self.assertEqual(g.returncode, 0, g.stderr)
+        r = run(["eval", block, "--impl", "rtl"] + list(args) + list(rtl_args), text)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        got = [json.loads(l) for l in r.stdout.splitlines()]
+        want = [dict(json.loads(o), cycles=cycles_of(i, json.loads(o))) for i, o in zip(lines, g.stdout.splitlines())]
+        self.assertEqual(len(got), len(lines))
+        for k, (a, b) in enumerate(zip(got, want)):
+            self.assertEqual(a, b, "%s line %d: %s" % (block, k + 1, json.dumps(lines[k])))
+
+    def test_cordic_translate_and_rotate_equal_golden_with_latency_18(self):
+        import random
+        rng = random.Random(11)
+        lines = []
+        for k in range(400):
+            x, y = rng.randint(-16384, 16384), rng.randint(-16384, 16384)
+            if k % 2:
+                lines.append({"mode": "rotate", "x": x, "y": y, "phase": rng.randint(-25736, 25736)})
+            else:
+                lines.append({"mode": "translate", "x": x, "y": y})
+        self.random_against_golden("cordic", lines, lambda i, o: 18)
+        # The word-serial core: the same latency (its II is 16).
+        arch = os.path.join(os.environ.get("TMPDIR", "/tmp"), "mrca-eval-rtl-serial.json")
+        with open(arch, "w") as f:
+            json.dump({"name": "serial", "cordic": {"micro_architecture": "word_serial"}}, f)
+        try:
+            self.random_against_golden("cordic", lines[:60], lambda i, o: 18, rtl_args=["--arch", arch])
+            self.random_against_golden("vs", [{"speed": 9000, "phase": 100, "index": 3}], lambda i, o: 20,
+                                       rtl_args=["--arch", arch])
+        finally:
+            os.remove(arch)
+
+    def test_vs_equal_golden_rvo_latency_20_or_2_without_cordic(self):
+        import random
+        rng = random.Random(12)
+        lines = [{"speed": rng.randint(0, 16384), "phase": rng.randint(-25736, 25736), "index": rng.randint(0, 70)}
+                 for _ in range(300)]
+        # Past the 65-entry table, and the stop entry (0, 0): no CORDIC call.
+        # (speed >= 4: a moving candidate's scaled speed is not 0.)
+        def cycles(i, o):
+            stop = o["vx"] == 0 and o["vy"] == 0 and i["speed"] >= 4
+            return 2 if i["index"] >= 65 or stop else 20
+        lines = [l for l in lines if l["speed"] >= 4 or l["index"] >= 65]
+        self.random_against_golden("vs", lines, cycles)
+
+    def test_vs_equal_golden_thesis_latency_38(self):
+        import random
+        rng = random.Random(13)
+        lines = [{"vx": rng.randint(-3000, 3000), "vy": rng.randint(-3000, 3000)} for _ in range(300)]
+        self.random_against_golden("vs", lines, lambda i, o: 38, ["--policy", "thesis"])
+
     def test_unsupported_block_and_parameters_are_refused(self):
-        p = run(["eval", "cordic", "--impl", "rtl"], '{"mode":"translate","x":1,"y":1}\n')
+        p = run(["eval", "step", "--impl", "rtl"], '{"robots":[]}\n')
         self.assertEqual(p.returncode, 2)
-        self.assertIn("not available", p.stderr)
+        self.assertIn("not available for 'step'", p.stderr)
         self.assertEqual(p.stdout, "")
+        cfg = os.path.join(os.environ.get("TMPDIR", "/tmp"), "mrca-eval-rtl-cordic12.json")
+        with open(cfg, "w") as f:
+            json.dump({"cordic": {"iterations": 12}}, f)
+        p = run(["eval", "cordic", "--impl", "rtl", "--config", cfg], '{"mode":"translate","x":1,"y":1}\n')
+        os.remove(cfg)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("iterations 12", p.stderr)
         p = run(["eval", "um", "--impl", "rtl", "--trace", "x.json"], json.dumps(UM_4_1) + "\n")
         self.assertEqual(p.returncode, 2)
         self.assertIn("--trace", p.stderr)

@@ -12,6 +12,7 @@
 // MRCA_BRIDGE_SEED replays another seed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <functional>
 #include <memory>
@@ -23,9 +24,12 @@
 #include <systemc>
 
 #include "rtl/bridge/rtl_unit.hpp"
+#include "tlm/blocks/cordic.hpp"
+#include "tlm/blocks/velocity_selector.hpp"
 #include "tlm/golden/collision_unit.hpp"
 #include "tlm/golden/robot_controller.hpp"
 #include "tlm/golden/update_unit.hpp"
+#include "tlm/golden/velocity_selector.hpp"
 #include "tlm/protocol/axis_fields.hpp"
 #include "tlm/protocol/timed_initiator.hpp"
 #include "tlm/protocol/timed_target.hpp"
@@ -49,15 +53,33 @@ uint64_t seed_or(uint64_t fallback) {
 
 struct Case {
     RtlBlock block;
-    std::string micro_architecture;
+    std::string micro_architecture;  // the selector: its CORDIC's
     mrca::golden::Policy policy;
     std::string title() const {
-        return std::string(block == RtlBlock::update_unit ? "update_unit " : "collision_unit ") + micro_architecture +
-               " " + mrca::golden::to_string(policy) + " defaults";
+        return std::string(block_name()) + " " + micro_architecture + " " + mrca::golden::to_string(policy) +
+               " defaults";
+    }
+    const char* block_name() const {
+        switch (block) {
+            case RtlBlock::update_unit: return "update_unit";
+            case RtlBlock::collision_unit: return "collision_unit";
+            case RtlBlock::cordic_translate: return "cordic_translate";
+            case RtlBlock::cordic_rotate: return "cordic_rotate";
+            case RtlBlock::velocity_selector: break;
+        }
+        return "velocity_selector";
     }
     mrca::axis::Unit unit() const {
-        return block == RtlBlock::update_unit ? mrca::axis::Unit::update_unit : mrca::axis::Unit::collision_unit;
+        switch (block) {
+            case RtlBlock::update_unit: return mrca::axis::Unit::update_unit;
+            case RtlBlock::collision_unit: return mrca::axis::Unit::collision_unit;
+            case RtlBlock::cordic_translate: return mrca::axis::Unit::cordic_translate;
+            case RtlBlock::cordic_rotate: return mrca::axis::Unit::cordic_rotate;
+            case RtlBlock::velocity_selector: break;
+        }
+        return mrca::axis::Unit::velocity_selector;
     }
+    bool cordic() const { return block == RtlBlock::cordic_translate || block == RtlBlock::cordic_rotate; }
 };
 
 mrca::golden::ControllerParams params_of(const Case& c) {
@@ -66,11 +88,12 @@ mrca::golden::ControllerParams params_of(const Case& c) {
     return p;
 }
 
+// The block's TLM timing; for the selector its CORDIC's.
 mrca::protocol::UnitTiming tlm_timing(const Case& c, const mrca::golden::ControllerParams& p) {
     mrca::system::UnitConfig u;
     u.micro_architecture = c.micro_architecture;
-    mrca::system::apply_micro_architecture(c.block == RtlBlock::update_unit ? "update_unit" : "collision_unit", u,
-                                           p.cordic);
+    const bool cordic = c.cordic() || c.block == RtlBlock::velocity_selector;
+    mrca::system::apply_micro_architecture(cordic ? "cordic" : c.block_name(), u, p.cordic);
     mrca::protocol::UnitTiming t;
     t.clock_period = kPeriod;
     t.latency = u.latency;
@@ -89,36 +112,118 @@ int16_t any16(std::mt19937_64& rng) {
 }
 
 Bytes random_request(const Case& c, std::mt19937_64& rng) {
+    using mrca::fixed::Fix16_13;
+    using mrca::fixed::Fix16_14;
     using mrca::fixed::Q5_11;
-    if (c.block == RtlBlock::update_unit) {
-        mrca::golden::UpdateUnitIn in;
-        in.x = Q5_11::from_raw(any16(rng));
-        in.y = Q5_11::from_raw(any16(rng));
-        in.vx = Q5_11::from_raw(any16(rng));
-        in.vy = Q5_11::from_raw(any16(rng));
-        in.ax = Q5_11::from_raw(any16(rng));
-        in.ay = Q5_11::from_raw(any16(rng));
-        in.t = rng() % 2 ? static_cast<uint16_t>(rng() % 8) : static_cast<uint16_t>(rng());
-        return mrca::axis::pack(in);
+    // CORDIC inputs: anything in the unit range and the phase range, sometimes the edges.
+    auto unit_range = [&rng]() {
+        switch (rng() % 8) {
+            case 0: return Fix16_14::from_raw(16384);
+            case 1: return Fix16_14::from_raw(-16384);
+            case 2: return Fix16_14::from_raw(0);
+            default: return Fix16_14::from_raw(static_cast<int16_t>(static_cast<int>(rng() % 32769) - 16384));
+        }
+    };
+    auto phase = [&rng]() {
+        return Fix16_13::from_raw(static_cast<int16_t>(static_cast<int>(rng() % 51473) - 25736));
+    };
+    switch (c.block) {
+        case RtlBlock::update_unit: {
+            mrca::golden::UpdateUnitIn in;
+            in.x = Q5_11::from_raw(any16(rng));
+            in.y = Q5_11::from_raw(any16(rng));
+            in.vx = Q5_11::from_raw(any16(rng));
+            in.vy = Q5_11::from_raw(any16(rng));
+            in.ax = Q5_11::from_raw(any16(rng));
+            in.ay = Q5_11::from_raw(any16(rng));
+            in.t = rng() % 2 ? static_cast<uint16_t>(rng() % 8) : static_cast<uint16_t>(rng());
+            return mrca::axis::pack(in);
+        }
+        case RtlBlock::collision_unit: {
+            mrca::golden::CollisionUnitIn in;
+            in.x1 = Q5_11::from_raw(any16(rng));
+            in.y1 = Q5_11::from_raw(any16(rng));
+            in.vx1 = Q5_11::from_raw(any16(rng));
+            in.vy1 = Q5_11::from_raw(any16(rng));
+            in.x2 = Q5_11::from_raw(any16(rng));
+            in.y2 = Q5_11::from_raw(any16(rng));
+            in.vx2 = Q5_11::from_raw(any16(rng));
+            in.vy2 = Q5_11::from_raw(any16(rng));
+            in.r2 = mrca::fixed::Q10_22::from_raw(rng() % 4 ? static_cast<uint32_t>(rng() % 400000)
+                                                            : static_cast<uint32_t>(rng()));
+            return mrca::axis::pack(in);
+        }
+        case RtlBlock::cordic_translate: return mrca::axis::pack(mrca::axis::CordicTranslateIn{unit_range(), unit_range()});
+        case RtlBlock::cordic_rotate:
+            return mrca::axis::pack(mrca::axis::CordicRotateIn{unit_range(), unit_range(), phase()});
+        case RtlBlock::velocity_selector: break;
     }
-    mrca::golden::CollisionUnitIn in;
-    in.x1 = Q5_11::from_raw(any16(rng));
-    in.y1 = Q5_11::from_raw(any16(rng));
-    in.vx1 = Q5_11::from_raw(any16(rng));
-    in.vy1 = Q5_11::from_raw(any16(rng));
-    in.x2 = Q5_11::from_raw(any16(rng));
-    in.y2 = Q5_11::from_raw(any16(rng));
-    in.vx2 = Q5_11::from_raw(any16(rng));
-    in.vy2 = Q5_11::from_raw(any16(rng));
-    in.r2 = mrca::fixed::Q10_22::from_raw(rng() % 4 ? static_cast<uint32_t>(rng() % 400000) : static_cast<uint32_t>(rng()));
+    mrca::golden::VelocitySelectorIn in;
+    in.vx = Q5_11::from_raw(any16(rng));
+    in.vy = Q5_11::from_raw(any16(rng));
+    in.speed = Fix16_14::from_raw(static_cast<int16_t>(rng() % 16385));
+    in.phase = phase();
+    in.index = static_cast<uint16_t>(rng() % 70);  // 65 entries: some past the table
     return mrca::axis::pack(in);
 }
 
 Bytes golden_response(const Case& c, const mrca::golden::ControllerParams& p, const uint8_t* in, std::size_t n) {
-    if (c.block == RtlBlock::update_unit)
-        return mrca::axis::pack(mrca::golden::update_unit(mrca::axis::unpack_update_unit_in(in, n), p.um));
-    return mrca::axis::pack(mrca::golden::collision_unit(mrca::axis::unpack_collision_unit_in(in, n), p.cd));
+    namespace axis = mrca::axis;
+    namespace golden = mrca::golden;
+    switch (c.block) {
+        case RtlBlock::update_unit: return axis::pack(golden::update_unit(axis::unpack_update_unit_in(in, n), p.um));
+        case RtlBlock::collision_unit:
+            return axis::pack(golden::collision_unit(axis::unpack_collision_unit_in(in, n), p.cd));
+        case RtlBlock::cordic_translate: {
+            const axis::CordicTranslateIn v = axis::unpack_cordic_translate_in(in, n);
+            return axis::pack(golden::cordic_translate(v.x, v.y, p.cordic));
+        }
+        case RtlBlock::cordic_rotate: {
+            const axis::CordicRotateIn v = axis::unpack_cordic_rotate_in(in, n);
+            return axis::pack(golden::cordic_rotate(v.x, v.y, v.phase, p.cordic));
+        }
+        case RtlBlock::velocity_selector: break;
+    }
+    golden::GoldenCordic cordic(p.cordic);
+    return axis::pack(golden::velocity_selector(axis::unpack_velocity_selector_in(in, n), p.vs, cordic));
 }
+
+// The TLM twin of a case: a TimedTarget computing through the golden model,
+// or the selector with a CORDIC unit of its own.
+class TlmTwin : public sc_core::sc_module {
+  public:
+    TlmTwin(const sc_core::sc_module_name& name, const Case& c, const mrca::golden::ControllerParams& p)
+        : sc_module(name) {
+        const mrca::protocol::UnitTiming timing = tlm_timing(c, p);
+        if (c.block == RtlBlock::velocity_selector) {
+            mrca::system::UnitConfig vs;
+            vs.micro_architecture = "fsm";
+            mrca::system::apply_micro_architecture("velocity_selector", vs, p.cordic);
+            selector_ = std::make_unique<mrca::blocks::VelocitySelector>(
+                "selector", mrca::protocol::UnitTiming{kPeriod, vs.latency, vs.ii}, p.vs);
+            cordic_ = std::make_unique<mrca::blocks::Cordic>("cordic", timing, p.cordic);
+            selector_->translate.socket.bind(cordic_->translate.socket);
+            selector_->rotate.socket.bind(cordic_->rotate.socket);
+            return;
+        }
+        const std::size_t req = mrca::axis::request_bytes(c.unit()), resp = mrca::axis::response_bytes(c.unit());
+        target_ = std::make_unique<mrca::protocol::TimedTarget>(
+            "target", timing, req, resp, [c, p](const uint8_t* in, std::size_t n, std::vector<uint8_t>& out) {
+                out = golden_response(c, p, in, n);
+            });
+    }
+    tlm::tlm_target_socket<>& socket() { return target_ ? static_cast<tlm::tlm_target_socket<>&>(target_->socket) : selector_->socket; }
+    void set_observer(mrca::protocol::TimedTarget::Observer o) {
+        if (target_) target_->set_observer(std::move(o));
+        else selector_->set_observer(std::move(o));
+    }
+    mrca::protocol::TimedTarget* target() { return target_.get(); }
+
+  private:
+    std::unique_ptr<mrca::protocol::TimedTarget> target_;
+    std::unique_ptr<mrca::blocks::VelocitySelector> selector_;
+    std::unique_ptr<mrca::blocks::Cordic> cordic_;
+};
 
 // The traffic: groups of requests, each group sent back-to-back
 // (transport_batch: each BEGIN_REQ right after the previous END_REQ), after a
@@ -153,6 +258,11 @@ std::vector<Group> random_traffic(const Case& c, uint64_t seed, std::size_t n) {
             case 2:  // batches to a slow consumer (the response channel is the bottleneck)
                 size = 1 + rng() % 16;
                 g.end_resp_delay = sc_time::from_value(rng() % (4 * kPeriod.value()));
+                // The TLM selector takes its next request after END_RESP, the
+                // RTL one from the pins at once: they agree while responses
+                // end within the cycle the RTL hands its result over (as the
+                // controllers' do).
+                if (c.block == RtlBlock::velocity_selector) g.end_resp_delay = std::min(g.end_resp_delay, kPeriod);
                 g.gap = sc_time::from_value(rng() % (2 * kPeriod.value()));
                 break;
             default:  // small batches after short gaps, responses completed on the return path
@@ -206,16 +316,13 @@ void run_case(const Case& c, uint64_t default_seed) {
     const mrca::golden::ControllerParams p = params_of(c);
     const mrca::protocol::UnitTiming timing = tlm_timing(c, p);
     const std::vector<Group> traffic = random_traffic(c, seed, kVectors);
-    const std::size_t req = mrca::axis::request_bytes(c.unit()), resp = mrca::axis::response_bytes(c.unit());
+    const std::size_t resp = mrca::axis::response_bytes(c.unit());
 
     mrca::rtl::RtlUnit rtl("rtl", kPeriod, mrca::rtl::make_pins(c.block, c.micro_architecture, p));
-    mrca::protocol::TimedTarget tlm("tlm", timing, req, resp,
-                                    [&](const uint8_t* in, std::size_t n, std::vector<uint8_t>& out) {
-                                        out = golden_response(c, p, in, n);
-                                    });
+    TlmTwin tlm("tlm", c, p);
     Driver rtl_driver("rtl_driver", traffic, resp), tlm_driver("tlm_driver", traffic, resp);
     rtl_driver.port.socket.bind(rtl.socket);
-    tlm_driver.port.socket.bind(tlm.socket);
+    tlm_driver.port.socket.bind(tlm.socket());
     std::vector<TransactionTiming> rtl_t, tlm_t;
     rtl.set_observer([&](const TransactionTiming& t) { rtl_t.push_back(t); });
     tlm.set_observer([&](const TransactionTiming& t) { tlm_t.push_back(t); });
@@ -246,7 +353,8 @@ void run_case(const Case& c, uint64_t default_seed) {
         }
     }
     const mrca::rtl::RtlUnitStats rs = rtl.stats();
-    const mrca::protocol::UnitStats ts = tlm.stats();
+    if (tlm.target() == nullptr) return;  // the selector: its timing is compared above
+    const mrca::protocol::UnitStats ts = tlm.target()->stats();
     EXPECT_EQ(rs.unit.accepted, ts.accepted);
     EXPECT_EQ(rs.unit.completed, ts.completed);
     EXPECT_EQ(rs.unit.errors, 0u);
@@ -321,6 +429,30 @@ TEST(CollisionUnit, PipelinedThesisMatchesGoldenAndTlmTiming) {
 }
 TEST(CollisionUnit, PipelinedRvoMatchesGoldenAndTlmTiming) {
     run_case({RtlBlock::collision_unit, "pipelined", Policy::rvo}, 0x0b1d6e06);
+}
+TEST(Cordic, TranslateParallelMatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::cordic_translate, "parallel", Policy::rvo}, 0x0b1d6e11);
+}
+TEST(Cordic, TranslateWordSerialMatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::cordic_translate, "word_serial", Policy::rvo}, 0x0b1d6e12);
+}
+TEST(Cordic, RotateParallelJoinsBothChannelsMatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::cordic_rotate, "parallel", Policy::rvo}, 0x0b1d6e13);
+}
+TEST(Cordic, RotateWordSerialJoinsBothChannelsMatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::cordic_rotate, "word_serial", Policy::rvo}, 0x0b1d6e14);
+}
+TEST(VelocitySelector, RvoParallelCordicMatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::velocity_selector, "parallel", Policy::rvo}, 0x0b1d6e15);
+}
+TEST(VelocitySelector, RvoWordSerialCordicMatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::velocity_selector, "word_serial", Policy::rvo}, 0x0b1d6e16);
+}
+TEST(VelocitySelector, ThesisParallelCordicMatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::velocity_selector, "parallel", Policy::thesis}, 0x0b1d6e17);
+}
+TEST(VelocitySelector, ThesisWordSerialCordicMatchesGoldenAndTlmTiming) {
+    run_case({RtlBlock::velocity_selector, "word_serial", Policy::thesis}, 0x0b1d6e18);
 }
 TEST(UpdateUnit, IdleCostsNoCycles) { run_idle({RtlBlock::update_unit, "iterative", Policy::thesis}); }
 TEST(CollisionUnit, IdleCostsNoCycles) { run_idle({RtlBlock::collision_unit, "pipelined", Policy::rvo}); }

@@ -5,7 +5,8 @@
 // Every cycle it checks, against the timing contract of
 // docs/rtl_velocity_selector.md:
 //   - s_axis_candidate_tready is high exactly while no selection is in
-//     flight (one selection at a time);
+//     flight or the one in flight hands its result over in this cycle (one
+//     selection at a time, the next from the edge that transfers the result);
 //   - a beat accepted at edge k raises m_axis_velocity_tvalid first after
 //     edge k + latency (thesis 38, rvo 20, rvo stop / invalid index 2),
 //     whatever the back-pressure;
@@ -194,12 +195,13 @@ Stats run(const char* name, const golden::VelocitySelectorParams& p, unsigned co
 
         const std::string at = std::string(name) + " seed " + hex(seed) + " vector " + std::to_string(st.beats) +
                                " edge " + std::to_string(edge) + ": ";
-        // s_tready: exactly while idle.
-        if (static_cast<bool>(m->s_axis_candidate_tready) == busy)
-            st.fail(at + "s_axis_candidate_tready " + std::to_string(m->s_axis_candidate_tready) +
-                    (busy ? " while busy" : " while idle"));
         // Output.
         const bool ov = m->m_axis_velocity_tvalid;
+        // s_tready: exactly while idle or while the result transfers.
+        const bool free = !busy || (ov && out_ready);
+        if (static_cast<bool>(m->s_axis_candidate_tready) != free)
+            st.fail(at + "s_axis_candidate_tready " + std::to_string(m->s_axis_candidate_tready) +
+                    (free ? " while free" : " while busy"));
         const uint64_t od = m->m_axis_velocity_tdata;
         if (prev_stalled) {
             if (!ov) st.fail(at + "m_axis_velocity_tvalid dropped while stalled");

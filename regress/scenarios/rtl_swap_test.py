@@ -4,10 +4,11 @@
 Usage: rtl_swap_test.py MRCA_BINARY [TEST_NAME ...]
        (or MRCA_BIN=... rtl_swap_test.py [TEST_NAME ...])
 
-`mrca run --rtl um,cd` runs the update and collision units as their Verilated
-twins behind the AT transactor (rtl::RtlUnit). The RTL is bit- and
-cycle-exact with the TLM for these blocks, so the closed loop must not see
-the swap at all: all-TLM, --rtl um, --rtl cd and --rtl um,cd give the same
+`mrca run --rtl um,cd,cordic,vs` runs the update and collision units, the
+CORDIC channels and the velocity selectors as their Verilated twins behind
+the AT transactor (rtl::RtlUnit). The RTL is bit- and cycle-exact with the
+TLM for these blocks, so the closed loop must not see the swap at all:
+all-TLM, each block alone and the mixes give the same
 trajectories.csv bytes (positions, commands and the time each answer came
 back), the same summary.json but for impl and the wall-clock fields, and
 the same transaction trace (every unit transaction's start and duration).
@@ -28,7 +29,10 @@ MRCA = os.environ.get("MRCA_BIN", "")
 HERE = os.path.dirname(os.path.abspath(__file__))
 ARCH = os.path.join(HERE, "..", "arch")
 WALL_FIELDS = ("wall_s", "real_time_factor")
-MIXES = ("um", "cd", "um,cd")
+BLOCKS = {"um": "update_unit", "cd": "collision_unit", "cordic": "cordic", "vs": "velocity_selector"}
+MIXES = ("um", "cd", "cordic", "vs", "um,cd", "cordic,vs", "um,cd,cordic,vs")
+# A shared CORDIC pool: the RTL selector (own cores) is refused there.
+SHARED_MIXES = ("um,cd", "um,cd,cordic")
 
 
 def mrca(args, timeout=300):
@@ -36,8 +40,8 @@ def mrca(args, timeout=300):
 
 
 def trace_events(path):
-    """The trace's transactions as a sorted list, thread ids replaced by unit names
-    (ids are handed out in order of first record, which is not part of the timing)."""
+    """The trace's transactions, thread ids replaced by unit names (ids are
+    handed out in order of first record, which is not part of the timing)."""
     with open(path) as f:
         ev = json.load(f)["traceEvents"]
     names = {(e["pid"], e["tid"]): e["args"]["name"] for e in ev if e.get("name") == "thread_name"}
@@ -49,8 +53,27 @@ def trace_events(path):
         e = dict(e)
         e["tid"] = names.get((e["pid"], e["tid"]))
         e["pid"] = procs.get(e["pid"], e["pid"])
-        out.append(json.dumps(e, sort_keys=True))
-    return sorted(out)
+        out.append(e)
+    return out
+
+
+def without_selector_cordic_calls(events):
+    """The TLM selector calls the robot's CORDIC pool; the RTL one its own cores,
+    which the trace does not see. Drops the CORDIC transactions inside a
+    selection of the same robot (per-robot pools: "r<i>_cordic...",
+    "r<i>_velocity_selector...")."""
+    def robot(e):
+        return e["tid"].split(".")[-1].split("_")[0]
+    spans = [(robot(e), e["ts"], e["ts"] + e["dur"]) for e in events if "velocity_selector" in e["tid"]]
+    eps = 1e-6  # us; the trace's times are decimal microseconds
+
+    def inside(e):
+        return any(r == robot(e) and a - eps <= e["ts"] and e["ts"] + e["dur"] <= b + eps for r, a, b in spans)
+    return [e for e in events if not ("_cordic" in e["tid"] and inside(e))]
+
+
+def canonical(events):
+    return sorted(json.dumps(e, sort_keys=True) for e in events)
 
 
 class RtlSwapTest(unittest.TestCase):
@@ -75,7 +98,8 @@ class RtlSwapTest(unittest.TestCase):
             summary = json.load(f)
         with open(os.path.join(out, "trajectories.csv"), "rb") as f:
             csv = f.read()
-        return summary, csv, trace_events(os.path.join(out, "trace.json"))
+        events = trace_events(os.path.join(out, "trace.json"))
+        return summary, csv, events
 
     def assert_swap_invisible(self, scene=None, extra=(), mixes=MIXES):
         extra = list(extra)
@@ -85,15 +109,18 @@ class RtlSwapTest(unittest.TestCase):
         for mix in mixes:
             s, csv, trace = self.run_one("rtl_" + mix, scene, extra + ["--rtl", mix])
             blocks = mix.split(",")
-            self.assertEqual(s["impl"]["update_unit"], "rtl" if "um" in blocks else "tlm", mix)
-            self.assertEqual(s["impl"]["collision_unit"], "rtl" if "cd" in blocks else "tlm", mix)
-            for other in ("cordic", "velocity_selector", "robot_controller", "scheduler"):
+            for opt, block in BLOCKS.items():
+                self.assertEqual(s["impl"][block], "rtl" if opt in blocks else "tlm", mix)
+            for other in ("robot_controller", "scheduler"):
                 self.assertEqual(s["impl"][other], "tlm", mix)
             self.assertTrue(csv == ref_csv, "--rtl %s: trajectories.csv differs from all-TLM" % mix)
+            expected_trace = without_selector_cordic_calls(ref_trace) if "vs" in blocks else ref_trace
             a = {k: v for k, v in ref_sum.items() if k not in WALL_FIELDS + ("impl",)}
             b = {k: v for k, v in s.items() if k not in WALL_FIELDS + ("impl",)}
+            a["trace"] = dict(a["trace"], events=len(expected_trace))
             self.assertEqual(a, b, "--rtl %s: summary.json differs from all-TLM" % mix)
-            self.assertTrue(trace == ref_trace, "--rtl %s: transaction trace differs from all-TLM" % mix)
+            self.assertTrue(canonical(trace) == canonical(expected_trace),
+                            "--rtl %s: transaction trace differs from all-TLM" % mix)
 
     # ------------------------------------------------------------ equivalence
 
@@ -109,11 +136,11 @@ class RtlSwapTest(unittest.TestCase):
     def test_rtl_swap_pipelined_shared_pools_identical_trajectories(self):
         # Shared pools of II-1 units: the arbiter sees END_REQ in the same delta as with TLM.
         self.assert_swap_invisible(self.scene("circle", "--robots", "8"),
-                                   ["--arch", os.path.join(ARCH, "pipelined_shared.json")], mixes=("um,cd",))
+                                   ["--arch", os.path.join(ARCH, "pipelined_shared.json")], mixes=SHARED_MIXES)
 
     def test_rtl_swap_all_shared_identical_trajectories(self):
         self.assert_swap_invisible(self.scene("circle", "--robots", "8"),
-                                   ["--arch", os.path.join(ARCH, "all_shared.json")], mixes=("um,cd",))
+                                   ["--arch", os.path.join(ARCH, "all_shared.json")], mixes=SHARED_MIXES)
 
     # ------------------------------------------------------------ eval step, accel
 
@@ -136,7 +163,7 @@ class RtlSwapTest(unittest.TestCase):
                 ref = subprocess.run([MRCA, "eval", "step", "--impl", "tlm", "--policy", policy], input=lines,
                                      capture_output=True, text=True, timeout=300)
                 self.assertEqual(ref.returncode, 0, ref.stderr)
-                for mix in MIXES:
+                for mix in ("um,cd", "cordic", "vs", "um,cd,cordic,vs"):
                     p = subprocess.run([MRCA, "eval", "step", "--impl", "tlm", "--policy", policy, "--rtl", mix],
                                        input=lines, capture_output=True, text=True, timeout=300)
                     self.assertEqual(p.returncode, 0, p.stderr)
@@ -151,22 +178,30 @@ class RtlSwapTest(unittest.TestCase):
         with open(states, "w") as f:
             f.write(self.random_steps(77, 4, 100))
         outs = {}
-        for mix in ("", "um,cd"):
-            p = mrca(["accel", "--states", states] + (["--rtl", mix] if mix else []))
+        mix = "um,cd,cordic,vs"
+        for m in ("", mix):
+            p = mrca(["accel", "--states", states] + (["--rtl", m] if m else []))
             self.assertEqual(p.returncode, 0, p.stderr)
             lines = p.stdout.splitlines()
             report = json.loads(lines[-1])["report"]
-            self.assertEqual(report["impl"], {"update_unit": "rtl" if mix else "tlm",
-                                              "collision_unit": "rtl" if mix else "tlm"})
+            rtl = "rtl" if m else "tlm"
+            self.assertEqual(report["impl"], {"update_unit": rtl, "collision_unit": rtl, "cordic": rtl,
+                                              "velocity_selector": rtl, "robot_controller": "tlm",
+                                              "scheduler": "tlm"})
             del report["impl"]
-            outs[mix] = (lines[:-1], report)
-        self.assertEqual(outs[""], outs["um,cd"])
+            # The RTL selector's CORDIC calls stay inside it: the CORDIC pools
+            # see only the path planners' (compared in the closed-loop tests).
+            report["units"] = [u for u in report["units"] if "cordic" not in u["instance"]]
+            report["arbiters"] = [a for a in report["arbiters"] if "cordic" not in a["arbiter"]]
+            outs[m] = (lines[:-1], report)
+        self.assertEqual(outs[""], outs[mix])
 
     def test_rtl_swap_error_eval_and_accel(self):
-        p = subprocess.run([MRCA, "eval", "step", "--impl", "tlm", "--rtl", "vs"], input="", capture_output=True,
-                           text=True, timeout=60)
+        p = subprocess.run([MRCA, "eval", "step", "--impl", "tlm", "--rtl", "controller"], input="",
+                           capture_output=True, text=True, timeout=60)
         self.assertEqual(p.returncode, 2, p.stderr)
-        self.assertEqual(p.stderr.strip(), "mrca eval: --rtl vs: no RTL twin in this build yet (um, cd)")
+        self.assertEqual(p.stderr.strip(),
+                         "mrca eval: --rtl controller: no RTL twin in this build yet (um, cd, cordic, vs)")
         p = subprocess.run([MRCA, "eval", "step", "--rtl", "um"], input="", capture_output=True, text=True, timeout=60)
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertIn("--rtl needs --impl tlm", p.stderr)
@@ -189,11 +224,17 @@ class RtlSwapTest(unittest.TestCase):
             self.assertIn(n, lines[0])
 
     def test_rtl_swap_error_block_without_twin(self):
-        self.assert_bad(["--rtl", "cordic"], "--rtl cordic: no RTL twin in this build yet (um, cd)")
-        self.assert_bad(["--rtl", "um,vs"], "--rtl vs: no RTL twin")
+        self.assert_bad(["--rtl", "scheduler"], "--rtl scheduler: no RTL twin in this build yet (um, cd, cordic, vs)")
+        self.assert_bad(["--rtl", "um,controller"], "--rtl controller: no RTL twin")
 
     def test_rtl_swap_error_all_names_what_is_missing(self):
-        self.assert_bad(["--rtl", "all"], "--rtl cordic,vs,controller,scheduler: no RTL twin in this build yet (um, cd)")
+        self.assert_bad(["--rtl", "all"], "--rtl controller,scheduler: no RTL twin in this build yet (um, cd, cordic, vs)")
+
+    def test_rtl_swap_error_selector_with_shared_cordic(self):
+        # The RTL selector's CORDIC cores are its own; where TLM selectors share
+        # CORDIC units the two would not agree in time, so it is refused.
+        for arch in ("all_shared.json", "pipelined_shared.json"):
+            self.assert_bad(["--arch", os.path.join(ARCH, arch), "--rtl", "vs"], "--rtl vs:", "own CORDIC cores")
 
     def test_rtl_swap_error_unknown_block(self):
         self.assert_bad(["--rtl", "alu"], "--rtl alu: unknown block")
@@ -207,7 +248,9 @@ class RtlSwapTest(unittest.TestCase):
             json.dump(arch, f)
         self.assert_bad(["--arch", path, "--rtl", "um"], "--rtl um:", "latency 12", "overrides")
         # tau not 1024, t_frac_bits not 0/8: no Verilated variant for them.
-        for doc, opt, needle in (({"tau_q8_8": 512}, "cd", "tau 512"), ({"t_frac_bits": 4}, "um", "t_frac_bits 4")):
+        for doc, opt, needle in (({"tau_q8_8": 512}, "cd", "tau 512"), ({"t_frac_bits": 4}, "um", "t_frac_bits 4"),
+                                 ({"cordic": {"iterations": 12}}, "cordic", "iterations 12"),
+                                 ({"cordic": {"guard_bits": 4}}, "vs", "velocity_selector RTL")):
             cfg = os.path.join(self.tmp, "params.json")
             with open(cfg, "w") as f:
                 json.dump(doc, f)

@@ -188,7 +188,8 @@ TEST(CordicBlock, WordSerialRotateMatchesGoldenWithLatencyIterationsPlus2AndIIIt
 
 namespace {
 
-// The selector's latency is its own cycles plus its CORDIC round trips.
+// The selector's latency is its own cycles plus its CORDIC round trips; it
+// takes the next selection from one cycle after the previous response.
 void velocity_selector_case(golden::Policy policy, const char* what) {
     golden::VelocitySelectorParams p;
     p.policy = policy;
@@ -224,7 +225,10 @@ void velocity_selector_case(golden::Policy policy, const char* what) {
             unsigned calls = 2;
             if (policy == golden::Policy::rvo)
                 calls = (in.index >= table || golden::rvo_candidate_rom(p.rvo)[in.index].speed_num == 0) ? 0 : 1;
-            ASSERT_EQ(took, kT * (own + calls * cordic_latency)) << what << " vector " << k;
+            // Back to back: the FSM is free one cycle after its previous
+            // response (the cycle the RTL hands the result over).
+            const unsigned recovery = k > 0 ? 1 : 0;
+            ASSERT_EQ(took, kT * (recovery + own + calls * cordic_latency)) << what << " vector " << k;
         }
         finished = true;
     });

@@ -402,7 +402,7 @@ class BadUsage(EvalTestCase):
         self.assert_one_error_line(run(["eval", "um", "--impl", "fpga"], [UM_4_1]), "--impl", "fpga")
 
     def test_error_impl_tlm_is_for_step_and_rtl_is_not_in_this_build(self):
-        for block, impl, needle in (("um", "tlm", "step"), ("vs", "rtl", "not available")):
+        for block, impl, needle in (("um", "tlm", "step"), ("step", "rtl", "not available")):
             p = run(["eval", block, "--impl", impl], [UM_4_1])
             self.assert_one_error_line(p, "--impl " + impl, needle)
             self.assertEqual(p.stdout, "")

@@ -2,7 +2,7 @@
 // (no SystemC, no Verilator headers), so that the SystemC transactor
 // (rtl_unit.hpp) never meets a --cc model header: including <systemc> before
 // a Verilated header fails on sc_time_stamp (DESIGN.md section 8). Each
-// block's adapter (update_unit_pins.cpp, collision_unit_pins.cpp) includes
+// block's adapter (update_unit_pins.cpp, collision_unit_pins.cpp, ...) includes
 // its Verilated models and implements this interface for them.
 //
 // A block here has one input channel (s_axis_<chan>) and one output channel
@@ -55,6 +55,10 @@ class AxisPins {
     // that edge again with other inputs (rtl_unit.cpp, "late arrivals").
     virtual void save() = 0;
     virtual void restore() = 0;
+
+    // Operations on cores inside the block since construction (the
+    // selector's CORDIC calls, for the step counters); 0 for the others.
+    virtual uint64_t inner_operations() const { return 0; }
 };
 
 // The built variants of each block. Throw std::invalid_argument naming the
@@ -70,13 +74,27 @@ std::unique_ptr<AxisPins> make_collision_unit_pins(const std::string& micro_arch
 
 namespace mrca::golden {
 struct ControllerParams;
-}
+struct CordicParams;
+struct VelocitySelectorParams;
+}  // namespace mrca::golden
 
 namespace mrca::rtl {
-// The pins of update_unit or collision_unit (unit) for a micro-architecture
-// name and the parameters the RTL is built with (t_frac_bits; policy and
-// tau). Throws std::invalid_argument for another unit or an unbuilt variant.
-enum class RtlBlock { update_unit, collision_unit };
+// The CORDIC variants exist for the default CordicParams only.
+bool cordic_rtl_built(const golden::CordicParams& p);
+// One function of the CORDIC (rotate: true); micro_architecture "parallel"
+// or "word_serial" (tlm/system/architecture.hpp).
+std::unique_ptr<AxisPins> make_cordic_pins(bool rotate, const std::string& micro_architecture,
+                                           const golden::CordicParams& p);
+// The selector with its own CORDIC cores of the given micro-architecture.
+std::unique_ptr<AxisPins> make_velocity_selector_pins(const std::string& cordic_micro_architecture,
+                                                      const golden::VelocitySelectorParams& p,
+                                                      const golden::CordicParams& cordic);
+
+// The pins of a block for a micro-architecture name (for the selector: its
+// CORDIC's) and the parameters the RTL is built with (t_frac_bits; policy
+// and tau; CORDIC and selector parameters). Throws std::invalid_argument
+// for an unbuilt variant.
+enum class RtlBlock { update_unit, collision_unit, cordic_translate, cordic_rotate, velocity_selector };
 std::unique_ptr<AxisPins> make_pins(RtlBlock block, const std::string& micro_architecture,
                                     const golden::ControllerParams& params);
 }  // namespace mrca::rtl

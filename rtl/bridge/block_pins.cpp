@@ -15,6 +15,12 @@ std::unique_ptr<AxisPins> make_pins(RtlBlock block, const std::string& micro_arc
         case RtlBlock::collision_unit:
             return make_collision_unit_pins(micro_architecture, golden::to_string(params.cd.policy),
                                             params.cd.tau.raw());
+        case RtlBlock::cordic_translate:
+            return make_cordic_pins(false, micro_architecture, params.cordic);
+        case RtlBlock::cordic_rotate:
+            return make_cordic_pins(true, micro_architecture, params.cordic);
+        case RtlBlock::velocity_selector:
+            return make_velocity_selector_pins(micro_architecture, params.vs, params.cordic);
     }
     throw std::invalid_argument("no RTL for this block");
 }

@@ -1,5 +1,7 @@
 #include "rtl/bridge/rtl_swap.hpp"
 
+#include <algorithm>
+#include <iterator>
 #include <memory>
 #include <sstream>
 
@@ -10,7 +12,7 @@ namespace mrca::rtl {
 
 namespace {
 
-const char* const kNames[] = {"um", "cd", "cordic", "vs", "controller", "scheduler"};
+const std::string kNames[] = {"um", "cd", "cordic", "vs", "controller", "scheduler"};
 
 }  // namespace
 
@@ -20,32 +22,30 @@ ImplChoice parse_rtl_list(const std::string& list) {
     std::stringstream ss(list);
     std::string item;
     bool any = false;
+    auto choose = [&](const std::string& name) {
+        if (name == "um") c.update_unit_rtl = true;
+        else if (name == "cd") c.collision_unit_rtl = true;
+        else if (name == "cordic") c.cordic_rtl = true;
+        else if (name == "vs") c.velocity_selector_rtl = true;
+        else if (std::find(missing.begin(), missing.end(), name) == missing.end()) missing.push_back(name);
+    };
     while (std::getline(ss, item, ',')) {
         if (item.empty()) continue;
         any = true;
-        if (item == "um") c.update_unit_rtl = true;
-        else if (item == "cd") c.collision_unit_rtl = true;
-        else if (item == "all") {
-            c.update_unit_rtl = c.collision_unit_rtl = true;
-            for (const char* n : kNames)
-                if (std::string(n) != "um" && std::string(n) != "cd") missing.push_back(n);
-        } else {
-            bool known = false;
-            for (const char* n : kNames) known = known || item == n;
-            if (!known)
-                throw std::invalid_argument("--rtl " + item +
-                                            ": unknown block (um, cd, cordic, vs, controller, scheduler, all)");
-            missing.push_back(item);
+        if (item == "all") {
+            for (const std::string& n : kNames) choose(n);
+            continue;
         }
+        if (std::find(std::begin(kNames), std::end(kNames), item) == std::end(kNames))
+            throw std::invalid_argument("--rtl " + item +
+                                        ": unknown block (um, cd, cordic, vs, controller, scheduler, all)");
+        choose(item);
     }
     if (!any) throw std::invalid_argument("--rtl: empty list (um, cd, cordic, vs, controller, scheduler, all)");
     if (!missing.empty()) {
         std::string m;
-        for (const std::string& s : missing) {
-            if (m.find(s) != std::string::npos) continue;
-            m += (m.empty() ? "" : ",") + s;
-        }
-        throw std::invalid_argument("--rtl " + m + ": no RTL twin in this build yet (um, cd)");
+        for (const std::string& s : missing) m += (m.empty() ? "" : ",") + s;
+        throw std::invalid_argument("--rtl " + m + ": no RTL twin in this build yet (um, cd, cordic, vs)");
     }
     return c;
 }
@@ -83,19 +83,84 @@ void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureCon
     if (choice.update_unit_rtl) check_unit("um", "update_unit", RtlBlock::update_unit, arch.update_unit, arch, params);
     if (choice.collision_unit_rtl)
         check_unit("cd", "collision_unit", RtlBlock::collision_unit, arch.collision_unit, arch, params);
+    if (choice.cordic_rtl) {
+        check_unit("cordic", "cordic", RtlBlock::cordic_translate, arch.cordic, arch, params);
+        check_unit("cordic", "cordic", RtlBlock::cordic_rotate, arch.cordic, arch, params);
+    }
+    if (choice.velocity_selector_rtl) {
+        system::UnitConfig plain = arch.velocity_selector;
+        system::apply_micro_architecture("velocity_selector", plain, params.cordic);
+        if (plain.latency != arch.velocity_selector.latency || plain.ii != arch.velocity_selector.ii)
+            throw std::invalid_argument("--rtl vs: velocity_selector latency/ii overrides the RTL's (drop them)");
+        const system::UnitConfig& vs = arch.velocity_selector;
+        const system::UnitConfig& cordic = arch.cordic;
+        bool own = cordic.mapping == system::Mapping::per_robot && vs.mapping == system::Mapping::per_robot;
+        for (unsigned n : {1u, 2u, 3u, 8u, 64u, 1024u}) own = own && vs.units(n) <= cordic.units(n);
+        if (!own)
+            throw std::invalid_argument(
+                "--rtl vs: the RTL selector has its own CORDIC cores; it matches the TLM only where every selector "
+                "has a CORDIC unit to itself (per_robot cordic, at least as many units as selectors), not in '" +
+                arch.name + "'");
+        golden::ControllerParams p = params;
+        p.normalise();
+        try {
+            (void)make_pins(RtlBlock::velocity_selector, arch.cordic.micro_architecture, p);
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument(std::string("--rtl vs: ") + e.what());
+        }
+    }
 }
+
+namespace {
+
+// The RTL selector as a pool unit: no CORDIC clients, its CORDIC operations
+// counted by its pins.
+class RtlSelector final : public system::SelectorUnit {
+  public:
+    explicit RtlSelector(std::unique_ptr<RtlUnit> u) : u_(std::move(u)) {}
+    const char* name() const override { return u_->name(); }
+    tlm::tlm_target_socket<>& socket() override { return u_->socket; }
+    protocol::UnitStats stats() const override { return u_->stats().unit; }
+    void set_observer(protocol::TimedTarget::Observer o) override { u_->set_observer(std::move(o)); }
+    std::string impl() const override { return "rtl (" + u_->pins().variant() + ")"; }
+    uint64_t cordic_calls() const override { return u_->pins().inner_operations(); }
+    protocol::TimedInitiator* translate_client() override { return nullptr; }
+    protocol::TimedInitiator* rotate_client() override { return nullptr; }
+
+  private:
+    std::unique_ptr<RtlUnit> u_;
+};
+
+RtlBlock rtl_block_of(system::PoolBlock b) {
+    switch (b) {
+        case system::PoolBlock::update_unit: return RtlBlock::update_unit;
+        case system::PoolBlock::collision_unit: return RtlBlock::collision_unit;
+        case system::PoolBlock::cordic_translate: return RtlBlock::cordic_translate;
+        case system::PoolBlock::cordic_rotate: return RtlBlock::cordic_rotate;
+        case system::PoolBlock::velocity_selector: break;
+    }
+    return RtlBlock::velocity_selector;
+}
+
+}  // namespace
 
 system::UnitFactories rtl_unit_factories(const ImplChoice& choice) {
     system::UnitFactories f;
     auto factory = [](system::PoolBlock block, const char* name, const sc_core::sc_time& clock,
                       const system::UnitConfig& u, const golden::ControllerParams& params) {
-        const RtlBlock b = block == system::PoolBlock::update_unit ? RtlBlock::update_unit : RtlBlock::collision_unit;
-        auto unit = std::make_unique<RtlUnit>(name, clock, make_pins(b, u.micro_architecture, params));
+        auto unit = std::make_unique<RtlUnit>(name, clock, make_pins(rtl_block_of(block), u.micro_architecture, params));
         const std::string impl = "rtl (" + unit->pins().variant() + ")";
         return system::make_pool_unit(std::move(unit), impl, [](const RtlUnit& r) { return r.stats().unit; });
     };
     if (choice.update_unit_rtl) f.update_unit = factory;
     if (choice.collision_unit_rtl) f.collision_unit = factory;
+    if (choice.cordic_rtl) f.cordic = factory;
+    if (choice.velocity_selector_rtl)
+        f.velocity_selector = [](const char* name, const sc_core::sc_time& clock, const system::UnitConfig&,
+                                 const system::UnitConfig& cordic, const golden::ControllerParams& params) {
+            return std::make_unique<RtlSelector>(std::make_unique<RtlUnit>(
+                name, clock, make_pins(RtlBlock::velocity_selector, cordic.micro_architecture, params)));
+        };
     return f;
 }
 

@@ -17,8 +17,10 @@ namespace mrca::rtl {
 
 // Blocks swappable into a run, by their --rtl names.
 struct ImplChoice {
-    bool update_unit_rtl = false;     // "um"
-    bool collision_unit_rtl = false;  // "cd"
+    bool update_unit_rtl = false;        // "um"
+    bool collision_unit_rtl = false;     // "cd"
+    bool cordic_rtl = false;             // "cordic": both channels of every CORDIC unit
+    bool velocity_selector_rtl = false;  // "vs": the selector with its own CORDIC cores
 };
 
 // --rtl LIST: comma-separated of um, cd, cordic, vs, controller, scheduler, or
@@ -28,14 +30,15 @@ ImplChoice parse_rtl_list(const std::string& list);
 
 // Throws std::invalid_argument (one line, "--rtl um: ...") when the chosen
 // blocks have no Verilated variant for these parameters: another
-// t_frac_bits / tau, an unknown micro-architecture, latency or ii overrides.
+// t_frac_bits / tau / CORDIC parameters, an unknown micro-architecture,
+// latency or ii overrides; for vs also an architecture whose selectors
+// would contend for CORDIC units (the RTL selector's cores are its own, so
+// it matches the TLM timing only where each TLM selector has a CORDIC unit
+// to itself: per_robot cordic with at least as many units as selectors).
 void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureConfig& arch,
                          const golden::ControllerParams& params);
 
 // The factories for the accelerator (empty for a TLM block).
 system::UnitFactories rtl_unit_factories(const ImplChoice& choice);
-
-// "tlm" or "rtl", per block of summary.json's "impl".
-inline const char* impl_name(bool rtl) { return rtl ? "rtl" : "tlm"; }
 
 }  // namespace mrca::rtl

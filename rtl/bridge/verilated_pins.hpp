@@ -2,8 +2,9 @@
 // adapters. Include it only from an adapter .cpp, after the model headers and
 // never together with SystemC (axis_pins.hpp says why).
 //
-// Ports: a struct with static accessors of the model's two channels, made by
-// MRCA_AXIS_PORTS(Name, s_axis_<chan>, m_axis_<chan>).
+// Ports: a struct with static accessors of the model's channels, made by
+// MRCA_AXIS_PORTS(Name, s_axis_<chan>, m_axis_<chan>) or, for a block with a
+// second, joined input channel, MRCA_AXIS_JOIN_PORTS.
 #pragma once
 
 #include <verilated.h>
@@ -59,6 +60,33 @@ void from_port(const T& p, uint8_t* b, std::size_t n) {
         template <class T> static auto& m_data(T& t) { return t.M##_tdata; }    \
         template <class T> static auto& m_user(T& t) { return t.M##_tuser; }    \
         template <class T> static auto& m_last(T& t) { return t.M##_tlast; }    \
+        static constexpr std::size_t kJoinBytes = 0;                            \
+        template <class T> static void set_join(T&, bool, const uint8_t*) {}    \
+        template <class T> static bool join_ready(T&) { return true; }          \
+    }
+
+// As MRCA_AXIS_PORTS, with a second input channel J of `bytes` TDATA bytes
+// that joins S (cordic rotate: s_axis_cartesian + s_axis_phase, the PG105
+// blocking join): the request's last `bytes` go to J, both TVALIDs rise
+// together, and the beat transfers when both TREADYs are high.
+#define MRCA_AXIS_JOIN_PORTS(Name, S, J, bytes, M)                               \
+    struct Name {                                                               \
+        template <class T> static auto& s_valid(T& t) { return t.S##_tvalid; }  \
+        template <class T> static auto& s_ready(T& t) { return t.S##_tready; }  \
+        template <class T> static auto& s_data(T& t) { return t.S##_tdata; }    \
+        template <class T> static auto& s_user(T& t) { return t.S##_tuser; }    \
+        template <class T> static auto& s_last(T& t) { return t.S##_tlast; }    \
+        template <class T> static auto& m_valid(T& t) { return t.M##_tvalid; }  \
+        template <class T> static auto& m_ready(T& t) { return t.M##_tready; }  \
+        template <class T> static auto& m_data(T& t) { return t.M##_tdata; }    \
+        template <class T> static auto& m_user(T& t) { return t.M##_tuser; }    \
+        template <class T> static auto& m_last(T& t) { return t.M##_tlast; }    \
+        static constexpr std::size_t kJoinBytes = bytes;                        \
+        template <class T> static void set_join(T& t, bool v, const uint8_t* d) { \
+            t.J##_tvalid = v ? 1 : 0;                                           \
+            if (v) ::mrca::rtl::detail::to_port(t.J##_tdata, d, bytes);                            \
+        }                                                                       \
+        template <class T> static bool join_ready(T& t) { return t.J##_tready != 0; } \
     }
 
 // Root: the model's ___024root class (its complete state); the save/restore
@@ -86,17 +114,19 @@ class VerilatedPins final : public AxisPins {
 
     void set_input(bool tvalid, const uint8_t* tdata, uint16_t tuser, bool tlast) override {
         Model& m = *m_;
+        constexpr std::size_t join = Ports::kJoinBytes;
         Ports::s_valid(m) = tvalid ? 1 : 0;
         if (tvalid) {
-            to_port(Ports::s_data(m), tdata, in_bytes_);
+            to_port(Ports::s_data(m), tdata, in_bytes_ - join);
             Ports::s_user(m) = tuser;
             Ports::s_last(m) = tlast ? 1 : 0;
         }
+        Ports::set_join(m, tvalid, tvalid ? tdata + (in_bytes_ - join) : nullptr);
     }
     void set_output_ready(bool tready) override { Ports::m_ready(*m_) = tready ? 1 : 0; }
     bool input_ready() override {
         m_->eval();
-        return Ports::s_ready(*m_) != 0;
+        return Ports::s_ready(*m_) != 0 && Ports::join_ready(*m_);
     }
     bool output_valid() const override { return Ports::m_valid(*m_) != 0; }
     void read_output(uint8_t* tdata, uint16_t& tuser, bool& tlast) const override {
@@ -113,6 +143,7 @@ class VerilatedPins final : public AxisPins {
     void reset(unsigned cycles) override {
         Model& m = *m_;
         Ports::s_valid(m) = 0;
+        Ports::set_join(m, false, nullptr);
         Ports::m_ready(m) = 0;
         m.aresetn = 0;
         for (unsigned i = 0; i < cycles; ++i) edge();

@@ -20,7 +20,8 @@
 //   CORDIC calls, as the TLM passes TUSER to its CORDIC calls).
 //
 // Timing (docs/rtl_velocity_selector.md): one selection at a time
-// (s_axis_candidate_tready only while idle), 2 own cycles + the CORDIC
+// (s_axis_candidate_tready while idle and in the cycle the result transfers,
+// so the next selection can start at that edge), 2 own cycles + the CORDIC
 // latencies L = Iterations + 2 (18), as tlm/blocks/velocity_selector.cpp. A
 // beat accepted at edge k gives m_axis_velocity_tvalid from edge
 //   thesis: k + 38: the converted request waits one cycle in a register
@@ -148,8 +149,12 @@ module velocity_selector #(
   reg  [15:0] user_q;
   reg         last_q;
 
-  wire accept = s_axis_candidate_tvalid & (state_q == S_IDLE);
-  assign s_axis_candidate_tready = (state_q == S_IDLE);
+  // Idle, or handing its result over in this cycle: the next selection can
+  // start at the edge that transfers the last one's result (the TLM
+  // selector's worker takes the next request when its response is done).
+  wire out_hs = m_axis_velocity_tvalid & m_axis_velocity_tready;
+  assign s_axis_candidate_tready = (state_q == S_IDLE) | out_hs;
+  wire accept = s_axis_candidate_tvalid & s_axis_candidate_tready;
 
   // Input conversion (thesis).
   wire [16:0] cx = to_cordic(s_axis_candidate_tdata[15:0]);
@@ -304,27 +309,25 @@ module velocity_selector #(
       user_q   <= 16'd0;
       last_q   <= 1'b0;
     end else begin
-      case (state_q)
-        S_IDLE: begin
-          if (accept) begin
-            user_q  <= s_axis_candidate_tuser;
-            last_q  <= s_axis_candidate_tlast;
-            local_q <= 1'b0;
-            hit_q   <= 1'b1;
-            if (Policy == 0) begin
-              a_q     <= cx[15:0];
-              b_q     <= cy[15:0];
-              ovf_q   <= cx[16] | cy[16];
-              state_q <= S_TREQ;
-            end else begin
-              a_q     <= s_axis_candidate_tdata[47:32];
-              b_q     <= s_axis_candidate_tdata[63:48];
-              index_q <= s_axis_candidate_tdata[79:64];
-              ovf_q   <= 1'b0;
-              state_q <= S_PREP;
-            end
-          end
+      if (accept) begin  // from S_IDLE, or from S_RWAIT / S_LOCAL as their result transfers
+        user_q  <= s_axis_candidate_tuser;
+        last_q  <= s_axis_candidate_tlast;
+        local_q <= 1'b0;
+        hit_q   <= 1'b1;
+        if (Policy == 0) begin
+          a_q     <= cx[15:0];
+          b_q     <= cy[15:0];
+          ovf_q   <= cx[16] | cy[16];
+          state_q <= S_TREQ;
+        end else begin
+          a_q     <= s_axis_candidate_tdata[47:32];
+          b_q     <= s_axis_candidate_tdata[63:48];
+          index_q <= s_axis_candidate_tdata[79:64];
+          ovf_q   <= 1'b0;
+          state_q <= S_PREP;
         end
+      end else case (state_q)
+        S_IDLE: begin end
         S_PREP: begin
           rot_x_q  <= rvo_x_d;
           rot_ph_q <= wrap_phase(rph_d);

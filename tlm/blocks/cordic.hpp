@@ -5,6 +5,8 @@
 // iterations + 2, II 1; word-serial: latency iterations + 2, II iterations).
 #pragma once
 
+#include <memory>
+
 #include <systemc>
 
 #include "tlm/golden/cordic.hpp"
@@ -20,5 +22,11 @@ class Cordic : public sc_core::sc_module {
     Cordic(const sc_core::sc_module_name& name, const protocol::UnitTiming& timing,
            const golden::CordicParams& params);
 };
+
+// One channel on its own (rotate: true), as a pool of CORDIC channels holds
+// them (tlm/system/accelerator.cpp), named like its RTL twin's.
+std::unique_ptr<protocol::TimedTarget> make_cordic_channel(const sc_core::sc_module_name& name, bool rotate,
+                                                           const protocol::UnitTiming& timing,
+                                                           const golden::CordicParams& params);
 
 }  // namespace mrca::blocks

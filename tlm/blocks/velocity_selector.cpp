@@ -26,7 +26,11 @@ class VelocitySelector::Cordic final : public golden::CordicPort {
 
 VelocitySelector::VelocitySelector(const sc_core::sc_module_name& name, const protocol::UnitTiming& timing,
                                    const golden::VelocitySelectorParams& params, protocol::MemoryManager* mm)
-    : ThreadedTarget(name), translate("translate", mm), rotate("rotate", mm), timing_(timing), params_(params) {}
+    : ThreadedTarget(name), translate("translate", mm), rotate("rotate", mm), timing_(timing), params_(params) {
+    // The FSM takes a selection at an edge, the next from the cycle its
+    // result is handed over (rtl/src/velocity_selector.v).
+    set_clock(timing.clock_period, 1);
+}
 
 void VelocitySelector::serve(tlm::tlm_generic_payload& gp) {
     const std::size_t req = axis::request_bytes(axis::Unit::velocity_selector);

@@ -1,7 +1,9 @@
 // The velocity selector as an AT target that is itself an initiator into two
 // CORDIC channels (translate, rotate), like the thesis' Rect_to_polar and
 // Polar_to_rect around its own arithmetic. One selection at a time (an FSM):
-// a request is accepted (END_REQ) when the selector is idle, then it spends
+// a request is accepted (END_REQ) at a clock edge when the selector is idle
+// (from the cycle after its previous response started, when the RTL hands
+// the result over), then it spends
 // `latency` cycles of its own plus whatever its CORDIC transactions take, and
 // answers (BEGIN_RESP). The arithmetic is golden::velocity_selector, with the
 // CORDIC port routed to the two initiators.

@@ -1,5 +1,7 @@
 #include "tlm/protocol/threaded_target.hpp"
 
+#include <algorithm>
+
 #include "tlm/protocol/axis_extension.hpp"
 
 namespace mrca::protocol {
@@ -17,7 +19,7 @@ tlm::tlm_sync_enum ThreadedTarget::nb_transport_fw(tlm::tlm_generic_payload& gp,
                                                    sc_time& delay) {
     if (phase == tlm::BEGIN_REQ) {
         if (gp.has_mm()) gp.acquire();
-        queue_.push_back(&gp);
+        queue_.push_back({&gp, sc_core::sc_time_stamp() + delay});
         arrived_.notify(delay);
         return tlm::TLM_ACCEPTED;  // END_REQ comes when the worker takes it
     }
@@ -32,8 +34,17 @@ tlm::tlm_sync_enum ThreadedTarget::nb_transport_fw(tlm::tlm_generic_payload& gp,
 
 void ThreadedTarget::worker() {
     for (;;) {
-        while (queue_.empty()) wait(arrived_);
-        tlm::tlm_generic_payload* gp = queue_.front();
+        while (queue_.empty() || queue_.front().arrival > sc_core::sc_time_stamp()) {
+            if (queue_.empty()) wait(arrived_);
+            else wait(queue_.front().arrival - sc_core::sc_time_stamp());
+        }
+        if (period_ != SC_ZERO_TIME) {
+            const sc_time::value_type p = period_.value(), now = sc_core::sc_time_stamp().value();
+            const sc_time edge = std::max(sc_time::from_value((now + p - 1) / p * p), free_at_);
+            if (edge > sc_core::sc_time_stamp()) wait(edge - sc_core::sc_time_stamp());
+        }
+        const Pending next = queue_.front();
+        tlm::tlm_generic_payload* gp = next.gp;
         queue_.pop_front();
         ++accepted_;
         const sc_time start = sc_core::sc_time_stamp();
@@ -46,7 +57,8 @@ void ThreadedTarget::worker() {
         busy_ += sc_core::sc_time_stamp() - start;
         if (observer_) {
             TransactionTiming tt;
-            tt.arrival = tt.accept = start;
+            tt.arrival = next.arrival;
+            tt.accept = start;
             tt.ready = tt.begin_resp = sc_core::sc_time_stamp();
             const AxisExtension* ext = axis_of(*gp);
             tt.tuser = ext ? ext->tuser : 0;
@@ -54,6 +66,7 @@ void ThreadedTarget::worker() {
             observer_(tt);
         }
 
+        free_at_ = sc_core::sc_time_stamp() + period_ * recovery_;
         // One response at a time: wait for END_RESP (it may come inside the call).
         phase = tlm::BEGIN_RESP;
         t = SC_ZERO_TIME;

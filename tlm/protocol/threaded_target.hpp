@@ -30,6 +30,14 @@ class ThreadedTarget : public sc_core::sc_module {
     sc_core::sc_time busy_time() const { return busy_; }
     // Called once per transaction when its response starts (traces, reports).
     void set_observer(TimedTarget::Observer observer) { observer_ = std::move(observer); }
+    // A clocked FSM: requests are taken at clock edges (multiples of period),
+    // the first edge at or after arrival, and no earlier than `recovery`
+    // cycles after the previous response started (the cycle in which an RTL
+    // FSM hands its result over). Unclocked (the default): at once.
+    void set_clock(const sc_core::sc_time& period, unsigned recovery) {
+        period_ = period;
+        recovery_ = recovery;
+    }
 
   protected:
     // Serves one request in the worker thread (may call wait()): reads the
@@ -40,7 +48,14 @@ class ThreadedTarget : public sc_core::sc_module {
     tlm::tlm_sync_enum nb_transport_fw(tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase, sc_core::sc_time& delay);
     void worker();
 
-    std::deque<tlm::tlm_generic_payload*> queue_;
+    struct Pending {
+        tlm::tlm_generic_payload* gp;
+        sc_core::sc_time arrival;
+    };
+    std::deque<Pending> queue_;
+    sc_core::sc_time period_ = sc_core::SC_ZERO_TIME;
+    unsigned recovery_ = 0;
+    sc_core::sc_time free_at_ = sc_core::SC_ZERO_TIME;  // clocked: earliest next acceptance
     sc_core::sc_event arrived_;
     sc_core::sc_event response_done_;
     bool response_open_ = false;

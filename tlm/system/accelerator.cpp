@@ -22,7 +22,30 @@ struct Pool {
 
 struct CordicPool {
     std::unique_ptr<RoundRobinArbiter> translate, rotate;
-    std::vector<std::unique_ptr<blocks::Cordic>> units;
+    std::vector<std::unique_ptr<PoolUnit>> translate_units, rotate_units;  // unit j: both channels
+};
+
+// The TLM velocity selector as a pool unit.
+class TlmSelector final : public SelectorUnit {
+  public:
+    explicit TlmSelector(std::unique_ptr<blocks::VelocitySelector> u) : u_(std::move(u)) {}
+    const char* name() const override { return u_->name(); }
+    tlm::tlm_target_socket<>& socket() override { return u_->socket; }
+    protocol::UnitStats stats() const override {
+        protocol::UnitStats s;
+        s.accepted = u_->accepted();
+        s.completed = u_->completed();
+        s.busy_cycles = u_->busy_cycles();
+        return s;
+    }
+    void set_observer(protocol::TimedTarget::Observer o) override { u_->set_observer(std::move(o)); }
+    std::string impl() const override { return "tlm"; }
+    uint64_t cordic_calls() const override { return u_->cordic_calls(); }
+    protocol::TimedInitiator* translate_client() override { return &u_->translate; }
+    protocol::TimedInitiator* rotate_client() override { return &u_->rotate; }
+
+  private:
+    std::unique_ptr<blocks::VelocitySelector> u_;
 };
 
 UnitTiming timing_of(const UnitConfig& u, const sc_time& clock) { return UnitTiming{clock, u.latency, u.ii}; }
@@ -40,7 +63,7 @@ std::size_t client_of(Mapping m, std::size_t i) { return m == Mapping::shared ? 
 struct Accelerator::Pools {
     std::vector<Pool<PoolUnit>> um;
     std::vector<Pool<PoolUnit>> cd;
-    std::vector<Pool<blocks::VelocitySelector>> vs;
+    std::vector<Pool<SelectorUnit>> vs;
     std::vector<CordicPool> cordic;
 };
 
@@ -139,9 +162,13 @@ void Accelerator::build_pools() {
             const std::string base = pool_name("velocity_selector", u.mapping, p);
             P.vs[p].arbiter = std::make_unique<RoundRobinArbiter>((base + "_arbiter").c_str(), clients, k);
             for (std::size_t j = 0; j < k; ++j) {
-                P.vs[p].units.push_back(std::make_unique<blocks::VelocitySelector>(
-                    (base + std::to_string(j)).c_str(), timing_of(u, clock_), params_.vs, &mm_));
-                P.vs[p].arbiter->unit_socket(j).bind(P.vs[p].units.back()->socket);
+                const std::string nm = base + std::to_string(j);
+                if (factories_.velocity_selector)
+                    P.vs[p].units.push_back(factories_.velocity_selector(nm.c_str(), clock_, u, arch_.cordic, params_));
+                else
+                    P.vs[p].units.push_back(std::make_unique<TlmSelector>(std::make_unique<blocks::VelocitySelector>(
+                        nm.c_str(), timing_of(u, clock_), params_.vs, &mm_)));
+                P.vs[p].arbiter->unit_socket(j).bind(P.vs[p].units.back()->socket());
                 observe(*P.vs[p].units.back(), "velocity_selector");
             }
         }
@@ -167,8 +194,9 @@ void Accelerator::build_pools() {
             for (std::size_t q = 0; q < P.vs.size(); ++q) {
                 if (!shared && q != p) continue;
                 for (auto& sel : P.vs[q].units) {
-                    tr.push_back(&sel->translate);
-                    rot.push_back(&sel->rotate);
+                    if (sel->translate_client() == nullptr) continue;  // the RTL selector: own cores
+                    tr.push_back(sel->translate_client());
+                    rot.push_back(sel->rotate_client());
                 }
             }
             const std::string base = pool_name("cordic", u.mapping, p);
@@ -176,12 +204,25 @@ void Accelerator::build_pools() {
             cp.translate = std::make_unique<RoundRobinArbiter>((base + "_translate_arbiter").c_str(), tr.size(), k);
             cp.rotate = std::make_unique<RoundRobinArbiter>((base + "_rotate_arbiter").c_str(), rot.size(), k);
             for (std::size_t j = 0; j < k; ++j) {
-                cp.units.push_back(std::make_unique<blocks::Cordic>((base + std::to_string(j)).c_str(),
-                                                                    timing_of(u, clock_), params_.cordic));
-                cp.translate->unit_socket(j).bind(cp.units.back()->translate.socket);
-                cp.rotate->unit_socket(j).bind(cp.units.back()->rotate.socket);
-                observe(cp.units.back()->translate, "cordic");
-                observe(cp.units.back()->rotate, "cordic");
+                const std::string nm = base + std::to_string(j);
+                if (factories_.cordic) {
+                    cp.translate_units.push_back(
+                        factories_.cordic(PoolBlock::cordic_translate, (nm + "_translate").c_str(), clock_, u, params_));
+                    cp.rotate_units.push_back(
+                        factories_.cordic(PoolBlock::cordic_rotate, (nm + "_rotate").c_str(), clock_, u, params_));
+                } else {
+                    auto stats = [](const protocol::TimedTarget& t) { return t.stats(); };
+                    for (bool rotate : {false, true})
+                        (rotate ? cp.rotate_units : cp.translate_units)
+                            .push_back(make_pool_unit(
+                                blocks::make_cordic_channel((nm + (rotate ? "_rotate" : "_translate")).c_str(), rotate,
+                                                            timing_of(u, clock_), params_.cordic),
+                                "tlm", stats));
+                }
+                cp.translate->unit_socket(j).bind(cp.translate_units.back()->socket());
+                cp.rotate->unit_socket(j).bind(cp.rotate_units.back()->socket());
+                observe(*cp.translate_units.back(), "cordic");
+                observe(*cp.rotate_units.back(), "cordic");
             }
             for (std::size_t c = 0; c < tr.size(); ++c) {
                 tr[c]->socket.bind(cp.translate->client_socket(c));
@@ -192,10 +233,34 @@ void Accelerator::build_pools() {
 }
 
 std::string Accelerator::impl(PoolBlock block) const {
-    const auto& pools = block == PoolBlock::update_unit ? pools_->um : pools_->cd;
-    for (const auto& p : pools)
-        for (const auto& u : p.units) return u->impl();
+    switch (block) {
+        case PoolBlock::update_unit:
+        case PoolBlock::collision_unit:
+            for (const auto& p : block == PoolBlock::update_unit ? pools_->um : pools_->cd)
+                for (const auto& u : p.units) return u->impl();
+            break;
+        case PoolBlock::cordic_translate:
+        case PoolBlock::cordic_rotate:
+            for (const auto& p : pools_->cordic)
+                for (const auto& u : block == PoolBlock::cordic_translate ? p.translate_units : p.rotate_units)
+                    return u->impl();
+            break;
+        case PoolBlock::velocity_selector:
+            for (const auto& p : pools_->vs)
+                for (const auto& u : p.units) return u->impl();
+            break;
+    }
     return "tlm";
+}
+
+nlohmann::ordered_json Accelerator::impl_summary() const {
+    auto kind = [this](PoolBlock b) { return impl(b).rfind("rtl", 0) == 0 ? "rtl" : "tlm"; };
+    return {{"update_unit", kind(PoolBlock::update_unit)},
+            {"collision_unit", kind(PoolBlock::collision_unit)},
+            {"cordic", kind(PoolBlock::cordic_translate)},
+            {"velocity_selector", kind(PoolBlock::velocity_selector)},
+            {"robot_controller", "tlm"},
+            {"scheduler", "tlm"}};
 }
 
 nlohmann::ordered_json Accelerator::report() const {
@@ -244,22 +309,23 @@ nlohmann::ordered_json Accelerator::report() const {
     for (const auto& p : pools_->vs) {
         arbiters.push_back(arbiter_json(*p.arbiter));
         for (const auto& u : p.units) {
+            const protocol::UnitStats st = u->stats();
             ordered_json j;
             j["instance"] = u->name();
-            j["transactions"] = u->accepted();
-            j["busy_cycles"] = u->busy_cycles();
-            j["idle_cycles"] = static_cast<uint64_t>(std::max(0.0, now_cycles - static_cast<double>(u->busy_cycles())));
-            j["utilisation"] = now_cycles > 0 ? static_cast<double>(u->busy_cycles()) / now_cycles : 0.0;
-            j["utilisation_in_steps"] = in_steps(u->busy_cycles());
+            j["transactions"] = st.accepted;
+            j["busy_cycles"] = st.busy_cycles;
+            j["idle_cycles"] = static_cast<uint64_t>(std::max(0.0, now_cycles - static_cast<double>(st.busy_cycles)));
+            j["utilisation"] = now_cycles > 0 ? static_cast<double>(st.busy_cycles) / now_cycles : 0.0;
+            j["utilisation_in_steps"] = in_steps(st.busy_cycles);
             units.push_back(j);
         }
     }
     for (const auto& p : pools_->cordic) {
         arbiters.push_back(arbiter_json(*p.translate));
         arbiters.push_back(arbiter_json(*p.rotate));
-        for (const auto& u : p.units) {
-            units.push_back(unit_json(u->translate));
-            units.push_back(unit_json(u->rotate));
+        for (std::size_t j = 0; j < p.translate_units.size(); ++j) {
+            units.push_back(unit_json(*p.translate_units[j]));
+            units.push_back(unit_json(*p.rotate_units[j]));
         }
     }
     std::vector<uint64_t> latencies;

@@ -46,9 +46,12 @@ class Accelerator : public sc_core::sc_module {
     std::size_t robots() const { return controllers_.size(); }
     const Scheduler& scheduler() const { return *scheduler_; }
     const ArchitectureConfig& architecture() const { return arch_; }
-    // What the update_unit / collision_unit pools run as: "tlm", or "rtl" and
-    // the Verilated variant (PoolUnit::impl of the first unit).
+    // What a pool's units run as: "tlm", or "rtl" and the Verilated variant
+    // (PoolUnit::impl of the first unit).
     std::string impl(PoolBlock block) const;
+    // Per block of the accelerator, "tlm" or "rtl" (summary.json's and
+    // report.json's "impl"); the controllers and the scheduler are TLM.
+    nlohmann::ordered_json impl_summary() const;
     sc_core::sc_time clock() const { return clock_; }
 
     // Per unit: transactions, busy and idle cycles, arbitration wait; step

@@ -1,6 +1,7 @@
-// One unit of the update_unit or collision_unit pool behind a small common
-// interface, so that a pool holds the TLM block (blocks::UpdateUnit,
-// blocks::CollisionUnit, both protocol::TimedTarget) or its RTL twin
+// One unit of a pool behind a small common interface, so that a pool holds
+// the TLM block (blocks::UpdateUnit, blocks::CollisionUnit, a channel of
+// blocks::Cordic, all protocol::TimedTarget; blocks::VelocitySelector as a
+// SelectorUnit) or its RTL twin
 // (rtl::RtlUnit, rtl/bridge/rtl_swap.hpp) alike: the same socket, observer
 // and stats (issue 5 item 3, docs/bridge.md "Swapping RTL into a run").
 // SystemC only: no Verilator header reaches tlm/system.
@@ -14,6 +15,7 @@
 #include <tlm>
 
 #include "tlm/golden/robot_controller.hpp"
+#include "tlm/protocol/timed_initiator.hpp"
 #include "tlm/protocol/timed_target.hpp"
 #include "tlm/system/architecture.hpp"
 
@@ -54,16 +56,34 @@ std::unique_ptr<PoolUnit> make_pool_unit(std::unique_ptr<T> unit, std::string im
     return std::make_unique<PoolUnitOf<T, Stats>>(std::move(unit), std::move(impl), std::move(stats));
 }
 
-enum class PoolBlock { update_unit, collision_unit };
+enum class PoolBlock { update_unit, collision_unit, cordic_translate, cordic_rotate, velocity_selector };
+
+// A velocity selector of a pool. The TLM block is a CORDIC client itself
+// (its initiators join the robot's CORDIC pool); the RTL twin holds its own
+// CORDIC cores and has none.
+class SelectorUnit : public PoolUnit {
+  public:
+    virtual uint64_t cordic_calls() const = 0;  // CORDIC operations of its selections so far
+    virtual protocol::TimedInitiator* translate_client() = 0;  // nullptr: own cores
+    virtual protocol::TimedInitiator* rotate_client() = 0;
+};
 
 // Builds one unit of a pool: its instance name, the accelerator clock, the
 // architecture's unit entry and the (normalised) controller parameters.
 using UnitFactory = std::function<std::unique_ptr<PoolUnit>(PoolBlock block, const char* name, const sc_core::sc_time& clock,
                                                             const UnitConfig& unit, const golden::ControllerParams& params)>;
 
-// Per pool: empty -> the TLM block.
+// Builds one velocity selector: its instance name, the clock, the
+// architecture's velocity_selector and cordic entries, the parameters.
+using SelectorFactory = std::function<std::unique_ptr<SelectorUnit>(
+    const char* name, const sc_core::sc_time& clock, const UnitConfig& selector, const UnitConfig& cordic,
+    const golden::ControllerParams& params)>;
+
+// Per pool: empty -> the TLM block. `cordic` builds one channel (block
+// cordic_translate or cordic_rotate) of a CORDIC unit.
 struct UnitFactories {
-    UnitFactory update_unit, collision_unit;
+    UnitFactory update_unit, collision_unit, cordic;
+    SelectorFactory velocity_selector;
 };
 
 }  // namespace mrca::system

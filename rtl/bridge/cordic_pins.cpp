@@ -1,0 +1,59 @@
+// cordic adapter: the Verilated variants of rtl/src/cordic.v (rtl/CMakeLists.txt
+// lists them) behind AxisPins, one per function, as the TLM Cordic has one
+// channel per function. Rotate joins s_axis_cartesian and s_axis_phase (the
+// request's phase bytes drive s_axis_phase). No SystemC here.
+#include <stdexcept>
+
+#include "Vcordic_rotate_par.h"
+#include "Vcordic_rotate_par___024root.h"
+#include "Vcordic_rotate_ser.h"
+#include "Vcordic_rotate_ser___024root.h"
+#include "Vcordic_translate_par.h"
+#include "Vcordic_translate_par___024root.h"
+#include "Vcordic_translate_ser.h"
+#include "Vcordic_translate_ser___024root.h"
+#include "rtl/bridge/verilated_pins.hpp"
+#include "tlm/protocol/axis_fields.hpp"
+
+namespace mrca::rtl {
+
+namespace {
+MRCA_AXIS_PORTS(TranslatePorts, s_axis_cartesian, m_axis_dout);
+MRCA_AXIS_JOIN_PORTS(RotatePorts, s_axis_cartesian, s_axis_phase, 2, m_axis_dout);
+
+template <class Model, class Root, class Ports>
+std::unique_ptr<AxisPins> make(axis::Unit unit, const std::string& variant) {
+    return std::make_unique<detail::VerilatedPins<Model, Root, Ports>>("cordic " + variant, axis::request_bytes(unit),
+                                                                       axis::response_bytes(unit));
+}
+}  // namespace
+
+bool cordic_rtl_built(const golden::CordicParams& p) {
+    const golden::CordicParams d;
+    return p.iterations == d.iterations && p.guard_bits == d.guard_bits && p.coarse_rotation == d.coarse_rotation &&
+           p.gain_compensation == d.gain_compensation;
+}
+
+std::unique_ptr<AxisPins> make_cordic_pins(bool rotate, const std::string& micro_architecture,
+                                           const golden::CordicParams& p) {
+    if (cordic_rtl_built(p)) {
+        const std::string v = std::string(rotate ? "rotate " : "translate ") + micro_architecture +
+                              " Iterations=16 GuardBits=13";
+        using axis::Unit;
+        if (!rotate && micro_architecture == "parallel")
+            return make<Vcordic_translate_par, Vcordic_translate_par___024root, TranslatePorts>(Unit::cordic_translate, v);
+        if (!rotate && micro_architecture == "word_serial")
+            return make<Vcordic_translate_ser, Vcordic_translate_ser___024root, TranslatePorts>(Unit::cordic_translate, v);
+        if (rotate && micro_architecture == "parallel")
+            return make<Vcordic_rotate_par, Vcordic_rotate_par___024root, RotatePorts>(Unit::cordic_rotate, v);
+        if (rotate && micro_architecture == "word_serial")
+            return make<Vcordic_rotate_ser, Vcordic_rotate_ser___024root, RotatePorts>(Unit::cordic_rotate, v);
+    }
+    throw std::invalid_argument("cordic RTL: no Verilated model for micro-architecture '" + micro_architecture +
+                                "', iterations " + std::to_string(p.iterations) + ", guard bits " +
+                                std::to_string(p.guard_bits) +
+                                " (built: parallel and word_serial at the defaults, 16 iterations, 13 guard bits, "
+                                "coarse rotation and gain compensation on)");
+}
+
+}  // namespace mrca::rtl
