@@ -50,9 +50,9 @@ std::vector<std::string> cordic_files() {
 std::vector<Job> jobs_for(const std::string& block, const golden::ControllerParams& p,
                           const system::ArchitectureConfig& a) {
     std::vector<Job> all;
-    all.push_back({"update_unit", "update_unit", {"update_unit.v"},
+    all.push_back({"update_unit", "update_unit", {"update_unit.v", "axis_unit_pipe.v"},
                    {{"Pipelined", a.update_unit.micro_architecture == "pipelined"}, {"TFracBits", p.um.t_frac_bits}}});
-    all.push_back({"collision_unit", "collision_unit", {"collision_unit.v"},
+    all.push_back({"collision_unit", "collision_unit", {"collision_unit.v", "axis_unit_pipe.v"},
                    {{"Pipelined", a.collision_unit.micro_architecture == "pipelined"},
                     {"Policy", p.policy == golden::Policy::rvo},
                     {"TauQ8_8", p.cd.tau.raw()}}});

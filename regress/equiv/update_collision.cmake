@@ -23,11 +23,11 @@ endfunction()
 
 # uc_verilate(target source PREFIX -Gparam=value...): one configuration.
 # --x-initial unique with randReset(2) in the bench: registers start random,
-# so the tests also prove the reset.
+# so the tests also prove the reset. -y finds the shared axis_unit_pipe.v.
 function(uc_verilate target source prefix)
   get_filename_component(top ${source} NAME_WE)
   verilate(${target} SOURCES ${UC_RTL}/${source} PREFIX ${prefix} TOP_MODULE ${top}
-    VERILATOR_ARGS -Wall --x-assign unique --x-initial unique ${ARGN}
+    VERILATOR_ARGS -Wall -y ${UC_RTL} --x-assign unique --x-initial unique ${ARGN}
     OPT_FAST -O2)
 endfunction()
 
@@ -45,17 +45,19 @@ uc_verilate(collision_unit_equiv_test collision_unit.v Vcollision_unit_iter_rvo 
 uc_verilate(collision_unit_equiv_test collision_unit.v Vcollision_unit_pipe_thesis -GPipelined=1 -GPolicy=0 -GTauQ8_8=65535)
 uc_verilate(collision_unit_equiv_test collision_unit.v Vcollision_unit_pipe_rvo    -GPipelined=1 -GPolicy=1 -GTauQ8_8=1024)
 
-# Lint: every parameter combination that changes the generated logic.
+# Lint: every parameter combination that changes the generated logic
+# (axis_unit_pipe.v through -y, with the parameters the units give it).
 add_test(NAME lint.update_unit
-  COMMAND sh -c "for p in 0 1; do for f in 0 8 16; do \"$0\" --lint-only -Wall -GPipelined=$p -GTFracBits=$f \"$1\" || exit 1; done; done"
-          ${UC_VERILATOR} ${UC_RTL}/update_unit.v)
+  COMMAND sh -c "for p in 0 1; do for f in 0 8 16; do \"$0\" --lint-only -Wall -y \"$2\" -GPipelined=$p -GTFracBits=$f \"$1\" || exit 1; done; done"
+          ${UC_VERILATOR} ${UC_RTL}/update_unit.v ${UC_RTL})
 add_test(NAME lint.collision_unit
-  COMMAND sh -c "for p in 0 1; do for c in 0 1; do \"$0\" --lint-only -Wall -GPipelined=$p -GPolicy=$c \"$1\" || exit 1; done; done"
-          ${UC_VERILATOR} ${UC_RTL}/collision_unit.v)
+  COMMAND sh -c "for p in 0 1; do for c in 0 1; do \"$0\" --lint-only -Wall -y \"$2\" -GPipelined=$p -GPolicy=$c \"$1\" || exit 1; done; done"
+          ${UC_VERILATOR} ${UC_RTL}/collision_unit.v ${UC_RTL})
 set_tests_properties(lint.update_unit lint.collision_unit PROPERTIES LABELS lint TIMEOUT 60)
 
 # Synthesis: each micro-architecture maps to Xilinx 7-series cells, with no
-# latch and no combinational loop. `ctest -V` shows the cell counts.
+# latch and no combinational loop. `ctest -V` shows the cell counts;
+# -flatten counts the shared axis_unit_pipe inside its unit, as mrca synth does.
 if(UC_YOSYS)
   foreach(block update_unit collision_unit)
     foreach(arch iterative pipelined)
@@ -65,7 +67,7 @@ if(UC_YOSYS)
         set(p 1)
       endif()
       add_test(NAME synth.${block}.${arch}
-        COMMAND ${UC_YOSYS} -q -p "read_verilog -sv ${UC_RTL}/${block}.v; chparam -set Pipelined ${p} ${block}; hierarchy -check -top ${block}; proc; check -assert; synth_xilinx -top ${block}; select -assert-none t:LDCE t:LDPE t:$_DLATCH_*; tee -o /dev/stdout stat")
+        COMMAND ${UC_YOSYS} -q -p "read_verilog -sv ${UC_RTL}/${block}.v; read_verilog -sv ${UC_RTL}/axis_unit_pipe.v; chparam -set Pipelined ${p} ${block}; hierarchy -check -top ${block}; proc; check -assert; synth_xilinx -flatten -top ${block}; select -assert-none t:LDCE t:LDPE t:$_DLATCH_*; tee -o /dev/stdout stat")
       set_tests_properties(synth.${block}.${arch} PROPERTIES LABELS synth TIMEOUT 120)
     endforeach()
   endforeach()

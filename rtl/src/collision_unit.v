@@ -37,6 +37,8 @@
 // when m_axis_result_tready is high, so s_axis_pair_tready depends
 // combinationally on m_axis_result_tready (never on any TVALID); a stalled
 // output holds TVALID, TDATA, TUSER and TLAST stable until it is taken.
+// That control, TUSER/TLAST and the output register are axis_unit_pipe's,
+// shared with update_unit; this module is the datapath.
 // Reset: synchronous, active low, clears every register.
 module collision_unit #(
   parameter integer Pipelined = 0,     // 0: iterative (10/10), 1: pipelined (6/1)
@@ -97,37 +99,36 @@ module collision_unit #(
     end
   endfunction
 
-  // The output register, common to both micro-architectures.
-  reg         out_valid_q;
-  reg [343:0] out_data_q;
-  reg [15:0]  out_user_q;
-  reg         out_last_q;
-  wire        out_en = !out_valid_q || m_axis_result_tready;  // may load
-  wire        out_load;    // a result enters the output register
-  wire [343:0] out_data_d;
-  wire [15:0]  out_user_d;
-  wire         out_last_d;
+  // Handshake, schedule / stage valids, TUSER/TLAST and the output register.
+  localparam integer Latency = (Pipelined == 0) ? 10 : 6;
+  wire [Latency-1:0] load;  // pipelined: a beat enters stage s (0: accepted)
+  wire [3:0]         cnt;   // iterative: cycle of the schedule, 0 idle
+  wire [343:0]       out_data_d;
 
-  always @(posedge aclk) begin
-    if (!aresetn) begin
-      out_valid_q <= 1'b0;
-      out_data_q  <= 344'd0;
-      out_user_q  <= 16'd0;
-      out_last_q  <= 1'b0;
-    end else if (out_en) begin
-      out_valid_q <= out_load;
-      if (out_load) begin
-        out_data_q <= out_data_d;
-        out_user_q <= out_user_d;
-        out_last_q <= out_last_d;
-      end
-    end
-  end
+  axis_unit_pipe #(
+    .Pipelined(Pipelined),
+    .Latency  (Latency),
+    .DataWidth(344),
+    .UserWidth(16)
+  ) u_pipe (
+    .aclk    (aclk),
+    .aresetn (aresetn),
+    .s_tvalid(s_axis_pair_tvalid),
+    .s_tready(s_axis_pair_tready),
+    .s_tuser (s_axis_pair_tuser),
+    .s_tlast (s_axis_pair_tlast),
+    .load    (load),
+    .cnt     (cnt),
+    .result  (out_data_d),
+    .m_tvalid(m_axis_result_tvalid),
+    .m_tready(m_axis_result_tready),
+    .m_tdata (m_axis_result_tdata),
+    .m_tuser (m_axis_result_tuser),
+    .m_tlast (m_axis_result_tlast)
+  );
 
-  assign m_axis_result_tvalid = out_valid_q;
-  assign m_axis_result_tdata  = out_data_q;
-  assign m_axis_result_tuser  = out_user_q;
-  assign m_axis_result_tlast  = out_last_q;
+  // Each micro-architecture uses only its own part of the control.
+  wire unused_ctrl = ^{load, cnt};
 
   if (Pipelined == 0) begin : gen_iterative
     // ---------------------------------------------------------------------
@@ -144,33 +145,7 @@ module collision_unit #(
     //   c8, c9  idle: the schedule needs 7 of the 10 cycles of the contract
     //   c10 result -> output register (waits here while it is full)
     // ---------------------------------------------------------------------
-    localparam [3:0] LastCycle = 4'd10;
-
-    reg [3:0]  cnt_q;  // 0: idle, 1..10: cycle of the schedule
-    reg [15:0] user_q;
-    reg        last_q;
-
-    wire done = (cnt_q == LastCycle) && out_en;
-    assign s_axis_pair_tready = (cnt_q == 4'd0) || done;
-    wire accept = s_axis_pair_tvalid && s_axis_pair_tready;
-
-    always @(posedge aclk) begin
-      if (!aresetn) begin
-        cnt_q  <= 4'd0;
-        user_q <= 16'd0;
-        last_q <= 1'b0;
-      end else begin
-        if (accept) begin
-          cnt_q  <= 4'd1;
-          user_q <= s_axis_pair_tuser;
-          last_q <= s_axis_pair_tlast;
-        end else if (done) begin
-          cnt_q <= 4'd0;
-        end else if (cnt_q != 4'd0 && cnt_q != LastCycle) begin
-          cnt_q <= cnt_q + 4'd1;
-        end
-      end
-    end
+    wire accept = load[0];
 
     // Input fields.
     wire [15:0] in_x1  = s_axis_pair_tdata[15:0];
@@ -195,7 +170,7 @@ module collision_unit #(
     // Operand selection of the two multipliers.
     reg signed [33:0] m0_x, m0_y, m1_x, m1_y;
     always @(*) begin
-      case (cnt_q)
+      case (cnt)
         4'd1: begin
           m0_x = {{17{a_q[16]}}, a_q};
           m0_y = {{17{a_q[16]}}, a_q};
@@ -263,11 +238,11 @@ module collision_unit #(
         d_q  <= diff17(in_vy1, in_vy2);
         r2_q <= in_r2;
       end else begin
-        if (cnt_q >= 4'd1 && cnt_q <= 4'd5) begin
+        if (cnt >= 4'd1 && cnt <= 4'd5) begin
           p0_q <= m0_p;
           p1_q <= m1_p;
         end
-        case (cnt_q)
+        case (cnt)
           4'd2: begin
             r_sq_q <= p_sum[33:0];
           end
@@ -297,12 +272,9 @@ module collision_unit #(
       end
     end
 
-    assign out_load   = done;
     assign out_data_d = pack_result(r_sq_q, vab_sq_q, dot_q, dot_sq_q, lhs_q, rhs_q,
                                     {decide(in_cone_q, overlap_q, approaching_q, within_q),
                                      within_q, approaching_q, overlap_q, in_cone_q});
-    assign out_user_d = user_q;
-    assign out_last_d = last_q;
 
   end else begin : gen_pipelined
     // ---------------------------------------------------------------------
@@ -316,65 +288,12 @@ module collision_unit #(
     //   s4 -> s5: lhs, within_horizon
     //   s5 -> out: in_cone, collision
     // ---------------------------------------------------------------------
-    reg s0_valid_q, s1_valid_q, s2_valid_q, s3_valid_q, s4_valid_q, s5_valid_q;
-    wire s5_en = !s5_valid_q || out_en;
-    wire s4_en = !s4_valid_q || s5_en;
-    wire s3_en = !s3_valid_q || s4_en;
-    wire s2_en = !s2_valid_q || s3_en;
-    wire s1_en = !s1_valid_q || s2_en;
-    wire s0_en = !s0_valid_q || s1_en;
-    assign s_axis_pair_tready = s0_en;
-
-    always @(posedge aclk) begin
-      if (!aresetn) begin
-        s0_valid_q <= 1'b0;
-        s1_valid_q <= 1'b0;
-        s2_valid_q <= 1'b0;
-        s3_valid_q <= 1'b0;
-        s4_valid_q <= 1'b0;
-        s5_valid_q <= 1'b0;
-      end else begin
-        if (s0_en) s0_valid_q <= s_axis_pair_tvalid;
-        if (s1_en) s1_valid_q <= s0_valid_q;
-        if (s2_en) s2_valid_q <= s1_valid_q;
-        if (s3_en) s3_valid_q <= s2_valid_q;
-        if (s4_en) s4_valid_q <= s3_valid_q;
-        if (s5_en) s5_valid_q <= s4_valid_q;
-      end
-    end
-    wire s0_load = s0_en && s_axis_pair_tvalid;
-    wire s1_load = s1_en && s0_valid_q;
-    wire s2_load = s2_en && s1_valid_q;
-    wire s3_load = s3_en && s2_valid_q;
-    wire s4_load = s4_en && s3_valid_q;
-    wire s5_load = s5_en && s4_valid_q;
-
-    // TUSER/TLAST ride along every stage.
-    reg [16:0] s0_side_q, s1_side_q, s2_side_q, s3_side_q, s4_side_q, s5_side_q;
-    always @(posedge aclk) begin
-      if (!aresetn) begin
-        s0_side_q <= 17'd0;
-        s1_side_q <= 17'd0;
-        s2_side_q <= 17'd0;
-        s3_side_q <= 17'd0;
-        s4_side_q <= 17'd0;
-        s5_side_q <= 17'd0;
-      end else begin
-        if (s0_load) s0_side_q <= {s_axis_pair_tlast, s_axis_pair_tuser};
-        if (s1_load) s1_side_q <= s0_side_q;
-        if (s2_load) s2_side_q <= s1_side_q;
-        if (s3_load) s3_side_q <= s2_side_q;
-        if (s4_load) s4_side_q <= s3_side_q;
-        if (s5_load) s5_side_q <= s4_side_q;
-      end
-    end
-
-    // s0: the input register.
+    // s0: the input register (load[s]: a beat enters stage s).
     reg [159:0] s0_data_q;
     always @(posedge aclk) begin
       if (!aresetn) begin
         s0_data_q <= 160'd0;
-      end else if (s0_load) begin
+      end else if (load[0]) begin
         s0_data_q <= s_axis_pair_tdata;
       end
     end
@@ -459,14 +378,14 @@ module collision_unit #(
         s5_approaching_q <= 1'b0;
         s5_within_q <= 1'b0;
       end else begin
-        if (s1_load) begin
+        if (load[1]) begin
           s1_a_q  <= diff17(s0_data_q[15:0], s0_data_q[79:64]);
           s1_b_q  <= diff17(s0_data_q[31:16], s0_data_q[95:80]);
           s1_c_q  <= diff17(s0_data_q[47:32], s0_data_q[111:96]);
           s1_d_q  <= diff17(s0_data_q[63:48], s0_data_q[127:112]);
           s1_r2_q <= s0_data_q[159:128];
         end
-        if (s2_load) begin
+        if (load[2]) begin
           s2_aa_q <= s1_a_q * s1_a_q;
           s2_bb_q <= s1_b_q * s1_b_q;
           s2_cc_q <= s1_c_q * s1_c_q;
@@ -475,13 +394,13 @@ module collision_unit #(
           s2_bd_q <= s1_b_q * s1_d_q;
           s2_r2_q <= s1_r2_q;
         end
-        if (s3_load) begin
+        if (load[3]) begin
           s3_r_sq_q   <= r_sq_sum;
           s3_vab_sq_q <= vab_sq_sum;
           s3_dot_q    <= dot_sum;
           s3_r2_q     <= s2_r2_q;
         end
-        if (s4_load) begin
+        if (load[4]) begin
           s4_r_sq_q        <= s3_r_sq_q;
           s4_vab_sq_q      <= s3_vab_sq_q;
           s4_dot_q         <= s3_dot_q;
@@ -492,7 +411,7 @@ module collision_unit #(
           s4_overlap_q     <= s3_r_sq_q < {2'd0, s3_r2_q};
           s4_approaching_q <= s3_dot_q[34];
         end
-        if (s5_load) begin
+        if (load[5]) begin
           s5_r_sq_q        <= s4_r_sq_q;
           s5_vab_sq_q      <= s4_vab_sq_q;
           s5_dot_q         <= s4_dot_q;
@@ -506,13 +425,10 @@ module collision_unit #(
       end
     end
 
-    assign out_load   = s5_valid_q;
     assign out_data_d = pack_result(s5_r_sq_q, s5_vab_sq_q, s5_dot_q, s5_dot_sq_q, s5_lhs_q,
                                     s5_rhs_q,
                                     {decide(in_cone, s5_overlap_q, s5_approaching_q, s5_within_q),
                                      s5_within_q, s5_approaching_q, s5_overlap_q, in_cone});
-    assign out_user_d = s5_side_q[15:0];
-    assign out_last_d = s5_side_q[16];
   end
 
 endmodule

@@ -30,6 +30,8 @@
 // when m_axis_prediction_tready is high, so s_axis_state_tready depends
 // combinationally on m_axis_prediction_tready (never on any TVALID); a stalled
 // output holds TVALID, TDATA, TUSER and TLAST stable until it is taken.
+// That control, TUSER/TLAST and the output register are axis_unit_pipe's,
+// shared with collision_unit; this module is the datapath.
 // Reset: synchronous, active low, clears every register.
 module update_unit #(
   parameter integer Pipelined = 0,  // 0: iterative (8/8), 1: pipelined (4/1)
@@ -66,37 +68,36 @@ module update_unit #(
     end
   endfunction
 
-  // The output register, common to both micro-architectures.
-  reg        out_valid_q;
-  reg [71:0] out_data_q;
-  reg [15:0] out_user_q;
-  reg        out_last_q;
-  wire       out_en = !out_valid_q || m_axis_prediction_tready;  // may load
-  wire       out_load;    // a result enters the output register
-  wire [71:0] out_data_d;
-  wire [15:0] out_user_d;
-  wire        out_last_d;
+  // Handshake, schedule / stage valids, TUSER/TLAST and the output register.
+  localparam integer Latency = (Pipelined == 0) ? 8 : 4;
+  wire [Latency-1:0] load;  // pipelined: a beat enters stage s (0: accepted)
+  wire [3:0]         cnt;   // iterative: cycle of the schedule, 0 idle
+  wire [71:0]        out_data_d;
 
-  always @(posedge aclk) begin
-    if (!aresetn) begin
-      out_valid_q <= 1'b0;
-      out_data_q  <= 72'd0;
-      out_user_q  <= 16'd0;
-      out_last_q  <= 1'b0;
-    end else if (out_en) begin
-      out_valid_q <= out_load;
-      if (out_load) begin
-        out_data_q <= out_data_d;
-        out_user_q <= out_user_d;
-        out_last_q <= out_last_d;
-      end
-    end
-  end
+  axis_unit_pipe #(
+    .Pipelined(Pipelined),
+    .Latency  (Latency),
+    .DataWidth(72),
+    .UserWidth(16)
+  ) u_pipe (
+    .aclk    (aclk),
+    .aresetn (aresetn),
+    .s_tvalid(s_axis_state_tvalid),
+    .s_tready(s_axis_state_tready),
+    .s_tuser (s_axis_state_tuser),
+    .s_tlast (s_axis_state_tlast),
+    .load    (load),
+    .cnt     (cnt),
+    .result  (out_data_d),
+    .m_tvalid(m_axis_prediction_tvalid),
+    .m_tready(m_axis_prediction_tready),
+    .m_tdata (m_axis_prediction_tdata),
+    .m_tuser (m_axis_prediction_tuser),
+    .m_tlast (m_axis_prediction_tlast)
+  );
 
-  assign m_axis_prediction_tvalid = out_valid_q;
-  assign m_axis_prediction_tdata  = out_data_q;
-  assign m_axis_prediction_tuser  = out_user_q;
-  assign m_axis_prediction_tlast  = out_last_q;
+  // Each micro-architecture uses only its own part of the control.
+  wire unused_ctrl = ^{load, cnt};
 
   if (Pipelined == 0) begin : gen_iterative
     // ---------------------------------------------------------------------
@@ -118,34 +119,14 @@ module update_unit #(
     // Splitting the shift is exact for f <= 16: ((H << 16) + L) >>> f =
     // (H << (16 - f)) + (L >> f) because H << 16 is a multiple of 2^f.
     // ---------------------------------------------------------------------
-    localparam [3:0] LastCycle = 4'd8;
-
-    reg [3:0]  cnt_q;  // 0: idle, 1..8: cycle of the schedule
     reg [15:0] t_q;
-    reg [15:0] user_q;
-    reg        last_q;
-
-    wire done = (cnt_q == LastCycle) && out_en;
-    assign s_axis_state_tready = (cnt_q == 4'd0) || done;
-    wire accept = s_axis_state_tvalid && s_axis_state_tready;
+    wire accept = load[0];
 
     always @(posedge aclk) begin
       if (!aresetn) begin
-        cnt_q  <= 4'd0;
-        t_q    <= 16'd0;
-        user_q <= 16'd0;
-        last_q <= 1'b0;
-      end else begin
-        if (accept) begin
-          cnt_q  <= 4'd1;
-          t_q    <= s_axis_state_tdata[111:96];
-          user_q <= s_axis_state_tuser;
-          last_q <= s_axis_state_tlast;
-        end else if (done) begin
-          cnt_q <= 4'd0;
-        end else if (cnt_q != 4'd0 && cnt_q != LastCycle) begin
-          cnt_q <= cnt_q + 4'd1;
-        end
+        t_q <= 16'd0;
+      end else if (accept) begin
+        t_q <= s_axis_state_tdata[111:96];
       end
     end
 
@@ -173,7 +154,7 @@ module update_unit #(
 
       reg signed [47:0] acc_add;
       always @(*) begin
-        case (cnt_q)
+        case (cnt)
           4'd3:    acc_add = {{14{p_asr[33]}}, p_asr};
           4'd4:    acc_add = {16'd0, lo_shr};
           default: acc_add = {hi_shl[46], hi_shl};
@@ -192,8 +173,8 @@ module update_unit #(
           vsum_q <= {{17{in_v[15]}}, in_v};
           acc_q  <= {{32{in_r[15]}}, in_r};
         end else begin
-          if (cnt_q >= 4'd1 && cnt_q <= 4'd4) p_q <= mul_p;
-          case (cnt_q)
+          if (cnt >= 4'd1 && cnt <= 4'd4) p_q <= mul_p;
+          case (cnt)
             4'd1: begin
               opnd_q <= {vsum_q[15], vsum_q[15:0]};
             end
@@ -222,10 +203,7 @@ module update_unit #(
       assign lane_ovf[i] = rsat[16] | vsat[16];
     end
 
-    assign out_load   = done;
     assign out_data_d = {7'd0, |lane_ovf, lane_vel, lane_pos};
-    assign out_user_d = user_q;
-    assign out_last_d = last_q;
 
   end else begin : gen_pipelined
     // ---------------------------------------------------------------------
@@ -237,69 +215,18 @@ module update_unit #(
     //   s2 -> s3: pos = pos + (hp >>> f)
     //   s3 -> out: saturate
     // ---------------------------------------------------------------------
-    reg s0_valid_q, s1_valid_q, s2_valid_q, s3_valid_q;
-    wire s3_en = !s3_valid_q || out_en;
-    wire s2_en = !s2_valid_q || s3_en;
-    wire s1_en = !s1_valid_q || s2_en;
-    wire s0_en = !s0_valid_q || s1_en;
-    assign s_axis_state_tready = s0_en;
-
-    always @(posedge aclk) begin
-      if (!aresetn) begin
-        s0_valid_q <= 1'b0;
-        s1_valid_q <= 1'b0;
-        s2_valid_q <= 1'b0;
-        s3_valid_q <= 1'b0;
-      end else begin
-        if (s0_en) s0_valid_q <= s_axis_state_tvalid;
-        if (s1_en) s1_valid_q <= s0_valid_q;
-        if (s2_en) s2_valid_q <= s1_valid_q;
-        if (s3_en) s3_valid_q <= s2_valid_q;
-      end
-    end
-
-    // Stage 0: the input register.
+    // Stage 0 is the input register; t rides on to s1 (load[s]: a beat
+    // enters stage s).
     reg [111:0] s0_data_q;
-    reg [15:0]  s0_user_q;
-    reg         s0_last_q;
+    reg [15:0]  s1_t_q;
+    wire [15:0] s0_t = s0_data_q[111:96];
     always @(posedge aclk) begin
       if (!aresetn) begin
         s0_data_q <= 112'd0;
-        s0_user_q <= 16'd0;
-        s0_last_q <= 1'b0;
-      end else if (s0_en && s_axis_state_tvalid) begin
-        s0_data_q <= s_axis_state_tdata;
-        s0_user_q <= s_axis_state_tuser;
-        s0_last_q <= s_axis_state_tlast;
-      end
-    end
-    wire [15:0] s0_t = s0_data_q[111:96];
-
-    reg [15:0] s1_t_q, s1_user_q, s2_user_q, s3_user_q;
-    reg        s1_last_q, s2_last_q, s3_last_q;
-    always @(posedge aclk) begin
-      if (!aresetn) begin
         s1_t_q    <= 16'd0;
-        s1_user_q <= 16'd0;
-        s2_user_q <= 16'd0;
-        s3_user_q <= 16'd0;
-        s1_last_q <= 1'b0;
-        s2_last_q <= 1'b0;
-        s3_last_q <= 1'b0;
       end else begin
-        if (s1_en && s0_valid_q) begin
-          s1_t_q    <= s0_t;
-          s1_user_q <= s0_user_q;
-          s1_last_q <= s0_last_q;
-        end
-        if (s2_en && s1_valid_q) begin
-          s2_user_q <= s1_user_q;
-          s2_last_q <= s1_last_q;
-        end
-        if (s3_en && s2_valid_q) begin
-          s3_user_q <= s2_user_q;
-          s3_last_q <= s2_last_q;
-        end
+        if (load[0]) s0_data_q <= s_axis_state_tdata;
+        if (load[1]) s1_t_q <= s0_t;
       end
     end
 
@@ -350,18 +277,18 @@ module update_unit #(
           s3_pos_q  <= 48'sd0;
           s3_vsum_q <= 33'sd0;
         end else begin
-          if (s1_en && s0_valid_q) begin
+          if (load[1]) begin
             s1_at_q <= at_asr[31:0];
             s1_vt_q <= vt_asr[31:0];
             s1_r_q  <= r;
             s1_v_q  <= v;
           end
-          if (s2_en && s1_valid_q) begin
+          if (load[2]) begin
             s2_hp_q   <= hp[46:0];
             s2_vsum_q <= {{17{s1_v_q[15]}}, s1_v_q} + {s1_at_q[31], s1_at_q};
             s2_pos_q  <= {{17{s1_r_q[15]}}, s1_r_q} + {s1_vt_q[31], s1_vt_q};
           end
-          if (s3_en && s2_valid_q) begin
+          if (load[3]) begin
             s3_pos_q  <= {{15{s2_pos_q[32]}}, s2_pos_q} + {half[46], half};
             s3_vsum_q <= s2_vsum_q;
           end
@@ -376,10 +303,7 @@ module update_unit #(
       wire unused_lane = ^{at_asr[33:32], vt_asr[33:32], hp[47]};
     end
 
-    assign out_load   = s3_valid_q;
     assign out_data_d = {7'd0, |lane_ovf, lane_vel, lane_pos};
-    assign out_user_d = s3_user_q;
-    assign out_last_d = s3_last_q;
   end
 
 endmodule
