@@ -6,6 +6,7 @@ add_executable(mrca
   eval_tlm.cpp
   eval_rtl.cpp
   options.cpp
+  rtl_options.cpp
   accel.cpp
   synth.cpp
   run.cpp

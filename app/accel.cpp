@@ -16,7 +16,7 @@
 #include "app/commands.hpp"
 #include "app/eval_blocks.hpp"
 #include "app/options.hpp"
-#include "rtl/bridge/rtl_swap.hpp"
+#include "app/rtl_options.hpp"
 #include "tlm/config/json_fields.hpp"
 #include "tlm/config/params_json.hpp"
 #include "tlm/system/timed_session.hpp"
@@ -30,6 +30,7 @@ struct AccelOptions {
     double period_s = 0.1;
     std::string log_level = "warning";
     std::string rtl;  // --rtl LIST
+    std::string trace_rtl;  // --trace-rtl FILE.fst
     CLI::Option* policy_opt = nullptr;
     CLI::Option* config_opt = nullptr;
     CLI::Option* arch_opt = nullptr;
@@ -69,20 +70,12 @@ int run_accel(const AccelOptions& o) {
         const system::ArchitectureConfig arch =
             load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic);
         if (!(o.period_s > 0.0) || o.period_s > 3600.0) throw UsageError("--period: expected (0, 3600] s");
-        rtl::ImplChoice swap;
-        if (!o.rtl.empty()) {
-            try {
-                swap = rtl::parse_rtl_list(o.rtl);
-                rtl::check_rtl_supported(swap, arch, params);
-            } catch (const std::invalid_argument& e) {
-                throw UsageError(e.what());
-            }
-        }
+        const RtlSwap swap = load_rtl_swap(o.rtl, o.trace_rtl, arch, params);
         const auto steps = read_states(o.states_file);
 
         system::TraceRecorder trace;
         system::TimedSession session(steps.front().size(), params, arch, o.out_dir.empty() ? nullptr : &trace,
-                                     "accelerator", rtl::rtl_unit_factories(swap));
+                                     "accelerator", swap.factories());
         const sc_core::sc_time period(o.period_s, sc_core::SC_SEC);
         uint64_t deadline_misses = 0, failed = 0;
         for (std::size_t k = 0; k < steps.size(); ++k) {
@@ -109,6 +102,8 @@ int run_accel(const AccelOptions& o) {
         report["control_period_s"] = o.period_s;
         report["impl"] = session.accelerator().impl_summary();
         std::cout << nlohmann::ordered_json{{"report", report}}.dump() << std::endl;
+        // The waveforms are complete when the session (its models) is gone: at return.
+        if (!swap.waves_written().empty()) std::cerr << "mrca accel: " << swap.waves_written() << "\n";
         if (!o.out_dir.empty()) {
             std::filesystem::create_directories(o.out_dir);
             const std::filesystem::path dir(o.out_dir);
@@ -138,6 +133,8 @@ Command add_accel_command(CLI::App& app) {
         ->type_name("FILE");
     o->arch_opt = sub->add_option("--arch", o->arch_file, "Architecture file (JSON, docs/timing.md)")->type_name("FILE");
     sub->add_option("--rtl", o->rtl, "Blocks to run as their RTL twins (um, cd, cordic, vs; as mrca run --rtl)")->type_name("LIST");
+    sub->add_option("--trace-rtl", o->trace_rtl, "Waveforms of the --rtl blocks (as mrca run --trace-rtl)")
+        ->type_name("FILE.fst");
     o->policy_opt = sub->add_option("--policy", o->policy, "Collision-avoidance policy (sets the defaults)")
                         ->check(CLI::IsMember({"thesis", "rvo"}))
                         ->capture_default_str();

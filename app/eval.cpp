@@ -19,7 +19,7 @@
 #include "app/eval_rtl.hpp"
 #include "app/eval_tlm.hpp"
 #include "app/options.hpp"
-#include "rtl/bridge/rtl_swap.hpp"
+#include "app/rtl_options.hpp"
 #include "tlm/config/params_json.hpp"
 
 namespace mrca::app {
@@ -32,6 +32,7 @@ struct EvalOptions {
     std::string block;
     std::string impl = "golden";
     std::string rtl;  // --rtl LIST (--impl tlm, step)
+    std::string trace_rtl;  // --trace-rtl FILE.fst (--impl rtl, or --impl tlm --rtl)
     std::string policy = "rvo";
     std::string config_file;
     bool dump_config = false;
@@ -98,22 +99,22 @@ int run_eval(const EvalOptions& o) {
         if (!o.rtl.empty() && o.impl != "tlm") throw UsageError("--rtl needs --impl tlm (step)");
         if (o.impl == "golden") return run_lines([&](const nlohmann::json& j) { return block.golden(j, params); });
         if (o.impl == "rtl") {
-            RtlBlockRunner rtl(o.block, params,
-                               load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic));
-            return run_lines([&](const nlohmann::json& j) { return rtl.eval(j); });
-        }
-        const system::ArchitectureConfig arch =
-            load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic);
-        rtl::ImplChoice swap;
-        if (!o.rtl.empty()) {
+            std::shared_ptr<rtl::RtlWaveforms> waves;
             try {
-                swap = rtl::parse_rtl_list(o.rtl);
-                rtl::check_rtl_supported(swap, arch, params);
+                if (!o.trace_rtl.empty()) waves = std::make_shared<rtl::RtlWaveforms>(o.trace_rtl);
             } catch (const std::invalid_argument& e) {
                 throw UsageError(e.what());
             }
+            RtlBlockRunner rtl(o.block, params,
+                               load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic),
+                               waves.get());
+            return run_lines([&](const nlohmann::json& j) { return rtl.eval(j); });
         }
-        TimedStepRunner runner(params, arch, rtl::rtl_unit_factories(swap));
+        if (!o.trace_rtl.empty() && o.impl != "tlm") throw UsageError("--trace-rtl needs --impl rtl, or --impl tlm --rtl");
+        const system::ArchitectureConfig arch =
+            load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic);
+        const RtlSwap swap = load_rtl_swap(o.rtl, o.trace_rtl, arch, params);
+        TimedStepRunner runner(params, arch, swap.factories());
         const int rc = run_lines([&](const nlohmann::json& j) { return runner.eval(j); });
         if (!o.trace_file.empty()) runner.trace().write(o.trace_file);
         return rc;
@@ -148,6 +149,10 @@ Command add_eval_command(CLI::App& app) {
     sub->add_option("--log-level", o->log_level, "SystemC report level on stderr (--impl tlm)")
         ->check(CLI::IsMember(log_levels()))
         ->capture_default_str();
+    sub->add_option("--trace-rtl", o->trace_rtl,
+                    "Waveforms of the Verilated blocks (--impl rtl, or --impl tlm --rtl): one FST per unit, FILE's "
+                    "stem + '.' + instance + '.fst'")
+        ->type_name("FILE.fst");
     sub->add_option("--rtl", o->rtl, "With --impl tlm: blocks of the timed step run as their RTL twins (um, cd, cordic, vs; as mrca run --rtl)")
         ->type_name("LIST");
     o->trace_opt = sub->add_option("--trace", o->trace_file, "Write a Perfetto trace of the transactions; --impl tlm")

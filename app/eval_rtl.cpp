@@ -64,7 +64,7 @@ bool RtlBlockRunner::supports(const std::string& block) {
 }
 
 RtlBlockRunner::RtlBlockRunner(const std::string& block, const golden::ControllerParams& params,
-                               const system::ArchitectureConfig& arch)
+                               const system::ArchitectureConfig& arch, rtl::RtlWaveforms* waves)
     : block_(block), params_(params) {
     if (!supports(block)) throw UsageError("--impl rtl: no RTL for '" + block + "' in this build");
     params_.normalise();
@@ -101,8 +101,19 @@ RtlBlockRunner::RtlBlockRunner(const std::string& block, const golden::Controlle
         } catch (const std::invalid_argument& e) {
             throw UsageError(std::string("--impl rtl: ") + e.what());
         }
+        const std::string variant = pins->variant();
         sessions_.push_back(
             std::make_unique<Session>(("rtl_eval" + std::to_string(sessions_.size())).c_str(), period, std::move(pins)));
+        if (waves != nullptr) {
+            std::string file = variant.substr(0, variant.find(' '));  // the block: update_unit, cordic, ...
+            if (b == rtl::RtlBlock::cordic_translate) file += "_translate";
+            if (b == rtl::RtlBlock::cordic_rotate) file += "_rotate";
+            try {
+                sessions_.back()->unit.trace_to(waves->file_for(file));
+            } catch (const std::runtime_error& e) {
+                throw UsageError(e.what());
+            }
+        }
     }
 }
 

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rtl/bridge/rtl_swap.hpp"
 #include "tlm/golden/robot_controller.hpp"
 #include "tlm/system/architecture.hpp"
 
@@ -25,8 +26,9 @@ class RtlBlockRunner {
 
     // Elaborates the session (once per process). Throws UsageError when the
     // block, its micro-architecture or its parameters have no built RTL.
+    // waves: --trace-rtl (may be null).
     RtlBlockRunner(const std::string& block, const golden::ControllerParams& params,
-                   const system::ArchitectureConfig& arch);
+                   const system::ArchitectureConfig& arch, rtl::RtlWaveforms* waves = nullptr);
     ~RtlBlockRunner();
     // Throws config::ConfigError naming the field.
     std::string eval(const nlohmann::json& line);

@@ -30,7 +30,7 @@
 #include "app/options.hpp"
 #include "env/cosim/closed_loop.hpp"
 #include "env/cosim/report.hpp"
-#include "rtl/bridge/rtl_swap.hpp"
+#include "app/rtl_options.hpp"
 #include "env/scenario/generators.hpp"
 #include "env/scenario/scenario_json.hpp"
 #include "env/scenario/validate.hpp"
@@ -54,6 +54,7 @@ struct RunOptions {
     std::string scenario_file, out_dir = "out/run", policy = "rvo", arch_file, config_file;
     std::string controller, log_level = "info";
     std::string rtl;  // --rtl LIST ("" : all TLM)
+    std::string trace_rtl;  // --trace-rtl FILE.fst
     double duration_s = 0;
     uint64_t seed = 0;
     std::size_t trace_steps = 100;
@@ -267,7 +268,7 @@ void print_table(const ordered_json& s, const std::vector<std::string>& files) {
 void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Scenario& s,
                    const golden::ControllerParams& params, const system::ArchitectureConfig& arch,
                    const ordered_json& params_json, const cosim::LoopResult& r, const system::TraceRecorder& trace,
-                   double wall_s);
+                   double wall_s, const RtlSwap& swap);
 
 int run(const RunOptions& o) {
     g_log_level = parse_log_level(o.log_level);
@@ -275,20 +276,13 @@ int run(const RunOptions& o) {
     scenario::Scenario s;
     golden::ControllerParams params;
     system::ArchitectureConfig arch;
-    rtl::ImplChoice impl;
+    RtlSwap swap;
     ordered_json params_json;
     try {
         s = load_scenario(o);
         params = load_params(o, s, &params_json);
         arch = load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic);
-        if (!o.rtl.empty()) {
-            try {
-                impl = rtl::parse_rtl_list(o.rtl);
-                rtl::check_rtl_supported(impl, arch, params);
-            } catch (const std::invalid_argument& e) {
-                throw UsageError(e.what());
-            }
-        }
+        swap = load_rtl_swap(o.rtl, o.trace_rtl, arch, params);
         dir = o.out_dir;
         std::error_code ec;
         fs::create_directories(dir, ec);
@@ -314,7 +308,7 @@ int run(const RunOptions& o) {
     cfg.params = params;
     cfg.arch = arch;
     cfg.trace_steps = o.trace_steps;
-    cfg.units = rtl::rtl_unit_factories(impl);
+    cfg.units = swap.factories();
     const auto wall0 = std::chrono::steady_clock::now();
     auto last_print = wall0;
     bool printed = false;
@@ -335,7 +329,7 @@ int run(const RunOptions& o) {
         std::cerr << "mrca run: done: robot time " << fixed(r.end_s, 1) << " s in " << fixed(wall_s, 1) << " s wall\n";
 
     try {
-        write_outputs(o, dir, s, params, arch, params_json, r, trace, wall_s);
+        write_outputs(o, dir, s, params, arch, params_json, r, trace, wall_s, swap);
     } catch (const std::runtime_error& e) {  // UsageError, TraceRecorder::write
         std::cerr << "mrca run: " << e.what() << "\n";
         return kExitInternal;
@@ -346,7 +340,7 @@ int run(const RunOptions& o) {
 void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Scenario& s,
                    const golden::ControllerParams& params, const system::ArchitectureConfig& arch,
                    const ordered_json& params_json, const cosim::LoopResult& r, const system::TraceRecorder& trace,
-                   double wall_s) {
+                   double wall_s, const RtlSwap& swap) {
     std::vector<std::string> files;
     {
         std::ostringstream csv;
@@ -393,6 +387,7 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
         files.push_back(t);
     }
     files.push_back((dir / "config.json").string());
+    if (!swap.waves_written().empty()) files.push_back(swap.waves_written());
     print_table(summary, files);
     if (!note.empty() && g_log_level >= LogLevel::warning) std::cerr << "mrca run: " << note << "\n";
 }
@@ -428,6 +423,9 @@ Command add_run_command(CLI::App& app) {
                     "Blocks to run as their Verilated RTL twins: comma-separated of um, cd, cordic, vs, controller,\n"
                     "scheduler, or all (this build has um, cd, cordic and vs; summary.json's impl says what ran)")
         ->type_name("LIST");
+    sub->add_option("--trace-rtl", o->trace_rtl,
+                    "Waveforms of the --rtl blocks: one FST per Verilated unit, FILE's stem + '.' + instance + '.fst'")
+        ->type_name("FILE.fst");
     sub->add_flag("--no-plot", o->no_plot, "Do not draw trajectories.png");
     sub->add_option("--log-level", o->log_level, "stderr: error, warning, info (progress lines), debug")
         ->check(CLI::IsMember({"error", "warning", "info", "debug"}))

@@ -25,7 +25,7 @@ set_source_files_properties(${MRCA_RTL_BRIDGE_SOURCES} PROPERTIES COMPILE_OPTION
 # Time unit and precision 1 ps, SystemC's resolution.
 function(mrca_rtl_model source prefix)
   get_filename_component(top ${source} NAME_WE)
-  verilate(mrca_rtl SOURCES ${MRCA_RTL_SRC}/${source} PREFIX ${prefix} TOP_MODULE ${top}
+  verilate(mrca_rtl SOURCES ${MRCA_RTL_SRC}/${source} PREFIX ${prefix} TOP_MODULE ${top} TRACE_FST
     VERILATOR_ARGS -Wall --timescale 1ps/1ps -y ${MRCA_RTL_SRC} ${ARGN}
     OPT_FAST -O2)
 endfunction()

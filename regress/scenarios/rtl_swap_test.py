@@ -212,6 +212,50 @@ class RtlSwapTest(unittest.TestCase):
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
 
+    # ------------------------------------------------------------ waveforms
+
+    def assert_fst(self, path, active):
+        """An FST file; with gtkwave's fst2vcd installed, its signals too (an
+        active unit was clocked: many time steps)."""
+        with open(path, "rb") as f:
+            head = f.read(9)
+        self.assertEqual(len(head), 9, path)
+        self.assertEqual(head[0], 0, "%s: not an FST file (header block)" % path)
+        fst2vcd = shutil.which("fst2vcd")  # gtkwave, when installed: the signals themselves
+        if fst2vcd:
+            vcd = subprocess.run([fst2vcd, path], capture_output=True, text=True, timeout=60).stdout
+            self.assertIn("aclk", vcd)
+            if active:
+                self.assertGreater(vcd.count("\n#"), 10, path)
+
+    def test_rtl_swap_trace_rtl_one_fst_per_unit_and_same_trajectories(self):
+        scene = self.scene("circle", "--robots", "3")
+        base = self.run_one("plain", scene, ["--rtl", "um,cd,cordic,vs", "--duration", "1"])
+        waves = os.path.join(self.tmp, "w.fst")
+        traced = self.run_one("traced", scene, ["--rtl", "um,cd,cordic,vs", "--duration", "1", "--trace-rtl", waves])
+        self.assertTrue(base[1] == traced[1], "--trace-rtl changed trajectories.csv")
+        files = sorted(f for f in os.listdir(self.tmp) if f.startswith("w.") and f.endswith(".fst"))
+        # 3 robots: per robot 1 UM, n-1 = 2 CDs, one CORDIC (two channels), 1 selector.
+        self.assertEqual(len(files), 3 * (1 + 2 + 2 + 1), files)
+        self.assertIn("w.accelerator.r0_update_unit0.fst", files)
+        self.assertIn("w.accelerator.r2_cordic0_rotate.fst", files)
+        for f in files:  # every robot predicts on its update unit every step
+            self.assert_fst(os.path.join(self.tmp, f), active="update_unit" in f)
+
+    def test_rtl_swap_eval_trace_rtl_writes_the_block(self):
+        waves = os.path.join(self.tmp, "e.fst")
+        p = subprocess.run([MRCA, "eval", "cordic", "--impl", "rtl", "--trace-rtl", waves],
+                           input='{"mode":"rotate","x":16384,"y":0,"phase":6434}\n', capture_output=True, text=True,
+                           timeout=60)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assert_fst(os.path.join(self.tmp, "e.cordic_translate.fst"), active=False)
+        self.assert_fst(os.path.join(self.tmp, "e.cordic_rotate.fst"), active=True)
+
+    def test_rtl_swap_error_trace_rtl(self):
+        self.assert_bad(["--trace-rtl", os.path.join(self.tmp, "w.fst")], "--trace-rtl needs --rtl")
+        self.assert_bad(["--rtl", "um", "--trace-rtl", os.path.join(self.tmp, "w.vcd")], "expected FILE.fst")
+        self.assert_bad(["--rtl", "um", "--trace-rtl", os.path.join(self.tmp, "no", "w.fst")], "does not exist")
+
     # ------------------------------------------------------------ errors
 
     def assert_bad(self, args, *needles):

@@ -43,8 +43,9 @@ class AxisPins {
     // m_axis_*_tdata (output_bytes() bytes), _tuser, _tlast.
     virtual void read_output(uint8_t* tdata, uint16_t& tuser, bool& tlast) const = 0;
 
-    // One rising edge of aclk (and the falling edge after it).
-    virtual void tick() = 0;
+    // One rising edge of aclk (and the falling edge after it), at time
+    // edge_ps (simulated picoseconds; used by the waveform only).
+    virtual void tick(uint64_t edge_ps = 0) = 0;
     // Synchronous reset: aresetn low over `cycles` edges, inputs idle. Not
     // counted in cycles().
     virtual void reset(unsigned cycles = 2) = 0;
@@ -55,6 +56,13 @@ class AxisPins {
     // that edge again with other inputs (rtl_unit.cpp, "late arrivals").
     virtual void save() = 0;
     virtual void restore() = 0;
+
+    // Dumps the model's signals to an FST file from now on (--trace-rtl):
+    // per edge at time t, the inputs with aclk low at t - period/2 and the
+    // state after the edge at t; an edge evaluated again (restore()) at t + 1
+    // and t + 2 ps. Idle time, when the transactor does not clock the model,
+    // shows aclk high. Throws std::runtime_error when the file cannot be opened.
+    virtual void open_trace(const std::string& path, uint64_t period_ps) = 0;
 
     // Operations on cores inside the block since construction (the
     // selector's CORDIC calls, for the step counters); 0 for the others.

@@ -1,6 +1,7 @@
 #include "rtl/bridge/rtl_swap.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <iterator>
 #include <memory>
 #include <sstream>
@@ -144,11 +145,32 @@ RtlBlock rtl_block_of(system::PoolBlock b) {
 
 }  // namespace
 
-system::UnitFactories rtl_unit_factories(const ImplChoice& choice) {
+RtlWaveforms::RtlWaveforms(const std::string& path) {
+    const std::string ext = ".fst";
+    if (path.size() <= ext.size() || path.compare(path.size() - ext.size(), ext.size(), ext) != 0)
+        throw std::invalid_argument("--trace-rtl " + path +
+                                    ": expected FILE.fst (the models are built with FST tracing; gtkwave's fst2vcd "
+                                    "converts to VCD)");
+    stem_ = path.substr(0, path.size() - ext.size());
+    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    if (!dir.empty() && !std::filesystem::is_directory(dir))
+        throw std::invalid_argument("--trace-rtl " + path + ": directory " + dir.string() + " does not exist");
+}
+
+std::string RtlWaveforms::file_for(const std::string& instance) {
+    files_.push_back(stem_ + "." + instance + ".fst");
+    return files_.back();
+}
+
+system::UnitFactories rtl_unit_factories(const ImplChoice& choice, std::shared_ptr<RtlWaveforms> waves) {
     system::UnitFactories f;
-    auto factory = [](system::PoolBlock block, const char* name, const sc_core::sc_time& clock,
-                      const system::UnitConfig& u, const golden::ControllerParams& params) {
+    auto trace = [waves](RtlUnit& unit) {
+        if (waves) unit.trace_to(waves->file_for(unit.name()));
+    };
+    auto factory = [trace](system::PoolBlock block, const char* name, const sc_core::sc_time& clock,
+                           const system::UnitConfig& u, const golden::ControllerParams& params) {
         auto unit = std::make_unique<RtlUnit>(name, clock, make_pins(rtl_block_of(block), u.micro_architecture, params));
+        trace(*unit);
         const std::string impl = "rtl (" + unit->pins().variant() + ")";
         return system::make_pool_unit(std::move(unit), impl, [](const RtlUnit& r) { return r.stats().unit; });
     };
@@ -156,10 +178,12 @@ system::UnitFactories rtl_unit_factories(const ImplChoice& choice) {
     if (choice.collision_unit_rtl) f.collision_unit = factory;
     if (choice.cordic_rtl) f.cordic = factory;
     if (choice.velocity_selector_rtl)
-        f.velocity_selector = [](const char* name, const sc_core::sc_time& clock, const system::UnitConfig&,
-                                 const system::UnitConfig& cordic, const golden::ControllerParams& params) {
-            return std::make_unique<RtlSelector>(std::make_unique<RtlUnit>(
-                name, clock, make_pins(RtlBlock::velocity_selector, cordic.micro_architecture, params)));
+        f.velocity_selector = [trace](const char* name, const sc_core::sc_time& clock, const system::UnitConfig&,
+                                      const system::UnitConfig& cordic, const golden::ControllerParams& params) {
+            auto unit = std::make_unique<RtlUnit>(name, clock,
+                                                  make_pins(RtlBlock::velocity_selector, cordic.micro_architecture, params));
+            trace(*unit);
+            return std::make_unique<RtlSelector>(std::move(unit));
         };
     return f;
 }

@@ -5,6 +5,7 @@
 // SystemC only (RtlUnit's header): no Verilator header.
 #pragma once
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -38,7 +39,24 @@ ImplChoice parse_rtl_list(const std::string& list);
 void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureConfig& arch,
                          const golden::ControllerParams& params);
 
-// The factories for the accelerator (empty for a TLM block).
-system::UnitFactories rtl_unit_factories(const ImplChoice& choice);
+// --trace-rtl FILE.fst: every Verilated unit of the run writes its own FST
+// file (each model has its own context and is clocked on its own), named
+// FILE's stem + "." + the unit's instance name + ".fst".
+class RtlWaveforms {
+  public:
+    // Throws std::invalid_argument ("--trace-rtl FILE: ...") unless FILE ends in .fst.
+    explicit RtlWaveforms(const std::string& path);
+    // The file for one unit; remembered for files().
+    std::string file_for(const std::string& instance);
+    const std::vector<std::string>& files() const { return files_; }
+
+  private:
+    std::string stem_;
+    std::vector<std::string> files_;
+};
+
+// The factories for the accelerator (empty for a TLM block); with waves,
+// every RTL unit traces into its file.
+system::UnitFactories rtl_unit_factories(const ImplChoice& choice, std::shared_ptr<RtlWaveforms> waves = nullptr);
 
 }  // namespace mrca::rtl

@@ -182,7 +182,7 @@ void RtlUnit::edge(bool replay) {
     }
     pins_->set_output_ready(true);  // results are always taken (TimedTarget: no back pressure into II)
     const bool took = head != nullptr && pins_->input_ready();
-    pins_->tick();
+    pins_->tick(static_cast<uint64_t>(e.value()));
     ticked_ = true;
     last_edge_ = e;
     last_edge_offered_ = head != nullptr;

@@ -61,6 +61,8 @@ class RtlUnit : public sc_core::sc_module {
     RtlUnitStats stats() const;
     uint64_t cycles(const sc_core::sc_time& t) const { return t.value() / period_.value(); }
     AxisPins& pins() { return *pins_; }
+    // --trace-rtl: the model's signals into an FST file (AxisPins::open_trace).
+    void trace_to(const std::string& path) { pins_->open_trace(path, static_cast<uint64_t>(period_.value())); }
 
   private:
     struct Request {

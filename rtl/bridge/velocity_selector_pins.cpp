@@ -46,10 +46,11 @@ class SelectorPins final : public AxisPins {
     void read_output(uint8_t* tdata, uint16_t& tuser, bool& tlast) const override {
         inner_->read_output(tdata, tuser, tlast);
     }
-    void tick() override {
+    void tick(uint64_t edge_ps) override {
         if (valid_ && inner_->input_ready()) ops_ += operations(in_);
-        inner_->tick();
+        inner_->tick(edge_ps);
     }
+    void open_trace(const std::string& path, uint64_t period_ps) override { inner_->open_trace(path, period_ps); }
     void reset(unsigned cycles) override { inner_->reset(cycles); }
     uint64_t cycles() const override { return inner_->cycles(); }
     void save() override {

@@ -8,8 +8,10 @@
 #pragma once
 
 #include <verilated.h>
+#include <verilated_fst_c.h>
 
 #include <cstring>
+#include <stdexcept>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -99,6 +101,7 @@ class VerilatedPins final : public AxisPins {
         ctx_ = std::make_unique<VerilatedContext>();
         ctx_->timeunit(-12);       // 1 ps, as SystemC's resolution (DESIGN.md section 8)
         ctx_->timeprecision(-12);
+        ctx_->traceEverOn(true);  // before the model: --trace-rtl may open a trace later
         m_ = std::make_unique<Model>(ctx_.get(), "dut");
         m_->aclk = 0;
         m_->aresetn = 0;
@@ -106,7 +109,10 @@ class VerilatedPins final : public AxisPins {
         snapshot_.resize(sizeof(Root));
         reset(2);
     }
-    ~VerilatedPins() override { m_->final(); }
+    ~VerilatedPins() override {
+        m_->final();
+        if (tfp_) tfp_->close();
+    }
 
     const std::string& variant() const override { return variant_; }
     std::size_t input_bytes() const override { return in_bytes_; }
@@ -136,9 +142,34 @@ class VerilatedPins final : public AxisPins {
         tlast = Ports::m_last(m) != 0;
     }
 
-    void tick() override {
-        edge();
+    void tick(uint64_t edge_ps) override {
+        Model& m = *m_;
+        if (!tfp_) {
+            edge();
+        } else {
+            // See AxisPins::open_trace for the times.
+            m.eval();
+            const uint64_t half = period_ps_ / 2;
+            if (replaying_) dump(edge_ps + 1);
+            else if (edge_ps >= half) dump(edge_ps - half);
+            m.aclk = 1;
+            m.eval();
+            dump(replaying_ ? edge_ps + 2 : edge_ps);
+            m.aclk = 0;
+            m.eval();
+        }
+        replaying_ = false;
         ++cycles_;
+    }
+    void open_trace(const std::string& path, uint64_t period_ps) override {
+        tfp_ = std::make_unique<VerilatedFstC>();
+        m_->trace(tfp_.get(), 99);
+        tfp_->open(path.c_str());
+        if (!tfp_->isOpen()) {
+            tfp_.reset();
+            throw std::runtime_error("--trace-rtl: cannot write " + path);
+        }
+        period_ps_ = period_ps;
     }
     void reset(unsigned cycles) override {
         Model& m = *m_;
@@ -159,6 +190,7 @@ class VerilatedPins final : public AxisPins {
     void restore() override {
         std::memcpy(static_cast<void*>(m_->rootp), snapshot_.data(), sizeof(Root));
         cycles_ = saved_cycles_;  // the edge is evaluated again, not once more
+        replaying_ = true;
     }
 
   private:
@@ -174,8 +206,16 @@ class VerilatedPins final : public AxisPins {
     std::size_t in_bytes_, out_bytes_;
     std::unique_ptr<VerilatedContext> ctx_;
     std::unique_ptr<Model> m_;
+    void dump(uint64_t t) {
+        ctx_->time(t);
+        tfp_->dump(t);
+    }
+
     std::vector<uint8_t> snapshot_;
     uint64_t cycles_ = 0, saved_cycles_ = 0;
+    std::unique_ptr<VerilatedFstC> tfp_;
+    uint64_t period_ps_ = 0;
+    bool replaying_ = false;
 };
 
 

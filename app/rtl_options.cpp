@@ -1,0 +1,33 @@
+#include "app/rtl_options.hpp"
+
+#include <stdexcept>
+
+#include "app/options.hpp"
+
+namespace mrca::app {
+
+RtlSwap load_rtl_swap(const std::string& list, const std::string& trace_rtl, const system::ArchitectureConfig& arch,
+                      const golden::ControllerParams& params) {
+    RtlSwap s;
+    if (list.empty()) {
+        if (!trace_rtl.empty()) throw UsageError("--trace-rtl needs --rtl LIST (only Verilated blocks have signals)");
+        return s;
+    }
+    try {
+        s.choice = rtl::parse_rtl_list(list);
+        rtl::check_rtl_supported(s.choice, arch, params);
+        if (!trace_rtl.empty()) s.waves = std::make_shared<rtl::RtlWaveforms>(trace_rtl);
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+    }
+    return s;
+}
+
+std::string RtlSwap::waves_written() const {
+    if (!waves || waves->files().empty()) return "";
+    const auto& f = waves->files();
+    return std::to_string(f.size()) + " RTL waveform" + (f.size() == 1 ? "" : "s") + ": " + f.front() +
+           (f.size() > 1 ? " ... " + f.back() : "");
+}
+
+}  // namespace mrca::app

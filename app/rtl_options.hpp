@@ -1,0 +1,26 @@
+// --rtl LIST and --trace-rtl FILE.fst of mrca run, accel and eval step: which
+// blocks run as their Verilated twins, and where their waveforms go.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "rtl/bridge/rtl_swap.hpp"
+#include "tlm/golden/robot_controller.hpp"
+#include "tlm/system/architecture.hpp"
+
+namespace mrca::app {
+
+struct RtlSwap {
+    rtl::ImplChoice choice;
+    std::shared_ptr<rtl::RtlWaveforms> waves;  // null: no --trace-rtl
+    system::UnitFactories factories() const { return rtl::rtl_unit_factories(choice, waves); }
+    // "N RTL waveforms: FIRST ..." for the command's closing lines ("" without --trace-rtl).
+    std::string waves_written() const;
+};
+
+// list "" : all TLM. Throws UsageError with one line naming the option.
+RtlSwap load_rtl_swap(const std::string& list, const std::string& trace_rtl, const system::ArchitectureConfig& arch,
+                      const golden::ControllerParams& params);
+
+}  // namespace mrca::app
