@@ -13,3 +13,19 @@ add_custom_target(closed_loop_bench
   DEPENDS mrca
   USES_TERMINAL
   COMMENT "mrca run on circle scenes (N = 3, 16, 64), 3 repetitions each")
+
+# RTL twins against TLM and golden (docs/bridge.md): per-block evaluations per
+# second, and mrca run all-TLM / --rtl um / cd / um,cd (wall, RTF, ratios):
+#   cmake --build build --target rtl_bench
+if(TARGET mrca_rtl)
+  add_executable(rtl_block_rate rtl_block_rate.cpp)
+  target_link_libraries(rtl_block_rate PRIVATE mrca_rtl mrca_system mrca_warnings)
+
+  add_custom_target(rtl_bench
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_rtl_bench.py
+            --mrca $<TARGET_FILE:mrca> --block-rate $<TARGET_FILE:rtl_block_rate>
+            --out ${CMAKE_CURRENT_BINARY_DIR}/rtl_bench.json
+    DEPENDS mrca rtl_block_rate
+    USES_TERMINAL
+    COMMENT "mrca run all-TLM vs --rtl um, cd, um,cd (default scene, circle of 8), and rtl_block_rate")
+endif()
