@@ -38,6 +38,7 @@
 #include <systemc>
 
 #include "rtl/bridge/axis_pins.hpp"
+#include "regress/common/random_states.hpp"
 #include "rtl/bridge/rtl_unit.hpp"
 #include "tlm/blocks/collision_unit.hpp"
 #include "tlm/blocks/cordic.hpp"
@@ -69,17 +70,10 @@ const sc_time kPeriod(10, sc_core::SC_NS);  // the default architecture's 100 MH
 constexpr double kGoldenMinWall = 0.05;     // golden: repeat the M vectors until this many seconds
 
 // ---------------------------------------------------------------------------
-// Random inputs: mostly anything, sometimes the int16 extremes and zero (as
-// regress/bridge/rtl_unit_test.cpp), so saturation paths are exercised too.
+// Random inputs: mostly anything, sometimes the int16 extremes and zero
+// (mrca::test::any16), so saturation paths are exercised too.
 
-int16_t any16(std::mt19937_64& rng) {
-    switch (rng() % 8) {
-        case 0: return INT16_MAX;
-        case 1: return INT16_MIN;
-        case 2: return 0;
-        default: return static_cast<int16_t>(rng());
-    }
-}
+using mrca::test::any16;
 
 fixed::Q5_11 q(std::mt19937_64& rng) { return fixed::Q5_11::from_raw(any16(rng)); }
 

@@ -23,6 +23,7 @@
 
 #include <systemc>
 
+#include "regress/common/random_states.hpp"
 #include "rtl/bridge/rtl_unit.hpp"
 #include "tlm/blocks/cordic.hpp"
 #include "tlm/blocks/velocity_selector.hpp"
@@ -101,15 +102,7 @@ mrca::protocol::UnitTiming tlm_timing(const Case& c, const mrca::golden::Control
     return t;
 }
 
-int16_t any16(std::mt19937_64& rng) {
-    // Mostly anything, sometimes the extremes and zero (saturation, edges).
-    switch (rng() % 8) {
-        case 0: return INT16_MAX;
-        case 1: return INT16_MIN;
-        case 2: return 0;
-        default: return static_cast<int16_t>(rng());
-    }
-}
+using mrca::test::any16;
 
 Bytes random_request(const Case& c, std::mt19937_64& rng) {
     using mrca::fixed::Fix16_13;

@@ -17,6 +17,17 @@ inline double uniform(std::mt19937_64& rng, double lo, double hi) {
     return lo + (hi - lo) * static_cast<double>(rng() >> 11) / 9007199254740992.0;
 }
 
+// Mostly any int16, one time in eight each the extremes and zero (so that
+// saturation and edge paths run too).
+inline int16_t any16(std::mt19937_64& rng) {
+    switch (rng() % 8) {
+        case 0: return INT16_MAX;
+        case 1: return INT16_MIN;
+        case 2: return 0;
+        default: return static_cast<int16_t>(rng());
+    }
+}
+
 inline fixed::Q5_11 metres(double m) {
     fixed::Overflow o;
     return fixed::metres(m, o);

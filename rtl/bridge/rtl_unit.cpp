@@ -27,6 +27,12 @@ RtlUnit::RtlUnit(const sc_core::sc_module_name& name, const sc_time& clock_perio
       pins_(std::move(pins)),
       request_bytes_(pins_->input_bytes()),
       response_bytes_(pins_->output_bytes()),
+      response_(
+          "response",
+          [this](tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase, sc_time& delay) {
+              return socket->nb_transport_bw(gp, phase, delay);
+          },
+          [this](const std::string& what) { report(what); }),
       last_out_(response_bytes_),
       scratch_(response_bytes_) {
     if (period_ == SC_ZERO_TIME) SC_REPORT_ERROR("mrca/rtl/rtl_unit", "clock period is zero");
@@ -39,9 +45,6 @@ RtlUnit::RtlUnit(const sc_core::sc_module_name& name, const sc_time& clock_perio
     SC_METHOD(end_request_method);
     sensitive << end_req_event_;
     dont_initialize();
-    SC_METHOD(end_response_method);
-    sensitive << end_response_event_;
-    dont_initialize();
     SC_METHOD(invalid_method);
     sensitive << invalid_event_;
     dont_initialize();
@@ -50,6 +53,7 @@ RtlUnit::RtlUnit(const sc_core::sc_module_name& name, const sc_time& clock_perio
 RtlUnitStats RtlUnit::stats() const {
     RtlUnitStats s;
     s.unit = stats_;
+    s.unit.completed = blocking_completed_ + response_.completed();
     s.unit.busy_cycles = cycles(busy_time_);
     s.model_cycles = pins_->cycles();
     s.skipped_cycles = skipped_;
@@ -111,11 +115,7 @@ tlm::tlm_sync_enum RtlUnit::nb_transport_fw(tlm::tlm_generic_payload& gp, tlm::t
         return tlm::TLM_ACCEPTED;
     }
     if (phase == tlm::END_RESP) {
-        if (&gp != response_in_progress_ || !response_open_) {
-            report("END_RESP for a transaction whose response is not in progress");
-            return tlm::TLM_COMPLETED;
-        }
-        finish_response(gp, delay);
+        response_.end_response(gp, delay);
         return tlm::TLM_COMPLETED;
     }
     report(std::string("illegal phase on the forward path: ") + phase.get_name());
@@ -267,7 +267,7 @@ void RtlUnit::invalid_method() {
     if (!invalid_.empty()) invalid_event_.notify(invalid_.front().timing.accept - now);
 }
 
-// ---- responses (as TimedTarget) ---------------------------------------------------
+// ---- responses (the ResponseChannel, as TimedTarget) --------------------------------
 
 void RtlUnit::result_ready(Request r) {
     const sc_time end = r.timing.ready;
@@ -285,49 +285,12 @@ void RtlUnit::result_ready(Request r) {
     }
     if (r.done != nullptr) {
         r.timing.begin_resp = r.timing.ready;
-        ++stats_.completed;
-        notify_observer(r.timing, *r.gp);
+        ++blocking_completed_;
+        response_.observe(r.timing, *r.gp);
         r.done->notify();
         return;
     }
-    ready_.push_back(std::move(r));
-    if (response_in_progress_ == nullptr) send_next_response();
-}
-
-void RtlUnit::send_next_response() {
-    if (ready_.empty()) return;
-    Request r = ready_.front();
-    ready_.pop_front();
-    r.timing.begin_resp = sc_core::sc_time_stamp();
-    notify_observer(r.timing, *r.gp);
-    response_in_progress_ = r.gp;
-    response_open_ = true;
-    tlm::tlm_phase phase = tlm::BEGIN_RESP;
-    sc_time delay = SC_ZERO_TIME;
-    const tlm::tlm_sync_enum status = socket->nb_transport_bw(*r.gp, phase, delay);
-    if (status == tlm::TLM_COMPLETED || (status == tlm::TLM_UPDATED && phase == tlm::END_RESP)) {
-        finish_response(*r.gp, delay);
-    } else if (status == tlm::TLM_UPDATED) {
-        report(std::string("illegal phase returned to BEGIN_RESP: ") + phase.get_name());
-    }
-}
-
-void RtlUnit::finish_response(tlm::tlm_generic_payload& gp, const sc_time& delay) {
-    response_open_ = false;
-    ++stats_.completed;
-    if (gp.has_mm()) gp.release();
-    end_response_event_.notify(delay);
-}
-
-void RtlUnit::end_response_method() {
-    response_in_progress_ = nullptr;
-    send_next_response();
-}
-
-void RtlUnit::notify_observer(protocol::TransactionTiming& t, const tlm::tlm_generic_payload& gp) const {
-    if (!observer_) return;
-    t.ok = gp.is_response_ok();
-    observer_(t);
+    response_.ready(*r.gp, r.timing);
 }
 
 }  // namespace mrca::rtl

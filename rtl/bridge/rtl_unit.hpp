@@ -55,7 +55,7 @@ class RtlUnit : public sc_core::sc_module {
     RtlUnit(const sc_core::sc_module_name& name, const sc_core::sc_time& clock_period, std::unique_ptr<AxisPins> pins);
 
     // Called once per transaction at its BEGIN_RESP (b_transport: on return).
-    void set_observer(Observer observer) { observer_ = std::move(observer); }
+    void set_observer(Observer observer) { response_.set_observer(std::move(observer)); }
 
     const sc_core::sc_time& clock_period() const { return period_; }
     RtlUnitStats stats() const;
@@ -86,25 +86,19 @@ class RtlUnit : public sc_core::sc_module {
     void accepted(Request r);
     void end_request_method();
     void result_ready(Request r);
-    void send_next_response();
-    void finish_response(tlm::tlm_generic_payload& gp, const sc_core::sc_time& delay);
-    void end_response_method();
-    void notify_observer(protocol::TransactionTiming& t, const tlm::tlm_generic_payload& gp) const;
     void report(const std::string& what) const;
 
     sc_core::sc_time period_;
     std::unique_ptr<AxisPins> pins_;
     std::size_t request_bytes_, response_bytes_;
-    Observer observer_;
+    protocol::ResponseChannel response_;  // as TimedTarget's
 
     std::deque<Request> queue_;      // not yet accepted by the model, in arrival order
     std::deque<Request> in_flight_;  // accepted, result not out yet
     std::deque<Request> end_req_;    // accepted, END_REQ to send
-    std::deque<Request> ready_;      // results waiting for the response channel
     std::deque<Request> invalid_;    // malformed payloads: END_REQ and error response at their edge
-    sc_core::sc_event work_event_, end_req_event_, end_response_event_, invalid_event_;
-    tlm::tlm_generic_payload* response_in_progress_ = nullptr;
-    bool response_open_ = false;
+    sc_core::sc_event work_event_, end_req_event_, invalid_event_;
+    uint64_t blocking_completed_ = 0;  // b_transport calls
 
     // The last edge simulated, and what it did (for late arrivals).
     bool ticked_ = false;

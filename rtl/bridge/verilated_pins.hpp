@@ -50,44 +50,39 @@ void from_port(const T& p, uint8_t* b, std::size_t n) {
     for (std::size_t j = 0; j < n; ++j) b[j] = j < 8 ? static_cast<uint8_t>(v >> (8 * j)) : 0;
 }
 
-#define MRCA_AXIS_PORTS(Name, S, M)                                             \
-    struct Name {                                                               \
-        template <class T> static auto& s_valid(T& t) { return t.S##_tvalid; }  \
-        template <class T> static auto& s_ready(T& t) { return t.S##_tready; }  \
-        template <class T> static auto& s_data(T& t) { return t.S##_tdata; }    \
-        template <class T> static auto& s_user(T& t) { return t.S##_tuser; }    \
-        template <class T> static auto& s_last(T& t) { return t.S##_tlast; }    \
-        template <class T> static auto& m_valid(T& t) { return t.M##_tvalid; }  \
-        template <class T> static auto& m_ready(T& t) { return t.M##_tready; }  \
-        template <class T> static auto& m_data(T& t) { return t.M##_tdata; }    \
-        template <class T> static auto& m_user(T& t) { return t.M##_tuser; }    \
-        template <class T> static auto& m_last(T& t) { return t.M##_tlast; }    \
-        static constexpr std::size_t kJoinBytes = 0;                            \
-        template <class T> static void set_join(T&, bool, const uint8_t*) {}    \
-        template <class T> static bool join_ready(T&) { return true; }          \
+// The accessors of channels S (in) and M (out), inside a Ports struct.
+#define MRCA_AXIS_CHANNELS(S, M)                                            \
+    template <class T> static auto& s_valid(T& t) { return t.S##_tvalid; }  \
+    template <class T> static auto& s_ready(T& t) { return t.S##_tready; }  \
+    template <class T> static auto& s_data(T& t) { return t.S##_tdata; }    \
+    template <class T> static auto& s_user(T& t) { return t.S##_tuser; }    \
+    template <class T> static auto& s_last(T& t) { return t.S##_tlast; }    \
+    template <class T> static auto& m_valid(T& t) { return t.M##_tvalid; }  \
+    template <class T> static auto& m_ready(T& t) { return t.M##_tready; }  \
+    template <class T> static auto& m_data(T& t) { return t.M##_tdata; }    \
+    template <class T> static auto& m_user(T& t) { return t.M##_tuser; }    \
+    template <class T> static auto& m_last(T& t) { return t.M##_tlast; }
+
+#define MRCA_AXIS_PORTS(Name, S, M)                                          \
+    struct Name {                                                            \
+        MRCA_AXIS_CHANNELS(S, M)                                             \
+        static constexpr std::size_t kJoinBytes = 0;                         \
+        template <class T> static void set_join(T&, bool, const uint8_t*) {} \
+        template <class T> static bool join_ready(T&) { return true; }       \
     }
 
 // As MRCA_AXIS_PORTS, with a second input channel J of `bytes` TDATA bytes
 // that joins S (cordic rotate: s_axis_cartesian + s_axis_phase, the PG105
 // blocking join): the request's last `bytes` go to J, both TVALIDs rise
 // together, and the beat transfers when both TREADYs are high.
-#define MRCA_AXIS_JOIN_PORTS(Name, S, J, bytes, M)                               \
-    struct Name {                                                               \
-        template <class T> static auto& s_valid(T& t) { return t.S##_tvalid; }  \
-        template <class T> static auto& s_ready(T& t) { return t.S##_tready; }  \
-        template <class T> static auto& s_data(T& t) { return t.S##_tdata; }    \
-        template <class T> static auto& s_user(T& t) { return t.S##_tuser; }    \
-        template <class T> static auto& s_last(T& t) { return t.S##_tlast; }    \
-        template <class T> static auto& m_valid(T& t) { return t.M##_tvalid; }  \
-        template <class T> static auto& m_ready(T& t) { return t.M##_tready; }  \
-        template <class T> static auto& m_data(T& t) { return t.M##_tdata; }    \
-        template <class T> static auto& m_user(T& t) { return t.M##_tuser; }    \
-        template <class T> static auto& m_last(T& t) { return t.M##_tlast; }    \
-        static constexpr std::size_t kJoinBytes = bytes;                        \
-        template <class T> static void set_join(T& t, bool v, const uint8_t* d) { \
-            t.J##_tvalid = v ? 1 : 0;                                           \
-            if (v) ::mrca::rtl::detail::to_port(t.J##_tdata, d, bytes);                            \
-        }                                                                       \
+#define MRCA_AXIS_JOIN_PORTS(Name, S, J, bytes, M)                                     \
+    struct Name {                                                                      \
+        MRCA_AXIS_CHANNELS(S, M)                                                       \
+        static constexpr std::size_t kJoinBytes = bytes;                               \
+        template <class T> static void set_join(T& t, bool v, const uint8_t* d) {      \
+            t.J##_tvalid = v ? 1 : 0;                                                  \
+            if (v) ::mrca::rtl::detail::to_port(t.J##_tdata, d, bytes);                \
+        }                                                                              \
         template <class T> static bool join_ready(T& t) { return t.J##_tready != 0; } \
     }
 

@@ -16,6 +16,7 @@ target_link_libraries(mrca_axis PUBLIC mrca_golden PRIVATE mrca_warnings)
 add_library(mrca_protocol STATIC
   memory_manager.cpp
   timed_target.cpp
+  response_channel.cpp
   timed_initiator.cpp
   round_robin_arbiter.cpp
   protocol_checker.cpp

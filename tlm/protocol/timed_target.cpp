@@ -33,7 +33,13 @@ TimedTarget::TimedTarget(const sc_core::sc_module_name& name, const UnitTiming& 
       response_bytes_(response_bytes),
       compute_(std::move(compute)),
       end_request_peq_("end_request_peq"),
-      response_peq_("response_peq") {
+      response_peq_("response_peq"),
+      response_(
+          "response",
+          [this](tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase, sc_time& delay) {
+              return socket->nb_transport_bw(gp, phase, delay);
+          },
+          [this](const std::string& what) { report(what); }) {
     if (timing_.ii == 0) SC_REPORT_ERROR("mrca/protocol/timed_target", "initiation interval must be >= 1 cycle");
     if (timing_.clock_period == SC_ZERO_TIME) SC_REPORT_ERROR("mrca/protocol/timed_target", "clock period is zero");
     socket.register_nb_transport_fw(this, &TimedTarget::nb_transport_fw);
@@ -47,13 +53,11 @@ TimedTarget::TimedTarget(const sc_core::sc_module_name& name, const UnitTiming& 
     SC_METHOD(begin_response_method);
     sensitive << response_peq_.get_event();
     dont_initialize();
-    SC_METHOD(end_response_method);
-    sensitive << end_response_event_;
-    dont_initialize();
 }
 
 UnitStats TimedTarget::stats() const {
     UnitStats s = stats_;
+    s.completed = blocking_completed_ + response_.completed();
     s.busy_cycles = cycles(busy_time_);
     return s;
 }
@@ -124,11 +128,7 @@ tlm::tlm_sync_enum TimedTarget::nb_transport_fw(tlm::tlm_generic_payload& gp, tl
         return tlm::TLM_ACCEPTED;
     }
     if (phase == tlm::END_RESP) {
-        if (&gp != response_in_progress_ || !response_open_) {
-            report("END_RESP for a transaction whose response is not in progress");
-            return tlm::TLM_COMPLETED;
-        }
-        finish_response(gp, delay);
+        response_.end_response(gp, delay);
         return tlm::TLM_COMPLETED;
     }
     report(std::string("illegal phase on the forward path: ") + phase.get_name());
@@ -159,45 +159,10 @@ void TimedTarget::end_request_method() {
 void TimedTarget::begin_response_method() {
     while (tlm::tlm_generic_payload* gp = response_peq_.get_next_transaction()) {
         execute(*gp);
-        ready_.push_back({gp, computing_.front()});
+        const TransactionTiming t = computing_.front();
         computing_.pop_front();
+        response_.ready(*gp, t);
     }
-    if (response_in_progress_ == nullptr) send_next_response();
-}
-
-void TimedTarget::send_next_response() {
-    if (ready_.empty()) return;
-    tlm::tlm_generic_payload* gp = ready_.front().gp;
-    TransactionTiming t = ready_.front().timing;
-    ready_.pop_front();
-    t.begin_resp = sc_core::sc_time_stamp();
-    notify_observer(t, *gp);
-    response_in_progress_ = gp;
-    response_open_ = true;
-    tlm::tlm_phase phase = tlm::BEGIN_RESP;
-    sc_time delay = SC_ZERO_TIME;
-    const tlm::tlm_sync_enum status = socket->nb_transport_bw(*gp, phase, delay);
-    if (status == tlm::TLM_COMPLETED || (status == tlm::TLM_UPDATED && phase == tlm::END_RESP)) {
-        finish_response(*gp, delay);  // ended on the return path
-    } else if (status == tlm::TLM_UPDATED) {
-        report(std::string("illegal phase returned to BEGIN_RESP: ") + phase.get_name());
-    }
-    // TLM_ACCEPTED: wait for END_RESP on the forward path.
-}
-
-void TimedTarget::finish_response(tlm::tlm_generic_payload& gp, const sc_time& delay) {
-    // Our interest in the payload ends here: give the reference back at once,
-    // so a serial initiator finds it in its pool for the next request. The
-    // response channel itself frees at the annotated time.
-    response_open_ = false;
-    ++stats_.completed;
-    if (gp.has_mm()) gp.release();
-    end_response_event_.notify(delay);
-}
-
-void TimedTarget::end_response_method() {
-    response_in_progress_ = nullptr;
-    send_next_response();
 }
 
 void TimedTarget::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay) {
@@ -210,17 +175,9 @@ void TimedTarget::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay) {
     t.blocking = true;
     ++stats_.accepted;
     execute(gp);
-    ++stats_.completed;
-    notify_observer(t, gp);
+    ++blocking_completed_;
+    response_.observe(t, gp);
     delay = t.ready - now;
-}
-
-void TimedTarget::notify_observer(TransactionTiming& t, const tlm::tlm_generic_payload& gp) const {
-    if (!observer_) return;
-    const AxisExtension* ext = axis_of(gp);
-    t.tuser = ext != nullptr ? ext->tuser : 0;
-    t.ok = gp.is_response_ok();
-    observer_(t);
 }
 
 unsigned TimedTarget::transport_dbg(tlm::tlm_generic_payload& gp) {

@@ -34,6 +34,8 @@
 #include <tlm_utils/peq_with_get.h>
 #include <tlm_utils/simple_target_socket.h>
 
+#include "tlm/protocol/response_channel.hpp"
+
 namespace mrca::protocol {
 
 struct UnitTiming {
@@ -53,20 +55,9 @@ struct UnitStats {
     sc_core::sc_time max_wait = sc_core::SC_ZERO_TIME;
 };
 
-// What happened to one transaction, for traces and reports.
-struct TransactionTiming {
-    sc_core::sc_time arrival;     // BEGIN_REQ (sc_time_stamp() + its annotated delay)
-    sc_core::sc_time accept;      // END_REQ: the unit took the input
-    sc_core::sc_time ready;       // accept + latency: the result exists
-    sc_core::sc_time begin_resp;  // BEGIN_RESP; later than ready while the response channel was busy
-    uint16_t tuser = 0;           // TUSER of the beat (robot id); 0 without an AxisExtension
-    bool ok = true;               // the response status is TLM_OK_RESPONSE
-    bool blocking = false;        // came through b_transport (begin_resp = ready)
-};
-
 class TimedTarget : public sc_core::sc_module {
   public:
-    using Observer = std::function<void(const TransactionTiming&)>;
+    using Observer = TransactionObserver;
 
     // in: the request bytes (n of them); out: the response bytes to fill.
     // Throwing std::exception answers TLM_GENERIC_ERROR_RESPONSE.
@@ -80,7 +71,7 @@ class TimedTarget : public sc_core::sc_module {
 
     // Called once per transaction, at its BEGIN_RESP (for b_transport: on
     // return). Keep it cheap; it runs inside the simulation.
-    void set_observer(Observer observer) { observer_ = std::move(observer); }
+    void set_observer(Observer observer) { response_.set_observer(std::move(observer)); }
 
     const UnitTiming& timing() const { return timing_; }
     UnitStats stats() const;
@@ -97,35 +88,22 @@ class TimedTarget : public sc_core::sc_module {
     void execute(tlm::tlm_generic_payload& gp);
     void end_request_method();
     void begin_response_method();
-    void finish_response(tlm::tlm_generic_payload& gp, const sc_core::sc_time& delay);
-    void end_response_method();
-    void send_next_response();
-    void notify_observer(TransactionTiming& t, const tlm::tlm_generic_payload& gp) const;
     void report(const std::string& what) const;
 
     UnitTiming timing_;
     std::size_t request_bytes_;
     std::size_t response_bytes_;
     Compute compute_;
-    Observer observer_;
 
     tlm_utils::peq_with_get<tlm::tlm_generic_payload> end_request_peq_;
     tlm_utils::peq_with_get<tlm::tlm_generic_payload> response_peq_;
-    sc_core::sc_event end_response_event_;
+    ResponseChannel response_;
 
-    struct Ready {
-        tlm::tlm_generic_payload* gp;
-        TransactionTiming timing;
-    };
     // Everything flows in order (accept times only grow, latency is fixed),
     // so plain FIFOs carry each transaction's times from phase to phase.
     std::deque<sc_core::sc_time> arrivals_;      // requests not yet END_REQ'd
     std::deque<TransactionTiming> computing_;    // END_REQ'd, result not ready yet
-    std::deque<Ready> ready_;                    // results waiting for the response channel
-    // The response channel is busy from BEGIN_RESP until the end of the
-    // response (its annotated time); open_ clears as soon as it has ended.
-    tlm::tlm_generic_payload* response_in_progress_ = nullptr;
-    bool response_open_ = false;
+    uint64_t blocking_completed_ = 0;            // b_transport calls
 
     sc_core::sc_time next_accept_ = sc_core::SC_ZERO_TIME;  // earliest time of the next acceptance
     sc_core::sc_time busy_until_ = sc_core::SC_ZERO_TIME;
