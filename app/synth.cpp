@@ -30,6 +30,7 @@ namespace {
 
 struct SynthOptions {
     std::string block = "all", target = "xilinx", arch_file, config_file, policy = "rvo", yosys = "yosys";
+    unsigned robots = 0;  // --robots N: the accelerator's total for N robots (0: none)
     CLI::Option* policy_opt = nullptr;
     CLI::Option* config_opt = nullptr;
     CLI::Option* arch_opt = nullptr;
@@ -128,6 +129,43 @@ nlohmann::ordered_json synthesise(const Job& job, const SynthOptions& o) {
     return r;
 }
 
+// The architecture's unit entry for a synthesised block.
+const system::UnitConfig& unit_of(const std::string& block, const system::ArchitectureConfig& a) {
+    if (block == "update_unit") return a.update_unit;
+    if (block == "collision_unit") return a.collision_unit;
+    if (block == "velocity_selector") return a.velocity_selector;
+    return a.cordic;  // cordic_translate, cordic_rotate: the two channels of one CORDIC unit
+}
+
+// Per block: units in the architecture for n robots, and their sum.
+nlohmann::ordered_json accelerator_total(const nlohmann::ordered_json& blocks, const system::ArchitectureConfig& a,
+                                         unsigned n) {
+    nlohmann::ordered_json units = nlohmann::ordered_json::object();
+    long lut = 0, ff = 0, dsp = 0, bram = 0;
+    for (const auto& b : blocks) {
+        const std::string name = b["block"].get<std::string>();
+        const system::UnitConfig& u = unit_of(name, a);
+        const long k = static_cast<long>(u.units(n)) * (u.mapping == system::Mapping::per_robot ? n : 1);
+        units[name] = k;
+        lut += k * b["lut"].get<long>();
+        ff += k * b["ff"].get<long>();
+        dsp += k * b["dsp"].get<long>();
+        bram += k * b["bram"].get<long>();
+    }
+    nlohmann::ordered_json t;
+    t["robots"] = n;
+    t["units"] = units;
+    t["lut"] = lut;
+    t["ff"] = ff;
+    t["dsp"] = dsp;
+    t["bram"] = bram;
+    // What the sum leaves out, so that nobody reads it as the whole chip.
+    t["excludes"] = {"robot_controller", "scheduler", "arbiters and interconnect"};
+    t["note"] = "each velocity_selector holds its own CORDIC cores (thesis: translate + rotate, rvo: rotate), "
+                "besides the architecture's CORDIC units";
+    return t;
+}
+
 int run_synth(const SynthOptions& o) {
     try {
         const golden::ControllerParams p =
@@ -142,6 +180,7 @@ int run_synth(const SynthOptions& o) {
             std::cerr << "mrca synth: " << job.name << " (synth_" << o.target << ") ...\n";
             out["blocks"].push_back(synthesise(job, o));
         }
+        if (o.robots > 0) out["accelerator"] = accelerator_total(out["blocks"], a, o.robots);
         std::cout << out.dump(2) << std::endl;
         return kExitOk;
     } catch (const UsageError& e) {
@@ -166,6 +205,10 @@ Command add_synth_command(CLI::App& app) {
                         ->capture_default_str();
     o->config_opt = sub->add_option("--config", o->config_file, "Parameter file (docs/config.md)")->type_name("FILE");
     sub->add_option("--yosys", o->yosys, "Yosys executable")->capture_default_str();
+    sub->add_option("--robots", o->robots,
+                    "Also the accelerator's total for N robots: each block's area times its units in the architecture")
+        ->type_name("N")
+        ->check(CLI::Range(1, 1024));
     return {sub, [o] { return run_synth(*o); }};
 }
 

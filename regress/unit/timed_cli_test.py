@@ -161,6 +161,24 @@ class TimedCli(unittest.TestCase):
         self.assertGreater(b["ff"], 50)
         self.assertEqual(b["dsp"], 2, "the iterative update unit reuses two multipliers")
 
+    def test_synth_all_every_block_synthesises_and_totals_for_n_robots(self):
+        p = run(["synth", "all", "--robots", "3"], timeout=900)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        r = json.loads(p.stdout)
+        blocks = {b["block"]: b for b in r["blocks"]}
+        self.assertEqual(set(blocks), {"update_unit", "collision_unit", "cordic_translate", "cordic_rotate",
+                                       "velocity_selector"})
+        for b in blocks.values():
+            self.assertGreater(b["lut"], 50, b["block"])
+            self.assertGreater(b["ff"], 50, b["block"])
+        t = r["accelerator"]
+        # thesis-parallel, 3 robots: per robot 1 UM, n-1 = 2 CDs, 1 CORDIC (both channels), 1 selector.
+        self.assertEqual(t["units"], {"update_unit": 3, "collision_unit": 6, "cordic_translate": 3,
+                                      "cordic_rotate": 3, "velocity_selector": 3})
+        for k in ("lut", "ff", "dsp", "bram"):
+            self.assertEqual(t[k], sum(t["units"][n] * blocks[n][k] for n in blocks), k)
+        self.assertIn("robot_controller", t["excludes"])
+
     def test_synth_unknown_block_is_one_error_line(self):
         p = run(["synth", "warp_drive"])
         self.assertEqual(p.returncode, 2)
