@@ -346,6 +346,12 @@ void run_case(const Case& c, uint64_t default_seed) {
         }
     }
     const mrca::rtl::RtlUnitStats rs = rtl.stats();
+    // AXI4-Stream rules at the pins of both channels, every edge.
+    EXPECT_EQ(rs.protocol_violations, 0u) << what;
+    EXPECT_EQ(rtl.input_monitor().beats(), kVectors) << what;
+    // The last result's handshake is the edge after it was taken, which an
+    // idle transactor does not simulate: it is still on the pins.
+    EXPECT_EQ(rtl.output_monitor().beats() + (rtl.pins().output_valid() ? 1 : 0), kVectors) << what;
     if (tlm.target() == nullptr) return;  // the selector: its timing is compared above
     const mrca::protocol::UnitStats ts = tlm.target()->stats();
     EXPECT_EQ(rs.unit.accepted, ts.accepted);
@@ -364,6 +370,40 @@ void run_case(const Case& c, uint64_t default_seed) {
     EXPECT_EQ(rs.model_cycles + rs.skipped_cycles, rtl.cycles(rtl_t.back().ready) + 1);
     std::cout << what << ": " << kVectors << " vectors, " << rs.model_cycles << " model cycles of " << elapsed
               << " elapsed, " << rs.replays << " late arrivals replayed\n";
+}
+
+// Random back-pressure on the output channel (40 % of edges TREADY low):
+// every result still equals the golden one, in order, and the AXI4-Stream
+// monitors see TVALID held and TDATA/TUSER/TLAST stable while stalled on
+// both channels, and TLAST on every beat. The timing is the RTL's here.
+void run_back_pressure(const Case& c, uint64_t default_seed) {
+    const uint64_t seed = seed_or(default_seed);
+    const mrca::golden::ControllerParams p = params_of(c);
+    constexpr std::size_t kN = 3000;
+    const std::vector<Group> traffic = random_traffic(c, seed, kN);
+    const std::size_t resp = mrca::axis::response_bytes(c.unit());
+    mrca::rtl::RtlUnit rtl("rtl", kPeriod, mrca::rtl::make_pins(c.block, c.micro_architecture, p));
+    rtl.set_output_stall(0.4, seed);
+    Driver driver("driver", traffic, resp);
+    driver.port.socket.bind(rtl.socket);
+    sc_core::sc_start();
+    const std::string what = c.title() + " with back-pressure, seed " + std::to_string(seed);
+    ASSERT_TRUE(driver.finished) << what;
+    ASSERT_EQ(driver.responses.size(), kN) << what;
+    std::size_t index = 0;
+    for (const Group& g : traffic)
+        for (const auto& r : g.requests) {
+            ASSERT_EQ(driver.responses[index], golden_response(c, p, r.tdata.data(), r.tdata.size()))
+                << what << ", vector " << index << " TDATA " << mrca::axis::tdata_hex(r.tdata.data(), r.tdata.size());
+            ++index;
+        }
+    const mrca::rtl::RtlUnitStats s = rtl.stats();
+    EXPECT_EQ(s.protocol_violations, 0u) << what;
+    for (const auto* m : {&rtl.input_monitor(), &rtl.output_monitor()})
+        for (const std::string& v : m->violations()) ADD_FAILURE() << what << ": " << v;
+    EXPECT_EQ(rtl.output_monitor().beats() + (rtl.pins().output_valid() ? 1 : 0), kN) << what;
+    EXPECT_GT(rtl.output_monitor().stalled_edges(), kN / 4) << what << ": the back-pressure did stall results";
+    EXPECT_GT(s.output_stalled_edges, 0u) << what;
 }
 
 // A few requests a millisecond apart: each costs exactly L + 1 edges (the
@@ -446,6 +486,30 @@ TEST(VelocitySelector, ThesisParallelCordicMatchesGoldenAndTlmTiming) {
 }
 TEST(VelocitySelector, ThesisWordSerialCordicMatchesGoldenAndTlmTiming) {
     run_case({RtlBlock::velocity_selector, "word_serial", Policy::thesis}, 0x0b1d6e18);
+}
+TEST(BackPressure, UpdateUnitIterativeStaysExactAndFollowsAxiStream) {
+    run_back_pressure({RtlBlock::update_unit, "iterative", Policy::rvo}, 0x0b1d6e21);
+}
+TEST(BackPressure, UpdateUnitPipelinedStaysExactAndFollowsAxiStream) {
+    run_back_pressure({RtlBlock::update_unit, "pipelined", Policy::rvo}, 0x0b1d6e22);
+}
+TEST(BackPressure, CollisionUnitIterativeStaysExactAndFollowsAxiStream) {
+    run_back_pressure({RtlBlock::collision_unit, "iterative", Policy::rvo}, 0x0b1d6e23);
+}
+TEST(BackPressure, CollisionUnitPipelinedStaysExactAndFollowsAxiStream) {
+    run_back_pressure({RtlBlock::collision_unit, "pipelined", Policy::thesis}, 0x0b1d6e24);
+}
+TEST(BackPressure, CordicTranslateStaysExactAndFollowsAxiStream) {
+    run_back_pressure({RtlBlock::cordic_translate, "parallel", Policy::rvo}, 0x0b1d6e25);
+}
+TEST(BackPressure, CordicRotateWordSerialStaysExactAndFollowsAxiStream) {
+    run_back_pressure({RtlBlock::cordic_rotate, "word_serial", Policy::rvo}, 0x0b1d6e26);
+}
+TEST(BackPressure, VelocitySelectorRvoStaysExactAndFollowsAxiStream) {
+    run_back_pressure({RtlBlock::velocity_selector, "parallel", Policy::rvo}, 0x0b1d6e27);
+}
+TEST(BackPressure, VelocitySelectorThesisStaysExactAndFollowsAxiStream) {
+    run_back_pressure({RtlBlock::velocity_selector, "parallel", Policy::thesis}, 0x0b1d6e28);
 }
 TEST(UpdateUnit, IdleCostsNoCycles) { run_idle({RtlBlock::update_unit, "iterative", Policy::thesis}); }
 TEST(CollisionUnit, IdleCostsNoCycles) { run_idle({RtlBlock::collision_unit, "pipelined", Policy::rvo}); }

@@ -34,7 +34,12 @@ RtlUnit::RtlUnit(const sc_core::sc_module_name& name, const sc_time& clock_perio
           },
           [this](const std::string& what) { report(what); }),
       last_out_(response_bytes_),
-      scratch_(response_bytes_) {
+      scratch_(response_bytes_),
+      in_mon_(std::string(name) + " s_axis"),
+      out_mon_(std::string(name) + " m_axis"),
+      saved_in_mon_(in_mon_),
+      saved_out_mon_(out_mon_),
+      out_before_(response_bytes_) {
     if (period_ == SC_ZERO_TIME) SC_REPORT_ERROR("mrca/rtl/rtl_unit", "clock period is zero");
     socket.register_nb_transport_fw(this, &RtlUnit::nb_transport_fw);
     socket.register_b_transport(this, &RtlUnit::b_transport);
@@ -58,7 +63,14 @@ RtlUnitStats RtlUnit::stats() const {
     s.model_cycles = pins_->cycles();
     s.skipped_cycles = skipped_;
     s.replays = replays_;
+    s.protocol_violations = in_mon_.violation_count() + out_mon_.violation_count();
+    s.output_stalled_edges = stalled_edges_;
     return s;
+}
+
+void RtlUnit::set_output_stall(double probability, uint64_t seed) {
+    stall_ = probability;
+    stall_rng_.seed(seed);
 }
 
 void RtlUnit::report(const std::string& what) const {
@@ -168,10 +180,14 @@ void RtlUnit::edge(bool replay) {
     const sc_time e = sc_core::sc_time_stamp();
     if (replay) {
         pins_->restore();
+        in_mon_ = saved_in_mon_;
+        out_mon_ = saved_out_mon_;
         ++replays_;
     } else {
         skipped_ += ticked_ ? cycles(e - last_edge_) - 1 : cycles(e);
         pins_->save();
+        saved_in_mon_ = in_mon_;
+        saved_out_mon_ = out_mon_;
     }
     Request* head = (!queue_.empty() && queue_.front().timing.arrival <= e) ? &queue_.front() : nullptr;
     if (head != nullptr) {
@@ -180,8 +196,13 @@ void RtlUnit::edge(bool replay) {
     } else {
         pins_->set_input(false, nullptr, 0, false);
     }
-    pins_->set_output_ready(true);  // results are always taken (TimedTarget: no back pressure into II)
+    // Results are always taken (TimedTarget: no back pressure into II) unless
+    // set_output_stall asks for back-pressure; a replay drives what the edge had.
+    const bool ready_now = replay ? last_edge_ready_ : out_ready_;
+    last_edge_ready_ = ready_now;
+    pins_->set_output_ready(ready_now);
     const bool took = head != nullptr && pins_->input_ready();
+    check_protocol(head, took, ready_now);
     pins_->tick(static_cast<uint64_t>(e.value()));
     ticked_ = true;
     last_edge_ = e;
@@ -204,7 +225,10 @@ void RtlUnit::edge(bool replay) {
         return;
     }
     last_edge_output_ = out;
-    if (!out) return;
+    // TREADY for the next edge: the result shown now transfers there when high.
+    out_ready_ = stall_ <= 0.0 || std::uniform_real_distribution<double>(0.0, 1.0)(stall_rng_) >= stall_;
+    if (out && !out_ready_) ++stalled_edges_;
+    if (!out || !out_ready_) return;
     last_out_ = scratch_;
     last_out_user_ = tuser;
     if (in_flight_.empty()) {
@@ -218,6 +242,27 @@ void RtlUnit::edge(bool replay) {
     r.gp->set_response_status(tlm::TLM_OK_RESPONSE);
     r.timing.ready = e;
     result_ready(std::move(r));
+}
+
+void RtlUnit::check_protocol(const Request* head, bool took, bool out_ready) {
+    const uint64_t n = pins_->cycles();
+    if (head != nullptr) {
+        const protocol::AxisExtension* ext = protocol::axis_of(*head->gp);
+        in_mon_.sample(n, true, took, head->gp->get_data_ptr(), request_bytes_, head->timing.tuser,
+                       ext != nullptr ? ext->tlast : true);
+    } else {
+        in_mon_.sample(n, false, false, nullptr, 0, 0, false);
+    }
+    const bool valid = pins_->output_valid();
+    uint16_t user = 0;
+    bool last = false;
+    if (valid) pins_->read_output(out_before_.data(), user, last);
+    const uint64_t before = out_mon_.violation_count() + in_mon_.violation_count();
+    out_mon_.sample(n, valid, out_ready, out_before_.data(), response_bytes_, user, last);
+    if (out_mon_.violation_count() + in_mon_.violation_count() > before) {
+        const auto& v = out_mon_.violations().empty() ? in_mon_.violations() : out_mon_.violations();
+        report("AXI4-Stream: " + v.back());
+    }
 }
 
 void RtlUnit::accepted(Request r) {

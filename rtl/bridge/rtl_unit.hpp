@@ -14,7 +14,10 @@
 //   - END_REQ at the edge that samples TVALID && TREADY on the input;
 //   - m_axis_*_tready is held high: a result is taken at the edge after which
 //     TVALID shows it (TransactionTiming::ready); BEGIN_RESP then, or when
-//     the response channel frees (one response at a time, as TimedTarget).
+//     the response channel frees (one response at a time: TimedTarget's
+//     ResponseChannel). set_output_stall() adds random back-pressure instead
+//     (protocol checks; the timing is then the RTL's, not the TLM's);
+//   - an AxisMonitor on each channel checks the AXI4-Stream rules every edge.
 // So the RTL's cycles are the transaction's timing; TimedTarget with the
 // micro-architecture's latency and II must give the same (regress/bridge).
 #pragma once
@@ -24,6 +27,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -32,6 +36,7 @@
 #include <tlm_utils/peq_with_get.h>
 #include <tlm_utils/simple_target_socket.h>
 
+#include "rtl/bridge/axis_monitor.hpp"
 #include "rtl/bridge/axis_pins.hpp"
 #include "tlm/protocol/timed_target.hpp"
 
@@ -42,6 +47,8 @@ struct RtlUnitStats {
     uint64_t model_cycles = 0;  // rising edges the model was clocked (reset excluded)
     uint64_t skipped_cycles = 0;  // edges of idle periods that were not simulated
     uint64_t replays = 0;        // edges evaluated again for a late arrival (rtl_unit.cpp)
+    uint64_t protocol_violations = 0;  // AXI4-Stream rules broken on either channel (AxisMonitor)
+    uint64_t output_stalled_edges = 0;  // edges a result waited for TREADY (set_output_stall)
 };
 
 class RtlUnit : public sc_core::sc_module {
@@ -61,6 +68,13 @@ class RtlUnit : public sc_core::sc_module {
     RtlUnitStats stats() const;
     uint64_t cycles(const sc_core::sc_time& t) const { return t.value() / period_.value(); }
     AxisPins& pins() { return *pins_; }
+    // Random back-pressure on the output channel (protocol checks): each
+    // edge TREADY is low with this probability. The results stay exact, their
+    // timing then is no longer the TLM's. 0 (the default): always ready.
+    void set_output_stall(double probability, uint64_t seed);
+    // The AXI4-Stream monitors of the input and output channels.
+    const AxisMonitor& input_monitor() const { return in_mon_; }
+    const AxisMonitor& output_monitor() const { return out_mon_; }
     // --trace-rtl: the model's signals into an FST file (AxisPins::open_trace).
     void trace_to(const std::string& path) { pins_->open_trace(path, static_cast<uint64_t>(period_.value())); }
 
@@ -83,6 +97,7 @@ class RtlUnit : public sc_core::sc_module {
     sc_core::sc_time next_tick_time() const;
     void clock_thread();
     void edge(bool replay);
+    void check_protocol(const Request* head, bool took, bool out_ready);
     void accepted(Request r);
     void end_request_method();
     void result_ready(Request r);
@@ -107,6 +122,16 @@ class RtlUnit : public sc_core::sc_module {
     bool last_edge_output_ = false;    // TVALID of the output was high after it
     std::vector<uint8_t> last_out_, scratch_;
     uint16_t last_out_user_ = 0;
+
+    // Protocol checks and back-pressure; the monitors' state before the last
+    // edge is kept for its replay, as the model's.
+    AxisMonitor in_mon_, out_mon_, saved_in_mon_, saved_out_mon_;
+    std::vector<uint8_t> out_before_;  // the output's TDATA before an edge
+    double stall_ = 0.0;
+    std::mt19937_64 stall_rng_;
+    bool out_ready_ = true;         // TREADY to drive at the next edge
+    bool last_edge_ready_ = true;   // TREADY driven at the last edge
+    uint64_t stalled_edges_ = 0;
 
     protocol::UnitStats stats_;
     sc_core::sc_time busy_until_, busy_time_;
