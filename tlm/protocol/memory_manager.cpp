@@ -42,12 +42,12 @@ tlm::tlm_generic_payload* MemoryManager::allocate(std::size_t data_bytes) {
 }
 
 void MemoryManager::free(tlm::tlm_generic_payload* gp) {
-    auto it = std::find_if(all_.begin(), all_.end(), [gp](const auto& p) { return p.get() == gp; });
-    if (it == all_.end()) {
+    // O(1): a search of all_ was 4 % of a 64-robot run.
+    Pooled* p = dynamic_cast<Pooled*>(gp);
+    if (p == nullptr || p->owner != this) {
         SC_REPORT_ERROR("mrca/protocol/mm", "free() of a payload this pool did not make");
         return;
     }
-    Pooled* p = it->get();
     if (p->idle) {
         SC_REPORT_ERROR("mrca/protocol/mm", "payload freed twice");
         return;

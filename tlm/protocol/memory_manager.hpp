@@ -46,7 +46,8 @@ class MemoryManager final : public tlm::tlm_mm_interface {
 
   private:
     struct Pooled final : tlm::tlm_generic_payload {
-        explicit Pooled(tlm::tlm_mm_interface* mm) : tlm::tlm_generic_payload(mm) {}
+        explicit Pooled(MemoryManager* mm) : tlm::tlm_generic_payload(mm), owner(mm) {}
+        const MemoryManager* owner;  // free() knows its own in O(1)
         std::vector<uint8_t> buffer;
         AxisExtension* axis = nullptr;  // owned by the payload (freed by its destructor)
         bool idle = false;

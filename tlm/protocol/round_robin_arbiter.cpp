@@ -126,6 +126,7 @@ void RoundRobinArbiter::grant() {
         for (std::size_t k = 0; k < units_.size(); ++k) {
             if (unit_request_[k] != nullptr) continue;
             if (unit == kNone || unit_in_flight_[k] < unit_in_flight_[unit]) unit = k;
+            if (unit_in_flight_[unit] == 0) break;  // none can be less loaded; lowest index wins ties
         }
         if (unit == kNone) return;
         std::size_t client = kNone;
