@@ -138,6 +138,14 @@ class RtlSwapTest(unittest.TestCase):
         self.assert_swap_invisible(self.scene("circle", "--robots", "8"),
                                    ["--arch", os.path.join(ARCH, "pipelined_shared.json")], mixes=SHARED_MIXES)
 
+    def test_rtl_swap_word_serial_cordic_pipelined_units_identical_trajectories(self):
+        # Per-robot pools of the other micro-architectures: pipelined UM, two
+        # pipelined CDs per robot (more pairs than units), word-serial CORDIC
+        # (the selector's own cores word-serial too).
+        self.assert_swap_invisible(self.scene("circle", "--robots", "6"),
+                                   ["--arch", os.path.join(ARCH, "serial_cordic.json")],
+                                   mixes=("um,cd", "cordic,vs", "um,cd,cordic,vs"))
+
     def test_rtl_swap_all_shared_identical_trajectories(self):
         self.assert_swap_invisible(self.scene("circle", "--robots", "8"),
                                    ["--arch", os.path.join(ARCH, "all_shared.json")], mixes=SHARED_MIXES)
