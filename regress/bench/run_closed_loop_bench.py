@@ -16,7 +16,6 @@ Usage: run_closed_loop_bench.py --mrca PATH [--robots 3,16,64] [--reps 3]
 import argparse
 import json
 import os
-import platform
 import shutil
 import statistics
 import subprocess
@@ -25,7 +24,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_host import children_cpu_s, cpu_model  # noqa: E402
+from bench_host import children_cpu_s, machine_info  # noqa: E402
 
 
 def run_once(mrca, scene, out_dir, duration):
@@ -73,12 +72,7 @@ def main():
     counts = [int(x) for x in o.robots.split(",") if x]
     tmp = tempfile.mkdtemp(prefix="mrca-closed-loop-bench-")
     try:
-        machine = {
-            "nproc": os.cpu_count(),
-            "cpu_model": cpu_model(),
-            "platform": platform.platform(),
-            "loadavg_at_start": list(os.getloadavg()),
-        }
+        machine = machine_info()
         results = []
         for n in counts:
             scene = os.path.join(tmp, "circle%d.json" % n)

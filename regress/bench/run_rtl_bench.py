@@ -28,7 +28,6 @@ import argparse
 import hashlib
 import json
 import os
-import platform
 import shutil
 import statistics
 import subprocess
@@ -37,7 +36,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_host import children_cpu_s, cpu_model  # noqa: E402
+from bench_host import children_cpu_s, machine_info  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -147,12 +146,7 @@ def main():
 
     tmp = tempfile.mkdtemp(prefix="mrca-rtl-bench-")
     try:
-        machine = {
-            "nproc": os.cpu_count(),
-            "cpu_model": cpu_model(),
-            "platform": platform.platform(),
-            "loadavg_at_start": list(os.getloadavg()),
-        }
+        machine = machine_info()
         circle = os.path.join(tmp, "circle%d.json" % o.circle)
         p = subprocess.run([o.mrca, "scenario", "circle", "--robots", str(o.circle), "-o", circle],
                            capture_output=True, text=True, env=ENV)
