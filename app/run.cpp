@@ -221,6 +221,10 @@ void print_table(const ordered_json& s, const std::vector<std::string>& files) {
     o << "mrca run: " << s["scenario"].get<std::string>() << " (" << s["robot_count"].get<std::size_t>()
       << " robots, policy " << s["policy"].get<std::string>() << ", " << s["architecture"].get<std::string>()
       << ", " << s["wheel_controller"].get<std::string>() << " wheels)\n";
+    std::string rtl;
+    for (auto it = s["impl"].begin(); it != s["impl"].end(); ++it)
+        if (it.value() == "rtl") rtl += (rtl.empty() ? "" : ", ") + it.key();
+    if (!rtl.empty()) o << "  as Verilated RTL    " << rtl << " (the rest TLM)\n";
     double last_arrival = 0;
     for (const auto& r : s["robots"])
         if (!r["arrival_s"].is_null()) last_arrival = std::max(last_arrival, r["arrival_s"].get<double>());

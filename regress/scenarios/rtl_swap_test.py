@@ -236,6 +236,14 @@ class RtlSwapTest(unittest.TestCase):
             if active:
                 self.assertGreater(vcd.count("\n#"), 10, path)
 
+    def test_rtl_swap_run_says_which_blocks_ran_as_rtl(self):
+        out = os.path.join(self.tmp, "say")
+        p = mrca(["run", "--out", out, "--no-plot", "--duration", "0.5", "--rtl", "cd,vs"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("as Verilated RTL    collision_unit, velocity_selector (the rest TLM)", p.stdout)
+        p = mrca(["run", "--out", out, "--no-plot", "--duration", "0.5"])
+        self.assertNotIn("Verilated", p.stdout)
+
     def test_rtl_swap_trace_rtl_one_fst_per_unit_and_same_trajectories(self):
         scene = self.scene("circle", "--robots", "3")
         base = self.run_one("plain", scene, ["--rtl", "um,cd,cordic,vs", "--duration", "1"])
