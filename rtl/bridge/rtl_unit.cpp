@@ -225,12 +225,14 @@ void RtlUnit::edge(bool replay) {
         return;
     }
     last_edge_output_ = out;
+    if (out) {  // what a replay of this edge must show again, taken or not
+        last_out_ = scratch_;
+        last_out_user_ = tuser;
+    }
     // TREADY for the next edge: the result shown now transfers there when high.
     out_ready_ = stall_ <= 0.0 || std::uniform_real_distribution<double>(0.0, 1.0)(stall_rng_) >= stall_;
     if (out && !out_ready_) ++stalled_edges_;
     if (!out || !out_ready_) return;
-    last_out_ = scratch_;
-    last_out_user_ = tuser;
     if (in_flight_.empty()) {
         report("an output beat came out with no beat inside the model");
         return;
