@@ -205,19 +205,15 @@ void Accelerator::build_pools() {
             cp.rotate = std::make_unique<RoundRobinArbiter>((base + "_rotate_arbiter").c_str(), rot.size(), k);
             for (std::size_t j = 0; j < k; ++j) {
                 const std::string nm = base + std::to_string(j);
-                if (factories_.cordic) {
-                    cp.translate_units.push_back(
-                        factories_.cordic(PoolBlock::cordic_translate, (nm + "_translate").c_str(), clock_, u, params_));
-                    cp.rotate_units.push_back(
-                        factories_.cordic(PoolBlock::cordic_rotate, (nm + "_rotate").c_str(), clock_, u, params_));
-                } else {
-                    auto stats = [](const protocol::TimedTarget& t) { return t.stats(); };
-                    for (bool rotate : {false, true})
-                        (rotate ? cp.rotate_units : cp.translate_units)
-                            .push_back(make_pool_unit(
-                                blocks::make_cordic_channel((nm + (rotate ? "_rotate" : "_translate")).c_str(), rotate,
-                                                            timing_of(u, clock_), params_.cordic),
-                                "tlm", stats));
+                for (bool rotate : {false, true}) {
+                    const PoolBlock b = rotate ? PoolBlock::cordic_rotate : PoolBlock::cordic_translate;
+                    const std::string channel = nm + (rotate ? "_rotate" : "_translate");
+                    (rotate ? cp.rotate_units : cp.translate_units)
+                        .push_back(factories_.cordic
+                                       ? factories_.cordic(b, channel.c_str(), clock_, u, params_)
+                                       : make_pool_unit(blocks::make_cordic_channel(channel.c_str(), rotate,
+                                                                                    timing_of(u, clock_), params_.cordic),
+                                                        "tlm", [](const protocol::TimedTarget& t) { return t.stats(); }));
                 }
                 cp.translate->unit_socket(j).bind(cp.translate_units.back()->socket());
                 cp.rotate->unit_socket(j).bind(cp.rotate_units.back()->socket());
@@ -309,14 +305,9 @@ nlohmann::ordered_json Accelerator::report() const {
     for (const auto& p : pools_->vs) {
         arbiters.push_back(arbiter_json(*p.arbiter));
         for (const auto& u : p.units) {
-            const protocol::UnitStats st = u->stats();
-            ordered_json j;
-            j["instance"] = u->name();
-            j["transactions"] = st.accepted;
-            j["busy_cycles"] = st.busy_cycles;
-            j["idle_cycles"] = static_cast<uint64_t>(std::max(0.0, now_cycles - static_cast<double>(st.busy_cycles)));
-            j["utilisation"] = now_cycles > 0 ? static_cast<double>(st.busy_cycles) / now_cycles : 0.0;
-            j["utilisation_in_steps"] = in_steps(st.busy_cycles);
+            // A selector's wait for its CORDIC is inside its own time: no unit wait.
+            ordered_json j = unit_json(*u);
+            j.erase("unit_wait_cycles");
             units.push_back(j);
         }
     }
