@@ -99,12 +99,7 @@ int run_eval(const EvalOptions& o) {
         if (!o.rtl.empty() && o.impl != "tlm") throw UsageError("--rtl needs --impl tlm (step)");
         if (o.impl == "golden") return run_lines([&](const nlohmann::json& j) { return block.golden(j, params); });
         if (o.impl == "rtl") {
-            std::shared_ptr<rtl::RtlWaveforms> waves;
-            try {
-                if (!o.trace_rtl.empty()) waves = std::make_shared<rtl::RtlWaveforms>(o.trace_rtl);
-            } catch (const std::invalid_argument& e) {
-                throw UsageError(e.what());
-            }
+            const std::shared_ptr<rtl::RtlWaveforms> waves = load_waveforms(o.trace_rtl);
             RtlBlockRunner rtl(o.block, params,
                                load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic),
                                waves.get());

@@ -59,60 +59,71 @@ class RtlBlockRunner::Session : public sc_core::sc_module {
     protocol::TransactionTiming last_;
 };
 
-bool RtlBlockRunner::supports(const std::string& block) {
-    return block == "um" || block == "cd" || block == "cordic" || block == "vs";
+namespace {
+
+// The blocks `mrca eval --impl rtl` runs: the architecture's unit entry
+// (timing), and the models, one per channel (the CORDIC's translate and
+// rotate are two cores; the selector's model follows its CORDIC's
+// micro-architecture).
+struct EvalBlock {
+    const char* block;
+    const char* unit;  // the architecture's name of it
+    system::UnitConfig system::ArchitectureConfig::*config;
+    std::vector<rtl::RtlBlock> models;
+};
+
+const EvalBlock* eval_block(const std::string& block) {
+    using rtl::RtlBlock;
+    using system::ArchitectureConfig;
+    static const EvalBlock table[] = {
+        {"um", "update_unit", &ArchitectureConfig::update_unit, {RtlBlock::update_unit}},
+        {"cd", "collision_unit", &ArchitectureConfig::collision_unit, {RtlBlock::collision_unit}},
+        {"cordic", "cordic", &ArchitectureConfig::cordic, {RtlBlock::cordic_translate, RtlBlock::cordic_rotate}},
+        {"vs", "velocity_selector", &ArchitectureConfig::velocity_selector, {RtlBlock::velocity_selector}},
+    };
+    for (const EvalBlock& b : table)
+        if (block == b.block) return &b;
+    return nullptr;
 }
+
+}  // namespace
+
+bool RtlBlockRunner::supports(const std::string& block) { return eval_block(block) != nullptr; }
 
 RtlBlockRunner::RtlBlockRunner(const std::string& block, const golden::ControllerParams& params,
                                const system::ArchitectureConfig& arch, rtl::RtlWaveforms* waves)
     : block_(block), params_(params) {
-    if (!supports(block)) throw UsageError("--impl rtl: no RTL for '" + block + "' in this build");
+    const EvalBlock* b = eval_block(block);
+    if (b == nullptr) throw UsageError("--impl rtl: no RTL for '" + block + "' in this build");
     params_.normalise();
-    const char* name = block == "um" ? "update_unit" : block == "cd" ? "collision_unit" : block == "cordic"
-                                                                                           ? "cordic"
-                                                                                           : "velocity_selector";
-    const system::UnitConfig& u = block == "um"       ? arch.update_unit
-                                  : block == "cd"     ? arch.collision_unit
-                                  : block == "cordic" ? arch.cordic
-                                                      : arch.velocity_selector;
+    const system::UnitConfig& u = arch.*(b->config);
     // The RTL has the micro-architecture's timing; an architecture that
     // overrides latency or II describes hardware that does not exist.
     system::UnitConfig standard = u;
-    system::apply_micro_architecture(name, standard, params_.cordic);
+    system::apply_micro_architecture(b->unit, standard, params_.cordic);
     if (standard.latency != u.latency || standard.ii != u.ii)
-        throw UsageError(std::string("--impl rtl: the architecture sets ") + name + " latency " +
+        throw UsageError(std::string("--impl rtl: the architecture sets ") + b->unit + " latency " +
                          std::to_string(u.latency) + ", II " + std::to_string(u.ii) + "; the '" +
                          u.micro_architecture + "' RTL has latency " + std::to_string(standard.latency) + ", II " +
                          std::to_string(standard.ii));
-    // One model per channel: the CORDIC's translate and rotate are two cores.
-    std::vector<std::pair<rtl::RtlBlock, std::string>> models;
-    if (block == "um") models = {{rtl::RtlBlock::update_unit, u.micro_architecture}};
-    if (block == "cd") models = {{rtl::RtlBlock::collision_unit, u.micro_architecture}};
-    if (block == "cordic")
-        models = {{rtl::RtlBlock::cordic_translate, u.micro_architecture},
-                  {rtl::RtlBlock::cordic_rotate, u.micro_architecture}};
-    if (block == "vs") models = {{rtl::RtlBlock::velocity_selector, arch.cordic.micro_architecture}};
     const sc_core::sc_time period = sc_core::sc_time::from_value(
         static_cast<sc_core::sc_time::value_type>(arch.clock_ns * 1000.0 + 0.5));  // ps
-    for (const auto& [b, micro] : models) {
+    for (rtl::RtlBlock m : b->models) {
+        const std::string& micro =
+            m == rtl::RtlBlock::velocity_selector ? arch.cordic.micro_architecture : u.micro_architecture;
         std::unique_ptr<rtl::AxisPins> pins;
         try {
-            pins = rtl::make_pins(b, micro, params_);
+            pins = rtl::make_pins(m, micro, params_);
         } catch (const std::invalid_argument& e) {
             throw UsageError(std::string("--impl rtl: ") + e.what());
         }
-        const std::string variant = pins->variant();
         sessions_.push_back(
             std::make_unique<Session>(("rtl_eval" + std::to_string(sessions_.size())).c_str(), period, std::move(pins)));
-        if (waves != nullptr) {
-            std::string file = variant.substr(0, variant.find(' '));  // the block: update_unit, cordic, ...
-            if (b == rtl::RtlBlock::cordic_translate) file += "_translate";
-            if (b == rtl::RtlBlock::cordic_rotate) file += "_rotate";
-            try {
-                sessions_.back()->unit.trace_to(waves->file_for(file));
-            } catch (const std::runtime_error& e) {
-                throw UsageError(e.what());
-            }
+        if (waves == nullptr) continue;
+        try {
+            sessions_.back()->unit.trace_to(waves->file_for(rtl::to_string(m)));
+        } catch (const std::runtime_error& e) {
+            throw UsageError(e.what());
         }
     }
 }

@@ -6,6 +6,15 @@
 
 namespace mrca::app {
 
+std::shared_ptr<rtl::RtlWaveforms> load_waveforms(const std::string& trace_rtl) {
+    if (trace_rtl.empty()) return nullptr;
+    try {
+        return std::make_shared<rtl::RtlWaveforms>(trace_rtl);
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+    }
+}
+
 RtlSwap load_rtl_swap(const std::string& list, const std::string& trace_rtl, const system::ArchitectureConfig& arch,
                       const golden::ControllerParams& params) {
     RtlSwap s;
@@ -16,10 +25,10 @@ RtlSwap load_rtl_swap(const std::string& list, const std::string& trace_rtl, con
     try {
         s.choice = rtl::parse_rtl_list(list);
         rtl::check_rtl_supported(s.choice, arch, params);
-        if (!trace_rtl.empty()) s.waves = std::make_shared<rtl::RtlWaveforms>(trace_rtl);
     } catch (const std::invalid_argument& e) {
         throw UsageError(e.what());
     }
+    s.waves = load_waveforms(trace_rtl);
     return s;
 }
 

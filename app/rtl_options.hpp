@@ -19,6 +19,9 @@ struct RtlSwap {
     std::string waves_written() const;
 };
 
+// --trace-rtl FILE.fst alone (null for ""). Throws UsageError.
+std::shared_ptr<rtl::RtlWaveforms> load_waveforms(const std::string& trace_rtl);
+
 // list "" : all TLM. Throws UsageError with one line naming the option.
 RtlSwap load_rtl_swap(const std::string& list, const std::string& trace_rtl, const system::ArchitectureConfig& arch,
                       const golden::ControllerParams& params);

@@ -60,16 +60,7 @@ struct Case {
         return std::string(block_name()) + " " + micro_architecture + " " + mrca::golden::to_string(policy) +
                " defaults";
     }
-    const char* block_name() const {
-        switch (block) {
-            case RtlBlock::update_unit: return "update_unit";
-            case RtlBlock::collision_unit: return "collision_unit";
-            case RtlBlock::cordic_translate: return "cordic_translate";
-            case RtlBlock::cordic_rotate: return "cordic_rotate";
-            case RtlBlock::velocity_selector: break;
-        }
-        return "velocity_selector";
-    }
+    const char* block_name() const { return mrca::rtl::to_string(block); }
     mrca::axis::Unit unit() const {
         switch (block) {
             case RtlBlock::update_unit: return mrca::axis::Unit::update_unit;

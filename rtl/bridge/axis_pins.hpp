@@ -103,6 +103,8 @@ std::unique_ptr<AxisPins> make_velocity_selector_pins(const std::string& cordic_
 // and tau; CORDIC and selector parameters). Throws std::invalid_argument
 // for an unbuilt variant.
 enum class RtlBlock { update_unit, collision_unit, cordic_translate, cordic_rotate, velocity_selector };
+// "update_unit", "collision_unit", "cordic_translate", "cordic_rotate", "velocity_selector".
+const char* to_string(RtlBlock block);
 std::unique_ptr<AxisPins> make_pins(RtlBlock block, const std::string& micro_architecture,
                                     const golden::ControllerParams& params);
 }  // namespace mrca::rtl

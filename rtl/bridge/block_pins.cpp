@@ -7,6 +7,17 @@
 
 namespace mrca::rtl {
 
+const char* to_string(RtlBlock block) {
+    switch (block) {
+        case RtlBlock::update_unit: return "update_unit";
+        case RtlBlock::collision_unit: return "collision_unit";
+        case RtlBlock::cordic_translate: return "cordic_translate";
+        case RtlBlock::cordic_rotate: return "cordic_rotate";
+        case RtlBlock::velocity_selector: break;
+    }
+    return "velocity_selector";
+}
+
 std::unique_ptr<AxisPins> make_pins(RtlBlock block, const std::string& micro_architecture,
                                     const golden::ControllerParams& params) {
     switch (block) {
