@@ -73,7 +73,12 @@ def without_selector_cordic_calls(events):
 
 
 def canonical(events):
-    return sorted(json.dumps(e, sort_keys=True) for e in events)
+    # Which of a pool's identical units took one of several requests granted
+    # at the same edge follows SystemC's delta order, which a swap may change;
+    # the time, duration, robot and unit kind of every transaction may not.
+    def strip(e):
+        return {k: v for k, v in e.items() if k != "tid"} if e.get("ph") == "X" else e
+    return sorted(json.dumps(strip(e), sort_keys=True) for e in events)
 
 
 class RtlSwapTest(unittest.TestCase):

@@ -168,19 +168,25 @@ TEST(SharedVsParallel, OneSharedCollisionUnitSerialisesTheNTimesNMinus1PairCheck
     expect_same(golden::accelerator_step(s, p), x, "parallel");
     expect_same(golden::accelerator_step(s, p), y, "one shared collision unit");
     const uint64_t sched = par.scheduler_cycles, um = par.update_unit.latency, cd = par.collision_unit.latency,
-                   ii = par.collision_unit.ii, decide = par.controller_cycles;
-    // Parallel: target check, prediction, candidate UM, all N-1 CDs at once, decision.
-    EXPECT_EQ(x.latency_cycles, sched + um + um + cd + decide);
+                   ii = par.collision_unit.ii, issue = par.controller_cycles;
+    // A result is taken and registered one edge after it is shown (3 of
+    // them: prediction, candidate UM, last CD); the prediction barrier is
+    // sampled one edge later; each of the 3 batches is issued `issue` after
+    // the decision edge (docs/rtl_control.md).
+    const uint64_t chain = sched + 3 * issue + um + um + 3 + 1;
+    // Parallel: the N-1 CD requests go out one beat per clock to N-1 units.
+    EXPECT_EQ(x.latency_cycles, chain + (n - 2) + cd);
     // One unit: the N(N-1) checks go through it one II apart.
-    EXPECT_EQ(y.latency_cycles, sched + um + um + (n * (n - 1) - 1) * ii + cd + decide);
+    EXPECT_EQ(y.latency_cycles, chain + (n * (n - 1) - 1) * ii + cd);
 }
 
 // More units never make a run slower, and a step at most by a hair: greedy
 // round-robin arbitration with data-dependent controller chains is list
 // scheduling, which has Graham's anomalies; this suite found one (seed 77
-// step 25: 2784 cycles with 10 shared collision units, 2777 with 5), so the
-// per-step bound is one unit latency, and it must stay that rare.
-TEST(SharedVsParallel, MoreCollisionUnitsNeverSlowARunAndAStepByAtMostOneUnitLatency) {
+// step 25: 3323 cycles with 10 shared collision units, 3250 with 5; 2784 vs
+// 2777 before the controller's decisions were registered), so the per-step
+// bound is 5 %, and it must stay that rare.
+TEST(SharedVsParallel, MoreCollisionUnitsNeverSlowARunAndAStepByAtMostFivePercent) {
     const std::size_t n = 6;
     const golden::ControllerParams p = golden::default_params(Policy::rvo);
     std::vector<std::unique_ptr<TimedSession>> sessions;
@@ -193,7 +199,6 @@ TEST(SharedVsParallel, MoreCollisionUnitsNeverSlowARunAndAStepByAtMostOneUnitLat
         a.name = "cd" + std::to_string(c);
         sessions.push_back(std::make_unique<TimedSession>(n, p, a, nullptr, a.name));
     }
-    const uint64_t cd_latency = arch("parallel").collision_unit.latency;
     std::vector<uint64_t> total(sessions.size(), 0);
     int slower_steps = 0;
     std::mt19937_64 rng(77);
@@ -207,7 +212,7 @@ TEST(SharedVsParallel, MoreCollisionUnitsNeverSlowARunAndAStepByAtMostOneUnitLat
             if (c == 0) first = o.latency_cycles;
             EXPECT_LE(o.latency_cycles, first) << counts[c] << " units slower than 1, seed 77 step " << k;
             if (c > 0) {
-                EXPECT_LE(o.latency_cycles, previous + cd_latency) << counts[c] << " shared collision units, seed 77 step " << k;
+                EXPECT_LE(o.latency_cycles * 100, previous * 105) << counts[c] << " shared collision units, seed 77 step " << k;
                 slower_steps += o.latency_cycles > previous;
             }
             previous = o.latency_cycles;

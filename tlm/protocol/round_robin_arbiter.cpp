@@ -83,7 +83,7 @@ tlm::tlm_sync_enum RoundRobinArbiter::unit_bw(int id, Payload& gp, tlm::tlm_phas
             sc_time d = delay;
             end_request(k, gp, d);
         }
-        --unit_in_flight_[k];
+        releases_.emplace_back(k, sc_core::sc_time_stamp() + delay);
         response_peq_.notify(gp, delay);
         return tlm::TLM_ACCEPTED;
     }
@@ -119,8 +119,21 @@ void RoundRobinArbiter::service() {
     send_responses();
 }
 
+void RoundRobinArbiter::apply_releases() {
+    const sc_time now = sc_core::sc_time_stamp();
+    for (auto it = releases_.begin(); it != releases_.end();) {
+        if (it->second < now) {
+            --unit_in_flight_[it->first];
+            it = releases_.erase(it);
+        } else {
+            ++it;
+        }
+    }
+}
+
 void RoundRobinArbiter::grant() {
     const std::size_t m = clients_.size();
+    apply_releases();
     for (;;) {
         std::size_t unit = kNone;
         for (std::size_t k = 0; k < units_.size(); ++k) {

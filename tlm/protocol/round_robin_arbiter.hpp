@@ -74,6 +74,7 @@ class RoundRobinArbiter : public sc_core::sc_module {
 
     void service();        // drains the queues: grants requests, sends responses
     void grant();
+    void apply_releases();
     void send_responses();
     void end_request(std::size_t unit, Payload& gp, sc_core::sc_time& delay);
     void end_unit_response(Payload& gp, sc_core::sc_time& delay);  // END_RESP to the unit, route done
@@ -90,7 +91,11 @@ class RoundRobinArbiter : public sc_core::sc_module {
     std::vector<std::deque<Payload*>> pending_;       // per client: requests waiting for a unit
     std::size_t last_granted_;                        // round-robin pointer
     std::vector<Payload*> unit_request_;              // per unit: BEGIN_REQ sent, no END_REQ yet
-    std::vector<std::size_t> unit_in_flight_;         // per unit: granted, no BEGIN_RESP yet
+    std::vector<std::size_t> unit_in_flight_;         // per unit: granted, response not shown before now
+    // Responses shown at a time t leave the in-flight count for grants after
+    // t: a grant at t then sees the same loads whichever delta the response
+    // came in (registered counters in hardware).
+    std::deque<std::pair<std::size_t, sc_core::sc_time>> releases_;
     std::vector<Payload*> client_response_;           // per client: BEGIN_RESP sent, no END_RESP yet
     std::vector<sc_core::sc_time> client_free_at_;    // per client: response channel free from
     std::vector<std::deque<Payload*>> ready_;         // per client: responses waiting

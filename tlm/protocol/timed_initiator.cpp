@@ -31,6 +31,10 @@ std::vector<axis::Bytes> TimedInitiator::transport_batch(const std::vector<AxisR
         // One request in flight per socket (base protocol): wait for the
         // previous END_REQ, ours or another thread's.
         while (request_busy_) sc_core::wait(changed_);
+        if (i > 0 && beat_spacing_ != SC_ZERO_TIME) {
+            const sc_time earliest = last_end_request_ + beat_spacing_;
+            if (sc_core::sc_time_stamp() < earliest) sc_core::wait(earliest - sc_core::sc_time_stamp());
+        }
         slots[i].out = &results[i];
         issue(slots[i], requests[i], response_bytes);
         while (!slots[i].request_done) sc_core::wait(changed_);
@@ -103,6 +107,7 @@ void TimedInitiator::end_request(Slot& slot) {
     if (slot.request_done) return;
     slot.request_done = true;
     request_busy_ = false;
+    last_end_request_ = sc_core::sc_time_stamp();
     changed_.notify();
 }
 

@@ -67,6 +67,10 @@ class TimedInitiator : public sc_core::sc_module {
     // How long this initiator takes to accept a response (END_RESP is
     // annotated with it). Models a slow consumer; default 0.
     void set_end_resp_delay(const sc_core::sc_time& d) { end_resp_delay_ = d; }
+    // A master that presents one beat per clock (an AXI4-Stream channel):
+    // a batch's next BEGIN_REQ goes out no earlier than `spacing` after the
+    // previous END_REQ (the handshake edge). Default 0: at once.
+    void set_beat_spacing(const sc_core::sc_time& spacing) { beat_spacing_ = spacing; }
     // Answer BEGIN_RESP with TLM_COMPLETED on the return path instead of a
     // separate END_RESP call (same timing when end_resp_delay is 0).
     void set_complete_on_begin_resp(bool on) { complete_on_begin_resp_ = on; }
@@ -106,6 +110,8 @@ class TimedInitiator : public sc_core::sc_module {
     bool request_busy_ = false;
     sc_core::sc_event changed_;
     sc_core::sc_time end_resp_delay_ = sc_core::SC_ZERO_TIME;
+    sc_core::sc_time beat_spacing_ = sc_core::SC_ZERO_TIME;
+    sc_core::sc_time last_end_request_ = sc_core::SC_ZERO_TIME;
     bool complete_on_begin_resp_ = false;
     bool errors_are_fatal_ = true;
     std::string last_error_;

@@ -50,7 +50,7 @@ struct ArchitectureConfig {
     UnitConfig velocity_selector;
     UnitConfig cordic;
     unsigned scheduler_cycles = 2;     // target checker: subtract, square-sum and compare
-    unsigned controller_cycles = 1;    // per candidate decision (OR of the CD flags, next state)
+    unsigned controller_cycles = 1;    // registered decision: from the edge a controller learns an input to its request's handshake
     uint64_t watchdog_cycles = 10'000'000;  // a step longer than this reports itself
 };
 

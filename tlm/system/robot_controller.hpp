@@ -8,6 +8,7 @@
 // Per step: (1) the robot's own prediction on its update unit (the
 // scheduler's "start the update units"), (2) wait for every robot's
 // prediction, (3) unless the robot reached its target, the candidate loop.
+// Its cycles are those of rtl/src/robot_controller.v (docs/rtl_control.md).
 #pragma once
 
 #include <cstddef>
@@ -53,10 +54,13 @@ class RobotController : public sc_core::sc_module {
   private:
     class TimedDatapath;
     void run();
+    void issue_wait();   // from a decision edge to the request's earliest handshake
+    void result_wait();  // from BEGIN_RESP to the edge that takes and registers the result
 
     std::size_t index_;
     golden::ControllerParams params_;
-    sc_core::sc_time decision_time_;  // controller_cycles per candidate decision
+    sc_core::sc_time clock_;
+    sc_core::sc_time issue_time_;  // controller_cycles
     StepContext* ctx_ = nullptr;
     sc_core::sc_event start_;
 };
