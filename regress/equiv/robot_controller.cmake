@@ -1,0 +1,78 @@
+# robot_controller (rtl/src/robot_controller.v): equivalence with
+# golden::robot_controller at the pins, the units played by
+# unit_responders.hpp (label equiv), Verilator lint (label lint) and a Yosys
+# synth_xilinx check (label synth). docs/rtl_control.md is the contract.
+set(RC_RTL ${PROJECT_SOURCE_DIR}/rtl/src/robot_controller.v)
+find_program(RC_VERILATOR verilator HINTS ${VERILATOR_ROOT}/bin /usr/bin REQUIRED)
+find_program(RC_YOSYS yosys)
+
+# step_payload.cpp (the command packing) is compiled in: mrca_system would
+# bring SystemC, which a --cc model must not meet.
+add_executable(robot_controller_equiv_test ${CMAKE_CURRENT_SOURCE_DIR}/robot_controller_equiv_test.cpp
+  ${PROJECT_SOURCE_DIR}/tlm/system/step_payload.cpp)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/robot_controller_equiv_test.cpp
+  PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra;-Wshadow")
+target_include_directories(robot_controller_equiv_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+target_include_directories(robot_controller_equiv_test SYSTEM PRIVATE ${VERILATOR_ROOT}/include)
+target_compile_definitions(robot_controller_equiv_test PRIVATE ROBOT_CONTROLLER_RTL="${RC_RTL}")
+target_link_libraries(robot_controller_equiv_test PRIVATE mrca_axis mrca_golden GTest::gtest_main)
+# Models (NMAX 8): name policy index extra; rvo with the RTL defaults (the
+# test checks they are golden's), thesis with the thesis' T, R2, no
+# right-hand rule (golden::default_params(thesis)).
+foreach(_v IN ITEMS "rvo_i0 1 0" "rvo_i2 1 2" "rvo_i7 1 7" "thesis_i0 0 0" "thesis_i2 0 2")
+  separate_arguments(_f UNIX_COMMAND "${_v}")
+  list(GET _f 0 _name)
+  list(GET _f 1 _policy)
+  list(GET _f 2 _index)
+  if(_policy EQUAL 0)
+    set(_extra -GT=1 -GR2=203004 -GRightHandRule=0)
+  else()
+    set(_extra "")
+  endif()
+  verilate(robot_controller_equiv_test SOURCES ${RC_RTL} TOP_MODULE robot_controller
+    PREFIX Vrobot_controller_${_name}
+    VERILATOR_ARGS -Wall --x-assign unique --x-initial unique -GNMAX=8 -GPolicy=${_policy} -GINDEX=${_index} ${_extra}
+    OPT_FAST -O2)
+endforeach()
+# ctest names: robot_controller.<Policy>.<Check>.
+gtest_discover_tests(robot_controller_equiv_test TEST_PREFIX robot_controller. DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS equiv TIMEOUT 300)
+
+# Lint: both policies, first / middle / last index, NMAX 1, small tables.
+set(_cmd "")
+foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0" "-GPolicy=1 -GINDEX=7"
+    "-GPolicy=0 -GINDEX=3" "-GNMAX=1 -GINDEX=0" "-GPolicy=1 -GNMAX=16 -GINDEX=15 -GRightHandRule=0"
+    "-GPolicy=1 -GNMAX=3 -GINDEX=1 -GRvoTable=1 -GMaxIterations=0")
+  string(APPEND _cmd "${RC_VERILATOR} --lint-only -Wall ${_p} ${RC_RTL} && ")
+endforeach()
+string(APPEND _cmd "true")
+add_test(NAME lint.robot_controller COMMAND sh -c "${_cmd}")
+set_tests_properties(lint.robot_controller PROPERTIES LABELS lint TIMEOUT 120)
+
+# Synthesis: each policy (NMAX 8) maps to Xilinx 7-series cells, no latch;
+# statistics in robot_controller_synth_<policy>.txt.
+if(RC_YOSYS)
+  foreach(_v IN ITEMS "thesis 0 -set T 1 -set R2 203004 -set RightHandRule 0" "rvo 1")
+    separate_arguments(_f UNIX_COMMAND "${_v}")
+    list(GET _f 0 _name)
+    list(GET _f 1 _policy)
+    set(_set "")
+    list(LENGTH _f _len)
+    if(_len GREATER 2)
+      list(SUBLIST _f 2 -1 _set)
+      string(REPLACE ";" " " _set "${_set}")
+    endif()
+    set(_ys "read_verilog -defer ${RC_RTL}\n")
+    string(APPEND _ys "chparam -set Policy ${_policy} -set NMAX 8 -set INDEX 2 ${_set} robot_controller\n")
+    string(APPEND _ys "synth_xilinx -flatten -top robot_controller\n")
+    string(APPEND _ys "check -assert\n")
+    string(APPEND _ys "select -assert-none t:LD*\n")
+    string(APPEND _ys "select -assert-min 100 t:FD*\n")
+    string(APPEND _ys "tee -o ${CMAKE_CURRENT_BINARY_DIR}/robot_controller_synth_${_name}.txt stat\n")
+    file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/robot_controller_synth_${_name}.ys CONTENT "${_ys}")
+    add_test(NAME synth.robot_controller.${_name}
+      COMMAND ${RC_YOSYS} -q -l ${CMAKE_CURRENT_BINARY_DIR}/robot_controller_synth_${_name}.log
+              -s ${CMAKE_CURRENT_BINARY_DIR}/robot_controller_synth_${_name}.ys)
+    set_tests_properties(synth.robot_controller.${_name} PROPERTIES LABELS "synth;lint" TIMEOUT 900)
+  endforeach()
+endif()

@@ -1,0 +1,563 @@
+// Robot controller (the thesis' "integrator", thesis 3.2.4-3.2.6): one
+// robot's control step, bit-exact with golden::robot_controller
+// (tlm/golden/robot_controller.cpp, path_planner.cpp). The units are outside:
+// the controller is an AXI4-Stream master on five channels (UM, CD, VS,
+// CORDIC translate, CORDIC rotate) and issues exactly the golden Datapath's
+// calls, in order, with the same TDATA. docs/rtl_control.md is the contract
+// (ports, timing T1..T6); the TLM controller mirrors its cycles.
+//
+// Step: start -> prediction (UM; v = a = 0 if reached[INDEX]) -> barrier
+// (all_predicted) -> reached: idle command; otherwise
+//   Policy 0 (thesis): [free_steps >= K: translate, rotate (path planner)]
+//     loop: UM(candidate) -> CD batch against the others -> free: commit;
+//     collided after MaxIterations selector calls: fallback; else VS -> loop.
+//   Policy 1 (rvo): translate -> [RightHandRule: CD batch, near check] ->
+//     rotate (planner, biased right if someone is close ahead) -> candidates
+//     c = 0 (preferred), 1.. (VS index c), at most min(RvoTable,
+//     MaxIterations + 1): UM -> CD batch (reciprocal 2v' - v_i against
+//     robots that have not reached) -> free: commit; none: fallback.
+// A CD batch is the n_robots - 1 requests against every j != INDEX, j <
+// n_robots, in increasing j (candidates_per_batch = 1).
+//
+// Formats: positions Q5.11 m, velocities Q5.11 m/s, accelerations Q5.11
+// m/s^2; CORDIC x/y/magnitude Fix16_14, phases Fix16_13 rad; r2 Q10.22 m^2.
+//   states[j*144 +: 144]: x y vx vy ax ay tx ty (int16) free_steps (uint16),
+//     field k at bits [16k +: 16].
+//   predicted[j*64 +: 64], pred: xnew ynew vxnew vynew (Q5.11).
+//   cmd [79:0]: [15:0] vx, [31:16] vy (Q5.11), [47:32] iterations,
+//     [63:48] free_steps, [64] reached, [65] avoided, [66] fallback,
+//     [67] biased, [68] overflow, [79:69] 0.
+// TDATA of the channels: docs/interfaces.md (byte 0 = TDATA[7:0]); the
+// rotate request is x, y, phase in one 48-bit beat. Request TUSER = INDEX,
+// TLAST = 1; result TUSER/TLAST are ignored, result TREADY is always high.
+//
+// Timing: every request TVALID and every decision is a register; a batch's
+// beats go back to back; the next batch (or cmd_valid) follows the edge that
+// took the previous batch's last result (docs/rtl_control.md T1..T6).
+// A start is taken only while idle (a start while busy is ignored); it
+// clears pred_done, pred, pred_overflow, cmd_valid and cmd. A start with
+// INDEX >= n_robots leaves the controller idle (no such robot this step).
+// n_robots is registered at start; states, reached and (once all_predicted
+// is high) predicted must stay stable until the step's cmd_valid.
+// Reset: synchronous, active low, clears every register.
+module robot_controller #(
+  parameter integer NMAX          = 8,
+  parameter integer INDEX         = 0,        // this robot, 0..NMAX-1
+  parameter integer Policy        = 1,        // 0 thesis, 1 rvo
+  parameter integer T             = 26,       // UM prediction time (raw)
+  parameter [31:0]  R2            = 32'd429496,   // Q10.22 m^2
+  parameter [31:0]  NearR2        = 32'd4194304,  // Q10.22 m^2, right-hand rule
+  parameter integer FreeStepsK    = 8,        // thesis: planner after K free steps
+  parameter integer MaxIterations = 80,       // selector calls per step
+  parameter integer RightHandRule = 1,        // rvo only
+  parameter integer VMax          = 819,      // Q5.11 m/s
+  parameter integer GainQ8_8      = 256,      // 1/s, unsigned Q8.8
+  parameter integer Bias          = 2860,     // Fix16_13 rad (20 degrees)
+  parameter integer RvoTable      = 65        // rvo_candidate_rom(default).size()
+) (
+  input  wire                aclk,
+  input  wire                aresetn,  // synchronous, active low
+
+  input  wire [7:0]          n_robots,
+  input  wire                start,
+  input  wire [NMAX*144-1:0] states,
+  input  wire [NMAX-1:0]     reached,
+  input  wire [NMAX*64-1:0]  predicted,
+  input  wire                all_predicted,
+
+  output wire                pred_done,
+  output wire [63:0]         pred,
+  output wire                pred_overflow,
+  output wire                cmd_valid,
+  output wire [79:0]         cmd,
+
+  output wire                m_axis_um_tvalid,
+  input  wire                m_axis_um_tready,
+  output wire [111:0]        m_axis_um_tdata,
+  output wire [15:0]         m_axis_um_tuser,
+  output wire                m_axis_um_tlast,
+  input  wire                s_axis_um_tvalid,
+  output wire                s_axis_um_tready,
+  input  wire [71:0]         s_axis_um_tdata,
+  input  wire [15:0]         s_axis_um_tuser,
+  input  wire                s_axis_um_tlast,
+
+  output wire                m_axis_cd_tvalid,
+  input  wire                m_axis_cd_tready,
+  output wire [159:0]        m_axis_cd_tdata,
+  output wire [15:0]         m_axis_cd_tuser,
+  output wire                m_axis_cd_tlast,
+  input  wire                s_axis_cd_tvalid,
+  output wire                s_axis_cd_tready,
+  input  wire [343:0]        s_axis_cd_tdata,
+  input  wire [15:0]         s_axis_cd_tuser,
+  input  wire                s_axis_cd_tlast,
+
+  output wire                m_axis_vs_tvalid,
+  input  wire                m_axis_vs_tready,
+  output wire [79:0]         m_axis_vs_tdata,
+  output wire [15:0]         m_axis_vs_tuser,
+  output wire                m_axis_vs_tlast,
+  input  wire                s_axis_vs_tvalid,
+  output wire                s_axis_vs_tready,
+  input  wire [39:0]         s_axis_vs_tdata,
+  input  wire [15:0]         s_axis_vs_tuser,
+  input  wire                s_axis_vs_tlast,
+
+  output wire                m_axis_translate_tvalid,
+  input  wire                m_axis_translate_tready,
+  output wire [31:0]         m_axis_translate_tdata,
+  output wire [15:0]         m_axis_translate_tuser,
+  output wire                m_axis_translate_tlast,
+  input  wire                s_axis_translate_tvalid,
+  output wire                s_axis_translate_tready,
+  input  wire [39:0]         s_axis_translate_tdata,
+  input  wire [15:0]         s_axis_translate_tuser,
+  input  wire                s_axis_translate_tlast,
+
+  output wire                m_axis_rotate_tvalid,
+  input  wire                m_axis_rotate_tready,
+  output wire [47:0]         m_axis_rotate_tdata,
+  output wire [15:0]         m_axis_rotate_tuser,
+  output wire                m_axis_rotate_tlast,
+  input  wire                s_axis_rotate_tvalid,
+  output wire                s_axis_rotate_tready,
+  input  wire [39:0]         s_axis_rotate_tdata,
+  input  wire [15:0]         s_axis_rotate_tuser,
+  input  wire                s_axis_rotate_tlast
+);
+  generate
+    if (Policy != 0 && Policy != 1) begin : g_bad_policy
+      $error("robot_controller: Policy must be 0 (thesis) or 1 (rvo)");
+    end
+    if (NMAX < 1 || NMAX > 255 || INDEX < 0 || INDEX >= NMAX) begin : g_bad_index
+      $error("robot_controller: need 1 <= NMAX <= 255 and 0 <= INDEX < NMAX");
+    end
+    if (MaxIterations < 0 || MaxIterations > 65535 || RvoTable < 1 || RvoTable > 65535) begin : g_bad_iter
+      $error("robot_controller: MaxIterations must fit 16 bits, RvoTable 1..65535");
+    end
+  endgenerate
+
+  // --- constants --------------------------------------------------------------
+  localparam integer Limit = (RvoTable < MaxIterations + 1) ? RvoTable : MaxIterations + 1;
+  localparam [31:0]  T32     = T;
+  localparam [31:0]  K32     = FreeStepsK;
+  localparam [31:0]  MaxIt32 = MaxIterations;
+  localparam [31:0]  Limit32 = Limit;
+  localparam [31:0]  Gain32  = GainQ8_8;
+  localparam [31:0]  Bias32  = Bias;
+  localparam [31:0]  Index32 = INDEX;
+  localparam [7:0]   Index8  = Index32[7:0];
+  // v_max * 8 clamped to [0, 16384] (Fix16_14); clipping raises overflow in
+  // every planner call, as golden path_planner_velocity does.
+  localparam integer VMax8   = VMax * 8;
+  localparam integer VMaxC   = (VMax8 < 0) ? 0 : ((VMax8 > 16384) ? 16384 : VMax8);
+  localparam         VMaxOvf = (VMax8 < 0) || (VMax8 > 16384);
+  localparam [31:0]  VMaxC32 = VMaxC;
+  localparam signed [17:0] Pi    = 18'sd25736;  // Fix16_13
+  localparam signed [17:0] TwoPi = 18'sd51472;
+
+  // --- FSM ----------------------------------------------------------------------
+  localparam [3:0] S_IDLE    = 4'd0,  // between steps (cmd_valid holds the command)
+                   S_PRED    = 4'd1,  // prediction UM request / result
+                   S_BARRIER = 4'd2,  // waiting for all_predicted
+                   S_TRANS   = 4'd3,  // planner direction: translate
+                   S_NEAR    = 4'd4,  // rvo right-hand rule: CD batch, r2 = NearR2
+                   S_ROT     = 4'd5,  // planner velocity: rotate
+                   S_UM      = 4'd6,  // candidate UM
+                   S_CD      = 4'd7,  // candidate CD batch
+                   S_VS      = 4'd8;  // next candidate from the selector
+
+  reg [3:0]  state_q;
+  reg [7:0]  m_q;          // others in this step: n_robots - 1
+  reg [7:0]  j_q;          // robot of the current CD request
+  reg [7:0]  req_cnt_q;    // CD requests issued in this batch
+  reg [7:0]  res_cnt_q;    // CD results taken in this batch
+  reg        hit_q;        // a CD result of this batch flagged
+  reg        um_v_q, cd_v_q, vs_v_q, tr_v_q, rot_v_q;  // request TVALIDs
+  reg [63:0] pred_q;       // own prediction (v_i of the reciprocal rule)
+  reg        pred_ovf_q;
+  reg        pred_done_q;
+  reg [63:0] mine_q;       // candidate's UM result: xnew ynew vxnew vynew
+  reg [15:0] cand_vx_q, cand_vy_q;  // current candidate (Q5.11)
+  reg [15:0] dist_q;       // translate magnitude (Fix16_14, scaled 2^-shift)
+  reg [15:0] bearing_q;    // translate phase (Fix16_13)
+  reg        biased_q;
+  reg        ovf_q;        // sticky: some result saturated in this command
+  reg [15:0] iter_q;       // thesis: selector calls; rvo: candidate index
+  reg        cmd_valid_q;
+  reg [79:0] cmd_q;
+
+  // --- own state (stable for the step) and the path planner's direction -------
+  localparam integer Me = INDEX * 144;
+  wire signed [15:0] me_x  = states[Me +: 16];
+  wire signed [15:0] me_y  = states[Me + 16 +: 16];
+  wire        [15:0] me_vx = states[Me + 32 +: 16];
+  wire        [15:0] me_vy = states[Me + 48 +: 16];
+  wire        [15:0] me_ax = states[Me + 64 +: 16];
+  wire        [15:0] me_ay = states[Me + 80 +: 16];
+  wire signed [15:0] me_tx = states[Me + 96 +: 16];
+  wire signed [15:0] me_ty = states[Me + 112 +: 16];
+  wire        [15:0] me_fs = states[Me + 128 +: 16];
+  wire               me_reached = reached[INDEX];
+
+  // target - position (17 bits), shifted right by the smallest s (0..5) that
+  // brings both components into [-2048, 2048] (the CORDIC's [-1, 1]).
+  wire signed [16:0] dx = {me_tx[15], me_tx} - {me_x[15], me_x};
+  wire signed [16:0] dy = {me_ty[15], me_ty} - {me_y[15], me_y};
+
+  function automatic fits2048(input signed [16:0] v);
+    begin
+      fits2048 = (v <= 17'sd2048) && (v >= -17'sd2048);
+    end
+  endfunction
+
+  reg [2:0] shift;
+  reg signed [16:0] dir_x, dir_y;
+  integer s;
+  always @(*) begin
+    shift = 3'd5;
+    for (s = 5; s >= 0; s = s - 1) begin
+      if (fits2048(dx >>> s) && fits2048(dy >>> s)) shift = s[2:0];
+    end
+    dir_x = dx >>> shift;
+    dir_y = dy >>> shift;
+  end
+
+  // --- the other robot of the current CD request -------------------------------
+  reg [143:0] st_j;
+  reg [63:0]  pr_j;
+  reg         re_j;
+  integer k;
+  always @(*) begin
+    st_j = 144'd0;
+    pr_j = 64'd0;
+    re_j = 1'b0;
+    for (k = 0; k < NMAX; k = k + 1) begin
+      if (j_q == k[7:0]) begin
+        st_j = states[k * 144 +: 144];
+        pr_j = predicted[k * 64 +: 64];
+        re_j = reached[k];
+      end
+    end
+  end
+
+  // Next robot after j (skipping this one) and the first one.
+  wire [7:0] j_first = (Index8 == 8'd0) ? 8'd1 : 8'd0;
+  wire [7:0] j_inc   = j_q + 8'd1;
+  wire [7:0] j_next  = (j_inc == Index8) ? j_q + 8'd2 : j_inc;
+
+  // --- request TDATA (from registers and the step's stable inputs) ------------
+  // UM: the prediction (current v, a; zero if reached) or the candidate.
+  wire        pred_phase = (state_q == S_PRED);
+  wire [15:0] um_vx = pred_phase ? (me_reached ? 16'd0 : me_vx) : cand_vx_q;
+  wire [15:0] um_vy = pred_phase ? (me_reached ? 16'd0 : me_vy) : cand_vy_q;
+  wire [15:0] um_ax = (pred_phase && me_reached) ? 16'd0 : me_ax;
+  wire [15:0] um_ay = (pred_phase && me_reached) ? 16'd0 : me_ay;
+  assign m_axis_um_tdata = {T32[15:0], um_ay, um_ax, um_vy, um_vx, me_y, me_x};
+
+  // CD, candidate: rvo reciprocal 2 v' - v_i (saturated) against a robot
+  // that has not reached; plain v' otherwise.
+  function automatic [16:0] sat_recip(input signed [15:0] vnew, input signed [15:0] vnow);
+    reg signed [17:0] r;
+    begin
+      r = {vnew[15], vnew, 1'b0} - {{2{vnow[15]}}, vnow};
+      if (r > 18'sd32767) begin
+        sat_recip = {1'b1, 16'h7fff};
+      end else if (r < -18'sd32768) begin
+        sat_recip = {1'b1, 16'h8000};
+      end else begin
+        sat_recip = {1'b0, r[15:0]};
+      end
+    end
+  endfunction
+
+  wire [16:0] rx = sat_recip(mine_q[47:32], pred_q[47:32]);
+  wire [16:0] ry = sat_recip(mine_q[63:48], pred_q[63:48]);
+  wire        recip = (Policy == 1) && !re_j;
+  wire [15:0] cd_vx1 = recip ? rx[15:0] : mine_q[47:32];
+  wire [15:0] cd_vy1 = recip ? ry[15:0] : mine_q[63:48];
+  wire        recip_ovf = recip && (rx[16] || ry[16]);
+  wire [159:0] cd_pair = {R2, pr_j, cd_vy1, cd_vx1, mine_q[31:0]};
+  // CD, right-hand rule: robot j (sampled state) moving at -direction
+  // against me standing still; overlap & approaching = close ahead.
+  wire [15:0] ux = 16'd0 - dir_x[15:0];
+  wire [15:0] uy = 16'd0 - dir_y[15:0];
+  wire [159:0] cd_near = {NearR2, 32'd0, me_y, me_x, uy, ux, st_j[31:0]};
+  assign m_axis_cd_tdata = (state_q == S_NEAR) ? cd_near : cd_pair;
+
+  // VS: thesis the collided candidate; rvo the preferred velocity in polar
+  // form and the candidate index.
+  // Planner speed = min(v_max, (distance << shift) * gain >> 8), heading =
+  // bearing - bias, wrapped into [-pi, pi] (one step suffices for int16).
+  wire signed [20:0] dist_sh = $signed({{5{dist_q[15]}}, dist_q}) <<< shift;
+  wire signed [38:0] spd_p   = dist_sh * $signed({1'b0, Gain32[15:0]});
+  wire signed [38:0] spd_g   = spd_p >>> 8;
+  wire signed [38:0] vmax_w  = $signed({23'd0, VMaxC32[15:0]});
+  wire        [15:0] speed   = (spd_g < vmax_w) ? spd_g[15:0] : VMaxC32[15:0];
+  wire signed [17:0] ph_raw  = $signed({{2{bearing_q[15]}}, bearing_q}) -
+                               (biased_q ? $signed({{2{Bias32[15]}}, Bias32[15:0]}) : 18'sd0);
+  wire signed [17:0] ph_w    = (ph_raw > Pi) ? ph_raw - TwoPi :
+                               (ph_raw < -Pi) ? ph_raw + TwoPi : ph_raw;
+  wire        [15:0] phase   = ph_w[15:0];
+
+  assign m_axis_vs_tdata = (Policy == 0) ? {48'd0, cand_vy_q, cand_vx_q}
+                                         : {iter_q, phase, speed, 32'd0};
+  // dir * 8: Q5.11 in [-1, 1] m -> Fix16_14, exact.
+  assign m_axis_translate_tdata = {dir_y[12:0], 3'b000, dir_x[12:0], 3'b000};
+  assign m_axis_rotate_tdata = {phase, 16'd0, speed};
+
+  // --- handshakes and results ----------------------------------------------------
+  assign m_axis_um_tvalid        = um_v_q;
+  assign m_axis_cd_tvalid        = cd_v_q;
+  assign m_axis_vs_tvalid        = vs_v_q;
+  assign m_axis_translate_tvalid = tr_v_q;
+  assign m_axis_rotate_tvalid    = rot_v_q;
+  assign m_axis_um_tuser         = Index32[15:0];
+  assign m_axis_cd_tuser         = Index32[15:0];
+  assign m_axis_vs_tuser         = Index32[15:0];
+  assign m_axis_translate_tuser  = Index32[15:0];
+  assign m_axis_rotate_tuser     = Index32[15:0];
+  assign m_axis_um_tlast         = 1'b1;
+  assign m_axis_cd_tlast         = 1'b1;
+  assign m_axis_vs_tlast         = 1'b1;
+  assign m_axis_translate_tlast  = 1'b1;
+  assign m_axis_rotate_tlast     = 1'b1;
+  assign s_axis_um_tready        = 1'b1;
+  assign s_axis_cd_tready        = 1'b1;
+  assign s_axis_vs_tready        = 1'b1;
+  assign s_axis_translate_tready = 1'b1;
+  assign s_axis_rotate_tready    = 1'b1;
+
+  wire cd_hs  = cd_v_q & m_axis_cd_tready;
+  // Results count only in the state that waits for them (none else is
+  // outstanding: a batch ends when its last result is in).
+  wire um_res  = s_axis_um_tvalid & ((state_q == S_PRED) | (state_q == S_UM));
+  wire cd_res  = s_axis_cd_tvalid & ((state_q == S_NEAR) | (state_q == S_CD));
+  wire vs_res  = s_axis_vs_tvalid & (state_q == S_VS);
+  wire tr_res  = s_axis_translate_tvalid & (state_q == S_TRANS);
+  wire rot_res = s_axis_rotate_tvalid & (state_q == S_ROT);
+  wire cd_last = cd_res & (res_cnt_q + 8'd1 == m_q);
+  wire cd_flag = (state_q == S_NEAR) ? (s_axis_cd_tdata[337] & s_axis_cd_tdata[338])
+                                     : s_axis_cd_tdata[340];
+  wire cd_hit  = hit_q | cd_flag;  // with the batch's last result
+
+  // Rotate result -> Q5.11: (x + 4) >>> 3.
+  wire signed [16:0] rot_x4 = $signed({s_axis_rotate_tdata[15], s_axis_rotate_tdata[15:0]}) + 17'sd4;
+  wire signed [16:0] rot_y4 = $signed({s_axis_rotate_tdata[31], s_axis_rotate_tdata[31:16]}) + 17'sd4;
+
+  // Commands.
+  wire [15:0] fs_inc = (me_fs == 16'hffff) ? 16'hffff : me_fs + 16'd1;
+  wire        avoided = (iter_q != 16'd0);
+  // The last CD request may transfer at the edge that takes the batch's last
+  // result (a unit with a combinational path): its saturation still counts.
+  wire        ovf_now = ovf_q | (cd_hs & recip_ovf & (state_q == S_CD));
+  wire [79:0] cmd_commit = {11'd0, ovf_now, biased_q, 1'b0, avoided, 1'b0,
+                            avoided ? 16'd1 : fs_inc, iter_q, cand_vy_q, cand_vx_q};
+  wire [79:0] cmd_fallback = {11'd0, ovf_now, biased_q, 1'b1, 1'b0, 1'b0, 16'd0, iter_q, 32'd0};
+  wire [79:0] cmd_idle = {15'd0, 1'b1, me_fs, 16'd0, 32'd0};
+
+  // Unused: result TUSER/TLAST, reserved and pad bits, the parts of wide
+  // constants and intermediates that cannot matter.
+  wire unused = ^{s_axis_um_tuser, s_axis_um_tlast, s_axis_cd_tuser, s_axis_cd_tlast,
+                  s_axis_vs_tuser, s_axis_vs_tlast, s_axis_translate_tuser, s_axis_translate_tlast,
+                  s_axis_rotate_tuser, s_axis_rotate_tlast, s_axis_um_tdata[71:65],
+                  s_axis_cd_tdata[343:341], s_axis_cd_tdata[339], s_axis_cd_tdata[336:0],
+                  s_axis_vs_tdata[39:33], s_axis_translate_tdata[39:33], s_axis_rotate_tdata[39:33],
+                  st_j[143:32], dir_x[16:13], dir_y[16:13], spd_g[38:16], rot_x4[2:0], rot_y4[2:0],
+                  spd_p[7:0], dist_sh[20], ph_w[17:16], T32[31:16], Gain32[31:16], Bias32[31:16],
+                  VMaxC32[31:16], Index32[31:16], MaxIt32[31:16], Limit32[31:16],
+                  K32[31:16]};
+
+  always @(posedge aclk) begin
+    if (!aresetn) begin
+      state_q     <= S_IDLE;
+      m_q         <= 8'd0;
+      j_q         <= 8'd0;
+      req_cnt_q   <= 8'd0;
+      res_cnt_q   <= 8'd0;
+      hit_q       <= 1'b0;
+      um_v_q      <= 1'b0;
+      cd_v_q      <= 1'b0;
+      vs_v_q      <= 1'b0;
+      tr_v_q      <= 1'b0;
+      rot_v_q     <= 1'b0;
+      pred_q      <= 64'd0;
+      pred_ovf_q  <= 1'b0;
+      pred_done_q <= 1'b0;
+      mine_q      <= 64'd0;
+      cand_vx_q   <= 16'd0;
+      cand_vy_q   <= 16'd0;
+      dist_q      <= 16'd0;
+      bearing_q   <= 16'd0;
+      biased_q    <= 1'b0;
+      ovf_q       <= 1'b0;
+      iter_q      <= 16'd0;
+      cmd_valid_q <= 1'b0;
+      cmd_q       <= 80'd0;
+    end else begin
+      // Request handshakes: single-beat batches drop TVALID; a CD batch
+      // presents the next robot at once (T3).
+      if (um_v_q && m_axis_um_tready) um_v_q <= 1'b0;
+      if (vs_v_q && m_axis_vs_tready) vs_v_q <= 1'b0;
+      if (tr_v_q && m_axis_translate_tready) tr_v_q <= 1'b0;
+      if (rot_v_q && m_axis_rotate_tready) rot_v_q <= 1'b0;
+      if (cd_hs) begin
+        req_cnt_q <= req_cnt_q + 8'd1;
+        j_q       <= j_next;
+        if (recip_ovf && state_q == S_CD) ovf_q <= 1'b1;
+        if (req_cnt_q + 8'd1 == m_q) cd_v_q <= 1'b0;
+      end
+      if (cd_res) begin
+        res_cnt_q <= res_cnt_q + 8'd1;
+        hit_q     <= hit_q | cd_flag;
+      end
+
+      case (state_q)
+        S_IDLE: begin
+          if (start) begin
+            pred_q      <= 64'd0;
+            pred_ovf_q  <= 1'b0;
+            pred_done_q <= 1'b0;
+            cmd_valid_q <= 1'b0;
+            cmd_q       <= 80'd0;  // a robot beyond n_robots reports zeros
+            m_q         <= n_robots - 8'd1;
+            ovf_q       <= 1'b0;
+            biased_q    <= 1'b0;
+            iter_q      <= 16'd0;
+            if (n_robots > Index8) begin
+              state_q <= S_PRED;
+              um_v_q  <= 1'b1;  // T2
+            end
+          end
+        end
+
+        S_PRED: begin
+          if (um_res) begin
+            pred_q      <= s_axis_um_tdata[63:0];
+            pred_ovf_q  <= s_axis_um_tdata[64];
+            pred_done_q <= 1'b1;  // T5
+            state_q     <= S_BARRIER;
+          end
+        end
+
+        S_BARRIER: begin
+          if (all_predicted) begin
+            if (me_reached) begin
+              cmd_q       <= cmd_idle;
+              cmd_valid_q <= 1'b1;
+              state_q     <= S_IDLE;
+            end else if (Policy == 1 || me_fs >= K32[15:0]) begin
+              state_q <= S_TRANS;
+              tr_v_q  <= 1'b1;
+            end else begin
+              cand_vx_q <= me_vx;
+              cand_vy_q <= me_vy;
+              state_q   <= S_UM;
+              um_v_q    <= 1'b1;
+            end
+          end
+        end
+
+        S_TRANS: begin
+          if (tr_res) begin
+            dist_q    <= s_axis_translate_tdata[15:0];
+            bearing_q <= s_axis_translate_tdata[31:16];
+            if (s_axis_translate_tdata[32]) ovf_q <= 1'b1;
+            if (Policy == 1 && RightHandRule != 0 && m_q != 8'd0) begin
+              state_q   <= S_NEAR;
+              cd_v_q    <= 1'b1;
+              j_q       <= j_first;
+              req_cnt_q <= 8'd0;
+              res_cnt_q <= 8'd0;
+              hit_q     <= 1'b0;
+            end else begin
+              state_q <= S_ROT;
+              rot_v_q <= 1'b1;
+            end
+          end
+        end
+
+        S_NEAR: begin
+          if (cd_last) begin
+            biased_q <= cd_hit;
+            state_q  <= S_ROT;
+            rot_v_q  <= 1'b1;
+          end
+        end
+
+        S_ROT: begin
+          if (rot_res) begin
+            cand_vx_q <= {{2{rot_x4[16]}}, rot_x4[16:3]};
+            cand_vy_q <= {{2{rot_y4[16]}}, rot_y4[16:3]};
+            if (s_axis_rotate_tdata[32] || VMaxOvf) ovf_q <= 1'b1;
+            state_q <= S_UM;
+            um_v_q  <= 1'b1;
+          end
+        end
+
+        S_UM: begin
+          if (um_res) begin
+            mine_q <= s_axis_um_tdata[63:0];
+            if (m_q == 8'd0) begin
+              // Alone: every candidate is free, and golden first_free returns
+              // before it looks at the UM overflow.
+              cmd_q       <= cmd_commit;
+              cmd_valid_q <= 1'b1;
+              state_q     <= S_IDLE;
+            end else begin
+              if (s_axis_um_tdata[64]) ovf_q <= 1'b1;
+              state_q   <= S_CD;
+              cd_v_q    <= 1'b1;
+              j_q       <= j_first;
+              req_cnt_q <= 8'd0;
+              res_cnt_q <= 8'd0;
+              hit_q     <= 1'b0;
+            end
+          end
+        end
+
+        S_CD: begin
+          if (cd_last) begin
+            if (!cd_hit) begin
+              cmd_q       <= cmd_commit;  // T6
+              cmd_valid_q <= 1'b1;
+              state_q     <= S_IDLE;
+            end else if ((Policy == 0 && iter_q >= MaxIt32[15:0]) ||
+                         (Policy == 1 && {16'd0, iter_q} + 32'd1 >= Limit32)) begin
+              cmd_q       <= cmd_fallback;
+              cmd_valid_q <= 1'b1;
+              state_q     <= S_IDLE;
+            end else begin
+              if (Policy == 1) iter_q <= iter_q + 16'd1;  // rvo: index of the next candidate
+              state_q <= S_VS;
+              vs_v_q  <= 1'b1;
+            end
+          end
+        end
+
+        S_VS: begin
+          if (vs_res) begin
+            cand_vx_q <= s_axis_vs_tdata[15:0];
+            cand_vy_q <= s_axis_vs_tdata[31:16];
+            if (s_axis_vs_tdata[32]) ovf_q <= 1'b1;
+            if (Policy == 0) iter_q <= iter_q + 16'd1;  // thesis: selector calls
+            state_q <= S_UM;
+            um_v_q  <= 1'b1;
+          end
+        end
+
+        default: begin
+          state_q <= S_IDLE;
+        end
+      endcase
+    end
+  end
+
+  assign pred_done     = pred_done_q;
+  assign pred          = pred_q;
+  assign pred_overflow = pred_ovf_q;
+  assign cmd_valid     = cmd_valid_q;
+  assign cmd           = cmd_q;
+
+endmodule
