@@ -1,0 +1,385 @@
+// Scheduler: the accelerator's top FSM (thesis 3.2.4 and 3.2.7, TLM twin
+// tlm/system/scheduler.*). It takes one control step, runs the target
+// checker (golden::target_reached: dx*dx + dy*dy <= Tolerance^2, exact
+// integers), starts the existing robots' controllers (rtl/src/robot_controller.v,
+// NMAX instances), holds the prediction barrier and answers with every
+// robot's command. The units (UM, CD, VS, CORDIC) are outside: each
+// controller's five AXI4-Stream master channel pairs are ports of this
+// module, flattened, robot j's slice at [j*W +: W] (W the channel's TDATA
+// width, 16 for TUSER, 1 for TVALID/TREADY/TLAST). docs/rtl_control.md.
+//
+// Formats (byte 0 = TDATA[7:0], fields little-endian, tlm/system/step_payload.hpp):
+//   s_axis_step_tdata [NMAX*144-1:0]: robot j's 18 state bytes at [j*144 +: 144]:
+//     x y vx vy ax ay tx ty (int16, Q5.11 m, m/s, m/s^2) free_steps (uint16).
+//   s_axis_step_tuser [15:0]: n_robots, 1..NMAX.
+//   m_axis_commands_tdata [NMAX*80-1:0]: robot j's 10 command bytes at
+//     [j*80 +: 80]: vx vy (int16, Q5.11 m/s) iterations free_steps (uint16)
+//     flags (uint8: reached avoided fallback biased overflow in bits 0..4)
+//     reserved (0); robots >= n_robots all zero.
+//   m_axis_commands_tuser [15:0]: number of existing robots whose prediction
+//     overflowed (the step counter `overflows` adds it to the commands'
+//     overflow flags); 16'hFFFF for a refused step (below).
+//   TLAST = 1 on the commands beat; the step's TLAST is ignored.
+//
+// Timing (cycles of aclk; the TLM scheduler mirrors it, SchedulerCycles = 2):
+//   edge A   the step is accepted (s_axis_step_tready is high exactly while
+//            idle); states registered;
+//   A .. A+1 target checker, first half: dx = tx - x, dy = ty - y (17 bits)
+//            and their squares (32 bits), registered at A+1;
+//   A+1..A+2 second half: square sum and compare (combinational from those
+//            registers, so `reached` is stable from before A+2 until the next
+//            step's A+1); `start` (registered at A+1) is high for the
+//            existing controllers, which sample it at A+2: their prediction
+//            requests are valid from just after A+2;
+//   then     all_predicted = AND of the existing controllers' pred_done
+//            (combinational, the controllers sample it); the commands beat is
+//            valid from just after the edge h at which the last existing
+//            controller's cmd_valid rose (combinational AND of the registered
+//            cmd_valid, so in the same cycle), and stays valid with stable
+//            TDATA/TUSER until taken: the controllers hold cmd until their
+//            next start, which comes only after the next step;
+//   edge C   the commands handshake; idle (step TREADY high) from just after C.
+// Robots >= n_robots do not exist: their controllers get no start and count
+// as done (their stale pred_done / cmd_valid are masked out).
+//
+// Refused step: n_robots 0 or > NMAX is accepted like any other, starts no
+// controller and is answered at once (commands beat valid from just after A)
+// with all-zero TDATA and TUSER = 16'hFFFF, which no overflow count can be
+// (the TLM scheduler answers a mis-sized step with an error response).
+//
+// Reset: synchronous, active low; clears the scheduler and every controller.
+module scheduler #(
+  parameter integer NMAX            = 8,        // robot slots (controllers), 1..255
+  parameter integer Policy          = 1,        // 0 thesis, 1 rvo
+  // The controller's parameters, passed through (docs/rtl_control.md;
+  // defaults = golden::default_params(rvo), thesis values in brackets).
+  parameter integer T               = 26,       // UM prediction time, raw [1]
+  parameter [31:0]  R2              = 32'd429496,   // Q10.22 m^2, combined radius^2 [0x318FC]
+  parameter [31:0]  NearR2          = 32'd4194304,  // Q10.22 m^2, right-hand rule range^2
+  parameter integer FreeStepsK      = 8,        // thesis: planner after K free steps
+  parameter integer MaxIterations   = 80,       // selector calls per robot per step
+  parameter integer RightHandRule   = 1,        // rvo only [0]
+  parameter integer VMax            = 819,      // Q5.11 m/s, planner speed limit
+  parameter integer GainQ8_8        = 256,      // 1/s, planner gain
+  parameter integer Bias            = 2860,     // Fix16_13 rad, right-hand rule bias
+  parameter integer RvoTable        = 65,       // rvo candidate ROM entries
+  // The scheduler's own.
+  parameter integer Tolerance       = 102,      // Q5.11 m, target checker (5 cm)
+  parameter integer SchedulerCycles = 2         // accept -> controllers' start; only 2
+) (
+  input  wire                 aclk,
+  input  wire                 aresetn,  // synchronous, active low
+
+  // The step: every robot's state in, every robot's command out.
+  input  wire                 s_axis_step_tvalid,
+  output wire                 s_axis_step_tready,
+  input  wire [NMAX*144-1:0]  s_axis_step_tdata,
+  input  wire [15:0]          s_axis_step_tuser,
+  input  wire                 s_axis_step_tlast,
+
+  output wire                 m_axis_commands_tvalid,
+  input  wire                 m_axis_commands_tready,
+  output wire [NMAX*80-1:0]   m_axis_commands_tdata,
+  output wire [15:0]          m_axis_commands_tuser,
+  output wire                 m_axis_commands_tlast,
+
+  // Controller j's unit channels (robot j's slice of each).
+  output wire [NMAX-1:0]      m_axis_um_tvalid,
+  input  wire [NMAX-1:0]      m_axis_um_tready,
+  output wire [NMAX*112-1:0]  m_axis_um_tdata,
+  output wire [NMAX*16-1:0]   m_axis_um_tuser,
+  output wire [NMAX-1:0]      m_axis_um_tlast,
+  input  wire [NMAX-1:0]      s_axis_um_tvalid,
+  output wire [NMAX-1:0]      s_axis_um_tready,
+  input  wire [NMAX*72-1:0]   s_axis_um_tdata,
+  input  wire [NMAX*16-1:0]   s_axis_um_tuser,
+  input  wire [NMAX-1:0]      s_axis_um_tlast,
+
+  output wire [NMAX-1:0]      m_axis_cd_tvalid,
+  input  wire [NMAX-1:0]      m_axis_cd_tready,
+  output wire [NMAX*160-1:0]  m_axis_cd_tdata,
+  output wire [NMAX*16-1:0]   m_axis_cd_tuser,
+  output wire [NMAX-1:0]      m_axis_cd_tlast,
+  input  wire [NMAX-1:0]      s_axis_cd_tvalid,
+  output wire [NMAX-1:0]      s_axis_cd_tready,
+  input  wire [NMAX*344-1:0]  s_axis_cd_tdata,
+  input  wire [NMAX*16-1:0]   s_axis_cd_tuser,
+  input  wire [NMAX-1:0]      s_axis_cd_tlast,
+
+  output wire [NMAX-1:0]      m_axis_vs_tvalid,
+  input  wire [NMAX-1:0]      m_axis_vs_tready,
+  output wire [NMAX*80-1:0]   m_axis_vs_tdata,
+  output wire [NMAX*16-1:0]   m_axis_vs_tuser,
+  output wire [NMAX-1:0]      m_axis_vs_tlast,
+  input  wire [NMAX-1:0]      s_axis_vs_tvalid,
+  output wire [NMAX-1:0]      s_axis_vs_tready,
+  input  wire [NMAX*40-1:0]   s_axis_vs_tdata,
+  input  wire [NMAX*16-1:0]   s_axis_vs_tuser,
+  input  wire [NMAX-1:0]      s_axis_vs_tlast,
+
+  output wire [NMAX-1:0]      m_axis_translate_tvalid,
+  input  wire [NMAX-1:0]      m_axis_translate_tready,
+  output wire [NMAX*32-1:0]   m_axis_translate_tdata,
+  output wire [NMAX*16-1:0]   m_axis_translate_tuser,
+  output wire [NMAX-1:0]      m_axis_translate_tlast,
+  input  wire [NMAX-1:0]      s_axis_translate_tvalid,
+  output wire [NMAX-1:0]      s_axis_translate_tready,
+  input  wire [NMAX*40-1:0]   s_axis_translate_tdata,
+  input  wire [NMAX*16-1:0]   s_axis_translate_tuser,
+  input  wire [NMAX-1:0]      s_axis_translate_tlast,
+
+  output wire [NMAX-1:0]      m_axis_rotate_tvalid,
+  input  wire [NMAX-1:0]      m_axis_rotate_tready,
+  output wire [NMAX*48-1:0]   m_axis_rotate_tdata,
+  output wire [NMAX*16-1:0]   m_axis_rotate_tuser,
+  output wire [NMAX-1:0]      m_axis_rotate_tlast,
+  input  wire [NMAX-1:0]      s_axis_rotate_tvalid,
+  output wire [NMAX-1:0]      s_axis_rotate_tready,
+  input  wire [NMAX*40-1:0]   s_axis_rotate_tdata,
+  input  wire [NMAX*16-1:0]   s_axis_rotate_tuser,
+  input  wire [NMAX-1:0]      s_axis_rotate_tlast
+);
+  generate
+    if (NMAX < 1 || NMAX > 255) begin : g_bad_nmax
+      $error("scheduler: NMAX must lie in 1..255 (n_robots is 8 bits)");
+    end
+    if (SchedulerCycles != 2) begin : g_bad_cycles
+      $error("scheduler: only SchedulerCycles = 2 is implemented");
+    end
+    if (Tolerance < -32768 || Tolerance > 32767) begin : g_bad_tol
+      $error("scheduler: Tolerance is a Q5.11 raw value (int16)");
+    end
+  endgenerate
+
+  // Tolerance^2 <= 2^30: 34 bits hold it and any dx^2 + dy^2 (< 2^33).
+  localparam integer TolSqInt = Tolerance * Tolerance;
+  localparam [33:0]  TolSq    = {2'b00, TolSqInt[31:0]};
+  localparam [31:0]  NMax32   = NMAX;
+  localparam [15:0]  NMax16   = NMax32[15:0];
+
+  // --- FSM ------------------------------------------------------------------
+  localparam [2:0] S_IDLE   = 3'd0,  // s_axis_step_tready
+                   S_CHECK  = 3'd1,  // A .. A+1: differences and squares
+                   S_START  = 3'd2,  // A+1 .. A+2: compare; start high
+                   S_RUN    = 3'd3,  // controllers running / commands beat
+                   S_REFUSE = 3'd4;  // refused step: zero commands beat
+
+  reg  [2:0]      state_q;
+  reg  [7:0]      n_q;      // n_robots (valid steps only)
+  reg  [NMAX-1:0] exist_q;  // robot j < n_robots (all 0 when refused)
+  reg  [NMAX-1:0] start_q;  // one-cycle start, existing robots only
+
+  wire step_hs = s_axis_step_tvalid & s_axis_step_tready;
+  wire cmd_hs  = m_axis_commands_tvalid & m_axis_commands_tready;
+  wire refuse  = (s_axis_step_tuser == 16'd0) || (s_axis_step_tuser > NMax16);
+  wire load    = (state_q == S_IDLE) & step_hs;  // take the step's states
+  wire check   = (state_q == S_CHECK);           // target checker, first half
+
+  wire [NMAX-1:0]     exist_d;  // the slots a step of s_axis_step_tuser robots uses
+  wire [NMAX*144-1:0] states;   // the step's states, for every controller
+  wire [NMAX-1:0]     reached;  // target checker, second half
+
+  // Per robot: its state (held for the step) and the target checker.
+  genvar j;
+  generate
+    for (j = 0; j < NMAX; j = j + 1) begin : g_check
+      localparam [31:0] Slot32 = j;
+      localparam [15:0] Slot   = Slot32[15:0];
+      assign exist_d[j] = !refuse && (s_axis_step_tuser > Slot);
+
+      reg [143:0] robot_q;  // the robot's 18 state bytes
+      reg [31:0]  sqx_q;  // dx^2
+      reg [31:0]  sqy_q;  // dy^2
+      assign states[j*144 +: 144] = robot_q;
+
+      // First half: 17-bit differences, squared (65535^2 < 2^32).
+      wire signed [15:0] x  = robot_q[0   +: 16];
+      wire signed [15:0] y  = robot_q[16  +: 16];
+      wire signed [15:0] tx = robot_q[96  +: 16];
+      wire signed [15:0] ty = robot_q[112 +: 16];
+      wire signed [16:0] dx = {tx[15], tx} - {x[15], x};
+      wire signed [16:0] dy = {ty[15], ty} - {y[15], y};
+      wire signed [33:0] px = dx * dx;  // >= 0, < 2^32
+      wire signed [33:0] py = dy * dy;
+      wire unused_p = ^{px[33:32], py[33:32]};
+
+      always @(posedge aclk) begin
+        if (!aresetn) begin
+          robot_q <= 144'd0;
+          sqx_q   <= 32'd0;
+          sqy_q   <= 32'd0;
+        end else begin
+          if (load) robot_q <= s_axis_step_tdata[j*144 +: 144];
+          if (check) begin
+            sqx_q <= px[31:0];
+            sqy_q <= py[31:0];
+          end
+        end
+      end
+
+      // Second half: sum and compare, combinational, so that the controllers
+      // see `reached` with `start` at A + 2; stable until the next step's
+      // A + 1, when the controllers are idle.
+      wire [33:0] sum = {2'b00, sqx_q} + {2'b00, sqy_q};
+      assign reached[j] = (sum <= TolSq);
+    end
+  endgenerate
+
+  always @(posedge aclk) begin
+    if (!aresetn) begin
+      state_q <= S_IDLE;
+      n_q     <= 8'd0;
+      exist_q <= {NMAX{1'b0}};
+      start_q <= {NMAX{1'b0}};
+    end else begin
+      start_q <= {NMAX{1'b0}};
+      case (state_q)
+        S_IDLE: begin
+          if (step_hs) begin
+            n_q     <= s_axis_step_tuser[7:0];
+            exist_q <= exist_d;
+            state_q <= refuse ? S_REFUSE : S_CHECK;
+          end
+        end
+        S_CHECK: begin
+          start_q <= exist_q;
+          state_q <= S_START;
+        end
+        S_START: begin
+          state_q <= S_RUN;
+        end
+        S_RUN, S_REFUSE: begin
+          if (cmd_hs) state_q <= S_IDLE;
+        end
+        default: state_q <= S_IDLE;
+      endcase
+    end
+  end
+
+  // --- controllers -------------------------------------------------------------
+  wire [NMAX-1:0]    pred_done;
+  wire [NMAX*64-1:0] pred;
+  wire [NMAX-1:0]    pred_overflow;
+  wire [NMAX-1:0]    cmd_valid;
+  wire [NMAX*80-1:0] cmd;
+
+  // Slots that do not exist count as done. The controllers clear their flags
+  // at start (A + 2); before that the state masks the previous step's.
+  wire all_predicted = (state_q == S_RUN) & (&(pred_done | ~exist_q));
+  wire all_commanded = (state_q == S_RUN) & (&(cmd_valid | ~exist_q));
+
+  generate
+    for (j = 0; j < NMAX; j = j + 1) begin : g_robot
+      robot_controller #(
+        .NMAX         (NMAX),
+        .INDEX        (j),
+        .Policy       (Policy),
+        .T            (T),
+        .R2           (R2),
+        .NearR2       (NearR2),
+        .FreeStepsK   (FreeStepsK),
+        .MaxIterations(MaxIterations),
+        .RightHandRule(RightHandRule),
+        .VMax         (VMax),
+        .GainQ8_8     (GainQ8_8),
+        .Bias         (Bias),
+        .RvoTable     (RvoTable)
+      ) u_ctrl (
+        .aclk         (aclk),
+        .aresetn      (aresetn),
+        .n_robots     (n_q),
+        .start        (start_q[j]),
+        .states       (states),
+        .reached      (reached),
+        .predicted    (pred),
+        .all_predicted(all_predicted),
+        .pred_done    (pred_done[j]),
+        .pred         (pred[j*64 +: 64]),
+        .pred_overflow(pred_overflow[j]),
+        .cmd_valid    (cmd_valid[j]),
+        .cmd          (cmd[j*80 +: 80]),
+
+        .m_axis_um_tvalid(m_axis_um_tvalid[j]),
+        .m_axis_um_tready(m_axis_um_tready[j]),
+        .m_axis_um_tdata (m_axis_um_tdata[j*112 +: 112]),
+        .m_axis_um_tuser (m_axis_um_tuser[j*16 +: 16]),
+        .m_axis_um_tlast (m_axis_um_tlast[j]),
+        .s_axis_um_tvalid(s_axis_um_tvalid[j]),
+        .s_axis_um_tready(s_axis_um_tready[j]),
+        .s_axis_um_tdata (s_axis_um_tdata[j*72 +: 72]),
+        .s_axis_um_tuser (s_axis_um_tuser[j*16 +: 16]),
+        .s_axis_um_tlast (s_axis_um_tlast[j]),
+
+        .m_axis_cd_tvalid(m_axis_cd_tvalid[j]),
+        .m_axis_cd_tready(m_axis_cd_tready[j]),
+        .m_axis_cd_tdata (m_axis_cd_tdata[j*160 +: 160]),
+        .m_axis_cd_tuser (m_axis_cd_tuser[j*16 +: 16]),
+        .m_axis_cd_tlast (m_axis_cd_tlast[j]),
+        .s_axis_cd_tvalid(s_axis_cd_tvalid[j]),
+        .s_axis_cd_tready(s_axis_cd_tready[j]),
+        .s_axis_cd_tdata (s_axis_cd_tdata[j*344 +: 344]),
+        .s_axis_cd_tuser (s_axis_cd_tuser[j*16 +: 16]),
+        .s_axis_cd_tlast (s_axis_cd_tlast[j]),
+
+        .m_axis_vs_tvalid(m_axis_vs_tvalid[j]),
+        .m_axis_vs_tready(m_axis_vs_tready[j]),
+        .m_axis_vs_tdata (m_axis_vs_tdata[j*80 +: 80]),
+        .m_axis_vs_tuser (m_axis_vs_tuser[j*16 +: 16]),
+        .m_axis_vs_tlast (m_axis_vs_tlast[j]),
+        .s_axis_vs_tvalid(s_axis_vs_tvalid[j]),
+        .s_axis_vs_tready(s_axis_vs_tready[j]),
+        .s_axis_vs_tdata (s_axis_vs_tdata[j*40 +: 40]),
+        .s_axis_vs_tuser (s_axis_vs_tuser[j*16 +: 16]),
+        .s_axis_vs_tlast (s_axis_vs_tlast[j]),
+
+        .m_axis_translate_tvalid(m_axis_translate_tvalid[j]),
+        .m_axis_translate_tready(m_axis_translate_tready[j]),
+        .m_axis_translate_tdata (m_axis_translate_tdata[j*32 +: 32]),
+        .m_axis_translate_tuser (m_axis_translate_tuser[j*16 +: 16]),
+        .m_axis_translate_tlast (m_axis_translate_tlast[j]),
+        .s_axis_translate_tvalid(s_axis_translate_tvalid[j]),
+        .s_axis_translate_tready(s_axis_translate_tready[j]),
+        .s_axis_translate_tdata (s_axis_translate_tdata[j*40 +: 40]),
+        .s_axis_translate_tuser (s_axis_translate_tuser[j*16 +: 16]),
+        .s_axis_translate_tlast (s_axis_translate_tlast[j]),
+
+        .m_axis_rotate_tvalid(m_axis_rotate_tvalid[j]),
+        .m_axis_rotate_tready(m_axis_rotate_tready[j]),
+        .m_axis_rotate_tdata (m_axis_rotate_tdata[j*48 +: 48]),
+        .m_axis_rotate_tuser (m_axis_rotate_tuser[j*16 +: 16]),
+        .m_axis_rotate_tlast (m_axis_rotate_tlast[j]),
+        .s_axis_rotate_tvalid(s_axis_rotate_tvalid[j]),
+        .s_axis_rotate_tready(s_axis_rotate_tready[j]),
+        .s_axis_rotate_tdata (s_axis_rotate_tdata[j*40 +: 40]),
+        .s_axis_rotate_tuser (s_axis_rotate_tuser[j*16 +: 16]),
+        .s_axis_rotate_tlast (s_axis_rotate_tlast[j])
+      );
+    end
+  endgenerate
+
+  // --- commands beat -----------------------------------------------------------
+  // Overflowed predictions of the existing robots.
+  function automatic [15:0] popcount(input [NMAX-1:0] v);
+    integer i;
+    begin
+      popcount = 16'd0;
+      for (i = 0; i < NMAX; i = i + 1) begin
+        popcount = popcount + {15'd0, v[i]};
+      end
+    end
+  endfunction
+  wire [15:0] overflows = popcount(pred_overflow & exist_q);
+
+  generate
+    for (j = 0; j < NMAX; j = j + 1) begin : g_cmd
+      assign m_axis_commands_tdata[j*80 +: 80] = cmd[j*80 +: 80] & {80{exist_q[j]}};
+    end
+  endgenerate
+
+  assign s_axis_step_tready     = (state_q == S_IDLE);
+  assign m_axis_commands_tvalid = all_commanded | (state_q == S_REFUSE);
+  assign m_axis_commands_tuser  = (state_q == S_REFUSE) ? 16'hFFFF : overflows;
+  assign m_axis_commands_tlast  = 1'b1;
+
+  wire unused_in = s_axis_step_tlast;
+endmodule
