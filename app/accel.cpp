@@ -72,6 +72,7 @@ int run_accel(const AccelOptions& o) {
         if (!(o.period_s > 0.0) || o.period_s > 3600.0) throw UsageError("--period: expected (0, 3600] s");
         const RtlSwap swap = load_rtl_swap(o.rtl, o.trace_rtl, arch, params);
         const auto steps = read_states(o.states_file);
+        swap.check_robots(steps.front().size());
 
         system::TraceRecorder trace;
         system::TimedSession session(steps.front().size(), params, arch, o.out_dir.empty() ? nullptr : &trace,

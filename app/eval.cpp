@@ -50,13 +50,13 @@ golden::ControllerParams load_params(const EvalOptions& o) {
 }
 
 const Block& choose_block(const EvalOptions& o) {
-    if (o.impl == "rtl" && !RtlBlockRunner::supports(o.block))
-        throw UsageError("--impl rtl: not available for '" + o.block +
-                         "' (um, cd, cordic and vs have an RTL; the step's controller and scheduler do not yet)");
+    if (o.impl == "rtl" && o.block != "step" && !RtlBlockRunner::supports(o.block))
+        throw UsageError("--impl rtl: not available for '" + o.block + "' (um, cd, cordic, vs, step)");
     if (o.impl == "tlm" && o.block != "step")
         throw UsageError("--impl tlm: available for 'step' (the timed blocks compute through the golden model; "
                          "their timing is in 'mrca accel')");
-    if (o.impl == "rtl" && o.trace_opt->count() > 0) throw UsageError("--trace needs --impl tlm");
+    if (o.impl == "rtl" && o.block != "step" && o.trace_opt->count() > 0)
+        throw UsageError("--trace needs --impl tlm (or step)");
     if (o.impl == "golden" && (o.arch_opt->count() > 0 || o.trace_opt->count() > 0))
         throw UsageError("--arch and --trace need --impl tlm (or --arch with --impl rtl)");
     const Block* b = find_block(o.block);
@@ -98,6 +98,21 @@ int run_eval(const EvalOptions& o) {
         apply_log_level(o.log_level);
         if (!o.rtl.empty() && o.impl != "tlm") throw UsageError("--rtl needs --impl tlm (step)");
         if (o.impl == "golden") return run_lines([&](const nlohmann::json& j) { return block.golden(j, params); });
+        if (o.impl == "rtl" && o.block == "step") {
+            // The whole accelerator as Verilated RTL: every block, wired by the TLM interconnect.
+            const system::ArchitectureConfig arch =
+                load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic);
+            RtlSwap swap;
+            try {
+                swap = load_rtl_swap("all", o.trace_rtl, arch, params);
+            } catch (const UsageError& e) {
+                throw UsageError(std::string("--impl rtl (step: every block, as --impl tlm --rtl all): ") + e.what());
+            }
+            TimedStepRunner runner(params, arch, swap.factories());
+            const int rc = run_lines([&](const nlohmann::json& j) { return runner.eval(j); });
+            if (!o.trace_file.empty()) runner.trace().write(o.trace_file);
+            return rc;
+        }
         if (o.impl == "rtl") {
             const std::shared_ptr<rtl::RtlWaveforms> waves = load_waveforms(o.trace_rtl);
             RtlBlockRunner rtl(o.block, params,
@@ -129,7 +144,7 @@ Command add_eval_command(CLI::App& app) {
     CLI::App* sub = app.add_subcommand(
         "eval", "Evaluate one block on JSON Lines of raw integer inputs (stdin -> stdout, one line each)");
     sub->add_option("BLOCK", o->block, "Block to evaluate")->check(CLI::IsMember(block_names()));
-    sub->add_option("--impl", o->impl, "Implementation: golden, tlm (the timed model; step only, adds cycles) or rtl (the Verilated RTL; um, cd, cordic, vs; adds cycles)")
+    sub->add_option("--impl", o->impl, "Implementation: golden, tlm (the timed model; step only, adds cycles) or rtl (the Verilated RTL, adds cycles; step: every block, as --impl tlm --rtl all)")
         ->check(CLI::IsMember({"golden", "tlm", "rtl"}))
         ->capture_default_str();
     o->policy_opt = sub->add_option("--policy", o->policy, "Collision-avoidance policy (sets the defaults)")

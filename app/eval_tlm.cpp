@@ -1,3 +1,4 @@
+#include <stdexcept>
 #include "app/eval_tlm.hpp"
 
 #include "app/eval_blocks.hpp"
@@ -11,7 +12,13 @@ TimedStepRunner::TimedStepRunner(const golden::ControllerParams& params, const s
 
 std::string TimedStepRunner::eval(const nlohmann::json& line) {
     const std::vector<golden::RobotState> robots = step_input(line);
-    if (!session_) session_ = std::make_unique<system::TimedSession>(robots.size(), params_, arch_, &trace_, "accelerator", units_);
+    if (!session_) {
+        try {
+            session_ = std::make_unique<system::TimedSession>(robots.size(), params_, arch_, &trace_, "accelerator", units_);
+        } catch (const std::invalid_argument& e) {  // e.g. more robots than the RTL scheduler holds
+            throw config::ConfigError("robots", e.what());
+        }
+    }
     const std::size_t n = session_->accelerator().robots();
     if (robots.size() != n)
         throw config::ConfigError("robots", "this run's accelerator was elaborated for " + std::to_string(n) +

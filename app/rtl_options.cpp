@@ -32,6 +32,14 @@ RtlSwap load_rtl_swap(const std::string& list, const std::string& trace_rtl, con
     return s;
 }
 
+void RtlSwap::check_robots(std::size_t n) const {
+    try {
+        rtl::check_rtl_robots(choice, n);
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+    }
+}
+
 std::string RtlSwap::waves_written() const {
     if (!waves || waves->files().empty()) return "";
     const auto& f = waves->files();

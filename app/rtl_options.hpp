@@ -17,6 +17,8 @@ struct RtlSwap {
     system::UnitFactories factories() const { return rtl::rtl_unit_factories(choice, waves); }
     // "N RTL waveforms: FIRST ..." for the command's closing lines ("" without --trace-rtl).
     std::string waves_written() const;
+    // Throws UsageError when the RTL control plane cannot hold n robots.
+    void check_robots(std::size_t n) const;
 };
 
 // --trace-rtl FILE.fst alone (null for ""). Throws UsageError.

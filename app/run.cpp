@@ -222,9 +222,13 @@ void print_table(const ordered_json& s, const std::vector<std::string>& files) {
       << " robots, policy " << s["policy"].get<std::string>() << ", " << s["architecture"].get<std::string>()
       << ", " << s["wheel_controller"].get<std::string>() << " wheels)\n";
     std::string rtl;
-    for (auto it = s["impl"].begin(); it != s["impl"].end(); ++it)
+    bool all = true;
+    for (auto it = s["impl"].begin(); it != s["impl"].end(); ++it) {
         if (it.value() == "rtl") rtl += (rtl.empty() ? "" : ", ") + it.key();
-    if (!rtl.empty()) o << "  as Verilated RTL    " << rtl << " (the rest TLM)\n";
+        else all = false;
+    }
+    if (all) o << "  as Verilated RTL    all blocks\n";
+    else if (!rtl.empty()) o << "  as Verilated RTL    " << rtl << " (the rest TLM)\n";
     double last_arrival = 0;
     for (const auto& r : s["robots"])
         if (!r["arrival_s"].is_null()) last_arrival = std::max(last_arrival, r["arrival_s"].get<double>());
@@ -287,6 +291,7 @@ int run(const RunOptions& o) {
         params = load_params(o, s, &params_json);
         arch = load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic);
         swap = load_rtl_swap(o.rtl, o.trace_rtl, arch, params);
+        swap.check_robots(s.robots.size());
         dir = o.out_dir;
         std::error_code ec;
         fs::create_directories(dir, ec);

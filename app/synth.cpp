@@ -48,8 +48,24 @@ std::vector<std::string> cordic_files() {
             "cordic_pipe.v", "cordic_serial.v", "cordic_phase_post.v", "cordic_round.v"};
 }
 
+// The controller's parameters (rtl/src/robot_controller.v), from the run's.
+std::vector<std::pair<std::string, long>> controller_params(const golden::ControllerParams& p, unsigned slots) {
+    return {{"NMAX", static_cast<long>(slots)},
+            {"Policy", p.policy == golden::Policy::rvo},
+            {"T", p.t},
+            {"R2", static_cast<long>(p.r2.raw())},
+            {"NearR2", static_cast<long>(p.near_r2.raw())},
+            {"FreeStepsK", p.free_steps_k},
+            {"MaxIterations", p.max_iterations},
+            {"RightHandRule", p.right_hand_rule},
+            {"VMax", p.planner.v_max.raw()},
+            {"GainQ8_8", p.planner.gain_q8_8},
+            {"Bias", p.planner.bias.raw()},
+            {"RvoTable", static_cast<long>(golden::rvo_candidate_rom(p.vs.rvo).size())}};
+}
+
 std::vector<Job> jobs_for(const std::string& block, const golden::ControllerParams& p,
-                          const system::ArchitectureConfig& a) {
+                          const system::ArchitectureConfig& a, unsigned slots) {
     std::vector<Job> all;
     all.push_back({"update_unit", "update_unit", {"update_unit.v", "axis_unit_pipe.v"},
                    {{"Pipelined", a.update_unit.micro_architecture == "pipelined"}, {"TFracBits", p.um.t_frac_bits}}});
@@ -75,13 +91,19 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
                     {"Iterations", p.cordic.iterations}, {"GuardBits", p.cordic.guard_bits},
                     {"Serial", a.cordic.micro_architecture == "word_serial"},
                     {"CoarseRotation", p.cordic.coarse_rotation}, {"GainCompensation", p.cordic.gain_compensation}}});
+    all.push_back({"robot_controller", "robot_controller", {"robot_controller.v"}, controller_params(p, slots)});
+    // The scheduler holds `slots` controllers: its area is the control plane's.
+    std::vector<std::pair<std::string, long>> sched = controller_params(p, slots);
+    sched.emplace_back("Tolerance", p.target_tolerance.raw());
+    sched.emplace_back("SchedulerCycles", a.scheduler_cycles);
+    all.push_back({"scheduler", "scheduler", {"scheduler.v", "robot_controller.v"}, sched});
     if (block == "all") return all;
     std::vector<Job> chosen;
     for (const Job& j : all)
         if (j.name == block || j.top == block) chosen.push_back(j);
     if (chosen.empty())
         throw UsageError("BLOCK '" + block + "': no RTL (have update_unit, collision_unit, cordic, " +
-                         "velocity_selector; robot_controller and scheduler are not written yet)");
+                         "velocity_selector, robot_controller, scheduler)");
     return chosen;
 }
 
@@ -144,8 +166,13 @@ nlohmann::ordered_json accelerator_total(const nlohmann::ordered_json& blocks, c
     long lut = 0, ff = 0, dsp = 0, bram = 0;
     for (const auto& b : blocks) {
         const std::string name = b["block"].get<std::string>();
-        const system::UnitConfig& u = unit_of(name, a);
-        const long k = static_cast<long>(u.units(n)) * (u.mapping == system::Mapping::per_robot ? n : 1);
+        long k = 1;  // the scheduler, holding the robots' controllers
+        if (name == "robot_controller") {
+            k = 0;  // counted inside the scheduler
+        } else if (name != "scheduler") {
+            const system::UnitConfig& u = unit_of(name, a);
+            k = static_cast<long>(u.units(n)) * (u.mapping == system::Mapping::per_robot ? n : 1);
+        }
         units[name] = k;
         lut += k * b["lut"].get<long>();
         ff += k * b["ff"].get<long>();
@@ -160,7 +187,7 @@ nlohmann::ordered_json accelerator_total(const nlohmann::ordered_json& blocks, c
     t["dsp"] = dsp;
     t["bram"] = bram;
     // What the sum leaves out, so that nobody reads it as the whole chip.
-    t["excludes"] = {"robot_controller", "scheduler", "arbiters and interconnect"};
+    t["excludes"] = {"arbiters and interconnect"};
     t["note"] = "each velocity_selector holds its own CORDIC cores (thesis: translate + rotate, rvo: rotate), "
                 "besides the architecture's CORDIC units";
     return t;
@@ -176,7 +203,12 @@ int run_synth(const SynthOptions& o) {
         out["target"] = o.target;
         out["architecture"] = a.name;
         out["blocks"] = nlohmann::ordered_json::array();
-        for (const Job& job : jobs_for(o.block, p, a)) {
+        // The controllers the scheduler holds: the robots asked for, else
+        // the simulated models' 8 (rtl/CMakeLists.txt).
+        const unsigned slots = o.robots > 0 ? o.robots : 8;
+        if (slots > 255) throw UsageError("--robots " + std::to_string(slots) + ": the RTL scheduler holds at most 255");
+        out["scheduler_slots"] = slots;
+        for (const Job& job : jobs_for(o.block, p, a, slots)) {
             std::cerr << "mrca synth: " << job.name << " (synth_" << o.target << ") ...\n";
             out["blocks"].push_back(synthesise(job, o));
         }
@@ -195,7 +227,8 @@ Command add_synth_command(CLI::App& app) {
     auto o = std::make_shared<SynthOptions>();
     CLI::App* sub = app.add_subcommand("synth", "Area of the RTL blocks (LUT, FF, DSP, BRAM) through Yosys");
     sub->add_option("BLOCK", o->block,
-                    "update_unit, collision_unit, cordic, cordic_translate, cordic_rotate, velocity_selector or all")
+                    "update_unit, collision_unit, cordic, cordic_translate, cordic_rotate, velocity_selector, "
+                    "robot_controller, scheduler (with its controllers) or all")
         ->capture_default_str();
     sub->add_option("--target", o->target, "FPGA family")->check(CLI::IsMember({"xilinx", "ice40"}))->capture_default_str();
     o->arch_opt = sub->add_option("--arch", o->arch_file, "Architecture file: micro-architectures (docs/timing.md)")
@@ -206,7 +239,8 @@ Command add_synth_command(CLI::App& app) {
     o->config_opt = sub->add_option("--config", o->config_file, "Parameter file (docs/config.md)")->type_name("FILE");
     sub->add_option("--yosys", o->yosys, "Yosys executable")->capture_default_str();
     sub->add_option("--robots", o->robots,
-                    "Also the accelerator's total for N robots: each block's area times its units in the architecture")
+                    "Also the accelerator's total for N robots: each block's area times its units in the architecture "
+                    "(the scheduler then holds N controllers; else 8)")
         ->type_name("N")
         ->check(CLI::Range(1, 1024));
     return {sub, [o] { return run_synth(*o); }};

@@ -12,6 +12,8 @@ set(MRCA_RTL_BRIDGE_SOURCES
   bridge/cordic_pins.cpp
   bridge/velocity_selector_pins.cpp
   bridge/rtl_swap.cpp
+  bridge/scheduler_pins.cpp
+  bridge/rtl_control_plane.cpp
 )
 add_library(mrca_rtl STATIC ${MRCA_RTL_BRIDGE_SOURCES})
 target_include_directories(mrca_rtl PUBLIC ${PROJECT_SOURCE_DIR})
@@ -49,3 +51,7 @@ mrca_rtl_model(velocity_selector.v Vvelocity_selector_thesis_par -GPolicy=0 -GSe
 mrca_rtl_model(velocity_selector.v Vvelocity_selector_thesis_ser -GPolicy=0 -GSerial=1)
 mrca_rtl_model(velocity_selector.v Vvelocity_selector_rvo_par    -GPolicy=1 -GSerial=0)
 mrca_rtl_model(velocity_selector.v Vvelocity_selector_rvo_ser    -GPolicy=1 -GSerial=1)
+# The scheduler with its robot controllers (docs/rtl_control.md), NMAX 8, the
+# defaults of each policy (rtl/bridge/scheduler_pins.cpp checks them).
+mrca_rtl_model(scheduler.v Vscheduler_rvo    -GPolicy=1)
+mrca_rtl_model(scheduler.v Vscheduler_thesis -GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0)

@@ -87,7 +87,7 @@ RobotWorld::RobotWorld(const sc_core::sc_module_name& name, const LoopConfig& co
     // Separation at t = 0 counts too.
     after_step();
     if (trace_ != nullptr && cfg_.trace_steps == 0) trace_->set_enabled(false);
-    accelerator_steps_before_ = accelerator_.scheduler().steps().size();
+    accelerator_steps_before_ = accelerator_.control().steps().size();
 
     SC_HAS_PROCESS(RobotWorld);
     SC_THREAD(physics);
@@ -204,7 +204,7 @@ void RobotWorld::port_thread() {
         const std::vector<uint8_t> response = port.transport(request_, n_ * system::kCommandBytes, 0);
         const sc_time answered = sc_core::sc_time_stamp();
         in_flight_ = false;
-        const auto& steps = accelerator_.scheduler().steps();
+        const auto& steps = accelerator_.control().steps();
         if (port.stats().errors != errors || steps.size() <= accelerator_steps_before_ || !steps.back().completed) {
             ++result_.failed_steps;  // watchdog or a refused step: keep the previous commands
             continue;
@@ -324,7 +324,7 @@ void RobotWorld::finish() {
         r.left_after_arrival = r.arrival_s.has_value() && !r.reached;
         r.min_separation_m = std::sqrt(min_d2_[i]);
     }
-    result_.watchdog_trips = accelerator_.scheduler().watchdog_trips();
+    result_.watchdog_trips = accelerator_.control().watchdog_trips();
     result_.trace_steps_recorded =
         trace_ == nullptr ? 0 : static_cast<std::size_t>(std::min<uint64_t>(result_.steps_answered, cfg_.trace_steps));
     result_.accelerator_report = accelerator_.report();

@@ -40,7 +40,7 @@ from bench_host import children_cpu_s, machine_info  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
-BASE_CONFIGS = ["", "um", "cd", "um,cd", "cordic", "vs", "um,cd,cordic,vs"]  # "" = all-TLM (no --rtl)
+BASE_CONFIGS = ["", "um", "cd", "um,cd", "cordic", "vs", "um,cd,cordic,vs", "controller,scheduler", "all"]  # "" = all-TLM
 ENV = dict(os.environ, SYSTEMC_DISABLE_COPYRIGHT_MESSAGE="1")
 
 

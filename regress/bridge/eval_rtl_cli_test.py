@@ -133,9 +133,11 @@ class EvalRtl(unittest.TestCase):
         self.random_against_golden("vs", lines, lambda i, o: 38, ["--policy", "thesis"])
 
     def test_unsupported_block_and_parameters_are_refused(self):
-        p = run(["eval", "step", "--impl", "rtl"], '{"robots":[]}\n')
+        p = run(["eval", "step", "--impl", "rtl", "--arch", os.path.join(ARCH, "all_shared.json")],
+                '{"robots":[]}\n')
         self.assertEqual(p.returncode, 2)
-        self.assertIn("not available for 'step'", p.stderr)
+        self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+        self.assertIn("--impl rtl (step: every block, as --impl tlm --rtl all): --rtl vs:", p.stderr)
         self.assertEqual(p.stdout, "")
         cfg = os.path.join(os.environ.get("TMPDIR", "/tmp"), "mrca-eval-rtl-cordic12.json")
         with open(cfg, "w") as f:

@@ -4,10 +4,12 @@
 Usage: rtl_swap_test.py MRCA_BINARY [TEST_NAME ...]
        (or MRCA_BIN=... rtl_swap_test.py [TEST_NAME ...])
 
-`mrca run --rtl um,cd,cordic,vs` runs the update and collision units, the
-CORDIC channels and the velocity selectors as their Verilated twins behind
-the AT transactor (rtl::RtlUnit). The RTL is bit- and cycle-exact with the
-TLM for these blocks, so the closed loop must not see the swap at all:
+`mrca run --rtl um,cd,cordic,vs,controller,scheduler` (or `all`) runs the
+update and collision units, the CORDIC channels and the velocity selectors
+as their Verilated twins behind the AT transactor (rtl::RtlUnit), and the
+scheduler with its robot controllers as the Verilated rtl/src/scheduler.v
+behind the initiator-side transactor (rtl::RtlControlPlane). The RTL is bit-
+and cycle-exact with the TLM, so the closed loop must not see the swap at all:
 all-TLM, each block alone and the mixes give the same
 trajectories.csv bytes (positions, commands and the time each answer came
 back), the same summary.json but for impl and the wall-clock fields, and
@@ -29,10 +31,16 @@ MRCA = os.environ.get("MRCA_BIN", "")
 HERE = os.path.dirname(os.path.abspath(__file__))
 ARCH = os.path.join(HERE, "..", "arch")
 WALL_FIELDS = ("wall_s", "real_time_factor")
-BLOCKS = {"um": "update_unit", "cd": "collision_unit", "cordic": "cordic", "vs": "velocity_selector"}
-MIXES = ("um", "cd", "cordic", "vs", "um,cd", "cordic,vs", "um,cd,cordic,vs")
+BLOCKS = {"um": "update_unit", "cd": "collision_unit", "cordic": "cordic", "vs": "velocity_selector",
+          "controller": "robot_controller", "scheduler": "scheduler"}
+CONTROL = "controller,scheduler"
+MIXES = ("um", "cd", "cordic", "vs", "um,cd", "cordic,vs", "um,cd,cordic,vs", CONTROL, "um,cd," + CONTROL, "all")
 # A shared CORDIC pool: the RTL selector (own cores) is refused there.
-SHARED_MIXES = ("um,cd", "um,cd,cordic")
+SHARED_MIXES = ("um,cd", "um,cd,cordic", CONTROL, "um,cd,cordic," + CONTROL)
+
+
+def rtl_blocks(mix):
+    return list(BLOCKS) if mix == "all" else mix.split(",")
 
 
 def mrca(args, timeout=300):
@@ -113,11 +121,9 @@ class RtlSwapTest(unittest.TestCase):
         self.assertGreater(len(ref_trace), 0)
         for mix in mixes:
             s, csv, trace = self.run_one("rtl_" + mix, scene, extra + ["--rtl", mix])
-            blocks = mix.split(",")
+            blocks = rtl_blocks(mix)
             for opt, block in BLOCKS.items():
                 self.assertEqual(s["impl"][block], "rtl" if opt in blocks else "tlm", mix)
-            for other in ("robot_controller", "scheduler"):
-                self.assertEqual(s["impl"][other], "tlm", mix)
             self.assertTrue(csv == ref_csv, "--rtl %s: trajectories.csv differs from all-TLM" % mix)
             expected_trace = without_selector_cordic_calls(ref_trace) if "vs" in blocks else ref_trace
             a = {k: v for k, v in ref_sum.items() if k not in WALL_FIELDS + ("impl",)}
@@ -149,7 +155,7 @@ class RtlSwapTest(unittest.TestCase):
         # (the selector's own cores word-serial too).
         self.assert_swap_invisible(self.scene("circle", "--robots", "6"),
                                    ["--arch", os.path.join(ARCH, "serial_cordic.json")],
-                                   mixes=("um,cd", "cordic,vs", "um,cd,cordic,vs"))
+                                   mixes=("um,cd", "cordic,vs", "um,cd,cordic,vs", CONTROL, "all"))
 
     def test_rtl_swap_all_shared_identical_trajectories(self):
         self.assert_swap_invisible(self.scene("circle", "--robots", "8"),
@@ -176,7 +182,7 @@ class RtlSwapTest(unittest.TestCase):
                 ref = subprocess.run([MRCA, "eval", "step", "--impl", "tlm", "--policy", policy], input=lines,
                                      capture_output=True, text=True, timeout=300)
                 self.assertEqual(ref.returncode, 0, ref.stderr)
-                for mix in ("um,cd", "cordic", "vs", "um,cd,cordic,vs"):
+                for mix in ("um,cd", "cordic", "vs", "um,cd,cordic,vs", CONTROL):
                     p = subprocess.run([MRCA, "eval", "step", "--impl", "tlm", "--policy", policy, "--rtl", mix],
                                        input=lines, capture_output=True, text=True, timeout=300)
                     self.assertEqual(p.returncode, 0, p.stderr)
@@ -185,6 +191,32 @@ class RtlSwapTest(unittest.TestCase):
                     for k, (x, y) in enumerate(zip(a, b)):
                         self.assertEqual(x, y, "%s n=%d seed %d --rtl %s: step line %d differs" %
                                          (policy, n, 5000 + n, mix, k + 1))
+
+    def eval_step_impl_rtl_equals_golden_and_tlm(self, policy):
+        # The whole accelerator in RTL (every block, TLM arbiters): its commands
+        # and counters are the golden step's, its cycles the TLM's; seed 7000 + n.
+        for n in (2, 3, 8):
+            lines = self.random_steps(7000 + n, n, 1000)
+            out = {}
+            for impl in ("golden", "tlm", "rtl"):
+                p = subprocess.run([MRCA, "eval", "step", "--impl", impl, "--policy", policy], input=lines,
+                                   capture_output=True, text=True, timeout=600)
+                self.assertEqual(p.returncode, 0, p.stderr)
+                out[impl] = p.stdout.splitlines()
+                self.assertEqual(len(out[impl]), 1000, impl)
+            for k, (g, t, r) in enumerate(zip(out["golden"], out["tlm"], out["rtl"])):
+                where = "%s n=%d seed %d step line %d" % (policy, n, 7000 + n, k + 1)
+                self.assertEqual(r, t, where + ": --impl rtl differs from --impl tlm")
+                rj = json.loads(r)
+                self.assertGreater(rj.pop("cycles"), 0, where)
+                rj.pop("latency_ns")
+                self.assertEqual(rj, json.loads(g), where + ": --impl rtl differs from golden")
+
+    def test_rtl_eval_step_impl_rtl_rvo_1000_random_steps_per_n_equal_golden_with_tlm_cycles(self):
+        self.eval_step_impl_rtl_equals_golden_and_tlm("rvo")
+
+    def test_rtl_eval_step_impl_rtl_thesis_1000_random_steps_per_n_equal_golden_with_tlm_cycles(self):
+        self.eval_step_impl_rtl_equals_golden_and_tlm("thesis")
 
     def test_rtl_swap_accel_identical_report(self):
         states = os.path.join(self.tmp, "states.jsonl")
@@ -214,16 +246,24 @@ class RtlSwapTest(unittest.TestCase):
                            capture_output=True, text=True, timeout=60)
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertEqual(p.stderr.strip(),
-                         "mrca eval: --rtl controller: no RTL twin in this build yet (um, cd, cordic, vs)")
+                         "mrca eval: --rtl controller: the RTL robot controllers sit inside the RTL scheduler "
+                         "(rtl/src/scheduler.v); swap both: --rtl controller,scheduler")
         p = subprocess.run([MRCA, "eval", "step", "--rtl", "um"], input="", capture_output=True, text=True, timeout=60)
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertIn("--rtl needs --impl tlm", p.stderr)
         states = os.path.join(self.tmp, "states.jsonl")
         with open(states, "w") as f:
             f.write(self.random_steps(1, 2, 1))
-        p = mrca(["accel", "--states", states, "--rtl", "all"])
+        p = mrca(["accel", "--states", states, "--rtl", "all", "--arch", os.path.join(ARCH, "all_shared.json")])
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+        self.assertIn("--rtl vs:", p.stderr)
+        # More robots than the verilated scheduler holds: the line's field.
+        p = subprocess.run([MRCA, "eval", "step", "--impl", "rtl"], input=self.random_steps(1, 9, 1),
+                           capture_output=True, text=True, timeout=60)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(p.stderr.strip(), "mrca eval: line 1: robots: --rtl controller,scheduler: 9 robots; the RTL "
+                                           "scheduler holds at most 8 (rtl/CMakeLists.txt NMAX)")
 
     # ------------------------------------------------------------ waveforms
 
@@ -246,6 +286,9 @@ class RtlSwapTest(unittest.TestCase):
         p = mrca(["run", "--out", out, "--no-plot", "--duration", "0.5", "--rtl", "cd,vs"])
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertIn("as Verilated RTL    collision_unit, velocity_selector (the rest TLM)", p.stdout)
+        p = mrca(["run", "--out", out, "--no-plot", "--duration", "0.5", "--rtl", "all"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("as Verilated RTL    all blocks", p.stdout)
         p = mrca(["run", "--out", out, "--no-plot", "--duration", "0.5"])
         self.assertNotIn("Verilated", p.stdout)
 
@@ -262,6 +305,16 @@ class RtlSwapTest(unittest.TestCase):
         self.assertIn("w.accelerator.r2_cordic0_rotate.fst", files)
         for f in files:  # every robot predicts on its update unit every step
             self.assert_fst(os.path.join(self.tmp, f), active="update_unit" in f)
+
+    def test_rtl_swap_trace_rtl_writes_the_scheduler_with_its_controllers(self):
+        scene = self.scene("circle", "--robots", "3")
+        waves = os.path.join(self.tmp, "c.fst")
+        base = self.run_one("plain", scene, ["--duration", "1"])
+        traced = self.run_one("traced", scene, ["--rtl", CONTROL, "--duration", "1", "--trace-rtl", waves])
+        self.assertTrue(base[1] == traced[1], "--trace-rtl changed trajectories.csv")
+        files = sorted(f for f in os.listdir(self.tmp) if f.startswith("c.") and f.endswith(".fst"))
+        self.assertEqual(files, ["c.accelerator.scheduler.fst"])
+        self.assert_fst(os.path.join(self.tmp, files[0]), active=True)
 
     def test_rtl_swap_eval_trace_rtl_writes_the_block(self):
         waves = os.path.join(self.tmp, "e.fst")
@@ -288,12 +341,24 @@ class RtlSwapTest(unittest.TestCase):
         for n in needles:
             self.assertIn(n, lines[0])
 
-    def test_rtl_swap_error_block_without_twin(self):
-        self.assert_bad(["--rtl", "scheduler"], "--rtl scheduler: no RTL twin in this build yet (um, cd, cordic, vs)")
-        self.assert_bad(["--rtl", "um,controller"], "--rtl controller: no RTL twin")
+    def test_rtl_swap_error_controller_without_scheduler(self):
+        # One Verilated model holds both: swapping one alone is refused, naming the fix.
+        self.assert_bad(["--rtl", "scheduler"], "--rtl scheduler: the RTL robot controllers sit inside the RTL "
+                                                "scheduler", "--rtl controller,scheduler")
+        self.assert_bad(["--rtl", "um,controller"], "--rtl controller:", "swap both")
 
-    def test_rtl_swap_error_all_names_what_is_missing(self):
-        self.assert_bad(["--rtl", "all"], "--rtl controller,scheduler: no RTL twin in this build yet (um, cd, cordic, vs)")
+    def test_rtl_swap_error_control_plane_limits(self):
+        scene9 = self.scene("circle", "--robots", "9")
+        self.assert_bad([scene9, "--rtl", CONTROL], "9 robots", "at most 8")
+        arch = {"name": "slow-decisions", "controller_cycles": 2}
+        path = os.path.join(self.tmp, "slow_decisions.json")
+        with open(path, "w") as f:
+            json.dump(arch, f)
+        self.assert_bad(["--arch", path, "--rtl", "all"], "--rtl controller,scheduler:", "controller_cycles 2")
+        cfg = os.path.join(self.tmp, "iters.json")
+        with open(cfg, "w") as f:
+            json.dump({"max_iterations": 40}, f)
+        self.assert_bad(["--config", cfg, "--rtl", CONTROL], "--rtl controller,scheduler:", "max_iterations 40")
 
     def test_rtl_swap_error_selector_with_shared_cordic(self):
         # The RTL selector's CORDIC cores are its own; where TLM selectors share

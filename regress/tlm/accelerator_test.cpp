@@ -234,7 +234,7 @@ TEST(Robustness, SixtyFourRobotsOnOneUnitOfEachKindNeitherDeadlockNorStarve) {
         const system::StepOutcome o = s.step(st);
         expect_same(golden::accelerator_step(st, p), o, "64 robots shared seed 64 step " + std::to_string(k));
     }
-    EXPECT_EQ(s.accelerator().scheduler().watchdog_trips(), 0u);
+    EXPECT_EQ(s.accelerator().control().watchdog_trips(), 0u);
 }
 
 TEST(Robustness, StepThatCannotFinishReportsItselfInsteadOfHanging) {
@@ -246,7 +246,7 @@ TEST(Robustness, StepThatCannotFinishReportsItselfInsteadOfHanging) {
     std::mt19937_64 rng(9);
     const system::StepOutcome o = s.step(random_states(rng, 4));
     EXPECT_FALSE(o.ok);
-    EXPECT_EQ(s.accelerator().scheduler().watchdog_trips(), 1u);
+    EXPECT_EQ(s.accelerator().control().watchdog_trips(), 1u);
     EXPECT_FALSE(s.step(random_states(rng, 4)).ok) << "a stuck accelerator refuses later steps";
 }
 

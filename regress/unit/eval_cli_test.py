@@ -401,11 +401,14 @@ class BadUsage(EvalTestCase):
     def test_error_bad_impl(self):
         self.assert_one_error_line(run(["eval", "um", "--impl", "fpga"], [UM_4_1]), "--impl", "fpga")
 
-    def test_error_impl_tlm_is_for_step_and_rtl_is_not_in_this_build(self):
-        for block, impl, needle in (("um", "tlm", "step"), ("step", "rtl", "not available")):
-            p = run(["eval", block, "--impl", impl], [UM_4_1])
-            self.assert_one_error_line(p, "--impl " + impl, needle)
-            self.assertEqual(p.stdout, "")
+    def test_error_impl_tlm_is_for_step_and_rtl_step_reads_step_lines(self):
+        p = run(["eval", "um", "--impl", "tlm"], [UM_4_1])
+        self.assert_one_error_line(p, "--impl tlm", "step")
+        self.assertEqual(p.stdout, "")
+        # --impl rtl runs the whole step in RTL: a unit's line is not a step.
+        p = run(["eval", "step", "--impl", "rtl"], [UM_4_1])
+        self.assert_one_error_line(p, "line 1", "unknown key (expected one of: robots)")
+        self.assertEqual(p.stdout, "")
 
     def test_error_unreadable_config(self):
         missing = os.path.join(tempfile.gettempdir(), "mrca-no-such-dir", "params.json")

@@ -167,17 +167,23 @@ class TimedCli(unittest.TestCase):
         r = json.loads(p.stdout)
         blocks = {b["block"]: b for b in r["blocks"]}
         self.assertEqual(set(blocks), {"update_unit", "collision_unit", "cordic_translate", "cordic_rotate",
-                                       "velocity_selector"})
+                                       "velocity_selector", "robot_controller", "scheduler"})
         for b in blocks.values():
             self.assertGreater(b["lut"], 50, b["block"])
             self.assertGreater(b["ff"], 50, b["block"])
+        # The scheduler holds the 3 robots' controllers: more than 3 of them.
+        self.assertEqual(r["scheduler_slots"], 3)
+        self.assertEqual(blocks["scheduler"]["parameters"]["NMAX"], 3)
+        self.assertGreater(blocks["scheduler"]["lut"], 3 * blocks["robot_controller"]["lut"])
         t = r["accelerator"]
-        # thesis-parallel, 3 robots: per robot 1 UM, n-1 = 2 CDs, 1 CORDIC (both channels), 1 selector.
+        # thesis-parallel, 3 robots: per robot 1 UM, n-1 = 2 CDs, 1 CORDIC (both channels), 1 selector;
+        # one scheduler, its controllers inside it.
         self.assertEqual(t["units"], {"update_unit": 3, "collision_unit": 6, "cordic_translate": 3,
-                                      "cordic_rotate": 3, "velocity_selector": 3})
+                                      "cordic_rotate": 3, "velocity_selector": 3, "robot_controller": 0,
+                                      "scheduler": 1})
         for k in ("lut", "ff", "dsp", "bram"):
             self.assertEqual(t[k], sum(t["units"][n] * blocks[n][k] for n in blocks), k)
-        self.assertIn("robot_controller", t["excludes"])
+        self.assertEqual(t["excludes"], ["arbiters and interconnect"])
 
     def test_synth_unknown_block_is_one_error_line(self):
         p = run(["synth", "warp_drive"])

@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "rtl/bridge/axis_pins.hpp"
+#include "rtl/bridge/control_pins.hpp"
+#include "rtl/bridge/rtl_control_plane.hpp"
 #include "rtl/bridge/rtl_unit.hpp"
 
 namespace mrca::rtl {
@@ -23,11 +25,14 @@ ImplChoice parse_rtl_list(const std::string& list) {
     std::stringstream ss(list);
     std::string item;
     bool any = false;
+    bool controller = false, scheduler = false;
     auto choose = [&](const std::string& name) {
         if (name == "um") c.update_unit_rtl = true;
         else if (name == "cd") c.collision_unit_rtl = true;
         else if (name == "cordic") c.cordic_rtl = true;
         else if (name == "vs") c.velocity_selector_rtl = true;
+        else if (name == "controller") controller = true;
+        else if (name == "scheduler") scheduler = true;
         else if (std::find(missing.begin(), missing.end(), name) == missing.end()) missing.push_back(name);
     };
     while (std::getline(ss, item, ',')) {
@@ -46,8 +51,13 @@ ImplChoice parse_rtl_list(const std::string& list) {
     if (!missing.empty()) {
         std::string m;
         for (const std::string& s : missing) m += (m.empty() ? "" : ",") + s;
-        throw std::invalid_argument("--rtl " + m + ": no RTL twin in this build yet (um, cd, cordic, vs)");
+        throw std::invalid_argument("--rtl " + m + ": no RTL twin in this build yet");
     }
+    if (controller != scheduler)
+        throw std::invalid_argument(std::string("--rtl ") + (controller ? "controller" : "scheduler") +
+                                    ": the RTL robot controllers sit inside the RTL scheduler (rtl/src/scheduler.v); "
+                                    "swap both: --rtl controller,scheduler");
+    c.control_rtl = controller;
     return c;
 }
 
@@ -110,6 +120,22 @@ void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureCon
             throw std::invalid_argument(std::string("--rtl vs: ") + e.what());
         }
     }
+    if (choice.control_rtl) {
+        const char* opt = "--rtl controller,scheduler: ";
+        const std::string why = control_params_difference(params);
+        if (!why.empty()) throw std::invalid_argument(opt + why);
+        if (arch.scheduler_cycles != 2 || arch.controller_cycles != 1)
+            throw std::invalid_argument(std::string(opt) + "scheduler_cycles " + std::to_string(arch.scheduler_cycles) +
+                                        " / controller_cycles " + std::to_string(arch.controller_cycles) +
+                                        " (the RTL FSMs take 2 / 1)");
+    }
+}
+
+void check_rtl_robots(const ImplChoice& choice, std::size_t n) {
+    if (choice.control_rtl && n > kControlSlots)
+        throw std::invalid_argument("--rtl controller,scheduler: " + std::to_string(n) +
+                                    " robots; the RTL scheduler holds at most " + std::to_string(kControlSlots) +
+                                    " (rtl/CMakeLists.txt NMAX)");
 }
 
 namespace {
@@ -184,6 +210,18 @@ system::UnitFactories rtl_unit_factories(const ImplChoice& choice, std::shared_p
                                                   make_pins(RtlBlock::velocity_selector, cordic.micro_architecture, params));
             trace(*unit);
             return std::make_unique<RtlSelector>(std::move(unit));
+        };
+    if (choice.control_rtl)
+        f.control = [waves](std::size_t robots, const golden::ControllerParams& params,
+                            const system::ArchitectureConfig& arch,
+                            protocol::MemoryManager* mm) -> std::unique_ptr<system::ControlPlane> {
+            ImplChoice control;
+            control.control_rtl = true;
+            check_rtl_robots(control, robots);
+            auto plane = std::make_unique<RtlControlPlane>("scheduler", robots, params, arch, mm,
+                                                           make_control_pins(params));
+            if (waves) plane->open_trace(waves->file_for(plane->name()));
+            return plane;
         };
     return f;
 }

@@ -22,6 +22,7 @@ struct ImplChoice {
     bool collision_unit_rtl = false;     // "cd"
     bool cordic_rtl = false;             // "cordic": both channels of every CORDIC unit
     bool velocity_selector_rtl = false;  // "vs": the selector with its own CORDIC cores
+    bool control_rtl = false;            // "controller,scheduler": rtl/src/scheduler.v holds both
 };
 
 // --rtl LIST: comma-separated of um, cd, cordic, vs, controller, scheduler, or
@@ -35,9 +36,17 @@ ImplChoice parse_rtl_list(const std::string& list);
 // latency or ii overrides; for vs also an architecture whose selectors
 // would contend for CORDIC units (the RTL selector's cores are its own, so
 // it matches the TLM timing only where each TLM selector has a CORDIC unit
-// to itself: per_robot cordic with at least as many units as selectors).
+// to itself: per_robot cordic with at least as many units as selectors);
+// for controller,scheduler other controller parameters than each policy's
+// defaults, scheduler_cycles other than 2 or controller_cycles other than 1.
+// The robot count (at most kControlSlots) is checked when the accelerator is
+// built.
 void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureConfig& arch,
                          const golden::ControllerParams& params);
+
+// Throws std::invalid_argument ("--rtl controller,scheduler: 9 robots; ...")
+// when the chosen RTL control plane cannot hold n robots (kControlSlots).
+void check_rtl_robots(const ImplChoice& choice, std::size_t n);
 
 // --trace-rtl FILE.fst: every Verilated unit of the run writes its own FST
 // file (each model has its own context and is clocked on its own), named

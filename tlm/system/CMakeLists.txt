@@ -6,6 +6,7 @@ add_library(mrca_system STATIC
   step_payload.cpp
   robot_controller.cpp
   scheduler.cpp
+  control_plane.cpp
   accelerator.cpp
   timed_session.cpp
 )

@@ -75,22 +75,18 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, std::size_t robots
       arch_(arch),
       clock_(arch.clock_ns, sc_core::SC_NS),
       trace_(trace),
-      factories_(units) {
+      factories_(units),
+      robots_(robots) {
     if (robots == 0) throw std::invalid_argument("an accelerator needs at least one robot");
     if (arch_.cordic.mapping == Mapping::per_robot && arch_.velocity_selector.mapping == Mapping::shared)
         throw config::ConfigError("cordic.mapping",
                                   "per_robot CORDIC needs per_robot velocity selectors (a shared selector has no robot)");
     params_.normalise();
-    std::vector<RobotController*> raw;
-    for (std::size_t i = 0; i < robots; ++i) {
-        controllers_.push_back(
-            std::make_unique<RobotController>(("robot" + std::to_string(i)).c_str(), i, params_, arch_, &mm_));
-        raw.push_back(controllers_.back().get());
-    }
-    scheduler_ = std::make_unique<Scheduler>("scheduler", params_, arch_, raw);
+    control_ = factories_.control ? factories_.control(robots, params_, arch_, &mm_)
+                                  : make_tlm_control_plane(robots, params_, arch_, &mm_);
     build_pools();
     Pools* pools = pools_.get();
-    scheduler_->set_selector_cordic_calls([pools] {
+    control_->set_selector_cordic_calls([pools] {
         uint64_t n = 0;
         for (const auto& p : pools->vs)
             for (const auto& u : p.units) n += u->cordic_calls();
@@ -103,7 +99,8 @@ Accelerator::~Accelerator() = default;
 void Accelerator::build_pools() {
     pools_ = std::make_unique<Pools>();
     Pools& P = *pools_;
-    const std::size_t n = controllers_.size();
+    const std::size_t n = robots_;
+    ControlPlane& control = *control_;
 
     // One trace event per transaction: pid = block kind, tid = unit instance.
     auto observe = [this](auto& t, const char* kind) {
@@ -117,7 +114,7 @@ void Accelerator::build_pools() {
     };
 
     // Update and collision units: clients are the controllers.
-    auto build = [&](auto& pools, const UnitConfig& u, const char* kind, auto make_unit, auto initiator_of) {
+    auto build = [&](auto& pools, const UnitConfig& u, const char* kind, auto make_unit, ControlChannel channel) {
         const std::size_t npools = u.mapping == Mapping::shared ? 1 : n;
         const std::size_t clients = u.mapping == Mapping::shared ? n : 1;
         const std::size_t k = u.units(static_cast<unsigned>(n));
@@ -132,16 +129,16 @@ void Accelerator::build_pools() {
             }
         }
         for (std::size_t i = 0; i < n; ++i)
-            initiator_of(*controllers_[i]).socket.bind(pools[pool_of(u.mapping, i)].arbiter->client_socket(client_of(u.mapping, i)));
+            control.port(i, channel).bind(pools[pool_of(u.mapping, i)].arbiter->client_socket(client_of(u.mapping, i)));
     };
-    observe(*scheduler_, "scheduler");
+    observe(control.target(), "scheduler");
     build(P.um, arch_.update_unit, "update_unit",
           [&](const char* nm) -> std::unique_ptr<PoolUnit> {
               if (factories_.update_unit) return factories_.update_unit(PoolBlock::update_unit, nm, clock_, arch_.update_unit, params_);
               return make_pool_unit(std::make_unique<blocks::UpdateUnit>(nm, timing_of(arch_.update_unit, clock_), params_.um),
                                     "tlm", [](const blocks::UpdateUnit& t) { return t.stats(); });
           },
-          [](RobotController& c) -> protocol::TimedInitiator& { return c.um; });
+          ControlChannel::um);
     build(P.cd, arch_.collision_unit, "collision_unit",
           [&](const char* nm) -> std::unique_ptr<PoolUnit> {
               if (factories_.collision_unit)
@@ -149,7 +146,7 @@ void Accelerator::build_pools() {
               return make_pool_unit(std::make_unique<blocks::CollisionUnit>(nm, timing_of(arch_.collision_unit, clock_), params_.cd),
                                     "tlm", [](const blocks::CollisionUnit& t) { return t.stats(); });
           },
-          [](RobotController& c) -> protocol::TimedInitiator& { return c.cd; });
+          ControlChannel::cd);
 
     // Velocity selectors: clients are the controllers; they are CORDIC clients themselves.
     {
@@ -173,7 +170,7 @@ void Accelerator::build_pools() {
             }
         }
         for (std::size_t i = 0; i < n; ++i)
-            controllers_[i]->vs.socket.bind(P.vs[pool_of(u.mapping, i)].arbiter->client_socket(client_of(u.mapping, i)));
+            control.port(i, ControlChannel::vs).bind(P.vs[pool_of(u.mapping, i)].arbiter->client_socket(client_of(u.mapping, i)));
     }
 
     // CORDIC: clients are the controllers' path planners and the selectors.
@@ -185,18 +182,18 @@ void Accelerator::build_pools() {
         P.cordic.resize(npools);
         for (std::size_t p = 0; p < npools; ++p) {
             // Clients: the controller(s) first, then the selectors of this pool.
-            std::vector<protocol::TimedInitiator*> tr, rot;
+            std::vector<tlm::tlm_initiator_socket<>*> tr, rot;
             for (std::size_t i = 0; i < n; ++i) {
                 if (!shared && i != p) continue;
-                tr.push_back(&controllers_[i]->translate);
-                rot.push_back(&controllers_[i]->rotate);
+                tr.push_back(&control.port(i, ControlChannel::translate));
+                rot.push_back(&control.port(i, ControlChannel::rotate));
             }
             for (std::size_t q = 0; q < P.vs.size(); ++q) {
                 if (!shared && q != p) continue;
                 for (auto& sel : P.vs[q].units) {
                     if (sel->translate_client() == nullptr) continue;  // the RTL selector: own cores
-                    tr.push_back(sel->translate_client());
-                    rot.push_back(sel->rotate_client());
+                    tr.push_back(&sel->translate_client()->socket);
+                    rot.push_back(&sel->rotate_client()->socket);
                 }
             }
             const std::string base = pool_name("cordic", u.mapping, p);
@@ -221,8 +218,8 @@ void Accelerator::build_pools() {
                 observe(*cp.rotate_units.back(), "cordic");
             }
             for (std::size_t c = 0; c < tr.size(); ++c) {
-                tr[c]->socket.bind(cp.translate->client_socket(c));
-                rot[c]->socket.bind(cp.rotate->client_socket(c));
+                tr[c]->bind(cp.translate->client_socket(c));
+                rot[c]->bind(cp.rotate->client_socket(c));
             }
         }
     }
@@ -255,8 +252,8 @@ nlohmann::ordered_json Accelerator::impl_summary() const {
             {"collision_unit", kind(PoolBlock::collision_unit)},
             {"cordic", kind(PoolBlock::cordic_translate)},
             {"velocity_selector", kind(PoolBlock::velocity_selector)},
-            {"robot_controller", "tlm"},
-            {"scheduler", "tlm"}};
+            {"robot_controller", control_->impl().rfind("rtl", 0) == 0 ? "rtl" : "tlm"},
+            {"scheduler", control_->impl().rfind("rtl", 0) == 0 ? "rtl" : "tlm"}};
 }
 
 nlohmann::ordered_json Accelerator::report() const {
@@ -265,7 +262,7 @@ nlohmann::ordered_json Accelerator::report() const {
     // Busy share of the time the accelerator was working on steps (between
     // steps it idles by design, so the share of all elapsed time says little).
     double step_cycles = 0;
-    for (const StepRecord& r : scheduler_->steps()) step_cycles += static_cast<double>(r.latency_cycles);
+    for (const StepRecord& r : control_->steps()) step_cycles += static_cast<double>(r.latency_cycles);
     auto in_steps = [step_cycles](uint64_t busy) { return step_cycles > 0 ? static_cast<double>(busy) / step_cycles : 0.0; };
     auto unit_json = [&](const auto& t) {
         const protocol::UnitStats s = t.stats();
@@ -320,18 +317,18 @@ nlohmann::ordered_json Accelerator::report() const {
         }
     }
     std::vector<uint64_t> latencies;
-    for (const StepRecord& r : scheduler_->steps())
+    for (const StepRecord& r : control_->steps())
         if (r.completed) latencies.push_back(r.latency_cycles);
     const LatencySummary l = summarise(latencies);
     const double ns = arch_.clock_ns;
     ordered_json j;
     j["architecture"] = arch_.name;
-    j["robots"] = controllers_.size();
+    j["robots"] = robots_;
     j["clock_ns"] = ns;
-    j["steps"] = scheduler_->steps().size();
-    j["watchdog_trips"] = scheduler_->watchdog_trips();
+    j["steps"] = control_->steps().size();
+    j["watchdog_trips"] = control_->watchdog_trips();
     golden::StepCounters total;
-    for (const StepRecord& r : scheduler_->steps()) {
+    for (const StepRecord& r : control_->steps()) {
         total.iterations += r.counters.iterations;
         total.fallbacks += r.counters.fallbacks;
         total.overflows += r.counters.overflows;

@@ -26,8 +26,7 @@
 #include "tlm/protocol/round_robin_arbiter.hpp"
 #include "tlm/system/architecture.hpp"
 #include "tlm/system/pool_unit.hpp"
-#include "tlm/system/robot_controller.hpp"
-#include "tlm/system/scheduler.hpp"
+#include "tlm/system/control_plane.hpp"
 #include "tlm/system/trace_recorder.hpp"
 
 namespace mrca::system {
@@ -41,16 +40,17 @@ class Accelerator : public sc_core::sc_module {
     ~Accelerator() override;
 
     // The port towards the world: one step per transaction (step_payload.hpp).
-    tlm_utils::simple_target_socket<protocol::ThreadedTarget>& socket() { return scheduler_->socket; }
+    tlm_utils::simple_target_socket<protocol::ThreadedTarget>& socket() { return control_->target().socket; }
 
-    std::size_t robots() const { return controllers_.size(); }
-    const Scheduler& scheduler() const { return *scheduler_; }
+    std::size_t robots() const { return robots_; }
+    // The scheduler and the controllers: step records, watchdog.
+    const ControlPlane& control() const { return *control_; }
     const ArchitectureConfig& architecture() const { return arch_; }
     // What a pool's units run as: "tlm", or "rtl" and the Verilated variant
     // (PoolUnit::impl of the first unit).
     std::string impl(PoolBlock block) const;
     // Per block of the accelerator, "tlm" or "rtl" (summary.json's and
-    // report.json's "impl"); the controllers and the scheduler are TLM.
+    // report.json's "impl").
     nlohmann::ordered_json impl_summary() const;
     sc_core::sc_time clock() const { return clock_; }
 
@@ -68,8 +68,8 @@ class Accelerator : public sc_core::sc_module {
     TraceRecorder* trace_;
     UnitFactories factories_;
     protocol::MemoryManager mm_;
-    std::vector<std::unique_ptr<RobotController>> controllers_;
-    std::unique_ptr<Scheduler> scheduler_;
+    std::size_t robots_;
+    std::unique_ptr<ControlPlane> control_;
     std::unique_ptr<Pools> pools_;
 };
 

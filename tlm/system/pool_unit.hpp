@@ -18,6 +18,7 @@
 #include "tlm/protocol/timed_initiator.hpp"
 #include "tlm/protocol/timed_target.hpp"
 #include "tlm/system/architecture.hpp"
+#include "tlm/system/control_plane.hpp"
 
 namespace mrca::system {
 
@@ -84,6 +85,7 @@ using SelectorFactory = std::function<std::unique_ptr<SelectorUnit>(
 struct UnitFactories {
     UnitFactory update_unit, collision_unit, cordic;
     SelectorFactory velocity_selector;
+    ControlFactory control;  // the scheduler and the controllers
 };
 
 }  // namespace mrca::system

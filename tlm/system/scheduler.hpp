@@ -14,15 +14,10 @@
 #include "tlm/golden/robot_controller.hpp"
 #include "tlm/protocol/threaded_target.hpp"
 #include "tlm/system/architecture.hpp"
+#include "tlm/system/control_plane.hpp"
 #include "tlm/system/robot_controller.hpp"
 
 namespace mrca::system {
-
-struct StepRecord {
-    uint64_t latency_cycles = 0;
-    golden::StepCounters counters;
-    bool completed = true;  // false: the watchdog fired
-};
 
 class Scheduler : public protocol::ThreadedTarget {
   public:

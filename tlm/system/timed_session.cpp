@@ -76,7 +76,7 @@ StepOutcome TimedSession::step_at(const std::vector<golden::RobotState>& robots,
     if (robots.size() != accelerator_->robots())
         throw std::invalid_argument("this accelerator was elaborated for " + std::to_string(accelerator_->robots()) +
                                     " robots, the step has " + std::to_string(robots.size()));
-    const std::size_t before = accelerator_->scheduler().steps().size();
+    const std::size_t before = accelerator_->control().steps().size();
     driver_->request(robots, at);
     // Run until the response: every process then waits, the kernel starves.
     while (!driver_->done()) {
@@ -84,7 +84,7 @@ StepOutcome TimedSession::step_at(const std::vector<golden::RobotState>& robots,
         if (!driver_->done() && sc_core::sc_pending_activity() == false) break;
     }
     StepOutcome out;
-    const auto& steps = accelerator_->scheduler().steps();
+    const auto& steps = accelerator_->control().steps();
     out.ok = driver_->done() && !driver_->failed() && steps.size() > before && steps.back().completed;
     out.issued = driver_->issued();
     out.answered = driver_->answered();

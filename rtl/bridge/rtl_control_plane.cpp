@@ -1,0 +1,228 @@
+#include "rtl/bridge/rtl_control_plane.hpp"
+
+#include <cstring>
+#include <stdexcept>
+
+#include "tlm/protocol/axis_extension.hpp"
+#include "tlm/system/step_payload.hpp"
+
+namespace mrca::rtl {
+
+using sc_core::sc_time;
+using sc_core::SC_ZERO_TIME;
+
+RtlControlPlane::RtlControlPlane(const sc_core::sc_module_name& name, std::size_t robots,
+                                 const golden::ControllerParams& params, const system::ArchitectureConfig& arch,
+                                 protocol::MemoryManager* mm, std::unique_ptr<ControlPins> pins)
+    : ThreadedTarget(name),
+      robots_(robots),
+      params_(params),
+      arch_(arch),
+      clock_(arch.clock_ns, sc_core::SC_NS),
+      mm_(mm),
+      pins_(std::move(pins)),
+      channels_(robots * kControlPorts) {
+    if (robots_ == 0 || robots_ > pins_->slots())
+        throw std::invalid_argument(std::to_string(robots_) + " robots: the RTL scheduler holds 1.." +
+                                    std::to_string(pins_->slots()));
+    for (std::size_t r = 0; r < robots_; ++r) {
+        for (system::ControlChannel c : system::kControlChannels) {
+            const std::size_t p = static_cast<std::size_t>(c);
+            const std::string nm = "robot" + std::to_string(r) + "_" + system::to_string(c);
+            sockets_.push_back(std::make_unique<Socket>(nm.c_str()));
+            sockets_.back()->register_nb_transport_bw(this, &RtlControlPlane::nb_transport_bw,
+                                                      static_cast<int>(r * kControlPorts + p));
+            channel(r, p).request_bytes = pins_->request_bytes(static_cast<ControlPort>(p));
+        }
+    }
+}
+
+RtlControlPlane::~RtlControlPlane() = default;
+
+tlm::tlm_initiator_socket<>& RtlControlPlane::port(std::size_t robot, system::ControlChannel c) {
+    return *sockets_.at(robot * kControlPorts + static_cast<std::size_t>(c));
+}
+
+tlm::tlm_sync_enum RtlControlPlane::nb_transport_bw(int id, tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase,
+                                                    sc_time& delay) {
+    Channel& ch = channels_.at(static_cast<std::size_t>(id));
+    const sc_time at = sc_core::sc_time_stamp() + delay;
+    if (phase == tlm::END_REQ || phase == tlm::BEGIN_RESP) {
+        if (ch.request == &gp && !ch.accepted) {  // BEGIN_RESP implies END_REQ
+            ch.accepted = true;
+            ch.accepted_at = at;
+        }
+    }
+    if (phase == tlm::BEGIN_RESP) {
+        ch.response = &gp;
+        ch.response_at = at;
+        ch.needs_end_resp = true;
+    } else if (phase != tlm::END_REQ) {
+        SC_REPORT_ERROR(name(), (std::string("illegal phase on the backward path: ") + phase.get_name()).c_str());
+        return tlm::TLM_COMPLETED;
+    }
+    return tlm::TLM_ACCEPTED;
+}
+
+void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlPorts]) {
+    // 1. The beats the model showed after the previous edge go out now.
+    for (std::size_t r = 0; r < robots_; ++r) {
+        for (std::size_t p = 0; p < kControlPorts; ++p) {
+            Channel& ch = channel(r, p);
+            if (ch.request == nullptr || ch.issued) continue;
+            ch.issued = true;
+            tlm::tlm_phase phase = tlm::BEGIN_REQ;
+            sc_time delay = SC_ZERO_TIME;
+            tlm::tlm_generic_payload& gp = *ch.request;
+            const tlm::tlm_sync_enum s = (*sockets_[r * kControlPorts + p])->nb_transport_fw(gp, phase, delay);
+            if (s == tlm::TLM_UPDATED) {
+                nb_transport_bw(static_cast<int>(r * kControlPorts + p), gp, phase, delay);
+            } else if (s == tlm::TLM_COMPLETED) {
+                phase = tlm::BEGIN_RESP;
+                nb_transport_bw(static_cast<int>(r * kControlPorts + p), gp, phase, delay);
+                ch.needs_end_resp = false;
+            }
+        }
+    }
+    // 2. Let every other process finish time e (END_REQs of those beats,
+    // responses). This is the only process that waits for that.
+    while (sc_core::sc_pending_activity_at_current_time()) wait(SC_ZERO_TIME);
+
+    // 3. The pins for edge e.
+    std::vector<bool> handshake(channels_.size(), false);
+    for (std::size_t r = 0; r < robots_; ++r) {
+        for (std::size_t p = 0; p < kControlPorts; ++p) {
+            Channel& ch = channel(r, p);
+            const ControlPort port = static_cast<ControlPort>(p);
+            const bool ready = ch.request != nullptr && ch.accepted && ch.accepted_at <= e;
+            pins_->set_request_ready(r, port, ready);
+            handshake[r * kControlPorts + p] = ready && pins_->request_valid(r, port);
+            const bool show = ch.response != nullptr && ch.response_at < e;
+            pins_->set_result(r, port, show, show ? ch.response->get_data_ptr() + ch.request_bytes : nullptr);
+        }
+    }
+    for (std::size_t r = 0; r < robots_; ++r) {
+        for (std::size_t p = 0; p < kControlPorts; ++p) {
+            Channel& ch = channel(r, p);
+            const ControlPort port = static_cast<ControlPort>(p);
+            if (handshake[r * kControlPorts + p]) {
+                ++ops[p];
+                ch.request = nullptr;  // its response comes on the backward path
+                ch.issued = ch.accepted = false;
+            }
+            if (ch.response == nullptr || !(ch.response_at < e) || !pins_->result_ready(r, port)) continue;
+            // Taken at e: the unit's response channel frees now.
+            tlm::tlm_generic_payload& gp = *ch.response;
+            ch.response = nullptr;
+            if (!gp.is_response_ok())
+                SC_REPORT_ERROR(name(), (std::string("robot ") + std::to_string(r) + " " +
+                                         system::to_string(static_cast<system::ControlChannel>(p)) +
+                                         ": transaction failed: " + gp.get_response_string())
+                                            .c_str());
+            if (ch.needs_end_resp) {
+                tlm::tlm_phase phase = tlm::END_RESP;
+                sc_time delay = SC_ZERO_TIME;
+                (*sockets_[r * kControlPorts + p])->nb_transport_fw(gp, phase, delay);
+            }
+            gp.release();
+        }
+    }
+    // 4. The edge.
+    pins_->tick(static_cast<uint64_t>(e.value()));
+
+    // New beats, to go out at the next edge.
+    for (std::size_t r = 0; r < robots_; ++r) {
+        for (std::size_t p = 0; p < kControlPorts; ++p) {
+            Channel& ch = channel(r, p);
+            const ControlPort port = static_cast<ControlPort>(p);
+            if (ch.request != nullptr || !pins_->request_valid(r, port)) continue;
+            const std::size_t response_bytes = pins_->result_bytes(port);
+            tlm::tlm_generic_payload* gp = mm_->allocate(ch.request_bytes + response_bytes);
+            gp->acquire();
+            uint16_t tuser = 0;
+            bool tlast = true;
+            pins_->read_request(r, port, gp->get_data_ptr(), tuser, tlast);
+            protocol::AxisExtension* ext = gp->get_extension<protocol::AxisExtension>();
+            ext->tuser = tuser;
+            ext->tlast = tlast;
+            ch.request = gp;
+            ch.issued = ch.accepted = false;
+        }
+    }
+}
+
+void RtlControlPlane::serve(tlm::tlm_generic_payload& gp) {
+    const std::size_t n = robots_;
+    const std::size_t req = n * system::kStateBytes, resp = n * system::kCommandBytes;
+    if (gp.get_data_length() != req + resp) {
+        SC_REPORT_WARNING(name(), ("step request of " + std::to_string(gp.get_data_length()) + " bytes; this " +
+                                   "accelerator has " + std::to_string(n) + " robots")
+                                      .c_str());
+        gp.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
+        return;
+    }
+    if (watchdog_trips_ > 0) {
+        gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
+        return;
+    }
+    const sc_time start = sc_core::sc_time_stamp();
+    {  // the step is taken at the first edge at or after its arrival
+        const sc_time::value_type p = clock_.value(), now = start.value();
+        const sc_time edge = sc_time::from_value((now + p - 1) / p * p);
+        if (edge > start) wait(edge - start);
+    }
+    const uint64_t selector_cordic_before = selector_cordic_calls_ ? selector_cordic_calls_() : 0;
+    pins_->set_step(true, gp.get_data_ptr(), n);
+    if (!pins_->step_ready()) SC_REPORT_ERROR(name(), "the RTL scheduler is not idle at a step");
+
+    uint64_t ops[kControlPorts] = {};
+    const sc_time watchdog = clock_ * static_cast<double>(arch_.watchdog_cycles);
+    sc_time e = sc_core::sc_time_stamp();
+    for (bool first = true;; first = false) {
+        run_edge(e, ops);
+        if (first) pins_->set_step(false, nullptr, n);
+        if (pins_->commands_valid()) break;
+        if (e - start >= watchdog) {
+            ++watchdog_trips_;
+            system::StepRecord rec;
+            rec.latency_cycles = static_cast<uint64_t>((e - start) / clock_);
+            rec.completed = false;
+            SC_REPORT_WARNING(name(), ("control step " + std::to_string(steps_.size()) + " did not finish within " +
+                                       std::to_string(arch_.watchdog_cycles) + " cycles (watchdog)")
+                                          .c_str());
+            gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
+            steps_.push_back(rec);
+            return;
+        }
+        wait(clock_);
+        e = sc_core::sc_time_stamp();
+    }
+
+    uint16_t prediction_overflows = 0;
+    pins_->read_commands(gp.get_data_ptr() + req, n, prediction_overflows);
+    // The commands handshake: the scheduler is idle after this edge.
+    pins_->set_commands_ready(true);
+    pins_->tick(static_cast<uint64_t>((e + clock_).value()));
+    pins_->set_commands_ready(false);
+
+    system::StepRecord rec;
+    rec.latency_cycles = static_cast<uint64_t>((e - start) / clock_);
+    golden::StepCounters& k = rec.counters;
+    k.um_ops = ops[static_cast<std::size_t>(ControlPort::um)];
+    k.cd_ops = ops[static_cast<std::size_t>(ControlPort::cd)];
+    k.vs_ops = ops[static_cast<std::size_t>(ControlPort::vs)];
+    k.cordic_ops = ops[static_cast<std::size_t>(ControlPort::translate)] + ops[static_cast<std::size_t>(ControlPort::rotate)];
+    if (selector_cordic_calls_) k.cordic_ops += selector_cordic_calls_() - selector_cordic_before;
+    k.overflows = prediction_overflows;
+    for (const golden::RobotCommand& c : system::unpack_commands(gp.get_data_ptr() + req, resp)) {
+        k.iterations += c.iterations;
+        k.fallbacks += c.fallback;
+        k.overflows += c.overflow;
+        k.reached += c.reached;
+        k.avoided += c.avoided;
+    }
+    steps_.push_back(rec);
+    gp.set_response_status(tlm::TLM_OK_RESPONSE);
+}
+
+}  // namespace mrca::rtl

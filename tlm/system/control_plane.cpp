@@ -1,0 +1,65 @@
+#include "tlm/system/control_plane.hpp"
+
+#include "tlm/system/robot_controller.hpp"
+#include "tlm/system/scheduler.hpp"
+
+namespace mrca::system {
+
+const char* to_string(ControlChannel c) {
+    switch (c) {
+        case ControlChannel::um: return "um";
+        case ControlChannel::cd: return "cd";
+        case ControlChannel::vs: return "vs";
+        case ControlChannel::translate: return "translate";
+        case ControlChannel::rotate: return "rotate";
+    }
+    return "?";
+}
+
+namespace {
+
+class TlmControlPlane final : public ControlPlane {
+  public:
+    TlmControlPlane(std::size_t robots, const golden::ControllerParams& params, const ArchitectureConfig& arch,
+                    protocol::MemoryManager* mm) {
+        std::vector<RobotController*> raw;
+        for (std::size_t i = 0; i < robots; ++i) {
+            controllers_.push_back(
+                std::make_unique<RobotController>(("robot" + std::to_string(i)).c_str(), i, params, arch, mm));
+            raw.push_back(controllers_.back().get());
+        }
+        scheduler_ = std::make_unique<Scheduler>("scheduler", params, arch, raw);
+    }
+
+    protocol::ThreadedTarget& target() override { return *scheduler_; }
+    tlm::tlm_initiator_socket<>& port(std::size_t robot, ControlChannel c) override {
+        RobotController& r = *controllers_.at(robot);
+        switch (c) {
+            case ControlChannel::um: return r.um.socket;
+            case ControlChannel::cd: return r.cd.socket;
+            case ControlChannel::vs: return r.vs.socket;
+            case ControlChannel::translate: return r.translate.socket;
+            case ControlChannel::rotate: break;
+        }
+        return r.rotate.socket;
+    }
+    const std::vector<StepRecord>& steps() const override { return scheduler_->steps(); }
+    uint64_t watchdog_trips() const override { return scheduler_->watchdog_trips(); }
+    void set_selector_cordic_calls(std::function<uint64_t()> f) override {
+        scheduler_->set_selector_cordic_calls(std::move(f));
+    }
+    std::string impl() const override { return "tlm"; }
+
+  private:
+    std::vector<std::unique_ptr<RobotController>> controllers_;
+    std::unique_ptr<Scheduler> scheduler_;
+};
+
+}  // namespace
+
+std::unique_ptr<ControlPlane> make_tlm_control_plane(std::size_t robots, const golden::ControllerParams& params,
+                                                     const ArchitectureConfig& arch, protocol::MemoryManager* mm) {
+    return std::make_unique<TlmControlPlane>(robots, params, arch, mm);
+}
+
+}  // namespace mrca::system
