@@ -1,5 +1,6 @@
 #include "rtl/bridge/rtl_control_plane.hpp"
 
+#include <array>
 #include <cstring>
 #include <stdexcept>
 
@@ -32,12 +33,25 @@ RtlControlPlane::RtlControlPlane(const sc_core::sc_module_name& name, std::size_
             sockets_.push_back(std::make_unique<Socket>(nm.c_str()));
             sockets_.back()->register_nb_transport_bw(this, &RtlControlPlane::nb_transport_bw,
                                                       static_cast<int>(r * kControlPorts + p));
-            channel(r, p).request_bytes = pins_->request_bytes(static_cast<ControlPort>(p));
+            Channel& ch = channel(r, p);
+            ch.request_bytes = pins_->request_bytes(static_cast<ControlPort>(p));
+            ch.request_monitor = AxisMonitor(std::string(this->name()) + "." + nm + " request");
+            ch.result_monitor = AxisMonitor(std::string(this->name()) + "." + nm + " result");
         }
     }
 }
 
 RtlControlPlane::~RtlControlPlane() = default;
+
+uint64_t RtlControlPlane::protocol_violations() const {
+    uint64_t n = 0;
+    for (const Channel& ch : channels_) n += ch.request_monitor.violation_count() + ch.result_monitor.violation_count();
+    return n;
+}
+
+void RtlControlPlane::check(AxisMonitor& m, uint64_t before) {
+    if (m.violation_count() > before) SC_REPORT_ERROR(name(), ("AXI4-Stream: " + m.violations().back()).c_str());
+}
 
 tlm::tlm_initiator_socket<>& RtlControlPlane::port(std::size_t robot, system::ControlChannel c) {
     return *sockets_.at(robot * kControlPorts + static_cast<std::size_t>(c));
@@ -90,15 +104,35 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlPorts]) {
 
     // 3. The pins for edge e.
     std::vector<bool> handshake(channels_.size(), false);
+    const uint64_t edge = pins_->cycles();
     for (std::size_t r = 0; r < robots_; ++r) {
         for (std::size_t p = 0; p < kControlPorts; ++p) {
             Channel& ch = channel(r, p);
             const ControlPort port = static_cast<ControlPort>(p);
             const bool ready = ch.request != nullptr && ch.accepted && ch.accepted_at <= e;
             pins_->set_request_ready(r, port, ready);
-            handshake[r * kControlPorts + p] = ready && pins_->request_valid(r, port);
+            const bool valid = pins_->request_valid(r, port);
+            handshake[r * kControlPorts + p] = ready && valid;
             const bool show = ch.response != nullptr && ch.response_at < e;
-            pins_->set_result(r, port, show, show ? ch.response->get_data_ptr() + ch.request_bytes : nullptr);
+            const uint8_t* result = show ? ch.response->get_data_ptr() + ch.request_bytes : nullptr;
+            pins_->set_result(r, port, show, result);
+            // The protocol at the pins, every edge: the model's requests and
+            // the results this transactor drives.
+            uint64_t before = ch.request_monitor.violation_count();
+            if (valid) {
+                std::array<uint8_t, 64> beat{};
+                uint16_t tuser = 0;
+                bool tlast = false;
+                pins_->read_request(r, port, beat.data(), tuser, tlast);
+                ch.request_monitor.sample(edge, true, ready, beat.data(), ch.request_bytes, tuser, tlast);
+            } else {
+                ch.request_monitor.sample(edge, false, ready, nullptr, 0, 0, false);
+            }
+            check(ch.request_monitor, before);
+            before = ch.result_monitor.violation_count();
+            ch.result_monitor.sample(edge, show, show && pins_->result_ready(r, port), result,
+                                     show ? pins_->result_bytes(port) : 0, static_cast<uint16_t>(r), true);
+            check(ch.result_monitor, before);
         }
     }
     for (std::size_t r = 0; r < robots_; ++r) {
@@ -154,10 +188,8 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlPorts]) {
 void RtlControlPlane::serve(tlm::tlm_generic_payload& gp) {
     const std::size_t n = robots_;
     const std::size_t req = n * system::kStateBytes, resp = n * system::kCommandBytes;
-    if (gp.get_data_length() != req + resp) {
-        SC_REPORT_WARNING(name(), ("step request of " + std::to_string(gp.get_data_length()) + " bytes; this " +
-                                   "accelerator has " + std::to_string(n) + " robots")
-                                      .c_str());
+    if (const std::string problem = system::step_request_problem(gp.get_data_length(), n); !problem.empty()) {
+        SC_REPORT_WARNING(name(), problem.c_str());
         gp.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
         return;
     }
@@ -214,13 +246,7 @@ void RtlControlPlane::serve(tlm::tlm_generic_payload& gp) {
     k.cordic_ops = ops[static_cast<std::size_t>(ControlPort::translate)] + ops[static_cast<std::size_t>(ControlPort::rotate)];
     if (selector_cordic_calls_) k.cordic_ops += selector_cordic_calls_() - selector_cordic_before;
     k.overflows = prediction_overflows;
-    for (const golden::RobotCommand& c : system::unpack_commands(gp.get_data_ptr() + req, resp)) {
-        k.iterations += c.iterations;
-        k.fallbacks += c.fallback;
-        k.overflows += c.overflow;
-        k.reached += c.reached;
-        k.avoided += c.avoided;
-    }
+    system::count_commands(system::unpack_commands(gp.get_data_ptr() + req, resp), k);
     steps_.push_back(rec);
     gp.set_response_status(tlm::TLM_OK_RESPONSE);
 }

@@ -25,6 +25,7 @@
 #include <tlm>
 #include <tlm_utils/simple_initiator_socket.h>
 
+#include "rtl/bridge/axis_monitor.hpp"
 #include "rtl/bridge/control_pins.hpp"
 #include "tlm/protocol/memory_manager.hpp"
 #include "tlm/protocol/threaded_target.hpp"
@@ -49,6 +50,9 @@ class RtlControlPlane final : public protocol::ThreadedTarget, public system::Co
     std::string impl() const override { return "rtl " + pins_->variant(); }
 
     uint64_t model_cycles() const { return pins_->cycles(); }
+    // AXI4-Stream rules broken on any request or result channel (AxisMonitor,
+    // every simulated edge; each one is also an SC_REPORT_ERROR).
+    uint64_t protocol_violations() const;
     // Waveforms of the model (FST), from now on.
     void open_trace(const std::string& path) { pins_->open_trace(path, static_cast<uint64_t>(clock_.value())); }
 
@@ -64,6 +68,7 @@ class RtlControlPlane final : public protocol::ThreadedTarget, public system::Co
         tlm::tlm_generic_payload* response = nullptr;  // BEGIN_RESP came, not yet taken at the pins
         sc_core::sc_time response_at;
         bool needs_end_resp = true;
+        AxisMonitor request_monitor{""}, result_monitor{""};
     };
 
     void serve(tlm::tlm_generic_payload& gp) override;
@@ -71,6 +76,7 @@ class RtlControlPlane final : public protocol::ThreadedTarget, public system::Co
                                        sc_core::sc_time& delay);
     Channel& channel(std::size_t r, std::size_t p) { return channels_[r * kControlPorts + p]; }
     void run_edge(const sc_core::sc_time& e, uint64_t ops[kControlPorts]);
+    void check(AxisMonitor& m, uint64_t before);
 
     std::size_t robots_;
     golden::ControllerParams params_;

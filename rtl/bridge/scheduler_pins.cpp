@@ -71,23 +71,10 @@ constexpr std::size_t kStateBytes = 18, kCommandBytes = 10;
 template <class Model>
 class SchedulerPins final : public ControlPins {
   public:
-    explicit SchedulerPins(std::string variant) : variant_(std::move(variant)) {
-        ctx_ = std::make_unique<VerilatedContext>();
-        ctx_->timeunit(-12);
-        ctx_->timeprecision(-12);
-        ctx_->traceEverOn(true);
-        m_ = std::make_unique<Model>(ctx_.get(), "dut");
-        Model& m = *m_;
-        m.aclk = 0;
-        m.aresetn = 0;
-        m.eval();
-        for (int i = 0; i < 2; ++i) edge();
-        m.aresetn = 1;
-        m.eval();
-    }
-    ~SchedulerPins() override {
-        m_->final();
-        if (tfp_) tfp_->close();
+    explicit SchedulerPins(std::string variant) : variant_(std::move(variant)), m_(&v_.model()) {
+        for (int i = 0; i < 2; ++i) v_.edge();  // reset
+        m_->aresetn = 1;
+        m_->eval();
     }
 
     const std::string& variant() const override { return variant_; }
@@ -155,50 +142,16 @@ class SchedulerPins final : public ControlPins {
     }
 
     void tick(uint64_t edge_ps) override {
-        if (!tfp_) {
-            edge();
-        } else {
-            Model& m = *m_;
-            m.eval();
-            if (edge_ps >= period_ps_ / 2) dump(edge_ps - period_ps_ / 2);
-            m.aclk = 1;
-            m.eval();
-            dump(edge_ps);
-            m.aclk = 0;
-            m.eval();
-        }
+        v_.tick(edge_ps);
         ++cycles_;
     }
-    void open_trace(const std::string& path, uint64_t period_ps) override {
-        tfp_ = std::make_unique<VerilatedFstC>();
-        m_->trace(tfp_.get(), 99);
-        tfp_->open(path.c_str());
-        if (!tfp_->isOpen()) {
-            tfp_.reset();
-            throw std::runtime_error("--trace-rtl: cannot write " + path);
-        }
-        period_ps_ = period_ps;
-    }
+    void open_trace(const std::string& path, uint64_t period_ps) override { v_.open_trace(path, period_ps); }
     uint64_t cycles() const override { return cycles_; }
 
   private:
-    void edge() {
-        Model& m = *m_;
-        m.aclk = 1;
-        m.eval();
-        m.aclk = 0;
-        m.eval();
-    }
-    void dump(uint64_t t) {
-        ctx_->time(t);
-        tfp_->dump(t);
-    }
-
     std::string variant_;
-    std::unique_ptr<VerilatedContext> ctx_;
-    std::unique_ptr<Model> m_;
-    std::unique_ptr<VerilatedFstC> tfp_;
-    uint64_t period_ps_ = 0;
+    detail::VerilatedModel<Model> v_;
+    Model* m_;  // v_'s model
     uint64_t cycles_ = 0;
 };
 

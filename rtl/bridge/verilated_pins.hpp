@@ -86,13 +86,12 @@ void from_port(const T& p, uint8_t* b, std::size_t n) {
         template <class T> static bool join_ready(T& t) { return t.J##_tready != 0; } \
     }
 
-// Root: the model's ___024root class (its complete state); the save/restore
-// copy its bytes in place (same object, so its pointers stay valid).
-template <class Model, class Root, class Ports>
-class VerilatedPins final : public AxisPins {
+// One --cc model with its own context, its clock (aclk), and an optional
+// FST trace: what every adapter needs, whatever its ports.
+template <class Model>
+class VerilatedModel {
   public:
-    VerilatedPins(std::string variant, std::size_t in_bytes, std::size_t out_bytes)
-        : variant_(std::move(variant)), in_bytes_(in_bytes), out_bytes_(out_bytes) {
+    VerilatedModel() {
         ctx_ = std::make_unique<VerilatedContext>();
         ctx_->timeunit(-12);       // 1 ps, as SystemC's resolution (DESIGN.md section 8)
         ctx_->timeprecision(-12);
@@ -101,12 +100,69 @@ class VerilatedPins final : public AxisPins {
         m_->aclk = 0;
         m_->aresetn = 0;
         m_->eval();
-        snapshot_.resize(sizeof(Root));
-        reset(2);
     }
-    ~VerilatedPins() override {
+    ~VerilatedModel() {
         m_->final();
         if (tfp_) tfp_->close();
+    }
+    Model& model() { return *m_; }
+    const Model& model() const { return *m_; }
+
+    // One rising edge, untraced (reset, ...).
+    void edge() {
+        Model& m = *m_;
+        m.aclk = 1;
+        m.eval();
+        m.aclk = 0;
+        m.eval();
+    }
+    // The rising edge at edge_ps; traced: the inputs half a period before it
+    // (a replayed edge 1 ps after it, its result 2 ps after).
+    void tick(uint64_t edge_ps, bool replaying = false) {
+        if (!tfp_) return edge();
+        Model& m = *m_;
+        m.eval();
+        const uint64_t half = period_ps_ / 2;
+        if (replaying) dump(edge_ps + 1);
+        else if (edge_ps >= half) dump(edge_ps - half);
+        m.aclk = 1;
+        m.eval();
+        dump(replaying ? edge_ps + 2 : edge_ps);
+        m.aclk = 0;
+        m.eval();
+    }
+    void open_trace(const std::string& path, uint64_t period_ps) {
+        tfp_ = std::make_unique<VerilatedFstC>();
+        m_->trace(tfp_.get(), 99);
+        tfp_->open(path.c_str());
+        if (!tfp_->isOpen()) {
+            tfp_.reset();
+            throw std::runtime_error("--trace-rtl: cannot write " + path);
+        }
+        period_ps_ = period_ps;
+    }
+
+  private:
+    void dump(uint64_t t) {
+        ctx_->time(t);
+        tfp_->dump(t);
+    }
+
+    std::unique_ptr<VerilatedContext> ctx_;
+    std::unique_ptr<Model> m_;
+    std::unique_ptr<VerilatedFstC> tfp_;
+    uint64_t period_ps_ = 0;
+};
+
+// Root: the model's ___024root class (its complete state); the save/restore
+// copy its bytes in place (same object, so its pointers stay valid).
+template <class Model, class Root, class Ports>
+class VerilatedPins final : public AxisPins {
+  public:
+    VerilatedPins(std::string variant, std::size_t in_bytes, std::size_t out_bytes)
+        : variant_(std::move(variant)), in_bytes_(in_bytes), out_bytes_(out_bytes), m_(&v_.model()) {
+        snapshot_.resize(sizeof(Root));
+        reset(2);
     }
 
     const std::string& variant() const override { return variant_; }
@@ -138,41 +194,18 @@ class VerilatedPins final : public AxisPins {
     }
 
     void tick(uint64_t edge_ps) override {
-        Model& m = *m_;
-        if (!tfp_) {
-            edge();
-        } else {
-            // See AxisPins::open_trace for the times.
-            m.eval();
-            const uint64_t half = period_ps_ / 2;
-            if (replaying_) dump(edge_ps + 1);
-            else if (edge_ps >= half) dump(edge_ps - half);
-            m.aclk = 1;
-            m.eval();
-            dump(replaying_ ? edge_ps + 2 : edge_ps);
-            m.aclk = 0;
-            m.eval();
-        }
+        v_.tick(edge_ps, replaying_);  // AxisPins::open_trace says the times
         replaying_ = false;
         ++cycles_;
     }
-    void open_trace(const std::string& path, uint64_t period_ps) override {
-        tfp_ = std::make_unique<VerilatedFstC>();
-        m_->trace(tfp_.get(), 99);
-        tfp_->open(path.c_str());
-        if (!tfp_->isOpen()) {
-            tfp_.reset();
-            throw std::runtime_error("--trace-rtl: cannot write " + path);
-        }
-        period_ps_ = period_ps;
-    }
+    void open_trace(const std::string& path, uint64_t period_ps) override { v_.open_trace(path, period_ps); }
     void reset(unsigned cycles) override {
         Model& m = *m_;
         Ports::s_valid(m) = 0;
         Ports::set_join(m, false, nullptr);
         Ports::m_ready(m) = 0;
         m.aresetn = 0;
-        for (unsigned i = 0; i < cycles; ++i) edge();
+        for (unsigned i = 0; i < cycles; ++i) v_.edge();
         m.aresetn = 1;
         m.eval();
     }
@@ -189,27 +222,13 @@ class VerilatedPins final : public AxisPins {
     }
 
   private:
-    void edge() {
-        Model& m = *m_;
-        m.aclk = 1;
-        m.eval();
-        m.aclk = 0;
-        m.eval();
-    }
-
     std::string variant_;
     std::size_t in_bytes_, out_bytes_;
-    std::unique_ptr<VerilatedContext> ctx_;
-    std::unique_ptr<Model> m_;
-    void dump(uint64_t t) {
-        ctx_->time(t);
-        tfp_->dump(t);
-    }
+    VerilatedModel<Model> v_;
+    Model* m_;  // v_'s model
 
     std::vector<uint8_t> snapshot_;
     uint64_t cycles_ = 0, saved_cycles_ = 0;
-    std::unique_ptr<VerilatedFstC> tfp_;
-    uint64_t period_ps_ = 0;
     bool replaying_ = false;
 };
 

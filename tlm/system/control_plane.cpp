@@ -2,6 +2,7 @@
 
 #include "tlm/system/robot_controller.hpp"
 #include "tlm/system/scheduler.hpp"
+#include "tlm/system/step_payload.hpp"
 
 namespace mrca::system {
 
@@ -14,6 +15,22 @@ const char* to_string(ControlChannel c) {
         case ControlChannel::rotate: return "rotate";
     }
     return "?";
+}
+
+std::string step_request_problem(std::size_t data_bytes, std::size_t robots) {
+    if (data_bytes == robots * (kStateBytes + kCommandBytes)) return {};
+    return "step request of " + std::to_string(data_bytes) + " bytes; this accelerator has " +
+           std::to_string(robots) + " robots";
+}
+
+void count_commands(const std::vector<golden::RobotCommand>& commands, golden::StepCounters& k) {
+    for (const golden::RobotCommand& c : commands) {
+        k.iterations += c.iterations;
+        k.fallbacks += c.fallback;
+        k.overflows += c.overflow;
+        k.reached += c.reached;
+        k.avoided += c.avoided;
+    }
 }
 
 namespace {

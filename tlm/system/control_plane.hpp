@@ -34,6 +34,12 @@ struct StepRecord {
     bool completed = true;  // false: the watchdog fired
 };
 
+// What both control planes do with a step transaction: the bytes it must
+// have (empty if right, else the warning naming them), and the counters its
+// commands carry.
+std::string step_request_problem(std::size_t data_bytes, std::size_t robots);
+void count_commands(const std::vector<golden::RobotCommand>& commands, golden::StepCounters& k);
+
 class ControlPlane {
   public:
     virtual ~ControlPlane() = default;

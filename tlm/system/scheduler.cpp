@@ -21,11 +21,9 @@ Scheduler::Scheduler(const sc_core::sc_module_name& name, const golden::Controll
 
 void Scheduler::serve(tlm::tlm_generic_payload& gp) {
     const std::size_t n = controllers_.size();
-    const std::size_t req = n * kStateBytes, resp = n * kCommandBytes;
-    if (gp.get_data_length() != req + resp) {
-        SC_REPORT_WARNING(name(), ("step request of " + std::to_string(gp.get_data_length()) + " bytes; this " +
-                                   "accelerator has " + std::to_string(n) + " robots")
-                                      .c_str());
+    const std::size_t req = n * kStateBytes;
+    if (const std::string problem = step_request_problem(gp.get_data_length(), n); !problem.empty()) {
+        SC_REPORT_WARNING(name(), problem.c_str());
         gp.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
         return;
     }
@@ -69,13 +67,7 @@ void Scheduler::serve(tlm::tlm_generic_payload& gp) {
     golden::StepCounters& k = s.counters;
     if (selector_cordic_calls_) k.cordic_ops += selector_cordic_calls_() - selector_cordic_before;
     for (const golden::UpdateUnitOut& o : s.predicted) k.overflows += o.overflow;
-    for (const golden::RobotCommand& c : s.commands) {
-        k.iterations += c.iterations;
-        k.fallbacks += c.fallback;
-        k.overflows += c.overflow;
-        k.reached += c.reached;
-        k.avoided += c.avoided;
-    }
+    count_commands(s.commands, k);
     rec.counters = k;
     steps_.push_back(rec);
     SC_REPORT_INFO_VERB(name(), ("step " + std::to_string(steps_.size() - 1) + ": " + std::to_string(n) +
