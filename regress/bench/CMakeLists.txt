@@ -15,7 +15,7 @@ add_custom_target(closed_loop_bench
   COMMENT "mrca run on circle scenes (N = 3, 16, 64), 3 repetitions each")
 
 # RTL twins against TLM and golden (docs/bridge.md): per-block evaluations per
-# second, and mrca run all-TLM / --rtl um / cd / um,cd (wall, RTF, ratios):
+# second, and mrca run all-TLM / --rtl mixes / all (wall, RTF, ratios):
 #   cmake --build build --target rtl_bench
 if(TARGET mrca_rtl)
   add_executable(rtl_block_rate rtl_block_rate.cpp)
@@ -27,5 +27,15 @@ if(TARGET mrca_rtl)
             --out ${CMAKE_CURRENT_BINARY_DIR}/rtl_bench.json
     DEPENDS mrca rtl_block_rate
     USES_TERMINAL
-    COMMENT "mrca run all-TLM vs --rtl um, cd, um,cd (default scene, circle of 8), and rtl_block_rate")
+    COMMENT "mrca run all-TLM vs --rtl mixes and all (default scene, circle of 8), and rtl_block_rate")
 endif()
+
+# Area (mrca synth, Yosys) against step latency (mrca accel), per architecture
+# (docs/synth.md):
+#   cmake --build build --target area_bench
+add_custom_target(area_bench
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_area_bench.py
+          --mrca $<TARGET_FILE:mrca> --out ${CMAKE_CURRENT_BINARY_DIR}/area_bench.json
+  DEPENDS mrca
+  USES_TERMINAL
+  COMMENT "mrca synth all --robots 8 and mrca accel on 200 random steps, per architecture")

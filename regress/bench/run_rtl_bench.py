@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """Benchmark (not a test): simulation speed TLM vs RTL.
 
-1. `mrca run` on the same scene all-TLM (no --rtl), with --rtl um, --rtl cd,
-   --rtl um,cd and any --configs: median wall time and real-time factor per
+1. `mrca run` on the same scene all-TLM (no --rtl), with each --rtl mix of
+   BASE_CONFIGS (every unit alone, um,cd, the four units, the control plane
+   controller,scheduler, and all: the whole accelerator Verilated) and any
+   --configs: median wall time and real-time factor per
    configuration, and the ratio to all-TLM measured in the same run. The
    configurations are interleaved in every repetition (one run of each, the
    order rotated per repetition), so that a machine whose load drifts slows
@@ -229,13 +231,13 @@ def main():
         with open(o.out, "w") as f:
             f.write(json.dumps(doc, indent=2) + "\n")
 
-        print("\n%-9s %-9s %8s %8s %9s %9s %10s" % ("scene", "config", "wall s", "RTF", "wall/TLM", "cpu/TLM",
+        print("\n%-9s %-20s %8s %8s %9s %9s %10s" % ("scene", "config", "wall s", "RTF", "wall/TLM", "cpu/TLM",
                                                   "identical"), file=sys.stderr)
         for e in results:
             if "error" in e:
-                print("%-9s %-9s %s" % (e["scene"], e["config"], e["error"]), file=sys.stderr)
+                print("%-9s %-20s %s" % (e["scene"], e["config"], e["error"]), file=sys.stderr)
                 continue
-            print("%-9s %-9s %8.2f %8.2f %9.3f %9.3f %10s"
+            print("%-9s %-20s %8.2f %8.2f %9.3f %9.3f %10s"
                   % (e["scene"], e["config"], e["median_wall_s"], e["median_real_time_factor"],
                      e["median_wall_ratio_vs_tlm"], e["median_cpu_ratio_vs_tlm"] or 0.0,
                      "true" if e["identical"] else "FALSE"), file=sys.stderr)
