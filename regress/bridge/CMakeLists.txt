@@ -10,5 +10,14 @@ gtest_discover_tests(rtl_unit_test
   DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS bridge TIMEOUT 60 ENVIRONMENT SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1)
 
+# The Verilated scheduler and controllers behind RtlControlPlane against the TLM ones.
+add_executable(control_plane_test control_plane_test.cpp)
+target_link_libraries(control_plane_test PRIVATE mrca_sc_gtest_main mrca_rtl mrca_system mrca_golden
+                      mrca_warnings GTest::gtest)
+gtest_discover_tests(control_plane_test
+  TEST_PREFIX "bridge."
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS bridge TIMEOUT 120 ENVIRONMENT SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1)
+
 # `mrca eval um|cd --impl rtl` through the real binary, one ctest test per method.
 mrca_add_python_tests(${CMAKE_CURRENT_SOURCE_DIR}/eval_rtl_cli_test.py bridge.cli bridge 60)
