@@ -15,7 +15,6 @@ Python standard library only.
 import argparse
 import json
 import os
-import random
 import subprocess
 import sys
 import tempfile
@@ -24,18 +23,9 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(ROOT, "regress", "common"))
 import bench_host  # noqa: E402
-
-
-def random_steps(seed, n, count):
-    """N robots in a box sized so that they interact (raw Q5.11 integers)."""
-    rng = random.Random(seed)
-    side = int((1.0 + 1.2 * n ** 0.5) * 2048)
-    r = rng.randint
-    return "".join(json.dumps({"robots": [
-        {"x": r(-side // 2, side // 2), "y": r(-side // 2, side // 2), "vx": r(-819, 819), "vy": r(-819, 819),
-         "ax": r(-200, 200), "ay": r(-200, 200), "tx": r(-side // 2, side // 2), "ty": r(-side // 2, side // 2),
-         "free_steps": r(0, 11)} for _ in range(n)]}) + "\n" for _ in range(count))
+from random_steps import random_steps  # noqa: E402
 
 
 def main():

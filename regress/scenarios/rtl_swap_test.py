@@ -26,6 +26,7 @@ import tempfile
 import unittest
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "common"))
 import mrca_unittest  # noqa: E402
+import random_steps  # noqa: E402
 
 MRCA = os.environ.get("MRCA_BIN", "")
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -163,16 +164,7 @@ class RtlSwapTest(unittest.TestCase):
 
     # ------------------------------------------------------------ eval step, accel
 
-    @staticmethod
-    def random_steps(seed, n, count):
-        import random
-        rng = random.Random(seed)
-        side = int((1.0 + 1.2 * n ** 0.5) * 2048)
-        r = rng.randint
-        return "".join(json.dumps({"robots": [
-            {"x": r(-side // 2, side // 2), "y": r(-side // 2, side // 2), "vx": r(-819, 819), "vy": r(-819, 819),
-             "ax": r(-200, 200), "ay": r(-200, 200), "tx": r(-side // 2, side // 2), "ty": r(-side // 2, side // 2),
-             "free_steps": r(0, 11)} for _ in range(n)]}) + "\n" for _ in range(count))
+    random_steps = staticmethod(random_steps.random_steps)
 
     def test_rtl_swap_eval_step_identical_results_and_cycles(self):
         # Each line: the step's commands and counters and its cycles; seed 5000 + n replays.
