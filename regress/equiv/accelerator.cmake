@@ -1,0 +1,86 @@
+# accelerator (rtl/src/accelerator.v: the scheduler, its robot controllers and
+# every robot's private units wired directly, rtl/src/unit_dispatch.v in front
+# of each robot's collision units): the whole accelerator in Verilog against
+# `mrca eval step --impl tlm` (cycles, thesis_parallel) and the golden
+# commands (label equiv), Verilator lint (label lint) and a Yosys
+# synth_xilinx check (label synth).
+set(TOP_RTL_DIR ${PROJECT_SOURCE_DIR}/rtl/src)
+find_program(TOP_VERILATOR verilator HINTS ${VERILATOR_ROOT}/bin /usr/bin REQUIRED)
+find_program(TOP_YOSYS yosys)
+
+# accelerator_top: JSON Lines steps on stdin -> commands and cycles of the
+# Verilated top (accelerator_top_main.cpp lists the models). NMAX 8 with
+# CdUnits 7 serves every N <= 8 as thesis_parallel's n-1 units: a batch holds
+# n-1 beats, the arbiter gives them to units 0..n-2 (every unit is idle again
+# before the next batch), so units past n-2 are never used.
+add_executable(accelerator_top ${CMAKE_CURRENT_SOURCE_DIR}/accelerator_top_main.cpp)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/accelerator_top_main.cpp
+  PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra;-Wshadow")
+target_include_directories(accelerator_top SYSTEM PRIVATE ${VERILATOR_ROOT}/include)
+target_link_libraries(accelerator_top PRIVATE nlohmann_json::nlohmann_json)
+set(_rvo "-GPolicy=1 -GTFracBits=8")
+set(_thesis "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0 -GTFracBits=0")
+set(_thesis_parallel "-GUmPipelined=0 -GCdPipelined=0 -GCdUnits=7 -GCordicSerial=0")
+set(_serial_cordic "-GUmPipelined=1 -GCdPipelined=1 -GCdUnits=2 -GCordicSerial=1")
+foreach(_v IN ITEMS "rvo ${_rvo} ${_thesis_parallel}"
+                    "thesis ${_thesis} ${_thesis_parallel}"
+                    "rvo_cd2 ${_rvo} -GUmPipelined=0 -GCdPipelined=0 -GCdUnits=2 -GCordicSerial=0"
+                    "rvo_serial_cordic ${_rvo} ${_serial_cordic}"
+                    "thesis_serial_cordic ${_thesis} ${_serial_cordic}")
+  separate_arguments(_f UNIX_COMMAND "${_v}")
+  list(POP_FRONT _f _name)
+  verilate(accelerator_top SOURCES ${TOP_RTL_DIR}/accelerator.v TOP_MODULE accelerator
+    PREFIX Vaccelerator_${_name}
+    VERILATOR_ARGS -Wall --x-assign unique --x-initial unique -y ${TOP_RTL_DIR} -GNMAX=8 ${_f}
+    OPT_FAST -O2)
+endforeach()
+
+mrca_add_python_tests(${CMAKE_CURRENT_SOURCE_DIR}/accelerator_top_test.py accelerator_top equiv 900)
+# The suite finds the top's executable through ACCELERATOR_TOP.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/accelerator_top_test.py _defs REGEX "^    def test_[A-Za-z0-9_]+\\(self")
+foreach(_def IN LISTS _defs)
+  string(REGEX REPLACE "^    def (test_[A-Za-z0-9_]+)\\(.*" "\\1" _tname "${_def}")
+  set_tests_properties(accelerator_top.${_tname} PROPERTIES
+    ENVIRONMENT "ACCELERATOR_TOP=$<TARGET_FILE:accelerator_top>")
+endforeach()
+
+# Lint: both policies, NMAX 1, 2, 8, both micro-architectures of every unit,
+# fewer collision units than robots.
+set(_cmd "")
+foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0 -GTFracBits=0"
+    "-GNMAX=1" "-GNMAX=2 -GPolicy=0" "-GNMAX=3 -GCdUnits=1"
+    "-GUmPipelined=1 -GCdPipelined=1 -GCordicSerial=1 -GCdUnits=2")
+  string(APPEND _cmd "${TOP_VERILATOR} --lint-only -Wall -y ${TOP_RTL_DIR} --top-module accelerator ${_p} "
+                     "${TOP_RTL_DIR}/accelerator.v && ")
+endforeach()
+string(APPEND _cmd "true")
+add_test(NAME lint.accelerator COMMAND sh -c "${_cmd}")
+set_tests_properties(lint.accelerator PROPERTIES LABELS lint TIMEOUT 300)
+
+# Synthesis: NMAX 2 (one collision unit per robot), rvo, maps to Xilinx
+# 7-series cells, no latch, checks pass; statistics in
+# accelerator_synth_rvo.txt. (About 2.5 min; the thesis policy's blocks are
+# synthesised one by one in their own tests.)
+if(TOP_YOSYS)
+  file(GLOB _top_srcs ${TOP_RTL_DIR}/*.v)
+  foreach(_v IN ITEMS "rvo -set Policy 1")
+    separate_arguments(_f UNIX_COMMAND "${_v}")
+    list(POP_FRONT _f _name)
+    list(JOIN _f " " _chp)
+    set(_ys "")
+    foreach(_src IN LISTS _top_srcs)
+      string(APPEND _ys "read_verilog -defer ${_src}\n")
+    endforeach()
+    string(APPEND _ys "chparam ${_chp} -set NMAX 2 -set CdUnits 1 accelerator\n")
+    string(APPEND _ys "synth_xilinx -flatten -top accelerator\n")
+    string(APPEND _ys "check -assert\n")
+    string(APPEND _ys "select -assert-none t:LD*\n")
+    string(APPEND _ys "select -assert-min 100 t:FD*\n")
+    string(APPEND _ys "tee -o ${CMAKE_CURRENT_BINARY_DIR}/accelerator_synth_${_name}.txt stat\n")
+    file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/accelerator_synth_${_name}.ys CONTENT "${_ys}")
+    add_test(NAME synth.accelerator.${_name}
+      COMMAND ${TOP_YOSYS} -q -l ${CMAKE_CURRENT_BINARY_DIR}/accelerator_synth_${_name}.log
+              -s ${CMAKE_CURRENT_BINARY_DIR}/accelerator_synth_${_name}.ys)
+    set_tests_properties(synth.accelerator.${_name} PROPERTIES LABELS "synth;lint" TIMEOUT 900)
+  endforeach()
+endif()

@@ -1,0 +1,162 @@
+#!/usr/bin/env python3
+"""The all-Verilog accelerator (rtl/src/accelerator.v) against the TLM model.
+
+Usage: accelerator_top_test.py MRCA_BINARY [TEST_NAME ...]
+with ACCELERATOR_TOP naming the top's executable (regress/equiv/accelerator.cmake
+sets it; otherwise it is looked for in the build tree next to the mrca binary).
+
+Each seeded random step (regress/common/random_steps.py) runs through
+`mrca eval step --impl tlm --policy P [--arch A]` and through the Verilated
+top of the same micro-architecture (accelerator_top --model M); per line the
+commands must be equal and the cycles (step handshake -> commands valid)
+must be equal. Architectures: thesis_parallel (the default; both policies),
+2 iterative collision units per robot (rvo: beats wait for a busy unit),
+regress/arch/serial_cordic.json (both policies). The TLM's
+commands are the golden model's (regress/tlm checks that), and so is its
+overflow counter, which the top reports as the commands beat's TUSER.
+MRCA_EQUIV_SEED replays another seed. Python standard library only.
+"""
+
+import json
+import os
+import subprocess
+import sys
+import unittest
+
+HERE = os.path.dirname(os.path.realpath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "common"))
+import mrca_unittest  # noqa: E402
+from random_steps import random_steps  # noqa: E402
+
+MRCA = ""
+ARCH = os.path.join(HERE, "..", "arch")
+STEPS = 500  # per N, policy and architecture
+SEED = int(os.environ.get("MRCA_EQUIV_SEED", "20261213"))
+
+
+def top_binary():
+    t = os.environ.get("ACCELERATOR_TOP", "")
+    if t:
+        return t
+    return os.path.join(os.path.dirname(MRCA), "..", "regress", "equiv", "accelerator_top")
+
+
+def run(cmd, text):
+    p = subprocess.run(cmd, input=text, capture_output=True, text=True, timeout=600)
+    if p.returncode != 0:
+        raise AssertionError("%s: exit %d: %s" % (" ".join(cmd), p.returncode, p.stderr))
+    return [json.loads(l) for l in p.stdout.splitlines() if l.strip()]
+
+
+# model -> (policy, architecture file or None for the default thesis_parallel)
+MODELS = {
+    "rvo": ("rvo", None),
+    "thesis": ("thesis", None),
+    "rvo_cd2": ("rvo", "cd2"),
+    "rvo_serial_cordic": ("rvo", os.path.join(ARCH, "serial_cordic.json")),
+    "thesis_serial_cordic": ("thesis", os.path.join(ARCH, "serial_cordic.json")),
+}
+
+# thesis_parallel with two iterative collision units per robot.
+CD2 = {"name": "cd2", "clock_ns": 10,
+       "update_unit": {"mapping": "per_robot", "count": 1, "micro_architecture": "iterative"},
+       "collision_unit": {"mapping": "per_robot", "count": 2, "micro_architecture": "iterative"},
+       "velocity_selector": {"mapping": "per_robot", "count": 1, "micro_architecture": "fsm"},
+       "cordic": {"mapping": "per_robot", "count": 1, "micro_architecture": "parallel"}}
+
+
+def tlm(model, text):
+    policy, arch = MODELS[model]
+    cmd = [MRCA, "eval", "step", "--impl", "tlm", "--policy", policy]
+    if arch == "cd2":
+        arch = os.path.join(os.environ.get("TMPDIR", "/tmp"), "mrca-accelerator-top-cd2-%d.json" % os.getpid())
+        with open(arch, "w") as f:
+            json.dump(CD2, f)
+        try:
+            return run(cmd + ["--arch", arch], text)
+        finally:
+            os.remove(arch)
+    if arch:
+        cmd += ["--arch", arch]
+    return run(cmd, text)
+
+
+def top(model, text):
+    return run([top_binary(), "--model", model], text)
+
+
+class AcceleratorTop(unittest.TestCase):
+    def compare(self, model, n, seed, text):
+        want = tlm(model, text)
+        got = top(model, text)
+        lines = text.splitlines()
+        self.assertEqual(len(want), len(lines))
+        self.assertEqual(len(got), len(lines))
+        for i, (w, g) in enumerate(zip(want, got)):
+            where = "model %s, N %d, seed %d, line %d: %s" % (model, n, seed, i + 1, lines[i])
+            self.assertEqual(g["commands"], w["commands"], "commands differ: " + where)
+            # counters.overflows = overflowed predictions + overflowed commands.
+            self.assertEqual(g["overflows"] + sum(1 for c in g["commands"] if c["overflow"]),
+                             w["counters"]["overflows"], "overflows differ: " + where)
+            self.assertEqual(g["cycles"], w["cycles"],
+                             "cycles differ (top %d, tlm %d): %s" % (g["cycles"], w["cycles"], where))
+        return want
+
+    def random(self, model):
+        total = 0
+        for n in (2, 3, 8):
+            seed = SEED + n
+            want = self.compare(model, n, seed, random_steps(seed, n, STEPS))
+            total += len(want)
+        self.assertEqual(total, 3 * STEPS)
+
+    def test_rvo_cycles_and_commands_equal_tlm(self):
+        self.random("rvo")
+
+    def test_thesis_cycles_and_commands_equal_tlm(self):
+        self.random("thesis")
+
+    def test_rvo_two_iterative_collision_units(self):
+        self.random("rvo_cd2")
+
+    def test_rvo_serial_cordic_architecture(self):
+        self.random("rvo_serial_cordic")
+
+    def test_thesis_serial_cordic_architecture(self):
+        self.random("thesis_serial_cordic")
+
+    def test_known_step_cycles(self):
+        # Three robots, seed 1 of random_steps: the TLM's cycles for its
+        # first three steps (checked by hand against `mrca eval step --impl tlm`).
+        got = top("rvo", random_steps(1, 3, 3))
+        self.assertEqual([g["cycles"] for g in got], [2951, 89, 179])
+
+    def test_all_at_targets(self):
+        # Every robot at its target: prediction, barrier, command; the cycle
+        # count is the fixed part of the TLM's timing (docs/rtl_control.md).
+        for model in MODELS:
+            for n in (1, 2, 5, 8):
+                robots = [{"x": 4096 * k, "y": -2048 * k, "vx": 100, "vy": -100, "ax": 0, "ay": 0,
+                           "tx": 4096 * k, "ty": -2048 * k, "free_steps": 3} for k in range(n)]
+                text = json.dumps({"robots": robots}) + "\n"
+                want = self.compare(model, n, 0, text)
+                self.assertTrue(all(c["reached"] for c in want[0]["commands"]))
+        # Prediction request at A+3, UM latency 8 (result taken at A+12), the
+        # barrier edge A+13: commands valid from just after A+13.
+        self.assertEqual(top("rvo", text)[0]["cycles"], 13)
+
+    def test_single_robot_and_mixed_sizes_in_one_run(self):
+        # The top takes any N <= 8 step after step (the TLM one N per run).
+        for model in MODELS:
+            parts = [random_steps(SEED + 100 + n, n, 20) for n in (1, 4, 7)]
+            got = top(model, "".join(parts))
+            for n, part in zip((1, 4, 7), parts):
+                want = tlm(model, part)
+                mine, got = got[:len(want)], got[len(want):]
+                self.assertEqual([g["commands"] for g in mine], [w["commands"] for w in want],
+                                 "%s N %d" % (model, n))
+                self.assertEqual([g["cycles"] for g in mine], [w["cycles"] for w in want], "%s N %d" % (model, n))
+
+
+if __name__ == "__main__":
+    mrca_unittest.main(__name__)
