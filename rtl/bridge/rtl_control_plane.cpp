@@ -103,7 +103,6 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlPorts]) {
     while (sc_core::sc_pending_activity_at_current_time()) wait(SC_ZERO_TIME);
 
     // 3. The pins for edge e.
-    std::vector<bool> handshake(channels_.size(), false);
     const uint64_t edge = pins_->cycles();
     for (std::size_t r = 0; r < robots_; ++r) {
         for (std::size_t p = 0; p < kControlPorts; ++p) {
@@ -112,7 +111,7 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlPorts]) {
             const bool ready = ch.request != nullptr && ch.accepted && ch.accepted_at <= e;
             pins_->set_request_ready(r, port, ready);
             const bool valid = pins_->request_valid(r, port);
-            handshake[r * kControlPorts + p] = ready && valid;
+            ch.request_taken = ready && valid;
             const bool show = ch.response != nullptr && ch.response_at < e;
             const uint8_t* result = show ? ch.response->get_data_ptr() + ch.request_bytes : nullptr;
             pins_->set_result(r, port, show, result);
@@ -130,7 +129,8 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlPorts]) {
             }
             check(ch.request_monitor, before);
             before = ch.result_monitor.violation_count();
-            ch.result_monitor.sample(edge, show, show && pins_->result_ready(r, port), result,
+            ch.result_taken = show && pins_->result_ready(r, port);
+            ch.result_monitor.sample(edge, show, ch.result_taken, result,
                                      show ? pins_->result_bytes(port) : 0, static_cast<uint16_t>(r), true);
             check(ch.result_monitor, before);
         }
@@ -138,13 +138,12 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlPorts]) {
     for (std::size_t r = 0; r < robots_; ++r) {
         for (std::size_t p = 0; p < kControlPorts; ++p) {
             Channel& ch = channel(r, p);
-            const ControlPort port = static_cast<ControlPort>(p);
-            if (handshake[r * kControlPorts + p]) {
+            if (ch.request_taken) {
                 ++ops[p];
                 ch.request = nullptr;  // its response comes on the backward path
                 ch.issued = ch.accepted = false;
             }
-            if (ch.response == nullptr || !(ch.response_at < e) || !pins_->result_ready(r, port)) continue;
+            if (!ch.result_taken) continue;
             // Taken at e: the unit's response channel frees now.
             tlm::tlm_generic_payload& gp = *ch.response;
             ch.response = nullptr;

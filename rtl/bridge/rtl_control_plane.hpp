@@ -68,6 +68,7 @@ class RtlControlPlane final : public protocol::ThreadedTarget, public system::Co
         tlm::tlm_generic_payload* response = nullptr;  // BEGIN_RESP came, not yet taken at the pins
         sc_core::sc_time response_at;
         bool needs_end_resp = true;
+        bool request_taken = false, result_taken = false;  // at the edge being evaluated
         AxisMonitor request_monitor{""}, result_monitor{""};
     };
 
