@@ -187,15 +187,7 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlPorts]) {
 void RtlControlPlane::serve(tlm::tlm_generic_payload& gp) {
     const std::size_t n = robots_;
     const std::size_t req = n * system::kStateBytes, resp = n * system::kCommandBytes;
-    if (const std::string problem = system::step_request_problem(gp.get_data_length(), n); !problem.empty()) {
-        SC_REPORT_WARNING(name(), problem.c_str());
-        gp.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
-        return;
-    }
-    if (watchdog_trips_ > 0) {
-        gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
-        return;
-    }
+    if (system::refuse_step(name(), gp, n, watchdog_trips_)) return;
     const sc_time start = sc_core::sc_time_stamp();
     {  // the step is taken at the first edge at or after its arrival
         const sc_time::value_type p = clock_.value(), now = start.value();
@@ -215,14 +207,8 @@ void RtlControlPlane::serve(tlm::tlm_generic_payload& gp) {
         if (pins_->commands_valid()) break;
         if (e - start >= watchdog) {
             ++watchdog_trips_;
-            system::StepRecord rec;
-            rec.latency_cycles = static_cast<uint64_t>((e - start) / clock_);
-            rec.completed = false;
-            SC_REPORT_WARNING(name(), ("control step " + std::to_string(steps_.size()) + " did not finish within " +
-                                       std::to_string(arch_.watchdog_cycles) + " cycles (watchdog)")
-                                          .c_str());
-            gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
-            steps_.push_back(rec);
+            system::watchdog_trip(name(), gp, steps_, static_cast<uint64_t>((e - start) / clock_),
+                                  arch_.watchdog_cycles);
             return;
         }
         wait(clock_);

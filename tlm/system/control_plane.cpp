@@ -17,10 +17,31 @@ const char* to_string(ControlChannel c) {
     return "?";
 }
 
-std::string step_request_problem(std::size_t data_bytes, std::size_t robots) {
-    if (data_bytes == robots * (kStateBytes + kCommandBytes)) return {};
-    return "step request of " + std::to_string(data_bytes) + " bytes; this accelerator has " +
-           std::to_string(robots) + " robots";
+bool refuse_step(const char* who, tlm::tlm_generic_payload& gp, std::size_t robots, uint64_t watchdog_trips) {
+    if (gp.get_data_length() != robots * (kStateBytes + kCommandBytes)) {
+        SC_REPORT_WARNING(who, ("step request of " + std::to_string(gp.get_data_length()) +
+                                " bytes; this accelerator has " + std::to_string(robots) + " robots")
+                                   .c_str());
+        gp.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
+        return true;
+    }
+    if (watchdog_trips > 0) {  // the stuck step's controllers are still in it
+        gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
+        return true;
+    }
+    return false;
+}
+
+void watchdog_trip(const char* who, tlm::tlm_generic_payload& gp, std::vector<StepRecord>& steps,
+                   uint64_t latency_cycles, uint64_t watchdog_cycles) {
+    SC_REPORT_WARNING(who, ("control step " + std::to_string(steps.size()) + " did not finish within " +
+                            std::to_string(watchdog_cycles) + " cycles (watchdog)")
+                               .c_str());
+    gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
+    StepRecord rec;
+    rec.latency_cycles = latency_cycles;
+    rec.completed = false;
+    steps.push_back(rec);
 }
 
 void count_commands(const std::vector<golden::RobotCommand>& commands, golden::StepCounters& k) {

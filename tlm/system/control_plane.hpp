@@ -34,10 +34,15 @@ struct StepRecord {
     bool completed = true;  // false: the watchdog fired
 };
 
-// What both control planes do with a step transaction: the bytes it must
-// have (empty if right, else the warning naming them), and the counters its
-// commands carry.
-std::string step_request_problem(std::size_t data_bytes, std::size_t robots);
+// What both control planes (`who`: the module's name) do with a step
+// transaction. refuse_step: a request of the wrong size (warning, burst
+// error) or any step after a watchdog trip (generic error) is answered at
+// once; true if it was. watchdog_trip: records the step that did not finish
+// within watchdog_cycles (warning, generic error). count_commands: the step
+// counters its commands carry.
+bool refuse_step(const char* who, tlm::tlm_generic_payload& gp, std::size_t robots, uint64_t watchdog_trips);
+void watchdog_trip(const char* who, tlm::tlm_generic_payload& gp, std::vector<StepRecord>& steps,
+                   uint64_t latency_cycles, uint64_t watchdog_cycles);
 void count_commands(const std::vector<golden::RobotCommand>& commands, golden::StepCounters& k);
 
 class ControlPlane {

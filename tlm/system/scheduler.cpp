@@ -22,15 +22,7 @@ Scheduler::Scheduler(const sc_core::sc_module_name& name, const golden::Controll
 void Scheduler::serve(tlm::tlm_generic_payload& gp) {
     const std::size_t n = controllers_.size();
     const std::size_t req = n * kStateBytes;
-    if (const std::string problem = step_request_problem(gp.get_data_length(), n); !problem.empty()) {
-        SC_REPORT_WARNING(name(), problem.c_str());
-        gp.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
-        return;
-    }
-    if (watchdog_trips_ > 0) {
-        gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
-        return;
-    }
+    if (refuse_step(name(), gp, n, watchdog_trips_)) return;
     const sc_time start = sc_core::sc_time_stamp();
     const uint64_t selector_cordic_before = selector_cordic_calls_ ? selector_cordic_calls_() : 0;
     StepContext& s = ctx_;
@@ -51,19 +43,15 @@ void Scheduler::serve(tlm::tlm_generic_payload& gp) {
     while (s.controllers_pending > 0 && sc_core::sc_time_stamp() < deadline)
         wait(deadline - sc_core::sc_time_stamp(), s.all_done);
 
-    StepRecord rec;
-    rec.latency_cycles = static_cast<uint64_t>((sc_core::sc_time_stamp() - start) / clock_);
+    const uint64_t latency = static_cast<uint64_t>((sc_core::sc_time_stamp() - start) / clock_);
     if (s.controllers_pending > 0) {
         // The controllers are still stuck in their step; report instead of hanging.
         ++watchdog_trips_;
-        rec.completed = false;
-        SC_REPORT_WARNING(name(), ("control step " + std::to_string(steps_.size()) + " did not finish within " +
-                                   std::to_string(arch_.watchdog_cycles) + " cycles (watchdog)")
-                                      .c_str());
-        gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
-        steps_.push_back(rec);
+        watchdog_trip(name(), gp, steps_, latency, arch_.watchdog_cycles);
         return;
     }
+    StepRecord rec;
+    rec.latency_cycles = latency;
     golden::StepCounters& k = s.counters;
     if (selector_cordic_calls_) k.cordic_ops += selector_cordic_calls_() - selector_cordic_before;
     for (const golden::UpdateUnitOut& o : s.predicted) k.overflows += o.overflow;
