@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Benchmark (not a test): area against step latency, per architecture.
 
-For each architecture of regress/arch/ (thesis_parallel, pipelined_shared,
+For each architecture of arch/ (thesis_parallel, pipelined_shared,
 all_shared by default): `mrca synth all --robots N --arch A` (Yosys
 synth_xilinx: LUT, FF, DSP per block and the accelerator's total, the
 scheduler holding N controllers) and `mrca accel --states S --arch A` over
@@ -36,7 +36,7 @@ def main():
     ap.add_argument("--steps", type=int, default=200, help="random steps for the latency")
     ap.add_argument("--seed", type=int, default=8)
     ap.add_argument("--archs", default="thesis_parallel,pipelined_shared,all_shared",
-                    help="comma-separated names of regress/arch/*.json")
+                    help="comma-separated names of arch/*.json")
     a = ap.parse_args()
     if not os.access(a.mrca, os.X_OK):
         sys.exit("run_area_bench: --mrca %s: not an executable (build it first)" % a.mrca)
@@ -46,7 +46,7 @@ def main():
     rows = []
     try:
         for name in a.archs.split(","):
-            arch = os.path.join(ROOT, "regress", "arch", name + ".json")
+            arch = os.path.join(ROOT, "arch", name + ".json")
             print("run_area_bench: %s: mrca synth all --robots %d ..." % (name, a.robots), file=sys.stderr)
             t0 = time.time()
             s = subprocess.run([a.mrca, "synth", "all", "--robots", str(a.robots), "--arch", arch],

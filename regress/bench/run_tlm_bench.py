@@ -49,7 +49,7 @@ def main():
         for arch, f in ARCHS.items():
             runs = []
             for r in range(args.repeats):
-                cmd = [exe, "--robots", str(n), "--arch", os.path.join(ROOT, "regress", "arch", f),
+                cmd = [exe, "--robots", str(n), "--arch", os.path.join(ROOT, "arch", f),
                        "--steps", str(STEPS.get(n, 20)), "--seed", str(1 + r)]
                 out = subprocess.run(cmd, capture_output=True, text=True, check=True,
                                      env=dict(os.environ, SYSTEMC_DISABLE_COPYRIGHT_MESSAGE="1"))

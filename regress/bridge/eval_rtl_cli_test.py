@@ -16,7 +16,7 @@ import mrca_unittest  # noqa: E402
 
 HERE = os.path.dirname(os.path.realpath(__file__))
 VECTORS = os.path.join(HERE, "..", "vectors")
-ARCH = os.path.join(HERE, "..", "arch")
+ARCH = os.path.join(HERE, "..", "..", "arch")
 MRCA = ""
 
 UM_4_1 = {"x": 4096, "y": 6144, "vx": 819, "vy": 819, "ax": 20, "ay": 20, "t": 1}

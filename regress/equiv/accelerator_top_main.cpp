@@ -7,7 +7,7 @@
 //   rvo, thesis: thesis_parallel (iterative UM, 7 iterative CDs per robot,
 //     parallel CORDIC), each policy's defaults;
 //   rvo_cd2: as rvo with 2 iterative CDs per robot (beats wait for a unit);
-//   rvo_serial_cordic, thesis_serial_cordic: regress/arch/serial_cordic.json
+//   rvo_serial_cordic, thesis_serial_cordic: arch/serial_cordic.json
 //     (pipelined UM, 2 pipelined CDs per robot, word-serial CORDIC).
 //
 // Input: `mrca eval step` lines, {"robots":[{"x","y","vx","vy","ax","ay",

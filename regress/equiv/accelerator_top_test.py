@@ -11,7 +11,7 @@ top of the same micro-architecture (accelerator_top --model M); per line the
 commands must be equal and the cycles (step handshake -> commands valid)
 must be equal. Architectures: thesis_parallel (the default; both policies),
 2 iterative collision units per robot (rvo: beats wait for a busy unit),
-regress/arch/serial_cordic.json (both policies). The TLM's
+arch/serial_cordic.json (both policies). The TLM's
 commands are the golden model's (regress/tlm checks that), and so is its
 overflow counter, which the top reports as the commands beat's TUSER.
 MRCA_EQUIV_SEED replays another seed. Python standard library only.
@@ -29,7 +29,7 @@ import mrca_unittest  # noqa: E402
 from random_steps import random_steps  # noqa: E402
 
 MRCA = ""
-ARCH = os.path.join(HERE, "..", "arch")
+ARCH = os.path.join(HERE, "..", "..", "arch")
 STEPS = 500  # per N, policy and architecture
 SEED = int(os.environ.get("MRCA_EQUIV_SEED", "20261213"))
 

@@ -30,7 +30,7 @@ import random_steps  # noqa: E402
 
 MRCA = os.environ.get("MRCA_BIN", "")
 HERE = os.path.dirname(os.path.abspath(__file__))
-ARCH = os.path.join(HERE, "..", "arch")
+ARCH = os.path.join(HERE, "..", "..", "arch")
 WALL_FIELDS = ("wall_s", "real_time_factor")
 BLOCKS = {"um": "update_unit", "cd": "collision_unit", "cordic": "cordic", "vs": "velocity_selector",
           "controller": "robot_controller", "scheduler": "scheduler"}

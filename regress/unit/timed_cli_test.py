@@ -18,7 +18,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..
 import mrca_unittest  # noqa: E402
 
 HERE = os.path.dirname(os.path.realpath(__file__))
-ARCH = os.path.join(HERE, "..", "arch")
+ARCH = os.path.join(HERE, "..", "..", "arch")
 MRCA = os.environ.get("MRCA_BIN", "")
 
 
