@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -271,4 +273,42 @@ TEST(Trace, PerfettoTraceIsValidJsonWithOneEventPerTransaction) {
     for (const auto& u : r["units"]) transactions += u["transactions"].get<uint64_t>();
     EXPECT_EQ(events, transactions);
     EXPECT_EQ(events, trace.size());
+}
+
+// Perfetto's JSON import draws complete events on one track only when they
+// nest; a pipelined, shared unit has several transactions in flight, which
+// must therefore sit on separate tracks (one per in-flight slot).
+TEST(Trace, EveryTrackNestsSoPerfettoDrawsPipelinedTransactionsRight) {
+    const golden::ControllerParams p = golden::default_params(Policy::rvo);
+    system::TraceRecorder trace;
+    TimedSession s(12, p, arch("mixed"), &trace);
+    std::mt19937_64 rng(12);
+    for (int k = 0; k < 30; ++k) ASSERT_TRUE(s.step(random_states(rng, 12)).ok);
+    const nlohmann::json t = nlohmann::json::parse(trace.to_json());
+    std::map<std::pair<int, int>, std::vector<std::pair<int64_t, int64_t>>> tracks;  // (pid, tid) -> [start, end) ps
+    std::size_t slot_tracks = 0, events = 0;
+    for (const auto& e : t["traceEvents"]) {
+        if (e["ph"] == "M" && e["name"] == "thread_name" &&
+            e["args"]["name"].get<std::string>().find(" #") != std::string::npos)
+            ++slot_tracks;
+        if (e["ph"] != "X") continue;
+        ++events;
+        const int64_t start = std::llround(e["ts"].get<double>() * 1e6);
+        const int64_t end = start + std::llround(e["dur"].get<double>() * 1e6);
+        tracks[{e["pid"].get<int>(), e["tid"].get<int>()}].emplace_back(start, end);
+    }
+    EXPECT_EQ(events, trace.size()) << "no transaction lost to the slots";
+    EXPECT_GT(slot_tracks, 0u) << "a pipelined shared pool overlaps transactions: slots expected";
+    for (auto& [track, spans] : tracks) {
+        std::sort(spans.begin(), spans.end(),
+                  [](const auto& a, const auto& b) { return a.first != b.first ? a.first < b.first : a.second > b.second; });
+        std::vector<int64_t> open;  // ends of the enclosing spans
+        for (const auto& [start, end] : spans) {
+            while (!open.empty() && open.back() <= start) open.pop_back();
+            ASSERT_TRUE(open.empty() || end <= open.back())
+                << "track (" << track.first << ", " << track.second << "): [" << start << ", " << end
+                << ") overlaps its enclosing span without nesting";
+            open.push_back(end);
+        }
+    }
 }

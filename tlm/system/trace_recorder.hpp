@@ -2,6 +2,10 @@
 // ui.perfetto.dev and chrome://tracing): one complete ("X") event per
 // transaction, pid = block kind, tid = unit instance, both named through
 // metadata events so the viewer shows "collision_unit / cd3".
+// A pipelined or shared unit has several transactions in flight at once;
+// complete events on one track must nest, which overlapping ones do not, so
+// each instance gets one track per in-flight slot ("cd3", "cd3 #1", ...):
+// a transaction takes the lowest slot free at its start.
 #pragma once
 
 #include <cstdint>
