@@ -31,6 +31,7 @@ struct AccelOptions {
     std::string log_level = "warning";
     std::string rtl;  // --rtl LIST
     std::string trace_rtl;  // --trace-rtl FILE.fst
+    bool check = false;     // --check: validate and print the effective configuration only
     CLI::Option* policy_opt = nullptr;
     CLI::Option* config_opt = nullptr;
     CLI::Option* arch_opt = nullptr;
@@ -73,6 +74,14 @@ int run_accel(const AccelOptions& o) {
         const RtlSwap swap = load_rtl_swap(o.rtl, o.trace_rtl, arch, params);
         const auto steps = read_states(o.states_file);
         swap.check_robots(steps.front().size());
+        if (o.check) {
+            std::cout << nlohmann::ordered_json{{"robots", steps.front().size()}, {"steps", steps.size()},
+                                                {"accelerator", config::to_json(params)},
+                                                {"architecture", system::to_json(arch)}}
+                             .dump()
+                      << std::endl;
+            return kExitOk;
+        }
 
         system::TraceRecorder trace;
         system::TimedSession session(steps.front().size(), params, arch, o.out_dir.empty() ? nullptr : &trace,
@@ -145,6 +154,9 @@ Command add_accel_command(CLI::App& app) {
         ->check(CLI::IsMember(log_levels()))
         ->capture_default_str();
     sub->add_option("--out", o->out_dir, "Also write report.json, config.json and trace.json here")->type_name("DIR");
+    sub->add_flag("--check", o->check,
+                  "Only validate the inputs and print the effective configuration (robots, steps, parameters, "
+                  "architecture) as one JSON line");
     return {sub, [o] { return run_accel(*o); }};
 }
 

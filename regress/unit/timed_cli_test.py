@@ -149,6 +149,32 @@ class TimedCli(unittest.TestCase):
         self.assertEqual(p.returncode, 2)
         self.assertIn("cannot read", p.stderr)
 
+    def test_unbuildable_architecture_is_refused_naming_the_field_not_an_internal_error(self):
+        # A shared selector serves no one robot, so it cannot call a robot's own CORDIC.
+        arch = write_temp(json.dumps({"velocity_selector": {"mapping": "shared", "count": 1,
+                                                            "micro_architecture": "fsm"},
+                                      "cordic": {"mapping": "per_robot", "count": 1,
+                                                 "micro_architecture": "parallel"}}), ".json")
+        states = write_temp(json.dumps(random_step(random.Random(4), 3)) + "\n")
+        for cmd in (["accel", "--states", states], ["accel", "--check", "--states", states], ["run", "--duration", "1"]):
+            p = run(cmd + ["--arch", arch])
+            self.assertEqual(p.returncode, 2, (cmd, p.stderr))
+            self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+            self.assertIn("cordic.mapping: per_robot CORDIC needs per_robot velocity selectors", p.stderr)
+
+    def test_accel_check_prints_the_effective_configuration_without_simulating(self):
+        states = write_temp("".join(json.dumps(random_step(random.Random(6), 4)) + "\n" for _ in range(3)))
+        p = run(["accel", "--check", "--states", states, "--arch", os.path.join(ARCH, "all_shared.json"),
+                 "--policy", "thesis"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        lines = p.stdout.strip().splitlines()
+        self.assertEqual(len(lines), 1, "one JSON line, no step results")
+        c = json.loads(lines[0])
+        self.assertEqual((c["robots"], c["steps"]), (4, 3))
+        self.assertEqual(c["accelerator"]["policy"], "thesis")
+        self.assertEqual(c["architecture"]["collision_unit"]["mapping"], "shared")
+        self.assertEqual(c["architecture"]["collision_unit"]["latency"], 10, "iterative CD: 10 cycles")
+
     def test_synth_update_unit_reports_area_from_yosys(self):
         p = run(["synth", "update_unit", "--policy", "thesis"], timeout=300)
         self.assertEqual(p.returncode, 0, p.stderr)

@@ -78,9 +78,7 @@ Accelerator::Accelerator(const sc_core::sc_module_name& name, std::size_t robots
       factories_(units),
       robots_(robots) {
     if (robots == 0) throw std::invalid_argument("an accelerator needs at least one robot");
-    if (arch_.cordic.mapping == Mapping::per_robot && arch_.velocity_selector.mapping == Mapping::shared)
-        throw config::ConfigError("cordic.mapping",
-                                  "per_robot CORDIC needs per_robot velocity selectors (a shared selector has no robot)");
+    check_architecture(arch_);
     params_.normalise();
     control_ = factories_.control ? factories_.control(robots, params_, arch_, &mm_)
                                   : make_tlm_control_plane(robots, params_, arch_, &mm_);

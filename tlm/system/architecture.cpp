@@ -120,7 +120,14 @@ ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden:
     if (f.has("controller_cycles")) a.controller_cycles = static_cast<unsigned>(f.integer("controller_cycles", 0, 1000));
     if (f.has("watchdog_cycles"))
         a.watchdog_cycles = static_cast<uint64_t>(f.integer("watchdog_cycles", 1, INT64_MAX / 1000));
+    check_architecture(a);
     return a;
+}
+
+void check_architecture(const ArchitectureConfig& a) {
+    if (a.cordic.mapping == Mapping::per_robot && a.velocity_selector.mapping == Mapping::shared)
+        throw ConfigError("cordic.mapping",
+                          "per_robot CORDIC needs per_robot velocity selectors (a shared selector has no robot)");
 }
 
 nlohmann::ordered_json to_json(const ArchitectureConfig& a) {

@@ -71,7 +71,13 @@ ArchitectureConfig default_architecture(const golden::CordicParams& cordic);
 
 // Parses an architecture document; unknown keys, wrong types and bad values
 // throw config::ConfigError naming the field.
+// The combinations the accelerator cannot build are refused here, at load.
 ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden::CordicParams& cordic);
+
+// Throws config::ConfigError naming the field when the units cannot be wired:
+// a per_robot CORDIC needs per_robot velocity selectors (a shared selector
+// serves no one robot, so it has no robot's CORDIC to call).
+void check_architecture(const ArchitectureConfig& a);
 nlohmann::ordered_json to_json(const ArchitectureConfig& a);
 
 const char* to_string(Mapping m);
