@@ -3,6 +3,12 @@
 // (synth_xilinx / synth_ice40; seconds to minutes). Prints one JSON object:
 // LUT, FF, DSP and BRAM per block (Yosys' cell counts: LUT1-6 or SB_LUT4;
 // FD* or SB_DFF*; DSP48E1 or SB_MAC16; RAMB* or SB_RAM40_4K).
+// --cache DIR keeps each block variant's result, keyed by everything that
+// decides it (module, sources, parameters, target, Yosys version), so that a
+// sweep (mrca explore) synthesises each variant once; concurrent processes
+// sharing DIR wait for each other's variant instead of repeating it.
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <array>
@@ -19,6 +25,7 @@
 
 #include "app/commands.hpp"
 #include "app/options.hpp"
+#include "tlm/protocol/axis_fields.hpp"
 
 #ifndef MRCA_RTL_DIR
 #define MRCA_RTL_DIR "rtl/src"
@@ -29,7 +36,7 @@ namespace mrca::app {
 namespace {
 
 struct SynthOptions {
-    std::string block = "all", target = "xilinx", arch_file, config_file, policy = "rvo", yosys = "yosys";
+    std::string block = "all", target = "xilinx", arch_file, config_file, policy = "rvo", yosys = "yosys", cache_dir;
     unsigned robots = 0;  // --robots N: the accelerator's total for N robots (0: none)
     CLI::Option* policy_opt = nullptr;
     CLI::Option* config_opt = nullptr;
@@ -62,6 +69,57 @@ std::vector<std::pair<std::string, long>> controller_params(const golden::Contro
             {"GainQ8_8", p.planner.gain_q8_8},
             {"Bias", p.planner.bias.raw()},
             {"RvoTable", static_cast<long>(golden::rvo_candidate_rom(p.vs.rvo).size())}};
+}
+
+// The interconnect of the architecture's unit pools for n robots: a shared
+// pool's arbiter_<kind> (rtl/src/pool_arbiter.v, its clients the n
+// controllers), a robot's private pool of several units its dispatch_<kind>
+// (rtl/src/unit_dispatch.v, as rtl/src/accelerator.v wires it); a private
+// single unit is wired straight to its controller (nothing to count). A
+// CORDIC pool has one arbiter per channel (translate, rotate: the TLM's two);
+// its clients are the controllers only, since the synthesised
+// velocity_selector holds its own CORDIC cores (as the RTL selector in
+// tlm/system/accelerator.cpp, which is no CORDIC client). TDATA widths are
+// the channels' (tlm/protocol/axis_fields.cpp). Depth (transactions in
+// flight per unit the arbiter tracks): the requests the clients can have
+// outstanding (a controller sends its n-1 pair checks as one batch, one
+// request otherwise), at most the unit's latency + 2 (its pipeline, output
+// register and the granted beat: an RTL unit back-pressures beyond that).
+std::vector<Job> pool_jobs(const system::ArchitectureConfig& a, unsigned n) {
+    struct Pool {
+        const char* kind;
+        const system::UnitConfig& u;
+        axis::Unit channel;
+        long per_client;  // requests a controller has outstanding at most
+    };
+    const long batch = n > 1 ? static_cast<long>(n) - 1 : 1;
+    const Pool pools[] = {{"update_unit", a.update_unit, axis::Unit::update_unit, 1},
+                          {"collision_unit", a.collision_unit, axis::Unit::collision_unit, batch},
+                          {"velocity_selector", a.velocity_selector, axis::Unit::velocity_selector, 1},
+                          {"cordic_translate", a.cordic, axis::Unit::cordic_translate, 1},
+                          {"cordic_rotate", a.cordic, axis::Unit::cordic_rotate, 1}};
+    std::vector<Job> jobs;
+    for (const Pool& pl : pools) {
+        const long units = pl.u.units(n);
+        const long in_w = static_cast<long>(axis::request_bytes(pl.channel) * 8);
+        const long out_w = static_cast<long>(axis::response_bytes(pl.channel) * 8);
+        const bool shared = pl.u.mapping == system::Mapping::shared;
+        const long clients = shared ? static_cast<long>(n) : 1;
+        if (clients == 1 && units == 1) continue;  // straight wiring
+        if (shared) {
+            long depth = clients * pl.per_client;
+            if (depth > static_cast<long>(pl.u.latency) + 2) depth = static_cast<long>(pl.u.latency) + 2;
+            if (depth > 255) depth = 255;
+            jobs.push_back({std::string("arbiter_") + pl.kind, "pool_arbiter", {"pool_arbiter.v"},
+                            {{"Clients", clients}, {"Units", units}, {"InW", in_w}, {"OutW", out_w},
+                             {"Depth", depth}}});
+        } else {
+            jobs.push_back({std::string("dispatch_") + pl.kind, "unit_dispatch", {"unit_dispatch.v"},
+                            {{"Units", units}, {"InW", in_w}, {"OutW", out_w},
+                             {"Depth", pl.per_client > 255 ? 255L : pl.per_client}}});
+        }
+    }
+    return jobs;
 }
 
 std::vector<Job> jobs_for(const std::string& block, const golden::ControllerParams& p,
@@ -97,13 +155,15 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
     sched.emplace_back("Tolerance", p.target_tolerance.raw());
     sched.emplace_back("SchedulerCycles", a.scheduler_cycles);
     all.push_back({"scheduler", "scheduler", {"scheduler.v", "robot_controller.v"}, sched});
+    for (Job& j : pool_jobs(a, slots)) all.push_back(std::move(j));
     if (block == "all") return all;
     std::vector<Job> chosen;
     for (const Job& j : all)
         if (j.name == block || j.top == block) chosen.push_back(j);
     if (chosen.empty())
         throw UsageError("BLOCK '" + block + "': no RTL (have update_unit, collision_unit, cordic, " +
-                         "velocity_selector, robot_controller, scheduler)");
+                         "velocity_selector, robot_controller, scheduler, and the architecture's pool_arbiter " +
+                         "(arbiter_<unit>) / unit_dispatch (dispatch_<unit>) jobs)");
     return chosen;
 }
 
@@ -114,6 +174,77 @@ long count(const nlohmann::json& cells, std::initializer_list<const char*> prefi
         for (const char* p : prefixes)
             if (it.key().rfind(p, 0) == 0) n += it.value().get<long>();
     return n;
+}
+
+// `yosys -V`, e.g. "Yosys 0.23 (git sha1 ...)": recorded with every result.
+std::string yosys_version(const std::string& yosys) {
+    const std::string cmd = yosys + " -V 2>/dev/null";
+    std::string out;
+    if (FILE* p = ::popen(cmd.c_str(), "r")) {
+        std::array<char, 256> buf{};
+        while (std::fgets(buf.data(), static_cast<int>(buf.size()), p) != nullptr) out += buf.data();
+        if (::pclose(p) != 0) out.clear();
+    }
+    while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+    if (out.empty()) throw UsageError("--yosys " + yosys + ": cannot run it (is Yosys installed?)");
+    return out;
+}
+
+// FNV-1a, 64 bits: a stable cache key (std::hash may change between builds).
+uint64_t fnv1a(const std::string& text, uint64_t h = 14695981039346656037ULL) {
+    for (const unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
+    return h;
+}
+
+std::string cache_key(const Job& job, const SynthOptions& o, const std::string& version) {
+    namespace fs = std::filesystem;
+    std::string text = job.name + "\n" + job.top + "\n" + o.target + "\n" + version + "\n";
+    for (const auto& [k, v] : job.params) text += k + "=" + std::to_string(v) + "\n";
+    for (const std::string& f : job.files) {
+        std::ifstream in(fs::path(MRCA_RTL_DIR) / f, std::ios::binary);
+        text += f + "\n" + std::string(std::istreambuf_iterator<char>(in), {}) + "\n";
+    }
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(text)));
+    return job.name + "-" + hex;
+}
+
+nlohmann::ordered_json synthesise(const Job& job, const SynthOptions& o);
+
+// synthesise() through the cache: a held lock per key, so that processes
+// sharing the directory synthesise each variant once.
+nlohmann::ordered_json synthesise_cached(const Job& job, const SynthOptions& o, const std::string& version,
+                                         bool* hit) {
+    namespace fs = std::filesystem;
+    *hit = false;
+    if (o.cache_dir.empty()) return synthesise(job, o);
+    const fs::path dir(o.cache_dir);
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw UsageError("--cache " + o.cache_dir + ": cannot create it (" + ec.message() + ")");
+    const std::string key = cache_key(job, o, version);
+    const fs::path result = dir / (key + ".json"), lock = dir / (key + ".lock");
+    const int fd = ::open(lock.c_str(), O_CREAT | O_RDWR, 0644);
+    if (fd < 0) throw UsageError("--cache " + o.cache_dir + ": cannot write " + lock.string());
+    ::flock(fd, LOCK_EX);
+    nlohmann::ordered_json r;
+    if (std::ifstream in(result); in) {
+        r = nlohmann::ordered_json::parse(in, nullptr, false);
+        if (!r.is_discarded() && r.contains("lut")) *hit = true;
+    }
+    if (!*hit) {
+        try {
+            r = synthesise(job, o);
+        } catch (...) {
+            ::close(fd);
+            throw;
+        }
+        const fs::path tmp = dir / (key + ".json.tmp" + std::to_string(::getpid()));
+        std::ofstream(tmp) << r.dump(2) << "\n";
+        fs::rename(tmp, result, ec);  // atomic: a reader sees the old file or the whole new one
+    }
+    ::close(fd);  // releases the lock
+    return r;
 }
 
 nlohmann::ordered_json synthesise(const Job& job, const SynthOptions& o) {
@@ -169,6 +300,10 @@ nlohmann::ordered_json accelerator_total(const nlohmann::ordered_json& blocks, c
         long k = 1;  // the scheduler, holding the robots' controllers
         if (name == "robot_controller") {
             k = 0;  // counted inside the scheduler
+        } else if (name.rfind("arbiter_", 0) == 0) {
+            k = 1;  // one per shared pool (pool_jobs)
+        } else if (name.rfind("dispatch_", 0) == 0) {
+            k = n;  // one per robot's private pool
         } else if (name != "scheduler") {
             const system::UnitConfig& u = unit_of(name, a);
             k = static_cast<long>(u.units(n)) * (u.mapping == system::Mapping::per_robot ? n : 1);
@@ -186,10 +321,12 @@ nlohmann::ordered_json accelerator_total(const nlohmann::ordered_json& blocks, c
     t["ff"] = ff;
     t["dsp"] = dsp;
     t["bram"] = bram;
-    // What the sum leaves out, so that nobody reads it as the whole chip.
-    t["excludes"] = {"arbiters and interconnect"};
+    // What the sum leaves out, so that nobody reads it as the whole chip:
+    // nothing since the pools' arbiters and interconnect are blocks too.
+    t["excludes"] = nlohmann::ordered_json::array();
     t["note"] = "each velocity_selector holds its own CORDIC cores (thesis: translate + rotate, rvo: rotate), "
-                "besides the architecture's CORDIC units";
+                "besides the architecture's CORDIC units; arbiter_* (pool_arbiter) and dispatch_* (unit_dispatch) "
+                "are the pools' arbiters and interconnect";
     return t;
 }
 
@@ -208,9 +345,13 @@ int run_synth(const SynthOptions& o) {
         const unsigned slots = o.robots > 0 ? o.robots : 8;
         if (slots > 255) throw UsageError("--robots " + std::to_string(slots) + ": the RTL scheduler holds at most 255");
         out["scheduler_slots"] = slots;
+        const std::string version = yosys_version(o.yosys);
+        out["tool"] = version;
         for (const Job& job : jobs_for(o.block, p, a, slots)) {
-            std::cerr << "mrca synth: " << job.name << " (synth_" << o.target << ") ...\n";
-            out["blocks"].push_back(synthesise(job, o));
+            std::cerr << "mrca synth: " << job.name << " (synth_" << o.target << ") ...";
+            bool hit = false;
+            out["blocks"].push_back(synthesise_cached(job, o, version, &hit));
+            std::cerr << (hit ? " cached\n" : " done\n");
         }
         if (o.robots > 0) out["accelerator"] = accelerator_total(out["blocks"], a, o.robots);
         std::cout << out.dump(2) << std::endl;
@@ -238,6 +379,10 @@ Command add_synth_command(CLI::App& app) {
                         ->capture_default_str();
     o->config_opt = sub->add_option("--config", o->config_file, "Parameter file (docs/config.md)")->type_name("FILE");
     sub->add_option("--yosys", o->yosys, "Yosys executable")->capture_default_str();
+    sub->add_option("--cache", o->cache_dir,
+                    "Keep each block variant's result here and reuse it (keyed by sources, parameters, target, "
+                    "Yosys version)")
+        ->type_name("DIR");
     sub->add_option("--robots", o->robots,
                     "Also the accelerator's total for N robots: each block's area times its units in the architecture "
                     "(the scheduler then holds N controllers; else 8)")

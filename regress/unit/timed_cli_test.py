@@ -192,11 +192,15 @@ class TimedCli(unittest.TestCase):
         self.assertEqual(p.returncode, 0, p.stderr)
         r = json.loads(p.stdout)
         blocks = {b["block"]: b for b in r["blocks"]}
+        # dispatch_collision_unit: each robot's two collision units behind rtl/src/unit_dispatch.v.
         self.assertEqual(set(blocks), {"update_unit", "collision_unit", "cordic_translate", "cordic_rotate",
-                                       "velocity_selector", "robot_controller", "scheduler"})
+                                       "velocity_selector", "robot_controller", "scheduler",
+                                       "dispatch_collision_unit"})
         for b in blocks.values():
-            self.assertGreater(b["lut"], 50, b["block"])
-            self.assertGreater(b["ff"], 50, b["block"])
+            # A dispatcher is a small mux and a queue; every other block has a datapath.
+            floor = 0 if b["block"].startswith("dispatch_") else 50
+            self.assertGreater(b["lut"], floor, b["block"])
+            self.assertGreater(b["ff"], floor, b["block"])
         # The scheduler holds the 3 robots' controllers: more than 3 of them.
         self.assertEqual(r["scheduler_slots"], 3)
         self.assertEqual(blocks["scheduler"]["parameters"]["NMAX"], 3)
@@ -206,10 +210,13 @@ class TimedCli(unittest.TestCase):
         # one scheduler, its controllers inside it.
         self.assertEqual(t["units"], {"update_unit": 3, "collision_unit": 6, "cordic_translate": 3,
                                       "cordic_rotate": 3, "velocity_selector": 3, "robot_controller": 0,
-                                      "scheduler": 1})
+                                      "scheduler": 1, "dispatch_collision_unit": 3})
+        self.assertEqual(blocks["dispatch_collision_unit"]["parameters"],
+                         {"Units": 2, "InW": 160, "OutW": 344, "Depth": 2})
         for k in ("lut", "ff", "dsp", "bram"):
             self.assertEqual(t[k], sum(t["units"][n] * blocks[n][k] for n in blocks), k)
-        self.assertEqual(t["excludes"], ["arbiters and interconnect"])
+        # The pools' arbiters and interconnect are blocks now: nothing left out.
+        self.assertEqual(t["excludes"], [])
 
     def test_synth_unknown_block_is_one_error_line(self):
         p = run(["synth", "warp_drive"])
