@@ -14,6 +14,11 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
 endif()
 
+# The Python environment with the PyPI packages (Optuna) that `mrca explore`
+# and its tests run in; the Makefile's set-up creates it (cmake/install-venv.sh).
+set(MRCA_VENV_DIR "${CMAKE_BINARY_DIR}/venv" CACHE PATH "Python environment of mrca explore")
+set(MRCA_VENV_PYTHON "${MRCA_VENV_DIR}/bin/python3")
+
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 

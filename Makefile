@@ -11,6 +11,7 @@ all: build
 
 deps:
 	@sh cmake/install-deps.sh
+	@sh cmake/install-venv.sh $(BUILD_DIR)/venv
 
 # The generator is chosen after deps, so a fresh machine gets Ninja too; an
 # existing build directory keeps the generator it was made with.
@@ -19,7 +20,7 @@ configure: deps
 	    cmake $(BUILD_DIR) >/dev/null; \
 	else \
 	    gen="Unix Makefiles"; command -v ninja >/dev/null 2>&1 && gen=Ninja; \
-	    cmake -S . -B $(BUILD_DIR) -G "$$gen" -DCMAKE_BUILD_TYPE=Release; \
+	    cmake -S . -B $(BUILD_DIR) -G "$$gen" -DCMAKE_BUILD_TYPE=Release -DMRCA_VENV_DIR=$(abspath $(BUILD_DIR))/venv; \
 	fi
 
 build: configure

@@ -11,6 +11,7 @@ add_executable(mrca
   synth.cpp
   run.cpp
   scenario_cmd.cpp
+  explore.cpp
 )
 target_compile_definitions(mrca PRIVATE MRCA_VERSION="${PROJECT_VERSION}" MRCA_RTL_DIR="${PROJECT_SOURCE_DIR}/rtl/src")
 target_link_libraries(mrca PRIVATE mrca_rtl mrca_cosim mrca_scenario mrca_system mrca_golden mrca_config mrca_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -18,3 +19,7 @@ target_link_libraries(mrca PRIVATE mrca_rtl mrca_cosim mrca_scenario mrca_system
 # failing that, in the source tree through the definition below).
 configure_file(plot_trajectories.py ${CMAKE_CURRENT_BINARY_DIR}/plot_trajectories.py COPYONLY)
 target_compile_definitions(mrca PRIVATE MRCA_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_trajectories.py")
+# `mrca explore` runs the sweep engine (explore/) with the venv that the
+# set-up creates (cmake/install-venv.sh, from the Makefile's configure step).
+target_compile_definitions(mrca PRIVATE MRCA_EXPLORE_DIR="${PROJECT_SOURCE_DIR}/explore"
+                                        MRCA_VENV_PYTHON="${MRCA_VENV_DIR}/bin/python3")

@@ -26,6 +26,8 @@ Command add_synth_command(CLI::App& app);
 Command add_accel_command(CLI::App& app);
 // `mrca run [SCENARIO.json] ...` (app/run.cpp): the closed loop.
 Command add_run_command(CLI::App& app);
+// `mrca explore SPACE ...` (app/explore.cpp): architecture sweeps, in Python.
+Command add_explore_command(CLI::App& app);
 // `mrca scenario KIND ...` (app/scenario_cmd.cpp): writes a scenario file.
 Command add_scenario_command(CLI::App& app);
 

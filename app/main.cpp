@@ -53,6 +53,7 @@ extern "C" int sc_main(int argc, char** argv) {
     commands.push_back(add_synth_command(app));
     commands.push_back(add_run_command(app));
     commands.push_back(add_scenario_command(app));
+    commands.push_back(add_explore_command(app));
 
     try {
         app.parse(argc, argv);

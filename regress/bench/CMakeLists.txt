@@ -39,3 +39,14 @@ add_custom_target(area_bench
   DEPENDS mrca
   USES_TERMINAL
   COMMENT "mrca synth all --robots 8 and mrca accel on 200 random steps, per architecture")
+
+# The shipped exploration spaces, cold and warm, with their reports
+# (docs/explore.md; record in regress/bench/results/explore/):
+#   cmake --build build --target explore_bench
+add_custom_target(explore_bench
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_explore_bench.py
+          --mrca $<TARGET_FILE:mrca> --out ${CMAKE_CURRENT_BINARY_DIR}/explore
+          --record ${CMAKE_CURRENT_BINARY_DIR}/explore-record
+  DEPENDS mrca
+  USES_TERMINAL
+  COMMENT "mrca explore over arch/spaces/shared_vs_parallel.json and scaling.json, cold and warm")

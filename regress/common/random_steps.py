@@ -1,17 +1,10 @@
 """Seeded random control steps as `mrca eval step` / `mrca accel --states`
-JSON Lines: N robots in a box sized so that they interact (raw Q5.11
-integers, free_steps 0..11). The Python twin of random_states.hpp's idea for
-the command-line tests and benchmarks; deterministic for a seed."""
+JSON Lines for the command-line tests and benchmarks: the generator of
+`mrca explore`'s random workload (explore/mrca_explore/workload.py), so that
+tests, benchmarks and sweeps share one definition."""
 
-import json
-import random
+import os
+import sys
 
-
-def random_steps(seed, n, count):
-    rng = random.Random(seed)
-    side = int((1.0 + 1.2 * n ** 0.5) * 2048)
-    r = rng.randint
-    return "".join(json.dumps({"robots": [
-        {"x": r(-side // 2, side // 2), "y": r(-side // 2, side // 2), "vx": r(-819, 819), "vy": r(-819, 819),
-         "ax": r(-200, 200), "ay": r(-200, 200), "tx": r(-side // 2, side // 2), "ty": r(-side // 2, side // 2),
-         "free_steps": r(0, 11)} for _ in range(n)]}) + "\n" for _ in range(count))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "explore"))
+from mrca_explore.workload import random_steps  # noqa: E402,F401

@@ -1,0 +1,5 @@
+import sys
+
+from mrca_explore.cli import main
+
+sys.exit(main())

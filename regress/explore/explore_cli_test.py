@@ -1,0 +1,385 @@
+#!/usr/bin/env python3
+"""`mrca explore`: what an architect relies on when a sweep answers the
+question instead of a spreadsheet.
+
+    explore_cli_test.py MRCA_BINARY [TEST_NAME ...]
+
+Every sweep here is small (3 robots, a handful of points); the per-block
+syntheses are shared through one cache (MRCA_EXPLORE_SYNTH_CACHE, warmed by
+test_warm_synth_cache_returns_what_yosys_returns, the fixture of the others).
+"""
+
+import csv
+import glob
+import json
+import os
+import shutil
+import signal
+import socket
+import sqlite3
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "regress", "common"))
+import mrca_unittest  # noqa: E402
+
+MRCA = os.environ.get("MRCA_BIN", "")
+ARCH = os.path.join(ROOT, "arch")
+CACHE = os.environ.get("MRCA_EXPLORE_SYNTH_CACHE") or os.path.join(tempfile.gettempdir(), "mrca-explore-test-cache")
+IDENTICAL = ("points.csv", "points.json", "pareto.csv", "report.md")
+
+# 3 robots: 1 or 2 collision units, per robot or shared, x both selector
+# mappings x both CORDIC mappings (16); the model refuses the 4 per-robot
+# CORDICs with shared selectors.
+MAPPINGS = {
+    "name": "mappings3",
+    "base": os.path.join(ARCH, "thesis_parallel.json"),
+    "robots": 3,
+    "axes": {"collision_unit.mapping": ["per_robot", "shared"],
+             "collision_unit.count": [1, 2],
+             "velocity_selector.mapping": ["per_robot", "shared"],
+             "cordic.mapping": ["per_robot", "shared"]},
+    "workload": {"generate": "random", "steps": 40, "seed": 5},
+    "constraints": {"dsp": 90},
+}
+
+
+def run(args, **kw):
+    return subprocess.run([MRCA] + args, capture_output=True, text=True, **kw)
+
+
+def write_space(doc, folder):
+    path = os.path.join(folder, doc.get("name", "space") + ".json")
+    with open(path, "w") as f:
+        json.dump(doc, f, indent=2)
+    return path
+
+
+def explore(space_path, out, *extra):
+    return run(["explore", space_path, "--out", out, "--synth-cache", CACHE, "--no-progress"] + list(extra))
+
+
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def num(v):
+    return None if v == "" else float(v)
+
+
+class ExploreTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="mrca-explore-test-")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def sweep(self, doc=MAPPINGS, out_name="out", *extra):
+        space = write_space(doc, self.tmp)
+        out = os.path.join(self.tmp, out_name)
+        p = explore(space, out, *extra)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        return space, out, p
+
+    # -- the fixture -----------------------------------------------------------
+    def test_warm_synth_cache_returns_what_yosys_returns(self):
+        # Fills the suite's cache with every block variant of MAPPINGS (its
+        # arbiters and dispatchers included), so the other tests measure fast.
+        _, out, p = self.sweep()
+        self.assertIn("12 points measured", p.stderr)
+        arch = os.path.join(ARCH, "thesis_parallel.json")
+        cold = run(["synth", "all", "--robots", "3", "--arch", arch, "--cache", CACHE])
+        self.assertEqual(cold.returncode, 0, cold.stderr)
+        warm = run(["synth", "all", "--robots", "3", "--arch", arch, "--cache", CACHE])
+        self.assertEqual(warm.returncode, 0, warm.stderr)
+        self.assertNotIn(" done", warm.stderr, "every block variant comes from the cache the second time")
+        self.assertEqual(json.loads(cold.stdout), json.loads(warm.stdout))
+        # The cache holds what Yosys says: one block, synthesised afresh.
+        fresh = run(["synth", "update_unit", "--arch", arch])
+        self.assertEqual(fresh.returncode, 0, fresh.stderr)
+        want = json.loads(fresh.stdout)["blocks"][0]
+        got = next(b for b in json.loads(warm.stdout)["blocks"] if b["block"] == "update_unit")
+        self.assertEqual(want, got)
+
+    # -- the space file ----------------------------------------------------------
+    def test_space_errors_name_the_field_on_one_line_with_exit_2(self):
+        base = dict(MAPPINGS)
+        states = os.path.join(self.tmp, "s.jsonl")
+        with open(states, "w") as f:
+            f.write(json.dumps({"robots": [{"x": 0, "y": 0, "vx": 0, "vy": 0, "ax": 0, "ay": 0, "tx": 9, "ty": 9,
+                                            "free_steps": 0}] * 2}) + "\n")
+        cases = [
+            (dict(base, colour="red"), "colour: unknown key"),
+            ({k: v for k, v in base.items() if k != "base"}, "base: missing"),
+            (dict(base, axes={"collision_unit.mapping": ["per_robot", "pooled"]}), "axes.collision_unit.mapping[1]"),
+            (dict(base, axes={"collision_unit.colour": [1]}), "axes.collision_unit.colour: unknown key"),
+            (dict(base, axes={"cordic": [1]}), "axes.cordic: 'cordic' is a group"),
+            (dict(base, axes={"robots": [3, 0]}), "axes.robots[1]"),
+            (dict(base, axes={"collision_unit.count": []}), "axes.collision_unit.count: expected a non-empty list"),
+            (dict(base, axes={"policy": ["rvo", "rvo"]}), "axes.policy: a value is listed twice"),
+            (dict(base, workload={"generate": "spiral"}), "workload.generate"),
+            (dict(base, workload={"states": "nope.jsonl"}), "workload.states: no such file"),
+            (dict(base, workload={"states": states}, axes={"robots": [2, 3]}), "axes.robots: the robots come from"),
+            (dict(base, objectives=["speed"]), "objectives[0]: unknown metric"),
+            (dict(base, objectives=["makespan_s"]), "objectives[0]: makespan_s needs a scenario workload"),
+            (dict(base, constraints={"dsp": -1}), "constraints.dsp"),
+            (dict(base, constraints={"period": 1}), "constraints.period: unknown key"),
+            (dict(base, search={"kind": "annealing"}), "search.kind"),
+            (dict(base, search={"kind": "random"}), "search.samples: missing"),
+            ({k: v for k, v in base.items() if k != "robots"}, "robots: a generated workload needs robots"),
+        ]
+        for doc, field in cases:
+            space = write_space(dict(doc, name="bad"), self.tmp)
+            p = explore(space, os.path.join(self.tmp, "bad-out"))
+            self.assertEqual(p.returncode, 2, (field, p.stderr))
+            lines = p.stderr.strip().splitlines()
+            self.assertEqual(len(lines), 1, (field, p.stderr))
+            self.assertIn(field, lines[0])
+            self.assertTrue(lines[0].startswith("mrca explore: "), lines[0])
+        with open(os.path.join(self.tmp, "dup.json"), "w") as f:
+            f.write('{"name": "a", "name": "b"}')
+        p = explore(os.path.join(self.tmp, "dup.json"), os.path.join(self.tmp, "bad-out"))
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("name: duplicate key", p.stderr)
+
+    def test_dry_run_counts_the_grid_and_lists_refusals_with_the_models_reason(self):
+        space = write_space(MAPPINGS, self.tmp)
+        p = run(["explore", space, "--dry-run"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("16 combinations, 16 to evaluate", p.stdout)
+        self.assertIn("12 points, 4 skipped", p.stdout)
+        skipped = [l for l in p.stdout.splitlines() if l.startswith("skipped: ")]
+        self.assertEqual(len(skipped), 4)
+        for l in skipped:
+            self.assertIn('"velocity_selector.mapping": "shared"', l)
+            self.assertIn("cordic.mapping: per_robot CORDIC needs per_robot velocity selectors", l)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp, "out")), "a dry run measures and writes nothing")
+
+    def test_random_search_takes_the_same_seeded_sample_every_time(self):
+        doc = dict(MAPPINGS, search={"kind": "random", "samples": 5, "seed": 2})
+        space = write_space(doc, self.tmp)
+        a = run(["explore", space, "--dry-run"])
+        b = run(["explore", space, "--dry-run"])
+        self.assertEqual(a.returncode, 0, a.stderr)
+        self.assertIn("16 combinations, 5 to evaluate", a.stdout)
+        self.assertEqual(a.stdout, b.stdout)
+
+    # -- measured, not estimated -------------------------------------------------
+    def test_every_point_latency_equals_mrca_accel_and_area_equals_mrca_synth(self):
+        _, out, p = self.sweep()
+        rows = read_csv(os.path.join(out, "points.csv"))
+        self.assertEqual(len(rows), 16)
+        measured = [r for r in rows if not r["reason"].startswith("refused")]
+        self.assertEqual(len(measured), 12)
+        steps = glob.glob(os.path.join(out, "work", "steps-*.jsonl"))
+        self.assertEqual(len(steps), 1)
+        for r in measured:
+            folder = os.path.join(out, "points", r["point"])
+            cfg = json.load(open(os.path.join(folder, "config.json")))
+            self.assertEqual(cfg["architecture"]["collision_unit"]["mapping"], r["collision_unit.mapping"])
+            arch, params = os.path.join(folder, "arch.json"), os.path.join(folder, "params.json")
+            a = run(["accel", "--states", steps[0], "--arch", arch, "--config", params])
+            self.assertEqual(a.returncode, 0, a.stderr)
+            lat = json.loads(a.stdout.splitlines()[-1])["report"]["latency_cycles"]
+            self.assertEqual((int(r["latency_p50_cycles"]), int(r["latency_p99_cycles"]), int(r["latency_max_cycles"])),
+                             (lat["p50"], lat["p99"], lat["max"]), r["point"])
+            s = run(["synth", "all", "--robots", "3", "--arch", arch, "--config", params, "--cache", CACHE])
+            self.assertEqual(s.returncode, 0, s.stderr)
+            total = json.loads(s.stdout)["accelerator"]
+            for k in ("lut", "ff", "dsp", "bram"):
+                self.assertEqual(int(r[k]), total[k], (r["point"], k))
+        # A shared pool is smaller than per-robot units and slower (the thesis' trade-off).
+        per_robot = next(r for r in measured if r["collision_unit.mapping"] == "per_robot" and
+                         r["collision_unit.count"] == "1" and r["velocity_selector.mapping"] == "per_robot" and r["cordic.mapping"] == "per_robot")
+        shared = next(r for r in measured if r["collision_unit.mapping"] == "shared" and
+                      r["collision_unit.count"] == "1" and r["velocity_selector.mapping"] == "shared" and r["cordic.mapping"] == "shared")
+        self.assertLess(int(shared["lut"]), int(per_robot["lut"]))
+        self.assertGreater(int(shared["latency_p50_cycles"]), int(per_robot["latency_p50_cycles"]))
+        # A shared pool's arbiter is counted: its clients are the 3 controllers.
+        blocks = {b["block"]: b for b in json.load(open(os.path.join(out, "points", shared["point"],
+                                                                      "synth.json")))["blocks"]}
+        self.assertEqual(blocks["arbiter_collision_unit"]["parameters"]["Clients"], 3)
+        self.assertGreater(blocks["arbiter_collision_unit"]["lut"], 100)
+        self.assertEqual(per_robot["feasible"], "false", "dsp budget 90 excludes three of everything")
+        self.assertIn("dsp", per_robot["reason"])
+
+    def test_pareto_csv_holds_exactly_the_non_dominated_feasible_points(self):
+        _, out, _ = self.sweep()
+        rows = read_csv(os.path.join(out, "points.csv"))
+        front = {r["point"] for r in read_csv(os.path.join(out, "pareto.csv"))}
+        objectives = ("lut", "dsp", "latency_p99_cycles")
+        feasible = [r for r in rows if r["feasible"] == "true"]
+        self.assertTrue(feasible)
+
+        def vec(r):
+            return [num(r[m]) for m in objectives]
+
+        def dominated(r):
+            return any(all(x <= y for x, y in zip(vec(o), vec(r))) and vec(o) != vec(r) for o in feasible)
+        want = {r["point"] for r in feasible if not dominated(r)}
+        self.assertEqual(front, want)
+        self.assertTrue(front <= {r["point"] for r in feasible}, "only feasible points on the front")
+        report = open(os.path.join(out, "report.md")).read()
+        for h in front:
+            self.assertIn(h, report)
+        self.assertIn("Combinations the model refused", report)
+        for name in ("pareto.png", "pareto.svg", "utilisation.png", "points.json", "run.json"):
+            self.assertTrue(os.path.getsize(os.path.join(out, name)) > 0, name)
+
+    def test_second_run_measures_no_point_and_writes_identical_files(self):
+        space, out, first = self.sweep()
+        self.assertIn("12 points measured, 0 reused", first.stderr)
+        before = {n: open(os.path.join(out, n), "rb").read() for n in IDENTICAL}
+        p = explore(space, out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("0 points measured", p.stderr)
+        for n in IDENTICAL:
+            self.assertEqual(open(os.path.join(out, n), "rb").read(), before[n], n)
+        # Extended by one more axis value: only the new points are measured.
+        doc = json.loads(json.dumps(MAPPINGS))
+        doc["axes"]["collision_unit.count"] = [1, 2, 3]
+        p = explore(write_space(doc, self.tmp), out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("6 points measured, 12 reused", p.stderr)
+
+    def test_killed_sweep_resumes_losing_nothing_and_equals_an_uninterrupted_one(self):
+        doc = dict(MAPPINGS, workload={"generate": "random", "steps": 400, "seed": 5})  # a point takes a while
+        _, ref, _ = self.sweep(doc, "reference")
+        space = write_space(doc, self.tmp)
+        out = os.path.join(self.tmp, "killed")
+        p = subprocess.Popen([MRCA, "explore", space, "--out", out, "--synth-cache", CACHE, "--no-progress",
+                              "-j", "1", "--grace-period", "4"], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL, start_new_session=True)
+        db = os.path.join(out, "study.db")
+        deadline = time.time() + 400
+        killed_running = False
+        while time.time() < deadline and p.poll() is None:
+            time.sleep(0.05)
+            if not os.path.exists(db):
+                continue
+            try:
+                with sqlite3.connect(db, timeout=1) as c:
+                    done = c.execute("select count(*) from trials where state in ('COMPLETE','PRUNED')").fetchone()[0]
+                    running = c.execute("select count(*) from trials where state='RUNNING'").fetchone()[0]
+            except sqlite3.Error:
+                continue
+            if done >= 2 and running >= 1:
+                os.killpg(p.pid, signal.SIGKILL)  # the whole worker: Python and its mrca
+                killed_running = True
+                break
+        p.wait()
+        self.assertTrue(killed_running, "the sweep was killed in the middle of a point")
+        r = explore(space, out, "--grace-period", "4")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with sqlite3.connect(db) as c:
+            failed = c.execute("select count(*) from trials where state='FAIL'").fetchone()[0]
+        self.assertEqual(failed, 1, "the killed point's trial was failed by its heartbeat, then retried")
+        self.assertEqual(open(os.path.join(out, "points.csv")).read(), open(os.path.join(ref, "points.csv")).read())
+
+    def test_scenario_workload_reports_arrival_contacts_and_makespan(self):
+        scene = os.path.join(self.tmp, "c3.json")
+        p = run(["scenario", "circle", "--robots", "3", "-o", scene])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        doc = {"name": "scene3", "base": os.path.join(ARCH, "thesis_parallel.json"),
+               "axes": {"collision_unit.count": [1, 2]},
+               "workload": {"scenario": scene}, "objectives": ["lut", "makespan_s"]}
+        _, out, _ = self.sweep(doc)
+        rows = read_csv(os.path.join(out, "points.csv"))
+        self.assertEqual(len(rows), 2)
+        for r in rows:
+            self.assertEqual((r["all_reached"], r["contacts"], r["feasible"]), ("true", "0", "true"), r)
+            summary = json.load(open(os.path.join(out, "points", r["point"], "summary.json")))
+            self.assertAlmostEqual(num(r["makespan_s"]), max(x["arrival_s"] for x in summary["robots"]), places=4)
+            self.assertEqual(int(r["latency_p99_cycles"]), summary["accelerator"]["latency_cycles"]["p99"])
+
+    def test_nsga2_search_spends_its_trial_budget_on_points_of_the_space(self):
+        doc = dict(MAPPINGS, search={"kind": "nsga2", "trials": 6, "seed": 3})
+        _, out, _ = self.sweep(doc)
+        rows = read_csv(os.path.join(out, "points.csv"))
+        self.assertGreaterEqual(len(rows), 1)
+        self.assertLessEqual(len(rows), 6)
+        combos = {(r["collision_unit.mapping"], r["collision_unit.count"], r["velocity_selector.mapping"],
+                   r["cordic.mapping"]) for r in rows}
+        self.assertEqual(len(combos), len(rows), "one row per distinct point")
+        self.assertTrue(os.path.exists(os.path.join(out, "pareto.csv")))
+
+    # -- beyond one machine --------------------------------------------------------
+    def test_two_workers_sharing_a_postgresql_server_equal_one_process(self):
+        doc = dict(MAPPINGS, workload={"generate": "random", "steps": 150, "seed": 5})
+        _, ref, _ = self.sweep(doc, "single")
+        with PostgreSQL(self.tmp) as pg:
+            space = write_space(doc, self.tmp)
+            common = ["--synth-cache", CACHE, "--no-progress", "-j", "1", "--storage", pg.url]
+            coord = subprocess.Popen([MRCA, "explore", space, "--out", os.path.join(self.tmp, "coord")] + common,
+                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            worker = subprocess.Popen([MRCA, "explore", space, "--out", os.path.join(self.tmp, "worker"), "--worker"]
+                                      + common, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            _, werr = worker.communicate(timeout=600)
+            _, cerr = coord.communicate(timeout=600)
+            self.assertEqual(worker.returncode, 0, werr)
+            self.assertEqual(coord.returncode, 0, cerr)
+        measured_by_worker = int(werr.split("mrca explore: ")[-1].split(" points measured")[0])
+        self.assertGreaterEqual(measured_by_worker, 1, "the worker took a share: " + werr)
+        self.assertEqual(open(os.path.join(self.tmp, "coord", "points.csv")).read(),
+                         open(os.path.join(ref, "points.csv")).read())
+
+    def test_shipped_spaces_are_valid(self):
+        spaces = sorted(glob.glob(os.path.join(ARCH, "spaces", "*.json")))
+        self.assertGreaterEqual(len(spaces), 2)
+        for s in spaces:
+            p = run(["explore", s, "--dry-run"])
+            self.assertEqual(p.returncode, 0, (s, p.stderr))
+            self.assertIn(" points, ", p.stdout)
+
+
+class PostgreSQL:
+    """A real PostgreSQL server of Debian's package, on localhost, for one test."""
+
+    def __init__(self, tmp):
+        bins = sorted(glob.glob("/usr/lib/postgresql/*/bin/pg_ctl"))
+        if not bins:
+            raise unittest.SkipTest("PostgreSQL is not installed (Debian: postgresql)")
+        self.bin = os.path.dirname(bins[-1])
+        self.dir = os.path.join(tmp, "pg")
+        self.port = free_port()
+        self.url = "postgresql://mrca@127.0.0.1:%d/mrca" % self.port
+
+    def _as_owner(self, args):
+        if os.geteuid() == 0:  # the server refuses to run as root
+            return ["runuser", "-u", "postgres", "--"] + args
+        return args
+
+    def __enter__(self):
+        os.makedirs(self.dir)
+        if os.geteuid() == 0:
+            shutil.chown(self.dir, "postgres")
+            os.chmod(os.path.dirname(self.dir), 0o755)
+        subprocess.run(self._as_owner([os.path.join(self.bin, "initdb"), "-D", self.dir, "-U", "mrca",
+                                       "--auth=trust"]), check=True, capture_output=True)
+        subprocess.run(self._as_owner([os.path.join(self.bin, "pg_ctl"), "-D", self.dir, "-w", "-l",
+                                       os.path.join(self.dir, "log"), "-o",
+                                       "-p %d -k %s -c listen_addresses=127.0.0.1" % (self.port, self.dir),
+                                       "start"]), check=True, capture_output=True)
+        subprocess.run([os.path.join(self.bin, "createdb"), "-h", "127.0.0.1", "-p", str(self.port), "-U", "mrca",
+                        "mrca"], check=True, capture_output=True)
+        return self
+
+    def __exit__(self, *exc):
+        subprocess.run(self._as_owner([os.path.join(self.bin, "pg_ctl"), "-D", self.dir, "-m", "fast", "stop"]),
+                       capture_output=True)
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+if __name__ == "__main__":
+    mrca_unittest.main(__name__)
