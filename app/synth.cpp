@@ -83,8 +83,10 @@ std::vector<std::pair<std::string, long>> controller_params(const golden::Contro
 // the channels' (tlm/protocol/axis_fields.cpp). Depth (transactions in
 // flight per unit the arbiter tracks): the requests the clients can have
 // outstanding (a controller sends its n-1 pair checks as one batch, one
-// request otherwise), at most the unit's latency + 2 (its pipeline, output
-// register and the granted beat: an RTL unit back-pressures beyond that).
+// request otherwise), at most the unit's latency + 3 (what it holds before
+// an edge, latency + 1, and a first- and a second-round grant at the edge),
+// a selector's latency + 2 (one selection and the next): the Depth
+// rtl/src/accelerator.v gives its pools.
 std::vector<Job> pool_jobs(const system::ArchitectureConfig& a, unsigned n) {
     struct Pool {
         const char* kind;
@@ -108,7 +110,8 @@ std::vector<Job> pool_jobs(const system::ArchitectureConfig& a, unsigned n) {
         if (clients == 1 && units == 1) continue;  // straight wiring
         if (shared) {
             long depth = clients * pl.per_client;
-            if (depth > static_cast<long>(pl.u.latency) + 2) depth = static_cast<long>(pl.u.latency) + 2;
+            const long cap = static_cast<long>(pl.u.latency) + (pl.channel == axis::Unit::velocity_selector ? 2 : 3);
+            if (depth > cap) depth = cap;
             if (depth > 255) depth = 255;
             jobs.push_back({std::string("arbiter_") + pl.kind, "pool_arbiter", {"pool_arbiter.v"},
                             {{"Clients", clients}, {"Units", units}, {"InW", in_w}, {"OutW", out_w},

@@ -1,9 +1,10 @@
 # accelerator (rtl/src/accelerator.v: the scheduler, its robot controllers and
-# every robot's private units wired directly, rtl/src/unit_dispatch.v in front
-# of each robot's collision units): the whole accelerator in Verilog against
-# `mrca eval step --impl tlm` (cycles, thesis_parallel) and the golden
-# commands (label equiv), Verilator lint (label lint) and a Yosys
-# synth_xilinx check (label synth).
+# the units wired directly: private per robot, rtl/src/unit_dispatch.v in
+# front of each robot's collision units, or shared pools behind
+# rtl/src/pool_arbiter.v): the whole accelerator in Verilog against
+# `mrca eval step --impl tlm` (cycles; thesis_parallel, serial_cordic,
+# all_shared, pipelined_shared, ...) and the golden commands (label equiv),
+# Verilator lint (label lint) and a Yosys synth_xilinx check (label synth).
 set(TOP_RTL_DIR ${PROJECT_SOURCE_DIR}/rtl/src)
 find_program(TOP_VERILATOR verilator HINTS ${VERILATOR_ROOT}/bin /usr/bin REQUIRED)
 find_program(TOP_YOSYS yosys)
@@ -22,11 +23,22 @@ set(_rvo "-GPolicy=1 -GTFracBits=8")
 set(_thesis "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0 -GTFracBits=0")
 set(_thesis_parallel "-GUmPipelined=0 -GCdPipelined=0 -GCdUnits=7 -GCordicSerial=0")
 set(_serial_cordic "-GUmPipelined=1 -GCdPipelined=1 -GCdUnits=2 -GCordicSerial=1")
+# Shared pools (pool_arbiter, clients the 8 controllers): arch/all_shared.json
+# (one unit of each kind), arch/pipelined_shared.json (1 pipelined UM, 2
+# pipelined CDs, per-robot selectors, 1 parallel CORDIC), and thesis_parallel
+# with one pool of 2 iterative CDs instead of the private ones.
+set(_all_shared "-GUmShared=1 -GUmPipelined=0 -GCdShared=1 -GCdUnits=1 -GCdPipelined=0 -GVsShared=1 -GCordicShared=1 -GCordicSerial=0")
+set(_pipelined_shared "-GUmShared=1 -GUmPipelined=1 -GCdShared=1 -GCdUnits=2 -GCdPipelined=1 -GVsShared=0 -GCordicShared=1 -GCordicSerial=0")
 foreach(_v IN ITEMS "rvo ${_rvo} ${_thesis_parallel}"
                     "thesis ${_thesis} ${_thesis_parallel}"
                     "rvo_cd2 ${_rvo} -GUmPipelined=0 -GCdPipelined=0 -GCdUnits=2 -GCordicSerial=0"
                     "rvo_serial_cordic ${_rvo} ${_serial_cordic}"
-                    "thesis_serial_cordic ${_thesis} ${_serial_cordic}")
+                    "thesis_serial_cordic ${_thesis} ${_serial_cordic}"
+                    "rvo_all_shared ${_rvo} ${_all_shared}"
+                    "thesis_all_shared ${_thesis} ${_all_shared}"
+                    "rvo_pipelined_shared ${_rvo} ${_pipelined_shared}"
+                    "thesis_pipelined_shared ${_thesis} ${_pipelined_shared}"
+                    "rvo_cd_pool2 ${_rvo} -GUmPipelined=0 -GCdShared=1 -GCdPipelined=0 -GCdUnits=2 -GCordicSerial=0")
   separate_arguments(_f UNIX_COMMAND "${_v}")
   list(POP_FRONT _f _name)
   verilate(accelerator_top SOURCES ${TOP_RTL_DIR}/accelerator.v TOP_MODULE accelerator
@@ -45,11 +57,17 @@ foreach(_def IN LISTS _defs)
 endforeach()
 
 # Lint: both policies, NMAX 1, 2, 8, both micro-architectures of every unit,
-# fewer collision units than robots.
+# fewer collision units than robots; the shared variants (all_shared and
+# pipelined_shared, both policies; pools of several units of every kind,
+# word-serial CORDIC; NMAX 1 and 2 with every kind shared).
 set(_cmd "")
 foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0 -GTFracBits=0"
     "-GNMAX=1" "-GNMAX=2 -GPolicy=0" "-GNMAX=3 -GCdUnits=1"
-    "-GUmPipelined=1 -GCdPipelined=1 -GCordicSerial=1 -GCdUnits=2")
+    "-GUmPipelined=1 -GCdPipelined=1 -GCordicSerial=1 -GCdUnits=2"
+    "${_rvo} ${_all_shared}" "${_thesis} ${_all_shared}"
+    "${_rvo} ${_pipelined_shared}" "${_thesis} ${_pipelined_shared}"
+    "-GUmShared=1 -GUmUnits=2 -GCdShared=1 -GCdUnits=3 -GVsShared=1 -GVsUnits=2 -GCordicShared=1 -GCordicUnits=2 -GCordicSerial=1"
+    "-GNMAX=1 ${_all_shared}" "-GNMAX=2 -GPolicy=0 ${_all_shared}")
   string(APPEND _cmd "${TOP_VERILATOR} --lint-only -Wall -y ${TOP_RTL_DIR} --top-module accelerator ${_p} "
                      "${TOP_RTL_DIR}/accelerator.v && ")
 endforeach()

@@ -8,7 +8,14 @@
 //     parallel CORDIC), each policy's defaults;
 //   rvo_cd2: as rvo with 2 iterative CDs per robot (beats wait for a unit);
 //   rvo_serial_cordic, thesis_serial_cordic: arch/serial_cordic.json
-//     (pipelined UM, 2 pipelined CDs per robot, word-serial CORDIC).
+//     (pipelined UM, 2 pipelined CDs per robot, word-serial CORDIC);
+//   rvo_all_shared, thesis_all_shared: arch/all_shared.json (one pool of
+//     one unit of each kind, pool_arbiter in front, clients the controllers);
+//   rvo_pipelined_shared, thesis_pipelined_shared: arch/pipelined_shared.json
+//     (pools of 1 pipelined UM, 2 pipelined CDs, 1 parallel CORDIC per
+//     channel; a selector per robot);
+//   rvo_cd_pool2: thesis_parallel with one pool of 2 iterative CDs shared by
+//     all robots instead of the private ones.
 //
 // Input: `mrca eval step` lines, {"robots":[{"x","y","vx","vy","ax","ay",
 // "tx","ty","free_steps"?}, ...]} (raw integers, at most 8 robots).
@@ -33,6 +40,11 @@
 #include "Vaccelerator_rvo_cd2.h"
 #include "Vaccelerator_rvo_serial_cordic.h"
 #include "Vaccelerator_thesis.h"
+#include "Vaccelerator_rvo_all_shared.h"
+#include "Vaccelerator_rvo_cd_pool2.h"
+#include "Vaccelerator_rvo_pipelined_shared.h"
+#include "Vaccelerator_thesis_all_shared.h"
+#include "Vaccelerator_thesis_pipelined_shared.h"
 #include "Vaccelerator_thesis_serial_cordic.h"
 #include "verilated.h"
 
@@ -192,7 +204,8 @@ int run() {
 
 int main(int argc, char** argv) {
     const std::string usage =
-        "usage: accelerator_top --model rvo|thesis|rvo_cd2|rvo_serial_cordic|thesis_serial_cordic < steps.jsonl";
+        "usage: accelerator_top --model rvo|thesis|rvo_cd2|rvo_serial_cordic|thesis_serial_cordic|"
+        "rvo_all_shared|thesis_all_shared|rvo_pipelined_shared|thesis_pipelined_shared|rvo_cd_pool2 < steps.jsonl";
     if (argc != 3 || std::string(argv[1]) != "--model") {
         std::cerr << usage << "\n";
         return 2;
@@ -203,6 +216,11 @@ int main(int argc, char** argv) {
     if (model == "rvo_cd2") return run<Vaccelerator_rvo_cd2>();
     if (model == "rvo_serial_cordic") return run<Vaccelerator_rvo_serial_cordic>();
     if (model == "thesis_serial_cordic") return run<Vaccelerator_thesis_serial_cordic>();
+    if (model == "rvo_all_shared") return run<Vaccelerator_rvo_all_shared>();
+    if (model == "thesis_all_shared") return run<Vaccelerator_thesis_all_shared>();
+    if (model == "rvo_pipelined_shared") return run<Vaccelerator_rvo_pipelined_shared>();
+    if (model == "thesis_pipelined_shared") return run<Vaccelerator_thesis_pipelined_shared>();
+    if (model == "rvo_cd_pool2") return run<Vaccelerator_rvo_cd_pool2>();
     std::cerr << usage << "\n";
     return 2;
 }

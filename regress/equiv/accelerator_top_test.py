@@ -11,7 +11,9 @@ top of the same micro-architecture (accelerator_top --model M); per line the
 commands must be equal and the cycles (step handshake -> commands valid)
 must be equal. Architectures: thesis_parallel (the default; both policies),
 2 iterative collision units per robot (rvo: beats wait for a busy unit),
-arch/serial_cordic.json (both policies). The TLM's
+arch/serial_cordic.json (both policies), the shared pools of
+arch/all_shared.json and arch/pipelined_shared.json (both policies) and one
+pool of 2 iterative collision units shared by all robots (rvo). The TLM's
 commands are the golden model's (regress/tlm checks that), and so is its
 overflow counter, which the top reports as the commands beat's TUSER.
 MRCA_EQUIV_SEED replays another seed. Python standard library only.
@@ -48,34 +50,46 @@ def run(cmd, text):
     return [json.loads(l) for l in p.stdout.splitlines() if l.strip()]
 
 
-# model -> (policy, architecture file or None for the default thesis_parallel)
+# model -> (policy, architecture file, a key of INLINE, or None for the
+# default thesis_parallel)
 MODELS = {
     "rvo": ("rvo", None),
     "thesis": ("thesis", None),
     "rvo_cd2": ("rvo", "cd2"),
     "rvo_serial_cordic": ("rvo", os.path.join(ARCH, "serial_cordic.json")),
     "thesis_serial_cordic": ("thesis", os.path.join(ARCH, "serial_cordic.json")),
+    "rvo_all_shared": ("rvo", os.path.join(ARCH, "all_shared.json")),
+    "thesis_all_shared": ("thesis", os.path.join(ARCH, "all_shared.json")),
+    "rvo_pipelined_shared": ("rvo", os.path.join(ARCH, "pipelined_shared.json")),
+    "thesis_pipelined_shared": ("thesis", os.path.join(ARCH, "pipelined_shared.json")),
+    "rvo_cd_pool2": ("rvo", "cd_pool2"),
 }
 
-# thesis_parallel with two iterative collision units per robot.
-CD2 = {"name": "cd2", "clock_ns": 10,
-       "update_unit": {"mapping": "per_robot", "count": 1, "micro_architecture": "iterative"},
-       "collision_unit": {"mapping": "per_robot", "count": 2, "micro_architecture": "iterative"},
-       "velocity_selector": {"mapping": "per_robot", "count": 1, "micro_architecture": "fsm"},
-       "cordic": {"mapping": "per_robot", "count": 1, "micro_architecture": "parallel"}}
+
+def _arch(name, cd_mapping, cd_count):
+    return {"name": name, "clock_ns": 10,
+            "update_unit": {"mapping": "per_robot", "count": 1, "micro_architecture": "iterative"},
+            "collision_unit": {"mapping": cd_mapping, "count": cd_count, "micro_architecture": "iterative"},
+            "velocity_selector": {"mapping": "per_robot", "count": 1, "micro_architecture": "fsm"},
+            "cordic": {"mapping": "per_robot", "count": 1, "micro_architecture": "parallel"}}
+
+
+# thesis_parallel with two iterative collision units per robot, and with one
+# pool of two iterative collision units shared by all robots.
+INLINE = {"cd2": _arch("cd2", "per_robot", 2), "cd_pool2": _arch("cd-pool2", "shared", 2)}
 
 
 def tlm(model, text):
     policy, arch = MODELS[model]
     cmd = [MRCA, "eval", "step", "--impl", "tlm", "--policy", policy]
-    if arch == "cd2":
-        arch = os.path.join(os.environ.get("TMPDIR", "/tmp"), "mrca-accelerator-top-cd2-%d.json" % os.getpid())
-        with open(arch, "w") as f:
-            json.dump(CD2, f)
+    if arch in INLINE:
+        path = os.path.join(os.environ.get("TMPDIR", "/tmp"), "mrca-accelerator-top-%s-%d.json" % (arch, os.getpid()))
+        with open(path, "w") as f:
+            json.dump(INLINE[arch], f)
         try:
-            return run(cmd + ["--arch", arch], text)
+            return run(cmd + ["--arch", path], text)
         finally:
-            os.remove(arch)
+            os.remove(path)
     if arch:
         cmd += ["--arch", arch]
     return run(cmd, text)
@@ -125,6 +139,21 @@ class AcceleratorTop(unittest.TestCase):
     def test_thesis_serial_cordic_architecture(self):
         self.random("thesis_serial_cordic")
 
+    def test_rvo_all_shared_architecture(self):
+        self.random("rvo_all_shared")
+
+    def test_thesis_all_shared_architecture(self):
+        self.random("thesis_all_shared")
+
+    def test_rvo_pipelined_shared_architecture(self):
+        self.random("rvo_pipelined_shared")
+
+    def test_thesis_pipelined_shared_architecture(self):
+        self.random("thesis_pipelined_shared")
+
+    def test_rvo_shared_pool_of_two_collision_units(self):
+        self.random("rvo_cd_pool2")
+
     def test_known_step_cycles(self):
         # Three robots, seed 1 of random_steps: the TLM's cycles for its
         # first three steps (checked by hand against `mrca eval step --impl tlm`).
@@ -147,7 +176,10 @@ class AcceleratorTop(unittest.TestCase):
 
     def test_single_robot_and_mixed_sizes_in_one_run(self):
         # The top takes any N <= 8 step after step (the TLM one N per run).
-        for model in MODELS:
+        # Per-robot models only: a shared pool's round-robin pointer carries
+        # over from step to step (in the TLM as in the RTL), so after the N = 1
+        # steps it is not where a fresh TLM run of N = 4 starts it.
+        for model in (m for m in MODELS if "shared" not in m and "pool" not in m):
             parts = [random_steps(SEED + 100 + n, n, 20) for n in (1, 4, 7)]
             got = top(model, "".join(parts))
             for n, part in zip((1, 4, 7), parts):

@@ -1,23 +1,55 @@
-// The whole accelerator in Verilog for the per-robot architectures: the
-// scheduler (rtl/src/scheduler.v, with its NMAX robot controllers) wired
-// straight to every robot's private units, no TLM in between
-// (docs/rtl_control.md, docs/interfaces.md). Per robot r:
-//   - 1 update_unit (UmPipelined: 0 iterative 8/8, 1 pipelined 4/1);
-//   - CdUnits collision_units (CdPipelined: 0 iterative 10/10, 1 pipelined
-//     6/1) behind unit_dispatch, which grants each of the controller's CD
-//     beats to the unit the TLM arbiter would pick at that edge (fewest in
-//     flight, lowest index) and returns the results in request order;
-//   - 1 velocity_selector (with its own CORDIC cores);
-//   - 1 cordic translate (Function 0) and 1 cordic rotate (Function 1) for
-//     the controller's translate / rotate channels; a rotate beat is x, y
-//     (TDATA[31:0], the cartesian channel) and phase (TDATA[47:32]), driven
-//     together (both channels' TVALID, handshake when both are ready).
+// The whole accelerator in Verilog: the scheduler (rtl/src/scheduler.v, with
+// its NMAX robot controllers) wired straight to the units, no TLM in between
+// (docs/rtl_control.md "The all-Verilog top", docs/interfaces.md). Each unit
+// kind is either private to every robot or one shared pool, as the
+// architecture file's `mapping` (docs/timing.md):
+//   - update unit (UmPipelined: 0 iterative 8/8, 1 pipelined 4/1):
+//     UmShared 0: one per robot, wired to its controller;
+//     UmShared 1: one pool of UmUnits units behind pool_arbiter;
+//   - collision unit (CdPipelined: 0 iterative 10/10, 1 pipelined 6/1):
+//     CdShared 0: CdUnits per robot behind unit_dispatch, which grants each
+//     of the controller's CD beats to the unit the TLM arbiter would pick at
+//     that edge (fewest in flight, lowest index) and returns the results in
+//     request order;
+//     CdShared 1: one pool of CdUnits units behind pool_arbiter;
+//   - velocity selector (with its own translate and rotate CORDIC cores: the
+//     thesis' two IPs; it is no client of the CORDIC pools below):
+//     VsShared 0: one per robot; VsShared 1: a pool of VsUnits;
+//   - CORDIC, the controllers' translate (Function 0) and rotate (Function 1)
+//     channels: CordicShared 0: one core of each per robot; CordicShared 1:
+//     a pool of CordicUnits translate cores and one of CordicUnits rotate
+//     cores, each behind its own pool_arbiter (the TLM's two arbiters per
+//     CORDIC pool). A rotate beat is x, y (TDATA[31:0], the cartesian
+//     channel) and phase (TDATA[47:32]); the core joins the two channels, so
+//     the phase channel's TVALID is held high and the cartesian TVALID alone
+//     carries the beat (TREADY then never depends on the beat's own TVALID).
+// A pool's clients are the NMAX controllers (client i = robot i), so the
+// scheduler's flattened channel vectors are the arbiter's client side as
+// they are. A private kind takes count 1 for UM, VS and CORDIC (a controller
+// has at most one such request outstanding, so a second private unit would
+// never work; the TLM's arbiter would always pick unit 0).
 // The CORDIC cores run the default CordicParams (16 iterations, 13 guard
 // bits, coarse rotation, gain compensation); CordicSerial picks parallel (0)
-// or word-serial (1) for all of them, the selector's included.
-// This is the TLM architecture thesis_parallel (UmPipelined 0, CdPipelined 0,
-// CdUnits n-1, CordicSerial 0) when NMAX = n robots run a step.
-// Ports: the scheduler's step and commands channels. Reset: synchronous,
+// or word-serial (1) for all of them, the selectors' included.
+//
+// TLM architectures this equals at the pins, cycle for cycle, when NMAX = n
+// robots run a step (regress/equiv/accelerator_top_test.py):
+//   thesis_parallel (default):  UmPipelined 0, CdPipelined 0, CdUnits n-1,
+//                               CordicSerial 0, all private;
+//   arch/serial_cordic.json:    UmPipelined 1, CdPipelined 1, CdUnits 2,
+//                               CordicSerial 1, all private;
+//   arch/all_shared.json:       UmShared, CdShared, VsShared, CordicShared
+//                               1, one unit each, iterative UM and CD,
+//                               parallel CORDIC;
+//   arch/pipelined_shared.json: UmShared 1 (1 pipelined), CdShared 1
+//                               (2 pipelined), VsShared 0, CordicShared 1
+//                               (1 parallel);
+// where the TLM's velocity selectors, like these, have CORDIC cores of their
+// own and the CORDIC pools serve the path planners only
+// (docs/rtl_control.md "Shared pools").
+//
+// Ports: the scheduler's step and commands channels (s_axis_step_*,
+// m_axis_commands_*, docs/rtl_control.md "scheduler"). Reset: synchronous,
 // active low, everything.
 module accelerator #(
   parameter integer NMAX            = 8,
@@ -36,11 +68,18 @@ module accelerator #(
   parameter integer SchedulerCycles = 2,
   // The units.
   parameter integer UmPipelined     = 0,
+  parameter integer UmShared        = 0,        // 0 per robot, 1 one pool
+  parameter integer UmUnits         = 1,        // per robot 1; pool size
   parameter integer TFracBits       = 8,        // UM t fraction bits: rvo 8 [0]
   parameter integer CdPipelined     = 0,
-  parameter integer CdUnits         = (NMAX > 1) ? NMAX - 1 : 1,  // per robot, >= 1
+  parameter integer CdShared        = 0,
+  parameter integer CdUnits         = (NMAX > 1) ? NMAX - 1 : 1,  // per robot or pool size, >= 1
   parameter integer TauQ8_8         = 1024,     // CD rvo horizon
-  parameter integer CordicSerial    = 0
+  parameter integer VsShared        = 0,
+  parameter integer VsUnits         = 1,
+  parameter integer CordicSerial    = 0,
+  parameter integer CordicShared    = 0,
+  parameter integer CordicUnits     = 1
 ) (
   input  wire                 aclk,
   input  wire                 aresetn,  // synchronous, active low
@@ -61,7 +100,30 @@ module accelerator #(
     if (CdUnits < 1 || CdUnits > 255) begin : g_bad_cd_units
       $error("accelerator: CdUnits must lie in 1..255");
     end
+    if (UmUnits < 1 || UmUnits > 255 || VsUnits < 1 || VsUnits > 255 || CordicUnits < 1 || CordicUnits > 255) begin : g_bad_units
+      $error("accelerator: UmUnits, VsUnits and CordicUnits must lie in 1..255");
+    end
+    if ((UmShared == 0 && UmUnits != 1) || (VsShared == 0 && VsUnits != 1) ||
+        (CordicShared == 0 && CordicUnits != 1)) begin : g_bad_private
+      $error("accelerator: a private update unit, selector or CORDIC is one unit per robot");
+    end
   endgenerate
+
+  // In flight per pool unit at most (pool_arbiter's Depth), so that it never
+  // binds (the TLM has no such limit): before an edge E a unit of latency L
+  // (II 1) holds the requests it took at E-L-1 .. E-1 (the oldest result is
+  // delivered at E, counted until after E: L+1), and at E it can get a
+  // first- and a second-round grant: L+3. No client has more than one
+  // request outstanding (n-1 for the collision unit), which bounds it too.
+  // A selector holds one selection and the next one accepted as its result
+  // is taken.
+  localparam integer CdOut   = (NMAX > 1) ? NMAX * (NMAX - 1) : 1;
+  localparam integer UmLat   = (UmPipelined != 0) ? 4 : 8;
+  localparam integer CdLat   = (CdPipelined != 0) ? 6 : 10;
+  localparam integer UmDepth = (NMAX < UmLat + 3) ? NMAX : UmLat + 3;
+  localparam integer CdDepth = (CdOut < CdLat + 3) ? CdOut : CdLat + 3;
+  localparam integer VsDepth = (NMAX < 4) ? NMAX : 4;
+  localparam integer CoDepth = (NMAX < 21) ? NMAX : 21;  // 16 iterations + 2, + 3
 
   // Controller r's channels (slices as in scheduler.v).
   wire [NMAX-1:0]      um_rq_v, um_rq_r, um_rq_l, um_rs_v, um_rs_r, um_rs_l;
@@ -119,91 +181,208 @@ module accelerator #(
     .s_axis_rotate_tuser(rotate_rs_u), .s_axis_rotate_tlast(rotate_rs_l)
   );
 
-  genvar r;
+  genvar r, k;
   generate
-    for (r = 0; r < NMAX; r = r + 1) begin : g_robot
+    // --- update units ----------------------------------------------------------
+    // The unit-side wires of a kind are NU wide: NMAX private units (robot r's
+    // at slice r, wired to controller r) or the pool's units behind its arbiter.
+    localparam integer NUm = (UmShared != 0) ? UmUnits : NMAX;
+    wire [NUm-1:0]     umu_rq_v, umu_rq_r, umu_rq_l, umu_rs_v, umu_rs_r, umu_rs_l;
+    wire [NUm*112-1:0] umu_rq_d;
+    wire [NUm*16-1:0]  umu_rq_u, umu_rs_u;
+    wire [NUm*72-1:0]  umu_rs_d;
+    if (UmShared != 0) begin : g_um_pool
+      pool_arbiter #(.Clients(NMAX), .Units(UmUnits), .InW(112), .OutW(72), .Depth(UmDepth)) u_arbiter (
+        .aclk(aclk), .aresetn(aresetn),
+        .s_axis_req_tvalid(um_rq_v), .s_axis_req_tready(um_rq_r), .s_axis_req_tdata(um_rq_d),
+        .s_axis_req_tuser(um_rq_u), .s_axis_req_tlast(um_rq_l),
+        .m_axis_req_tvalid(umu_rq_v), .m_axis_req_tready(umu_rq_r), .m_axis_req_tdata(umu_rq_d),
+        .m_axis_req_tuser(umu_rq_u), .m_axis_req_tlast(umu_rq_l),
+        .s_axis_res_tvalid(umu_rs_v), .s_axis_res_tready(umu_rs_r), .s_axis_res_tdata(umu_rs_d),
+        .s_axis_res_tuser(umu_rs_u), .s_axis_res_tlast(umu_rs_l),
+        .m_axis_res_tvalid(um_rs_v), .m_axis_res_tready(um_rs_r), .m_axis_res_tdata(um_rs_d),
+        .m_axis_res_tuser(um_rs_u), .m_axis_res_tlast(um_rs_l)
+      );
+    end else begin : g_um_private
+      assign umu_rq_v = um_rq_v;  assign um_rq_r = umu_rq_r;  assign umu_rq_d = um_rq_d;
+      assign umu_rq_u = um_rq_u;  assign umu_rq_l = um_rq_l;
+      assign um_rs_v = umu_rs_v;  assign umu_rs_r = um_rs_r;  assign um_rs_d = umu_rs_d;
+      assign um_rs_u = umu_rs_u;  assign um_rs_l = umu_rs_l;
+    end
+    for (k = 0; k < NUm; k = k + 1) begin : g_um
       update_unit #(.Pipelined(UmPipelined), .TFracBits(TFracBits)) u_um (
         .aclk(aclk), .aresetn(aresetn),
-        .s_axis_state_tvalid(um_rq_v[r]), .s_axis_state_tready(um_rq_r[r]),
-        .s_axis_state_tdata(um_rq_d[r*112 +: 112]), .s_axis_state_tuser(um_rq_u[r*16 +: 16]),
-        .s_axis_state_tlast(um_rq_l[r]),
-        .m_axis_prediction_tvalid(um_rs_v[r]), .m_axis_prediction_tready(um_rs_r[r]),
-        .m_axis_prediction_tdata(um_rs_d[r*72 +: 72]), .m_axis_prediction_tuser(um_rs_u[r*16 +: 16]),
-        .m_axis_prediction_tlast(um_rs_l[r])
+        .s_axis_state_tvalid(umu_rq_v[k]), .s_axis_state_tready(umu_rq_r[k]),
+        .s_axis_state_tdata(umu_rq_d[k*112 +: 112]), .s_axis_state_tuser(umu_rq_u[k*16 +: 16]),
+        .s_axis_state_tlast(umu_rq_l[k]),
+        .m_axis_prediction_tvalid(umu_rs_v[k]), .m_axis_prediction_tready(umu_rs_r[k]),
+        .m_axis_prediction_tdata(umu_rs_d[k*72 +: 72]), .m_axis_prediction_tuser(umu_rs_u[k*16 +: 16]),
+        .m_axis_prediction_tlast(umu_rs_l[k])
       );
+    end
 
-      // Collision units behind the dispatcher.
-      wire [CdUnits-1:0]     u_rq_v, u_rq_r, u_rq_l, u_rs_v, u_rs_r, u_rs_l;
-      wire [CdUnits*160-1:0] u_rq_d;
-      wire [CdUnits*16-1:0]  u_rq_u, u_rs_u;
-      wire [CdUnits*344-1:0] u_rs_d;
-      unit_dispatch #(.Units(CdUnits), .InW(160), .OutW(344), .Depth((NMAX > 1) ? NMAX - 1 : 1)) u_cd_dispatch (
+    // --- collision units -------------------------------------------------------
+    localparam integer NCd = (CdShared != 0) ? CdUnits : NMAX * CdUnits;
+    wire [NCd-1:0]     cdu_rq_v, cdu_rq_r, cdu_rq_l, cdu_rs_v, cdu_rs_r, cdu_rs_l;
+    wire [NCd*160-1:0] cdu_rq_d;
+    wire [NCd*16-1:0]  cdu_rq_u, cdu_rs_u;
+    wire [NCd*344-1:0] cdu_rs_d;
+    if (CdShared != 0) begin : g_cd_pool
+      pool_arbiter #(.Clients(NMAX), .Units(CdUnits), .InW(160), .OutW(344), .Depth(CdDepth)) u_arbiter (
         .aclk(aclk), .aresetn(aresetn),
-        .s_axis_req_tvalid(cd_rq_v[r]), .s_axis_req_tready(cd_rq_r[r]),
-        .s_axis_req_tdata(cd_rq_d[r*160 +: 160]), .s_axis_req_tuser(cd_rq_u[r*16 +: 16]),
-        .s_axis_req_tlast(cd_rq_l[r]),
-        .m_axis_req_tvalid(u_rq_v), .m_axis_req_tready(u_rq_r), .m_axis_req_tdata(u_rq_d),
-        .m_axis_req_tuser(u_rq_u), .m_axis_req_tlast(u_rq_l),
-        .s_axis_res_tvalid(u_rs_v), .s_axis_res_tready(u_rs_r), .s_axis_res_tdata(u_rs_d),
-        .s_axis_res_tuser(u_rs_u), .s_axis_res_tlast(u_rs_l),
-        .m_axis_res_tvalid(cd_rs_v[r]), .m_axis_res_tready(cd_rs_r[r]),
-        .m_axis_res_tdata(cd_rs_d[r*344 +: 344]), .m_axis_res_tuser(cd_rs_u[r*16 +: 16]),
-        .m_axis_res_tlast(cd_rs_l[r])
+        .s_axis_req_tvalid(cd_rq_v), .s_axis_req_tready(cd_rq_r), .s_axis_req_tdata(cd_rq_d),
+        .s_axis_req_tuser(cd_rq_u), .s_axis_req_tlast(cd_rq_l),
+        .m_axis_req_tvalid(cdu_rq_v), .m_axis_req_tready(cdu_rq_r), .m_axis_req_tdata(cdu_rq_d),
+        .m_axis_req_tuser(cdu_rq_u), .m_axis_req_tlast(cdu_rq_l),
+        .s_axis_res_tvalid(cdu_rs_v), .s_axis_res_tready(cdu_rs_r), .s_axis_res_tdata(cdu_rs_d),
+        .s_axis_res_tuser(cdu_rs_u), .s_axis_res_tlast(cdu_rs_l),
+        .m_axis_res_tvalid(cd_rs_v), .m_axis_res_tready(cd_rs_r), .m_axis_res_tdata(cd_rs_d),
+        .m_axis_res_tuser(cd_rs_u), .m_axis_res_tlast(cd_rs_l)
       );
-      genvar c;
-      for (c = 0; c < CdUnits; c = c + 1) begin : g_cd
-        collision_unit #(.Pipelined(CdPipelined), .Policy(Policy), .TauQ8_8(TauQ8_8)) u_cd (
+    end else begin : g_cd_private
+      // Robot r's units are r*CdUnits .. r*CdUnits + CdUnits - 1.
+      for (r = 0; r < NMAX; r = r + 1) begin : g_robot
+        unit_dispatch #(.Units(CdUnits), .InW(160), .OutW(344), .Depth((NMAX > 1) ? NMAX - 1 : 1)) u_dispatch (
           .aclk(aclk), .aresetn(aresetn),
-          .s_axis_pair_tvalid(u_rq_v[c]), .s_axis_pair_tready(u_rq_r[c]),
-          .s_axis_pair_tdata(u_rq_d[c*160 +: 160]), .s_axis_pair_tuser(u_rq_u[c*16 +: 16]),
-          .s_axis_pair_tlast(u_rq_l[c]),
-          .m_axis_result_tvalid(u_rs_v[c]), .m_axis_result_tready(u_rs_r[c]),
-          .m_axis_result_tdata(u_rs_d[c*344 +: 344]), .m_axis_result_tuser(u_rs_u[c*16 +: 16]),
-          .m_axis_result_tlast(u_rs_l[c])
+          .s_axis_req_tvalid(cd_rq_v[r]), .s_axis_req_tready(cd_rq_r[r]),
+          .s_axis_req_tdata(cd_rq_d[r*160 +: 160]), .s_axis_req_tuser(cd_rq_u[r*16 +: 16]),
+          .s_axis_req_tlast(cd_rq_l[r]),
+          .m_axis_req_tvalid(cdu_rq_v[r*CdUnits +: CdUnits]), .m_axis_req_tready(cdu_rq_r[r*CdUnits +: CdUnits]),
+          .m_axis_req_tdata(cdu_rq_d[r*CdUnits*160 +: CdUnits*160]),
+          .m_axis_req_tuser(cdu_rq_u[r*CdUnits*16 +: CdUnits*16]), .m_axis_req_tlast(cdu_rq_l[r*CdUnits +: CdUnits]),
+          .s_axis_res_tvalid(cdu_rs_v[r*CdUnits +: CdUnits]), .s_axis_res_tready(cdu_rs_r[r*CdUnits +: CdUnits]),
+          .s_axis_res_tdata(cdu_rs_d[r*CdUnits*344 +: CdUnits*344]),
+          .s_axis_res_tuser(cdu_rs_u[r*CdUnits*16 +: CdUnits*16]), .s_axis_res_tlast(cdu_rs_l[r*CdUnits +: CdUnits]),
+          .m_axis_res_tvalid(cd_rs_v[r]), .m_axis_res_tready(cd_rs_r[r]),
+          .m_axis_res_tdata(cd_rs_d[r*344 +: 344]), .m_axis_res_tuser(cd_rs_u[r*16 +: 16]),
+          .m_axis_res_tlast(cd_rs_l[r])
         );
       end
+    end
+    for (k = 0; k < NCd; k = k + 1) begin : g_cd
+      collision_unit #(.Pipelined(CdPipelined), .Policy(Policy), .TauQ8_8(TauQ8_8)) u_cd (
+        .aclk(aclk), .aresetn(aresetn),
+        .s_axis_pair_tvalid(cdu_rq_v[k]), .s_axis_pair_tready(cdu_rq_r[k]),
+        .s_axis_pair_tdata(cdu_rq_d[k*160 +: 160]), .s_axis_pair_tuser(cdu_rq_u[k*16 +: 16]),
+        .s_axis_pair_tlast(cdu_rq_l[k]),
+        .m_axis_result_tvalid(cdu_rs_v[k]), .m_axis_result_tready(cdu_rs_r[k]),
+        .m_axis_result_tdata(cdu_rs_d[k*344 +: 344]), .m_axis_result_tuser(cdu_rs_u[k*16 +: 16]),
+        .m_axis_result_tlast(cdu_rs_l[k])
+      );
+    end
 
+    // --- velocity selectors ----------------------------------------------------
+    localparam integer NVs = (VsShared != 0) ? VsUnits : NMAX;
+    wire [NVs-1:0]     vsu_rq_v, vsu_rq_r, vsu_rq_l, vsu_rs_v, vsu_rs_r, vsu_rs_l;
+    wire [NVs*80-1:0]  vsu_rq_d;
+    wire [NVs*16-1:0]  vsu_rq_u, vsu_rs_u;
+    wire [NVs*40-1:0]  vsu_rs_d;
+    if (VsShared != 0) begin : g_vs_pool
+      pool_arbiter #(.Clients(NMAX), .Units(VsUnits), .InW(80), .OutW(40), .Depth(VsDepth)) u_arbiter (
+        .aclk(aclk), .aresetn(aresetn),
+        .s_axis_req_tvalid(vs_rq_v), .s_axis_req_tready(vs_rq_r), .s_axis_req_tdata(vs_rq_d),
+        .s_axis_req_tuser(vs_rq_u), .s_axis_req_tlast(vs_rq_l),
+        .m_axis_req_tvalid(vsu_rq_v), .m_axis_req_tready(vsu_rq_r), .m_axis_req_tdata(vsu_rq_d),
+        .m_axis_req_tuser(vsu_rq_u), .m_axis_req_tlast(vsu_rq_l),
+        .s_axis_res_tvalid(vsu_rs_v), .s_axis_res_tready(vsu_rs_r), .s_axis_res_tdata(vsu_rs_d),
+        .s_axis_res_tuser(vsu_rs_u), .s_axis_res_tlast(vsu_rs_l),
+        .m_axis_res_tvalid(vs_rs_v), .m_axis_res_tready(vs_rs_r), .m_axis_res_tdata(vs_rs_d),
+        .m_axis_res_tuser(vs_rs_u), .m_axis_res_tlast(vs_rs_l)
+      );
+    end else begin : g_vs_private
+      assign vsu_rq_v = vs_rq_v;  assign vs_rq_r = vsu_rq_r;  assign vsu_rq_d = vs_rq_d;
+      assign vsu_rq_u = vs_rq_u;  assign vsu_rq_l = vs_rq_l;
+      assign vs_rs_v = vsu_rs_v;  assign vsu_rs_r = vs_rs_r;  assign vs_rs_d = vsu_rs_d;
+      assign vs_rs_u = vsu_rs_u;  assign vs_rs_l = vsu_rs_l;
+    end
+    for (k = 0; k < NVs; k = k + 1) begin : g_vs
       velocity_selector #(.Policy(Policy), .Serial(CordicSerial)) u_vs (
         .aclk(aclk), .aresetn(aresetn),
-        .s_axis_candidate_tvalid(vs_rq_v[r]), .s_axis_candidate_tready(vs_rq_r[r]),
-        .s_axis_candidate_tdata(vs_rq_d[r*80 +: 80]), .s_axis_candidate_tuser(vs_rq_u[r*16 +: 16]),
-        .s_axis_candidate_tlast(vs_rq_l[r]),
-        .m_axis_velocity_tvalid(vs_rs_v[r]), .m_axis_velocity_tready(vs_rs_r[r]),
-        .m_axis_velocity_tdata(vs_rs_d[r*40 +: 40]), .m_axis_velocity_tuser(vs_rs_u[r*16 +: 16]),
-        .m_axis_velocity_tlast(vs_rs_l[r])
+        .s_axis_candidate_tvalid(vsu_rq_v[k]), .s_axis_candidate_tready(vsu_rq_r[k]),
+        .s_axis_candidate_tdata(vsu_rq_d[k*80 +: 80]), .s_axis_candidate_tuser(vsu_rq_u[k*16 +: 16]),
+        .s_axis_candidate_tlast(vsu_rq_l[k]),
+        .m_axis_velocity_tvalid(vsu_rs_v[k]), .m_axis_velocity_tready(vsu_rs_r[k]),
+        .m_axis_velocity_tdata(vsu_rs_d[k*40 +: 40]), .m_axis_velocity_tuser(vsu_rs_u[k*16 +: 16]),
+        .m_axis_velocity_tlast(vsu_rs_l[k])
       );
+    end
 
+    // --- CORDIC: translate and rotate ------------------------------------------
+    localparam integer NCo = (CordicShared != 0) ? CordicUnits : NMAX;
+    wire [NCo-1:0]     tru_rq_v, tru_rq_r, tru_rq_l, tru_rs_v, tru_rs_r, tru_rs_l;
+    wire [NCo*32-1:0]  tru_rq_d;
+    wire [NCo*16-1:0]  tru_rq_u, tru_rs_u;
+    wire [NCo*40-1:0]  tru_rs_d;
+    wire [NCo-1:0]     rou_rq_v, rou_rq_r, rou_rq_l, rou_rs_v, rou_rs_r, rou_rs_l;
+    wire [NCo*48-1:0]  rou_rq_d;
+    wire [NCo*16-1:0]  rou_rq_u, rou_rs_u;
+    wire [NCo*40-1:0]  rou_rs_d;
+    if (CordicShared != 0) begin : g_cordic_pool
+      pool_arbiter #(.Clients(NMAX), .Units(CordicUnits), .InW(32), .OutW(40), .Depth(CoDepth)) u_translate_arbiter (
+        .aclk(aclk), .aresetn(aresetn),
+        .s_axis_req_tvalid(translate_rq_v), .s_axis_req_tready(translate_rq_r), .s_axis_req_tdata(translate_rq_d),
+        .s_axis_req_tuser(translate_rq_u), .s_axis_req_tlast(translate_rq_l),
+        .m_axis_req_tvalid(tru_rq_v), .m_axis_req_tready(tru_rq_r), .m_axis_req_tdata(tru_rq_d),
+        .m_axis_req_tuser(tru_rq_u), .m_axis_req_tlast(tru_rq_l),
+        .s_axis_res_tvalid(tru_rs_v), .s_axis_res_tready(tru_rs_r), .s_axis_res_tdata(tru_rs_d),
+        .s_axis_res_tuser(tru_rs_u), .s_axis_res_tlast(tru_rs_l),
+        .m_axis_res_tvalid(translate_rs_v), .m_axis_res_tready(translate_rs_r), .m_axis_res_tdata(translate_rs_d),
+        .m_axis_res_tuser(translate_rs_u), .m_axis_res_tlast(translate_rs_l)
+      );
+      pool_arbiter #(.Clients(NMAX), .Units(CordicUnits), .InW(48), .OutW(40), .Depth(CoDepth)) u_rotate_arbiter (
+        .aclk(aclk), .aresetn(aresetn),
+        .s_axis_req_tvalid(rotate_rq_v), .s_axis_req_tready(rotate_rq_r), .s_axis_req_tdata(rotate_rq_d),
+        .s_axis_req_tuser(rotate_rq_u), .s_axis_req_tlast(rotate_rq_l),
+        .m_axis_req_tvalid(rou_rq_v), .m_axis_req_tready(rou_rq_r), .m_axis_req_tdata(rou_rq_d),
+        .m_axis_req_tuser(rou_rq_u), .m_axis_req_tlast(rou_rq_l),
+        .s_axis_res_tvalid(rou_rs_v), .s_axis_res_tready(rou_rs_r), .s_axis_res_tdata(rou_rs_d),
+        .s_axis_res_tuser(rou_rs_u), .s_axis_res_tlast(rou_rs_l),
+        .m_axis_res_tvalid(rotate_rs_v), .m_axis_res_tready(rotate_rs_r), .m_axis_res_tdata(rotate_rs_d),
+        .m_axis_res_tuser(rotate_rs_u), .m_axis_res_tlast(rotate_rs_l)
+      );
+    end else begin : g_cordic_private
+      assign tru_rq_v = translate_rq_v;  assign translate_rq_r = tru_rq_r;  assign tru_rq_d = translate_rq_d;
+      assign tru_rq_u = translate_rq_u;  assign tru_rq_l = translate_rq_l;
+      assign translate_rs_v = tru_rs_v;  assign tru_rs_r = translate_rs_r;  assign translate_rs_d = tru_rs_d;
+      assign translate_rs_u = tru_rs_u;  assign translate_rs_l = tru_rs_l;
+      assign rou_rq_v = rotate_rq_v;  assign rotate_rq_r = rou_rq_r;  assign rou_rq_d = rotate_rq_d;
+      assign rou_rq_u = rotate_rq_u;  assign rou_rq_l = rotate_rq_l;
+      assign rotate_rs_v = rou_rs_v;  assign rou_rs_r = rotate_rs_r;  assign rotate_rs_d = rou_rs_d;
+      assign rotate_rs_u = rou_rs_u;  assign rotate_rs_l = rou_rs_l;
+    end
+    for (k = 0; k < NCo; k = k + 1) begin : g_cordic
       // Translate: the cartesian channel only (the phase channel is unused).
       wire tr_phase_ready;
       cordic #(.Function(0), .Serial(CordicSerial)) u_translate (
         .aclk(aclk), .aresetn(aresetn),
-        .s_axis_cartesian_tvalid(translate_rq_v[r]), .s_axis_cartesian_tready(translate_rq_r[r]),
-        .s_axis_cartesian_tdata(translate_rq_d[r*32 +: 32]), .s_axis_cartesian_tuser(translate_rq_u[r*16 +: 16]),
-        .s_axis_cartesian_tlast(translate_rq_l[r]),
+        .s_axis_cartesian_tvalid(tru_rq_v[k]), .s_axis_cartesian_tready(tru_rq_r[k]),
+        .s_axis_cartesian_tdata(tru_rq_d[k*32 +: 32]), .s_axis_cartesian_tuser(tru_rq_u[k*16 +: 16]),
+        .s_axis_cartesian_tlast(tru_rq_l[k]),
         .s_axis_phase_tvalid(1'b0), .s_axis_phase_tready(tr_phase_ready), .s_axis_phase_tdata(16'd0),
-        .m_axis_dout_tvalid(translate_rs_v[r]), .m_axis_dout_tready(translate_rs_r[r]),
-        .m_axis_dout_tdata(translate_rs_d[r*40 +: 40]), .m_axis_dout_tuser(translate_rs_u[r*16 +: 16]),
-        .m_axis_dout_tlast(translate_rs_l[r])
+        .m_axis_dout_tvalid(tru_rs_v[k]), .m_axis_dout_tready(tru_rs_r[k]),
+        .m_axis_dout_tdata(tru_rs_d[k*40 +: 40]), .m_axis_dout_tuser(tru_rs_u[k*16 +: 16]),
+        .m_axis_dout_tlast(tru_rs_l[k])
       );
 
-      // Rotate: one controller beat drives both input channels together; it
-      // is taken when both are ready (the core joins them at one edge).
-      wire rot_cart_ready;
+      // Rotate: one beat is both input channels. The phase channel's TVALID
+      // is held high, so the core starts the operation when the cartesian
+      // TVALID shows it and the cartesian TREADY is the core's readiness
+      // alone (the join's TREADY would otherwise depend on the beat's own
+      // TVALID, which an arbiter's grant makes combinational). The phase
+      // TDATA is read only at that edge.
       wire rot_phase_ready;
-      wire rot_valid = rotate_rq_v[r];
-      assign rotate_rq_r[r] = rot_cart_ready & rot_phase_ready;
       cordic #(.Function(1), .Serial(CordicSerial)) u_rotate (
         .aclk(aclk), .aresetn(aresetn),
-        .s_axis_cartesian_tvalid(rot_valid), .s_axis_cartesian_tready(rot_cart_ready),
-        .s_axis_cartesian_tdata(rotate_rq_d[r*48 +: 32]), .s_axis_cartesian_tuser(rotate_rq_u[r*16 +: 16]),
-        .s_axis_cartesian_tlast(rotate_rq_l[r]),
-        .s_axis_phase_tvalid(rot_valid), .s_axis_phase_tready(rot_phase_ready),
-        .s_axis_phase_tdata(rotate_rq_d[r*48 + 32 +: 16]),
-        .m_axis_dout_tvalid(rotate_rs_v[r]), .m_axis_dout_tready(rotate_rs_r[r]),
-        .m_axis_dout_tdata(rotate_rs_d[r*40 +: 40]), .m_axis_dout_tuser(rotate_rs_u[r*16 +: 16]),
-        .m_axis_dout_tlast(rotate_rs_l[r])
+        .s_axis_cartesian_tvalid(rou_rq_v[k]), .s_axis_cartesian_tready(rou_rq_r[k]),
+        .s_axis_cartesian_tdata(rou_rq_d[k*48 +: 32]), .s_axis_cartesian_tuser(rou_rq_u[k*16 +: 16]),
+        .s_axis_cartesian_tlast(rou_rq_l[k]),
+        .s_axis_phase_tvalid(1'b1), .s_axis_phase_tready(rot_phase_ready),
+        .s_axis_phase_tdata(rou_rq_d[k*48 + 32 +: 16]),
+        .m_axis_dout_tvalid(rou_rs_v[k]), .m_axis_dout_tready(rou_rs_r[k]),
+        .m_axis_dout_tdata(rou_rs_d[k*40 +: 40]), .m_axis_dout_tuser(rou_rs_u[k*16 +: 16]),
+        .m_axis_dout_tlast(rou_rs_l[k])
       );
-      wire unused_ok = tr_phase_ready;
+      wire unused_ok = tr_phase_ready ^ rot_phase_ready;
     end
   endgenerate
 endmodule

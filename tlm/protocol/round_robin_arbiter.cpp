@@ -39,6 +39,9 @@ RoundRobinArbiter::RoundRobinArbiter(const sc_core::sc_module_name& name, std::s
     SC_METHOD(service);
     sensitive << arrival_peq_.get_event() << response_peq_.get_event() << wake_;
     dont_initialize();
+    SC_METHOD(grant_phase);
+    sensitive << grant_event_;
+    dont_initialize();
 }
 
 void RoundRobinArbiter::report(const std::string& what) const {
@@ -115,8 +118,14 @@ void RoundRobinArbiter::end_unit_response(Payload& gp, sc_time& delay) {
 void RoundRobinArbiter::service() {
     while (Payload* gp = arrival_peq_.get_next_transaction()) pending_[routes_.at(gp).client].push_back(gp);
     while (Payload* gp = response_peq_.get_next_transaction()) ready_[routes_.at(gp).client].push_back(gp);
-    grant();
+    if (contested_) grant_event_.notify(SC_ZERO_TIME);  // after this delta's requests are in (see the header)
+    else grant();
     send_responses();
+}
+
+void RoundRobinArbiter::grant_phase() {
+    while (Payload* gp = arrival_peq_.get_next_transaction()) pending_[routes_.at(gp).client].push_back(gp);
+    grant();
 }
 
 void RoundRobinArbiter::apply_releases() {

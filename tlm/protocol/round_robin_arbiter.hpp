@@ -14,6 +14,21 @@
 // (responses from several units to one client queue here, in arrival order,
 // and hold their unit's response channel until the client's END_RESP).
 // b_transport is forwarded to the units in turn, without arbitration.
+//
+// Contested pools (set_contested: clients whose requests can meet at one
+// edge, a pool shared by several controllers) grant one delta cycle after
+// whatever woke the arbiter (a unit's END_REQ, a response, a timed wake-up):
+// the clients issue their requests of a clock edge t in the first delta
+// cycle of t (every controller request follows a timed wait), so a grant at
+// t sees every request of t, as the RTL arbiter (rtl/src/pool_arbiter.v)
+// sees every TVALID visible at an edge. Granting in the waking delta itself
+// let a timed wake-up at t give a unit freed at t to a waiting client before
+// another client's request of t had arrived, so the outcome depended on the
+// order SystemC ran the processes of that delta (docs/rtl_control.md "Shared
+// pools"). An uncontested pool (one client, or a controller and its own
+// selector, which never overlap) grants at once, as before: nothing can
+// change its grants, and its delta order (the trace's track numbering)
+// stays what it was.
 #pragma once
 
 #include <cstddef>
@@ -55,6 +70,9 @@ class RoundRobinArbiter : public sc_core::sc_module {
     std::size_t clients() const { return clients_.size(); }
     std::size_t units() const { return units_.size(); }
 
+    // Grant one delta later (see above); call during elaboration.
+    void set_contested(bool contested) { contested_ = contested; }
+
     const ClientStats& client_stats(std::size_t i) const { return client_stats_.at(i); }
     uint64_t unit_grants(std::size_t k) const { return unit_grants_.at(k); }
 
@@ -72,7 +90,8 @@ class RoundRobinArbiter : public sc_core::sc_module {
     unsigned client_transport_dbg(int id, Payload& gp);
     tlm::tlm_sync_enum unit_bw(int id, Payload& gp, tlm::tlm_phase& phase, sc_core::sc_time& delay);
 
-    void service();        // drains the queues: grants requests, sends responses
+    void service();        // drains the queues, sends responses, schedules the grants
+    void grant_phase();    // one delta cycle later: the grants
     void grant();
     void apply_releases();
     void send_responses();
@@ -86,6 +105,8 @@ class RoundRobinArbiter : public sc_core::sc_module {
     tlm_utils::peq_with_get<Payload> arrival_peq_;   // client BEGIN_REQ at its annotated time
     tlm_utils::peq_with_get<Payload> response_peq_;  // unit BEGIN_RESP at its annotated time
     sc_core::sc_event wake_;
+    sc_core::sc_event grant_event_;                   // grant_phase, one delta after service
+    bool contested_ = false;
 
     std::unordered_map<const Payload*, Route> routes_;
     std::vector<std::deque<Payload*>> pending_;       // per client: requests waiting for a unit

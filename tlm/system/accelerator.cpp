@@ -120,6 +120,7 @@ void Accelerator::build_pools() {
         for (std::size_t p = 0; p < npools; ++p) {
             const std::string base = pool_name(kind, u.mapping, p);
             pools[p].arbiter = std::make_unique<RoundRobinArbiter>((base + "_arbiter").c_str(), clients, k);
+            pools[p].arbiter->set_contested(u.mapping == Mapping::shared);  // several controllers
             for (std::size_t j = 0; j < k; ++j) {
                 pools[p].units.push_back(make_unit((base + std::to_string(j)).c_str()));
                 pools[p].arbiter->unit_socket(j).bind(pools[p].units.back()->socket());
@@ -156,6 +157,7 @@ void Accelerator::build_pools() {
         for (std::size_t p = 0; p < npools; ++p) {
             const std::string base = pool_name("velocity_selector", u.mapping, p);
             P.vs[p].arbiter = std::make_unique<RoundRobinArbiter>((base + "_arbiter").c_str(), clients, k);
+            P.vs[p].arbiter->set_contested(u.mapping == Mapping::shared);
             for (std::size_t j = 0; j < k; ++j) {
                 const std::string nm = base + std::to_string(j);
                 if (factories_.velocity_selector)
@@ -171,33 +173,27 @@ void Accelerator::build_pools() {
             control.port(i, ControlChannel::vs).bind(P.vs[pool_of(u.mapping, i)].arbiter->client_socket(client_of(u.mapping, i)));
     }
 
-    // CORDIC: clients are the controllers' path planners and the selectors.
+    // CORDIC: clients are the controllers' path planners and, with a
+    // per_robot CORDIC, the robot's selectors. A shared CORDIC pool serves
+    // the path planners only: each TLM selector then gets a translate and a
+    // rotate unit of its own (a pool of one unit and one client), as the RTL
+    // selector holds its own two cores (rtl/src/velocity_selector.v, the
+    // thesis' two IPs) and rtl/src/accelerator.v's CORDIC pools have the
+    // controllers as their only clients (docs/rtl_control.md "Shared pools").
+    // With a per_robot CORDIC a robot's controller and selector never use it
+    // at once (the controller waits for the selection), so borrowing the
+    // robot's units times the same as owning them.
     {
         const UnitConfig& u = arch_.cordic;
         const bool shared = u.mapping == Mapping::shared;
-        const std::size_t npools = shared ? 1 : n;
-        const std::size_t k = u.units(static_cast<unsigned>(n));
-        P.cordic.resize(npools);
-        for (std::size_t p = 0; p < npools; ++p) {
-            // Clients: the controller(s) first, then the selectors of this pool.
-            std::vector<tlm::tlm_initiator_socket<>*> tr, rot;
-            for (std::size_t i = 0; i < n; ++i) {
-                if (!shared && i != p) continue;
-                tr.push_back(&control.port(i, ControlChannel::translate));
-                rot.push_back(&control.port(i, ControlChannel::rotate));
-            }
-            for (std::size_t q = 0; q < P.vs.size(); ++q) {
-                if (!shared && q != p) continue;
-                for (auto& sel : P.vs[q].units) {
-                    if (sel->translate_client() == nullptr) continue;  // the RTL selector: own cores
-                    tr.push_back(&sel->translate_client()->socket);
-                    rot.push_back(&sel->rotate_client()->socket);
-                }
-            }
-            const std::string base = pool_name("cordic", u.mapping, p);
-            CordicPool& cp = P.cordic[p];
+        auto make_pool = [&](const std::string& base, const std::vector<tlm::tlm_initiator_socket<>*>& tr,
+                             const std::vector<tlm::tlm_initiator_socket<>*>& rot, std::size_t k, bool contested) {
+            P.cordic.emplace_back();
+            CordicPool& cp = P.cordic.back();
             cp.translate = std::make_unique<RoundRobinArbiter>((base + "_translate_arbiter").c_str(), tr.size(), k);
             cp.rotate = std::make_unique<RoundRobinArbiter>((base + "_rotate_arbiter").c_str(), rot.size(), k);
+            cp.translate->set_contested(contested);
+            cp.rotate->set_contested(contested);
             for (std::size_t j = 0; j < k; ++j) {
                 const std::string nm = base + std::to_string(j);
                 for (bool rotate : {false, true}) {
@@ -218,6 +214,37 @@ void Accelerator::build_pools() {
             for (std::size_t c = 0; c < tr.size(); ++c) {
                 tr[c]->bind(cp.translate->client_socket(c));
                 rot[c]->bind(cp.rotate->client_socket(c));
+            }
+        };
+        const std::size_t npools = shared ? 1 : n;
+        const std::size_t k = u.units(static_cast<unsigned>(n));
+        P.cordic.reserve(npools + (shared ? n : 0));
+        for (std::size_t p = 0; p < npools; ++p) {
+            // Clients: the controller(s) first, then (per_robot) the selectors of this pool.
+            std::vector<tlm::tlm_initiator_socket<>*> tr, rot;
+            for (std::size_t i = 0; i < n; ++i) {
+                if (!shared && i != p) continue;
+                tr.push_back(&control.port(i, ControlChannel::translate));
+                rot.push_back(&control.port(i, ControlChannel::rotate));
+            }
+            if (!shared) {
+                for (auto& sel : P.vs[p].units) {
+                    if (sel->translate_client() == nullptr) continue;  // the RTL selector: own cores
+                    tr.push_back(&sel->translate_client()->socket);
+                    rot.push_back(&sel->rotate_client()->socket);
+                }
+            }
+            make_pool(pool_name("cordic", u.mapping, p), tr, rot, k, shared);
+        }
+        if (shared) {
+            for (std::size_t q = 0; q < P.vs.size(); ++q) {
+                for (std::size_t j = 0; j < P.vs[q].units.size(); ++j) {
+                    auto& sel = P.vs[q].units[j];
+                    if (sel->translate_client() == nullptr) continue;  // the RTL selector: own cores
+                    make_pool(pool_name("velocity_selector", arch_.velocity_selector.mapping, q) + std::to_string(j) +
+                                  "_cordic",
+                              {&sel->translate_client()->socket}, {&sel->rotate_client()->socket}, 1, false);
+                }
             }
         }
     }
