@@ -7,6 +7,7 @@ import os
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 
 from mrca_explore import measure
@@ -138,7 +139,7 @@ def main(argv=None):
         space = sp.Space(a.space, Defaults(a.mrca))
     except sp.SpaceError as e:
         return _fail("%s: %s" % (a.space, e))
-    out = a.out or os.path.join(os.environ.get("TMPDIR", "/tmp"), "mrca-explore-dry-run")
+    out = a.out or tempfile.mkdtemp(prefix="mrca-explore-dry-run-")  # a dry run leaves nothing behind
     os.makedirs(out, exist_ok=True)
     if a.grace_period < 2:
         return _fail("--grace-period: expected at least 2 s, got %d" % a.grace_period)
@@ -177,9 +178,9 @@ def main(argv=None):
     finally:
         progress.close()
     wall = time.time() - t0
-    print("mrca explore: %d points measured, %d reused, %d refused in %.1f s"
-          % (sweep.evaluated, sweep.reused, sweep.refused, wall), file=sys.stderr)
     if a.worker:
+        print("mrca explore: %d points measured, %d reused, %d refused in %.1f s"
+              % (sweep.evaluated, sweep.reused, sweep.refused, wall), file=sys.stderr)
         return EXIT_OK
 
     by_index = {}
@@ -195,10 +196,15 @@ def main(argv=None):
         rows = [by_index[i] for i in indices]
     else:
         rows = [by_index[i] for i in sorted(by_index)]
+    refused = sum(1 for r in rows if r["refused"])
+    # Reused: measured before (this study, another worker, or a folder of an earlier sweep).
+    print("mrca explore: %d points measured, %d reused, %d refused in %.1f s"
+          % (sweep.evaluated, len(rows) - sweep.evaluated - refused, refused, wall), file=sys.stderr)
     front = report.write_all(out, space, rows, arch_lookup(space))
     with open(os.path.join(out, "run.json"), "w") as f:
-        json.dump({"space": space.path, "points": len(rows), "measured": sweep.evaluated, "reused": sweep.reused,
-                   "refused": sum(1 for r in rows if r["refused"]), "pareto": len(front), "jobs": a.jobs,
+        json.dump({"space": space.path, "points": len(rows), "measured": sweep.evaluated,
+                   "reused": len(rows) - sweep.evaluated - refused, "refused": refused, "pareto": len(front),
+                   "jobs": a.jobs,
                    "wall_s": round(wall, 2), "storage": "default" if not a.storage else "given"}, f, indent=2)
         f.write("\n")
     feasible = sum(1 for r in rows if r["feasible"])

@@ -14,6 +14,7 @@ import os
 import re
 import subprocess
 import tempfile
+import threading
 
 from mrca_explore import space as sp
 from mrca_explore import workload as wl
@@ -42,7 +43,7 @@ def _run(cmd, what):
 
 
 def _write(path, text):
-    tmp = "%s.tmp%d" % (path, os.getpid())
+    tmp = "%s.tmp%d-%d" % (path, os.getpid(), threading.get_ident())
     with open(tmp, "w") as f:
         f.write(text)
     os.replace(tmp, path)
@@ -76,6 +77,7 @@ class Workbench:
         self.mrca, self.out, self.space = mrca, out_dir, space
         self.work = os.path.join(out_dir, "work")
         self.synth_cache = synth_cache or os.path.join(out_dir, "synth-cache")
+        self.lock = threading.Lock()  # one writer of each workload file
         os.makedirs(self.work, exist_ok=True)
 
     def states_file(self, robots, check_only=False):
@@ -85,13 +87,15 @@ class Workbench:
         if w["kind"] == "generate":
             ident = self.space.workload_identity(robots)
             path = os.path.join(self.work, "steps-%s.jsonl" % sp.digest(ident))
-            if not os.path.exists(path):
-                _write(path, wl.generate(w["generate"], w["seed"], robots, w["steps"]))
+            with self.lock:
+                if not os.path.exists(path):
+                    _write(path, wl.generate(w["generate"], w["seed"], robots, w["steps"]))
             return path
         # A scenario: the check needs any step of its robot count.
         path = os.path.join(self.work, "check-%d.jsonl" % robots)
-        if not os.path.exists(path):
-            _write(path, wl.random_steps(1, robots, 1))
+        with self.lock:
+            if not os.path.exists(path):
+                _write(path, wl.random_steps(1, robots, 1))
         return path
 
     def _config_files(self, point, folder):

@@ -78,9 +78,24 @@ def family(combo, arch_of):
     return "shared " + "+".join(shared)
 
 
-def pareto_rows(rows, objectives):
+def group_keys(space):
+    """Axes that change the question rather than the answer: a design for 3
+    robots does not compete with one for 64, so each value gets its own front."""
+    return [k for k in ("robots", "policy") if space.axis(k) is not None]
+
+
+def group_label(r, keys):
+    return ", ".join("%s %s" % (k, r[k]) for k in keys)
+
+
+def pareto_rows(rows, objectives, keys=()):
+    """The non-dominated feasible rows, per group of `keys` values, in row order."""
     feasible = [r for r in rows if r["feasible"] and all(r["metrics"].get(m) is not None for m in objectives)]
-    return pareto.front(feasible, objectives)
+    groups = {}
+    for r in feasible:
+        groups.setdefault(tuple(r[k] for k in keys), []).append(r)
+    on_front = {id(r) for g in groups.values() for r in pareto.front(g, objectives)}
+    return [r for r in feasible if id(r) in on_front]
 
 
 def write_all(out, space, rows, arch_of):
@@ -91,7 +106,7 @@ def write_all(out, space, rows, arch_of):
         json.dump({"space": space.name, "objectives": space.objectives, "constraints": space.constraints,
                    "points": [dict(r, family=family(r["combo"], arch_of)) for r in rows]}, f, indent=1, sort_keys=True)
         f.write("\n")
-    front = pareto_rows(rows, space.objectives)
+    front = pareto_rows(rows, space.objectives, group_keys(space))
     write_csv(os.path.join(out, "pareto.csv"), front, cols)
     with open(os.path.join(out, "report.md"), "w") as f:
         f.write(markdown(space, rows, front, arch_of))
@@ -140,19 +155,31 @@ def markdown(space, rows, front, arch_of):
             "- latency: simulated cycles of the timed model, one control step each (`mrca accel`%s)"
             % (" / `mrca run`" if w["kind"] == "scenario" else ""), ""]
     out += ["## Best feasible point per objective", ""]
+    keys = group_keys(space)
     if feasible:
         out += ["| objective | best | point | " + " | ".join(axes) + " |", "|---|---|---|" + "---|" * len(axes)]
-        for m in space.objectives:
-            cand = [r for r in feasible if r["metrics"].get(m) is not None]
-            if not cand:
-                continue
-            b = min(cand, key=lambda r: (r["metrics"][m], r["index"]))
-            out.append("| %s | %s | %s | %s |" % (m, _fmt(b["metrics"][m]), b["point"],
-                                                  " | ".join(_fmt(b["combo"][a]) for a in axes)))
+        for g in sorted({tuple(r[k] for k in keys) for r in feasible}):
+            part = [r for r in feasible if tuple(r[k] for k in keys) == g]
+            for m in space.objectives:
+                cand = [r for r in part if r["metrics"].get(m) is not None]
+                if not cand:
+                    continue
+                b = min(cand, key=lambda r: (r["metrics"][m], r["index"]))
+                out.append("| %s | %s | %s | %s |" % (m, _fmt(b["metrics"][m]), b["point"],
+                                                      " | ".join(_fmt(b["combo"][a]) for a in axes)))
     else:
         out.append("No point meets the constraints.")
-    out += ["", "## Pareto front (%d points, non-dominated among the feasible)" % len(front), ""]
-    out += [_table(front, key_cols, space) if front else "Empty.", ""]
+    keys = group_keys(space)
+    out += ["", "## Pareto front (%d points, non-dominated among the feasible%s)"
+            % (len(front), ", per " + " and ".join(keys) if keys else ""), ""]
+    if not front:
+        out += ["Empty.", ""]
+    elif keys:
+        for g in sorted({tuple(r[k] for k in keys) for r in front}):
+            part = [r for r in front if tuple(r[k] for k in keys) == g]
+            out += ["### " + group_label(part[0], keys), "", _table(part, key_cols, space), ""]
+    else:
+        out += [_table(front, key_cols, space), ""]
     if infeasible:
         out += ["## What made points infeasible", ""]
         counts = {}
@@ -200,7 +227,7 @@ def plots(out, space, rows, front, arch_of):
     if not measured:
         return
     area = next((m for m in space.objectives if m in ("lut", "ff", "dsp", "bram")), "lut")
-    markers = "osD^v<>ph*"
+    markers = "osD^v<>ph*XP8d"
     fams = sorted({family(r["combo"], arch_of) for r in measured})
     fig, ax = plt.subplots(figsize=(7.5, 5))
     front_ids = {r["point"] for r in front}
@@ -213,10 +240,17 @@ def plots(out, space, rows, front, arch_of):
         if bad:
             ax.scatter([r["metrics"][area] for r in bad], [r["metrics"]["latency_p99_cycles"] for r in bad],
                        marker=markers[i % len(markers)], facecolors="none", edgecolors="grey", alpha=0.6)
-    fr = sorted([r for r in measured if r["point"] in front_ids], key=lambda r: r["metrics"][area])
-    if fr:
-        ax.plot([r["metrics"][area] for r in fr], [r["metrics"]["latency_p99_cycles"] for r in fr], "k--", lw=0.8,
-                label="Pareto front (%s)" % ", ".join(space.objectives))
+    keys = group_keys(space)
+    on_front = [r for r in measured if r["point"] in front_ids]
+    for j, g in enumerate(sorted({tuple(r[k] for k in keys) for r in on_front})):
+        # The front is over every objective; the line is its trade-off in this
+        # plane: the points no other front point beats in both area and latency.
+        part = [r for r in on_front if tuple(r[k] for k in keys) == g]
+        fr = sorted(pareto.front(part, [area, "latency_p99_cycles"]), key=lambda r: r["metrics"][area])
+        ax.plot([r["metrics"][area] for r in fr], [r["metrics"]["latency_p99_cycles"] for r in fr],
+                linestyle="--", drawstyle="steps-post", color=("k", "tab:red", "tab:blue", "tab:green")[j % 4], lw=0.9,
+                label="Pareto front%s (%s)" % (" " + group_label(fr[0], keys) if keys else "",
+                                               ", ".join(space.objectives)))
     _scale(ax, [r["metrics"][area] for r in measured], [r["metrics"]["latency_p99_cycles"] for r in measured])
     ax.set_xlabel(area.upper() + " (Yosys synth_%s)" % space.target)
     ax.set_ylabel("step latency p99, cycles")

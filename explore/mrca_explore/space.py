@@ -100,18 +100,15 @@ class Axis:
         self.path, self.kind, self.values = path, kind, values
 
     def apply(self, value, arch, params):
-        if self.kind == "arch":
-            keys = self.path.split(".")
-            target = arch
-            for k in keys[:-1]:
-                target = target.setdefault(k, {})
-            target[keys[-1]] = value
-        elif self.kind == "param":
-            keys = self.path.split(".")
-            target = params
-            for k in keys[:-1]:
-                target = target.setdefault(k, {})
-            target[keys[-1]] = value
+        """Sets the axis' key in the architecture or the parameters (robots
+        and policy are the point's own fields)."""
+        if self.kind not in ("arch", "param"):
+            return
+        keys = self.path.split(".")
+        target = arch if self.kind == "arch" else params
+        for k in keys[:-1]:
+            target = target.setdefault(k, {})
+        target[keys[-1]] = value
 
 
 def _classify(path, field, defaults):

@@ -37,8 +37,10 @@ def explore(mrca, space, out, jobs):
         sys.exit("run_explore_bench: %s: mrca explore failed: %s" % (space, p.stderr.strip()[-600:]))
     m = re.search(r"(\d+) points measured, (\d+) reused, (\d+) refused", p.stderr)
     measured, reused, refused = (int(x) for x in m.groups())
-    return {"wall_s": round(wall, 1), "measured": measured, "reused": reused, "refused": refused,
-            "points_per_min": round((measured + reused + refused) / wall * 60.0, 1)}
+    with open(os.path.join(out, "points.csv")) as f:
+        points = sum(1 for _ in f) - 1  # every combination, the refused ones included
+    return {"wall_s": round(wall, 1), "points": points, "measured": measured, "refused": refused,
+            "points_per_min": round(points / wall * 60.0, 1)}
 
 
 def main():
@@ -68,8 +70,8 @@ def main():
                 shutil.copy(os.path.join(out, f), os.path.join(rec, f))
         shutil.copy(space, os.path.join(rec, "space.json"))
         doc["spaces"].append({"space": name, "cold": cold, "warm": warm})
-        print("| %s | cold: %d points in %.0f s (%.1f/min) | warm: %.1f s (%.0f/min) |"
-              % (name, cold["measured"] + cold["refused"], cold["wall_s"], cold["points_per_min"], warm["wall_s"],
+        print("| %s | cold: %d points (%d measured) in %.0f s (%.1f/min) | warm: %.1f s (%.0f/min) |"
+              % (name, cold["points"], cold["measured"], cold["wall_s"], cold["points_per_min"], warm["wall_s"],
                  warm["points_per_min"]))
     os.makedirs(a.record, exist_ok=True)
     with open(os.path.join(a.record, "explore_bench.json"), "w") as f:
