@@ -80,7 +80,7 @@ class Workbench:
         self.lock = threading.Lock()  # one writer of each workload file
         os.makedirs(self.work, exist_ok=True)
 
-    def states_file(self, robots, check_only=False):
+    def states_file(self, robots):
         w = self.space.workload
         if w["kind"] == "states":
             return w["file"]
@@ -98,19 +98,21 @@ class Workbench:
                 _write(path, wl.random_steps(1, robots, 1))
         return path
 
-    def _config_files(self, point, folder):
+    @staticmethod
+    def _config_files(architecture, params, folder):
+        """Writes the files `--arch` and `--config` read; returns their paths."""
         os.makedirs(folder, exist_ok=True)
-        arch, params = os.path.join(folder, "arch.json"), os.path.join(folder, "params.json")
-        write_json(arch, point["architecture"])
-        write_json(params, point["params"])
-        return arch, params
+        arch, config = os.path.join(folder, "arch.json"), os.path.join(folder, "params.json")
+        write_json(arch, architecture)
+        write_json(config, params)
+        return arch, config
 
     def check_point(self, point):
         """Adds `effective` (the model's configuration) and `hash` to the
         point, or raises Refused."""
         with tempfile.TemporaryDirectory(dir=self.work) as tmp:
-            arch, params = self._config_files(point, tmp)
-            p = _run([self.mrca, "accel", "--check", "--states", self.states_file(point["robots"], True),
+            arch, params = self._config_files(point["architecture"], point["params"], tmp)
+            p = _run([self.mrca, "accel", "--check", "--states", self.states_file(point["robots"]),
                       "--arch", arch, "--config", params, "--policy", point["policy"]], "mrca accel --check")
         eff = json.loads(p.stdout.strip().splitlines()[-1])
         point["effective"] = {"accelerator": eff["accelerator"], "architecture": eff["architecture"]}
@@ -125,11 +127,8 @@ class Workbench:
     def measure_point(self, point):
         """Runs the point; returns its metrics (and writes the folder)."""
         folder = self.folder(point["hash"])
-        os.makedirs(folder, exist_ok=True)
-        arch = os.path.join(folder, "arch.json")
-        params = os.path.join(folder, "params.json")
-        write_json(arch, point["effective"]["architecture"])
-        write_json(params, point["effective"]["accelerator"])
+        arch, params = self._config_files(point["effective"]["architecture"], point["effective"]["accelerator"],
+                                          folder)
         n = point["robots"]
         metrics = {"robots": n}
         if self.space.workload["kind"] == "scenario":

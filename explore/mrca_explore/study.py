@@ -100,10 +100,12 @@ class Sweep:
     def __init__(self, space, bench, storage_url, progress=None, grace_s=GRACE_S):
         self.space, self.bench = space, bench
         self.storage = _retry(lambda: open_storage(storage_url, grace_s))
+        self.combos = list(space.combinations())
+        self._index = {sp.canonical(c): i for i, c in enumerate(self.combos)}
         # One study per set of points and objectives: an extended space is a
         # new study, whose finished points come back from their folders.
         self.study_name = "mrca-explore-%s-%s" % (space.name, sp.digest(
-            {"combos": list(space.combinations()), "objectives": space.objectives, "search": space.search,
+            {"combos": self.combos, "objectives": space.objectives, "search": space.search,
              "workload": space.workload_identity(None), "period_s": space.period_s(), "target": space.target,
              "base": space.base_arch, "params": space.base_params, "policy": space.policy}, 8))
         directions = ["minimize"] * len(space.objectives)
@@ -118,11 +120,6 @@ class Sweep:
         except ValueError as e:
             raise sp.SpaceError("objectives", "the study %s in this storage has other objectives (%s); "
                                 "use another --out or --storage" % (self.study_name, e))
-        if list(self.study.directions) != [optuna.study.StudyDirection.MINIMIZE] * len(directions):
-            raise sp.SpaceError("objectives", "the study %s in this storage has %d objectives, the space %d; "
-                                "use another --out or --storage" % (self.study_name, len(self.study.directions),
-                                                                   len(directions)))
-        self.combos = list(space.combinations())
         self.progress = progress
         self.lock = threading.Lock()
         self.evaluated = 0   # points this process simulated
@@ -149,11 +146,7 @@ class Sweep:
         return point
 
     def index_of(self, combo):
-        key = sp.canonical(combo)
-        for i, c in enumerate(self.combos):
-            if sp.canonical(c) == key:
-                return i
-        raise KeyError(combo)
+        return self._index[sp.canonical(combo)]
 
     # -- one trial -----------------------------------------------------------
     def objective(self, trial):
@@ -258,7 +251,7 @@ class Sweep:
     def _count(self, state):
         return len(self.study.get_trials(deepcopy=False, states=(state,)))
 
-    def work(self, jobs, stop_when_idle=True, poll_s=2.0):
+    def work(self, jobs, poll_s=2.0):
         """Pops and measures waiting trials on `jobs` threads until none is
         waiting and none is running (another worker's, or a stale one that
         Optuna then fails and re-enqueues)."""
@@ -275,7 +268,7 @@ class Sweep:
                 if self._count(TrialState.WAITING) > 0:
                     self.study.optimize(self.objective, n_trials=1, catch=(measure.Failed,))
                     continue
-                if self._count(TrialState.RUNNING) > 0 and stop_when_idle:
+                if self._count(TrialState.RUNNING) > 0:
                     time.sleep(poll_s)  # others' points: wait for them, or for their heartbeat to go stale
                     continue
                 return
