@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(mrca VERSION 0.1.0 LANGUAGES CXX)
 
-# SystemC 2.3.4 from Debian is built as C++17 (DESIGN.md section 8).
+# SystemC 2.3.4 from Debian is built as C++17 (docs/design.md, Toolchain).
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

@@ -26,7 +26,10 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
-demo: build
+# The demo runs only the mrca binary: build that alone (about a third of the
+# build's commands); `make test` builds the rest.
+demo: configure
+	@cmake --build $(BUILD_DIR) --target mrca -j $(JOBS)
 	@sh regress/demo.sh $(MRCA)
 
 test: build

@@ -1,4 +1,4 @@
-# The `mrca` command line (DESIGN.md section 5, docs/eval.md).
+# The `mrca` command line (docs/design.md, Command line; docs/eval.md).
 add_executable(mrca
   main.cpp
   eval.cpp

@@ -19,6 +19,7 @@
 #include "app/rtl_options.hpp"
 #include "tlm/config/json_fields.hpp"
 #include "tlm/config/params_json.hpp"
+#include "tlm/system/accelerator_report.hpp"
 #include "tlm/system/timed_session.hpp"
 
 namespace mrca::app {
@@ -106,7 +107,7 @@ int run_accel(const AccelOptions& o) {
             line["counters"] = out["counters"];
             std::cout << line.dump() << "\n";
         }
-        nlohmann::ordered_json report = session.accelerator().report();
+        nlohmann::ordered_json report = system::latency_report(session.accelerator());
         report["deadline_misses"] = deadline_misses;
         report["failed_steps"] = failed;
         report["control_period_s"] = o.period_s;
@@ -142,7 +143,7 @@ Command add_accel_command(CLI::App& app) {
         ->required()
         ->type_name("FILE");
     o->arch_opt = sub->add_option("--arch", o->arch_file, "Architecture file (JSON, docs/timing.md)")->type_name("FILE");
-    sub->add_option("--rtl", o->rtl, "Blocks to run as their RTL twins (um, cd, cordic, vs; as mrca run --rtl)")->type_name("LIST");
+    sub->add_option("--rtl", o->rtl, "Blocks to run as their RTL twins (" + rtl_names_text() + "; as mrca run --rtl)")->type_name("LIST");
     sub->add_option("--trace-rtl", o->trace_rtl, "Waveforms of the --rtl blocks (as mrca run --trace-rtl)")
         ->type_name("FILE.fst");
     o->policy_opt = sub->add_option("--policy", o->policy, "Collision-avoidance policy (sets the defaults)")

@@ -163,7 +163,8 @@ Command add_eval_command(CLI::App& app) {
                     "Waveforms of the Verilated blocks (--impl rtl, or --impl tlm --rtl): one FST per unit, FILE's "
                     "stem + '.' + instance + '.fst'")
         ->type_name("FILE.fst");
-    sub->add_option("--rtl", o->rtl, "With --impl tlm: blocks of the timed step run as their RTL twins (um, cd, cordic, vs; as mrca run --rtl)")
+    sub->add_option("--rtl", o->rtl, "With --impl tlm: blocks of the timed step run as their RTL twins (" + rtl_names_text() +
+                        "; as mrca run --rtl)")
         ->type_name("LIST");
     o->trace_opt = sub->add_option("--trace", o->trace_file, "Write a Perfetto trace of the transactions; --impl tlm")
                        ->type_name("FILE");

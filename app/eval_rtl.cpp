@@ -69,17 +69,17 @@ struct EvalBlock {
     const char* block;
     const char* unit;  // the architecture's name of it
     system::UnitConfig system::ArchitectureConfig::*config;
-    std::vector<rtl::RtlBlock> models;
+    std::vector<axis::Unit> models;
 };
 
 const EvalBlock* eval_block(const std::string& block) {
-    using rtl::RtlBlock;
+    using axis::Unit;
     using system::ArchitectureConfig;
     static const EvalBlock table[] = {
-        {"um", "update_unit", &ArchitectureConfig::update_unit, {RtlBlock::update_unit}},
-        {"cd", "collision_unit", &ArchitectureConfig::collision_unit, {RtlBlock::collision_unit}},
-        {"cordic", "cordic", &ArchitectureConfig::cordic, {RtlBlock::cordic_translate, RtlBlock::cordic_rotate}},
-        {"vs", "velocity_selector", &ArchitectureConfig::velocity_selector, {RtlBlock::velocity_selector}},
+        {"um", "update_unit", &ArchitectureConfig::update_unit, {axis::Unit::update_unit}},
+        {"cd", "collision_unit", &ArchitectureConfig::collision_unit, {axis::Unit::collision_unit}},
+        {"cordic", "cordic", &ArchitectureConfig::cordic, {axis::Unit::cordic_translate, axis::Unit::cordic_rotate}},
+        {"vs", "velocity_selector", &ArchitectureConfig::velocity_selector, {axis::Unit::velocity_selector}},
     };
     for (const EvalBlock& b : table)
         if (block == b.block) return &b;
@@ -108,9 +108,9 @@ RtlBlockRunner::RtlBlockRunner(const std::string& block, const golden::Controlle
                          std::to_string(standard.ii));
     const sc_core::sc_time period = sc_core::sc_time::from_value(
         static_cast<sc_core::sc_time::value_type>(arch.clock_ns * 1000.0 + 0.5));  // ps
-    for (rtl::RtlBlock m : b->models) {
+    for (axis::Unit m : b->models) {
         const std::string& micro =
-            m == rtl::RtlBlock::velocity_selector ? arch.cordic.micro_architecture : u.micro_architecture;
+            m == axis::Unit::velocity_selector ? arch.cordic.micro_architecture : u.micro_architecture;
         std::unique_ptr<rtl::AxisPins> pins;
         try {
             pins = rtl::make_pins(m, micro, params_);
@@ -121,7 +121,7 @@ RtlBlockRunner::RtlBlockRunner(const std::string& block, const golden::Controlle
             std::make_unique<Session>(("rtl_eval" + std::to_string(sessions_.size())).c_str(), period, std::move(pins)));
         if (waves == nullptr) continue;
         try {
-            sessions_.back()->unit.trace_to(waves->file_for(rtl::to_string(m)));
+            sessions_.back()->unit.trace_to(waves->file_for(axis::to_string(m)));
         } catch (const std::runtime_error& e) {
             throw UsageError(e.what());
         }

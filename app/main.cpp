@@ -1,4 +1,5 @@
-// mrca: command-line front end of the virtual prototype (DESIGN.md section 5).
+// mrca: command-line front end of the virtual prototype (docs/design.md,
+// Command line).
 // Each subcommand lives in its own file (see commands.hpp); this file only
 // parses the command line and reports usage errors on one line.
 #include <cstdlib>

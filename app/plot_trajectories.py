@@ -60,8 +60,10 @@ def main(argv):
     contacts = summary["safety"]["contact_events"]
     for c in contacts:
         ax.plot(c["at"][0], c["at"][1], "*", color="red", ms=14, mec="black", zorder=5)
-    title = "%s: %d robots, policy %s\n%d/%d reached, %d contacts, min separation %s m" % (
-        summary["scenario"], len(robots), summary["policy"], summary["reached_count"], len(robots),
+    # summary.json names the world only when it is not ODE.
+    world = ", %s world" % summary["world"] if summary.get("world") else ""
+    title = "%s: %d robots, policy %s%s\n%d/%d reached, %d contacts, min separation %s m" % (
+        summary["scenario"], len(robots), summary["policy"], world, summary["reached_count"], len(robots),
         len(contacts), "%.3f" % summary["safety"]["min_separation_m"]
         if summary["safety"]["min_separation_m"] is not None else "-")
     ax.set_title(title)

@@ -1,10 +1,19 @@
 #include "app/rtl_options.hpp"
 
 #include <stdexcept>
+#include <vector>
 
 #include "app/options.hpp"
 
 namespace mrca::app {
+
+std::string rtl_names_text(const std::string& last_separator) {
+    const std::vector<std::string>& names = rtl::rtl_block_names();
+    std::string text;
+    for (std::size_t k = 0; k < names.size(); ++k)
+        text += (k == 0 ? "" : k + 1 == names.size() ? last_separator : ", ") + names[k];
+    return text;
+}
 
 std::shared_ptr<rtl::RtlWaveforms> load_waveforms(const std::string& trace_rtl) {
     if (trace_rtl.empty()) return nullptr;

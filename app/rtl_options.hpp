@@ -24,6 +24,10 @@ struct RtlSwap {
 // --trace-rtl FILE.fst alone (null for ""). Throws UsageError.
 std::shared_ptr<rtl::RtlWaveforms> load_waveforms(const std::string& trace_rtl);
 
+// The --rtl names this build swaps (rtl::rtl_block_names()), for the help
+// texts: "um, cd, ..., scheduler", the last joined by `last_separator`.
+std::string rtl_names_text(const std::string& last_separator = ", ");
+
 // list "" : all TLM. Throws UsageError with one line naming the option.
 RtlSwap load_rtl_swap(const std::string& list, const std::string& trace_rtl, const system::ArchitectureConfig& arch,
                       const golden::ControllerParams& params);

@@ -1,5 +1,4 @@
-// `mrca run [SCENARIO.json]`: the closed loop (DESIGN.md section 5,
-// docs/closed_loop.md). The ODE robot world steps every 1 ms inside the
+// `mrca run [SCENARIO.json]`: the closed loop (docs/closed_loop.md). The ODE robot world steps every 1 ms inside the
 // SystemC kernel and drives the timed accelerator through its port; the run
 // writes summary.json, config.json, trajectories.csv, trace.json and a plot
 // into --out. Exit 0 whenever the run completed, whatever its outcome (the
@@ -52,7 +51,7 @@ enum class LogLevel { error, warning, info, debug };
 
 struct RunOptions {
     std::string scenario_file, out_dir = "out/run", policy = "rvo", arch_file, config_file;
-    std::string controller, log_level = "info";
+    std::string controller, log_level = "info", world = "ode";
     std::string rtl;  // --rtl LIST ("" : all TLM)
     std::string trace_rtl;  // --trace-rtl FILE.fst
     double duration_s = 0;
@@ -127,7 +126,9 @@ golden::ControllerParams load_params(const RunOptions& o, const scenario::Scenar
         }
         j.merge_patch(c);
     }
-    if (o.policy_opt->count() > 0) j["policy"] = o.policy;
+    // A software policy keeps the parameters' policy: it only reads v_max,
+    // the planner's gain and the target tolerance from them.
+    if (o.policy_opt->count() > 0 && !cosim::is_software_policy(o.policy)) j["policy"] = o.policy;
     const golden::ControllerParams p = config::params_from_json(j, golden::Policy::rvo, "accelerator");
     *effective = config::to_json(p);
     return p;
@@ -218,14 +219,19 @@ void print_table(const ordered_json& s, const std::vector<std::string>& files) {
     std::ostream& o = std::cout;
     const auto& acc = s["accelerator"];
     const auto& safety = s["safety"];
+    const bool software = s["architecture"].is_null();
+    const std::string world = s.contains("world") ? s["world"].get<std::string>() : "ode";
     o << "mrca run: " << s["scenario"].get<std::string>() << " (" << s["robot_count"].get<std::size_t>()
-      << " robots, policy " << s["policy"].get<std::string>() << ", " << s["architecture"].get<std::string>()
-      << ", " << s["wheel_controller"].get<std::string>() << " wheels)\n";
+      << " robots, policy " << s["policy"].get<std::string>() << ", "
+      << (software ? std::string("software, no accelerator") : s["architecture"].get<std::string>()) << ", "
+      << (world == "ode" ? s["wheel_controller"].get<std::string>() + " wheels" : world + " world") << ")\n";
     std::string rtl;
-    bool all = true;
-    for (auto it = s["impl"].begin(); it != s["impl"].end(); ++it) {
-        if (it.value() == "rtl") rtl += (rtl.empty() ? "" : ", ") + it.key();
-        else all = false;
+    bool all = !software;
+    if (!software) {
+        for (auto it = s["impl"].begin(); it != s["impl"].end(); ++it) {
+            if (it.value() == "rtl") rtl += (rtl.empty() ? "" : ", ") + it.key();
+            else all = false;
+        }
     }
     if (all) o << "  as Verilated RTL    all blocks\n";
     else if (!rtl.empty()) o << "  as Verilated RTL    " << rtl << " (the rest TLM)\n";
@@ -243,15 +249,22 @@ void print_table(const ordered_json& s, const std::vector<std::string>& files) {
           << " at " << fixed(safety["min_separation_s"].get<double>(), 3) << " s; footprint "
           << fixed(safety["footprint_m"].get<double>(), 4) << " m)\n";
     }
-    const auto& l = acc["latency_cycles"];
-    o << "  latency (cycles)    p50 " << l["p50"].get<uint64_t>() << ", p99 " << l["p99"].get<uint64_t>() << ", max "
-      << l["max"].get<uint64_t>() << " (p99 " << fixed(acc["latency_us"]["p99"].get<double>(), 2) << " us at "
-      << acc["clock_ns"].get<double>() << " ns), " << acc["steps"].get<uint64_t>() << " steps\n";
-    o << "  deadline misses     " << acc["deadline_misses"].get<uint64_t>() << " (skipped periods "
-      << acc["skipped_periods"].get<uint64_t>() << ", failed steps " << acc["failed_steps"].get<uint64_t>() << ")\n";
-    o << "  overflows/fallbacks " << acc["overflows"].get<uint64_t>() << " / " << acc["fallbacks"].get<uint64_t>()
-      << "; wheel clips " << s["wheel_clips"].get<uint64_t>() << "; quantisation saturations "
-      << s["quantisation_saturations"].get<uint64_t>() << "\n";
+    if (software) {
+        o << "  policy steps        " << acc["steps"].get<uint64_t>() << " (software, answered at the sample instant; "
+          << acc["avoided"].get<uint64_t>() << " avoiding commands); wheel clips " << s["wheel_clips"].get<uint64_t>()
+          << "\n";
+    } else {
+        const auto& l = acc["latency_cycles"];
+        o << "  latency (cycles)    p50 " << l["p50"].get<uint64_t>() << ", p99 " << l["p99"].get<uint64_t>()
+          << ", max " << l["max"].get<uint64_t>() << " (p99 " << fixed(acc["latency_us"]["p99"].get<double>(), 2)
+          << " us at " << acc["clock_ns"].get<double>() << " ns), " << acc["steps"].get<uint64_t>() << " steps\n";
+        o << "  deadline misses     " << acc["deadline_misses"].get<uint64_t>() << " (skipped periods "
+          << acc["skipped_periods"].get<uint64_t>() << ", failed steps " << acc["failed_steps"].get<uint64_t>()
+          << ")\n";
+        o << "  overflows/fallbacks " << acc["overflows"].get<uint64_t>() << " / " << acc["fallbacks"].get<uint64_t>()
+          << "; wheel clips " << s["wheel_clips"].get<uint64_t>() << "; quantisation saturations "
+          << s["quantisation_saturations"].get<uint64_t>() << "\n";
+    }
     o << "  real-time factor    " << fixed(s["real_time_factor"].is_null() ? 0.0 : s["real_time_factor"].get<double>(), 2)
       << " (" << fixed(s["end_s"].get<double>(), 1) << " s robot time in " << fixed(s["wall_s"].get<double>(), 2)
       << " s wall)\n";
@@ -278,6 +291,13 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
                    const ordered_json& params_json, const cosim::LoopResult& r, const system::TraceRecorder& trace,
                    double wall_s, const RtlSwap& swap);
 
+cosim::LoopConfig cfg_of(const scenario::Scenario& s, const golden::ControllerParams& params) {
+    cosim::LoopConfig c;
+    c.scenario = s;
+    c.params = params;
+    return c;
+}
+
 int run(const RunOptions& o) {
     g_log_level = parse_log_level(o.log_level);
     fs::path dir;
@@ -292,6 +312,11 @@ int run(const RunOptions& o) {
         arch = load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic);
         swap = load_rtl_swap(o.rtl, o.trace_rtl, arch, params);
         swap.check_robots(s.robots.size());
+        if (cosim::is_software_policy(o.policy)) {
+            if (o.policy == "orca" && !cosim::orca_available())
+                throw UsageError("--policy orca: " + cosim::orca_unavailable_fix());
+            if (!o.rtl.empty()) throw UsageError("--rtl: there is no accelerator under --policy " + o.policy);
+        }
         dir = o.out_dir;
         std::error_code ec;
         fs::create_directories(dir, ec);
@@ -318,6 +343,8 @@ int run(const RunOptions& o) {
     cfg.arch = arch;
     cfg.trace_steps = o.trace_steps;
     cfg.units = swap.factories();
+    cfg.world = world::parse_world_kind(o.world);
+    if (cosim::is_software_policy(o.policy)) cfg.software_policy = o.policy;
     const auto wall0 = std::chrono::steady_clock::now();
     auto last_print = wall0;
     bool printed = false;
@@ -358,15 +385,18 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
     }
     cosim::RunInfo info;
     info.scenario = s.name;
-    info.policy = params.policy == golden::Policy::thesis ? "thesis" : "rvo";
+    info.policy = r.software_policy ? o.policy : params.policy == golden::Policy::thesis ? "thesis" : "rvo";
+    info.world = o.world;
     info.architecture = arch.name;
     info.wheel_controller = control::to_string(s.wheel_controller);
     info.seed = s.seed;
     info.duration_s = s.duration_s;
     info.control_period_s = s.control_period_s;
-    info.trace_steps = o.trace_steps;
+    info.trace_steps = r.software_policy ? 0 : o.trace_steps;
     info.wall_s = wall_s;
-    if (o.trace_steps > 0) {
+    // A software policy makes no transactions: no trace.
+    const bool traced = o.trace_steps > 0 && !r.software_policy;
+    if (traced) {
         trace.write((dir / "trace.json").string());
         info.trace_file = "trace.json";
         info.trace_events = trace.size();
@@ -380,6 +410,22 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
                      {"arrival_stopped_tolerance_m", r.stopped_tolerance_m},
                      {"trace_steps", o.trace_steps},
                      {"physics_step_s", scenario::kPhysicsStep_s}};
+    // Only when they differ from the defaults, so ODE runs under the
+    // accelerator keep their bytes.
+    if (o.world != "ode") config["run"]["world"] = o.world;
+    if (r.software_policy) {
+        const cosim::SoftwarePolicyParams sp = cosim::software_params(cfg_of(s, params));
+        config["run"]["software_policy"] = {{"name", o.policy},
+                                            {"time_step_s", sp.period_s},
+                                            {"radius_m", sp.radius_m},
+                                            {"max_speed_m_s", sp.v_max_m_s},
+                                            {"gain_per_s", sp.gain_per_s},
+                                            {"tolerance_m", sp.tolerance_m},
+                                            {"neighbor_dist_m", sp.neighbor_dist_m},
+                                            {"max_neighbors", sp.max_neighbors},
+                                            {"time_horizon_s", sp.time_horizon_s},
+                                            {"time_horizon_obst_s", sp.time_horizon_obst_s}};
+    }
     write_text(dir / "config.json", config.dump(2) + "\n");
     const ordered_json summary = cosim::summary_json(r, info);
     write_text(dir / "summary.json", summary.dump(2) + "\n");
@@ -390,7 +436,7 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
         if (!png.empty()) files.push_back(png);
     }
     files.push_back((dir / "trajectories.csv").string());
-    if (o.trace_steps > 0) {
+    if (traced) {
         std::string t = (dir / "trace.json").string() + " (" + std::to_string(r.trace_steps_recorded) + " of " +
                         std::to_string(r.steps_answered) + " steps; --trace-steps)";
         files.push_back(t);
@@ -399,6 +445,13 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
     if (!swap.waves_written().empty()) files.push_back(swap.waves_written());
     print_table(summary, files);
     if (!note.empty() && g_log_level >= LogLevel::warning) std::cerr << "mrca run: " << note << "\n";
+}
+
+// --rtl's help, from the swap's own list of names (a typed copy fell behind
+// once: it left out controller and scheduler).
+std::string rtl_help() {
+    return "Blocks to run as their Verilated RTL twins: comma-separated of " + rtl_names_text() +
+           ", or all\n(this build has " + rtl_names_text(" and ") + "; summary.json's impl says what ran)";
 }
 
 }  // namespace
@@ -411,8 +464,12 @@ Command add_run_command(CLI::App& app) {
     sub->add_option("--out", o->out_dir, "Directory for summary.json, trajectories.csv, trace.json, the plot")
         ->type_name("DIR")
         ->capture_default_str();
-    o->policy_opt = sub->add_option("--policy", o->policy, "Collision-avoidance policy (overrides the scenario's)")
-                        ->check(CLI::IsMember({"thesis", "rvo"}));
+    o->policy_opt = sub->add_option("--policy", o->policy, "Collision-avoidance policy: thesis, rvo (the accelerator) or the software references orca, direct\n(no accelerator; docs/closed_loop.md); overrides the scenario's")
+                        ->check(CLI::IsMember({"thesis", "rvo", "orca", "direct"}));
+    sub->add_option("--world", o->world,
+                    "Robot world: ode (physics, wheel controllers) or kinematic (holonomic discs, fast)")
+        ->check(CLI::IsMember(world::world_kind_names()))
+        ->capture_default_str();
     o->config_opt = sub->add_option("--config", o->config_file,
                                     "Accelerator parameters (JSON, docs/config.md); its keys win over the scenario's")
                         ->type_name("FILE");
@@ -428,10 +485,7 @@ Command add_run_command(CLI::App& app) {
         ->type_name("N")
         ->check(CLI::Range(0, 1000000000))
         ->capture_default_str();
-    sub->add_option("--rtl", o->rtl,
-                    "Blocks to run as their Verilated RTL twins: comma-separated of um, cd, cordic, vs, controller,\n"
-                    "scheduler, or all (this build has um, cd, cordic and vs; summary.json's impl says what ran)")
-        ->type_name("LIST");
+    sub->add_option("--rtl", o->rtl, rtl_help())->type_name("LIST");
     sub->add_option("--trace-rtl", o->trace_rtl,
                     "Waveforms of the --rtl blocks: one FST per Verilated unit, FILE's stem + '.' + instance + '.fst'")
         ->type_name("FILE.fst");

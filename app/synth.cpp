@@ -50,6 +50,10 @@ struct Job {
     std::vector<std::pair<std::string, long>> params;
 };
 
+// The headers every RTL source may include (generated from the field tables):
+// part of each result's cache key, as the sources are.
+std::vector<std::string> rtl_headers() { return {"mrca_axis_fields.vh", "mrca_axis_widths.vh"}; }
+
 std::vector<std::string> cordic_files() {
     return {"cordic.v", "cordic_pre_translate.v", "cordic_pre_rotate.v", "cordic_micro.v",
             "cordic_pipe.v", "cordic_serial.v", "cordic_phase_post.v", "cordic_round.v"};
@@ -57,7 +61,7 @@ std::vector<std::string> cordic_files() {
 
 // The controller's parameters (rtl/src/robot_controller.v), from the run's.
 std::vector<std::pair<std::string, long>> controller_params(const golden::ControllerParams& p, unsigned slots) {
-    return {{"NMAX", static_cast<long>(slots)},
+    return {{"NMax", static_cast<long>(slots)},
             {"Policy", p.policy == golden::Policy::rvo},
             {"T", p.t},
             {"R2", static_cast<long>(p.r2.raw())},
@@ -203,7 +207,9 @@ std::string cache_key(const Job& job, const SynthOptions& o, const std::string& 
     namespace fs = std::filesystem;
     std::string text = job.name + "\n" + job.top + "\n" + o.target + "\n" + version + "\n";
     for (const auto& [k, v] : job.params) text += k + "=" + std::to_string(v) + "\n";
-    for (const std::string& f : job.files) {
+    std::vector<std::string> files = job.files;
+    for (const std::string& h : rtl_headers()) files.push_back(h);
+    for (const std::string& f : files) {
         std::ifstream in(fs::path(MRCA_RTL_DIR) / f, std::ios::binary);
         text += f + "\n" + std::string(std::istreambuf_iterator<char>(in), {}) + "\n";
     }
@@ -257,7 +263,9 @@ nlohmann::ordered_json synthesise(const Job& job, const SynthOptions& o) {
     const fs::path script = dir / (job.name + ".ys"), stat = dir / (job.name + ".json"), log = dir / (job.name + ".log");
     {
         std::ofstream ys(script);
-        for (const std::string& f : job.files) ys << "read_verilog -sv " << (fs::path(MRCA_RTL_DIR) / f).string() << "\n";
+        // -I: the generated headers the sources include (rtl_headers()).
+        for (const std::string& f : job.files)
+            ys << "read_verilog -sv -I" << MRCA_RTL_DIR << " " << (fs::path(MRCA_RTL_DIR) / f).string() << "\n";
         for (const auto& [k, v] : job.params) ys << "chparam -set " << k << " " << v << " " << job.top << "\n";
         ys << "synth_" << o.target << " -flatten -top " << job.top << "\n";
         ys << "tee -q -o " << stat.string() << " stat -json\n";
@@ -344,7 +352,7 @@ int run_synth(const SynthOptions& o) {
         out["architecture"] = a.name;
         out["blocks"] = nlohmann::ordered_json::array();
         // The controllers the scheduler holds: the robots asked for, else
-        // the simulated models' 8 (rtl/CMakeLists.txt).
+        // the simulated models' 8 (rtl/variants.cmake).
         const unsigned slots = o.robots > 0 ? o.robots : 8;
         if (slots > 255) throw UsageError("--robots " + std::to_string(slots) + ": the RTL scheduler holds at most 255");
         out["scheduler_slots"] = slots;

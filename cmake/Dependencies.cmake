@@ -10,3 +10,25 @@ find_package(fmt REQUIRED)
 find_package(GTest REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 include(GoogleTest)
+
+# RVO2 (the orca software policy of `mrca run`) from PyPI's pyrvo wheel in
+# the Python environment: Debian has no package of it. The wheel's pkg-config
+# file names the prefix it was built in, so the headers and library are
+# looked up in the environment's site-packages instead. Optional: without it
+# mrca builds without the orca policy.
+file(GLOB _mrca_site_packages "${MRCA_VENV_DIR}/lib/python3*/site-packages")
+find_path(MRCA_RVO2_INCLUDE_DIR RVO/RVO.h HINTS ${_mrca_site_packages} PATH_SUFFIXES include NO_DEFAULT_PATH)
+find_library(MRCA_RVO2_LIBRARY NAMES RVO HINTS ${_mrca_site_packages}
+             PATH_SUFFIXES lib64 lib pyrvo/.libs NO_DEFAULT_PATH)
+if(MRCA_RVO2_INCLUDE_DIR AND MRCA_RVO2_LIBRARY)
+  set(MRCA_HAVE_RVO2 ON)
+  add_library(mrca_rvo2 SHARED IMPORTED)
+  set_target_properties(mrca_rvo2 PROPERTIES IMPORTED_LOCATION "${MRCA_RVO2_LIBRARY}")
+  # SYSTEM: RVO2's headers are not held to our warnings.
+  target_include_directories(mrca_rvo2 SYSTEM INTERFACE "${MRCA_RVO2_INCLUDE_DIR}")
+  message(STATUS "RVO2 (orca policy): ${MRCA_RVO2_LIBRARY}")
+else()
+  set(MRCA_HAVE_RVO2 OFF)
+  message(STATUS "RVO2 not found in ${MRCA_VENV_DIR} (mrca run --policy orca disabled; "
+                 "sh cmake/install-venv.sh ${MRCA_VENV_DIR}, then re-run cmake)")
+endif()

@@ -1,4 +1,4 @@
-# The robot world side (DESIGN.md section 6): physics, wheel controllers,
+# The robot world side (docs/world.md): physics, wheel controllers,
 # scenarios. No SystemC here; the co-simulation builds on these libraries.
 add_subdirectory(world)
 add_subdirectory(control)

@@ -1,4 +1,4 @@
-// Wheel controllers (DESIGN.md section 6, docs/world.md): a commanded world-
+// Wheel controllers (docs/world.md): a commanded world-
 // frame velocity (vx, vy) plus the robot's heading become left/right wheel
 // speeds within the motor limit. This is the robot's own low-level loop, in
 // double precision (Eigen), outside the accelerator.

@@ -1,14 +1,17 @@
-// The closed loop (DESIGN.md sections 1, 5, 6; docs/closed_loop.md): the ODE
-// robot world as a SystemC module, stepped every 1 ms of simulated time inside
-// the kernel, talking to the timed accelerator through its world port. Robot
+// The closed loop (docs/closed_loop.md, docs/design.md "The robot world"): the
+// robot world (ODE or kinematic discs, env/world/physics.hpp) as a SystemC
+// module, stepped every 1 ms of simulated time inside the kernel, talking to
+// the timed accelerator through its world port, or to a software policy
+// (software_policy.hpp) that answers at the sample instant. Robot
 // time and accelerator time are one clock: a slow accelerator configuration
 // delays commands exactly as hardware would.
 //
 // Two threads in the world module:
 //   physics: every 1 ms: (at a control-period boundary: sample every robot,
 //            quantise, hand the step to the port thread) -> install a command
-//            that arrived strictly before now -> wheel controllers -> one ODE
-//            step -> separation, path length, arrival.
+//            that arrived strictly before now -> drive every robot (ODE: its
+//            wheel controller) -> one physics step -> separation, path
+//            length, arrival.
 //   port:    sends each step through a protocol::TimedInitiator bound to the
 //            accelerator's socket and blocks until the response; physics keeps
 //            stepping meanwhile. A response at or after the next period
@@ -24,6 +27,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,8 +37,10 @@
 
 #include "env/control/wheel_controller.hpp"
 #include "env/scenario/scenario.hpp"
+#include "env/cosim/software_policy.hpp"
 #include "env/world/contact_log.hpp"
-#include "env/world/world.hpp"
+#include "env/world/pair_list.hpp"
+#include "env/world/physics.hpp"
 #include "tlm/golden/robot_controller.hpp"
 #include "tlm/protocol/timed_initiator.hpp"
 #include "tlm/system/accelerator.hpp"
@@ -65,7 +71,16 @@ struct LoopConfig {
     // The update_unit / collision_unit pools' units (empty: TLM; the RTL
     // twins: rtl::rtl_unit_factories, rtl/bridge/rtl_swap.hpp).
     system::UnitFactories units;
+    // The world the robots live in.
+    world::WorldKind world = world::WorldKind::ode;
+    // A software policy ("orca", "direct") instead of the accelerator; empty:
+    // the accelerator. Its parameters come from `params` (software_params()).
+    std::string software_policy;
 };
+
+// The software policy's settings for a run: ORCA's time step is the control
+// period, its radius the footprint radius, its speed the planner's v_max.
+SoftwarePolicyParams software_params(const LoopConfig& config);
 
 // One robot at one control-period boundary (a row of trajectories.csv).
 struct TrajectoryRow {
@@ -75,9 +90,11 @@ struct TrajectoryRow {
     double ax = 0, ay = 0;  // the acceleration sent (estimated or the scenario's)
     bool sent = false;      // this sample went to the accelerator
     golden::RobotState q;   // what the accelerator saw (when sent)
+    bool quantised = false;  // q holds the Q5.11 state (accelerator runs; software policies see doubles)
     bool answered = false;  // its command came back before the end of the run
     double answered_s = 0;  // when the response arrived
-    golden::RobotCommand command;  // the accelerator's answer to this sample
+    golden::RobotCommand command;  // the answer's flags (a software policy sets reached and avoided)
+    double cmd_vx = 0, cmd_vy = 0;  // the answer's velocity, m/s (the accelerator's: its Q5.11 value)
 };
 
 struct RobotResult {
@@ -126,22 +143,25 @@ struct LoopResult {
     uint64_t wheel_clipped_updates = 0;  // 1 ms controller updates that clipped
     uint64_t motor_clips = 0;          // world::set_wheel_speeds calls that clipped (should be 0)
     uint64_t physics_steps = 0;
+    std::size_t separation_rebuilds = 0;  // rebuilds of the separation pair list (diagnostics)
+    bool software_policy = false;         // the commands came from a software policy, not the accelerator
     std::size_t trace_steps_recorded = 0;
-    nlohmann::ordered_json accelerator_report;  // system::Accelerator::report()
+    nlohmann::ordered_json accelerator_report;  // system::latency_report()
     // What each block ran as, "tlm" or "rtl" (system::Accelerator::impl_summary).
     nlohmann::ordered_json impl;
 };
 
-// The robot world as a SystemC module. Construct, bind `port.socket` to the
-// accelerator's socket, run the kernel (sc_start()): it stops the kernel
-// itself at the end (sc_stop()).
+// The robot world as a SystemC module. Construct, bind `port()->socket` to
+// the accelerator's socket, run the kernel (sc_start()): it stops the kernel
+// itself at the end (sc_stop()). Without an accelerator (a software policy in
+// the config) there is no port.
 class RobotWorld : public sc_core::sc_module {
   public:
-    protocol::TimedInitiator port;
-
-    RobotWorld(const sc_core::sc_module_name& name, const LoopConfig& config, const system::Accelerator& accelerator,
+    RobotWorld(const sc_core::sc_module_name& name, const LoopConfig& config, const system::Accelerator* accelerator,
                system::TraceRecorder* trace);
     ~RobotWorld() override;
+
+    protocol::TimedInitiator* port() { return port_.get(); }
 
     bool finished() const { return finished_; }
     // The result, complete once finished().
@@ -151,30 +171,47 @@ class RobotWorld : public sc_core::sc_module {
     void physics();
     void port_thread();
     void sample(int64_t period, bool end);
-    void install(const std::vector<golden::RobotCommand>& commands, std::size_t row_base);
+    // A command as the robot gets it, whoever computed it.
+    struct Command {
+        double vx = 0, vy = 0;
+        bool reached = false;
+        uint16_t free_steps = 0;
+    };
+    void install(const std::vector<Command>& commands);
+    void answer_in_software(std::size_t row_base, const std::vector<PolicyInput>& in);
     void after_step();
     bool everyone_home() const;
     void finish();
 
     LoopConfig cfg_;
-    const system::Accelerator& accelerator_;
+    const system::Accelerator* accelerator_;  // null with a software policy
     system::TraceRecorder* trace_;
-    std::unique_ptr<world::World> world_;
-    std::vector<std::unique_ptr<control::WheelController>> wheels_;
+    std::unique_ptr<protocol::TimedInitiator> port_;
+    std::unique_ptr<SoftwarePolicy> policy_;
+    std::unique_ptr<world::Physics> world_;
     std::size_t n_;
     double period_s_;
     int64_t steps_per_period_, periods_;
     double top_speed_;
 
-    // applied commands and per-robot state
-    std::vector<golden::RobotCommand> applied_;
-    std::vector<bool> have_command_;  // a response has been applied (else: initial velocity)
-    std::vector<double> cmd_vx_, cmd_vy_;
-    std::vector<uint16_t> free_steps_;
-    std::vector<double> prev_vx_, prev_vy_;
-    std::vector<double> last_x_, last_y_;
-    std::vector<double> min_d2_;
-    std::vector<bool> arrived_now_;
+    // What the loop keeps per robot between physics steps and periods.
+    struct RobotTrack {
+        bool applied_reached = false;  // the command in force is "reached" (stop)
+        bool have_command = false;     // a response has been applied (else: initial velocity)
+        double cmd_vx = 0, cmd_vy = 0;  // the velocity the wheels are asked for, m/s
+        uint16_t free_steps = 0;        // the applied command's free steps (quantise() sends them back)
+        double prev_vx = 0, prev_vy = 0;  // velocity at the previous period boundary (acceleration estimate)
+        double last_x = 0, last_y = 0;    // position at the previous physics step (path length)
+        double min_d2 = std::numeric_limits<double>::infinity();  // squared distance to the nearest other robot so far
+        bool arrived_now = false;         // the arrival rule holds at the latest physics step
+    };
+    std::vector<RobotTrack> track_;
+    // Separation: every pair at t = 0, then the pairs that can still beat a
+    // robot's nearest distance so far (env/world/pair_list.hpp).
+    world::PairList separation_pairs_;
+    std::vector<double> xs_, ys_, reach_;
+    bool separation_started_ = false;
+    double far2_ = 0;  // squared distance beyond which no arrival tolerance can hold
 
     // the port
     bool request_pending_ = false, in_flight_ = false;
@@ -184,7 +221,7 @@ class RobotWorld : public sc_core::sc_module {
     sc_core::sc_event go_;
     bool inbox_full_ = false;
     sc_core::sc_time inbox_time_;
-    std::vector<golden::RobotCommand> inbox_;
+    std::vector<Command> inbox_;
     std::size_t inbox_rows_ = 0;
     std::size_t accelerator_steps_before_ = 0;
 
@@ -192,9 +229,10 @@ class RobotWorld : public sc_core::sc_module {
     LoopResult result_;
 };
 
-// Elaborates an accelerator sized for the scenario and the world, runs the
-// kernel to the end of the run, returns the result. SystemC elaborates once
-// per process: call this once.
+// Elaborates an accelerator sized for the scenario (none for a software
+// policy) and the world, runs the kernel to the end of the run, returns the
+// result. SystemC elaborates once per process: call this once. Throws
+// PolicyUnavailable for orca in a build without RVO2.
 LoopResult run_closed_loop(const LoopConfig& config, system::TraceRecorder* trace);
 
 }  // namespace mrca::cosim

@@ -35,7 +35,11 @@ ordered_json summary_json(const LoopResult& r, const RunInfo& info) {
     for (const RobotResult& x : r.robots) reached += x.reached;
     j["scenario"] = info.scenario;
     j["policy"] = info.policy;
-    j["architecture"] = info.architecture;
+    // No accelerator ran under a software policy: no architecture.
+    j["architecture"] = r.software_policy ? ordered_json(nullptr) : ordered_json(info.architecture);
+    // Written only for the kinematic world, so that ODE runs keep the bytes
+    // they had before there was a choice (absent: "ode").
+    if (info.world != "ode") j["world"] = info.world;
     j["wheel_controller"] = info.wheel_controller;
     j["seed"] = info.seed ? ordered_json(*info.seed) : ordered_json(nullptr);
     j["all_reached"] = reached == r.robots.size();
@@ -99,6 +103,30 @@ ordered_json summary_json(const LoopResult& r, const RunInfo& info) {
 
     const system::LatencySummary l = system::summarise(r.latency_cycles);
     ordered_json acc;
+    if (r.software_policy) {
+        // A software policy answers every step at its sample instant. The
+        // step counters mean what they mean for the accelerator; what only
+        // hardware has (cycles, clock, units, the selector, Q5.11 overflows,
+        // the watchdog) is null.
+        acc["steps"] = r.steps_answered;
+        acc["steps_sent"] = r.steps_sent;
+        acc["latency_cycles"] = nullptr;
+        acc["clock_ns"] = nullptr;
+        acc["latency_us"] = nullptr;
+        acc["max_response_s"] = 0.0;
+        acc["deadline_misses"] = r.deadline_misses;
+        acc["skipped_periods"] = r.skipped_periods;
+        acc["failed_steps"] = r.failed_steps;
+        acc["watchdog_trips"] = nullptr;
+        acc["in_flight_at_end"] = false;
+        acc["overflows"] = nullptr;
+        acc["fallbacks"] = nullptr;
+        uint64_t avoided = 0;
+        for (const TrajectoryRow& w : r.rows) avoided += w.answered && w.command.avoided;
+        acc["avoided"] = avoided;
+        acc["selector_iterations"] = nullptr;
+        acc["unit_ops"] = nullptr;
+    } else {
     acc["steps"] = r.steps_answered;
     acc["steps_sent"] = r.steps_sent;
     acc["latency_cycles"] = {{"min", l.min}, {"p50", l.p50}, {"p99", l.p99}, {"max", l.max}, {"mean", l.mean}};
@@ -123,13 +151,15 @@ ordered_json summary_json(const LoopResult& r, const RunInfo& info) {
                        {"collision_unit", r.counters.cd_ops},
                        {"velocity_selector", r.counters.vs_ops},
                        {"cordic", r.counters.cordic_ops}};
+    }
     j["accelerator"] = acc;
 
     j["impl"] = r.impl;
     j["wheel_clips"] = r.wheel_clips;
     j["wheel_clipped_updates"] = r.wheel_clipped_updates;
     j["motor_clips"] = r.motor_clips;
-    j["quantisation_saturations"] = r.quantisation_saturations;
+    j["quantisation_saturations"] =
+        r.software_policy ? ordered_json(nullptr) : ordered_json(r.quantisation_saturations);  // nothing is quantised
     j["physics_steps"] = r.physics_steps;
 
     ordered_json trace;
@@ -168,15 +198,15 @@ void write_trajectories_csv(const LoopResult& r, std::ostream& out) {
         num(w.vx);
         num(w.vy);
         if (w.answered) {
-            num(w.command.vx.to_real());
-            num(w.command.vy.to_real());
+            num(w.cmd_vx);
+            num(w.cmd_vy);
         } else {
             line += ",,";
         }
         num(w.ax);
         num(w.ay);
         raw(w.sent ? 1 : 0);
-        if (w.sent) {
+        if (w.sent && w.quantised) {
             raw(w.q.x.raw());
             raw(w.q.y.raw());
             raw(w.q.vx.raw());

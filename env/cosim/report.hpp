@@ -16,7 +16,8 @@ namespace mrca::cosim {
 // What the result does not know about its run.
 struct RunInfo {
     std::string scenario;          // name
-    std::string policy;            // "rvo" | "thesis"
+    std::string policy;            // "rvo" | "thesis" | "orca" | "direct"
+    std::string world = "ode";     // "ode" | "kinematic"
     std::string architecture;      // its name
     std::string wheel_controller;  // "smooth" | "turn_then_drive"
     std::optional<uint64_t> seed;

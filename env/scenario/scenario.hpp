@@ -1,4 +1,4 @@
-// A scenario (DESIGN.md section 5, docs/scenario.md): who starts where, goes
+// A scenario (docs/scenario.md): who starts where, goes
 // where, for how long, and with what accelerator configuration. Metres,
 // seconds, degrees in the file; the struct holds the same units.
 #pragma once

@@ -29,14 +29,9 @@ class Object {
     }
 
     void only(std::initializer_list<const char*> allowed) const {
-        for (const auto& item : v_.items()) {
-            bool known = false;
-            for (const char* a : allowed) known = known || item.key() == a;
-            if (known) continue;
-            std::string list;
-            for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-            throw ScenarioError(config::join(path_, item.key()), "unknown field (expected one of: " + list + ")");
-        }
+        std::string key, list;
+        if (config::first_unknown_key(v_, allowed, key, list))
+            throw ScenarioError(config::join(path_, key), "unknown field (expected one of: " + list + ")");
     }
     bool has(const char* key) const { return v_.contains(key); }
     std::string path(const char* key) const { return config::join(path_, key); }

@@ -23,7 +23,7 @@ void require_finite(double v, const std::string& field) {
     if (!std::isfinite(v)) throw ScenarioError(field, number_text(v) + " is not a finite number");
 }
 
-// Q5.11 holds [-16, 16) in steps of 1/2048 (DESIGN.md section 2): a value is
+// Q5.11 holds [-16, 16) in steps of 1/2048 (docs/design.md, Number formats): a value is
 // representable when it rounds to a raw int16.
 void require_q5_11(double v, const std::string& field) {
     const double raw = std::round(v * 2048.0);

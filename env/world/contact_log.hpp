@@ -1,5 +1,5 @@
 // Robot-robot contacts seen by the physics engine: the safety figure of a run
-// (DESIGN.md section 6). The world feeds it, once per physics step, the robot
+// (docs/world.md). The world feeds it, once per physics step, the robot
 // pairs that produced ODE contact joints in that step; robot-floor contacts
 // never reach it.
 //

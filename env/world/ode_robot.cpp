@@ -86,7 +86,7 @@ OdeRobot build_robot(dWorldID world, dSpaceID parent, const RobotModel& m, Robot
         // ODE's hinge rate is axis . (w_body1 - w_body2). With the wheel as body
         // 1 and the chassis as body 2 on the +lateral axis, a positive rate is
         // the forward spin above; the other way round, positive would drive
-        // backwards (DESIGN.md section 8).
+        // backwards (docs/design.md, Toolchain).
         dJointID h = dJointCreateHinge(world, nullptr);
         dJointAttach(h, w, r.chassis);
         dJointSetHingeAnchor(h, at.x(), at.y(), at.z());

@@ -1,4 +1,4 @@
-// The thesis robot (thesis section 3.3.2, DESIGN.md section 6) as numbers.
+// The thesis robot (thesis section 3.3.2, docs/world.md) as numbers.
 //
 // One definition shared by the physics world (bodies and motors), the wheel
 // controllers (kinematics and limits) and the scenario validation (how close

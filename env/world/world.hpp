@@ -1,4 +1,4 @@
-// The ODE robot world (DESIGN.md section 6, docs/world.md): a floor, N
+// The ODE robot world (docs/world.md): a floor, N
 // differential-drive robots with motorised wheels, target markers, and the
 // contact monitor. No ODE type appears here, so the SystemC side can include
 // it without ODE's headers.

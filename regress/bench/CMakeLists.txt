@@ -20,6 +20,9 @@ add_custom_target(closed_loop_bench
 if(TARGET mrca_rtl)
   add_executable(rtl_block_rate rtl_block_rate.cpp)
   target_link_libraries(rtl_block_rate PRIVATE mrca_rtl mrca_system mrca_warnings)
+  # The replay snapshot's cost per Verilated variant: build/regress/bench/snapshot_cost
+  add_executable(snapshot_cost snapshot_cost.cpp)
+  target_link_libraries(snapshot_cost PRIVATE mrca_rtl mrca_golden mrca_warnings nlohmann_json::nlohmann_json)
 
   add_custom_target(rtl_bench
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_rtl_bench.py

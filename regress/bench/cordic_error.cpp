@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "regress/common/splitmix.hpp"
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -33,24 +34,7 @@ constexpr double kXyOne = 16384.0;   // Fix16_14
 constexpr double kPhOne = 8192.0;    // Fix16_13
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 
-// splitmix64: fully specified, so a seed replays on any standard library.
-class Rng {
-  public:
-    explicit Rng(uint64_t seed) : s_(seed) {}
-    uint64_t next() {
-        uint64_t z = (s_ += 0x9E3779B97F4A7C15ULL);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-        return z ^ (z >> 31);
-    }
-    // Uniform integer in [lo, hi] (bias below 2^-40 for these ranges).
-    int64_t uniform(int64_t lo, int64_t hi) {
-        return lo + static_cast<int64_t>(next() % static_cast<uint64_t>(hi - lo + 1));
-    }
-
-  private:
-    uint64_t s_;
-};
+using Rng = mrca::test::SplitMix64;
 
 Fix16_14 xy(int64_t raw) { return Fix16_14::from_raw(static_cast<int16_t>(raw)); }
 Fix16_13 ph(int64_t raw) { return Fix16_13::from_raw(static_cast<int16_t>(raw)); }

@@ -163,7 +163,7 @@ class GoldenKernelOf : public GoldenKernel {
 struct BlockSpec {
     std::string block;               // the architecture's unit name (apply_micro_architecture)
     std::string micro_architecture;  // tlm/system/architecture.hpp
-    axis::Unit unit;
+    mrca::axis::Unit unit;
     std::function<Bytes(std::mt19937_64&)> random_request;
     std::function<std::unique_ptr<GoldenKernel>(const golden::ControllerParams&, const std::vector<Bytes>&)> golden;
     std::function<std::unique_ptr<protocol::TimedTarget>(const char* name, const protocol::UnitTiming&,
@@ -173,8 +173,8 @@ struct BlockSpec {
                                                  const golden::ControllerParams&)>
         pins;
     std::string name() const {
-        const std::string channel = unit == axis::Unit::cordic_translate ? "_translate"
-                                    : unit == axis::Unit::cordic_rotate  ? "_rotate"
+        const std::string channel = unit == mrca::axis::Unit::cordic_translate ? "_translate"
+                                    : unit == mrca::axis::Unit::cordic_rotate  ? "_rotate"
                                                                          : "";
         return block + channel + "." + micro_architecture;
     }
@@ -192,7 +192,7 @@ std::vector<BlockSpec> block_table() {
         return std::unique_ptr<protocol::TimedTarget>(new blocks::UpdateUnit(name, t, p.um));
     };
     const auto um_pins = [](const std::string& m, const golden::ControllerParams& p) {
-        return rtl::make_pins(rtl::RtlBlock::update_unit, m, p);
+        return rtl::make_pins(mrca::axis::Unit::update_unit, m, p);
     };
     const auto cd_golden = [](const golden::ControllerParams& p, const std::vector<Bytes>& req) {
         std::vector<golden::CollisionUnitIn> in;
@@ -205,7 +205,7 @@ std::vector<BlockSpec> block_table() {
         return std::unique_ptr<protocol::TimedTarget>(new blocks::CollisionUnit(name, t, p.cd));
     };
     const auto cd_pins = [](const std::string& m, const golden::ControllerParams& p) {
-        return rtl::make_pins(rtl::RtlBlock::collision_unit, m, p);
+        return rtl::make_pins(mrca::axis::Unit::collision_unit, m, p);
     };
     const auto tr_golden = [](const golden::ControllerParams& p, const std::vector<Bytes>& req) {
         std::vector<axis::CordicTranslateIn> in;
@@ -228,21 +228,21 @@ std::vector<BlockSpec> block_table() {
     };
     const auto cordic_pins = [](bool rotate) {
         return [rotate](const std::string& m, const golden::ControllerParams& p) {
-            return rtl::make_pins(rotate ? rtl::RtlBlock::cordic_rotate : rtl::RtlBlock::cordic_translate, m, p);
+            return rtl::make_pins(rotate ? mrca::axis::Unit::cordic_rotate : mrca::axis::Unit::cordic_translate, m, p);
         };
     };
     return {
-        {"update_unit", "iterative", axis::Unit::update_unit, random_update_unit, um_golden, um_tlm, um_pins},
-        {"update_unit", "pipelined", axis::Unit::update_unit, random_update_unit, um_golden, um_tlm, um_pins},
-        {"collision_unit", "iterative", axis::Unit::collision_unit, random_collision_unit, cd_golden, cd_tlm,
+        {"update_unit", "iterative", mrca::axis::Unit::update_unit, random_update_unit, um_golden, um_tlm, um_pins},
+        {"update_unit", "pipelined", mrca::axis::Unit::update_unit, random_update_unit, um_golden, um_tlm, um_pins},
+        {"collision_unit", "iterative", mrca::axis::Unit::collision_unit, random_collision_unit, cd_golden, cd_tlm,
          cd_pins},
-        {"collision_unit", "pipelined", axis::Unit::collision_unit, random_collision_unit, cd_golden, cd_tlm,
+        {"collision_unit", "pipelined", mrca::axis::Unit::collision_unit, random_collision_unit, cd_golden, cd_tlm,
          cd_pins},
-        {"cordic", "parallel", axis::Unit::cordic_translate, random_cordic_translate, tr_golden, cordic_tlm(false),
+        {"cordic", "parallel", mrca::axis::Unit::cordic_translate, random_cordic_translate, tr_golden, cordic_tlm(false),
          cordic_pins(false)},
-        {"cordic", "parallel", axis::Unit::cordic_rotate, random_cordic_rotate, rot_golden, cordic_tlm(true),
+        {"cordic", "parallel", mrca::axis::Unit::cordic_rotate, random_cordic_rotate, rot_golden, cordic_tlm(true),
          cordic_pins(true)},
-        {"cordic", "word_serial", axis::Unit::cordic_rotate, random_cordic_rotate, rot_golden, cordic_tlm(true),
+        {"cordic", "word_serial", mrca::axis::Unit::cordic_rotate, random_cordic_rotate, rot_golden, cordic_tlm(true),
          cordic_pins(true)},
         // Not here: the velocity selector, whose TLM twin is no TimedTarget
         // (a threaded target calling CORDIC channels); its speed shows in
@@ -383,7 +383,7 @@ class Sequencer : public sc_core::sc_module {
         Phase ph;
         align();
         const sc_time start = sc_core::sc_time_stamp();
-        const uint64_t model0 = impl == kRtl ? c.rtl->stats().model_cycles : 0;
+        const uint64_t model0 = impl == kRtl ? c.rtl->rtl_stats().model_cycles : 0;
         const double c0 = cpu_now();
         const auto t0 = Clock::now();
         const std::vector<Bytes> got = port.transport_batch(c.requests, axis::response_bytes(c.spec.unit));
@@ -391,7 +391,7 @@ class Sequencer : public sc_core::sc_module {
         ph.cpu_s = cpu_now() - c0;
         ph.evaluations = c.requests.size();
         ph.sim_cycles = (sc_core::sc_time_stamp() - start).value() / kPeriod.value();
-        if (impl == kRtl) ph.model_cycles = c.rtl->stats().model_cycles - model0;
+        if (impl == kRtl) ph.model_cycles = c.rtl->rtl_stats().model_cycles - model0;
         check_bytes(c, kImplNames[impl], got);
         // The simulated time must be the same on both sides (timing identical).
         const std::vector<Phase>& other = c.phases[impl == kTlm ? kRtl : kTlm];

@@ -10,6 +10,15 @@ gtest_discover_tests(rtl_unit_test
   DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS bridge TIMEOUT 60 ENVIRONMENT SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1)
 
+# The byte snapshot that RtlUnit's replay of a late arrival relies on, for
+# every Verilated variant (fails on a Verilator that keeps state elsewhere).
+add_executable(snapshot_test snapshot_test.cpp)
+target_link_libraries(snapshot_test PRIVATE mrca_sc_gtest_main mrca_rtl mrca_golden mrca_warnings GTest::gtest)
+gtest_discover_tests(snapshot_test
+  TEST_PREFIX "bridge."
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS bridge TIMEOUT 120 ENVIRONMENT SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1)
+
 # The Verilated scheduler and controllers behind RtlControlPlane against the TLM ones.
 add_executable(control_plane_test control_plane_test.cpp)
 target_link_libraries(control_plane_test PRIVATE mrca_sc_gtest_main mrca_rtl mrca_system mrca_golden

@@ -40,7 +40,7 @@ namespace {
 
 using mrca::axis::Bytes;
 using mrca::protocol::TransactionTiming;
-using mrca::rtl::RtlBlock;
+using mrca::axis::Unit;
 using sc_core::sc_time;
 using sc_core::SC_NS;
 
@@ -53,25 +53,16 @@ uint64_t seed_or(uint64_t fallback) {
 }
 
 struct Case {
-    RtlBlock block;
+    mrca::axis::Unit block;
     std::string micro_architecture;  // the selector: its CORDIC's
     mrca::golden::Policy policy;
     std::string title() const {
         return std::string(block_name()) + " " + micro_architecture + " " + mrca::golden::to_string(policy) +
                " defaults";
     }
-    const char* block_name() const { return mrca::rtl::to_string(block); }
-    mrca::axis::Unit unit() const {
-        switch (block) {
-            case RtlBlock::update_unit: return mrca::axis::Unit::update_unit;
-            case RtlBlock::collision_unit: return mrca::axis::Unit::collision_unit;
-            case RtlBlock::cordic_translate: return mrca::axis::Unit::cordic_translate;
-            case RtlBlock::cordic_rotate: return mrca::axis::Unit::cordic_rotate;
-            case RtlBlock::velocity_selector: break;
-        }
-        return mrca::axis::Unit::velocity_selector;
-    }
-    bool cordic() const { return block == RtlBlock::cordic_translate || block == RtlBlock::cordic_rotate; }
+    const char* block_name() const { return mrca::axis::to_string(block); }
+    mrca::axis::Unit unit() const { return block; }
+    bool cordic() const { return block == mrca::axis::Unit::cordic_translate || block == mrca::axis::Unit::cordic_rotate; }
 };
 
 mrca::golden::ControllerParams params_of(const Case& c) {
@@ -84,7 +75,7 @@ mrca::golden::ControllerParams params_of(const Case& c) {
 mrca::protocol::UnitTiming tlm_timing(const Case& c, const mrca::golden::ControllerParams& p) {
     mrca::system::UnitConfig u;
     u.micro_architecture = c.micro_architecture;
-    const bool cordic = c.cordic() || c.block == RtlBlock::velocity_selector;
+    const bool cordic = c.cordic() || c.block == mrca::axis::Unit::velocity_selector;
     mrca::system::apply_micro_architecture(cordic ? "cordic" : c.block_name(), u, p.cordic);
     mrca::protocol::UnitTiming t;
     t.clock_period = kPeriod;
@@ -112,7 +103,7 @@ Bytes random_request(const Case& c, std::mt19937_64& rng) {
         return Fix16_13::from_raw(static_cast<int16_t>(static_cast<int>(rng() % 51473) - 25736));
     };
     switch (c.block) {
-        case RtlBlock::update_unit: {
+        case mrca::axis::Unit::update_unit: {
             mrca::golden::UpdateUnitIn in;
             in.x = Q5_11::from_raw(any16(rng));
             in.y = Q5_11::from_raw(any16(rng));
@@ -123,7 +114,7 @@ Bytes random_request(const Case& c, std::mt19937_64& rng) {
             in.t = rng() % 2 ? static_cast<uint16_t>(rng() % 8) : static_cast<uint16_t>(rng());
             return mrca::axis::pack(in);
         }
-        case RtlBlock::collision_unit: {
+        case mrca::axis::Unit::collision_unit: {
             mrca::golden::CollisionUnitIn in;
             in.x1 = Q5_11::from_raw(any16(rng));
             in.y1 = Q5_11::from_raw(any16(rng));
@@ -137,10 +128,10 @@ Bytes random_request(const Case& c, std::mt19937_64& rng) {
                                                             : static_cast<uint32_t>(rng()));
             return mrca::axis::pack(in);
         }
-        case RtlBlock::cordic_translate: return mrca::axis::pack(mrca::axis::CordicTranslateIn{unit_range(), unit_range()});
-        case RtlBlock::cordic_rotate:
+        case mrca::axis::Unit::cordic_translate: return mrca::axis::pack(mrca::axis::CordicTranslateIn{unit_range(), unit_range()});
+        case mrca::axis::Unit::cordic_rotate:
             return mrca::axis::pack(mrca::axis::CordicRotateIn{unit_range(), unit_range(), phase()});
-        case RtlBlock::velocity_selector: break;
+        case mrca::axis::Unit::velocity_selector: break;
     }
     mrca::golden::VelocitySelectorIn in;
     in.vx = Q5_11::from_raw(any16(rng));
@@ -155,18 +146,18 @@ Bytes golden_response(const Case& c, const mrca::golden::ControllerParams& p, co
     namespace axis = mrca::axis;
     namespace golden = mrca::golden;
     switch (c.block) {
-        case RtlBlock::update_unit: return axis::pack(golden::update_unit(axis::unpack_update_unit_in(in, n), p.um));
-        case RtlBlock::collision_unit:
+        case mrca::axis::Unit::update_unit: return axis::pack(golden::update_unit(axis::unpack_update_unit_in(in, n), p.um));
+        case mrca::axis::Unit::collision_unit:
             return axis::pack(golden::collision_unit(axis::unpack_collision_unit_in(in, n), p.cd));
-        case RtlBlock::cordic_translate: {
+        case mrca::axis::Unit::cordic_translate: {
             const axis::CordicTranslateIn v = axis::unpack_cordic_translate_in(in, n);
             return axis::pack(golden::cordic_translate(v.x, v.y, p.cordic));
         }
-        case RtlBlock::cordic_rotate: {
+        case mrca::axis::Unit::cordic_rotate: {
             const axis::CordicRotateIn v = axis::unpack_cordic_rotate_in(in, n);
             return axis::pack(golden::cordic_rotate(v.x, v.y, v.phase, p.cordic));
         }
-        case RtlBlock::velocity_selector: break;
+        case mrca::axis::Unit::velocity_selector: break;
     }
     golden::GoldenCordic cordic(p.cordic);
     return axis::pack(golden::velocity_selector(axis::unpack_velocity_selector_in(in, n), p.vs, cordic));
@@ -179,7 +170,7 @@ class TlmTwin : public sc_core::sc_module {
     TlmTwin(const sc_core::sc_module_name& name, const Case& c, const mrca::golden::ControllerParams& p)
         : sc_module(name) {
         const mrca::protocol::UnitTiming timing = tlm_timing(c, p);
-        if (c.block == RtlBlock::velocity_selector) {
+        if (c.block == mrca::axis::Unit::velocity_selector) {
             mrca::system::UnitConfig vs;
             vs.micro_architecture = "fsm";
             mrca::system::apply_micro_architecture("velocity_selector", vs, p.cordic);
@@ -246,7 +237,7 @@ std::vector<Group> random_traffic(const Case& c, uint64_t seed, std::size_t n) {
                 // RTL one from the pins at once: they agree while responses
                 // end within the cycle the RTL hands its result over (as the
                 // controllers' do).
-                if (c.block == RtlBlock::velocity_selector) g.end_resp_delay = std::min(g.end_resp_delay, kPeriod);
+                if (c.block == mrca::axis::Unit::velocity_selector) g.end_resp_delay = std::min(g.end_resp_delay, kPeriod);
                 g.gap = sc_time::from_value(rng() % (2 * kPeriod.value()));
                 break;
             default:  // small batches after short gaps, responses completed on the return path
@@ -336,7 +327,7 @@ void run_case(const Case& c, uint64_t default_seed) {
             ++index;
         }
     }
-    const mrca::rtl::RtlUnitStats rs = rtl.stats();
+    const mrca::rtl::RtlUnitStats rs = rtl.rtl_stats();
     // AXI4-Stream rules at the pins of both channels, every edge.
     EXPECT_EQ(rs.protocol_violations, 0u) << what;
     EXPECT_EQ(rtl.input_monitor().beats(), kVectors) << what;
@@ -388,7 +379,7 @@ void run_back_pressure(const Case& c, uint64_t default_seed) {
                 << what << ", vector " << index << " TDATA " << mrca::axis::tdata_hex(r.tdata.data(), r.tdata.size());
             ++index;
         }
-    const mrca::rtl::RtlUnitStats s = rtl.stats();
+    const mrca::rtl::RtlUnitStats s = rtl.rtl_stats();
     EXPECT_EQ(s.protocol_violations, 0u) << what;
     for (const auto* m : {&rtl.input_monitor(), &rtl.output_monitor()})
         for (const std::string& v : m->violations()) ADD_FAILURE() << what << ": " << v;
@@ -420,7 +411,7 @@ void run_idle(const Case& c) {
     sc_core::sc_start();
     ASSERT_TRUE(driver.finished);
     ASSERT_EQ(t.size(), kRequests);
-    const mrca::rtl::RtlUnitStats s = rtl.stats();
+    const mrca::rtl::RtlUnitStats s = rtl.rtl_stats();
     EXPECT_EQ(s.model_cycles, kRequests * (timing.latency + 1)) << c.title();
     EXPECT_GT(s.skipped_cycles, kRequests * 99000) << c.title();
     for (const TransactionTiming& x : t) EXPECT_EQ(rtl.cycles(x.ready - x.accept), timing.latency) << c.title();
@@ -431,86 +422,86 @@ void run_idle(const Case& c) {
 using mrca::golden::Policy;
 
 TEST(UpdateUnit, IterativeMatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::update_unit, "iterative", Policy::thesis}, 0x0b1d6e01);
+    run_case({mrca::axis::Unit::update_unit, "iterative", Policy::thesis}, 0x0b1d6e01);
 }
 TEST(UpdateUnit, PipelinedMatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::update_unit, "pipelined", Policy::thesis}, 0x0b1d6e02);
+    run_case({mrca::axis::Unit::update_unit, "pipelined", Policy::thesis}, 0x0b1d6e02);
 }
 TEST(UpdateUnit, IterativeRvoTFracBits8MatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::update_unit, "iterative", Policy::rvo}, 0x0b1d6e07);
+    run_case({mrca::axis::Unit::update_unit, "iterative", Policy::rvo}, 0x0b1d6e07);
 }
 TEST(UpdateUnit, PipelinedRvoTFracBits8MatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::update_unit, "pipelined", Policy::rvo}, 0x0b1d6e08);
+    run_case({mrca::axis::Unit::update_unit, "pipelined", Policy::rvo}, 0x0b1d6e08);
 }
 TEST(CollisionUnit, IterativeThesisMatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::collision_unit, "iterative", Policy::thesis}, 0x0b1d6e03);
+    run_case({mrca::axis::Unit::collision_unit, "iterative", Policy::thesis}, 0x0b1d6e03);
 }
 TEST(CollisionUnit, IterativeRvoMatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::collision_unit, "iterative", Policy::rvo}, 0x0b1d6e04);
+    run_case({mrca::axis::Unit::collision_unit, "iterative", Policy::rvo}, 0x0b1d6e04);
 }
 TEST(CollisionUnit, PipelinedThesisMatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::collision_unit, "pipelined", Policy::thesis}, 0x0b1d6e05);
+    run_case({mrca::axis::Unit::collision_unit, "pipelined", Policy::thesis}, 0x0b1d6e05);
 }
 TEST(CollisionUnit, PipelinedRvoMatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::collision_unit, "pipelined", Policy::rvo}, 0x0b1d6e06);
+    run_case({mrca::axis::Unit::collision_unit, "pipelined", Policy::rvo}, 0x0b1d6e06);
 }
 TEST(Cordic, TranslateParallelMatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::cordic_translate, "parallel", Policy::rvo}, 0x0b1d6e11);
+    run_case({mrca::axis::Unit::cordic_translate, "parallel", Policy::rvo}, 0x0b1d6e11);
 }
 TEST(Cordic, TranslateWordSerialMatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::cordic_translate, "word_serial", Policy::rvo}, 0x0b1d6e12);
+    run_case({mrca::axis::Unit::cordic_translate, "word_serial", Policy::rvo}, 0x0b1d6e12);
 }
 TEST(Cordic, RotateParallelJoinsBothChannelsMatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::cordic_rotate, "parallel", Policy::rvo}, 0x0b1d6e13);
+    run_case({mrca::axis::Unit::cordic_rotate, "parallel", Policy::rvo}, 0x0b1d6e13);
 }
 TEST(Cordic, RotateWordSerialJoinsBothChannelsMatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::cordic_rotate, "word_serial", Policy::rvo}, 0x0b1d6e14);
+    run_case({mrca::axis::Unit::cordic_rotate, "word_serial", Policy::rvo}, 0x0b1d6e14);
 }
 TEST(VelocitySelector, RvoParallelCordicMatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::velocity_selector, "parallel", Policy::rvo}, 0x0b1d6e15);
+    run_case({mrca::axis::Unit::velocity_selector, "parallel", Policy::rvo}, 0x0b1d6e15);
 }
 TEST(VelocitySelector, RvoWordSerialCordicMatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::velocity_selector, "word_serial", Policy::rvo}, 0x0b1d6e16);
+    run_case({mrca::axis::Unit::velocity_selector, "word_serial", Policy::rvo}, 0x0b1d6e16);
 }
 TEST(VelocitySelector, ThesisParallelCordicMatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::velocity_selector, "parallel", Policy::thesis}, 0x0b1d6e17);
+    run_case({mrca::axis::Unit::velocity_selector, "parallel", Policy::thesis}, 0x0b1d6e17);
 }
 TEST(VelocitySelector, ThesisWordSerialCordicMatchesGoldenAndTlmTiming) {
-    run_case({RtlBlock::velocity_selector, "word_serial", Policy::thesis}, 0x0b1d6e18);
+    run_case({mrca::axis::Unit::velocity_selector, "word_serial", Policy::thesis}, 0x0b1d6e18);
 }
 TEST(BackPressure, UpdateUnitIterativeStaysExactAndFollowsAxiStream) {
-    run_back_pressure({RtlBlock::update_unit, "iterative", Policy::rvo}, 0x0b1d6e21);
+    run_back_pressure({mrca::axis::Unit::update_unit, "iterative", Policy::rvo}, 0x0b1d6e21);
 }
 TEST(BackPressure, UpdateUnitPipelinedStaysExactAndFollowsAxiStream) {
-    run_back_pressure({RtlBlock::update_unit, "pipelined", Policy::rvo}, 0x0b1d6e22);
+    run_back_pressure({mrca::axis::Unit::update_unit, "pipelined", Policy::rvo}, 0x0b1d6e22);
 }
 TEST(BackPressure, CollisionUnitIterativeStaysExactAndFollowsAxiStream) {
-    run_back_pressure({RtlBlock::collision_unit, "iterative", Policy::rvo}, 0x0b1d6e23);
+    run_back_pressure({mrca::axis::Unit::collision_unit, "iterative", Policy::rvo}, 0x0b1d6e23);
 }
 TEST(BackPressure, CollisionUnitPipelinedStaysExactAndFollowsAxiStream) {
-    run_back_pressure({RtlBlock::collision_unit, "pipelined", Policy::thesis}, 0x0b1d6e24);
+    run_back_pressure({mrca::axis::Unit::collision_unit, "pipelined", Policy::thesis}, 0x0b1d6e24);
 }
 TEST(BackPressure, CordicTranslateStaysExactAndFollowsAxiStream) {
-    run_back_pressure({RtlBlock::cordic_translate, "parallel", Policy::rvo}, 0x0b1d6e25);
+    run_back_pressure({mrca::axis::Unit::cordic_translate, "parallel", Policy::rvo}, 0x0b1d6e25);
 }
 TEST(BackPressure, CordicRotateWordSerialStaysExactAndFollowsAxiStream) {
-    run_back_pressure({RtlBlock::cordic_rotate, "word_serial", Policy::rvo}, 0x0b1d6e26);
+    run_back_pressure({mrca::axis::Unit::cordic_rotate, "word_serial", Policy::rvo}, 0x0b1d6e26);
 }
 TEST(BackPressure, VelocitySelectorRvoStaysExactAndFollowsAxiStream) {
-    run_back_pressure({RtlBlock::velocity_selector, "parallel", Policy::rvo}, 0x0b1d6e27);
+    run_back_pressure({mrca::axis::Unit::velocity_selector, "parallel", Policy::rvo}, 0x0b1d6e27);
 }
 TEST(BackPressure, VelocitySelectorThesisStaysExactAndFollowsAxiStream) {
-    run_back_pressure({RtlBlock::velocity_selector, "parallel", Policy::thesis}, 0x0b1d6e28);
+    run_back_pressure({mrca::axis::Unit::velocity_selector, "parallel", Policy::thesis}, 0x0b1d6e28);
 }
-TEST(UpdateUnit, IdleCostsNoCycles) { run_idle({RtlBlock::update_unit, "iterative", Policy::thesis}); }
-TEST(CollisionUnit, IdleCostsNoCycles) { run_idle({RtlBlock::collision_unit, "pipelined", Policy::rvo}); }
+TEST(UpdateUnit, IdleCostsNoCycles) { run_idle({mrca::axis::Unit::update_unit, "iterative", Policy::thesis}); }
+TEST(CollisionUnit, IdleCostsNoCycles) { run_idle({mrca::axis::Unit::collision_unit, "pipelined", Policy::rvo}); }
 
 TEST(Pins, UnbuiltVariantIsRefusedByName) {
     mrca::golden::ControllerParams p = mrca::golden::default_params(Policy::rvo);
     p.um.t_frac_bits = 4;
-    EXPECT_THROW(mrca::rtl::make_pins(RtlBlock::update_unit, "iterative", p), std::invalid_argument);
+    EXPECT_THROW(mrca::rtl::make_pins(mrca::axis::Unit::update_unit, "iterative", p), std::invalid_argument);
     p = mrca::golden::default_params(Policy::rvo);
-    EXPECT_THROW(mrca::rtl::make_pins(RtlBlock::collision_unit, "word_serial", p), std::invalid_argument);
+    EXPECT_THROW(mrca::rtl::make_pins(mrca::axis::Unit::collision_unit, "word_serial", p), std::invalid_argument);
 }
 
 }  // namespace

@@ -8,8 +8,39 @@ cannot pass by matching nothing. ctest runs one method per test
 (mrca_add_python_tests in regress/CMakeLists.txt).
 """
 import os
+import shutil
+import subprocess
 import sys
+import tempfile
 import unittest
+
+
+def write_temp(text, suffix=".json"):
+    """A temporary file holding text (the caller removes it, or the OS does)."""
+    fd, path = tempfile.mkstemp(suffix=suffix)
+    with os.fdopen(fd, "w") as f:
+        f.write(text)
+    return path
+
+
+class SceneCase(unittest.TestCase):
+    """A test case with its own temporary directory, cleaned up after it, and
+    scenes generated there by `mrca scenario` (the suite module's MRCA)."""
+    tmp_prefix = "mrca-test-"
+
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix=self.tmp_prefix)
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def scene(self, kind, *options):
+        path = os.path.join(self.tmp, "%s%s.json" % (kind, "".join(options).replace("-", "_")))
+        binary = sys.modules[type(self).__module__].MRCA
+        p = subprocess.run([binary, "scenario", kind] + list(options) + ["-o", path], capture_output=True, text=True,
+                           timeout=300)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        return path
 
 
 def main(module_name):

@@ -10,7 +10,7 @@ find_program(TOP_VERILATOR verilator HINTS ${VERILATOR_ROOT}/bin /usr/bin REQUIR
 find_program(TOP_YOSYS yosys)
 
 # accelerator_top: JSON Lines steps on stdin -> commands and cycles of the
-# Verilated top (accelerator_top_main.cpp lists the models). NMAX 8 with
+# Verilated top (accelerator_top_main.cpp lists the models). NMax 8 with
 # CdUnits 7 serves every N <= 8 as thesis_parallel's n-1 units: a batch holds
 # n-1 beats, the arbiter gives them to units 0..n-2 (every unit is idle again
 # before the next batch), so units past n-2 are never used.
@@ -43,7 +43,7 @@ foreach(_v IN ITEMS "rvo ${_rvo} ${_thesis_parallel}"
   list(POP_FRONT _f _name)
   verilate(accelerator_top SOURCES ${TOP_RTL_DIR}/accelerator.v TOP_MODULE accelerator
     PREFIX Vaccelerator_${_name}
-    VERILATOR_ARGS -Wall --x-assign unique --x-initial unique -y ${TOP_RTL_DIR} -GNMAX=8 ${_f}
+    VERILATOR_ARGS -Wall --assert --x-assign unique --x-initial unique -y ${TOP_RTL_DIR} -I${TOP_RTL_DIR} -GNMax=8 ${_f}
     OPT_FAST -O2)
 endforeach()
 
@@ -56,26 +56,26 @@ foreach(_def IN LISTS _defs)
     ENVIRONMENT "ACCELERATOR_TOP=$<TARGET_FILE:accelerator_top>")
 endforeach()
 
-# Lint: both policies, NMAX 1, 2, 8, both micro-architectures of every unit,
+# Lint: both policies, NMax 1, 2, 8, both micro-architectures of every unit,
 # fewer collision units than robots; the shared variants (all_shared and
 # pipelined_shared, both policies; pools of several units of every kind,
-# word-serial CORDIC; NMAX 1 and 2 with every kind shared).
+# word-serial CORDIC; NMax 1 and 2 with every kind shared).
 set(_cmd "")
 foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0 -GTFracBits=0"
-    "-GNMAX=1" "-GNMAX=2 -GPolicy=0" "-GNMAX=3 -GCdUnits=1"
+    "-GNMax=1" "-GNMax=2 -GPolicy=0" "-GNMax=3 -GCdUnits=1"
     "-GUmPipelined=1 -GCdPipelined=1 -GCordicSerial=1 -GCdUnits=2"
     "${_rvo} ${_all_shared}" "${_thesis} ${_all_shared}"
     "${_rvo} ${_pipelined_shared}" "${_thesis} ${_pipelined_shared}"
     "-GUmShared=1 -GUmUnits=2 -GCdShared=1 -GCdUnits=3 -GVsShared=1 -GVsUnits=2 -GCordicShared=1 -GCordicUnits=2 -GCordicSerial=1"
-    "-GNMAX=1 ${_all_shared}" "-GNMAX=2 -GPolicy=0 ${_all_shared}")
-  string(APPEND _cmd "${TOP_VERILATOR} --lint-only -Wall -y ${TOP_RTL_DIR} --top-module accelerator ${_p} "
+    "-GNMax=1 ${_all_shared}" "-GNMax=2 -GPolicy=0 ${_all_shared}")
+  string(APPEND _cmd "${TOP_VERILATOR} --lint-only -Wall --assert -y ${TOP_RTL_DIR} --top-module accelerator ${_p} "
                      "${TOP_RTL_DIR}/accelerator.v && ")
 endforeach()
 string(APPEND _cmd "true")
 add_test(NAME lint.accelerator COMMAND sh -c "${_cmd}")
 set_tests_properties(lint.accelerator PROPERTIES LABELS lint TIMEOUT 300)
 
-# Synthesis: NMAX 2 (one collision unit per robot), rvo, maps to Xilinx
+# Synthesis: NMax 2 (one collision unit per robot), rvo, maps to Xilinx
 # 7-series cells, no latch, checks pass; statistics in
 # accelerator_synth_rvo.txt. (About 2.5 min; the thesis policy's blocks are
 # synthesised one by one in their own tests.)
@@ -87,9 +87,9 @@ if(TOP_YOSYS)
     list(JOIN _f " " _chp)
     set(_ys "")
     foreach(_src IN LISTS _top_srcs)
-      string(APPEND _ys "read_verilog -defer ${_src}\n")
+      string(APPEND _ys "read_verilog -defer -I${TOP_RTL_DIR} ${_src}\n")
     endforeach()
-    string(APPEND _ys "chparam ${_chp} -set NMAX 2 -set CdUnits 1 accelerator\n")
+    string(APPEND _ys "chparam ${_chp} -set NMax 2 -set CdUnits 1 accelerator\n")
     string(APPEND _ys "synth_xilinx -flatten -top accelerator\n")
     string(APPEND _ys "check -assert\n")
     string(APPEND _ys "select -assert-none t:LD*\n")

@@ -3,7 +3,7 @@
 //
 //   accelerator_top --model NAME < steps.jsonl
 //
-// Models (regress/equiv/accelerator.cmake), NMAX 8 each:
+// Models (regress/equiv/accelerator.cmake), NMax 8 each:
 //   rvo, thesis: thesis_parallel (iterative UM, 7 iterative CDs per robot,
 //     parallel CORDIC), each policy's defaults;
 //   rvo_cd2: as rvo with 2 iterative CDs per robot (beats wait for a unit);
@@ -50,7 +50,7 @@
 
 namespace {
 
-constexpr int kNmax = 8;            // the models' NMAX
+constexpr int kNmax = 8;            // the models' NMax
 constexpr int kWatchdog = 1000000;  // edges per step at most
 
 struct Robot {

@@ -162,7 +162,7 @@ class AcceleratorTop(unittest.TestCase):
 
     def test_all_at_targets(self):
         # Every robot at its target: prediction, barrier, command; the cycle
-        # count is the fixed part of the TLM's timing (docs/rtl_control.md).
+        # count is the fixed part of the TLM's timing (docs/rtl_robot_controller.md "The TLM mirror").
         for model in MODELS:
             for n in (1, 2, 5, 8):
                 robots = [{"x": 4096 * k, "y": -2048 * k, "vx": 100, "vy": -100, "ax": 0, "ay": 0,

@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "Vcollision_unit_iter_rvo.h"
-#include "Vcollision_unit_iter_thesis.h"
+#include "Vcollision_unit_iter_thesis_tau0.h"
 #include "Vcollision_unit_pipe_rvo.h"
-#include "Vcollision_unit_pipe_thesis.h"
+#include "Vcollision_unit_pipe_thesis_tau65535.h"
 #include "tlm/golden/collision_unit.hpp"
 #include "tlm/protocol/axis_fields.hpp"
 #include "uc_axis_bench.hpp"
@@ -36,7 +36,7 @@ namespace axis = mrca::axis;
 UC_AXIS_PORTS(CdPorts, s_axis_pair, m_axis_result);
 
 // One Verilated configuration: the -G parameters it was built with are in
-// regress/equiv/update_collision.cmake.
+// rtl/variants.cmake (the equiv entries).
 template <class M, bool Pipe, Policy P, uint16_t Tau>
 struct Config {
     using Model = M;
@@ -55,9 +55,9 @@ struct Config {
         return p;
     }
 };
-using IterThesis = Config<Vcollision_unit_iter_thesis, false, Policy::thesis, 0>;
+using IterThesis = Config<Vcollision_unit_iter_thesis_tau0, false, Policy::thesis, 0>;
 using IterRvo = Config<Vcollision_unit_iter_rvo, false, Policy::rvo, 1024>;
-using PipeThesis = Config<Vcollision_unit_pipe_thesis, true, Policy::thesis, 65535>;
+using PipeThesis = Config<Vcollision_unit_pipe_thesis_tau65535, true, Policy::thesis, 65535>;
 using PipeRvo = Config<Vcollision_unit_pipe_rvo, true, Policy::rvo, 1024>;
 
 constexpr std::size_t kRandomVectors = 100000;

@@ -66,7 +66,7 @@ foreach(_m IN LISTS MRCA_CORDIC_MODELS)
     TOP_MODULE cordic
     PREFIX Vcordic_${_name}
     OPT_FAST -O2
-    VERILATOR_ARGS -Wall --x-assign unique --x-initial unique -GFunction=${_function} -GSerial=${_serial} -GIterations=${_iterations}
+    VERILATOR_ARGS -Wall --assert -y ${MRCA_CORDIC_RTL_DIR} -I${MRCA_CORDIC_RTL_DIR} --x-assign unique --x-initial unique -GFunction=${_function} -GSerial=${_serial} -GIterations=${_iterations}
                    -GGuardBits=${_guard} -GCoarseRotation=${_coarse} -GGainCompensation=${_gain})
   string(APPEND _cordic_includes "#include \"Vcordic_${_name}.h\"\n")
   string(APPEND _cordic_table
@@ -91,12 +91,12 @@ foreach(_src IN LISTS MRCA_CORDIC_RTL)
         "-GFunction=0 -GSerial=1 -GIterations=24 -GGuardBits=24" "-GFunction=1 -GSerial=0 -GIterations=24 -GGuardBits=24"
         "-GFunction=0 -GSerial=0 -GCoarseRotation=0 -GGainCompensation=0"
         "-GFunction=1 -GSerial=1 -GCoarseRotation=0 -GGainCompensation=0")
-      string(APPEND _cmd "${MRCA_VERILATOR} --lint-only -Wall -y ${MRCA_CORDIC_RTL_DIR} --top-module cordic ${_p} ${_src} && ")
+      string(APPEND _cmd "${MRCA_VERILATOR} --lint-only -Wall --assert -y ${MRCA_CORDIC_RTL_DIR} --top-module cordic ${_p} ${_src} && ")
     endforeach()
     add_test(NAME cordic_lint_${_mod} COMMAND sh -c "${_cmd}true")
   else()
     add_test(NAME cordic_lint_${_mod}
-      COMMAND ${MRCA_VERILATOR} --lint-only -Wall -y ${MRCA_CORDIC_RTL_DIR} --top-module ${_mod} ${_src})
+      COMMAND ${MRCA_VERILATOR} --lint-only -Wall --assert -y ${MRCA_CORDIC_RTL_DIR} --top-module ${_mod} ${_src})
   endif()
   set_tests_properties(cordic_lint_${_mod} PROPERTIES LABELS lint)
 endforeach()
@@ -116,7 +116,7 @@ if(MRCA_YOSYS)
     list(GET _f 2 _serial)
     set(_ys "")
     foreach(_src IN LISTS MRCA_CORDIC_RTL)
-      string(APPEND _ys "read_verilog -defer ${_src}\n")
+      string(APPEND _ys "read_verilog -defer -I${MRCA_CORDIC_RTL_DIR} ${_src}\n")
     endforeach()
     string(APPEND _ys "chparam -set Function ${_function} -set Serial ${_serial} cordic\n")
     string(APPEND _ys "synth_xilinx -flatten -top cordic\n")

@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "regress/common/splitmix.hpp"
 #include "regress/equiv/cordic_dut.hpp"
 #include "regress/equiv/cordic_timing_model.hpp"
 #include "tlm/fixed/formats.hpp"
@@ -99,24 +100,7 @@ uint64_t base_seed() {
     return s != nullptr ? std::strtoull(s, nullptr, 0) : 1;
 }
 
-// splitmix64, fully specified (same generator as regress/unit/cordic_test.cpp).
-class Rng {
-  public:
-    explicit Rng(uint64_t seed) : s_(seed) {}
-    uint64_t next() {
-        uint64_t z = (s_ += 0x9E3779B97F4A7C15ULL);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-        return z ^ (z >> 31);
-    }
-    int uniform(int lo, int hi) {
-        return lo + static_cast<int>(next() % static_cast<uint64_t>(static_cast<int64_t>(hi) - lo + 1));
-    }
-    bool chance(double p) { return static_cast<double>(next() >> 11) * 0x1.0p-53 < p; }
-
-  private:
-    uint64_t s_;
-};
+using Rng = mrca::test::SplitMix64;
 
 // One operation: its inputs, its beats, and the golden response beat.
 struct Txn {

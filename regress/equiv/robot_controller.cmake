@@ -1,8 +1,9 @@
 # robot_controller (rtl/src/robot_controller.v): equivalence with
 # golden::robot_controller at the pins, the units played by
 # unit_responders.hpp (label equiv), Verilator lint (label lint) and a Yosys
-# synth_xilinx check (label synth). docs/rtl_control.md is the contract.
-set(RC_RTL ${PROJECT_SOURCE_DIR}/rtl/src/robot_controller.v)
+# synth_xilinx check (label synth). docs/rtl_robot_controller.md is the contract.
+set(RC_RTL_DIR ${PROJECT_SOURCE_DIR}/rtl/src)
+set(RC_RTL ${RC_RTL_DIR}/robot_controller.v)
 find_program(RC_VERILATOR verilator HINTS ${VERILATOR_ROOT}/bin /usr/bin REQUIRED)
 find_program(RC_YOSYS yosys)
 
@@ -16,7 +17,7 @@ target_include_directories(robot_controller_equiv_test PRIVATE ${CMAKE_CURRENT_S
 target_include_directories(robot_controller_equiv_test SYSTEM PRIVATE ${VERILATOR_ROOT}/include)
 target_compile_definitions(robot_controller_equiv_test PRIVATE ROBOT_CONTROLLER_RTL="${RC_RTL}")
 target_link_libraries(robot_controller_equiv_test PRIVATE mrca_axis mrca_golden GTest::gtest_main)
-# Models (NMAX 8): name policy index extra; rvo with the RTL defaults (the
+# Models (NMax 8): name policy index extra; rvo with the RTL defaults (the
 # test checks they are golden's), thesis with the thesis' T, R2, no
 # right-hand rule (golden::default_params(thesis)).
 foreach(_v IN ITEMS "rvo_i0 1 0" "rvo_i2 1 2" "rvo_i7 1 7" "thesis_i0 0 0" "thesis_i2 0 2")
@@ -31,25 +32,25 @@ foreach(_v IN ITEMS "rvo_i0 1 0" "rvo_i2 1 2" "rvo_i7 1 7" "thesis_i0 0 0" "thes
   endif()
   verilate(robot_controller_equiv_test SOURCES ${RC_RTL} TOP_MODULE robot_controller
     PREFIX Vrobot_controller_${_name}
-    VERILATOR_ARGS -Wall --x-assign unique --x-initial unique -GNMAX=8 -GPolicy=${_policy} -GINDEX=${_index} ${_extra}
+    VERILATOR_ARGS -Wall --assert -y ${RC_RTL_DIR} -I${RC_RTL_DIR} --x-assign unique --x-initial unique -GNMax=8 -GPolicy=${_policy} -GIndex=${_index} ${_extra}
     OPT_FAST -O2)
 endforeach()
 # ctest names: robot_controller.<Policy>.<Check>.
 gtest_discover_tests(robot_controller_equiv_test TEST_PREFIX robot_controller. DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS equiv TIMEOUT 300)
 
-# Lint: both policies, first / middle / last index, NMAX 1, small tables.
+# Lint: both policies, first / middle / last index, NMax 1, small tables.
 set(_cmd "")
-foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0" "-GPolicy=1 -GINDEX=7"
-    "-GPolicy=0 -GINDEX=3" "-GNMAX=1 -GINDEX=0" "-GPolicy=1 -GNMAX=16 -GINDEX=15 -GRightHandRule=0"
-    "-GPolicy=1 -GNMAX=3 -GINDEX=1 -GRvoTable=1 -GMaxIterations=0")
-  string(APPEND _cmd "${RC_VERILATOR} --lint-only -Wall ${_p} ${RC_RTL} && ")
+foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0" "-GPolicy=1 -GIndex=7"
+    "-GPolicy=0 -GIndex=3" "-GNMax=1 -GIndex=0" "-GPolicy=1 -GNMax=16 -GIndex=15 -GRightHandRule=0"
+    "-GPolicy=1 -GNMax=3 -GIndex=1 -GRvoTable=1 -GMaxIterations=0")
+  string(APPEND _cmd "${RC_VERILATOR} --lint-only -Wall --assert -y ${RC_RTL_DIR} ${_p} ${RC_RTL} && ")
 endforeach()
 string(APPEND _cmd "true")
 add_test(NAME lint.robot_controller COMMAND sh -c "${_cmd}")
 set_tests_properties(lint.robot_controller PROPERTIES LABELS lint TIMEOUT 120)
 
-# Synthesis: each policy (NMAX 8) maps to Xilinx 7-series cells, no latch;
+# Synthesis: each policy (NMax 8) maps to Xilinx 7-series cells, no latch;
 # statistics in robot_controller_synth_<policy>.txt.
 if(RC_YOSYS)
   foreach(_v IN ITEMS "thesis 0 -set T 1 -set R2 203004 -set RightHandRule 0" "rvo 1")
@@ -62,8 +63,8 @@ if(RC_YOSYS)
       list(SUBLIST _f 2 -1 _set)
       string(REPLACE ";" " " _set "${_set}")
     endif()
-    set(_ys "read_verilog -defer ${RC_RTL}\n")
-    string(APPEND _ys "chparam -set Policy ${_policy} -set NMAX 8 -set INDEX 2 ${_set} robot_controller\n")
+    set(_ys "read_verilog -defer -I${RC_RTL_DIR} ${RC_RTL}\n")
+    string(APPEND _ys "chparam -set Policy ${_policy} -set NMax 8 -set Index 2 ${_set} robot_controller\n")
     string(APPEND _ys "synth_xilinx -flatten -top robot_controller\n")
     string(APPEND _ys "check -assert\n")
     string(APPEND _ys "select -assert-none t:LD*\n")

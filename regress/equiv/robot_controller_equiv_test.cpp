@@ -8,9 +8,9 @@
 //   - cmd == pack_commands(golden::robot_controller(...)), pred / pred_overflow
 //     == the golden prediction;
 //   - every request on every channel == what a recording golden Datapath saw
-//     (same unit, same order, same TDATA; TUSER = INDEX), hence the same
+//     (same unit, same order, same TDATA; TUSER = Index), hence the same
 //     operation counts per unit;
-//   - the timing contract of docs/rtl_control.md: T1 (no TVALID while idle,
+//   - the timing contract of docs/rtl_robot_controller.md: T1 (no TVALID while idle,
 //     cmd held), T2 (prediction valid just after start), T3 (a batch's
 //     beats back to back), T4 (the next batch valid just after the edge that
 //     took the last result; result TREADY always high), T5 (pred_done just
@@ -18,7 +18,7 @@
 //     just after the first edge with all_predicted), T6 (cmd_valid just after
 //     the last result); with fixed latencies also the exact step length;
 //   - AXI4-Stream rules on every request channel (rtl::AxisMonitor).
-// A failure names policy, N, INDEX and the step's seed; MRCA_EQUIV_SEED=<seed>
+// A failure names policy, N, Index and the step's seed; MRCA_EQUIV_SEED=<seed>
 // runs only that step in the random tests.
 #include <gtest/gtest.h>
 
@@ -283,7 +283,7 @@ class Bench {
             bool(m_->pred_overflow) != predicted[index_].overflow)
             return "pred != golden prediction";
 
-        // Requests: same units, order, TDATA, TUSER = INDEX.
+        // Requests: same units, order, TDATA, TUSER = Index.
         for (std::size_t c = 0; c < kChannels; ++c) {
             const auto& log = units_[c].log();
             if (log.size() != rec.req[c].size())
@@ -294,7 +294,7 @@ class Bench {
                     return std::string(channel_name(c)) + " request " + std::to_string(k) + ": " +
                            axis::tdata_hex(log[k].request.data(), log[k].request.size()) + " != golden " +
                            axis::tdata_hex(rec.req[c][k].data(), rec.req[c][k].size());
-                if (log[k].user != index_) return std::string(channel_name(c)) + ": TUSER != INDEX";
+                if (log[k].user != index_) return std::string(channel_name(c)) + ": TUSER != Index";
             }
         }
 
@@ -507,7 +507,7 @@ Coverage run_steps(golden::Policy policy, std::size_t index, std::size_t n, Kind
         }
         cov.add(st);
     }
-    std::printf("[ %s N=%zu INDEX=%zu ] %s\n", policy_name(policy), n, index, cov.str().c_str());
+    std::printf("[ %s N=%zu Index=%zu ] %s\n", policy_name(policy), n, index, cov.str().c_str());
     return cov;
 }
 
@@ -531,7 +531,7 @@ TEST(Rvo, ParameterDefaultsEqualGoldenDefaultsIncludingRvoTableSize) {
     ASSERT_FALSE(text.empty()) << ROBOT_CONTROLLER_RTL;
     const golden::ControllerParams p = params(golden::Policy::rvo);
     EXPECT_EQ(rtl_default(text, "RvoTable"), static_cast<long long>(golden::rvo_candidate_rom(p.vs.rvo).size()));
-    EXPECT_EQ(rtl_default(text, "NMAX"), 8);
+    EXPECT_EQ(rtl_default(text, "NMax"), 8);
     EXPECT_EQ(rtl_default(text, "Policy"), 1);
     EXPECT_EQ(rtl_default(text, "T"), p.t);
     EXPECT_EQ(rtl_default(text, "R2"), p.r2.raw());

@@ -1,8 +1,8 @@
-# scheduler (rtl/src/scheduler.v, with its NMAX robot_controller instances):
+# scheduler (rtl/src/scheduler.v, with its NMax robot_controller instances):
 # whole-step equivalence with golden::accelerator_step over Verilated --cc
 # models, the units played at the pins by golden responders (label equiv),
 # Verilator lint (label lint) and a Yosys synth_xilinx check (label synth).
-# docs/rtl_control.md is the contract.
+# docs/rtl_scheduler.md is the contract.
 set(SCH_RTL_DIR ${PROJECT_SOURCE_DIR}/rtl/src)
 set(SCH_RTL ${SCH_RTL_DIR}/scheduler.v ${SCH_RTL_DIR}/robot_controller.v)
 find_program(SCH_VERILATOR verilator HINTS ${VERILATOR_ROOT}/bin /usr/bin REQUIRED)
@@ -17,33 +17,36 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/scheduler_equiv_test.cpp
 target_include_directories(scheduler_equiv_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(scheduler_equiv_test SYSTEM PRIVATE ${VERILATOR_ROOT}/include)
 target_link_libraries(scheduler_equiv_test PRIVATE mrca_axis mrca_golden GTest::gtest_main)
-# Models (NMAX = 8): name and the parameters of golden::default_params(policy)
+# Models (NMax = 8): name and the parameters of golden::default_params(policy)
 # that differ between the policies (T, R2, RightHandRule; the rest are the
 # controller's defaults).
-foreach(_v IN ITEMS "rvo -GPolicy=1" "thesis -GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0")
+# The table is rtl/variants.cmake's (shared with the bridge's models).
+include(${PROJECT_SOURCE_DIR}/rtl/variants.cmake)
+mrca_rtl_variant_list(scheduler equiv _sch_models)
+foreach(_v IN LISTS _sch_models)
   separate_arguments(_f UNIX_COMMAND "${_v}")
-  list(POP_FRONT _f _name)
+  list(POP_FRONT _f _prefix)
   verilate(scheduler_equiv_test SOURCES ${SCH_RTL} TOP_MODULE scheduler
-    PREFIX Vscheduler_${_name}
-    VERILATOR_ARGS -Wall --x-assign unique --x-initial unique -GNMAX=8 ${_f}
+    PREFIX ${_prefix}
+    VERILATOR_ARGS -Wall --assert -y ${SCH_RTL_DIR} -I${SCH_RTL_DIR} --x-assign unique --x-initial unique ${_f}
     OPT_FAST -O2)
 endforeach()
 # ctest names: scheduler.<Policy>.<Check>.
 gtest_discover_tests(scheduler_equiv_test TEST_PREFIX scheduler. DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS equiv TIMEOUT 300)
 
-# Lint: both policies, NMAX 1 (no other robot), 2, 8 and 255 (n_robots' range).
+# Lint: both policies, NMax 1 (no other robot), 2, 8 and 255 (n_robots' range).
 set(_cmd "")
-foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0" "-GPolicy=1 -GNMAX=1"
-    "-GPolicy=0 -GNMAX=2" "-GPolicy=1 -GNMAX=255")
-  string(APPEND _cmd "${SCH_VERILATOR} --lint-only -Wall -y ${SCH_RTL_DIR} --top-module scheduler ${_p} "
+foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0" "-GPolicy=1 -GNMax=1"
+    "-GPolicy=0 -GNMax=2" "-GPolicy=1 -GNMax=255")
+  string(APPEND _cmd "${SCH_VERILATOR} --lint-only -Wall --assert -y ${SCH_RTL_DIR} --top-module scheduler ${_p} "
                      "${SCH_RTL_DIR}/scheduler.v && ")
 endforeach()
 string(APPEND _cmd "true")
 add_test(NAME lint.scheduler COMMAND sh -c "${_cmd}")
 set_tests_properties(lint.scheduler PROPERTIES LABELS lint TIMEOUT 120)
 
-# Synthesis: the scheduler with its NMAX = 8 controllers maps to Xilinx
+# Synthesis: the scheduler with its NMax = 8 controllers maps to Xilinx
 # 7-series cells, no latch, checks pass (about 75 s per policy with Yosys
 # 0.23); statistics in scheduler_synth_<policy>.txt.
 set(SCH_SYNTH_NMAX 8)
@@ -54,9 +57,9 @@ if(SCH_YOSYS)
     list(GET _f 1 _policy)
     set(_ys "")
     foreach(_src IN LISTS SCH_RTL)
-      string(APPEND _ys "read_verilog -defer ${_src}\n")
+      string(APPEND _ys "read_verilog -defer -I${SCH_RTL_DIR} ${_src}\n")
     endforeach()
-    string(APPEND _ys "chparam -set Policy ${_policy} -set NMAX ${SCH_SYNTH_NMAX} scheduler\n")
+    string(APPEND _ys "chparam -set Policy ${_policy} -set NMax ${SCH_SYNTH_NMAX} scheduler\n")
     string(APPEND _ys "synth_xilinx -flatten -top scheduler\n")
     string(APPEND _ys "check -assert\n")
     string(APPEND _ys "select -assert-none t:LD*\n")

@@ -1,4 +1,4 @@
-// RTL scheduler (rtl/src/scheduler.v, NMAX = 8 robot_controller instances)
+// RTL scheduler (rtl/src/scheduler.v, NMax = 8 robot_controller instances)
 // against golden::accelerator_step, whole steps at the pins. The bench drives
 // s_axis_step, plays every unit channel of every robot with the golden
 // responders of unit_responders.hpp (random latencies and request
@@ -11,7 +11,7 @@
 //     byte for byte, TUSER = robot, TLAST = 1 (the responders' monitors);
 //     so the beats per channel type equal the golden step counters (um_ops,
 //     cd_ops, vs_ops; cordic_ops minus the selectors' own CORDIC calls);
-//   - docs/rtl_control.md timing: step TREADY high exactly while idle; the
+//   - docs/rtl_scheduler.md timing: step TREADY high exactly while idle; the
 //     prediction requests valid from just after A + 2 (A = step handshake);
 //     every non-reached robot's first request after the barrier valid from
 //     just after P + 1 (P = the edge that took the last prediction); the
@@ -50,7 +50,7 @@ using axis::Bytes;
 using golden::Policy;
 using golden::RobotState;
 
-constexpr std::size_t kNmax = 8;  // the models' NMAX
+constexpr std::size_t kNmax = 8;  // the models' NMax
 constexpr std::size_t kStateBytes = mrca::system::kStateBytes;
 constexpr std::size_t kCommandBytes = mrca::system::kCommandBytes;
 constexpr uint64_t kStepWatchdog = 400000;  // cycles; a step longer than this is a hang
@@ -460,7 +460,7 @@ class Bench {
             fail(at + "beats per unit type differ from the golden step counters");
         if (!ok()) return false;
 
-        // Timing (docs/rtl_control.md).
+        // Timing (docs/rtl_scheduler.md).
         uint64_t h = 0;  // the edge at which the last cmd_valid rose
         for (std::size_t j = 0; j < n; ++j) {
             const std::string rj = at + "robot " + std::to_string(j) + ": ";
@@ -741,7 +741,7 @@ constexpr uint64_t kSteps = 1000;
     TEST(Suite, ResetMidStep) { reset_mid_step<Model>(policy, (seed) + 11); }                              \
     TEST(Suite, RefusedSteps) { refused_steps<Model>(policy, (seed) + 12); }
 
-// Steps of every n in 1..NMAX in random order in one simulation: the slots
+// Steps of every n in 1..NMax in random order in one simulation: the slots
 // of a smaller step keep the stale flags of a larger one, which must not count.
 template <class M>
 void mixed_n(Policy policy, uint64_t seed) {
@@ -759,7 +759,7 @@ void mixed_n(Policy policy, uint64_t seed) {
 }
 
 // Fixed latencies L (every unit), no back-pressure: the absolute cycle counts
-// of docs/rtl_control.md for steps whose path is known, and back-to-back
+// of docs/rtl_scheduler.md for steps whose path is known, and back-to-back
 // steps (the next accepted at the edge after the commands handshake).
 template <class M>
 void fixed_timing(Policy policy, uint64_t seed) {
@@ -835,7 +835,7 @@ void reset_mid_step(Policy policy, uint64_t seed) {
     report(b, name.c_str());
 }
 
-// n_robots 0 or > NMAX: accepted, no controller starts, the commands beat is
+// n_robots 0 or > NMax: accepted, no controller starts, the commands beat is
 // valid from just after the accepting edge with zero TDATA and TUSER 0xFFFF;
 // normal steps before and after are exact.
 template <class M>

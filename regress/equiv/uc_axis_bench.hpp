@@ -3,7 +3,7 @@
 // collision_unit). No SystemC: the bench toggles aclk itself.
 //
 // Every cycle it checks the pins against a reference model of the timing
-// contract (docs/rtl_update_collision.md, "Timing and stalls"):
+// contract (docs/rtl_axis_unit_pipe.md, "Timing and stalls"):
 //   - beats leave in order, each exactly once, with the golden TDATA (byte
 //     for byte, pads and reserved bits included), TUSER and TLAST;
 //   - a beat accepted at edge A enters the output register at edge

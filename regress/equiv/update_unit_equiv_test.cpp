@@ -32,7 +32,7 @@ namespace axis = mrca::axis;
 UC_AXIS_PORTS(UmPorts, s_axis_state, m_axis_prediction);
 
 // One Verilated configuration: the -G parameters it was built with are in
-// regress/equiv/update_collision.cmake.
+// rtl/variants.cmake (the equiv entries).
 template <class M, bool Pipe, unsigned F>
 struct Config {
     using Model = M;

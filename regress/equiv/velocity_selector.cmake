@@ -25,15 +25,16 @@ target_include_directories(velocity_selector_equiv_test PRIVATE ${CMAKE_CURRENT_
 target_include_directories(velocity_selector_equiv_test SYSTEM PRIVATE ${VERILATOR_ROOT}/include)
 target_compile_definitions(velocity_selector_equiv_test PRIVATE VS_ROM_PATH="${VS_RTL_DIR}/velocity_selector_rom.v")
 target_link_libraries(velocity_selector_equiv_test PRIVATE mrca_axis mrca_golden GTest::gtest_main)
-# Models: name policy serial (the CORDIC micro-architecture).
-foreach(_v IN ITEMS "thesis 0 0" "rvo 1 0" "thesis_serial 0 1" "rvo_serial 1 1")
+# Models: rtl/variants.cmake's velocity_selector entries (policy x CORDIC
+# micro-architecture). --assert: a broken AXI4-Stream rule stops the test.
+include(${PROJECT_SOURCE_DIR}/rtl/variants.cmake)
+mrca_rtl_variant_list(velocity_selector equiv _vs_models)
+foreach(_v IN LISTS _vs_models)
   separate_arguments(_f UNIX_COMMAND "${_v}")
-  list(GET _f 0 _name)
-  list(GET _f 1 _policy)
-  list(GET _f 2 _serial)
+  list(POP_FRONT _f _prefix)
   verilate(velocity_selector_equiv_test SOURCES ${VS_RTL} TOP_MODULE velocity_selector
-    PREFIX Vvelocity_selector_${_name}
-    VERILATOR_ARGS -Wall --x-assign unique --x-initial unique -GPolicy=${_policy} -GSerial=${_serial}
+    PREFIX ${_prefix}
+    VERILATOR_ARGS -Wall --assert -y ${VS_RTL_DIR} -I${VS_RTL_DIR} --x-assign unique --x-initial unique ${_f}
     OPT_FAST -O2)
 endforeach()
 # ctest names: velocity_selector.<Policy>.<Check>.
@@ -46,10 +47,10 @@ set(_cmd "")
 foreach(_p IN ITEMS "-GPolicy=0 -GSerial=0" "-GPolicy=0 -GSerial=1" "-GPolicy=1 -GSerial=0" "-GPolicy=1 -GSerial=1"
     "-GPolicy=0 -GIterations=8 -GGuardBits=0 -GCoarseRotation=0 -GGainCompensation=0"
     "-GPolicy=1 -GSerial=1 -GIterations=24 -GGuardBits=24 -GSpeeds=4 -GHeadings=16")
-  string(APPEND _cmd "${VS_VERILATOR} --lint-only -Wall -y ${VS_RTL_DIR} --top-module velocity_selector ${_p} "
+  string(APPEND _cmd "${VS_VERILATOR} --lint-only -Wall --assert -y ${VS_RTL_DIR} --top-module velocity_selector ${_p} "
                      "${VS_RTL_DIR}/velocity_selector.v && ")
 endforeach()
-string(APPEND _cmd "${VS_VERILATOR} --lint-only -Wall ${VS_RTL_DIR}/velocity_selector_rom.v")
+string(APPEND _cmd "${VS_VERILATOR} --lint-only -Wall -y ${VS_RTL_DIR} ${VS_RTL_DIR}/velocity_selector_rom.v")
 add_test(NAME lint.velocity_selector COMMAND sh -c "${_cmd}")
 set_tests_properties(lint.velocity_selector PROPERTIES LABELS lint TIMEOUT 120)
 
@@ -63,7 +64,7 @@ if(VS_YOSYS)
     list(GET _f 1 _policy)
     set(_ys "")
     foreach(_src IN LISTS VS_RTL)
-      string(APPEND _ys "read_verilog -defer ${_src}\n")
+      string(APPEND _ys "read_verilog -defer -I${VS_RTL_DIR} ${_src}\n")
     endforeach()
     string(APPEND _ys "chparam -set Policy ${_policy} velocity_selector\n")
     string(APPEND _ys "synth_xilinx -flatten -top velocity_selector\n")

@@ -12,10 +12,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "Vvelocity_selector_rvo.h"
-#include "Vvelocity_selector_rvo_serial.h"
-#include "Vvelocity_selector_thesis.h"
-#include "Vvelocity_selector_thesis_serial.h"
+#include "Vvelocity_selector_rvo_par.h"
+#include "Vvelocity_selector_rvo_ser.h"
+#include "Vvelocity_selector_thesis_par.h"
+#include "Vvelocity_selector_thesis_ser.h"
 #include "vs_bench.hpp"
 #include "vs_rom_gen.hpp"
 
@@ -167,13 +167,13 @@ void run_list(const char* name, vs::golden::Policy policy, const std::vector<Vec
     TEST(Suite, Edges) { run_list<Model>(#Model, policy, edges(), 0.0, 0.0); }                                   \
     TEST(Suite, EdgesBackPressure) { run_list<Model>(#Model, policy, edges(), 0.5, 0.7); }
 
-VS_MODEL_TESTS(Thesis, Vvelocity_selector_thesis, vs::golden::Policy::thesis, thesis_random, thesis_edges, 0x7e515)
-VS_MODEL_TESTS(Rvo, Vvelocity_selector_rvo, vs::golden::Policy::rvo, rvo_random, rvo_edges, 0x5a0)
+VS_MODEL_TESTS(Thesis, Vvelocity_selector_thesis_par, vs::golden::Policy::thesis, thesis_random, thesis_edges, 0x7e515)
+VS_MODEL_TESTS(Rvo, Vvelocity_selector_rvo_par, vs::golden::Policy::rvo, rvo_random, rvo_edges, 0x5a0)
 // The same with word-serial CORDIC cores (same latency; one selection at a
 // time never needs their II).
-VS_MODEL_TESTS(ThesisSerialCordic, Vvelocity_selector_thesis_serial, vs::golden::Policy::thesis, thesis_random,
+VS_MODEL_TESTS(ThesisSerialCordic, Vvelocity_selector_thesis_ser, vs::golden::Policy::thesis, thesis_random,
                thesis_edges, 0x7e517)
-VS_MODEL_TESTS(RvoSerialCordic, Vvelocity_selector_rvo_serial, vs::golden::Policy::rvo, rvo_random, rvo_edges, 0x5a2)
+VS_MODEL_TESTS(RvoSerialCordic, Vvelocity_selector_rvo_ser, vs::golden::Policy::rvo, rvo_random, rvo_edges, 0x5a2)
 
 // The checked-in ROM (rtl/src/velocity_selector_rom.v) is exactly what the
 // generator makes of golden::rvo_candidate_table(); MRCA_VS_REGEN=1 rewrites it.

@@ -23,6 +23,7 @@ inline std::string rom_verilog(const mrca::golden::RvoCandidateParams& p) {
     std::snprintf(buf, sizeof buf, "// Speeds = %u, Headings = %u: %zu entries, nearest-to-preferred first.\n",
                   p.speeds, p.headings, table.size());
     s += buf;
+    s += "`default_nettype none\n\n";
     s += "module velocity_selector_rom #(\n";
     std::snprintf(buf, sizeof buf, "  parameter integer Speeds   = %u,\n  parameter integer Headings = %u\n", p.speeds,
                   p.headings);
@@ -51,7 +52,7 @@ inline std::string rom_verilog(const mrca::golden::RvoCandidateParams& p) {
     s += "      default: begin speed_num = 16'd0; heading_offset = 16'sd0; hit = 1'b0; end\n";
     s += "    endcase\n";
     s += "  end\n";
-    s += "endmodule\n";
+    s += "endmodule\n\n`default_nettype wire\n";
     return s;
 }
 

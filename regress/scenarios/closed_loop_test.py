@@ -15,16 +15,20 @@ import csv
 import json
 import math
 import os
-import shutil
+import re
 import subprocess
 import sys
-import tempfile
 import unittest
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "common"))
 import mrca_unittest  # noqa: E402
 
 MRCA = os.environ.get("MRCA_BIN", "")
 SUM_OF_RADII_M = 0.22   # thesis R: two robots closer than this may touch
+# Chassis boxes are 11 cm wide: each holds a 5.5 cm disc about its pose
+# point, so two pose points closer than 11 cm must have touched whatever the
+# headings (between this and the footprint it depends on them).
+CHASSIS_WIDTH_M = 0.11
+R2_Q10_22_022 = 203004  # (0.22 m)^2: the thesis R, no rvo margin (docs/config.md)
 Q = 2048.0              # Q5.11: 1.0 = 2048
 WALL_FIELDS = ("wall_s", "real_time_factor")
 
@@ -59,20 +63,10 @@ class Run:
         return [r for r in self.rows if int(r["index"]) == index]
 
 
-class ClosedLoopTestCase(unittest.TestCase):
-    def setUp(self):
-        self.tmp = tempfile.mkdtemp(prefix="mrca-scenarios-")
-
-    def tearDown(self):
-        shutil.rmtree(self.tmp, ignore_errors=True)
+class ClosedLoopTestCase(mrca_unittest.SceneCase):
+    tmp_prefix = "mrca-scenarios-"
 
     # ------------------------------------------------------------ helpers
-
-    def scene(self, kind, *options):
-        path = os.path.join(self.tmp, "%s%s.json" % (kind, "".join(options).replace("-", "_")))
-        p = mrca(["scenario", kind] + list(options) + ["-o", path])
-        self.assertEqual(p.returncode, 0, p.stderr)
-        return path
 
     def write_scene(self, doc, name="scene.json"):
         path = os.path.join(self.tmp, name)
@@ -155,13 +149,26 @@ class ClosedLoopTestCase(unittest.TestCase):
             for r in robots:
                 self.assertLessEqual(r["min_separation_m"], per_robot[r["index"]] + 1e-12)
         # Contacts: the count is the events list; a pair never closer than the
-        # footprint cannot have touched.
+        # footprint cannot have touched; one closer than the chassis width
+        # must have. The events hold every robot-robot joint the contact
+        # monitor logged, and its deepest penetration.
         self.assertEqual(safety["physical_contacts"], len(safety["contact_events"]))
+        self.assertEqual(sum(e["joints"] for e in safety["contact_events"]), safety["robot_contact_joints"])
+        self.assertEqual(safety["physical_contacts"] > 0, safety["robot_contact_joints"] > 0)
+        self.assertAlmostEqual(max([e["max_depth_m"] for e in safety["contact_events"]] + [0.0]),
+                               safety["max_contact_depth_m"], places=12)
+        m = re.search(r"physical contacts +(\d+)", run.proc.stdout or "")
+        if m:
+            self.assertEqual(int(m.group(1)), safety["physical_contacts"], "stdout table and summary.json disagree")
+        if n > 1 and safety["min_separation_m"] < CHASSIS_WIDTH_M:
+            self.assertGreater(safety["physical_contacts"], 0, "pose points %.4f m apart and no contact"
+                               % safety["min_separation_m"])
         ids = {r["id"] for r in robots}
         for e in safety["contact_events"]:
             self.assertIn(e["pair"][0], ids)
             self.assertIn(e["pair"][1], ids)
             self.assertGreaterEqual(e["last_s"], e["start_s"])
+            self.assertGreater(e["joints"], 0)
         if n > 1 and safety["min_separation_m"] > safety["footprint_m"]:
             self.assertEqual(safety["physical_contacts"], 0)
         # Accelerator counters agree with the rows.
@@ -175,7 +182,12 @@ class ClosedLoopTestCase(unittest.TestCase):
         self.assertEqual(acc["deadline_misses"], len(late))
         unsent = {x["t_s"] for x in rows if x["sent"] == "0"}
         self.assertEqual(acc["skipped_periods"], len(unsent) - 1)  # the final boundary sends nothing
-        self.assertEqual(s["impl"]["update_unit"], "tlm")
+        if s["architecture"] is None:  # a software policy: no accelerator, answers at the sample instant
+            self.assertIsNone(s["impl"])
+            self.assertIsNone(s["accelerator"]["latency_cycles"])
+            self.assertEqual(s["accelerator"]["deadline_misses"], 0)
+        else:
+            self.assertEqual(s["impl"]["update_unit"], "tlm")
 
     def assert_success(self, run, what):
         s = run.summary
@@ -185,9 +197,10 @@ class ClosedLoopTestCase(unittest.TestCase):
         self.assertGreater(s["safety"]["min_separation_m"], SUM_OF_RADII_M, what)
         for r in s["robots"]:
             self.assertLessEqual(r["arrival_s"], s["duration_s"])
-        print("[measured] %s: arrivals %s s, min separation %.4f m, contacts %d, p99 latency %d cycles, RTF %.1f"
+        lat = s["accelerator"]["latency_cycles"]
+        print("[measured] %s: arrivals %s s, min separation %.4f m, contacts %d, p99 latency %s cycles, RTF %.1f"
               % (what, ", ".join("%.2f" % r["arrival_s"] for r in s["robots"]), s["safety"]["min_separation_m"],
-                 s["safety"]["physical_contacts"], s["accelerator"]["latency_cycles"]["p99"], s["real_time_factor"]))
+                 s["safety"]["physical_contacts"], "-" if lat is None else lat["p99"], s["real_time_factor"]))
 
     def assert_rejected(self, scenario, *needles, args=()):
         out = os.path.join(self.tmp, "rejected")
@@ -250,28 +263,106 @@ class ClosedLoopTestCase(unittest.TestCase):
         self.assert_success(self.run_ok(self.scene("head_on", "--duration", "40"), "--controller", "turn_then_drive"),
                             "head_on rvo turn_then_drive")
 
-    # ------------------------------------------------------------ thesis: honest
+    # ------------------------------------------------------------ thesis: what it does
 
-    def thesis(self, kind, *options):
-        run = self.run_ok(self.scene(kind, *options), "--policy", "thesis")
+    def thesis(self, kind, *options, args=()):
+        run = self.run_ok(self.scene(kind, *options), "--policy", "thesis", *args)
         s = run.summary
         self.assertEqual(s["policy"], "thesis")
         print("[measured] %s %s thesis: %d/%d reached, %d contacts, min separation %.4f m, fallbacks %d, "
               "wheel clips %d, ended at %.1f s" % (kind, " ".join(options), s["reached_count"], s["robot_count"],
                                                    s["safety"]["physical_contacts"], s["safety"]["min_separation_m"],
                                                    s["accelerator"]["fallbacks"], s["wheel_clips"], s["end_s"]))
+        return run
 
-    def test_head_on_thesis_runs_to_completion_and_reports_honestly(self):
-        self.thesis("head_on")
+    def assert_outcome(self, run, reached, contacts):
+        s = run.summary
+        self.assertEqual(s["reached_count"], reached, [(r["id"], r["reached"], r["final_distance_m"]) for r in s["robots"]])
+        self.assertEqual(s["safety"]["physical_contacts"], contacts, s["safety"]["contact_events"])
 
-    def test_crossing_thesis_runs_to_completion_and_reports_honestly(self):
-        self.thesis("crossing")
+    # Measured: 2/2 home at 14.2 s, never closer than 0.96 m.
+    def test_head_on_thesis_both_reach_without_contact(self):
+        run = self.thesis("head_on")
+        self.assert_outcome(run, 2, 0)
+        self.assertTrue(run.summary["stopped_early"])
 
-    def test_circle_4_thesis_runs_to_completion_and_reports_honestly(self):
-        self.thesis("circle", "--robots", "4")
+    # Measured: 4/4 home at 26.8 s, 2 fallbacks, closest 0.47 m.
+    def test_crossing_thesis_all_four_reach_without_contact(self):
+        self.assert_outcome(self.thesis("crossing"), 4, 0)
 
-    def test_circle_8_thesis_runs_to_completion_and_reports_honestly(self):
-        self.thesis("circle", "--robots", "8")
+    # Measured: 4/4 home at 19.1 s, closest 0.39 m.
+    def test_circle_4_thesis_all_four_reach_without_contact(self):
+        self.assert_outcome(self.thesis("circle", "--robots", "4"), 4, 0)
+
+    # Measured: 0/8 home, 0 contacts, closest 0.42 m. Every robot's cone keeps
+    # holding a neighbour, so its selector keeps turning it right: the eight
+    # circle the centre about 2 m out (2-5 m short of their targets, paths
+    # of 6.1-7.0 m for 5 m trips) until the 28 s limit.
+    def test_circle_8_thesis_none_reach_robots_circle_the_centre_without_contact_until_time_limit(self):
+        run = self.thesis("circle", "--robots", "8")
+        self.assert_outcome(run, 0, 0)
+        s = run.summary
+        self.assertFalse(s["stopped_early"])
+        self.assertAlmostEqual(s["end_s"], s["duration_s"])
+        for r in s["robots"]:
+            self.assertGreater(r["path_length_m"], r["straight_line_m"], r["id"])
+            self.assertGreater(r["final_distance_m"], 1.0, r["id"])
+        self.assertGreater(s["safety"]["min_separation_m"], SUM_OF_RADII_M)
+
+    # Measured: robots 1 and 3 home, robot 2 stops 1.12 m short (19
+    # fallbacks to stop) at the 16 s limit; closest 0.256 m, no contact.
+    def test_thesis1_scene_thesis_two_of_three_reach_without_contact(self):
+        run = self.thesis("thesis1")
+        self.assert_outcome(run, 2, 0)
+        self.assertEqual([r["reached"] for r in run.summary["robots"]], [True, False, True])
+
+    # ------------------------------------------------------------ contacts
+
+    # Dense (8 robots, 0.25 m apart, 0.8 m box): measured 2/8 home in 15 s,
+    # 250 fallbacks; two pose points came within 0.2088 m, below the 0.2195 m
+    # footprint, without touching (their headings kept the boxes apart): the
+    # footprint is where contact becomes possible, not certain.
+    def test_dense_random_thesis_passes_within_the_footprint_without_contact(self):
+        run = self.thesis("random", "--robots", "8", "--box", "0.8", "--spacing", "0.25", "--seed", "1")
+        self.assert_outcome(run, 2, 0)
+        sep = run.summary["safety"]["min_separation_m"]
+        self.assertLess(sep, run.summary["safety"]["footprint_m"])
+        self.assertGreater(sep, CHASSIS_WIDTH_M)
+
+    def assert_contacts_counted(self, run, what):
+        safety = run.summary["safety"]
+        self.assertIn("physical_contacts", safety)
+        self.assertGreater(safety["physical_contacts"], 0, what + ": the physics saw contacts, the summary none")
+        self.assertEqual(safety["physical_contacts"], len(safety["contact_events"]))
+        self.assertGreater(safety["robot_contact_joints"], 0)
+        self.assertLess(safety["min_separation_m"], safety["footprint_m"])
+        print("[measured] %s: %d contacts (%s), %d joints, min separation %.4f m"
+              % (what, safety["physical_contacts"], ", ".join("%s at %.3f s" % (e["pair"], e["start_s"])
+                                                              for e in safety["contact_events"]),
+                 safety["robot_contact_joints"], safety["min_separation_m"]))
+
+    # r2 = 0: the collision unit never sees a conflict, so the thesis policy
+    # drives both robots straight at each other. Measured: they meet at
+    # 5.63 s and push against each other until the limit: one event.
+    def test_head_on_thesis_without_collision_radius_collides_and_summary_counts_the_contact(self):
+        config = self.write_scene({"r2": 0}, "r2zero.json")
+        run = self.thesis("head_on", args=("--config", config, "--duration", "8"))
+        self.assert_contacts_counted(run, "head_on thesis r2 = 0")
+        self.assert_outcome(run, 0, 1)
+        e = run.summary["safety"]["contact_events"][0]
+        self.assertEqual(sorted(e["pair"]), sorted(r["id"] for r in run.summary["robots"]))
+        self.assertGreater(e["start_s"], 5.0)
+        self.assertLess(e["start_s"], 6.5)
+
+    # rvo without its margin (R = 0.22 m, the thesis' radius): measured 16/16
+    # home, but robots 8 and 11 touch three times from 6.2 s (3 events:
+    # they part for longer than the debounce between them).
+    def test_random_16_rvo_without_margin_collides_and_summary_counts_every_contact(self):
+        config = self.write_scene({"r2": R2_Q10_22_022}, "r2_022.json")
+        run = self.run_ok(self.scene("random", "--robots", "16", "--seed", "2"), "--policy", "rvo", "--config", config)
+        self.assert_contacts_counted(run, "random 16 seed 2 rvo R = 0.22 m")
+        self.assert_outcome(run, 16, 3)
+        self.assertEqual({tuple(sorted(e["pair"])) for e in run.summary["safety"]["contact_events"]}, {(8, 11)})
 
     # ------------------------------------------------------------ determinism
 

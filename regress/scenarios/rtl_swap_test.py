@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""RTL swap in the closed loop (issue 5 item 3, docs/bridge.md "Swapping RTL into a run").
+"""RTL swap in the closed loop (docs/bridge.md "Swapping RTL into a run").
 
 Usage: rtl_swap_test.py MRCA_BINARY [TEST_NAME ...]
        (or MRCA_BIN=... rtl_swap_test.py [TEST_NAME ...])
@@ -19,10 +19,10 @@ Python standard library only.
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
-import tempfile
 import unittest
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "common"))
 import mrca_unittest  # noqa: E402
@@ -90,18 +90,8 @@ def canonical(events):
     return sorted(json.dumps(strip(e), sort_keys=True) for e in events)
 
 
-class RtlSwapTest(unittest.TestCase):
-    def setUp(self):
-        self.tmp = tempfile.mkdtemp(prefix="mrca-rtl-swap-")
-
-    def tearDown(self):
-        shutil.rmtree(self.tmp, ignore_errors=True)
-
-    def scene(self, kind, *options):
-        path = os.path.join(self.tmp, "%s%s.json" % (kind, "".join(options).replace("-", "_")))
-        p = mrca(["scenario", kind] + list(options) + ["-o", path])
-        self.assertEqual(p.returncode, 0, p.stderr)
-        return path
+class RtlSwapTest(mrca_unittest.SceneCase):
+    tmp_prefix = "mrca-rtl-swap-"
 
     def run_one(self, tag, scene, extra):
         out = os.path.join(self.tmp, tag.replace(",", "_"))
@@ -255,7 +245,7 @@ class RtlSwapTest(unittest.TestCase):
                            capture_output=True, text=True, timeout=60)
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertEqual(p.stderr.strip(), "mrca eval: line 1: robots: --rtl controller,scheduler: 9 robots; the RTL "
-                                           "scheduler holds at most 8 (rtl/CMakeLists.txt NMAX)")
+                                           "scheduler holds at most 8 (rtl/variants.cmake NMax)")
 
     # ------------------------------------------------------------ waveforms
 
@@ -283,6 +273,29 @@ class RtlSwapTest(unittest.TestCase):
         self.assertIn("as Verilated RTL    all blocks", p.stdout)
         p = mrca(["run", "--out", out, "--no-plot", "--duration", "0.5"])
         self.assertNotIn("Verilated", p.stdout)
+
+    def test_rtl_swap_run_help_lists_every_block_the_build_swaps(self):
+        # The help once said "this build has um, cd, cordic and vs" while
+        # controller and scheduler swapped too: it must name exactly the
+        # blocks whose swap this suite checks (BLOCKS, all of them in `all`).
+        p = mrca(["run", "--help"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        text = " ".join(p.stdout.split())
+        m = re.search(r"this build has ([a-z, ]+?);", text)
+        self.assertIsNotNone(m, "no 'this build has ...;' in: " + text)
+        listed = re.split(r", | and ", m.group(1))
+        self.assertEqual(sorted(listed), sorted(BLOCKS), m.group(0))
+        m = re.search(r"comma-separated of ([a-z, ]+?),? or all", text)
+        self.assertIsNotNone(m, text)
+        self.assertEqual(sorted(m.group(1).split(", ")), sorted(BLOCKS), m.group(0))
+        # accel and eval step take the same list (test_rtl_swap_eval_step_... swaps CONTROL).
+        for command in (["accel", "--help"], ["eval", "--help"]):
+            p = mrca(command)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            text = " ".join(p.stdout.split())
+            m = re.search(r"RTL twins \(([a-z, ]+); as mrca run --rtl\)", text)
+            self.assertIsNotNone(m, " ".join(command) + ": " + text)
+            self.assertEqual(sorted(m.group(1).split(", ")), sorted(BLOCKS), " ".join(command))
 
     def test_rtl_swap_trace_rtl_one_fst_per_unit_and_same_trajectories(self):
         scene = self.scene("circle", "--robots", "3")

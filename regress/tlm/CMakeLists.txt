@@ -30,6 +30,8 @@ set_tests_properties(axis_spec_doc_up_to_date PROPERTIES LABELS tlm)
 
 # The timed blocks and the whole accelerator (tlm/blocks, tlm/system).
 mrca_add_sc_gtest(blocks_test blocks_test.cpp)
-target_link_libraries(blocks_test PRIVATE mrca_blocks)
+# mrca_system: the micro-architectures' timing (architecture.hpp) the blocks are built with.
+target_link_libraries(blocks_test PRIVATE mrca_blocks mrca_system)
 mrca_add_sc_gtest(accelerator_test accelerator_test.cpp)
 target_link_libraries(accelerator_test PRIVATE mrca_system)
+target_compile_definitions(accelerator_test PRIVATE MRCA_ARCH_DIR="${PROJECT_SOURCE_DIR}/arch")

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <algorithm>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <random>
@@ -20,6 +21,7 @@
 
 #include "tlm/golden/robot_controller.hpp"
 #include "tlm/system/architecture.hpp"
+#include "tlm/system/accelerator_report.hpp"
 #include "tlm/system/timed_session.hpp"
 #include "tlm/system/trace_recorder.hpp"
 #include "regress/common/random_states.hpp"
@@ -169,17 +171,137 @@ TEST(SharedVsParallel, OneSharedCollisionUnitSerialisesTheNTimesNMinus1PairCheck
     const system::StepOutcome x = a.step(s), y = b.step(s);
     expect_same(golden::accelerator_step(s, p), x, "parallel");
     expect_same(golden::accelerator_step(s, p), y, "one shared collision unit");
-    const uint64_t sched = par.scheduler_cycles, um = par.update_unit.latency, cd = par.collision_unit.latency,
-                   ii = par.collision_unit.ii, issue = par.controller_cycles;
+    // The thesis' cycles (docs/timing.md), typed in rather than read from the
+    // configuration under test, so that a wrong default fails here.
+    const uint64_t sched = 2, um = 8, cd = 10, ii = 10, issue = 1;
     // A result is taken and registered one edge after it is shown (3 of
     // them: prediction, candidate UM, last CD); the prediction barrier is
     // sampled one edge later; each of the 3 batches is issued `issue` after
-    // the decision edge (docs/rtl_control.md).
+    // the decision edge (docs/rtl_robot_controller.md).
     const uint64_t chain = sched + 3 * issue + um + um + 3 + 1;
     // Parallel: the N-1 CD requests go out one beat per clock to N-1 units.
     EXPECT_EQ(x.latency_cycles, chain + (n - 2) + cd);
     // One unit: the N(N-1) checks go through it one II apart.
     EXPECT_EQ(y.latency_cycles, chain + (n * (n - 1) - 1) * ii + cd);
+    EXPECT_EQ(x.latency_cycles, 39u);
+    EXPECT_EQ(y.latency_cycles, 325u);
+}
+
+// Every micro-architecture's latency and II, typed in from docs/timing.md
+// (the numbers the RTL implements; the equivalence benches in regress/equiv
+// type the same ones).
+TEST(Architecture, EveryMicroArchitectureHasTheDocumentedLatencyAndII) {
+    struct Case {
+        const char* block;
+        const char* uarch;
+        unsigned iterations, latency, ii;
+    };
+    const Case cases[] = {
+        {"update_unit", "iterative", 16, 8, 8},    {"update_unit", "pipelined", 16, 4, 1},
+        {"collision_unit", "iterative", 16, 10, 10}, {"collision_unit", "pipelined", 16, 6, 1},
+        {"cordic", "parallel", 16, 18, 1},           {"cordic", "word_serial", 16, 18, 16},
+        {"cordic", "parallel", 8, 10, 1},            {"cordic", "word_serial", 8, 10, 8},
+        {"velocity_selector", "fsm", 16, 2, 2},
+    };
+    for (const Case& c : cases) {
+        golden::CordicParams cp;
+        cp.iterations = c.iterations;
+        system::UnitConfig u;
+        u.micro_architecture = c.uarch;
+        system::apply_micro_architecture(c.block, u, cp);
+        EXPECT_EQ(u.latency, c.latency) << c.block << " " << c.uarch << " at " << c.iterations << " CORDIC iterations";
+        EXPECT_EQ(u.ii, c.ii) << c.block << " " << c.uarch << " at " << c.iterations << " CORDIC iterations";
+    }
+}
+
+namespace {
+
+ArchitectureConfig arch_file(const std::string& name) {
+    std::ifstream f(std::string(MRCA_ARCH_DIR) + "/" + name + ".json");
+    EXPECT_TRUE(f.good()) << name;
+    return system::architecture_from_json(nlohmann::json::parse(f), golden::CordicParams{});
+}
+
+void expect_unit(const system::UnitConfig& u, Mapping mapping, const char* uarch, unsigned latency, unsigned ii,
+                 const std::string& where) {
+    EXPECT_EQ(u.mapping, mapping) << where;
+    EXPECT_EQ(u.micro_architecture, uarch) << where;
+    EXPECT_EQ(u.latency, latency) << where;
+    EXPECT_EQ(u.ii, ii) << where;
+}
+
+}  // namespace
+
+// The default architecture and the shipped arch/ files, unit by unit, with
+// the cycles typed in (docs/timing.md).
+TEST(Architecture, DefaultAndArchFilesGiveTheDocumentedCyclesPerUnit) {
+    const ArchitectureConfig d = system::default_architecture(golden::CordicParams{});
+    for (const ArchitectureConfig& a : {d, arch_file("thesis_parallel")}) {
+        const std::string w = a.name + " ";
+        EXPECT_EQ(a.name, "thesis-parallel");
+        expect_unit(a.update_unit, Mapping::per_robot, "iterative", 8, 8, w + "update_unit");
+        expect_unit(a.collision_unit, Mapping::per_robot, "iterative", 10, 10, w + "collision_unit");
+        EXPECT_TRUE(a.collision_unit.count_n_minus_1) << w;
+        expect_unit(a.velocity_selector, Mapping::per_robot, "fsm", 2, 2, w + "velocity_selector");
+        expect_unit(a.cordic, Mapping::per_robot, "parallel", 18, 1, w + "cordic");
+    }
+    EXPECT_EQ(d.clock_ns, 10.0);
+    EXPECT_EQ(d.scheduler_cycles, 2u);
+    EXPECT_EQ(d.controller_cycles, 1u);
+    EXPECT_EQ(d.watchdog_cycles, 10000000u);
+    const ArchitectureConfig s = arch_file("all_shared");
+    expect_unit(s.update_unit, Mapping::shared, "iterative", 8, 8, "all-shared update_unit");
+    expect_unit(s.collision_unit, Mapping::shared, "iterative", 10, 10, "all-shared collision_unit");
+    expect_unit(s.velocity_selector, Mapping::shared, "fsm", 2, 2, "all-shared velocity_selector");
+    expect_unit(s.cordic, Mapping::shared, "parallel", 18, 1, "all-shared cordic");
+    const ArchitectureConfig p = arch_file("pipelined_shared");
+    expect_unit(p.update_unit, Mapping::shared, "pipelined", 4, 1, "pipelined-shared update_unit");
+    expect_unit(p.collision_unit, Mapping::shared, "pipelined", 6, 1, "pipelined-shared collision_unit");
+    EXPECT_EQ(p.collision_unit.count, 2u);
+    expect_unit(p.velocity_selector, Mapping::per_robot, "fsm", 2, 2, "pipelined-shared velocity_selector");
+    expect_unit(p.cordic, Mapping::shared, "parallel", 18, 1, "pipelined-shared cordic");
+    const ArchitectureConfig w = arch_file("serial_cordic");
+    expect_unit(w.update_unit, Mapping::per_robot, "pipelined", 4, 1, "serial-cordic update_unit");
+    expect_unit(w.collision_unit, Mapping::per_robot, "pipelined", 6, 1, "serial-cordic collision_unit");
+    expect_unit(w.velocity_selector, Mapping::per_robot, "fsm", 2, 2, "serial-cordic velocity_selector");
+    expect_unit(w.cordic, Mapping::per_robot, "word_serial", 18, 16, "serial-cordic cordic");
+}
+
+// Two robots 2 m apart driving at each other: the path planner, a collision,
+// the selector and a second check in every controller, so every block's
+// latency is on the critical path. The cycles are typed in: the Verilated
+// accelerator (mrca eval step --impl rtl, or --rtl um,cd,cordic,controller,
+// scheduler where the selectors share a CORDIC pool) takes exactly these.
+TEST(StepLatency, HeadOnStepTakesTheRtlCyclesInEveryShippedArchitecture) {
+    std::vector<RobotState> s(2);
+    s[0].x = m(-1);
+    s[0].vx = fixed::Q5_11::from_raw(614);
+    s[0].tx = m(1);
+    s[1].x = m(1);
+    s[1].vx = fixed::Q5_11::from_raw(-614);
+    s[1].tx = m(-1);
+    struct Case {
+        const char* arch;
+        Policy policy;
+        uint64_t cycles;
+    };
+    const Case cases[] = {
+        {"thesis_parallel", Policy::thesis, 97}, {"all_shared", Policy::thesis, 144},
+        {"pipelined_shared", Policy::thesis, 79}, {"serial_cordic", Policy::thesis, 77},
+        {"thesis_parallel", Policy::rvo, 175},    {"all_shared", Policy::rvo, 204},
+        {"pipelined_shared", Policy::rvo, 145},   {"serial_cordic", Policy::rvo, 143},
+    };
+    std::vector<std::unique_ptr<TimedSession>> sessions;  // all built before the first step
+    for (const Case& c : cases)
+        sessions.push_back(std::make_unique<TimedSession>(s.size(), golden::default_params(c.policy), arch_file(c.arch),
+                                                          nullptr, std::string(c.arch) + "_" + to_string(c.policy)));
+    for (std::size_t k = 0; k < sessions.size(); ++k) {
+        const Case& c = cases[k];
+        const std::string where = std::string(c.arch) + " " + to_string(c.policy);
+        const system::StepOutcome o = sessions[k]->step(s);
+        expect_same(golden::accelerator_step(s, golden::default_params(c.policy)), o, where);
+        EXPECT_EQ(o.latency_cycles, c.cycles) << where;
+    }
 }
 
 // More units never make a run slower, and a step at most by a hair: greedy
@@ -268,7 +390,7 @@ TEST(Trace, PerfettoTraceIsValidJsonWithOneEventPerTransaction) {
         ASSERT_TRUE(e["tid"].is_number_integer());
         ASSERT_GE(e["dur"].get<double>(), 0.0);
     }
-    const nlohmann::ordered_json r = s.accelerator().report();
+    const nlohmann::ordered_json r = mrca::system::latency_report(s.accelerator());
     uint64_t transactions = r["steps"].get<uint64_t>();  // the scheduler's
     for (const auto& u : r["units"]) transactions += u["transactions"].get<uint64_t>();
     EXPECT_EQ(events, transactions);

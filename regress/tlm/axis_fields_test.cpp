@@ -158,7 +158,7 @@ TEST(AxisFields, VelocitySelectorRoundTripsOver10000RandomVectorsWithExtremes) {
 
 TEST(AxisFields, EveryFieldSitsAtItsDocumentedBitPosition) {
     // (unit, output?, channel, field, lsb within the channel, span) as
-    // DESIGN.md section 4 and docs/interfaces.md state them.
+    // docs/design.md ("Interfaces") and docs/interfaces.md state them.
     struct Expect {
         Unit unit;
         bool output;

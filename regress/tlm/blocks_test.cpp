@@ -1,7 +1,10 @@
 // Every TLM block against the golden model, and its timing against its
 // configuration: >= 10,000 seeded random vectors per block and
 // micro-architecture, back-to-back (END_REQ every II cycles) and with random
-// gaps; BEGIN_RESP `latency` cycles after acceptance.
+// gaps; BEGIN_RESP `latency` cycles after acceptance. Each block is built
+// with the timing the architecture gives its micro-architecture (what a run
+// uses), and the expected cycles are typed in from docs/timing.md, so a
+// wrong default latency or II fails here.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -16,6 +19,7 @@
 #include "tlm/blocks/velocity_selector.hpp"
 #include "tlm/protocol/protocol_checker.hpp"
 #include "tlm/protocol/timed_initiator.hpp"
+#include "tlm/system/architecture.hpp"
 #include "tlm_bench.hpp"
 
 using namespace mrca;
@@ -32,6 +36,15 @@ const sc_time kT(10, sc_core::SC_NS);
 constexpr int kVectors = 10000;
 
 UnitTiming timing(unsigned latency, unsigned ii) { return UnitTiming{kT, latency, ii}; }
+
+// The timing the architecture configures for a block's micro-architecture
+// (default CORDIC parameters: 16 iterations).
+UnitTiming configured(const char* block, const char* micro_architecture) {
+    system::UnitConfig u;
+    u.micro_architecture = micro_architecture;
+    system::apply_micro_architecture(block, u, golden::CordicParams{});
+    return timing(u.latency, u.ii);
+}
 
 fixed::Q5_11 q(int v) { return fixed::Q5_11::from_raw(static_cast<int16_t>(v)); }
 
@@ -118,17 +131,17 @@ bool same_cd(const golden::CollisionUnitOut& a, const golden::CollisionUnitOut& 
            a.within_horizon == b.within_horizon && a.collision == b.collision;
 }
 
-void update_unit_case(unsigned latency, unsigned ii, const char* what) {
-    blocks::UpdateUnit um("um", timing(latency, ii), golden::UpdateUnitParams{});
+void update_unit_case(const char* uarch, unsigned latency, unsigned ii, const char* what) {
+    blocks::UpdateUnit um("um", configured("update_unit", uarch), golden::UpdateUnitParams{});
     run_block<golden::UpdateUnitIn, golden::UpdateUnitOut>(
         um, um, latency, ii, [](std::mt19937_64& r) { return test::random_update_in(r); },
         [](const golden::UpdateUnitIn& in) { return golden::update_unit(in); }, same_um, what, 101);
 }
 
-void collision_unit_case(unsigned latency, unsigned ii, golden::Policy policy, const char* what) {
+void collision_unit_case(const char* uarch, unsigned latency, unsigned ii, golden::Policy policy, const char* what) {
     golden::CollisionUnitParams p;
     p.policy = policy;
-    blocks::CollisionUnit cd("cd", timing(latency, ii), p);
+    blocks::CollisionUnit cd("cd", configured("collision_unit", uarch), p);
     run_block<golden::CollisionUnitIn, golden::CollisionUnitOut>(
         cd, cd, latency, ii, random_pair, [p](const golden::CollisionUnitIn& in) { return golden::collision_unit(in, p); },
         same_cd, what, 202);
@@ -136,21 +149,25 @@ void collision_unit_case(unsigned latency, unsigned ii, golden::Policy policy, c
 
 }  // namespace
 
-TEST(UpdateUnitBlock, IterativeMatchesGoldenWithLatency8AndII8) { update_unit_case(8, 8, "update_unit iterative"); }
-TEST(UpdateUnitBlock, PipelinedMatchesGoldenWithLatency4AndII1) { update_unit_case(4, 1, "update_unit pipelined"); }
+TEST(UpdateUnitBlock, IterativeMatchesGoldenWithLatency8AndII8) {
+    update_unit_case("iterative", 8, 8, "update_unit iterative");
+}
+TEST(UpdateUnitBlock, PipelinedMatchesGoldenWithLatency4AndII1) {
+    update_unit_case("pipelined", 4, 1, "update_unit pipelined");
+}
 
 TEST(CollisionUnitBlock, IterativeThesisMatchesGoldenWithLatency10AndII10) {
-    collision_unit_case(10, 10, golden::Policy::thesis, "collision_unit iterative thesis");
+    collision_unit_case("iterative", 10, 10, golden::Policy::thesis, "collision_unit iterative thesis");
 }
 TEST(CollisionUnitBlock, PipelinedRvoMatchesGoldenWithLatency6AndII1) {
-    collision_unit_case(6, 1, golden::Policy::rvo, "collision_unit pipelined rvo");
+    collision_unit_case("pipelined", 6, 1, golden::Policy::rvo, "collision_unit pipelined rvo");
 }
 
 namespace {
 
-void cordic_case(bool rotate, unsigned latency, unsigned ii, const char* what) {
+void cordic_case(bool rotate, const char* uarch, unsigned latency, unsigned ii, const char* what) {
     const golden::CordicParams p;
-    blocks::Cordic c("cordic", timing(latency, ii), p);
+    blocks::Cordic c("cordic", configured("cordic", uarch), p);
     TimedInitiator idle("idle");  // the other channel has no traffic here
     idle.socket.bind(rotate ? c.translate.socket : c.rotate.socket);
     auto xy = [](std::mt19937_64& r) { return fixed::Fix16_14::from_raw(static_cast<int16_t>(uniform(r, -16384, 16384))); };
@@ -180,10 +197,10 @@ void cordic_case(bool rotate, unsigned latency, unsigned ii, const char* what) {
 }  // namespace
 
 TEST(CordicBlock, ParallelTranslateMatchesGoldenWithLatencyIterationsPlus2AndII1) {
-    cordic_case(false, 18, 1, "cordic translate parallel");
+    cordic_case(false, "parallel", 18, 1, "cordic translate parallel");
 }
 TEST(CordicBlock, WordSerialRotateMatchesGoldenWithLatencyIterationsPlus2AndIIIterations) {
-    cordic_case(true, 18, 16, "cordic rotate word-serial");
+    cordic_case(true, "word_serial", 18, 16, "cordic rotate word-serial");
 }
 
 namespace {
@@ -194,9 +211,9 @@ void velocity_selector_case(golden::Policy policy, const char* what) {
     golden::VelocitySelectorParams p;
     p.policy = policy;
     const golden::CordicParams cp;
-    const unsigned own = 2, cordic_latency = cp.iterations + 2;
-    blocks::Cordic cordic("cordic", timing(cordic_latency, 1), cp);
-    blocks::VelocitySelector vs("vs", timing(own, own), p);
+    const unsigned own = 2, cordic_latency = 18;  // fsm; parallel CORDIC at 16 iterations
+    blocks::Cordic cordic("cordic", configured("cordic", "parallel"), cp);
+    blocks::VelocitySelector vs("vs", configured("velocity_selector", "fsm"), p);
     vs.translate.socket.bind(cordic.translate.socket);
     vs.rotate.socket.bind(cordic.rotate.socket);
     TimedInitiator init("init");

@@ -15,6 +15,7 @@
 #include <string>
 #include <utility>
 
+#include "regress/common/splitmix.hpp"
 namespace {
 
 using mrca::fixed::Fix16_13;
@@ -37,23 +38,7 @@ constexpr double kTwoPi = 6.283185307179586476925286766559;
 constexpr double kBoundLsb = 2.0;
 constexpr int kMaxReportedFailures = 5;
 
-// Same generator as regress/bench/cordic_error.cpp.
-class Rng {
-  public:
-    explicit Rng(uint64_t seed) : s_(seed) {}
-    uint64_t next() {
-        uint64_t z = (s_ += 0x9E3779B97F4A7C15ULL);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-        return z ^ (z >> 31);
-    }
-    int uniform(int lo, int hi) {
-        return lo + static_cast<int>(next() % static_cast<uint64_t>(static_cast<int64_t>(hi) - lo + 1));
-    }
-
-  private:
-    uint64_t s_;
-};
+using Rng = mrca::test::SplitMix64;
 constexpr uint64_t kRotateStream = 0x5EED5EED5EED5EEDULL;
 
 Fix16_14 xy(int raw) { return Fix16_14::from_raw(static_cast<int16_t>(raw)); }
@@ -480,6 +465,100 @@ TEST(Cordic, GoldenCordicPortForwardsItsParams) {
     const auto d = cordic_rotate(xy(1234), xy(-5678), ph(4321), p);
     EXPECT_EQ(c.x, d.x);
     EXPECT_EQ(c.y, d.y);
+}
+
+// Signed mean errors over the random inputs: rounding to nearest leaves no
+// bias, while truncating the outputs (within the 2 LSB bound) is about -0.5
+// LSB on every one, which the max-error tests above cannot see.
+constexpr double kMaxBiasLsb = 0.1;
+
+TEST(Cordic, TranslateMeanSignedErrorIsBelowATenthLsbSoOutputsRoundNotTruncate) {
+    Rng rng(kSeed);
+    double sum_mag = 0, sum_phase = 0;
+    for (int k = 0; k < kSamples; ++k) {
+        int x, y;
+        random_xy(rng, x, y);
+        const auto o = cordic_translate(xy(x), xy(y));
+        sum_mag += o.magnitude.raw() - std::hypot(double(x), double(y));
+        sum_phase += std::remainder(o.phase.raw() / 8192.0 - std::atan2(double(y), double(x)), kTwoPi) * 8192.0;
+    }
+    EXPECT_LT(std::fabs(sum_mag / kSamples), kMaxBiasLsb) << "magnitude mean error, LSB (seed " << kSeed << ")";
+    EXPECT_LT(std::fabs(sum_phase / kSamples), kMaxBiasLsb) << "phase mean error, LSB (seed " << kSeed << ")";
+    RecordProperty("mean_magnitude_err_lsb", std::to_string(sum_mag / kSamples));
+    RecordProperty("mean_phase_err_lsb", std::to_string(sum_phase / kSamples));
+}
+
+TEST(Cordic, RotateMeanSignedErrorIsBelowATenthLsbSoOutputsRoundNotTruncate) {
+    Rng rng(kSeed ^ kRotateStream);
+    double sum_x = 0, sum_y = 0;
+    for (int k = 0; k < kSamples; ++k) {
+        int x, y;
+        random_xy_in_disc(rng, x, y);
+        const int a = rng.uniform(-kPiRaw, kPiRaw);
+        const auto o = cordic_rotate(xy(x), xy(y), ph(a));
+        const double t = a / 8192.0;
+        sum_x += o.x.raw() - (x * std::cos(t) - y * std::sin(t));
+        sum_y += o.y.raw() - (x * std::sin(t) + y * std::cos(t));
+    }
+    EXPECT_LT(std::fabs(sum_x / kSamples), kMaxBiasLsb) << "x mean error, LSB (seed " << (kSeed ^ kRotateStream) << ")";
+    EXPECT_LT(std::fabs(sum_y / kSamples), kMaxBiasLsb) << "y mean error, LSB (seed " << (kSeed ^ kRotateStream) << ")";
+    RecordProperty("mean_x_err_lsb", std::to_string(sum_x / kSamples));
+    RecordProperty("mean_y_err_lsb", std::to_string(sum_y / kSamples));
+}
+
+// Exact ties: with gain compensation off and few micro-rotations the
+// internal value before the output rounding is known in closed form, and
+// these inputs put it exactly halfway between two outputs. docs/cordic.md:
+// ties go away from zero. Truncation (floor or towards zero), half-up and
+// half-even each give another answer on at least one of them. At the
+// default 16 iterations / 13 guard bits random inputs practically never tie.
+TEST(Cordic, RotateOutputTiesRoundAwayFromZero) {
+    CordicParams p;
+    p.iterations = 2;  // phase 0: X = (3x - y) / 2, Y = (x + 3y) / 2, exactly
+    p.guard_bits = 1;
+    p.gain_compensation = false;
+    struct Case {
+        int x, y, out_x, out_y;
+    };
+    const Case cases[] = {
+        {1, 0, 2, 1},       // 1.5, 0.5
+        {-1, 0, -2, -1},    // -1.5, -0.5
+        {3, 0, 5, 2},       // 4.5, 1.5
+        {-3, 0, -5, -2},    // -4.5, -1.5
+        {0, 1, -1, 2},      // -0.5, 1.5
+        {2, -1, 4, -1},     // 3.5, -0.5
+        {101, 0, 152, 51},  // 151.5, 50.5
+    };
+    for (const auto& c : cases) {
+        const auto o = cordic_rotate(xy(c.x), xy(c.y), ph(0), p);
+        EXPECT_EQ(o.x.raw(), c.out_x) << "input x=" << c.x << " y=" << c.y;
+        EXPECT_EQ(o.y.raw(), c.out_y) << "input x=" << c.x << " y=" << c.y;
+        EXPECT_FALSE(o.overflow);
+    }
+}
+
+TEST(Cordic, TranslateMagnitudeAndPhaseTiesRoundAwayFromZero) {
+    CordicParams p;
+    p.gain_compensation = false;
+    p.iterations = 2;  // first quadrant: X = (3x + y) / 2 for y < x, (x + 3y) / 2 otherwise
+    p.guard_bits = 1;
+    const int mags[][3] = {{1, 0, 2}, {3, 0, 5}, {-3, 0, 5}, {0, -1, 2}, {4, 1, 7}, {1, 2, 4}};
+    for (const auto& c : mags) {
+        const auto o = cordic_translate(xy(c[0]), xy(c[1]), p);
+        EXPECT_EQ(o.magnitude.raw(), c[2]) << "input x=" << c[0] << " y=" << c[1];
+    }
+    // Phase: with no guard bits Z has 14 fractional bits and is rounded by
+    // one; after 4 micro-rotations it is odd (atan(2^-3) * 2^14 rounds to
+    // 2037), so every phase is a tie: Z = 7249 -> 3624.5, 44223 -> 22111.5
+    // (pi - Z for x < 0), 779 -> 389.5.
+    p.iterations = 4;
+    p.guard_bits = 0;
+    const int phases[][3] = {{100, 37, 3625}, {100, -37, -3625}, {-100, 37, 22112}, {-100, -37, -22112},
+                             {kOne, -1, 390}, {kOne, 1, -390}};
+    for (const auto& c : phases) {
+        const auto o = cordic_translate(xy(c[0]), xy(c[1]), p);
+        EXPECT_EQ(o.phase.raw(), c[2]) << "input x=" << c[0] << " y=" << c[1];
+    }
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ HERE = os.path.dirname(os.path.realpath(__file__))
 VECTORS = os.path.join(HERE, "..", "vectors")
 MRCA = os.environ.get("MRCA_BIN", "")
 
-# Thesis inputs (DESIGN.md section 2, raw Q5.11 / Q10.22).
+# Thesis inputs (docs/design.md, Number formats: raw Q5.11 / Q10.22).
 UM_4_1 = {"x": 4096, "y": 6144, "vx": 819, "vy": 819, "ax": 20, "ay": 20, "t": 1}
 CD_4_2 = {"x1": 4096, "y1": 4096, "vx1": -409, "vy1": -409,
           "x2": 0, "y2": 0, "vx2": 409, "vy2": 409, "r2": 203004}
@@ -51,11 +51,7 @@ def outputs(proc):
     return [json.loads(l) for l in proc.stdout.splitlines()]
 
 
-def write_temp(text, suffix=".json"):
-    fd, path = tempfile.mkstemp(suffix=suffix)
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    return path
+write_temp = mrca_unittest.write_temp
 
 
 class EvalTestCase(unittest.TestCase):
@@ -148,7 +144,7 @@ class CollisionUnit(EvalTestCase):
         UpdateUnit.check_vector_file(self, "cd", "thesis_cd")
 
     def test_cd_products_beyond_64_bits_are_exact_json_integers(self):
-        # Extreme int16 inputs: dot_sq and lhs need 68 bits (DESIGN.md section 2).
+        # Extreme int16 inputs: dot_sq and lhs need 68 bits (docs/design.md, Number formats).
         i = {"x1": 32767, "y1": 32767, "vx1": 32767, "vy1": -32768,
              "x2": -32768, "y2": -32768, "vx2": -32768, "vy2": 32767, "r2": 4294967295}
         (o,) = self.eval_ok("cd", [i])
@@ -187,9 +183,10 @@ class Cordic(EvalTestCase):
             with self.subTest(x=x, y=y):
                 self.assertLessEqual(abs(o["magnitude"] - math.hypot(x, y)), 2)
                 phase = math.atan2(y, x) * FIX13
-                # -pi and pi are the same direction.
-                err = min(abs(o["phase"] - phase), abs(abs(o["phase"]) - abs(phase)))
-                self.assertLessEqual(err, 2)
+                # Signed, modulo 2 pi (-pi and pi are the same direction): a
+                # phase of the wrong sign is wrong.
+                err = abs(math.remainder(o["phase"] - phase, 2 * math.pi * FIX13))
+                self.assertLessEqual(err, 2, "phase %d for atan2 %.2f" % (o["phase"], phase))
 
     def test_cordic_rotate_matches_cos_and_sin_within_2_lsb(self):
         phases = [0, 6434, 12868, -12868, 25736, -25736, 1000, -20000]

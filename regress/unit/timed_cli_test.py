@@ -41,10 +41,7 @@ def lines_of(steps):
 
 
 def write_temp(text, suffix=".jsonl"):
-    fd, path = tempfile.mkstemp(suffix=suffix)
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    return path
+    return mrca_unittest.write_temp(text, suffix)
 
 
 class TimedCli(unittest.TestCase):
@@ -203,7 +200,7 @@ class TimedCli(unittest.TestCase):
             self.assertGreater(b["ff"], floor, b["block"])
         # The scheduler holds the 3 robots' controllers: more than 3 of them.
         self.assertEqual(r["scheduler_slots"], 3)
-        self.assertEqual(blocks["scheduler"]["parameters"]["NMAX"], 3)
+        self.assertEqual(blocks["scheduler"]["parameters"]["NMax"], 3)
         self.assertGreater(blocks["scheduler"]["lut"], 3 * blocks["robot_controller"]["lut"])
         t = r["accelerator"]
         # thesis-parallel, 3 robots: per robot 1 UM, n-1 = 2 CDs, 1 CORDIC (both channels), 1 selector;

@@ -1,6 +1,7 @@
 // An AXI4-Stream protocol checker for one channel, at the pins, edge by edge
-// (issue 5 item 4): every rising edge, sample() gets what the channel shows
-// just before it. It checks the rules our blocks rely on:
+// (docs/bridge.md "Protocol checks and back-pressure"): every rising edge,
+// sample() gets what the channel shows just before it. It checks the rules
+// our blocks rely on:
 //   - TVALID, once high, stays high until the beat transfers (TREADY);
 //   - TDATA, TUSER and TLAST stay stable while a beat is stalled;
 //   - every transferred beat has TLAST (each transaction is one beat).

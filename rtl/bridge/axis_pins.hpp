@@ -1,7 +1,7 @@
 // The pins of one Verilated AXI4-Stream block, behind a pure C++ interface
 // (no SystemC, no Verilator headers), so that the SystemC transactor
 // (rtl_unit.hpp) never meets a --cc model header: including <systemc> before
-// a Verilated header fails on sc_time_stamp (DESIGN.md section 8). Each
+// a Verilated header fails on sc_time_stamp (docs/design.md, Toolchain). Each
 // block's adapter (update_unit_pins.cpp, collision_unit_pins.cpp, ...) includes
 // its Verilated models and implements this interface for them.
 //
@@ -21,6 +21,8 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "tlm/protocol/axis_fields.hpp"
 
 namespace mrca::rtl {
 
@@ -70,7 +72,7 @@ class AxisPins {
 };
 
 // The built variants of each block. Throw std::invalid_argument naming the
-// variants that exist when the requested one was not built (rtl/CMakeLists.txt
+// variants that exist when the requested one was not built (rtl/variants.cmake
 // verilates one model per parameter set).
 //   micro_architecture: "iterative" or "pipelined" (tlm/system/architecture.hpp)
 std::unique_ptr<AxisPins> make_update_unit_pins(const std::string& micro_architecture, unsigned t_frac_bits);
@@ -102,9 +104,6 @@ std::unique_ptr<AxisPins> make_velocity_selector_pins(const std::string& cordic_
 // CORDIC's) and the parameters the RTL is built with (t_frac_bits; policy
 // and tau; CORDIC and selector parameters). Throws std::invalid_argument
 // for an unbuilt variant.
-enum class RtlBlock { update_unit, collision_unit, cordic_translate, cordic_rotate, velocity_selector };
-// "update_unit", "collision_unit", "cordic_translate", "cordic_rotate", "velocity_selector".
-const char* to_string(RtlBlock block);
-std::unique_ptr<AxisPins> make_pins(RtlBlock block, const std::string& micro_architecture,
+std::unique_ptr<AxisPins> make_pins(axis::Unit block, const std::string& micro_architecture,
                                     const golden::ControllerParams& params);
 }  // namespace mrca::rtl

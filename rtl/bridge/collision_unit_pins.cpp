@@ -1,15 +1,8 @@
 // collision_unit adapter: the Verilated variants of rtl/src/collision_unit.v
-// (rtl/CMakeLists.txt lists them) behind AxisPins. No SystemC here.
+// (rtl/variants.cmake lists them) behind AxisPins. No SystemC here.
 #include <stdexcept>
 
-#include "Vcollision_unit_iter_rvo.h"
-#include "Vcollision_unit_iter_rvo___024root.h"
-#include "Vcollision_unit_iter_thesis.h"
-#include "Vcollision_unit_iter_thesis___024root.h"
-#include "Vcollision_unit_pipe_rvo.h"
-#include "Vcollision_unit_pipe_rvo___024root.h"
-#include "Vcollision_unit_pipe_thesis.h"
-#include "Vcollision_unit_pipe_thesis___024root.h"
+#include "mrca_rtl_variants_collision_unit.hpp"
 #include "rtl/bridge/verilated_pins.hpp"
 #include "tlm/protocol/axis_fields.hpp"
 
@@ -24,25 +17,20 @@ std::unique_ptr<AxisPins> make(const std::string& variant) {
         "collision_unit " + variant, axis::request_bytes(axis::Unit::collision_unit),
         axis::response_bytes(axis::Unit::collision_unit));
 }
-constexpr unsigned kBuiltTau = 1024;  // the default horizon, 4 s
 }  // namespace
 
 std::unique_ptr<AxisPins> make_collision_unit_pins(const std::string& micro_architecture, const std::string& policy,
                                                    unsigned tau_q8_8) {
-    if (tau_q8_8 == kBuiltTau) {
-        const std::string v = micro_architecture + " " + policy + " TauQ8_8=1024";
-        if (micro_architecture == "iterative" && policy == "thesis")
-            return make<Vcollision_unit_iter_thesis, Vcollision_unit_iter_thesis___024root>(v);
-        if (micro_architecture == "iterative" && policy == "rvo")
-            return make<Vcollision_unit_iter_rvo, Vcollision_unit_iter_rvo___024root>(v);
-        if (micro_architecture == "pipelined" && policy == "thesis")
-            return make<Vcollision_unit_pipe_thesis, Vcollision_unit_pipe_thesis___024root>(v);
-        if (micro_architecture == "pipelined" && policy == "rvo")
-            return make<Vcollision_unit_pipe_rvo, Vcollision_unit_pipe_rvo___024root>(v);
-    }
+    const int pipelined = micro_architecture == "pipelined" ? 1 : micro_architecture == "iterative" ? 0 : -1;
+    const int rvo = policy == "rvo" ? 1 : policy == "thesis" ? 0 : -1;
+#define MRCA_PICK(Model, Root, params, Pipelined, Policy, TauQ8_8)                                     \
+    if (pipelined == (Pipelined) && rvo == (Policy) && tau_q8_8 == static_cast<unsigned>(TauQ8_8)) \
+        return make<Model, Root>(micro_architecture + " " + policy + " TauQ8_8=" + std::to_string(TauQ8_8));
+    MRCA_RTL_VARIANTS_collision_unit(MRCA_PICK)
+#undef MRCA_PICK
     throw std::invalid_argument("collision_unit RTL: no Verilated model for micro-architecture '" +
                                 micro_architecture + "', policy '" + policy + "', tau " + std::to_string(tau_q8_8) +
-                                " (raw Q8.8; built: iterative and pipelined, thesis and rvo, tau 1024)");
+                                " (raw Q8.8; built: " MRCA_RTL_VARIANTS_collision_unit_BUILT ")");
 }
 
 }  // namespace mrca::rtl

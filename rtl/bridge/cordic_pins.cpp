@@ -1,17 +1,10 @@
-// cordic adapter: the Verilated variants of rtl/src/cordic.v (rtl/CMakeLists.txt
+// cordic adapter: the Verilated variants of rtl/src/cordic.v (rtl/variants.cmake
 // lists them) behind AxisPins, one per function, as the TLM Cordic has one
 // channel per function. Rotate joins s_axis_cartesian and s_axis_phase (the
 // request's phase bytes drive s_axis_phase). No SystemC here.
 #include <stdexcept>
 
-#include "Vcordic_rotate_par.h"
-#include "Vcordic_rotate_par___024root.h"
-#include "Vcordic_rotate_ser.h"
-#include "Vcordic_rotate_ser___024root.h"
-#include "Vcordic_translate_par.h"
-#include "Vcordic_translate_par___024root.h"
-#include "Vcordic_translate_ser.h"
-#include "Vcordic_translate_ser___024root.h"
+#include "mrca_rtl_variants_cordic.hpp"
 #include "rtl/bridge/verilated_pins.hpp"
 #include "tlm/protocol/axis_fields.hpp"
 
@@ -40,14 +33,19 @@ std::unique_ptr<AxisPins> make_cordic_pins(bool rotate, const std::string& micro
         const std::string v = std::string(rotate ? "rotate " : "translate ") + micro_architecture +
                               " Iterations=16 GuardBits=13";
         using axis::Unit;
-        if (!rotate && micro_architecture == "parallel")
-            return make<Vcordic_translate_par, Vcordic_translate_par___024root, TranslatePorts>(Unit::cordic_translate, v);
-        if (!rotate && micro_architecture == "word_serial")
-            return make<Vcordic_translate_ser, Vcordic_translate_ser___024root, TranslatePorts>(Unit::cordic_translate, v);
-        if (rotate && micro_architecture == "parallel")
-            return make<Vcordic_rotate_par, Vcordic_rotate_par___024root, RotatePorts>(Unit::cordic_rotate, v);
-        if (rotate && micro_architecture == "word_serial")
-            return make<Vcordic_rotate_ser, Vcordic_rotate_ser___024root, RotatePorts>(Unit::cordic_rotate, v);
+        const int serial = micro_architecture == "word_serial" ? 1 : micro_architecture == "parallel" ? 0 : -1;
+        const int function = rotate ? 1 : 0;
+        // A model's ports are its function's (Function is the table's constant).
+#define MRCA_PICK(Model, Root, params, Function, Serial)                                     \
+    if constexpr ((Function) == 0) {                                                       \
+        if (function == 0 && serial == (Serial))                                           \
+            return make<Model, Root, TranslatePorts>(Unit::cordic_translate, v);           \
+    } else {                                                                               \
+        if (function == 1 && serial == (Serial))                                           \
+            return make<Model, Root, RotatePorts>(Unit::cordic_rotate, v);                 \
+    }
+        MRCA_RTL_VARIANTS_cordic(MRCA_PICK)
+#undef MRCA_PICK
     }
     throw std::invalid_argument("cordic RTL: no Verilated model for micro-architecture '" + micro_architecture +
                                 "', iterations " + std::to_string(p.iterations) + ", guard bits " +

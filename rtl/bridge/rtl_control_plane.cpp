@@ -22,7 +22,7 @@ RtlControlPlane::RtlControlPlane(const sc_core::sc_module_name& name, std::size_
       clock_(arch.clock_ns, sc_core::SC_NS),
       mm_(mm),
       pins_(std::move(pins)),
-      channels_(robots * kControlPorts) {
+      channels_(robots * kControlChannelCount) {
     if (robots_ == 0 || robots_ > pins_->slots())
         throw std::invalid_argument(std::to_string(robots_) + " robots: the RTL scheduler holds 1.." +
                                     std::to_string(pins_->slots()));
@@ -32,9 +32,9 @@ RtlControlPlane::RtlControlPlane(const sc_core::sc_module_name& name, std::size_
             const std::string nm = "robot" + std::to_string(r) + "_" + system::to_string(c);
             sockets_.push_back(std::make_unique<Socket>(nm.c_str()));
             sockets_.back()->register_nb_transport_bw(this, &RtlControlPlane::nb_transport_bw,
-                                                      static_cast<int>(r * kControlPorts + p));
+                                                      static_cast<int>(r * kControlChannelCount + p));
             Channel& ch = channel(r, p);
-            ch.request_bytes = pins_->request_bytes(static_cast<ControlPort>(p));
+            ch.request_bytes = pins_->request_bytes(static_cast<ControlChannel>(p));
             ch.request_monitor = AxisMonitor(std::string(this->name()) + "." + nm + " request");
             ch.result_monitor = AxisMonitor(std::string(this->name()) + "." + nm + " result");
         }
@@ -54,7 +54,7 @@ void RtlControlPlane::check(AxisMonitor& m, uint64_t before) {
 }
 
 tlm::tlm_initiator_socket<>& RtlControlPlane::port(std::size_t robot, system::ControlChannel c) {
-    return *sockets_.at(robot * kControlPorts + static_cast<std::size_t>(c));
+    return *sockets_.at(robot * kControlChannelCount + static_cast<std::size_t>(c));
 }
 
 tlm::tlm_sync_enum RtlControlPlane::nb_transport_bw(int id, tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase,
@@ -78,22 +78,22 @@ tlm::tlm_sync_enum RtlControlPlane::nb_transport_bw(int id, tlm::tlm_generic_pay
     return tlm::TLM_ACCEPTED;
 }
 
-void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlPorts]) {
+void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlChannelCount]) {
     // 1. The beats the model showed after the previous edge go out now.
     for (std::size_t r = 0; r < robots_; ++r) {
-        for (std::size_t p = 0; p < kControlPorts; ++p) {
+        for (std::size_t p = 0; p < kControlChannelCount; ++p) {
             Channel& ch = channel(r, p);
             if (ch.request == nullptr || ch.issued) continue;
             ch.issued = true;
             tlm::tlm_phase phase = tlm::BEGIN_REQ;
             sc_time delay = SC_ZERO_TIME;
             tlm::tlm_generic_payload& gp = *ch.request;
-            const tlm::tlm_sync_enum s = (*sockets_[r * kControlPorts + p])->nb_transport_fw(gp, phase, delay);
+            const tlm::tlm_sync_enum s = (*sockets_[r * kControlChannelCount + p])->nb_transport_fw(gp, phase, delay);
             if (s == tlm::TLM_UPDATED) {
-                nb_transport_bw(static_cast<int>(r * kControlPorts + p), gp, phase, delay);
+                nb_transport_bw(static_cast<int>(r * kControlChannelCount + p), gp, phase, delay);
             } else if (s == tlm::TLM_COMPLETED) {
                 phase = tlm::BEGIN_RESP;
-                nb_transport_bw(static_cast<int>(r * kControlPorts + p), gp, phase, delay);
+                nb_transport_bw(static_cast<int>(r * kControlChannelCount + p), gp, phase, delay);
                 ch.needs_end_resp = false;
             }
         }
@@ -105,9 +105,9 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlPorts]) {
     // 3. The pins for edge e.
     const uint64_t edge = pins_->cycles();
     for (std::size_t r = 0; r < robots_; ++r) {
-        for (std::size_t p = 0; p < kControlPorts; ++p) {
+        for (std::size_t p = 0; p < kControlChannelCount; ++p) {
             Channel& ch = channel(r, p);
-            const ControlPort port = static_cast<ControlPort>(p);
+            const ControlChannel port = static_cast<ControlChannel>(p);
             const bool ready = ch.request != nullptr && ch.accepted && ch.accepted_at <= e;
             pins_->set_request_ready(r, port, ready);
             const bool valid = pins_->request_valid(r, port);
@@ -136,7 +136,7 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlPorts]) {
         }
     }
     for (std::size_t r = 0; r < robots_; ++r) {
-        for (std::size_t p = 0; p < kControlPorts; ++p) {
+        for (std::size_t p = 0; p < kControlChannelCount; ++p) {
             Channel& ch = channel(r, p);
             if (ch.request_taken) {
                 ++ops[p];
@@ -155,7 +155,7 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlPorts]) {
             if (ch.needs_end_resp) {
                 tlm::tlm_phase phase = tlm::END_RESP;
                 sc_time delay = SC_ZERO_TIME;
-                (*sockets_[r * kControlPorts + p])->nb_transport_fw(gp, phase, delay);
+                (*sockets_[r * kControlChannelCount + p])->nb_transport_fw(gp, phase, delay);
             }
             gp.release();
         }
@@ -165,9 +165,9 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlPorts]) {
 
     // New beats, to go out at the next edge.
     for (std::size_t r = 0; r < robots_; ++r) {
-        for (std::size_t p = 0; p < kControlPorts; ++p) {
+        for (std::size_t p = 0; p < kControlChannelCount; ++p) {
             Channel& ch = channel(r, p);
-            const ControlPort port = static_cast<ControlPort>(p);
+            const ControlChannel port = static_cast<ControlChannel>(p);
             if (ch.request != nullptr || !pins_->request_valid(r, port)) continue;
             const std::size_t response_bytes = pins_->result_bytes(port);
             tlm::tlm_generic_payload* gp = mm_->allocate(ch.request_bytes + response_bytes);
@@ -198,7 +198,7 @@ void RtlControlPlane::serve(tlm::tlm_generic_payload& gp) {
     pins_->set_step(true, gp.get_data_ptr(), n);
     if (!pins_->step_ready()) SC_REPORT_ERROR(name(), "the RTL scheduler is not idle at a step");
 
-    uint64_t ops[kControlPorts] = {};
+    uint64_t ops[kControlChannelCount] = {};
     const sc_time watchdog = clock_ * static_cast<double>(arch_.watchdog_cycles);
     sc_time e = sc_core::sc_time_stamp();
     for (bool first = true;; first = false) {
@@ -225,10 +225,10 @@ void RtlControlPlane::serve(tlm::tlm_generic_payload& gp) {
     system::StepRecord rec;
     rec.latency_cycles = static_cast<uint64_t>((e - start) / clock_);
     golden::StepCounters& k = rec.counters;
-    k.um_ops = ops[static_cast<std::size_t>(ControlPort::um)];
-    k.cd_ops = ops[static_cast<std::size_t>(ControlPort::cd)];
-    k.vs_ops = ops[static_cast<std::size_t>(ControlPort::vs)];
-    k.cordic_ops = ops[static_cast<std::size_t>(ControlPort::translate)] + ops[static_cast<std::size_t>(ControlPort::rotate)];
+    k.um_ops = ops[static_cast<std::size_t>(ControlChannel::um)];
+    k.cd_ops = ops[static_cast<std::size_t>(ControlChannel::cd)];
+    k.vs_ops = ops[static_cast<std::size_t>(ControlChannel::vs)];
+    k.cordic_ops = ops[static_cast<std::size_t>(ControlChannel::translate)] + ops[static_cast<std::size_t>(ControlChannel::rotate)];
     if (selector_cordic_calls_) k.cordic_ops += selector_cordic_calls_() - selector_cordic_before;
     k.overflows = prediction_overflows;
     system::count_commands(system::unpack_commands(gp.get_data_ptr() + req, resp), k);

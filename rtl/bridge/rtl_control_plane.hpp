@@ -75,8 +75,8 @@ class RtlControlPlane final : public protocol::ThreadedTarget, public system::Co
     void serve(tlm::tlm_generic_payload& gp) override;
     tlm::tlm_sync_enum nb_transport_bw(int id, tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase,
                                        sc_core::sc_time& delay);
-    Channel& channel(std::size_t r, std::size_t p) { return channels_[r * kControlPorts + p]; }
-    void run_edge(const sc_core::sc_time& e, uint64_t ops[kControlPorts]);
+    Channel& channel(std::size_t r, std::size_t p) { return channels_[r * kControlChannelCount + p]; }
+    void run_edge(const sc_core::sc_time& e, uint64_t ops[kControlChannelCount]);
     void check(AxisMonitor& m, uint64_t before);
 
     std::size_t robots_;

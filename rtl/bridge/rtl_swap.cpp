@@ -19,6 +19,11 @@ const std::string kNames[] = {"um", "cd", "cordic", "vs", "controller", "schedul
 
 }  // namespace
 
+const std::vector<std::string>& rtl_block_names() {
+    static const std::vector<std::string> names(std::begin(kNames), std::end(kNames));
+    return names;
+}
+
 ImplChoice parse_rtl_list(const std::string& list) {
     ImplChoice c;
     std::vector<std::string> missing;
@@ -63,7 +68,7 @@ ImplChoice parse_rtl_list(const std::string& list) {
 
 namespace {
 
-void check_unit(const char* opt, const char* block, RtlBlock rtl_block, const system::UnitConfig& u,
+void check_unit(const char* opt, const char* block, axis::Unit rtl_block, const system::UnitConfig& u,
                 const system::ArchitectureConfig& arch, const golden::ControllerParams& params) {
     system::UnitConfig plain = u;
     try {
@@ -91,12 +96,12 @@ void check_unit(const char* opt, const char* block, RtlBlock rtl_block, const sy
 
 void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureConfig& arch,
                          const golden::ControllerParams& params) {
-    if (choice.update_unit_rtl) check_unit("um", "update_unit", RtlBlock::update_unit, arch.update_unit, arch, params);
+    if (choice.update_unit_rtl) check_unit("um", "update_unit", axis::Unit::update_unit, arch.update_unit, arch, params);
     if (choice.collision_unit_rtl)
-        check_unit("cd", "collision_unit", RtlBlock::collision_unit, arch.collision_unit, arch, params);
+        check_unit("cd", "collision_unit", axis::Unit::collision_unit, arch.collision_unit, arch, params);
     if (choice.cordic_rtl) {
-        check_unit("cordic", "cordic", RtlBlock::cordic_translate, arch.cordic, arch, params);
-        check_unit("cordic", "cordic", RtlBlock::cordic_rotate, arch.cordic, arch, params);
+        check_unit("cordic", "cordic", axis::Unit::cordic_translate, arch.cordic, arch, params);
+        check_unit("cordic", "cordic", axis::Unit::cordic_rotate, arch.cordic, arch, params);
     }
     if (choice.velocity_selector_rtl) {
         system::UnitConfig plain = arch.velocity_selector;
@@ -115,7 +120,7 @@ void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureCon
         golden::ControllerParams p = params;
         p.normalise();
         try {
-            (void)make_pins(RtlBlock::velocity_selector, arch.cordic.micro_architecture, p);
+            (void)make_pins(axis::Unit::velocity_selector, arch.cordic.micro_architecture, p);
         } catch (const std::invalid_argument& e) {
             throw std::invalid_argument(std::string("--rtl vs: ") + e.what());
         }
@@ -135,41 +140,8 @@ void check_rtl_robots(const ImplChoice& choice, std::size_t n) {
     if (choice.control_rtl && n > kControlSlots)
         throw std::invalid_argument("--rtl controller,scheduler: " + std::to_string(n) +
                                     " robots; the RTL scheduler holds at most " + std::to_string(kControlSlots) +
-                                    " (rtl/CMakeLists.txt NMAX)");
+                                    " (rtl/variants.cmake NMax)");
 }
-
-namespace {
-
-// The RTL selector as a pool unit: no CORDIC clients, its CORDIC operations
-// counted by its pins.
-class RtlSelector final : public system::SelectorUnit {
-  public:
-    explicit RtlSelector(std::unique_ptr<RtlUnit> u) : u_(std::move(u)) {}
-    const char* name() const override { return u_->name(); }
-    tlm::tlm_target_socket<>& socket() override { return u_->socket; }
-    protocol::UnitStats stats() const override { return u_->stats().unit; }
-    void set_observer(protocol::TimedTarget::Observer o) override { u_->set_observer(std::move(o)); }
-    std::string impl() const override { return "rtl (" + u_->pins().variant() + ")"; }
-    uint64_t cordic_calls() const override { return u_->pins().inner_operations(); }
-    protocol::TimedInitiator* translate_client() override { return nullptr; }
-    protocol::TimedInitiator* rotate_client() override { return nullptr; }
-
-  private:
-    std::unique_ptr<RtlUnit> u_;
-};
-
-RtlBlock rtl_block_of(system::PoolBlock b) {
-    switch (b) {
-        case system::PoolBlock::update_unit: return RtlBlock::update_unit;
-        case system::PoolBlock::collision_unit: return RtlBlock::collision_unit;
-        case system::PoolBlock::cordic_translate: return RtlBlock::cordic_translate;
-        case system::PoolBlock::cordic_rotate: return RtlBlock::cordic_rotate;
-        case system::PoolBlock::velocity_selector: break;
-    }
-    return RtlBlock::velocity_selector;
-}
-
-}  // namespace
 
 RtlWaveforms::RtlWaveforms(const std::string& path) {
     const std::string ext = ".fst";
@@ -193,24 +165,21 @@ system::UnitFactories rtl_unit_factories(const ImplChoice& choice, std::shared_p
     auto trace = [waves](RtlUnit& unit) {
         if (waves) unit.trace_to(waves->file_for(unit.name()));
     };
-    auto factory = [trace](system::PoolBlock block, const char* name, const sc_core::sc_time& clock,
-                           const system::UnitConfig& u, const golden::ControllerParams& params) {
-        auto unit = std::make_unique<RtlUnit>(name, clock, make_pins(rtl_block_of(block), u.micro_architecture, params));
-        trace(*unit);
-        const std::string impl = "rtl (" + unit->pins().variant() + ")";
-        return system::make_pool_unit(std::move(unit), impl, [](const RtlUnit& r) { return r.stats().unit; });
+    // The RTL of a unit kind: its micro-architecture's variant; the
+    // selector's is its CORDIC cores'.
+    auto factory = [trace](axis::Unit unit, const char* name, const sc_core::sc_time& clock,
+                           const system::ArchitectureConfig& arch,
+                           const golden::ControllerParams& params) -> std::unique_ptr<protocol::UnitTarget> {
+        const system::UnitConfig& u =
+            unit == axis::Unit::velocity_selector ? arch.cordic : system::unit_config(arch, unit);
+        auto rtl = std::make_unique<RtlUnit>(name, clock, make_pins(unit, u.micro_architecture, params));
+        trace(*rtl);
+        return rtl;
     };
     if (choice.update_unit_rtl) f.update_unit = factory;
     if (choice.collision_unit_rtl) f.collision_unit = factory;
     if (choice.cordic_rtl) f.cordic = factory;
-    if (choice.velocity_selector_rtl)
-        f.velocity_selector = [trace](const char* name, const sc_core::sc_time& clock, const system::UnitConfig&,
-                                      const system::UnitConfig& cordic, const golden::ControllerParams& params) {
-            auto unit = std::make_unique<RtlUnit>(name, clock,
-                                                  make_pins(RtlBlock::velocity_selector, cordic.micro_architecture, params));
-            trace(*unit);
-            return std::make_unique<RtlSelector>(std::move(unit));
-        };
+    if (choice.velocity_selector_rtl) f.velocity_selector = factory;
     if (choice.control_rtl)
         f.control = [waves](std::size_t robots, const golden::ControllerParams& params,
                             const system::ArchitectureConfig& arch,

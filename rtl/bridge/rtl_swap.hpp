@@ -1,5 +1,5 @@
-// The RTL twins as units of the timed accelerator's pools (issue 5 item 3,
-// docs/bridge.md "Swapping RTL into a run"): a system::UnitFactory that
+// The RTL twins as units of the timed accelerator's pools (docs/bridge.md
+// "Swapping RTL into a run"): a system::UnitFactory that
 // builds an rtl::RtlUnit over the Verilated variant for the architecture's
 // micro-architecture and the run's parameters, instead of the TLM block.
 // SystemC only (RtlUnit's header): no Verilator header.
@@ -24,6 +24,10 @@ struct ImplChoice {
     bool velocity_selector_rtl = false;  // "vs": the selector with its own CORDIC cores
     bool control_rtl = false;            // "controller,scheduler": rtl/src/scheduler.v holds both
 };
+
+// The --rtl names this build can swap, in order (what `all` stands for); the
+// help texts list these rather than a copy that could fall behind.
+const std::vector<std::string>& rtl_block_names();
 
 // --rtl LIST: comma-separated of um, cd, cordic, vs, controller, scheduler, or
 // all. Throws std::invalid_argument with a one-line message starting "--rtl"

@@ -11,22 +11,11 @@ namespace mrca::rtl {
 using sc_core::sc_time;
 using sc_core::SC_ZERO_TIME;
 
-namespace {
-// The first clock edge at or after t (edges at multiples of the period, as
-// TimedTarget has them).
-sc_time next_edge(const sc_time& t, const sc_time& period) {
-    const sc_time::value_type p = period.value();
-    return sc_time::from_value((t.value() + p - 1) / p * p);
-}
-}  // namespace
+using protocol::next_edge;
 
 RtlUnit::RtlUnit(const sc_core::sc_module_name& name, const sc_time& clock_period, std::unique_ptr<AxisPins> pins)
-    : sc_core::sc_module(name),
-      socket("socket"),
-      period_(clock_period),
+    : UnitTarget(name, "mrca/rtl/rtl_unit", clock_period, pins->input_bytes(), pins->output_bytes()),
       pins_(std::move(pins)),
-      request_bytes_(pins_->input_bytes()),
-      response_bytes_(pins_->output_bytes()),
       response_(
           "response",
           [this](tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase, sc_time& delay) {
@@ -40,10 +29,7 @@ RtlUnit::RtlUnit(const sc_core::sc_module_name& name, const sc_time& clock_perio
       saved_in_mon_(in_mon_),
       saved_out_mon_(out_mon_),
       out_before_(response_bytes_) {
-    if (period_ == SC_ZERO_TIME) SC_REPORT_ERROR("mrca/rtl/rtl_unit", "clock period is zero");
-    socket.register_nb_transport_fw(this, &RtlUnit::nb_transport_fw);
-    socket.register_b_transport(this, &RtlUnit::b_transport);
-    socket.register_transport_dbg(this, &RtlUnit::transport_dbg);
+    if (clock_period == SC_ZERO_TIME) SC_REPORT_ERROR("mrca/rtl/rtl_unit", "clock period is zero");
 
     SC_HAS_PROCESS(RtlUnit);
     SC_THREAD(clock_thread);
@@ -55,11 +41,10 @@ RtlUnit::RtlUnit(const sc_core::sc_module_name& name, const sc_time& clock_perio
     dont_initialize();
 }
 
-RtlUnitStats RtlUnit::stats() const {
+RtlUnitStats RtlUnit::rtl_stats() const {
     RtlUnitStats s;
-    s.unit = stats_;
+    s.unit = base_stats();
     s.unit.completed = blocking_completed_ + response_.completed();
-    s.unit.busy_cycles = cycles(busy_time_);
     s.model_cycles = pins_->cycles();
     s.skipped_cycles = skipped_;
     s.replays = replays_;
@@ -73,9 +58,7 @@ void RtlUnit::set_output_stall(double probability, uint64_t seed) {
     stall_rng_.seed(seed);
 }
 
-void RtlUnit::report(const std::string& what) const {
-    SC_REPORT_ERROR("mrca/rtl/rtl_unit", (std::string(name()) + " (" + pins_->variant() + "): " + what).c_str());
-}
+uint64_t RtlUnit::inner_operations() const { return pins_->inner_operations(); }
 
 // ---- requests ----------------------------------------------------------------
 
@@ -87,21 +70,11 @@ void RtlUnit::enqueue(tlm::tlm_generic_payload& gp, const sc_time& arrival, sc_c
     r.done = done;
     const protocol::AxisExtension* ext = protocol::axis_of(gp);
     r.timing.tuser = ext != nullptr ? ext->tuser : 0;
-    // The checks of TimedTarget::execute; a malformed payload never reaches the pins.
-    if (gp.get_command() != tlm::TLM_WRITE_COMMAND) {
-        gp.set_response_status(tlm::TLM_COMMAND_ERROR_RESPONSE);
-        r.valid = false;
-    } else if (gp.get_byte_enable_ptr() != nullptr) {
-        gp.set_response_status(tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE);
-        r.valid = false;
-    } else if (gp.get_data_ptr() == nullptr || gp.get_data_length() != request_bytes_ + response_bytes_ ||
-               gp.get_streaming_width() < gp.get_data_length()) {
-        gp.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
-        r.valid = false;
-    }
+    // The checks of every unit target; a malformed payload never reaches the pins.
+    r.valid = check_payload(gp);
     const sc_time now = sc_core::sc_time_stamp();
     if (!r.valid) {
-        r.timing.accept = std::max(next_edge(arrival, period_), now);
+        r.timing.accept = std::max(next_edge(arrival, clock_period()), now);
         invalid_.push_back(r);
         invalid_event_.notify(r.timing.accept - now);
         return;
@@ -117,21 +90,6 @@ void RtlUnit::enqueue(tlm::tlm_generic_payload& gp, const sc_time& arrival, sc_c
         edge(true);
     }
     work_event_.notify(SC_ZERO_TIME);
-}
-
-tlm::tlm_sync_enum RtlUnit::nb_transport_fw(tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase, sc_time& delay) {
-    const sc_time now = sc_core::sc_time_stamp();
-    if (phase == tlm::BEGIN_REQ) {
-        if (gp.has_mm()) gp.acquire();
-        enqueue(gp, now + delay, nullptr);
-        return tlm::TLM_ACCEPTED;
-    }
-    if (phase == tlm::END_RESP) {
-        response_.end_response(gp, delay);
-        return tlm::TLM_COMPLETED;
-    }
-    report(std::string("illegal phase on the forward path: ") + phase.get_name());
-    return tlm::TLM_COMPLETED;
 }
 
 void RtlUnit::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay) {
@@ -152,11 +110,11 @@ unsigned RtlUnit::transport_dbg(tlm::tlm_generic_payload&) {
 
 sc_time RtlUnit::next_tick_time() const {
     const sc_time now = sc_core::sc_time_stamp();
-    sc_time t = next_edge(now, period_);
-    if (ticked_ && t <= last_edge_) t = last_edge_ + period_;
+    sc_time t = next_edge(now, clock_period());
+    if (ticked_ && t <= last_edge_) t = last_edge_ + clock_period();
     // Nothing inside the model: its state is at rest, so the edges up to the
     // head's arrival would change nothing; skip them.
-    if (in_flight_.empty() && !queue_.empty()) t = std::max(t, next_edge(queue_.front().timing.arrival, period_));
+    if (in_flight_.empty() && !queue_.empty()) t = std::max(t, next_edge(queue_.front().timing.arrival, clock_period()));
     return t;
 }
 
@@ -269,9 +227,7 @@ void RtlUnit::check_protocol(const Request* head, bool took, bool out_ready) {
 
 void RtlUnit::accepted(Request r) {
     ++stats_.accepted;
-    const sc_time wait = r.timing.accept - r.timing.arrival;
-    stats_.total_wait += wait;
-    stats_.max_wait = std::max(stats_.max_wait, wait);
+    account_wait(r.timing.arrival, r.timing.accept);
     if (r.done == nullptr) {
         end_req_.push_back(r);
         // Immediate, in the delta of the accepting edge, as TimedTarget's
@@ -318,14 +274,7 @@ void RtlUnit::invalid_method() {
 
 void RtlUnit::result_ready(Request r) {
     const sc_time end = r.timing.ready;
-    if (r.valid) {
-        if (r.timing.accept >= busy_until_) {
-            busy_time_ += end - r.timing.accept;
-        } else if (end > busy_until_) {
-            busy_time_ += end - busy_until_;
-        }
-        busy_until_ = std::max(busy_until_, end);
-    }
+    if (r.valid) account_busy(r.timing.accept, end);
     if (r.discard) {
         if (r.gp->has_mm()) r.gp->release();
         return;

@@ -1,9 +1,9 @@
 // The generic AT transactor between a TLM-2.0 target socket and the
-// AXI4-Stream pins of one Verilated block (DESIGN.md section 4, issue 5 item
-// 2; docs/bridge.md). It offers what protocol::TimedTarget offers (the same
-// socket, the 4-phase base protocol, the payload convention of
-// axis_extension.hpp, the observer with TransactionTiming, UnitStats), but
-// the result and the timing come from the RTL:
+// AXI4-Stream pins of one Verilated block (docs/bridge.md). It is a
+// protocol::UnitTarget as protocol::TimedTarget is (the same socket, the
+// 4-phase base protocol, the payload convention of axis_extension.hpp, the
+// observer with TransactionTiming, UnitStats), but the result and the timing
+// come from the RTL:
 //   - requests queue in arrival order; the head drives s_axis_* (TVALID,
 //     TDATA, TUSER, TLAST) from its arrival on;
 //   - the model is clocked edge by edge (edges at multiples of the clock
@@ -33,12 +33,11 @@
 
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/peq_with_get.h>
-#include <tlm_utils/simple_target_socket.h>
 
 #include "rtl/bridge/axis_monitor.hpp"
 #include "rtl/bridge/axis_pins.hpp"
-#include "tlm/protocol/timed_target.hpp"
+#include "tlm/protocol/response_channel.hpp"
+#include "tlm/protocol/unit_target.hpp"
 
 namespace mrca::rtl {
 
@@ -51,22 +50,18 @@ struct RtlUnitStats {
     uint64_t output_stalled_edges = 0;  // edges a result waited for TREADY (set_output_stall)
 };
 
-class RtlUnit : public sc_core::sc_module {
+class RtlUnit : public protocol::UnitTarget {
   public:
-    using Observer = protocol::TimedTarget::Observer;
-
-    tlm_utils::simple_target_socket<RtlUnit> socket;
-
     // pins: the block's model (make_*_pins); its input/output bytes are the
     // payload's request/response bytes.
     RtlUnit(const sc_core::sc_module_name& name, const sc_core::sc_time& clock_period, std::unique_ptr<AxisPins> pins);
 
-    // Called once per transaction at its BEGIN_RESP (b_transport: on return).
-    void set_observer(Observer observer) { response_.set_observer(std::move(observer)); }
-
-    const sc_core::sc_time& clock_period() const { return period_; }
-    RtlUnitStats stats() const;
-    uint64_t cycles(const sc_core::sc_time& t) const { return t.value() / period_.value(); }
+    void set_observer(Observer observer) override { response_.set_observer(std::move(observer)); }
+    protocol::UnitStats stats() const override { return rtl_stats().unit; }
+    RtlUnitStats rtl_stats() const;
+    std::string impl() const override { return "rtl (" + pins_->variant() + ")"; }
+    // The RTL selector's CORDIC operations (AxisPins::inner_operations).
+    uint64_t inner_operations() const override;
     AxisPins& pins() { return *pins_; }
     // Random back-pressure on the output channel (protocol checks): each
     // edge TREADY is low with this probability. The results stay exact, their
@@ -76,7 +71,7 @@ class RtlUnit : public sc_core::sc_module {
     const AxisMonitor& input_monitor() const { return in_mon_; }
     const AxisMonitor& output_monitor() const { return out_mon_; }
     // --trace-rtl: the model's signals into an FST file (AxisPins::open_trace).
-    void trace_to(const std::string& path) { pins_->open_trace(path, static_cast<uint64_t>(period_.value())); }
+    void trace_to(const std::string& path) { pins_->open_trace(path, static_cast<uint64_t>(clock_period().value())); }
 
   private:
     struct Request {
@@ -87,10 +82,15 @@ class RtlUnit : public sc_core::sc_module {
         sc_core::sc_event* done = nullptr;  // b_transport waits on it
     };
 
-    tlm::tlm_sync_enum nb_transport_fw(tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase,
-                                       sc_core::sc_time& delay);
-    void b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay);
-    unsigned transport_dbg(tlm::tlm_generic_payload& gp);
+    void begin_request(tlm::tlm_generic_payload& gp, const sc_core::sc_time& arrival) override {
+        enqueue(gp, arrival, nullptr);
+    }
+    void end_response(tlm::tlm_generic_payload& gp, const sc_core::sc_time& delay) override {
+        response_.end_response(gp, delay);
+    }
+    void b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay) override;
+    unsigned transport_dbg(tlm::tlm_generic_payload& gp) override;
+    std::string describe() const override { return std::string(name()) + " (" + pins_->variant() + ")"; }
 
     void enqueue(tlm::tlm_generic_payload& gp, const sc_core::sc_time& arrival, sc_core::sc_event* done);
     bool has_work() const { return !queue_.empty() || !in_flight_.empty(); }
@@ -101,11 +101,8 @@ class RtlUnit : public sc_core::sc_module {
     void accepted(Request r);
     void end_request_method();
     void result_ready(Request r);
-    void report(const std::string& what) const;
 
-    sc_core::sc_time period_;
     std::unique_ptr<AxisPins> pins_;
-    std::size_t request_bytes_, response_bytes_;
     protocol::ResponseChannel response_;  // as TimedTarget's
 
     std::deque<Request> queue_;      // not yet accepted by the model, in arrival order
@@ -133,8 +130,6 @@ class RtlUnit : public sc_core::sc_module {
     bool last_edge_ready_ = true;   // TREADY driven at the last edge
     uint64_t stalled_edges_ = 0;
 
-    protocol::UnitStats stats_;
-    sc_core::sc_time busy_until_, busy_time_;
     uint64_t skipped_ = 0, replays_ = 0;
 
     void invalid_method();

@@ -1,5 +1,6 @@
 // scheduler adapter: the Verilated rtl/src/scheduler.v variants (one per
-// policy, NMAX 8, each policy's default parameters) behind ControlPins.
+// policy, NMax 8, each policy's default parameters; rtl/variants.cmake lists
+// them) behind ControlPins.
 // Robot r's channels are byte-aligned slices of flattened ports: its TDATA
 // at byte r * W/8, its TVALID/TREADY/TLAST at bit r, its TUSER at bits
 // [16r +: 16]. No SystemC here.
@@ -7,8 +8,7 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "Vscheduler_rvo.h"
-#include "Vscheduler_thesis.h"
+#include "mrca_rtl_variants_scheduler.hpp"
 #include "rtl/bridge/control_pins.hpp"
 #include "rtl/bridge/verilated_pins.hpp"
 #include "tlm/golden/velocity_selector.hpp"
@@ -49,13 +49,13 @@ void set_bit(T& p, std::size_t r, bool v) {
 
 // One channel pair of every robot: request (m_axis_P_*) and result (s_axis_P_*).
 #define MRCA_CONTROL_PORT(P, req_bits, res_bits)                                                       \
-    case ControlPort::P:                                                                               \
+    case ControlChannel::P:                                                                               \
         return f(m.m_axis_##P##_tvalid, m.m_axis_##P##_tready, m.m_axis_##P##_tdata, m.m_axis_##P##_tuser, \
                  m.m_axis_##P##_tlast, m.s_axis_##P##_tvalid, m.s_axis_##P##_tready, m.s_axis_##P##_tdata, \
                  std::size_t{req_bits / 8}, std::size_t{res_bits / 8});
 
 template <class Model, class F>
-auto with_port(Model& m, ControlPort p, F&& f) {
+auto with_port(Model& m, ControlChannel p, F&& f) {
     switch (p) {
         MRCA_CONTROL_PORT(um, 112, 72)
         MRCA_CONTROL_PORT(cd, 160, 344)
@@ -99,19 +99,19 @@ class SchedulerPins final : public ControlPins {
     }
     void set_commands_ready(bool tready) override { m_->m_axis_commands_tready = tready ? 1 : 0; }
 
-    std::size_t request_bytes(ControlPort p) const override {
+    std::size_t request_bytes(ControlChannel p) const override {
         return with_port(*m_, p, [](auto&, auto&, auto&, auto&, auto&, auto&, auto&, auto&, std::size_t q,
                                     std::size_t) { return q; });
     }
-    std::size_t result_bytes(ControlPort p) const override {
+    std::size_t result_bytes(ControlChannel p) const override {
         return with_port(*m_, p, [](auto&, auto&, auto&, auto&, auto&, auto&, auto&, auto&, std::size_t,
                                     std::size_t s) { return s; });
     }
-    bool request_valid(std::size_t r, ControlPort p) const override {
+    bool request_valid(std::size_t r, ControlChannel p) const override {
         return with_port(*m_, p, [r](auto& v, auto&, auto&, auto&, auto&, auto&, auto&, auto&, std::size_t,
                                      std::size_t) { return bit_of(v, r); });
     }
-    void read_request(std::size_t r, ControlPort p, uint8_t* tdata, uint16_t& tuser, bool& tlast) const override {
+    void read_request(std::size_t r, ControlChannel p, uint8_t* tdata, uint16_t& tuser, bool& tlast) const override {
         with_port(*m_, p, [&](auto&, auto&, auto& d, auto& u, auto& l, auto&, auto&, auto&, std::size_t q,
                               std::size_t) {
             for (std::size_t k = 0; k < q; ++k) tdata[k] = byte_of(d, r * q + k);
@@ -120,13 +120,13 @@ class SchedulerPins final : public ControlPins {
             return 0;
         });
     }
-    void set_request_ready(std::size_t r, ControlPort p, bool tready) override {
+    void set_request_ready(std::size_t r, ControlChannel p, bool tready) override {
         with_port(*m_, p, [&](auto&, auto& rd, auto&, auto&, auto&, auto&, auto&, auto&, std::size_t, std::size_t) {
             set_bit(rd, r, tready);
             return 0;
         });
     }
-    void set_result(std::size_t r, ControlPort p, bool tvalid, const uint8_t* tdata) override {
+    void set_result(std::size_t r, ControlChannel p, bool tvalid, const uint8_t* tdata) override {
         with_port(*m_, p, [&](auto&, auto&, auto&, auto&, auto&, auto& v, auto&, auto& d, std::size_t,
                               std::size_t s) {
             set_bit(v, r, tvalid);
@@ -135,7 +135,7 @@ class SchedulerPins final : public ControlPins {
             return 0;
         });
     }
-    bool result_ready(std::size_t r, ControlPort p) override {
+    bool result_ready(std::size_t r, ControlChannel p) override {
         m_->eval();
         return with_port(*m_, p, [r](auto&, auto&, auto&, auto&, auto&, auto&, auto& rd, auto&, std::size_t,
                                      std::size_t) { return bit_of(rd, r); });
@@ -185,8 +185,12 @@ std::string control_params_difference(const golden::ControllerParams& given) {
 std::unique_ptr<ControlPins> make_control_pins(const golden::ControllerParams& p) {
     const std::string why = control_params_difference(p);
     if (!why.empty()) throw std::invalid_argument(why);
-    if (p.policy == golden::Policy::thesis) return std::make_unique<SchedulerPins<Vscheduler_thesis>>("scheduler_thesis");
-    return std::make_unique<SchedulerPins<Vscheduler_rvo>>("scheduler_rvo");
+    const int rvo = p.policy == golden::Policy::rvo ? 1 : 0;
+#define MRCA_PICK(Model, Root, params, Policy) \
+    if (rvo == (Policy)) return std::make_unique<SchedulerPins<Model>>(std::string(#Model).substr(1));
+    MRCA_RTL_VARIANTS_scheduler(MRCA_PICK)
+#undef MRCA_PICK
+    throw std::invalid_argument("scheduler RTL: no Verilated model for this policy (built: " MRCA_RTL_VARIANTS_scheduler_BUILT ")");
 }
 
 }  // namespace mrca::rtl

@@ -1,5 +1,5 @@
 // velocity_selector adapter: the Verilated variants of
-// rtl/src/velocity_selector.v (rtl/CMakeLists.txt lists them) behind
+// rtl/src/velocity_selector.v (rtl/variants.cmake lists them) behind
 // AxisPins. The RTL selector holds its own CORDIC cores (as the thesis' two
 // IPs); the step counters want its CORDIC operations, which the pins count
 // per accepted selection from the request, by the rule the RTL implements
@@ -8,14 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "Vvelocity_selector_rvo_par.h"
-#include "Vvelocity_selector_rvo_par___024root.h"
-#include "Vvelocity_selector_rvo_ser.h"
-#include "Vvelocity_selector_rvo_ser___024root.h"
-#include "Vvelocity_selector_thesis_par.h"
-#include "Vvelocity_selector_thesis_par___024root.h"
-#include "Vvelocity_selector_thesis_ser.h"
-#include "Vvelocity_selector_thesis_ser___024root.h"
+#include "mrca_rtl_variants_velocity_selector.hpp"
 #include "rtl/bridge/verilated_pins.hpp"
 #include "tlm/golden/velocity_selector.hpp"
 #include "tlm/protocol/axis_fields.hpp"
@@ -102,11 +95,11 @@ std::unique_ptr<AxisPins> make_velocity_selector_pins(const std::string& cordic_
     const bool serial = cordic_micro_architecture == "word_serial";
     if (defaults(p) && cordic_rtl_built(cordic) && (serial || cordic_micro_architecture == "parallel")) {
         const std::string v = std::string(golden::to_string(p.policy)) + ", cordic " + cordic_micro_architecture;
-        if (p.policy == golden::Policy::thesis)
-            return serial ? make<Vvelocity_selector_thesis_ser, Vvelocity_selector_thesis_ser___024root>(v, p)
-                          : make<Vvelocity_selector_thesis_par, Vvelocity_selector_thesis_par___024root>(v, p);
-        return serial ? make<Vvelocity_selector_rvo_ser, Vvelocity_selector_rvo_ser___024root>(v, p)
-                      : make<Vvelocity_selector_rvo_par, Vvelocity_selector_rvo_par___024root>(v, p);
+        const int rvo = p.policy == golden::Policy::rvo ? 1 : 0;
+#define MRCA_PICK(Model, Root, params, Policy, Serial) \
+    if (rvo == (Policy) && (serial ? 1 : 0) == (Serial)) return make<Model, Root>(v, p);
+        MRCA_RTL_VARIANTS_velocity_selector(MRCA_PICK)
+#undef MRCA_PICK
     }
     throw std::invalid_argument("velocity_selector RTL: no Verilated model for these parameters (built: thesis and rvo "
                                 "selector defaults, 4 x 16 rvo table, CORDIC parallel or word_serial at 16 "

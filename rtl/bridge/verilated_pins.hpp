@@ -93,7 +93,7 @@ class VerilatedModel {
   public:
     VerilatedModel() {
         ctx_ = std::make_unique<VerilatedContext>();
-        ctx_->timeunit(-12);       // 1 ps, as SystemC's resolution (DESIGN.md section 8)
+        ctx_->timeunit(-12);       // 1 ps, as SystemC's resolution (docs/design.md "Toolchain")
         ctx_->timeprecision(-12);
         ctx_->traceEverOn(true);  // before the model: --trace-rtl may open a trace later
         m_ = std::make_unique<Model>(ctx_.get(), "dut");
@@ -155,9 +155,20 @@ class VerilatedModel {
 };
 
 // Root: the model's ___024root class (its complete state); the save/restore
-// copy its bytes in place (same object, so its pointers stay valid).
+// copy its bytes in place (same object, so its pointers stay valid). This
+// relies on how Verilator lays a model out: every signal and trigger of a
+// --cc model without --timing is a plain value member of the root object.
+// The static checks below catch a changed layout at compile time;
+// regress/bridge/snapshot_test.cpp replays edges of every variant against an
+// unreplayed twin and fails on a Verilator whose state lives elsewhere.
 template <class Model, class Root, class Ports>
 class VerilatedPins final : public AxisPins {
+    static_assert(std::is_same_v<std::remove_const_t<decltype(std::declval<Model&>().rootp)>, Root*>,
+                  "Root must be the model's state object (Model::rootp)");
+    static_assert(!std::is_polymorphic_v<Root>, "a polymorphic root object cannot be copied as bytes");
+    static_assert(VERILATOR_VERSION_INTEGER >= 5000000,
+                  "the byte snapshot is checked for Verilator 5 models (run regress/bridge/snapshot_test)");
+
   public:
     VerilatedPins(std::string variant, std::size_t in_bytes, std::size_t out_bytes)
         : variant_(std::move(variant)), in_bytes_(in_bytes), out_bytes_(out_bytes), m_(&v_.model()) {

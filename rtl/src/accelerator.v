@@ -1,6 +1,6 @@
 // The whole accelerator in Verilog: the scheduler (rtl/src/scheduler.v, with
-// its NMAX robot controllers) wired straight to the units, no TLM in between
-// (docs/rtl_control.md "The all-Verilog top", docs/interfaces.md). Each unit
+// its NMax robot controllers) wired straight to the units, no TLM in between
+// (docs/rtl_accelerator.md, docs/interfaces.md). Each unit
 // kind is either private to every robot or one shared pool, as the
 // architecture file's `mapping` (docs/timing.md):
 //   - update unit (UmPipelined: 0 iterative 8/8, 1 pipelined 4/1):
@@ -23,7 +23,7 @@
 //     channel) and phase (TDATA[47:32]); the core joins the two channels, so
 //     the phase channel's TVALID is held high and the cartesian TVALID alone
 //     carries the beat (TREADY then never depends on the beat's own TVALID).
-// A pool's clients are the NMAX controllers (client i = robot i), so the
+// A pool's clients are the NMax controllers (client i = robot i), so the
 // scheduler's flattened channel vectors are the arbiter's client side as
 // they are. A private kind takes count 1 for UM, VS and CORDIC (a controller
 // has at most one such request outstanding, so a second private unit would
@@ -32,7 +32,7 @@
 // bits, coarse rotation, gain compensation); CordicSerial picks parallel (0)
 // or word-serial (1) for all of them, the selectors' included.
 //
-// TLM architectures this equals at the pins, cycle for cycle, when NMAX = n
+// TLM architectures this equals at the pins, cycle for cycle, when NMax = n
 // robots run a step (regress/equiv/accelerator_top_test.py):
 //   thesis_parallel (default):  UmPipelined 0, CdPipelined 0, CdUnits n-1,
 //                               CordicSerial 0, all private;
@@ -46,13 +46,15 @@
 //                               (1 parallel);
 // where the TLM's velocity selectors, like these, have CORDIC cores of their
 // own and the CORDIC pools serve the path planners only
-// (docs/rtl_control.md "Shared pools").
+// (docs/rtl_accelerator.md "Shared pools").
 //
 // Ports: the scheduler's step and commands channels (s_axis_step_*,
-// m_axis_commands_*, docs/rtl_control.md "scheduler"). Reset: synchronous,
+// m_axis_commands_*, docs/rtl_scheduler.md). Reset: synchronous,
 // active low, everything.
+`default_nettype none
+
 module accelerator #(
-  parameter integer NMAX            = 8,
+  parameter integer NMax            = 8,
   parameter integer Policy          = 1,        // 0 thesis, 1 rvo
   parameter integer T               = 26,       // [1]
   parameter [31:0]  R2              = 32'd429496,   // [0x318FC]
@@ -73,7 +75,7 @@ module accelerator #(
   parameter integer TFracBits       = 8,        // UM t fraction bits: rvo 8 [0]
   parameter integer CdPipelined     = 0,
   parameter integer CdShared        = 0,
-  parameter integer CdUnits         = (NMAX > 1) ? NMAX - 1 : 1,  // per robot or pool size, >= 1
+  parameter integer CdUnits         = (NMax > 1) ? NMax - 1 : 1,  // per robot or pool size, >= 1
   parameter integer TauQ8_8         = 1024,     // CD rvo horizon
   parameter integer VsShared        = 0,
   parameter integer VsUnits         = 1,
@@ -86,16 +88,30 @@ module accelerator #(
 
   input  wire                 s_axis_step_tvalid,
   output wire                 s_axis_step_tready,
-  input  wire [NMAX*144-1:0]  s_axis_step_tdata,
+  input  wire [NMax*144-1:0]  s_axis_step_tdata,
   input  wire [15:0]          s_axis_step_tuser,
   input  wire                 s_axis_step_tlast,
 
   output wire                 m_axis_commands_tvalid,
   input  wire                 m_axis_commands_tready,
-  output wire [NMAX*80-1:0]   m_axis_commands_tdata,
+  output wire [NMax*80-1:0]   m_axis_commands_tdata,
   output wire [15:0]          m_axis_commands_tuser,
   output wire                 m_axis_commands_tlast
 );
+
+`include "mrca_axis_fields.vh"
+
+  // Request / response TDATA widths of each unit kind.
+  localparam integer UmRqW = UpdateUnitRequestW;
+  localparam integer UmRsW = UpdateUnitResponseW;
+  localparam integer CdRqW = CollisionUnitRequestW;
+  localparam integer CdRsW = CollisionUnitResponseW;
+  localparam integer VsRqW = VelocitySelectorRequestW;
+  localparam integer VsRsW = VelocitySelectorResponseW;
+  localparam integer TrRqW = CordicTranslateRequestW;
+  localparam integer TrRsW = CordicTranslateResponseW;
+  localparam integer RoRqW = CordicRotateRequestW;
+  localparam integer RoRsW = CordicRotateResponseW;
   generate
     if (CdUnits < 1 || CdUnits > 255) begin : g_bad_cd_units
       $error("accelerator: CdUnits must lie in 1..255");
@@ -117,38 +133,41 @@ module accelerator #(
   // request outstanding (n-1 for the collision unit), which bounds it too.
   // A selector holds one selection and the next one accepted as its result
   // is taken.
-  localparam integer CdOut   = (NMAX > 1) ? NMAX * (NMAX - 1) : 1;
-  localparam integer UmLat   = (UmPipelined != 0) ? 4 : 8;
-  localparam integer CdLat   = (CdPipelined != 0) ? 6 : 10;
-  localparam integer UmDepth = (NMAX < UmLat + 3) ? NMAX : UmLat + 3;
+  localparam integer CdOut   = (NMax > 1) ? NMax * (NMax - 1) : 1;
+  localparam integer UmLat   = (UmPipelined != 0) ? UpdateUnitPipelinedLatency : UpdateUnitIterativeLatency;
+  localparam integer CdLat   = (CdPipelined != 0) ? CollisionUnitPipelinedLatency : CollisionUnitIterativeLatency;
+  localparam integer VsLat   = VelocitySelectorFsmLatency;
+  // The CORDICs run at the default CordicParams (16 iterations).
+  localparam integer CoLat   = (CordicSerial != 0) ? CordicWordSerialLatency : CordicParallelLatency;
+  localparam integer UmDepth = (NMax < UmLat + 3) ? NMax : UmLat + 3;
   localparam integer CdDepth = (CdOut < CdLat + 3) ? CdOut : CdLat + 3;
-  localparam integer VsDepth = (NMAX < 4) ? NMAX : 4;
-  localparam integer CoDepth = (NMAX < 21) ? NMAX : 21;  // 16 iterations + 2, + 3
+  localparam integer VsDepth = (NMax < VsLat + 2) ? NMax : VsLat + 2;
+  localparam integer CoDepth = (NMax < CoLat + 3) ? NMax : CoLat + 3;
 
   // Controller r's channels (slices as in scheduler.v).
-  wire [NMAX-1:0]      um_rq_v, um_rq_r, um_rq_l, um_rs_v, um_rs_r, um_rs_l;
-  wire [NMAX*112-1:0] um_rq_d;
-  wire [NMAX*16-1:0]  um_rq_u, um_rs_u;
-  wire [NMAX*72-1:0] um_rs_d;
-  wire [NMAX-1:0]      cd_rq_v, cd_rq_r, cd_rq_l, cd_rs_v, cd_rs_r, cd_rs_l;
-  wire [NMAX*160-1:0] cd_rq_d;
-  wire [NMAX*16-1:0]  cd_rq_u, cd_rs_u;
-  wire [NMAX*344-1:0] cd_rs_d;
-  wire [NMAX-1:0]      vs_rq_v, vs_rq_r, vs_rq_l, vs_rs_v, vs_rs_r, vs_rs_l;
-  wire [NMAX*80-1:0] vs_rq_d;
-  wire [NMAX*16-1:0]  vs_rq_u, vs_rs_u;
-  wire [NMAX*40-1:0] vs_rs_d;
-  wire [NMAX-1:0]      translate_rq_v, translate_rq_r, translate_rq_l, translate_rs_v, translate_rs_r, translate_rs_l;
-  wire [NMAX*32-1:0] translate_rq_d;
-  wire [NMAX*16-1:0]  translate_rq_u, translate_rs_u;
-  wire [NMAX*40-1:0] translate_rs_d;
-  wire [NMAX-1:0]      rotate_rq_v, rotate_rq_r, rotate_rq_l, rotate_rs_v, rotate_rs_r, rotate_rs_l;
-  wire [NMAX*48-1:0] rotate_rq_d;
-  wire [NMAX*16-1:0]  rotate_rq_u, rotate_rs_u;
-  wire [NMAX*40-1:0] rotate_rs_d;
+  wire [NMax-1:0]      um_rq_v, um_rq_r, um_rq_l, um_rs_v, um_rs_r, um_rs_l;
+  wire [NMax*UmRqW-1:0] um_rq_d;
+  wire [NMax*16-1:0]  um_rq_u, um_rs_u;
+  wire [NMax*UmRsW-1:0] um_rs_d;
+  wire [NMax-1:0]      cd_rq_v, cd_rq_r, cd_rq_l, cd_rs_v, cd_rs_r, cd_rs_l;
+  wire [NMax*CdRqW-1:0] cd_rq_d;
+  wire [NMax*16-1:0]  cd_rq_u, cd_rs_u;
+  wire [NMax*CdRsW-1:0] cd_rs_d;
+  wire [NMax-1:0]      vs_rq_v, vs_rq_r, vs_rq_l, vs_rs_v, vs_rs_r, vs_rs_l;
+  wire [NMax*VsRqW-1:0] vs_rq_d;
+  wire [NMax*16-1:0]  vs_rq_u, vs_rs_u;
+  wire [NMax*VsRsW-1:0] vs_rs_d;
+  wire [NMax-1:0]      translate_rq_v, translate_rq_r, translate_rq_l, translate_rs_v, translate_rs_r, translate_rs_l;
+  wire [NMax*TrRqW-1:0] translate_rq_d;
+  wire [NMax*16-1:0]  translate_rq_u, translate_rs_u;
+  wire [NMax*TrRsW-1:0] translate_rs_d;
+  wire [NMax-1:0]      rotate_rq_v, rotate_rq_r, rotate_rq_l, rotate_rs_v, rotate_rs_r, rotate_rs_l;
+  wire [NMax*RoRqW-1:0] rotate_rq_d;
+  wire [NMax*16-1:0]  rotate_rq_u, rotate_rs_u;
+  wire [NMax*RoRsW-1:0] rotate_rs_d;
 
   scheduler #(
-    .NMAX(NMAX), .Policy(Policy), .T(T), .R2(R2), .NearR2(NearR2), .FreeStepsK(FreeStepsK),
+    .NMax(NMax), .Policy(Policy), .T(T), .R2(R2), .NearR2(NearR2), .FreeStepsK(FreeStepsK),
     .MaxIterations(MaxIterations), .RightHandRule(RightHandRule), .VMax(VMax), .GainQ8_8(GainQ8_8),
     .Bias(Bias), .RvoTable(RvoTable), .Tolerance(Tolerance), .SchedulerCycles(SchedulerCycles)
   ) u_scheduler (
@@ -184,15 +203,15 @@ module accelerator #(
   genvar r, k;
   generate
     // --- update units ----------------------------------------------------------
-    // The unit-side wires of a kind are NU wide: NMAX private units (robot r's
+    // The unit-side wires of a kind are NU wide: NMax private units (robot r's
     // at slice r, wired to controller r) or the pool's units behind its arbiter.
-    localparam integer NUm = (UmShared != 0) ? UmUnits : NMAX;
+    localparam integer NUm = (UmShared != 0) ? UmUnits : NMax;
     wire [NUm-1:0]     umu_rq_v, umu_rq_r, umu_rq_l, umu_rs_v, umu_rs_r, umu_rs_l;
-    wire [NUm*112-1:0] umu_rq_d;
+    wire [NUm*UmRqW-1:0] umu_rq_d;
     wire [NUm*16-1:0]  umu_rq_u, umu_rs_u;
-    wire [NUm*72-1:0]  umu_rs_d;
+    wire [NUm*UmRsW-1:0]  umu_rs_d;
     if (UmShared != 0) begin : g_um_pool
-      pool_arbiter #(.Clients(NMAX), .Units(UmUnits), .InW(112), .OutW(72), .Depth(UmDepth)) u_arbiter (
+      pool_arbiter #(.Clients(NMax), .Units(UmUnits), .InW(UmRqW), .OutW(UmRsW), .Depth(UmDepth)) u_arbiter (
         .aclk(aclk), .aresetn(aresetn),
         .s_axis_req_tvalid(um_rq_v), .s_axis_req_tready(um_rq_r), .s_axis_req_tdata(um_rq_d),
         .s_axis_req_tuser(um_rq_u), .s_axis_req_tlast(um_rq_l),
@@ -213,22 +232,22 @@ module accelerator #(
       update_unit #(.Pipelined(UmPipelined), .TFracBits(TFracBits)) u_um (
         .aclk(aclk), .aresetn(aresetn),
         .s_axis_state_tvalid(umu_rq_v[k]), .s_axis_state_tready(umu_rq_r[k]),
-        .s_axis_state_tdata(umu_rq_d[k*112 +: 112]), .s_axis_state_tuser(umu_rq_u[k*16 +: 16]),
+        .s_axis_state_tdata(umu_rq_d[k*UmRqW +: UmRqW]), .s_axis_state_tuser(umu_rq_u[k*16 +: 16]),
         .s_axis_state_tlast(umu_rq_l[k]),
         .m_axis_prediction_tvalid(umu_rs_v[k]), .m_axis_prediction_tready(umu_rs_r[k]),
-        .m_axis_prediction_tdata(umu_rs_d[k*72 +: 72]), .m_axis_prediction_tuser(umu_rs_u[k*16 +: 16]),
+        .m_axis_prediction_tdata(umu_rs_d[k*UmRsW +: UmRsW]), .m_axis_prediction_tuser(umu_rs_u[k*16 +: 16]),
         .m_axis_prediction_tlast(umu_rs_l[k])
       );
     end
 
     // --- collision units -------------------------------------------------------
-    localparam integer NCd = (CdShared != 0) ? CdUnits : NMAX * CdUnits;
+    localparam integer NCd = (CdShared != 0) ? CdUnits : NMax * CdUnits;
     wire [NCd-1:0]     cdu_rq_v, cdu_rq_r, cdu_rq_l, cdu_rs_v, cdu_rs_r, cdu_rs_l;
-    wire [NCd*160-1:0] cdu_rq_d;
+    wire [NCd*CdRqW-1:0] cdu_rq_d;
     wire [NCd*16-1:0]  cdu_rq_u, cdu_rs_u;
-    wire [NCd*344-1:0] cdu_rs_d;
+    wire [NCd*CdRsW-1:0] cdu_rs_d;
     if (CdShared != 0) begin : g_cd_pool
-      pool_arbiter #(.Clients(NMAX), .Units(CdUnits), .InW(160), .OutW(344), .Depth(CdDepth)) u_arbiter (
+      pool_arbiter #(.Clients(NMax), .Units(CdUnits), .InW(CdRqW), .OutW(CdRsW), .Depth(CdDepth)) u_arbiter (
         .aclk(aclk), .aresetn(aresetn),
         .s_axis_req_tvalid(cd_rq_v), .s_axis_req_tready(cd_rq_r), .s_axis_req_tdata(cd_rq_d),
         .s_axis_req_tuser(cd_rq_u), .s_axis_req_tlast(cd_rq_l),
@@ -241,20 +260,20 @@ module accelerator #(
       );
     end else begin : g_cd_private
       // Robot r's units are r*CdUnits .. r*CdUnits + CdUnits - 1.
-      for (r = 0; r < NMAX; r = r + 1) begin : g_robot
-        unit_dispatch #(.Units(CdUnits), .InW(160), .OutW(344), .Depth((NMAX > 1) ? NMAX - 1 : 1)) u_dispatch (
+      for (r = 0; r < NMax; r = r + 1) begin : g_robot
+        unit_dispatch #(.Units(CdUnits), .InW(CdRqW), .OutW(CdRsW), .Depth((NMax > 1) ? NMax - 1 : 1)) u_dispatch (
           .aclk(aclk), .aresetn(aresetn),
           .s_axis_req_tvalid(cd_rq_v[r]), .s_axis_req_tready(cd_rq_r[r]),
-          .s_axis_req_tdata(cd_rq_d[r*160 +: 160]), .s_axis_req_tuser(cd_rq_u[r*16 +: 16]),
+          .s_axis_req_tdata(cd_rq_d[r*CdRqW +: CdRqW]), .s_axis_req_tuser(cd_rq_u[r*16 +: 16]),
           .s_axis_req_tlast(cd_rq_l[r]),
           .m_axis_req_tvalid(cdu_rq_v[r*CdUnits +: CdUnits]), .m_axis_req_tready(cdu_rq_r[r*CdUnits +: CdUnits]),
-          .m_axis_req_tdata(cdu_rq_d[r*CdUnits*160 +: CdUnits*160]),
+          .m_axis_req_tdata(cdu_rq_d[r*CdUnits*CdRqW +: CdUnits*CdRqW]),
           .m_axis_req_tuser(cdu_rq_u[r*CdUnits*16 +: CdUnits*16]), .m_axis_req_tlast(cdu_rq_l[r*CdUnits +: CdUnits]),
           .s_axis_res_tvalid(cdu_rs_v[r*CdUnits +: CdUnits]), .s_axis_res_tready(cdu_rs_r[r*CdUnits +: CdUnits]),
-          .s_axis_res_tdata(cdu_rs_d[r*CdUnits*344 +: CdUnits*344]),
+          .s_axis_res_tdata(cdu_rs_d[r*CdUnits*CdRsW +: CdUnits*CdRsW]),
           .s_axis_res_tuser(cdu_rs_u[r*CdUnits*16 +: CdUnits*16]), .s_axis_res_tlast(cdu_rs_l[r*CdUnits +: CdUnits]),
           .m_axis_res_tvalid(cd_rs_v[r]), .m_axis_res_tready(cd_rs_r[r]),
-          .m_axis_res_tdata(cd_rs_d[r*344 +: 344]), .m_axis_res_tuser(cd_rs_u[r*16 +: 16]),
+          .m_axis_res_tdata(cd_rs_d[r*CdRsW +: CdRsW]), .m_axis_res_tuser(cd_rs_u[r*16 +: 16]),
           .m_axis_res_tlast(cd_rs_l[r])
         );
       end
@@ -263,22 +282,22 @@ module accelerator #(
       collision_unit #(.Pipelined(CdPipelined), .Policy(Policy), .TauQ8_8(TauQ8_8)) u_cd (
         .aclk(aclk), .aresetn(aresetn),
         .s_axis_pair_tvalid(cdu_rq_v[k]), .s_axis_pair_tready(cdu_rq_r[k]),
-        .s_axis_pair_tdata(cdu_rq_d[k*160 +: 160]), .s_axis_pair_tuser(cdu_rq_u[k*16 +: 16]),
+        .s_axis_pair_tdata(cdu_rq_d[k*CdRqW +: CdRqW]), .s_axis_pair_tuser(cdu_rq_u[k*16 +: 16]),
         .s_axis_pair_tlast(cdu_rq_l[k]),
         .m_axis_result_tvalid(cdu_rs_v[k]), .m_axis_result_tready(cdu_rs_r[k]),
-        .m_axis_result_tdata(cdu_rs_d[k*344 +: 344]), .m_axis_result_tuser(cdu_rs_u[k*16 +: 16]),
+        .m_axis_result_tdata(cdu_rs_d[k*CdRsW +: CdRsW]), .m_axis_result_tuser(cdu_rs_u[k*16 +: 16]),
         .m_axis_result_tlast(cdu_rs_l[k])
       );
     end
 
     // --- velocity selectors ----------------------------------------------------
-    localparam integer NVs = (VsShared != 0) ? VsUnits : NMAX;
+    localparam integer NVs = (VsShared != 0) ? VsUnits : NMax;
     wire [NVs-1:0]     vsu_rq_v, vsu_rq_r, vsu_rq_l, vsu_rs_v, vsu_rs_r, vsu_rs_l;
-    wire [NVs*80-1:0]  vsu_rq_d;
+    wire [NVs*VsRqW-1:0]  vsu_rq_d;
     wire [NVs*16-1:0]  vsu_rq_u, vsu_rs_u;
-    wire [NVs*40-1:0]  vsu_rs_d;
+    wire [NVs*VsRsW-1:0]  vsu_rs_d;
     if (VsShared != 0) begin : g_vs_pool
-      pool_arbiter #(.Clients(NMAX), .Units(VsUnits), .InW(80), .OutW(40), .Depth(VsDepth)) u_arbiter (
+      pool_arbiter #(.Clients(NMax), .Units(VsUnits), .InW(VsRqW), .OutW(VsRsW), .Depth(VsDepth)) u_arbiter (
         .aclk(aclk), .aresetn(aresetn),
         .s_axis_req_tvalid(vs_rq_v), .s_axis_req_tready(vs_rq_r), .s_axis_req_tdata(vs_rq_d),
         .s_axis_req_tuser(vs_rq_u), .s_axis_req_tlast(vs_rq_l),
@@ -299,26 +318,26 @@ module accelerator #(
       velocity_selector #(.Policy(Policy), .Serial(CordicSerial)) u_vs (
         .aclk(aclk), .aresetn(aresetn),
         .s_axis_candidate_tvalid(vsu_rq_v[k]), .s_axis_candidate_tready(vsu_rq_r[k]),
-        .s_axis_candidate_tdata(vsu_rq_d[k*80 +: 80]), .s_axis_candidate_tuser(vsu_rq_u[k*16 +: 16]),
+        .s_axis_candidate_tdata(vsu_rq_d[k*VsRqW +: VsRqW]), .s_axis_candidate_tuser(vsu_rq_u[k*16 +: 16]),
         .s_axis_candidate_tlast(vsu_rq_l[k]),
         .m_axis_velocity_tvalid(vsu_rs_v[k]), .m_axis_velocity_tready(vsu_rs_r[k]),
-        .m_axis_velocity_tdata(vsu_rs_d[k*40 +: 40]), .m_axis_velocity_tuser(vsu_rs_u[k*16 +: 16]),
+        .m_axis_velocity_tdata(vsu_rs_d[k*VsRsW +: VsRsW]), .m_axis_velocity_tuser(vsu_rs_u[k*16 +: 16]),
         .m_axis_velocity_tlast(vsu_rs_l[k])
       );
     end
 
     // --- CORDIC: translate and rotate ------------------------------------------
-    localparam integer NCo = (CordicShared != 0) ? CordicUnits : NMAX;
+    localparam integer NCo = (CordicShared != 0) ? CordicUnits : NMax;
     wire [NCo-1:0]     tru_rq_v, tru_rq_r, tru_rq_l, tru_rs_v, tru_rs_r, tru_rs_l;
-    wire [NCo*32-1:0]  tru_rq_d;
+    wire [NCo*TrRqW-1:0]  tru_rq_d;
     wire [NCo*16-1:0]  tru_rq_u, tru_rs_u;
-    wire [NCo*40-1:0]  tru_rs_d;
+    wire [NCo*TrRsW-1:0]  tru_rs_d;
     wire [NCo-1:0]     rou_rq_v, rou_rq_r, rou_rq_l, rou_rs_v, rou_rs_r, rou_rs_l;
-    wire [NCo*48-1:0]  rou_rq_d;
+    wire [NCo*RoRqW-1:0]  rou_rq_d;
     wire [NCo*16-1:0]  rou_rq_u, rou_rs_u;
-    wire [NCo*40-1:0]  rou_rs_d;
+    wire [NCo*RoRsW-1:0]  rou_rs_d;
     if (CordicShared != 0) begin : g_cordic_pool
-      pool_arbiter #(.Clients(NMAX), .Units(CordicUnits), .InW(32), .OutW(40), .Depth(CoDepth)) u_translate_arbiter (
+      pool_arbiter #(.Clients(NMax), .Units(CordicUnits), .InW(TrRqW), .OutW(TrRsW), .Depth(CoDepth)) u_translate_arbiter (
         .aclk(aclk), .aresetn(aresetn),
         .s_axis_req_tvalid(translate_rq_v), .s_axis_req_tready(translate_rq_r), .s_axis_req_tdata(translate_rq_d),
         .s_axis_req_tuser(translate_rq_u), .s_axis_req_tlast(translate_rq_l),
@@ -329,7 +348,7 @@ module accelerator #(
         .m_axis_res_tvalid(translate_rs_v), .m_axis_res_tready(translate_rs_r), .m_axis_res_tdata(translate_rs_d),
         .m_axis_res_tuser(translate_rs_u), .m_axis_res_tlast(translate_rs_l)
       );
-      pool_arbiter #(.Clients(NMAX), .Units(CordicUnits), .InW(48), .OutW(40), .Depth(CoDepth)) u_rotate_arbiter (
+      pool_arbiter #(.Clients(NMax), .Units(CordicUnits), .InW(RoRqW), .OutW(RoRsW), .Depth(CoDepth)) u_rotate_arbiter (
         .aclk(aclk), .aresetn(aresetn),
         .s_axis_req_tvalid(rotate_rq_v), .s_axis_req_tready(rotate_rq_r), .s_axis_req_tdata(rotate_rq_d),
         .s_axis_req_tuser(rotate_rq_u), .s_axis_req_tlast(rotate_rq_l),
@@ -356,11 +375,11 @@ module accelerator #(
       cordic #(.Function(0), .Serial(CordicSerial)) u_translate (
         .aclk(aclk), .aresetn(aresetn),
         .s_axis_cartesian_tvalid(tru_rq_v[k]), .s_axis_cartesian_tready(tru_rq_r[k]),
-        .s_axis_cartesian_tdata(tru_rq_d[k*32 +: 32]), .s_axis_cartesian_tuser(tru_rq_u[k*16 +: 16]),
+        .s_axis_cartesian_tdata(tru_rq_d[k*TrRqW +: TrRqW]), .s_axis_cartesian_tuser(tru_rq_u[k*16 +: 16]),
         .s_axis_cartesian_tlast(tru_rq_l[k]),
         .s_axis_phase_tvalid(1'b0), .s_axis_phase_tready(tr_phase_ready), .s_axis_phase_tdata(16'd0),
         .m_axis_dout_tvalid(tru_rs_v[k]), .m_axis_dout_tready(tru_rs_r[k]),
-        .m_axis_dout_tdata(tru_rs_d[k*40 +: 40]), .m_axis_dout_tuser(tru_rs_u[k*16 +: 16]),
+        .m_axis_dout_tdata(tru_rs_d[k*TrRsW +: TrRsW]), .m_axis_dout_tuser(tru_rs_u[k*16 +: 16]),
         .m_axis_dout_tlast(tru_rs_l[k])
       );
 
@@ -374,15 +393,17 @@ module accelerator #(
       cordic #(.Function(1), .Serial(CordicSerial)) u_rotate (
         .aclk(aclk), .aresetn(aresetn),
         .s_axis_cartesian_tvalid(rou_rq_v[k]), .s_axis_cartesian_tready(rou_rq_r[k]),
-        .s_axis_cartesian_tdata(rou_rq_d[k*48 +: 32]), .s_axis_cartesian_tuser(rou_rq_u[k*16 +: 16]),
+        .s_axis_cartesian_tdata(rou_rq_d[k*RoRqW +: CordicRotateCartesianW]), .s_axis_cartesian_tuser(rou_rq_u[k*16 +: 16]),
         .s_axis_cartesian_tlast(rou_rq_l[k]),
         .s_axis_phase_tvalid(1'b1), .s_axis_phase_tready(rot_phase_ready),
-        .s_axis_phase_tdata(rou_rq_d[k*48 + 32 +: 16]),
+        .s_axis_phase_tdata(rou_rq_d[k*RoRqW + CordicRotateCartesianW +: CordicRotatePhaseW]),
         .m_axis_dout_tvalid(rou_rs_v[k]), .m_axis_dout_tready(rou_rs_r[k]),
-        .m_axis_dout_tdata(rou_rs_d[k*40 +: 40]), .m_axis_dout_tuser(rou_rs_u[k*16 +: 16]),
+        .m_axis_dout_tdata(rou_rs_d[k*RoRsW +: RoRsW]), .m_axis_dout_tuser(rou_rs_u[k*16 +: 16]),
         .m_axis_dout_tlast(rou_rs_l[k])
       );
       wire unused_ok = tr_phase_ready ^ rot_phase_ready;
     end
   endgenerate
 endmodule
+
+`default_nettype wire

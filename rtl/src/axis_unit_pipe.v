@@ -2,7 +2,7 @@
 // acceptance, the schedule counter (iterative) or the stage valids
 // (pipelined), TUSER/TLAST carried with their beat, and the output register
 // with back-pressure. The unit keeps only its datapath, driven by cnt / load,
-// and hands back the result; docs/rtl_update_collision.md has the contract.
+// and hands back the result; docs/rtl_axis_unit_pipe.md has the contract.
 //
 //   Pipelined = 0 (iterative): one beat in flight. cnt is the cycle of the
 //     schedule (0 idle, 1..Latency) and stops at Latency until the output
@@ -17,13 +17,24 @@
 // k + Latency on unless the output is stalled, and result is sampled at
 // that edge (so it must be the datapath's value of the beat in its last
 // cycle / stage). A stalled output holds TVALID, TDATA, TUSER and TLAST.
-// s_tready depends combinationally on m_tready, never on a TVALID.
-// Reset: synchronous, active low, clears every register.
+// s_tready depends combinationally on m_tready, never on a TVALID, unless
+// OutSlice = 1: a skid register behind the output register then takes the
+// beat m_tready refuses, so the internal ready is a register (!skid full)
+// and the m_tready -> s_tready path is cut. An unstalled beat passes the
+// empty skid combinationally (same latency); under back-pressure one more
+// beat is buffered, so the stall timing differs from OutSlice = 0 (the
+// TLM's), hence off by default.
+// Reset: synchronous, active low, clears every register but the skid's
+// data (read only while the skid is full). The output data register keeps
+// its reset: m_tdata is visible, and compared, before the first beat.
+`default_nettype none
+
 module axis_unit_pipe #(
   parameter integer Pipelined = 0,   // 0: iterative, 1: pipelined
   parameter integer Latency   = 8,   // L; iterative: 1..15 (cnt is 4 bits)
   parameter integer DataWidth = 72,  // result / m_tdata
-  parameter integer UserWidth = 16   // s_tuser / m_tuser
+  parameter integer UserWidth = 16,  // s_tuser / m_tuser
+  parameter integer OutSlice  = 0    // 1: register slice on the m_tready path
 ) (
   input  wire                 aclk,
   input  wire                 aresetn,
@@ -50,7 +61,8 @@ module axis_unit_pipe #(
   reg                 out_valid_q;
   reg [DataWidth-1:0] out_data_q;
   reg [SideWidth-1:0] out_side_q;
-  wire                out_en = !out_valid_q || m_tready;  // may load
+  wire                m_ready_i;   // the output register is being emptied
+  wire                out_en = !out_valid_q || m_ready_i;  // may load
   wire                out_load;    // a result enters the output register
   wire [SideWidth-1:0] out_side_d;
 
@@ -68,12 +80,49 @@ module axis_unit_pipe #(
     end
   end
 
-  assign m_tvalid = out_valid_q;
-  assign m_tdata  = out_data_q;
-  assign m_tuser  = out_side_q[UserWidth-1:0];
-  assign m_tlast  = out_side_q[UserWidth];
+  if (OutSlice != 0) begin : g_slice
+    reg                 skid_valid_q;
+    reg [DataWidth-1:0] skid_data_q;
+    reg [SideWidth-1:0] skid_side_q;
 
-  if (Pipelined == 0) begin : gen_iterative
+    always @(posedge aclk) begin
+      if (!aresetn) begin
+        skid_valid_q <= 1'b0;
+      end else if (skid_valid_q) begin
+        if (m_tready) skid_valid_q <= 1'b0;
+      end else begin
+        skid_valid_q <= out_valid_q && !m_tready;  // taken internally, refused outside
+      end
+    end
+    // Loaded whenever empty; read only while full.
+    always @(posedge aclk) begin
+      if (!skid_valid_q) begin
+        skid_data_q <= out_data_q;
+        skid_side_q <= out_side_q;
+      end
+    end
+
+    assign m_ready_i = !skid_valid_q;
+    assign m_tvalid  = out_valid_q || skid_valid_q;
+    assign m_tdata   = skid_valid_q ? skid_data_q : out_data_q;
+    assign m_tuser   = skid_valid_q ? skid_side_q[UserWidth-1:0] : out_side_q[UserWidth-1:0];
+    assign m_tlast   = skid_valid_q ? skid_side_q[UserWidth] : out_side_q[UserWidth];
+  end else begin : g_no_slice
+    assign m_ready_i = m_tready;
+    assign m_tvalid  = out_valid_q;
+    assign m_tdata   = out_data_q;
+    assign m_tuser   = out_side_q[UserWidth-1:0];
+    assign m_tlast   = out_side_q[UserWidth];
+  end
+
+`ifndef SYNTHESIS
+  axis_checker #(.DataWidth(DataWidth), .UserWidth(UserWidth)) u_m_check (
+    .aclk(aclk), .aresetn(aresetn), .tvalid(m_tvalid), .tready(m_tready),
+    .tdata(m_tdata), .tuser(m_tuser), .tlast(m_tlast)
+  );
+`endif
+
+  if (Pipelined == 0) begin : g_iterative
     localparam [3:0] LastCycle = Latency[3:0];
 
     reg [3:0]           cnt_q;   // 0: idle, 1..Latency: cycle of the schedule
@@ -111,7 +160,7 @@ module axis_unit_pipe #(
     assign out_load   = done;
     assign out_side_d = side_q;
 
-  end else begin : gen_pipelined
+  end else begin : g_pipelined
     reg [Latency-1:0]           valid_q;
     reg [Latency*SideWidth-1:0] side_q;  // stage s at [s*SideWidth +: SideWidth]
 
@@ -152,3 +201,5 @@ module axis_unit_pipe #(
   end
 
 endmodule
+
+`default_nettype wire

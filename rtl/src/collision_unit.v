@@ -13,7 +13,7 @@
 // at 34x34 bits: |dot| <= 2 * 65535^2 < 2^33 fits 34 signed bits (the 35-bit
 // field is the spec's safe width), and r_sq, vab_sq < 2^33.
 //
-// Two micro-architectures (docs/rtl_update_collision.md has the cycle tables):
+// Two micro-architectures (docs/rtl_collision_unit.md has the cycle tables):
 //   Pipelined = 0: iterative, two shared 34x34 signed multipliers,
 //                  latency 10, II 10 (the thesis' unit);
 //   Pipelined = 1: a 6-stage pipeline, latency 6, II 1.
@@ -39,27 +39,36 @@
 // output holds TVALID, TDATA, TUSER and TLAST stable until it is taken.
 // That control, TUSER/TLAST and the output register are axis_unit_pipe's,
 // shared with update_unit; this module is the datapath.
-// Reset: synchronous, active low, clears every register.
+// Reset: synchronous, active low, on axis_unit_pipe's control (valids,
+// counter) and output register (m_axis_*_tdata is visible, and compared,
+// before the first beat); the datapath registers here have none: each is
+// written before it is read.
+`default_nettype none
+`include "mrca_axis_widths.vh"
+
 module collision_unit #(
   parameter integer Pipelined = 0,     // 0: iterative (10/10), 1: pipelined (6/1)
   parameter integer Policy    = 1,     // 0: thesis, 1: rvo (the default, as in golden)
-  parameter integer TauQ8_8   = 1024   // rvo horizon, unsigned Q8.8 s (4 s)
+  parameter integer TauQ8_8   = 1024,  // rvo horizon, unsigned Q8.8 s (4 s)
+  parameter integer OutSlice  = 0      // 1: register slice, cuts m_tready -> s_tready (axis_unit_pipe.v)
 ) (
   input  wire         aclk,
   input  wire         aresetn,
 
   input  wire         s_axis_pair_tvalid,
   output wire         s_axis_pair_tready,
-  input  wire [159:0] s_axis_pair_tdata,
+  input  wire [`MRCA_COLLISION_UNIT_PAIR_W-1:0]   s_axis_pair_tdata,
   input  wire [15:0]  s_axis_pair_tuser,
   input  wire         s_axis_pair_tlast,
 
   output wire         m_axis_result_tvalid,
   input  wire         m_axis_result_tready,
-  output wire [343:0] m_axis_result_tdata,
+  output wire [`MRCA_COLLISION_UNIT_RESULT_W-1:0] m_axis_result_tdata,
   output wire [15:0]  m_axis_result_tuser,
   output wire         m_axis_result_tlast
 );
+
+`include "mrca_axis_fields.vh"
 
   localparam [15:0] Tau = TauQ8_8[15:0];
 
@@ -85,7 +94,7 @@ module collision_unit #(
   endfunction
 
   // The result beat: fields at their places, pads extended.
-  function automatic [343:0] pack_result;
+  function automatic [CollisionUnitResultW-1:0] pack_result;
     input [33:0] r_sq;
     input [33:0] vab_sq;
     input [34:0] dot;
@@ -94,22 +103,39 @@ module collision_unit #(
     input [65:0] rhs;
     input [4:0]  flags;  // {collision, within, approaching, overlap, in_cone}
     begin
-      pack_result = {3'd0, flags, 6'd0, rhs, 4'd0, lhs, 4'd0, dot_sq,
-                     {5{dot[34]}}, dot, 6'd0, vab_sq, 6'd0, r_sq};
+      pack_result = {CollisionUnitResultW{1'b0}};
+      pack_result[CollisionUnitResultRSqLsb +: CollisionUnitResultRSqSpan] =
+          {{(CollisionUnitResultRSqSpan - CollisionUnitResultRSqW){1'b0}}, r_sq};
+      pack_result[CollisionUnitResultVabSqLsb +: CollisionUnitResultVabSqSpan] =
+          {{(CollisionUnitResultVabSqSpan - CollisionUnitResultVabSqW){1'b0}}, vab_sq};
+      pack_result[CollisionUnitResultDotLsb +: CollisionUnitResultDotSpan] =
+          {{(CollisionUnitResultDotSpan - CollisionUnitResultDotW){dot[34]}}, dot};
+      pack_result[CollisionUnitResultDotSqLsb +: CollisionUnitResultDotSqSpan] =
+          {{(CollisionUnitResultDotSqSpan - CollisionUnitResultDotSqW){1'b0}}, dot_sq};
+      pack_result[CollisionUnitResultLhsLsb +: CollisionUnitResultLhsSpan] =
+          {{(CollisionUnitResultLhsSpan - CollisionUnitResultLhsW){1'b0}}, lhs};
+      pack_result[CollisionUnitResultRhsLsb +: CollisionUnitResultRhsSpan] =
+          {{(CollisionUnitResultRhsSpan - CollisionUnitResultRhsW){1'b0}}, rhs};
+      pack_result[CollisionUnitResultInConeLsb]        = flags[0];
+      pack_result[CollisionUnitResultOverlapLsb]       = flags[1];
+      pack_result[CollisionUnitResultApproachingLsb]   = flags[2];
+      pack_result[CollisionUnitResultWithinHorizonLsb] = flags[3];
+      pack_result[CollisionUnitResultCollisionLsb]     = flags[4];
     end
   endfunction
 
   // Handshake, schedule / stage valids, TUSER/TLAST and the output register.
-  localparam integer Latency = (Pipelined == 0) ? 10 : 6;
+  localparam integer Latency = (Pipelined == 0) ? CollisionUnitIterativeLatency : CollisionUnitPipelinedLatency;
   wire [Latency-1:0] load;  // pipelined: a beat enters stage s (0: accepted)
   wire [3:0]         cnt;   // iterative: cycle of the schedule, 0 idle
-  wire [343:0]       out_data_d;
+  wire [CollisionUnitResultW-1:0] out_data_d;
 
   axis_unit_pipe #(
     .Pipelined(Pipelined),
     .Latency  (Latency),
-    .DataWidth(344),
-    .UserWidth(16)
+    .DataWidth(CollisionUnitResultW),
+    .UserWidth(16),
+    .OutSlice (OutSlice)
   ) u_pipe (
     .aclk    (aclk),
     .aresetn (aresetn),
@@ -130,7 +156,7 @@ module collision_unit #(
   // Each micro-architecture uses only its own part of the control.
   wire unused_ctrl = ^{load, cnt};
 
-  if (Pipelined == 0) begin : gen_iterative
+  if (Pipelined == 0) begin : g_iterative
     // ---------------------------------------------------------------------
     // Iterative: the differences are registered at acceptance, then a cycle
     // counter (1..10) steps two shared 34x34 signed multipliers (registered
@@ -148,15 +174,15 @@ module collision_unit #(
     wire accept = load[0];
 
     // Input fields.
-    wire [15:0] in_x1  = s_axis_pair_tdata[15:0];
-    wire [15:0] in_y1  = s_axis_pair_tdata[31:16];
-    wire [15:0] in_vx1 = s_axis_pair_tdata[47:32];
-    wire [15:0] in_vy1 = s_axis_pair_tdata[63:48];
-    wire [15:0] in_x2  = s_axis_pair_tdata[79:64];
-    wire [15:0] in_y2  = s_axis_pair_tdata[95:80];
-    wire [15:0] in_vx2 = s_axis_pair_tdata[111:96];
-    wire [15:0] in_vy2 = s_axis_pair_tdata[127:112];
-    wire [31:0] in_r2  = s_axis_pair_tdata[159:128];
+    wire [15:0] in_x1  = s_axis_pair_tdata[CollisionUnitPairX1Lsb +: 16];
+    wire [15:0] in_y1  = s_axis_pair_tdata[CollisionUnitPairY1Lsb +: 16];
+    wire [15:0] in_vx1 = s_axis_pair_tdata[CollisionUnitPairVx1Lsb +: 16];
+    wire [15:0] in_vy1 = s_axis_pair_tdata[CollisionUnitPairVy1Lsb +: 16];
+    wire [15:0] in_x2  = s_axis_pair_tdata[CollisionUnitPairX2Lsb +: 16];
+    wire [15:0] in_y2  = s_axis_pair_tdata[CollisionUnitPairY2Lsb +: 16];
+    wire [15:0] in_vx2 = s_axis_pair_tdata[CollisionUnitPairVx2Lsb +: 16];
+    wire [15:0] in_vy2 = s_axis_pair_tdata[CollisionUnitPairVy2Lsb +: 16];
+    wire [31:0] in_r2  = s_axis_pair_tdata[CollisionUnitPairR2Lsb +: 32];
 
     reg signed [16:0] a_q, b_q, c_q, d_q;
     reg        [31:0] r2_q;
@@ -213,25 +239,7 @@ module collision_unit #(
     wire signed [67:0] neg_dot_256 = {{25{neg_dot[34]}}, neg_dot, 8'd0};
 
     always @(posedge aclk) begin
-      if (!aresetn) begin
-        a_q           <= 17'sd0;
-        b_q           <= 17'sd0;
-        c_q           <= 17'sd0;
-        d_q           <= 17'sd0;
-        r2_q          <= 32'd0;
-        p0_q          <= 68'sd0;
-        p1_q          <= 68'sd0;
-        r_sq_q        <= 34'd0;
-        vab_sq_q      <= 34'd0;
-        dot_q         <= 35'sd0;
-        dot_sq_q      <= 68'd0;
-        lhs_q         <= 68'd0;
-        rhs_q         <= 66'd0;
-        in_cone_q     <= 1'b0;
-        overlap_q     <= 1'b0;
-        approaching_q <= 1'b0;
-        within_q      <= 1'b0;
-      end else if (accept) begin
+      if (accept) begin
         a_q  <= diff17(in_x1, in_x2);
         b_q  <= diff17(in_y1, in_y2);
         c_q  <= diff17(in_vx1, in_vx2);
@@ -276,7 +284,7 @@ module collision_unit #(
                                     {decide(in_cone_q, overlap_q, approaching_q, within_q),
                                      within_q, approaching_q, overlap_q, in_cone_q});
 
-  end else begin : gen_pipelined
+  end else begin : g_pipelined
     // ---------------------------------------------------------------------
     // Pipelined: an input register (s0) and five stages in front of the
     // output register; a stage loads when it is empty or is being emptied
@@ -289,11 +297,9 @@ module collision_unit #(
     //   s5 -> out: in_cone, collision
     // ---------------------------------------------------------------------
     // s0: the input register (load[s]: a beat enters stage s).
-    reg [159:0] s0_data_q;
+    reg [CollisionUnitPairW-1:0] s0_data_q;
     always @(posedge aclk) begin
-      if (!aresetn) begin
-        s0_data_q <= 160'd0;
-      end else if (load[0]) begin
+      if (load[0]) begin
         s0_data_q <= s_axis_pair_tdata;
       end
     end
@@ -342,86 +348,49 @@ module collision_unit #(
     wire in_cone = s5_lhs_q < {2'd0, s5_rhs_q};
 
     always @(posedge aclk) begin
-      if (!aresetn) begin
-        s1_a_q <= 17'sd0;
-        s1_b_q <= 17'sd0;
-        s1_c_q <= 17'sd0;
-        s1_d_q <= 17'sd0;
-        s1_r2_q <= 32'd0;
-        s2_aa_q <= 34'sd0;
-        s2_bb_q <= 34'sd0;
-        s2_cc_q <= 34'sd0;
-        s2_dd_q <= 34'sd0;
-        s2_ac_q <= 34'sd0;
-        s2_bd_q <= 34'sd0;
-        s2_r2_q <= 32'd0;
-        s3_r_sq_q <= 34'd0;
-        s3_vab_sq_q <= 34'd0;
-        s3_dot_q <= 35'sd0;
-        s3_r2_q <= 32'd0;
-        s4_r_sq_q <= 34'd0;
-        s4_vab_sq_q <= 34'd0;
-        s4_dot_q <= 35'sd0;
-        s4_rsv_q <= 68'd0;
-        s4_dot_sq_q <= 68'd0;
-        s4_rhs_q <= 66'd0;
-        s4_tv_q <= 50'd0;
-        s4_overlap_q <= 1'b0;
-        s4_approaching_q <= 1'b0;
-        s5_r_sq_q <= 34'd0;
-        s5_vab_sq_q <= 34'd0;
-        s5_dot_q <= 35'sd0;
-        s5_dot_sq_q <= 68'd0;
-        s5_lhs_q <= 68'd0;
-        s5_rhs_q <= 66'd0;
-        s5_overlap_q <= 1'b0;
-        s5_approaching_q <= 1'b0;
-        s5_within_q <= 1'b0;
-      end else begin
-        if (load[1]) begin
-          s1_a_q  <= diff17(s0_data_q[15:0], s0_data_q[79:64]);
-          s1_b_q  <= diff17(s0_data_q[31:16], s0_data_q[95:80]);
-          s1_c_q  <= diff17(s0_data_q[47:32], s0_data_q[111:96]);
-          s1_d_q  <= diff17(s0_data_q[63:48], s0_data_q[127:112]);
-          s1_r2_q <= s0_data_q[159:128];
-        end
-        if (load[2]) begin
-          s2_aa_q <= s1_a_q * s1_a_q;
-          s2_bb_q <= s1_b_q * s1_b_q;
-          s2_cc_q <= s1_c_q * s1_c_q;
-          s2_dd_q <= s1_d_q * s1_d_q;
-          s2_ac_q <= s1_a_q * s1_c_q;
-          s2_bd_q <= s1_b_q * s1_d_q;
-          s2_r2_q <= s1_r2_q;
-        end
-        if (load[3]) begin
-          s3_r_sq_q   <= r_sq_sum;
-          s3_vab_sq_q <= vab_sq_sum;
-          s3_dot_q    <= dot_sum;
-          s3_r2_q     <= s2_r2_q;
-        end
-        if (load[4]) begin
-          s4_r_sq_q        <= s3_r_sq_q;
-          s4_vab_sq_q      <= s3_vab_sq_q;
-          s4_dot_q         <= s3_dot_q;
-          s4_rsv_q         <= rsv_p;
-          s4_dot_sq_q      <= dot_sq_p;
-          s4_rhs_q         <= rhs_p;
-          s4_tv_q          <= tv_p;
-          s4_overlap_q     <= s3_r_sq_q < {2'd0, s3_r2_q};
-          s4_approaching_q <= s3_dot_q[34];
-        end
-        if (load[5]) begin
-          s5_r_sq_q        <= s4_r_sq_q;
-          s5_vab_sq_q      <= s4_vab_sq_q;
-          s5_dot_q         <= s4_dot_q;
-          s5_dot_sq_q      <= s4_dot_sq_q;
-          s5_lhs_q         <= s4_rsv_q - s4_dot_sq_q;
-          s5_rhs_q         <= s4_rhs_q;
-          s5_overlap_q     <= s4_overlap_q;
-          s5_approaching_q <= s4_approaching_q;
-          s5_within_q      <= in_horizon;
-        end
+      if (load[1]) begin
+        s1_a_q  <= diff17(s0_data_q[CollisionUnitPairX1Lsb +: 16], s0_data_q[CollisionUnitPairX2Lsb +: 16]);
+        s1_b_q  <= diff17(s0_data_q[CollisionUnitPairY1Lsb +: 16], s0_data_q[CollisionUnitPairY2Lsb +: 16]);
+        s1_c_q  <= diff17(s0_data_q[CollisionUnitPairVx1Lsb +: 16], s0_data_q[CollisionUnitPairVx2Lsb +: 16]);
+        s1_d_q  <= diff17(s0_data_q[CollisionUnitPairVy1Lsb +: 16], s0_data_q[CollisionUnitPairVy2Lsb +: 16]);
+        s1_r2_q <= s0_data_q[CollisionUnitPairR2Lsb +: 32];
+      end
+      if (load[2]) begin
+        s2_aa_q <= s1_a_q * s1_a_q;
+        s2_bb_q <= s1_b_q * s1_b_q;
+        s2_cc_q <= s1_c_q * s1_c_q;
+        s2_dd_q <= s1_d_q * s1_d_q;
+        s2_ac_q <= s1_a_q * s1_c_q;
+        s2_bd_q <= s1_b_q * s1_d_q;
+        s2_r2_q <= s1_r2_q;
+      end
+      if (load[3]) begin
+        s3_r_sq_q   <= r_sq_sum;
+        s3_vab_sq_q <= vab_sq_sum;
+        s3_dot_q    <= dot_sum;
+        s3_r2_q     <= s2_r2_q;
+      end
+      if (load[4]) begin
+        s4_r_sq_q        <= s3_r_sq_q;
+        s4_vab_sq_q      <= s3_vab_sq_q;
+        s4_dot_q         <= s3_dot_q;
+        s4_rsv_q         <= rsv_p;
+        s4_dot_sq_q      <= dot_sq_p;
+        s4_rhs_q         <= rhs_p;
+        s4_tv_q          <= tv_p;
+        s4_overlap_q     <= s3_r_sq_q < {2'd0, s3_r2_q};
+        s4_approaching_q <= s3_dot_q[34];
+      end
+      if (load[5]) begin
+        s5_r_sq_q        <= s4_r_sq_q;
+        s5_vab_sq_q      <= s4_vab_sq_q;
+        s5_dot_q         <= s4_dot_q;
+        s5_dot_sq_q      <= s4_dot_sq_q;
+        s5_lhs_q         <= s4_rsv_q - s4_dot_sq_q;
+        s5_rhs_q         <= s4_rhs_q;
+        s5_overlap_q     <= s4_overlap_q;
+        s5_approaching_q <= s4_approaching_q;
+        s5_within_q      <= in_horizon;
       end
     end
 
@@ -432,3 +401,5 @@ module collision_unit #(
   end
 
 endmodule
+
+`default_nettype wire

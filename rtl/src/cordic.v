@@ -24,6 +24,9 @@
 // TREADY waits for the other channel's TVALID), the earlier beat waits with
 // its TVALID held. Translate has no phase channel: s_axis_phase_tready is 0
 // and its inputs are ignored.
+`default_nettype none
+`include "mrca_axis_widths.vh"
+
 module cordic #(
   parameter integer Function         = 0,   // 0 translate, 1 rotate
   parameter integer Iterations       = 16,  // micro-rotations, 8..24
@@ -37,22 +40,30 @@ module cordic #(
 
   input  wire        s_axis_cartesian_tvalid,
   output wire        s_axis_cartesian_tready,
-  input  wire [31:0] s_axis_cartesian_tdata,
+  input  wire [`MRCA_CORDIC_TRANSLATE_CARTESIAN_W-1:0] s_axis_cartesian_tdata,
   input  wire [15:0] s_axis_cartesian_tuser,
   input  wire        s_axis_cartesian_tlast,
 
   input  wire        s_axis_phase_tvalid,
   output wire        s_axis_phase_tready,
-  input  wire [15:0] s_axis_phase_tdata,
+  input  wire [`MRCA_CORDIC_ROTATE_PHASE_W-1:0]       s_axis_phase_tdata,
 
   output wire        m_axis_dout_tvalid,
   input  wire        m_axis_dout_tready,
-  output wire [39:0] m_axis_dout_tdata,
+  output wire [`MRCA_CORDIC_TRANSLATE_DOUT_W-1:0]      m_axis_dout_tdata,
   output wire [15:0] m_axis_dout_tuser,
   output wire        m_axis_dout_tlast
 );
+
+`include "mrca_axis_fields.vh"
+
   // --- parameter checks (elaboration errors) --------------------------------
   generate
+    // One port list serves both functions: their channels must agree.
+    if (CordicTranslateCartesianW != CordicRotateCartesianW || CordicTranslateDoutW != CordicRotateDoutW)
+    begin : g_bad_channels
+      $error("cordic: translate and rotate channel widths differ (tlm/protocol/axis_fields.cpp)");
+    end
     if (Function != 0 && Function != 1) begin : g_bad_function
       $error("cordic: Function must be 0 (translate) or 1 (rotate)");
     end
@@ -187,8 +198,8 @@ module cordic #(
         .ZWidth        (ZW),
         .Pi            (at_frac(Pi60, F))
       ) u_pre (
-        .x_i   (s_axis_cartesian_tdata[15:0]),
-        .y_i   (s_axis_cartesian_tdata[31:16]),
+        .x_i   (s_axis_cartesian_tdata[CordicTranslateCartesianXLsb +: 16]),
+        .y_i   (s_axis_cartesian_tdata[CordicTranslateCartesianYLsb +: 16]),
         .x_o   (pre_x_d),
         .y_o   (pre_y_d),
         .z_o   (pre_z_d),
@@ -212,9 +223,9 @@ module cordic #(
         .Pi            (at_frac(Pi60, F)),
         .TwoPi         (at_frac(TwoPi60, F))
       ) u_pre (
-        .x_i    (s_axis_cartesian_tdata[15:0]),
-        .y_i    (s_axis_cartesian_tdata[31:16]),
-        .phase_i(s_axis_phase_tdata),
+        .x_i    (s_axis_cartesian_tdata[CordicRotateCartesianXLsb +: 16]),
+        .y_i    (s_axis_cartesian_tdata[CordicRotateCartesianYLsb +: 16]),
+        .phase_i(s_axis_phase_tdata[CordicRotatePhasePhaseLsb +: 16]),
         .x_o    (pre_x_d),
         .y_o    (pre_y_d),
         .z_o    (pre_z_d)
@@ -370,19 +381,20 @@ module cordic #(
       );
       wire [16:0] mag_s = sat16(mag_r);
 
+      // The multiplier stage is datapath (read only while mul_valid_q): no
+      // reset. The output register keeps its: m_axis_dout shows it.
+      always @(posedge aclk) begin
+        if (mul_load) begin
+          mag_q      <= gain_x;
+          phase_q    <= phase;
+          mul_side_q <= core_side[16:0];
+        end
+      end
       always @(posedge aclk) begin
         if (!aresetn) begin
-          mag_q      <= {PW{1'b0}};
-          phase_q    <= 16'd0;
-          mul_side_q <= 17'd0;
           out_data_q <= 33'd0;
           out_side_q <= 17'd0;
         end else begin
-          if (mul_load) begin
-            mag_q      <= gain_x;
-            phase_q    <= phase;
-            mul_side_q <= core_side[16:0];
-          end
           if (out_load) begin
             out_data_q <= {mag_s[16], phase_q, mag_s[15:0]};
             out_side_q <= mul_side_q;
@@ -422,19 +434,19 @@ module cordic #(
       wire [16:0] x_s = sat16(x_r);
       wire [16:0] y_s = sat16(y_r);
 
+      // As for translate: no reset on the multiplier stage.
+      always @(posedge aclk) begin
+        if (mul_load) begin
+          px_q       <= gain_x;
+          py_q       <= gain_y;
+          mul_side_q <= core_side;
+        end
+      end
       always @(posedge aclk) begin
         if (!aresetn) begin
-          px_q       <= {PW{1'b0}};
-          py_q       <= {PW{1'b0}};
-          mul_side_q <= 17'd0;
           out_data_q <= 33'd0;
           out_side_q <= 17'd0;
         end else begin
-          if (mul_load) begin
-            px_q       <= gain_x;
-            py_q       <= gain_y;
-            mul_side_q <= core_side;
-          end
           if (out_load) begin
             out_data_q <= {x_s[16] | y_s[16], y_s[15:0], x_s[15:0]};
             out_side_q <= mul_side_q;
@@ -455,7 +467,30 @@ module cordic #(
   end
 
   assign m_axis_dout_tvalid = out_valid_q;
-  assign m_axis_dout_tdata  = {7'd0, out_data_q};
+  // out_data_q is {overflow, high field, low field}; the fields' places
+  // are the function's.
+  localparam integer LoLsb  = (Function == 0) ? CordicTranslateDoutMagnitudeLsb : CordicRotateDoutXLsb;
+  localparam integer HiLsb  = (Function == 0) ? CordicTranslateDoutPhaseLsb : CordicRotateDoutYLsb;
+  localparam integer OvfLsb = (Function == 0) ? CordicTranslateDoutOverflowLsb : CordicRotateDoutOverflowLsb;
+  reg [CordicTranslateDoutW-1:0] dout;
+  always @(*) begin
+    dout                = {CordicTranslateDoutW{1'b0}};
+    dout[LoLsb +: 16]   = out_data_q[15:0];
+    dout[HiLsb +: 16]   = out_data_q[31:16];
+    dout[OvfLsb]        = out_data_q[32];
+  end
+
+  assign m_axis_dout_tvalid = out_valid_q;
+  assign m_axis_dout_tdata  = dout;
   assign m_axis_dout_tuser  = out_side_q[15:0];
   assign m_axis_dout_tlast  = out_side_q[16];
+
+`ifndef SYNTHESIS
+  axis_checker #(.DataWidth(CordicTranslateDoutW), .UserWidth(16)) u_dout_check (
+    .aclk(aclk), .aresetn(aresetn), .tvalid(m_axis_dout_tvalid), .tready(m_axis_dout_tready),
+    .tdata(m_axis_dout_tdata), .tuser(m_axis_dout_tuser), .tlast(m_axis_dout_tlast)
+  );
+`endif
 endmodule
+
+`default_nettype wire

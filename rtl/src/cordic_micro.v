@@ -8,6 +8,8 @@
 //   ccw: x -= dx, y += dy, z -= a
 //   cw:  x += dx, y -= dy, z += a
 // Widths are sized by the caller so that no sum can overflow (docs/rtl_cordic.md).
+`default_nettype none
+
 module cordic_micro #(
   parameter integer Function = 0,  // 0 translate, 1 rotate
   parameter integer XyWidth  = 31,
@@ -32,3 +34,5 @@ module cordic_micro #(
   assign y_o = y_i + (dy_i ^ {XyWidth{cw}})  + {{(XyWidth-1){1'b0}}, cw};
   assign z_o = z_i + (a_i  ^ {ZWidth{ccw}})  + {{(ZWidth-1){1'b0}}, ccw};
 endmodule
+
+`default_nettype wire

@@ -5,6 +5,8 @@
 // (the range convention, not an overflow). The (0, 0) input gives phase 0.
 // The angle register ends in (-4, 4) rad, so the rounded value fits 16 bits
 // and its negation cannot overflow.
+`default_nettype none
+
 module cordic_phase_post #(
   parameter integer GuardBits = 13,
   parameter integer ZWidth    = 30   // 17 + GuardBits
@@ -30,3 +32,5 @@ module cordic_phase_post #(
   wire signed [15:0] c = (s > PiRaw) ? PiRaw : ((s < NegPiRaw) ? NegPiRaw : s);
   assign phase_o = zero_i ? 16'sd0 : c;
 endmodule
+
+`default_nettype wire

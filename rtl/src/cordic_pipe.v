@@ -9,6 +9,8 @@
 // empty. A stalled stage holds its data; a stage behind a bubble still
 // advances. in_ready_o = free(1) tells the caller that its stage 0
 // may hand over its data at this edge.
+`default_nettype none
+
 module cordic_pipe #(
   parameter integer Function   = 0,   // 0 translate, 1 rotate
   parameter integer Iterations = 16,
@@ -120,3 +122,5 @@ module cordic_pipe #(
   assign z_o         = z_v[N*ZWidth +: ZWidth];
   assign side_o      = side_v[N*SideWidth +: SideWidth];
 endmodule
+
+`default_nettype wire

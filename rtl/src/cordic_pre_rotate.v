@@ -10,6 +10,8 @@
 // The angle constants come from the top (rounded to nearest at F bits). The
 // ZWidth-bit sums are exact modulo 2^ZWidth and every true result fits, so
 // a constant wider than ZWidth (2 pi) may be used truncated.
+`default_nettype none
+
 module cordic_pre_rotate #(
   parameter integer CoarseRotation = 1,
   parameter integer GuardBits      = 13,
@@ -74,3 +76,5 @@ module cordic_pre_rotate #(
     end
   endgenerate
 endmodule
+
+`default_nettype wire

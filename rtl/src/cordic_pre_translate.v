@@ -11,6 +11,8 @@
 // because the rounding is symmetric. Bit-exact, and it saves the wide
 // subtract and negate after the pipeline. zero_o flags the (0, 0) input,
 // whose phase is defined as 0.
+`default_nettype none
+
 module cordic_pre_translate #(
   parameter integer CoarseRotation = 1,
   parameter integer GuardBits      = 13,
@@ -41,3 +43,5 @@ module cordic_pre_translate #(
   assign flip_o = neg_x ^ neg_y;
   assign zero_o = (x_i == 16'sd0) && (y_i == 16'sd0);
 endmodule
+
+`default_nettype wire

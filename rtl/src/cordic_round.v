@@ -5,6 +5,8 @@
 //   v <  0: h + 1 if f >  2^(Shift-1)   (half stays at h, away from zero)
 // so an incrementer on the high bits, no wide adder. The caller guarantees
 // that h + 1 does not overflow (docs/rtl_cordic.md). Combinational.
+`default_nettype none
+
 module cordic_round #(
   parameter integer InWidth = 63,
   parameter integer Shift   = 45
@@ -34,3 +36,5 @@ module cordic_round #(
     end
   endgenerate
 endmodule
+
+`default_nettype wire

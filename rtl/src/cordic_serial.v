@@ -13,6 +13,8 @@
 // into its stage-0 register so that it loads here at the next edge with no
 // wait: the register is empty, or holds an operation with c >= Iterations - 1
 // (done at the next edge, or done and waiting for the post-stage).
+`default_nettype none
+
 module cordic_serial #(
   parameter integer Function   = 0,   // 0 translate, 1 rotate
   parameter integer Iterations = 16,  // >= 2
@@ -141,3 +143,5 @@ module cordic_serial #(
   assign z_o         = z_q;
   assign side_o      = side_q;
 endmodule
+
+`default_nettype wire

@@ -57,11 +57,14 @@
 // and a committed unit's TVALID is a register: no loop). The result side
 // depends on the units' result TVALID and the clients' result TREADY only.
 // Reset: synchronous, active low, every register.
+`default_nettype none
+`include "mrca_axis_widths.vh"
+
 module pool_arbiter #(
   parameter integer Clients = 2,    // initiators, 1..255
   parameter integer Units   = 1,    // identical units, 1..255
-  parameter integer InW     = 160,  // request TDATA width
-  parameter integer OutW    = 344,  // result TDATA width
+  parameter integer InW     = `MRCA_COLLISION_UNIT_REQUEST_W,  // request TDATA width
+  parameter integer OutW    = `MRCA_COLLISION_UNIT_RESPONSE_W,  // result TDATA width
   parameter integer Depth   = 8     // in flight per unit at most, 1..255
 ) (
   input  wire                   aclk,
@@ -403,4 +406,24 @@ module pool_arbiter #(
       older_q <= prec;        // only read while both results stay visible
     end
   end
+`ifndef SYNTHESIS
+  // Every output channel keeps the AXI4-Stream rules: a granted request stays
+  // on its unit, a result on its client, until taken.
+  genvar c_chk, u_chk;
+  for (u_chk = 0; u_chk < Units; u_chk = u_chk + 1) begin : g_req_check
+    axis_checker #(.DataWidth(InW), .UserWidth(16)) u_check (
+      .aclk(aclk), .aresetn(aresetn), .tvalid(m_axis_req_tvalid[u_chk]), .tready(m_axis_req_tready[u_chk]),
+      .tdata(m_axis_req_tdata[u_chk*InW +: InW]), .tuser(m_axis_req_tuser[u_chk*16 +: 16]),
+      .tlast(m_axis_req_tlast[u_chk]));
+  end
+  for (c_chk = 0; c_chk < Clients; c_chk = c_chk + 1) begin : g_res_check
+    axis_checker #(.DataWidth(OutW), .UserWidth(16)) u_check (
+      .aclk(aclk), .aresetn(aresetn), .tvalid(m_axis_res_tvalid[c_chk]), .tready(m_axis_res_tready[c_chk]),
+      .tdata(m_axis_res_tdata[c_chk*OutW +: OutW]), .tuser(m_axis_res_tuser[c_chk*16 +: 16]),
+      .tlast(m_axis_res_tlast[c_chk]));
+  end
+`endif
+
 endmodule
+
+`default_nettype wire

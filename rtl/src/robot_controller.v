@@ -3,10 +3,10 @@
 // (tlm/golden/robot_controller.cpp, path_planner.cpp). The units are outside:
 // the controller is an AXI4-Stream master on five channels (UM, CD, VS,
 // CORDIC translate, CORDIC rotate) and issues exactly the golden Datapath's
-// calls, in order, with the same TDATA. docs/rtl_control.md is the contract
+// calls, in order, with the same TDATA. docs/rtl_robot_controller.md is the contract
 // (ports, timing T1..T6); the TLM controller mirrors its cycles.
 //
-// Step: start -> prediction (UM; v = a = 0 if reached[INDEX]) -> barrier
+// Step: start -> prediction (UM; v = a = 0 if reached[Index]) -> barrier
 // (all_predicted) -> reached: idle command; otherwise
 //   Policy 0 (thesis): [free_steps >= K: translate, rotate (path planner)]
 //     loop: UM(candidate) -> CD batch against the others -> free: commit;
@@ -16,7 +16,7 @@
 //     c = 0 (preferred), 1.. (VS index c), at most min(RvoTable,
 //     MaxIterations + 1): UM -> CD batch (reciprocal 2v' - v_i against
 //     robots that have not reached) -> free: commit; none: fallback.
-// A CD batch is the n_robots - 1 requests against every j != INDEX, j <
+// A CD batch is the n_robots - 1 requests against every j != Index, j <
 // n_robots, in increasing j (candidates_per_batch = 1).
 //
 // Formats: positions Q5.11 m, velocities Q5.11 m/s, accelerations Q5.11
@@ -28,21 +28,25 @@
 //     [63:48] free_steps, [64] reached, [65] avoided, [66] fallback,
 //     [67] biased, [68] overflow, [79:69] 0.
 // TDATA of the channels: docs/interfaces.md (byte 0 = TDATA[7:0]); the
-// rotate request is x, y, phase in one 48-bit beat. Request TUSER = INDEX,
+// rotate request is x, y, phase in one 48-bit beat. Request TUSER = Index,
 // TLAST = 1; result TUSER/TLAST are ignored, result TREADY is always high.
 //
 // Timing: every request TVALID and every decision is a register; a batch's
 // beats go back to back; the next batch (or cmd_valid) follows the edge that
-// took the previous batch's last result (docs/rtl_control.md T1..T6).
+// took the previous batch's last result (docs/rtl_robot_controller.md T1..T6).
 // A start is taken only while idle (a start while busy is ignored); it
 // clears pred_done, pred, pred_overflow, cmd_valid and cmd. A start with
-// INDEX >= n_robots leaves the controller idle (no such robot this step).
+// Index >= n_robots leaves the controller idle (no such robot this step).
 // n_robots is registered at start; states, reached and (once all_predicted
 // is high) predicted must stay stable until the step's cmd_valid.
-// Reset: synchronous, active low, clears every register.
+// Reset: synchronous, active low, clears every register: the data registers
+// too, since the request TDATA, pred and cmd show them while idle.
+`default_nettype none
+`include "mrca_axis_widths.vh"
+
 module robot_controller #(
-  parameter integer NMAX          = 8,
-  parameter integer INDEX         = 0,        // this robot, 0..NMAX-1
+  parameter integer NMax          = 8,
+  parameter integer Index         = 0,        // this robot, 0..NMax-1
   parameter integer Policy        = 1,        // 0 thesis, 1 rvo
   parameter integer T             = 26,       // UM prediction time (raw)
   parameter [31:0]  R2            = 32'd429496,   // Q10.22 m^2
@@ -60,9 +64,9 @@ module robot_controller #(
 
   input  wire [7:0]          n_robots,
   input  wire                start,
-  input  wire [NMAX*144-1:0] states,
-  input  wire [NMAX-1:0]     reached,
-  input  wire [NMAX*64-1:0]  predicted,
+  input  wire [NMax*144-1:0] states,
+  input  wire [NMax-1:0]     reached,
+  input  wire [NMax*64-1:0]  predicted,
   input  wire                all_predicted,
 
   output wire                pred_done,
@@ -73,65 +77,140 @@ module robot_controller #(
 
   output wire                m_axis_um_tvalid,
   input  wire                m_axis_um_tready,
-  output wire [111:0]        m_axis_um_tdata,
+  output wire [`MRCA_UPDATE_UNIT_STATE_W-1:0]          m_axis_um_tdata,
   output wire [15:0]         m_axis_um_tuser,
   output wire                m_axis_um_tlast,
   input  wire                s_axis_um_tvalid,
   output wire                s_axis_um_tready,
-  input  wire [71:0]         s_axis_um_tdata,
+  input  wire [`MRCA_UPDATE_UNIT_PREDICTION_W-1:0]     s_axis_um_tdata,
   input  wire [15:0]         s_axis_um_tuser,
   input  wire                s_axis_um_tlast,
 
   output wire                m_axis_cd_tvalid,
   input  wire                m_axis_cd_tready,
-  output wire [159:0]        m_axis_cd_tdata,
+  output wire [`MRCA_COLLISION_UNIT_PAIR_W-1:0]        m_axis_cd_tdata,
   output wire [15:0]         m_axis_cd_tuser,
   output wire                m_axis_cd_tlast,
   input  wire                s_axis_cd_tvalid,
   output wire                s_axis_cd_tready,
-  input  wire [343:0]        s_axis_cd_tdata,
+  input  wire [`MRCA_COLLISION_UNIT_RESULT_W-1:0]      s_axis_cd_tdata,
   input  wire [15:0]         s_axis_cd_tuser,
   input  wire                s_axis_cd_tlast,
 
   output wire                m_axis_vs_tvalid,
   input  wire                m_axis_vs_tready,
-  output wire [79:0]         m_axis_vs_tdata,
+  output wire [`MRCA_VELOCITY_SELECTOR_CANDIDATE_W-1:0] m_axis_vs_tdata,
   output wire [15:0]         m_axis_vs_tuser,
   output wire                m_axis_vs_tlast,
   input  wire                s_axis_vs_tvalid,
   output wire                s_axis_vs_tready,
-  input  wire [39:0]         s_axis_vs_tdata,
+  input  wire [`MRCA_VELOCITY_SELECTOR_VELOCITY_W-1:0]  s_axis_vs_tdata,
   input  wire [15:0]         s_axis_vs_tuser,
   input  wire                s_axis_vs_tlast,
 
   output wire                m_axis_translate_tvalid,
   input  wire                m_axis_translate_tready,
-  output wire [31:0]         m_axis_translate_tdata,
+  output wire [`MRCA_CORDIC_TRANSLATE_REQUEST_W-1:0]    m_axis_translate_tdata,
   output wire [15:0]         m_axis_translate_tuser,
   output wire                m_axis_translate_tlast,
   input  wire                s_axis_translate_tvalid,
   output wire                s_axis_translate_tready,
-  input  wire [39:0]         s_axis_translate_tdata,
+  input  wire [`MRCA_CORDIC_TRANSLATE_RESPONSE_W-1:0]   s_axis_translate_tdata,
   input  wire [15:0]         s_axis_translate_tuser,
   input  wire                s_axis_translate_tlast,
 
   output wire                m_axis_rotate_tvalid,
   input  wire                m_axis_rotate_tready,
-  output wire [47:0]         m_axis_rotate_tdata,
+  output wire [`MRCA_CORDIC_ROTATE_REQUEST_W-1:0]       m_axis_rotate_tdata,
   output wire [15:0]         m_axis_rotate_tuser,
   output wire                m_axis_rotate_tlast,
   input  wire                s_axis_rotate_tvalid,
   output wire                s_axis_rotate_tready,
-  input  wire [39:0]         s_axis_rotate_tdata,
+  input  wire [`MRCA_CORDIC_ROTATE_RESPONSE_W-1:0]      s_axis_rotate_tdata,
   input  wire [15:0]         s_axis_rotate_tuser,
   input  wire                s_axis_rotate_tlast
 );
+
+`include "mrca_axis_fields.vh"
+
+  // --- beats: fields at their places (mrca_axis_fields.vh), pads and
+  // reserved bits 0 ------------------------------------------------------------
+  function automatic [UpdateUnitStateW-1:0] pack_state;
+    input [15:0] x, y, vx, vy, ax, ay, t;
+    begin
+      pack_state = {UpdateUnitStateW{1'b0}};
+      pack_state[UpdateUnitStateXLsb +: 16]  = x;
+      pack_state[UpdateUnitStateYLsb +: 16]  = y;
+      pack_state[UpdateUnitStateVxLsb +: 16] = vx;
+      pack_state[UpdateUnitStateVyLsb +: 16] = vy;
+      pack_state[UpdateUnitStateAxLsb +: 16] = ax;
+      pack_state[UpdateUnitStateAyLsb +: 16] = ay;
+      pack_state[UpdateUnitStateTLsb +: 16]  = t;
+    end
+  endfunction
+
+  function automatic [CollisionUnitPairW-1:0] pack_pair;
+    input [15:0] x1, y1, vx1, vy1, x2, y2, vx2, vy2;
+    input [31:0] r2;
+    begin
+      pack_pair = {CollisionUnitPairW{1'b0}};
+      pack_pair[CollisionUnitPairX1Lsb +: 16]  = x1;
+      pack_pair[CollisionUnitPairY1Lsb +: 16]  = y1;
+      pack_pair[CollisionUnitPairVx1Lsb +: 16] = vx1;
+      pack_pair[CollisionUnitPairVy1Lsb +: 16] = vy1;
+      pack_pair[CollisionUnitPairX2Lsb +: 16]  = x2;
+      pack_pair[CollisionUnitPairY2Lsb +: 16]  = y2;
+      pack_pair[CollisionUnitPairVx2Lsb +: 16] = vx2;
+      pack_pair[CollisionUnitPairVy2Lsb +: 16] = vy2;
+      pack_pair[CollisionUnitPairR2Lsb +: 32]  = r2;
+    end
+  endfunction
+
+  function automatic [VelocitySelectorCandidateW-1:0] pack_candidate;
+    input [15:0] vx, vy, speed, phase, index;
+    begin
+      pack_candidate = {VelocitySelectorCandidateW{1'b0}};
+      pack_candidate[VelocitySelectorCandidateVxLsb +: 16]    = vx;
+      pack_candidate[VelocitySelectorCandidateVyLsb +: 16]    = vy;
+      pack_candidate[VelocitySelectorCandidateSpeedLsb +: 16] = speed;
+      pack_candidate[VelocitySelectorCandidatePhaseLsb +: 16] = phase;
+      pack_candidate[VelocitySelectorCandidateIndexLsb +: 16] = index;
+    end
+  endfunction
+
+  // The rotate request: the cartesian beat, then the phase beat above it.
+  function automatic [CordicRotateRequestW-1:0] pack_rotate;
+    input [15:0] x, y, phase;
+    begin
+      pack_rotate = {CordicRotateRequestW{1'b0}};
+      pack_rotate[CordicRotateCartesianXLsb +: 16] = x;
+      pack_rotate[CordicRotateCartesianYLsb +: 16] = y;
+      pack_rotate[CordicRotateCartesianW + CordicRotatePhasePhaseLsb +: 16] = phase;
+    end
+  endfunction
+
+  function automatic [CordicTranslateRequestW-1:0] pack_translate;
+    input [15:0] x, y;
+    begin
+      pack_translate = {CordicTranslateRequestW{1'b0}};
+      pack_translate[CordicTranslateCartesianXLsb +: 16] = x;
+      pack_translate[CordicTranslateCartesianYLsb +: 16] = y;
+    end
+  endfunction
+
+  // The UM result's four values as the 64-bit {vynew, vxnew, ynew, xnew} of
+  // pred / predicted (docs/rtl_robot_controller.md).
+  wire [63:0] um_pred = {s_axis_um_tdata[UpdateUnitPredictionVynewLsb +: 16],
+                         s_axis_um_tdata[UpdateUnitPredictionVxnewLsb +: 16],
+                         s_axis_um_tdata[UpdateUnitPredictionYnewLsb +: 16],
+                         s_axis_um_tdata[UpdateUnitPredictionXnewLsb +: 16]};
+
   generate
     if (Policy != 0 && Policy != 1) begin : g_bad_policy
       $error("robot_controller: Policy must be 0 (thesis) or 1 (rvo)");
     end
-    if (NMAX < 1 || NMAX > 255 || INDEX < 0 || INDEX >= NMAX) begin : g_bad_index
-      $error("robot_controller: need 1 <= NMAX <= 255 and 0 <= INDEX < NMAX");
+    if (NMax < 1 || NMax > 255 || Index < 0 || Index >= NMax) begin : g_bad_index
+      $error("robot_controller: need 1 <= NMax <= 255 and 0 <= Index < NMax");
     end
     if (MaxIterations < 0 || MaxIterations > 65535 || RvoTable < 1 || RvoTable > 65535) begin : g_bad_iter
       $error("robot_controller: MaxIterations must fit 16 bits, RvoTable 1..65535");
@@ -146,7 +225,7 @@ module robot_controller #(
   localparam [31:0]  Limit32 = Limit;
   localparam [31:0]  Gain32  = GainQ8_8;
   localparam [31:0]  Bias32  = Bias;
-  localparam [31:0]  Index32 = INDEX;
+  localparam [31:0]  Index32 = Index;
   localparam [7:0]   Index8  = Index32[7:0];
   // v_max * 8 clamped to [0, 16384] (Fix16_14); clipping raises overflow in
   // every planner call, as golden path_planner_velocity does.
@@ -168,7 +247,7 @@ module robot_controller #(
                    S_CD      = 4'd7,  // candidate CD batch
                    S_VS      = 4'd8;  // next candidate from the selector
 
-  reg [3:0]  state_q;
+  reg [3:0]  state_q, state_d;
   reg [7:0]  m_q;          // others in this step: n_robots - 1
   reg [7:0]  j_q;          // robot of the current CD request
   reg [7:0]  req_cnt_q;    // CD requests issued in this batch
@@ -189,7 +268,7 @@ module robot_controller #(
   reg [79:0] cmd_q;
 
   // --- own state (stable for the step) and the path planner's direction -------
-  localparam integer Me = INDEX * 144;
+  localparam integer Me = Index * 144;
   wire signed [15:0] me_x  = states[Me +: 16];
   wire signed [15:0] me_y  = states[Me + 16 +: 16];
   wire        [15:0] me_vx = states[Me + 32 +: 16];
@@ -199,7 +278,7 @@ module robot_controller #(
   wire signed [15:0] me_tx = states[Me + 96 +: 16];
   wire signed [15:0] me_ty = states[Me + 112 +: 16];
   wire        [15:0] me_fs = states[Me + 128 +: 16];
-  wire               me_reached = reached[INDEX];
+  wire               me_reached = reached[Index];
 
   // target - position (17 bits), shifted right by the smallest s (0..5) that
   // brings both components into [-2048, 2048] (the CORDIC's [-1, 1]).
@@ -233,7 +312,7 @@ module robot_controller #(
     st_j = 144'd0;
     pr_j = 64'd0;
     re_j = 1'b0;
-    for (k = 0; k < NMAX; k = k + 1) begin
+    for (k = 0; k < NMax; k = k + 1) begin
       if (j_q == k[7:0]) begin
         st_j = states[k * 144 +: 144];
         pr_j = predicted[k * 64 +: 64];
@@ -254,7 +333,7 @@ module robot_controller #(
   wire [15:0] um_vy = pred_phase ? (me_reached ? 16'd0 : me_vy) : cand_vy_q;
   wire [15:0] um_ax = (pred_phase && me_reached) ? 16'd0 : me_ax;
   wire [15:0] um_ay = (pred_phase && me_reached) ? 16'd0 : me_ay;
-  assign m_axis_um_tdata = {T32[15:0], um_ay, um_ax, um_vy, um_vx, me_y, me_x};
+  assign m_axis_um_tdata = pack_state(me_x, me_y, um_vx, um_vy, um_ax, um_ay, T32[15:0]);
 
   // CD, candidate: rvo reciprocal 2 v' - v_i (saturated) against a robot
   // that has not reached; plain v' otherwise.
@@ -272,18 +351,20 @@ module robot_controller #(
     end
   endfunction
 
-  wire [16:0] rx = sat_recip(mine_q[47:32], pred_q[47:32]);
-  wire [16:0] ry = sat_recip(mine_q[63:48], pred_q[63:48]);
+  wire [16:0] rx = sat_recip(mine_q[47:32], pred_q[47:32]);  // vxnew of prediction64
+  wire [16:0] ry = sat_recip(mine_q[63:48], pred_q[63:48]);  // vynew
   wire        recip = (Policy == 1) && !re_j;
   wire [15:0] cd_vx1 = recip ? rx[15:0] : mine_q[47:32];
   wire [15:0] cd_vy1 = recip ? ry[15:0] : mine_q[63:48];
   wire        recip_ovf = recip && (rx[16] || ry[16]);
-  wire [159:0] cd_pair = {R2, pr_j, cd_vy1, cd_vx1, mine_q[31:0]};
+  wire [CollisionUnitPairW-1:0] cd_pair = pack_pair(mine_q[15:0], mine_q[31:16], cd_vx1, cd_vy1,
+                                                     pr_j[15:0], pr_j[31:16], pr_j[47:32], pr_j[63:48], R2);
   // CD, right-hand rule: robot j (sampled state) moving at -direction
   // against me standing still; overlap & approaching = close ahead.
   wire [15:0] ux = 16'd0 - dir_x[15:0];
   wire [15:0] uy = 16'd0 - dir_y[15:0];
-  wire [159:0] cd_near = {NearR2, 32'd0, me_y, me_x, uy, ux, st_j[31:0]};
+  wire [CollisionUnitPairW-1:0] cd_near = pack_pair(st_j[15:0], st_j[31:16], ux, uy, me_x, me_y, 16'd0, 16'd0,
+                                                     NearR2);
   assign m_axis_cd_tdata = (state_q == S_NEAR) ? cd_near : cd_pair;
 
   // VS: thesis the collided candidate; rvo the preferred velocity in polar
@@ -301,11 +382,11 @@ module robot_controller #(
                                (ph_raw < -Pi) ? ph_raw + TwoPi : ph_raw;
   wire        [15:0] phase   = ph_w[15:0];
 
-  assign m_axis_vs_tdata = (Policy == 0) ? {48'd0, cand_vy_q, cand_vx_q}
-                                         : {iter_q, phase, speed, 32'd0};
+  assign m_axis_vs_tdata = (Policy == 0) ? pack_candidate(cand_vx_q, cand_vy_q, 16'd0, 16'd0, 16'd0)
+                                         : pack_candidate(16'd0, 16'd0, speed, phase, iter_q);
   // dir * 8: Q5.11 in [-1, 1] m -> Fix16_14, exact.
-  assign m_axis_translate_tdata = {dir_y[12:0], 3'b000, dir_x[12:0], 3'b000};
-  assign m_axis_rotate_tdata = {phase, 16'd0, speed};
+  assign m_axis_translate_tdata = pack_translate({dir_x[12:0], 3'b000}, {dir_y[12:0], 3'b000});
+  assign m_axis_rotate_tdata = pack_rotate(speed, 16'd0, phase);
 
   // --- handshakes and results ----------------------------------------------------
   assign m_axis_um_tvalid        = um_v_q;
@@ -338,13 +419,16 @@ module robot_controller #(
   wire tr_res  = s_axis_translate_tvalid & (state_q == S_TRANS);
   wire rot_res = s_axis_rotate_tvalid & (state_q == S_ROT);
   wire cd_last = cd_res & (res_cnt_q + 8'd1 == m_q);
-  wire cd_flag = (state_q == S_NEAR) ? (s_axis_cd_tdata[337] & s_axis_cd_tdata[338])
-                                     : s_axis_cd_tdata[340];
+  wire cd_flag = (state_q == S_NEAR) ? (s_axis_cd_tdata[CollisionUnitResultOverlapLsb] &
+                                      s_axis_cd_tdata[CollisionUnitResultApproachingLsb])
+                                     : s_axis_cd_tdata[CollisionUnitResultCollisionLsb];
   wire cd_hit  = hit_q | cd_flag;  // with the batch's last result
 
   // Rotate result -> Q5.11: (x + 4) >>> 3.
-  wire signed [16:0] rot_x4 = $signed({s_axis_rotate_tdata[15], s_axis_rotate_tdata[15:0]}) + 17'sd4;
-  wire signed [16:0] rot_y4 = $signed({s_axis_rotate_tdata[31], s_axis_rotate_tdata[31:16]}) + 17'sd4;
+  wire [15:0]        rot_x  = s_axis_rotate_tdata[CordicRotateDoutXLsb +: 16];
+  wire [15:0]        rot_y  = s_axis_rotate_tdata[CordicRotateDoutYLsb +: 16];
+  wire signed [16:0] rot_x4 = $signed({rot_x[15], rot_x}) + 17'sd4;
+  wire signed [16:0] rot_y4 = $signed({rot_y[15], rot_y}) + 17'sd4;
 
   // Commands.
   wire [15:0] fs_inc = (me_fs == 16'hffff) ? 16'hffff : me_fs + 16'd1;
@@ -361,13 +445,59 @@ module robot_controller #(
   // constants and intermediates that cannot matter.
   wire unused = ^{s_axis_um_tuser, s_axis_um_tlast, s_axis_cd_tuser, s_axis_cd_tlast,
                   s_axis_vs_tuser, s_axis_vs_tlast, s_axis_translate_tuser, s_axis_translate_tlast,
-                  s_axis_rotate_tuser, s_axis_rotate_tlast, s_axis_um_tdata[71:65],
-                  s_axis_cd_tdata[343:341], s_axis_cd_tdata[339], s_axis_cd_tdata[336:0],
-                  s_axis_vs_tdata[39:33], s_axis_translate_tdata[39:33], s_axis_rotate_tdata[39:33],
+                  s_axis_rotate_tuser, s_axis_rotate_tlast,
+                  s_axis_um_tdata[UpdateUnitPredictionW-1:UpdateUnitPredictionOverflowLsb+1],
+                  s_axis_cd_tdata[CollisionUnitResultW-1:CollisionUnitResultCollisionLsb+1],
+                  s_axis_cd_tdata[CollisionUnitResultWithinHorizonLsb],
+                  s_axis_cd_tdata[CollisionUnitResultInConeLsb:0],
+                  s_axis_vs_tdata[VelocitySelectorVelocityW-1:VelocitySelectorVelocityValidLsb],
+                  s_axis_translate_tdata[CordicTranslateDoutW-1:CordicTranslateDoutOverflowLsb+1],
+                  s_axis_rotate_tdata[CordicRotateDoutW-1:CordicRotateDoutOverflowLsb+1],
                   st_j[143:32], dir_x[16:13], dir_y[16:13], spd_g[38:16], rot_x4[2:0], rot_y4[2:0],
                   spd_p[7:0], dist_sh[20], ph_w[17:16], T32[31:16], Gain32[31:16], Bias32[31:16],
                   VMaxC32[31:16], Index32[31:16], MaxIt32[31:16], Limit32[31:16],
                   K32[31:16]};
+
+  // Next state (two-process FSM: state_d here, state_q registered below,
+  // with the registers each transition loads).
+  always @(*) begin
+    state_d = state_q;
+    case (state_q)
+      S_IDLE:    if (start && n_robots > Index8) state_d = S_PRED;
+      S_PRED:    if (um_res) state_d = S_BARRIER;
+      S_BARRIER: begin
+        if (all_predicted) begin
+          if (me_reached) begin
+            state_d = S_IDLE;
+          end else if (Policy == 1 || me_fs >= K32[15:0]) begin
+            state_d = S_TRANS;
+          end else begin
+            state_d = S_UM;
+          end
+        end
+      end
+      S_TRANS: begin
+        if (tr_res) state_d = (Policy == 1 && RightHandRule != 0 && m_q != 8'd0) ? S_NEAR : S_ROT;
+      end
+      S_NEAR:    if (cd_last) state_d = S_ROT;
+      S_ROT:     if (rot_res) state_d = S_UM;
+      S_UM:      if (um_res) state_d = (m_q == 8'd0) ? S_IDLE : S_CD;
+      S_CD: begin
+        if (cd_last) begin
+          if (!cd_hit) begin
+            state_d = S_IDLE;
+          end else if ((Policy == 0 && iter_q >= MaxIt32[15:0]) ||
+                       (Policy == 1 && {16'd0, iter_q} + 32'd1 >= Limit32)) begin
+            state_d = S_IDLE;
+          end else begin
+            state_d = S_VS;
+          end
+        end
+      end
+      S_VS:      if (vs_res) state_d = S_UM;
+      default:   state_d = S_IDLE;
+    endcase
+  end
 
   always @(posedge aclk) begin
     if (!aresetn) begin
@@ -396,6 +526,7 @@ module robot_controller #(
       cmd_valid_q <= 1'b0;
       cmd_q       <= 80'd0;
     end else begin
+      state_q <= state_d;
       // Request handshakes: single-beat batches drop TVALID; a CD batch
       // presents the next robot at once (T3).
       if (um_v_q && m_axis_um_tready) um_v_q <= 1'b0;
@@ -426,7 +557,6 @@ module robot_controller #(
             biased_q    <= 1'b0;
             iter_q      <= 16'd0;
             if (n_robots > Index8) begin
-              state_q <= S_PRED;
               um_v_q  <= 1'b1;  // T2
             end
           end
@@ -434,10 +564,9 @@ module robot_controller #(
 
         S_PRED: begin
           if (um_res) begin
-            pred_q      <= s_axis_um_tdata[63:0];
-            pred_ovf_q  <= s_axis_um_tdata[64];
+            pred_q      <= um_pred;
+            pred_ovf_q  <= s_axis_um_tdata[UpdateUnitPredictionOverflowLsb];
             pred_done_q <= 1'b1;  // T5
-            state_q     <= S_BARRIER;
           end
         end
 
@@ -446,14 +575,11 @@ module robot_controller #(
             if (me_reached) begin
               cmd_q       <= cmd_idle;
               cmd_valid_q <= 1'b1;
-              state_q     <= S_IDLE;
             end else if (Policy == 1 || me_fs >= K32[15:0]) begin
-              state_q <= S_TRANS;
               tr_v_q  <= 1'b1;
             end else begin
               cand_vx_q <= me_vx;
               cand_vy_q <= me_vy;
-              state_q   <= S_UM;
               um_v_q    <= 1'b1;
             end
           end
@@ -461,18 +587,16 @@ module robot_controller #(
 
         S_TRANS: begin
           if (tr_res) begin
-            dist_q    <= s_axis_translate_tdata[15:0];
-            bearing_q <= s_axis_translate_tdata[31:16];
-            if (s_axis_translate_tdata[32]) ovf_q <= 1'b1;
+            dist_q    <= s_axis_translate_tdata[CordicTranslateDoutMagnitudeLsb +: 16];
+            bearing_q <= s_axis_translate_tdata[CordicTranslateDoutPhaseLsb +: 16];
+            if (s_axis_translate_tdata[CordicTranslateDoutOverflowLsb]) ovf_q <= 1'b1;
             if (Policy == 1 && RightHandRule != 0 && m_q != 8'd0) begin
-              state_q   <= S_NEAR;
               cd_v_q    <= 1'b1;
               j_q       <= j_first;
               req_cnt_q <= 8'd0;
               res_cnt_q <= 8'd0;
               hit_q     <= 1'b0;
             end else begin
-              state_q <= S_ROT;
               rot_v_q <= 1'b1;
             end
           end
@@ -481,7 +605,6 @@ module robot_controller #(
         S_NEAR: begin
           if (cd_last) begin
             biased_q <= cd_hit;
-            state_q  <= S_ROT;
             rot_v_q  <= 1'b1;
           end
         end
@@ -490,24 +613,21 @@ module robot_controller #(
           if (rot_res) begin
             cand_vx_q <= {{2{rot_x4[16]}}, rot_x4[16:3]};
             cand_vy_q <= {{2{rot_y4[16]}}, rot_y4[16:3]};
-            if (s_axis_rotate_tdata[32] || VMaxOvf) ovf_q <= 1'b1;
-            state_q <= S_UM;
+            if (s_axis_rotate_tdata[CordicRotateDoutOverflowLsb] || VMaxOvf) ovf_q <= 1'b1;
             um_v_q  <= 1'b1;
           end
         end
 
         S_UM: begin
           if (um_res) begin
-            mine_q <= s_axis_um_tdata[63:0];
+            mine_q <= um_pred;
             if (m_q == 8'd0) begin
               // Alone: every candidate is free, and golden first_free returns
               // before it looks at the UM overflow.
               cmd_q       <= cmd_commit;
               cmd_valid_q <= 1'b1;
-              state_q     <= S_IDLE;
             end else begin
-              if (s_axis_um_tdata[64]) ovf_q <= 1'b1;
-              state_q   <= S_CD;
+              if (s_axis_um_tdata[UpdateUnitPredictionOverflowLsb]) ovf_q <= 1'b1;
               cd_v_q    <= 1'b1;
               j_q       <= j_first;
               req_cnt_q <= 8'd0;
@@ -522,15 +642,12 @@ module robot_controller #(
             if (!cd_hit) begin
               cmd_q       <= cmd_commit;  // T6
               cmd_valid_q <= 1'b1;
-              state_q     <= S_IDLE;
             end else if ((Policy == 0 && iter_q >= MaxIt32[15:0]) ||
                          (Policy == 1 && {16'd0, iter_q} + 32'd1 >= Limit32)) begin
               cmd_q       <= cmd_fallback;
               cmd_valid_q <= 1'b1;
-              state_q     <= S_IDLE;
             end else begin
               if (Policy == 1) iter_q <= iter_q + 16'd1;  // rvo: index of the next candidate
-              state_q <= S_VS;
               vs_v_q  <= 1'b1;
             end
           end
@@ -538,21 +655,37 @@ module robot_controller #(
 
         S_VS: begin
           if (vs_res) begin
-            cand_vx_q <= s_axis_vs_tdata[15:0];
-            cand_vy_q <= s_axis_vs_tdata[31:16];
-            if (s_axis_vs_tdata[32]) ovf_q <= 1'b1;
+            cand_vx_q <= s_axis_vs_tdata[VelocitySelectorVelocityVxLsb +: 16];
+            cand_vy_q <= s_axis_vs_tdata[VelocitySelectorVelocityVyLsb +: 16];
+            if (s_axis_vs_tdata[VelocitySelectorVelocityOverflowLsb]) ovf_q <= 1'b1;
             if (Policy == 0) iter_q <= iter_q + 16'd1;  // thesis: selector calls
-            state_q <= S_UM;
             um_v_q  <= 1'b1;
           end
         end
 
-        default: begin
-          state_q <= S_IDLE;
-        end
+        default: begin end
       endcase
     end
   end
+
+`ifndef SYNTHESIS
+  // The request channels keep the AXI4-Stream rules (a stalled request holds).
+  axis_checker #(.DataWidth(UpdateUnitStateW), .UserWidth(16)) u_um_check (
+    .aclk(aclk), .aresetn(aresetn), .tvalid(m_axis_um_tvalid), .tready(m_axis_um_tready),
+    .tdata(m_axis_um_tdata), .tuser(m_axis_um_tuser), .tlast(m_axis_um_tlast));
+  axis_checker #(.DataWidth(CollisionUnitPairW), .UserWidth(16)) u_cd_check (
+    .aclk(aclk), .aresetn(aresetn), .tvalid(m_axis_cd_tvalid), .tready(m_axis_cd_tready),
+    .tdata(m_axis_cd_tdata), .tuser(m_axis_cd_tuser), .tlast(m_axis_cd_tlast));
+  axis_checker #(.DataWidth(VelocitySelectorCandidateW), .UserWidth(16)) u_vs_check (
+    .aclk(aclk), .aresetn(aresetn), .tvalid(m_axis_vs_tvalid), .tready(m_axis_vs_tready),
+    .tdata(m_axis_vs_tdata), .tuser(m_axis_vs_tuser), .tlast(m_axis_vs_tlast));
+  axis_checker #(.DataWidth(CordicTranslateRequestW), .UserWidth(16)) u_translate_check (
+    .aclk(aclk), .aresetn(aresetn), .tvalid(m_axis_translate_tvalid), .tready(m_axis_translate_tready),
+    .tdata(m_axis_translate_tdata), .tuser(m_axis_translate_tuser), .tlast(m_axis_translate_tlast));
+  axis_checker #(.DataWidth(CordicRotateRequestW), .UserWidth(16)) u_rotate_check (
+    .aclk(aclk), .aresetn(aresetn), .tvalid(m_axis_rotate_tvalid), .tready(m_axis_rotate_tready),
+    .tdata(m_axis_rotate_tdata), .tuser(m_axis_rotate_tuser), .tlast(m_axis_rotate_tlast));
+`endif
 
   assign pred_done     = pred_done_q;
   assign pred          = pred_q;
@@ -561,3 +694,5 @@ module robot_controller #(
   assign cmd           = cmd_q;
 
 endmodule
+
+`default_nettype wire

@@ -2,17 +2,17 @@
 // tlm/system/scheduler.*). It takes one control step, runs the target
 // checker (golden::target_reached: dx*dx + dy*dy <= Tolerance^2, exact
 // integers), starts the existing robots' controllers (rtl/src/robot_controller.v,
-// NMAX instances), holds the prediction barrier and answers with every
+// NMax instances), holds the prediction barrier and answers with every
 // robot's command. The units (UM, CD, VS, CORDIC) are outside: each
 // controller's five AXI4-Stream master channel pairs are ports of this
 // module, flattened, robot j's slice at [j*W +: W] (W the channel's TDATA
-// width, 16 for TUSER, 1 for TVALID/TREADY/TLAST). docs/rtl_control.md.
+// width, 16 for TUSER, 1 for TVALID/TREADY/TLAST). docs/rtl_scheduler.md.
 //
 // Formats (byte 0 = TDATA[7:0], fields little-endian, tlm/system/step_payload.hpp):
-//   s_axis_step_tdata [NMAX*144-1:0]: robot j's 18 state bytes at [j*144 +: 144]:
+//   s_axis_step_tdata [NMax*144-1:0]: robot j's 18 state bytes at [j*144 +: 144]:
 //     x y vx vy ax ay tx ty (int16, Q5.11 m, m/s, m/s^2) free_steps (uint16).
-//   s_axis_step_tuser [15:0]: n_robots, 1..NMAX.
-//   m_axis_commands_tdata [NMAX*80-1:0]: robot j's 10 command bytes at
+//   s_axis_step_tuser [15:0]: n_robots, 1..NMax.
+//   m_axis_commands_tdata [NMax*80-1:0]: robot j's 10 command bytes at
 //     [j*80 +: 80]: vx vy (int16, Q5.11 m/s) iterations free_steps (uint16)
 //     flags (uint8: reached avoided fallback biased overflow in bits 0..4)
 //     reserved (0); robots >= n_robots all zero.
@@ -42,16 +42,20 @@
 // Robots >= n_robots do not exist: their controllers get no start and count
 // as done (their stale pred_done / cmd_valid are masked out).
 //
-// Refused step: n_robots 0 or > NMAX is accepted like any other, starts no
+// Refused step: n_robots 0 or > NMax is accepted like any other, starts no
 // controller and is answered at once (commands beat valid from just after A)
 // with all-zero TDATA and TUSER = 16'hFFFF, which no overflow count can be
 // (the TLM scheduler answers a mis-sized step with an error response).
 //
-// Reset: synchronous, active low; clears the scheduler and every controller.
+// Reset: synchronous, active low; clears the scheduler and every controller
+// but the target checker's squares (read only after a step's check).
+`default_nettype none
+`include "mrca_axis_widths.vh"
+
 module scheduler #(
-  parameter integer NMAX            = 8,        // robot slots (controllers), 1..255
+  parameter integer NMax            = 8,        // robot slots (controllers), 1..255
   parameter integer Policy          = 1,        // 0 thesis, 1 rvo
-  // The controller's parameters, passed through (docs/rtl_control.md;
+  // The controller's parameters, passed through (docs/rtl_robot_controller.md;
   // defaults = golden::default_params(rvo), thesis values in brackets).
   parameter integer T               = 26,       // UM prediction time, raw [1]
   parameter [31:0]  R2              = 32'd429496,   // Q10.22 m^2, combined radius^2 [0x318FC]
@@ -73,75 +77,78 @@ module scheduler #(
   // The step: every robot's state in, every robot's command out.
   input  wire                 s_axis_step_tvalid,
   output wire                 s_axis_step_tready,
-  input  wire [NMAX*144-1:0]  s_axis_step_tdata,
+  input  wire [NMax*144-1:0]  s_axis_step_tdata,
   input  wire [15:0]          s_axis_step_tuser,
   input  wire                 s_axis_step_tlast,
 
   output wire                 m_axis_commands_tvalid,
   input  wire                 m_axis_commands_tready,
-  output wire [NMAX*80-1:0]   m_axis_commands_tdata,
+  output wire [NMax*80-1:0]   m_axis_commands_tdata,
   output wire [15:0]          m_axis_commands_tuser,
   output wire                 m_axis_commands_tlast,
 
   // Controller j's unit channels (robot j's slice of each).
-  output wire [NMAX-1:0]      m_axis_um_tvalid,
-  input  wire [NMAX-1:0]      m_axis_um_tready,
-  output wire [NMAX*112-1:0]  m_axis_um_tdata,
-  output wire [NMAX*16-1:0]   m_axis_um_tuser,
-  output wire [NMAX-1:0]      m_axis_um_tlast,
-  input  wire [NMAX-1:0]      s_axis_um_tvalid,
-  output wire [NMAX-1:0]      s_axis_um_tready,
-  input  wire [NMAX*72-1:0]   s_axis_um_tdata,
-  input  wire [NMAX*16-1:0]   s_axis_um_tuser,
-  input  wire [NMAX-1:0]      s_axis_um_tlast,
+  output wire [NMax-1:0]      m_axis_um_tvalid,
+  input  wire [NMax-1:0]      m_axis_um_tready,
+  output wire [NMax*`MRCA_UPDATE_UNIT_STATE_W-1:0] m_axis_um_tdata,
+  output wire [NMax*16-1:0]   m_axis_um_tuser,
+  output wire [NMax-1:0]      m_axis_um_tlast,
+  input  wire [NMax-1:0]      s_axis_um_tvalid,
+  output wire [NMax-1:0]      s_axis_um_tready,
+  input  wire [NMax*`MRCA_UPDATE_UNIT_PREDICTION_W-1:0] s_axis_um_tdata,
+  input  wire [NMax*16-1:0]   s_axis_um_tuser,
+  input  wire [NMax-1:0]      s_axis_um_tlast,
 
-  output wire [NMAX-1:0]      m_axis_cd_tvalid,
-  input  wire [NMAX-1:0]      m_axis_cd_tready,
-  output wire [NMAX*160-1:0]  m_axis_cd_tdata,
-  output wire [NMAX*16-1:0]   m_axis_cd_tuser,
-  output wire [NMAX-1:0]      m_axis_cd_tlast,
-  input  wire [NMAX-1:0]      s_axis_cd_tvalid,
-  output wire [NMAX-1:0]      s_axis_cd_tready,
-  input  wire [NMAX*344-1:0]  s_axis_cd_tdata,
-  input  wire [NMAX*16-1:0]   s_axis_cd_tuser,
-  input  wire [NMAX-1:0]      s_axis_cd_tlast,
+  output wire [NMax-1:0]      m_axis_cd_tvalid,
+  input  wire [NMax-1:0]      m_axis_cd_tready,
+  output wire [NMax*`MRCA_COLLISION_UNIT_PAIR_W-1:0] m_axis_cd_tdata,
+  output wire [NMax*16-1:0]   m_axis_cd_tuser,
+  output wire [NMax-1:0]      m_axis_cd_tlast,
+  input  wire [NMax-1:0]      s_axis_cd_tvalid,
+  output wire [NMax-1:0]      s_axis_cd_tready,
+  input  wire [NMax*`MRCA_COLLISION_UNIT_RESULT_W-1:0] s_axis_cd_tdata,
+  input  wire [NMax*16-1:0]   s_axis_cd_tuser,
+  input  wire [NMax-1:0]      s_axis_cd_tlast,
 
-  output wire [NMAX-1:0]      m_axis_vs_tvalid,
-  input  wire [NMAX-1:0]      m_axis_vs_tready,
-  output wire [NMAX*80-1:0]   m_axis_vs_tdata,
-  output wire [NMAX*16-1:0]   m_axis_vs_tuser,
-  output wire [NMAX-1:0]      m_axis_vs_tlast,
-  input  wire [NMAX-1:0]      s_axis_vs_tvalid,
-  output wire [NMAX-1:0]      s_axis_vs_tready,
-  input  wire [NMAX*40-1:0]   s_axis_vs_tdata,
-  input  wire [NMAX*16-1:0]   s_axis_vs_tuser,
-  input  wire [NMAX-1:0]      s_axis_vs_tlast,
+  output wire [NMax-1:0]      m_axis_vs_tvalid,
+  input  wire [NMax-1:0]      m_axis_vs_tready,
+  output wire [NMax*`MRCA_VELOCITY_SELECTOR_CANDIDATE_W-1:0] m_axis_vs_tdata,
+  output wire [NMax*16-1:0]   m_axis_vs_tuser,
+  output wire [NMax-1:0]      m_axis_vs_tlast,
+  input  wire [NMax-1:0]      s_axis_vs_tvalid,
+  output wire [NMax-1:0]      s_axis_vs_tready,
+  input  wire [NMax*`MRCA_VELOCITY_SELECTOR_VELOCITY_W-1:0] s_axis_vs_tdata,
+  input  wire [NMax*16-1:0]   s_axis_vs_tuser,
+  input  wire [NMax-1:0]      s_axis_vs_tlast,
 
-  output wire [NMAX-1:0]      m_axis_translate_tvalid,
-  input  wire [NMAX-1:0]      m_axis_translate_tready,
-  output wire [NMAX*32-1:0]   m_axis_translate_tdata,
-  output wire [NMAX*16-1:0]   m_axis_translate_tuser,
-  output wire [NMAX-1:0]      m_axis_translate_tlast,
-  input  wire [NMAX-1:0]      s_axis_translate_tvalid,
-  output wire [NMAX-1:0]      s_axis_translate_tready,
-  input  wire [NMAX*40-1:0]   s_axis_translate_tdata,
-  input  wire [NMAX*16-1:0]   s_axis_translate_tuser,
-  input  wire [NMAX-1:0]      s_axis_translate_tlast,
+  output wire [NMax-1:0]      m_axis_translate_tvalid,
+  input  wire [NMax-1:0]      m_axis_translate_tready,
+  output wire [NMax*`MRCA_CORDIC_TRANSLATE_REQUEST_W-1:0] m_axis_translate_tdata,
+  output wire [NMax*16-1:0]   m_axis_translate_tuser,
+  output wire [NMax-1:0]      m_axis_translate_tlast,
+  input  wire [NMax-1:0]      s_axis_translate_tvalid,
+  output wire [NMax-1:0]      s_axis_translate_tready,
+  input  wire [NMax*`MRCA_CORDIC_TRANSLATE_RESPONSE_W-1:0] s_axis_translate_tdata,
+  input  wire [NMax*16-1:0]   s_axis_translate_tuser,
+  input  wire [NMax-1:0]      s_axis_translate_tlast,
 
-  output wire [NMAX-1:0]      m_axis_rotate_tvalid,
-  input  wire [NMAX-1:0]      m_axis_rotate_tready,
-  output wire [NMAX*48-1:0]   m_axis_rotate_tdata,
-  output wire [NMAX*16-1:0]   m_axis_rotate_tuser,
-  output wire [NMAX-1:0]      m_axis_rotate_tlast,
-  input  wire [NMAX-1:0]      s_axis_rotate_tvalid,
-  output wire [NMAX-1:0]      s_axis_rotate_tready,
-  input  wire [NMAX*40-1:0]   s_axis_rotate_tdata,
-  input  wire [NMAX*16-1:0]   s_axis_rotate_tuser,
-  input  wire [NMAX-1:0]      s_axis_rotate_tlast
+  output wire [NMax-1:0]      m_axis_rotate_tvalid,
+  input  wire [NMax-1:0]      m_axis_rotate_tready,
+  output wire [NMax*`MRCA_CORDIC_ROTATE_REQUEST_W-1:0] m_axis_rotate_tdata,
+  output wire [NMax*16-1:0]   m_axis_rotate_tuser,
+  output wire [NMax-1:0]      m_axis_rotate_tlast,
+  input  wire [NMax-1:0]      s_axis_rotate_tvalid,
+  output wire [NMax-1:0]      s_axis_rotate_tready,
+  input  wire [NMax*`MRCA_CORDIC_ROTATE_RESPONSE_W-1:0] s_axis_rotate_tdata,
+  input  wire [NMax*16-1:0]   s_axis_rotate_tuser,
+  input  wire [NMax-1:0]      s_axis_rotate_tlast
 );
+
+`include "mrca_axis_fields.vh"
+
   generate
-    if (NMAX < 1 || NMAX > 255) begin : g_bad_nmax
-      $error("scheduler: NMAX must lie in 1..255 (n_robots is 8 bits)");
+    if (NMax < 1 || NMax > 255) begin : g_bad_nmax
+      $error("scheduler: NMax must lie in 1..255 (n_robots is 8 bits)");
     end
     if (SchedulerCycles != 2) begin : g_bad_cycles
       $error("scheduler: only SchedulerCycles = 2 is implemented");
@@ -154,7 +161,7 @@ module scheduler #(
   // Tolerance^2 <= 2^30: 34 bits hold it and any dx^2 + dy^2 (< 2^33).
   localparam integer TolSqInt = Tolerance * Tolerance;
   localparam [33:0]  TolSq    = {2'b00, TolSqInt[31:0]};
-  localparam [31:0]  NMax32   = NMAX;
+  localparam [31:0]  NMax32   = NMax;
   localparam [15:0]  NMax16   = NMax32[15:0];
 
   // --- FSM ------------------------------------------------------------------
@@ -164,10 +171,10 @@ module scheduler #(
                    S_RUN    = 3'd3,  // controllers running / commands beat
                    S_REFUSE = 3'd4;  // refused step: zero commands beat
 
-  reg  [2:0]      state_q;
+  reg  [2:0]      state_q, state_d;
   reg  [7:0]      n_q;      // n_robots (valid steps only)
-  reg  [NMAX-1:0] exist_q;  // robot j < n_robots (all 0 when refused)
-  reg  [NMAX-1:0] start_q;  // one-cycle start, existing robots only
+  reg  [NMax-1:0] exist_q;  // robot j < n_robots (all 0 when refused)
+  reg  [NMax-1:0] start_q;  // one-cycle start, existing robots only
 
   wire step_hs = s_axis_step_tvalid & s_axis_step_tready;
   wire cmd_hs  = m_axis_commands_tvalid & m_axis_commands_tready;
@@ -175,14 +182,14 @@ module scheduler #(
   wire load    = (state_q == S_IDLE) & step_hs;  // take the step's states
   wire check   = (state_q == S_CHECK);           // target checker, first half
 
-  wire [NMAX-1:0]     exist_d;  // the slots a step of s_axis_step_tuser robots uses
-  wire [NMAX*144-1:0] states;   // the step's states, for every controller
-  wire [NMAX-1:0]     reached;  // target checker, second half
+  wire [NMax-1:0]     exist_d;  // the slots a step of s_axis_step_tuser robots uses
+  wire [NMax*144-1:0] states;   // the step's states, for every controller
+  wire [NMax-1:0]     reached;  // target checker, second half
 
   // Per robot: its state (held for the step) and the target checker.
   genvar j;
   generate
-    for (j = 0; j < NMAX; j = j + 1) begin : g_check
+    for (j = 0; j < NMax; j = j + 1) begin : g_check
       localparam [31:0] Slot32 = j;
       localparam [15:0] Slot   = Slot32[15:0];
       assign exist_d[j] = !refuse && (s_axis_step_tuser > Slot);
@@ -203,17 +210,19 @@ module scheduler #(
       wire signed [33:0] py = dy * dy;
       wire unused_p = ^{px[33:32], py[33:32]};
 
+      // robot_q keeps its reset: the controllers' request TDATA shows it
+      // while idle. The squares are read only after the step's check.
       always @(posedge aclk) begin
         if (!aresetn) begin
           robot_q <= 144'd0;
-          sqx_q   <= 32'd0;
-          sqy_q   <= 32'd0;
-        end else begin
-          if (load) robot_q <= s_axis_step_tdata[j*144 +: 144];
-          if (check) begin
-            sqx_q <= px[31:0];
-            sqy_q <= py[31:0];
-          end
+        end else if (load) begin
+          robot_q <= s_axis_step_tdata[j*144 +: 144];
+        end
+      end
+      always @(posedge aclk) begin
+        if (check) begin
+          sqx_q <= px[31:0];
+          sqy_q <= py[31:0];
         end
       end
 
@@ -225,43 +234,40 @@ module scheduler #(
     end
   endgenerate
 
+  // Next state (two-process FSM).
+  always @(*) begin
+    state_d = state_q;
+    case (state_q)
+      S_IDLE:           if (step_hs) state_d = refuse ? S_REFUSE : S_CHECK;
+      S_CHECK:          state_d = S_START;
+      S_START:          state_d = S_RUN;
+      S_RUN, S_REFUSE:  if (cmd_hs) state_d = S_IDLE;
+      default:          state_d = S_IDLE;
+    endcase
+  end
+
   always @(posedge aclk) begin
     if (!aresetn) begin
       state_q <= S_IDLE;
       n_q     <= 8'd0;
-      exist_q <= {NMAX{1'b0}};
-      start_q <= {NMAX{1'b0}};
+      exist_q <= {NMax{1'b0}};
+      start_q <= {NMax{1'b0}};
     end else begin
-      start_q <= {NMAX{1'b0}};
-      case (state_q)
-        S_IDLE: begin
-          if (step_hs) begin
-            n_q     <= s_axis_step_tuser[7:0];
-            exist_q <= exist_d;
-            state_q <= refuse ? S_REFUSE : S_CHECK;
-          end
-        end
-        S_CHECK: begin
-          start_q <= exist_q;
-          state_q <= S_START;
-        end
-        S_START: begin
-          state_q <= S_RUN;
-        end
-        S_RUN, S_REFUSE: begin
-          if (cmd_hs) state_q <= S_IDLE;
-        end
-        default: state_q <= S_IDLE;
-      endcase
+      state_q <= state_d;
+      start_q <= (state_q == S_CHECK) ? exist_q : {NMax{1'b0}};
+      if (state_q == S_IDLE && step_hs) begin
+        n_q     <= s_axis_step_tuser[7:0];
+        exist_q <= exist_d;
+      end
     end
   end
 
   // --- controllers -------------------------------------------------------------
-  wire [NMAX-1:0]    pred_done;
-  wire [NMAX*64-1:0] pred;
-  wire [NMAX-1:0]    pred_overflow;
-  wire [NMAX-1:0]    cmd_valid;
-  wire [NMAX*80-1:0] cmd;
+  wire [NMax-1:0]    pred_done;
+  wire [NMax*64-1:0] pred;
+  wire [NMax-1:0]    pred_overflow;
+  wire [NMax-1:0]    cmd_valid;
+  wire [NMax*80-1:0] cmd;
 
   // Slots that do not exist count as done. The controllers clear their flags
   // at start (A + 2); before that the state masks the previous step's.
@@ -269,10 +275,10 @@ module scheduler #(
   wire all_commanded = (state_q == S_RUN) & (&(cmd_valid | ~exist_q));
 
   generate
-    for (j = 0; j < NMAX; j = j + 1) begin : g_robot
+    for (j = 0; j < NMax; j = j + 1) begin : g_robot
       robot_controller #(
-        .NMAX         (NMAX),
-        .INDEX        (j),
+        .NMax         (NMax),
+        .Index        (j),
         .Policy       (Policy),
         .T            (T),
         .R2           (R2),
@@ -301,56 +307,56 @@ module scheduler #(
 
         .m_axis_um_tvalid(m_axis_um_tvalid[j]),
         .m_axis_um_tready(m_axis_um_tready[j]),
-        .m_axis_um_tdata (m_axis_um_tdata[j*112 +: 112]),
+        .m_axis_um_tdata (m_axis_um_tdata[j*UpdateUnitStateW +: UpdateUnitStateW]),
         .m_axis_um_tuser (m_axis_um_tuser[j*16 +: 16]),
         .m_axis_um_tlast (m_axis_um_tlast[j]),
         .s_axis_um_tvalid(s_axis_um_tvalid[j]),
         .s_axis_um_tready(s_axis_um_tready[j]),
-        .s_axis_um_tdata (s_axis_um_tdata[j*72 +: 72]),
+        .s_axis_um_tdata (s_axis_um_tdata[j*UpdateUnitPredictionW +: UpdateUnitPredictionW]),
         .s_axis_um_tuser (s_axis_um_tuser[j*16 +: 16]),
         .s_axis_um_tlast (s_axis_um_tlast[j]),
 
         .m_axis_cd_tvalid(m_axis_cd_tvalid[j]),
         .m_axis_cd_tready(m_axis_cd_tready[j]),
-        .m_axis_cd_tdata (m_axis_cd_tdata[j*160 +: 160]),
+        .m_axis_cd_tdata (m_axis_cd_tdata[j*CollisionUnitPairW +: CollisionUnitPairW]),
         .m_axis_cd_tuser (m_axis_cd_tuser[j*16 +: 16]),
         .m_axis_cd_tlast (m_axis_cd_tlast[j]),
         .s_axis_cd_tvalid(s_axis_cd_tvalid[j]),
         .s_axis_cd_tready(s_axis_cd_tready[j]),
-        .s_axis_cd_tdata (s_axis_cd_tdata[j*344 +: 344]),
+        .s_axis_cd_tdata (s_axis_cd_tdata[j*CollisionUnitResultW +: CollisionUnitResultW]),
         .s_axis_cd_tuser (s_axis_cd_tuser[j*16 +: 16]),
         .s_axis_cd_tlast (s_axis_cd_tlast[j]),
 
         .m_axis_vs_tvalid(m_axis_vs_tvalid[j]),
         .m_axis_vs_tready(m_axis_vs_tready[j]),
-        .m_axis_vs_tdata (m_axis_vs_tdata[j*80 +: 80]),
+        .m_axis_vs_tdata (m_axis_vs_tdata[j*VelocitySelectorCandidateW +: VelocitySelectorCandidateW]),
         .m_axis_vs_tuser (m_axis_vs_tuser[j*16 +: 16]),
         .m_axis_vs_tlast (m_axis_vs_tlast[j]),
         .s_axis_vs_tvalid(s_axis_vs_tvalid[j]),
         .s_axis_vs_tready(s_axis_vs_tready[j]),
-        .s_axis_vs_tdata (s_axis_vs_tdata[j*40 +: 40]),
+        .s_axis_vs_tdata (s_axis_vs_tdata[j*VelocitySelectorVelocityW +: VelocitySelectorVelocityW]),
         .s_axis_vs_tuser (s_axis_vs_tuser[j*16 +: 16]),
         .s_axis_vs_tlast (s_axis_vs_tlast[j]),
 
         .m_axis_translate_tvalid(m_axis_translate_tvalid[j]),
         .m_axis_translate_tready(m_axis_translate_tready[j]),
-        .m_axis_translate_tdata (m_axis_translate_tdata[j*32 +: 32]),
+        .m_axis_translate_tdata (m_axis_translate_tdata[j*CordicTranslateRequestW +: CordicTranslateRequestW]),
         .m_axis_translate_tuser (m_axis_translate_tuser[j*16 +: 16]),
         .m_axis_translate_tlast (m_axis_translate_tlast[j]),
         .s_axis_translate_tvalid(s_axis_translate_tvalid[j]),
         .s_axis_translate_tready(s_axis_translate_tready[j]),
-        .s_axis_translate_tdata (s_axis_translate_tdata[j*40 +: 40]),
+        .s_axis_translate_tdata (s_axis_translate_tdata[j*CordicTranslateResponseW +: CordicTranslateResponseW]),
         .s_axis_translate_tuser (s_axis_translate_tuser[j*16 +: 16]),
         .s_axis_translate_tlast (s_axis_translate_tlast[j]),
 
         .m_axis_rotate_tvalid(m_axis_rotate_tvalid[j]),
         .m_axis_rotate_tready(m_axis_rotate_tready[j]),
-        .m_axis_rotate_tdata (m_axis_rotate_tdata[j*48 +: 48]),
+        .m_axis_rotate_tdata (m_axis_rotate_tdata[j*CordicRotateRequestW +: CordicRotateRequestW]),
         .m_axis_rotate_tuser (m_axis_rotate_tuser[j*16 +: 16]),
         .m_axis_rotate_tlast (m_axis_rotate_tlast[j]),
         .s_axis_rotate_tvalid(s_axis_rotate_tvalid[j]),
         .s_axis_rotate_tready(s_axis_rotate_tready[j]),
-        .s_axis_rotate_tdata (s_axis_rotate_tdata[j*40 +: 40]),
+        .s_axis_rotate_tdata (s_axis_rotate_tdata[j*CordicRotateResponseW +: CordicRotateResponseW]),
         .s_axis_rotate_tuser (s_axis_rotate_tuser[j*16 +: 16]),
         .s_axis_rotate_tlast (s_axis_rotate_tlast[j])
       );
@@ -359,11 +365,11 @@ module scheduler #(
 
   // --- commands beat -----------------------------------------------------------
   // Overflowed predictions of the existing robots.
-  function automatic [15:0] popcount(input [NMAX-1:0] v);
+  function automatic [15:0] popcount(input [NMax-1:0] v);
     integer i;
     begin
       popcount = 16'd0;
-      for (i = 0; i < NMAX; i = i + 1) begin
+      for (i = 0; i < NMax; i = i + 1) begin
         popcount = popcount + {15'd0, v[i]};
       end
     end
@@ -371,7 +377,7 @@ module scheduler #(
   wire [15:0] overflows = popcount(pred_overflow & exist_q);
 
   generate
-    for (j = 0; j < NMAX; j = j + 1) begin : g_cmd
+    for (j = 0; j < NMax; j = j + 1) begin : g_cmd
       assign m_axis_commands_tdata[j*80 +: 80] = cmd[j*80 +: 80] & {80{exist_q[j]}};
     end
   endgenerate
@@ -382,4 +388,12 @@ module scheduler #(
   assign m_axis_commands_tlast  = 1'b1;
 
   wire unused_in = s_axis_step_tlast;
+
+`ifndef SYNTHESIS
+  axis_checker #(.DataWidth(NMax * 80), .UserWidth(16)) u_commands_check (
+    .aclk(aclk), .aresetn(aresetn), .tvalid(m_axis_commands_tvalid), .tready(m_axis_commands_tready),
+    .tdata(m_axis_commands_tdata), .tuser(m_axis_commands_tuser), .tlast(m_axis_commands_tlast));
+`endif
 endmodule
+
+`default_nettype wire

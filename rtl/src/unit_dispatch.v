@@ -1,5 +1,5 @@
 // Unit dispatcher: one controller's request channel fanned out to Units
-// identical units (a robot's private collision units, docs/rtl_control.md),
+// identical units (a robot's private collision units, docs/rtl_accelerator.md),
 // their results merged back in request order. The RTL twin of
 // tlm/protocol/round_robin_arbiter.* with one client:
 //
@@ -20,10 +20,13 @@
 // queue head) and the units' result TVALID; it never depends on a TREADY of
 // the request side, so no combinational loop through the units.
 // Reset: synchronous, active low.
+`default_nettype none
+`include "mrca_axis_widths.vh"
+
 module unit_dispatch #(
   parameter integer Units  = 1,    // units behind the dispatcher, >= 1
-  parameter integer InW    = 160,  // request TDATA width
-  parameter integer OutW   = 344,  // result TDATA width
+  parameter integer InW    = `MRCA_COLLISION_UNIT_REQUEST_W,  // request TDATA width
+  parameter integer OutW   = `MRCA_COLLISION_UNIT_RESPONSE_W,  // result TDATA width
   parameter integer Depth  = 8     // results outstanding at most (queue), >= 1
 ) (
   input  wire                 aclk,
@@ -197,4 +200,20 @@ module unit_dispatch #(
   assign m_axis_res_tdata  = r_data;
   assign m_axis_res_tuser  = r_user;
   assign m_axis_res_tlast  = r_last;
+`ifndef SYNTHESIS
+  // Every output channel keeps the AXI4-Stream rules.
+  genvar u_chk;
+  for (u_chk = 0; u_chk < Units; u_chk = u_chk + 1) begin : g_req_check
+    axis_checker #(.DataWidth(InW), .UserWidth(16)) u_check (
+      .aclk(aclk), .aresetn(aresetn), .tvalid(m_axis_req_tvalid[u_chk]), .tready(m_axis_req_tready[u_chk]),
+      .tdata(m_axis_req_tdata[u_chk*InW +: InW]), .tuser(m_axis_req_tuser[u_chk*16 +: 16]),
+      .tlast(m_axis_req_tlast[u_chk]));
+  end
+  axis_checker #(.DataWidth(OutW), .UserWidth(16)) u_res_check (
+    .aclk(aclk), .aresetn(aresetn), .tvalid(m_axis_res_tvalid), .tready(m_axis_res_tready),
+    .tdata(m_axis_res_tdata), .tuser(m_axis_res_tuser), .tlast(m_axis_res_tlast));
+`endif
+
 endmodule
+
+`default_nettype wire

@@ -10,7 +10,7 @@
 // t is unsigned with TFracBits fractional bits. Intermediates are exact
 // (at most 48 bits); only the four results saturate.
 //
-// Two micro-architectures (docs/rtl_update_collision.md has the cycle tables):
+// Two micro-architectures (docs/rtl_update_unit.md has the cycle tables):
 //   Pipelined = 0: iterative, two shared 17x17 signed multipliers (one per
 //                  axis), latency 8, II 8 (the thesis' unit);
 //   Pipelined = 1: a 4-stage pipeline, latency 4, II 1.
@@ -32,26 +32,50 @@
 // output holds TVALID, TDATA, TUSER and TLAST stable until it is taken.
 // That control, TUSER/TLAST and the output register are axis_unit_pipe's,
 // shared with collision_unit; this module is the datapath.
-// Reset: synchronous, active low, clears every register.
+// Reset: synchronous, active low, on axis_unit_pipe's control (valids,
+// counter) and output register (m_axis_*_tdata is visible, and compared,
+// before the first beat); the datapath registers here have none: each is
+// written before it is read.
+`default_nettype none
+`include "mrca_axis_widths.vh"
+
 module update_unit #(
   parameter integer Pipelined = 0,  // 0: iterative (8/8), 1: pipelined (4/1)
-  parameter integer TFracBits = 0   // fractional bits of t, 0..16
+  parameter integer TFracBits = 0,  // fractional bits of t, 0..16
+  parameter integer OutSlice  = 0   // 1: register slice, cuts m_tready -> s_tready (axis_unit_pipe.v)
 ) (
   input  wire         aclk,
   input  wire         aresetn,
 
   input  wire         s_axis_state_tvalid,
   output wire         s_axis_state_tready,
-  input  wire [111:0] s_axis_state_tdata,
+  input  wire [`MRCA_UPDATE_UNIT_STATE_W-1:0]      s_axis_state_tdata,
   input  wire [15:0]  s_axis_state_tuser,
   input  wire         s_axis_state_tlast,
 
   output wire         m_axis_prediction_tvalid,
   input  wire         m_axis_prediction_tready,
-  output wire [71:0]  m_axis_prediction_tdata,
+  output wire [`MRCA_UPDATE_UNIT_PREDICTION_W-1:0] m_axis_prediction_tdata,
   output wire [15:0]  m_axis_prediction_tuser,
   output wire         m_axis_prediction_tlast
 );
+
+`include "mrca_axis_fields.vh"
+
+  // The prediction beat: fields at their places, reserved bits 0.
+  function automatic [UpdateUnitPredictionW-1:0] pack_prediction;
+    input [31:0] pos;  // {y', x'}
+    input [31:0] vel;  // {vy', vx'}
+    input        ovf;
+    begin
+      pack_prediction = {UpdateUnitPredictionW{1'b0}};
+      pack_prediction[UpdateUnitPredictionXnewLsb +: 16]  = pos[15:0];
+      pack_prediction[UpdateUnitPredictionYnewLsb +: 16]  = pos[31:16];
+      pack_prediction[UpdateUnitPredictionVxnewLsb +: 16] = vel[15:0];
+      pack_prediction[UpdateUnitPredictionVynewLsb +: 16] = vel[31:16];
+      pack_prediction[UpdateUnitPredictionOverflowLsb]    = ovf;
+    end
+  endfunction
 
   // Saturate an exact 48-bit result into int16: {saturated, value}. It fits
   // when bits 47..15 are all copies of the sign.
@@ -69,16 +93,17 @@ module update_unit #(
   endfunction
 
   // Handshake, schedule / stage valids, TUSER/TLAST and the output register.
-  localparam integer Latency = (Pipelined == 0) ? 8 : 4;
+  localparam integer Latency = (Pipelined == 0) ? UpdateUnitIterativeLatency : UpdateUnitPipelinedLatency;
   wire [Latency-1:0] load;  // pipelined: a beat enters stage s (0: accepted)
   wire [3:0]         cnt;   // iterative: cycle of the schedule, 0 idle
-  wire [71:0]        out_data_d;
+  wire [UpdateUnitPredictionW-1:0] out_data_d;
 
   axis_unit_pipe #(
     .Pipelined(Pipelined),
     .Latency  (Latency),
-    .DataWidth(72),
-    .UserWidth(16)
+    .DataWidth(UpdateUnitPredictionW),
+    .UserWidth(16),
+    .OutSlice (OutSlice)
   ) u_pipe (
     .aclk    (aclk),
     .aresetn (aresetn),
@@ -99,7 +124,7 @@ module update_unit #(
   // Each micro-architecture uses only its own part of the control.
   wire unused_ctrl = ^{load, cnt};
 
-  if (Pipelined == 0) begin : gen_iterative
+  if (Pipelined == 0) begin : g_iterative
     // ---------------------------------------------------------------------
     // Iterative: a cycle counter (1..8) steps both lanes through the
     // schedule below. Lane i (0 = x, 1 = y) owns one 17x17 signed
@@ -123,10 +148,8 @@ module update_unit #(
     wire accept = load[0];
 
     always @(posedge aclk) begin
-      if (!aresetn) begin
-        t_q <= 16'd0;
-      end else if (accept) begin
-        t_q <= s_axis_state_tdata[111:96];
+      if (accept) begin
+        t_q <= s_axis_state_tdata[UpdateUnitStateTLsb +: 16];
       end
     end
 
@@ -136,10 +159,13 @@ module update_unit #(
     wire [31:0] lane_vel;   // {vy', vx'}
 
     genvar i;
-    for (i = 0; i < 2; i = i + 1) begin : gen_lane
-      wire signed [15:0] in_r = s_axis_state_tdata[16 * i +: 16];
-      wire signed [15:0] in_v = s_axis_state_tdata[32 + 16 * i +: 16];
-      wire signed [15:0] in_a = s_axis_state_tdata[64 + 16 * i +: 16];
+    for (i = 0; i < 2; i = i + 1) begin : g_lane
+      localparam integer RLsb = (i == 0) ? UpdateUnitStateXLsb : UpdateUnitStateYLsb;
+      localparam integer VLsb = (i == 0) ? UpdateUnitStateVxLsb : UpdateUnitStateVyLsb;
+      localparam integer ALsb = (i == 0) ? UpdateUnitStateAxLsb : UpdateUnitStateAyLsb;
+      wire signed [15:0] in_r = s_axis_state_tdata[RLsb +: 16];
+      wire signed [15:0] in_v = s_axis_state_tdata[VLsb +: 16];
+      wire signed [15:0] in_a = s_axis_state_tdata[ALsb +: 16];
 
       reg signed [16:0] opnd_q;  // multiplier operand
       reg signed [33:0] p_q;     // multiplier product
@@ -162,13 +188,7 @@ module update_unit #(
       end
 
       always @(posedge aclk) begin
-        if (!aresetn) begin
-          opnd_q <= 17'sd0;
-          p_q    <= 34'sd0;
-          hhi_q  <= 15'sd0;
-          vsum_q <= 33'sd0;
-          acc_q  <= 48'sd0;
-        end else if (accept) begin
+        if (accept) begin
           opnd_q <= {in_a[15], in_a};
           vsum_q <= {{17{in_v[15]}}, in_v};
           acc_q  <= {{32{in_r[15]}}, in_r};
@@ -203,9 +223,9 @@ module update_unit #(
       assign lane_ovf[i] = rsat[16] | vsat[16];
     end
 
-    assign out_data_d = {7'd0, |lane_ovf, lane_vel, lane_pos};
+    assign out_data_d = pack_prediction(lane_pos, lane_vel, |lane_ovf);
 
-  end else begin : gen_pipelined
+  end else begin : g_pipelined
     // ---------------------------------------------------------------------
     // Pipelined: an input register (s0) and three stages in front of the
     // output register; a stage loads when it is empty or is being emptied
@@ -217,17 +237,12 @@ module update_unit #(
     // ---------------------------------------------------------------------
     // Stage 0 is the input register; t rides on to s1 (load[s]: a beat
     // enters stage s).
-    reg [111:0] s0_data_q;
+    reg [UpdateUnitStateW-1:0] s0_data_q;
     reg [15:0]  s1_t_q;
-    wire [15:0] s0_t = s0_data_q[111:96];
+    wire [15:0] s0_t = s0_data_q[UpdateUnitStateTLsb +: 16];
     always @(posedge aclk) begin
-      if (!aresetn) begin
-        s0_data_q <= 112'd0;
-        s1_t_q    <= 16'd0;
-      end else begin
-        if (load[0]) s0_data_q <= s_axis_state_tdata;
-        if (load[1]) s1_t_q <= s0_t;
-      end
+      if (load[0]) s0_data_q <= s_axis_state_tdata;
+      if (load[1]) s1_t_q <= s0_t;
     end
 
     wire [1:0]  lane_ovf;
@@ -235,10 +250,13 @@ module update_unit #(
     wire [31:0] lane_vel;
 
     genvar i;
-    for (i = 0; i < 2; i = i + 1) begin : gen_lane
-      wire signed [15:0] r = s0_data_q[16 * i +: 16];
-      wire signed [15:0] v = s0_data_q[32 + 16 * i +: 16];
-      wire signed [15:0] a = s0_data_q[64 + 16 * i +: 16];
+    for (i = 0; i < 2; i = i + 1) begin : g_lane
+      localparam integer RLsb = (i == 0) ? UpdateUnitStateXLsb : UpdateUnitStateYLsb;
+      localparam integer VLsb = (i == 0) ? UpdateUnitStateVxLsb : UpdateUnitStateVyLsb;
+      localparam integer ALsb = (i == 0) ? UpdateUnitStateAxLsb : UpdateUnitStateAyLsb;
+      wire signed [15:0] r = s0_data_q[RLsb +: 16];
+      wire signed [15:0] v = s0_data_q[VLsb +: 16];
+      wire signed [15:0] a = s0_data_q[ALsb +: 16];
       wire signed [16:0] t17 = $signed({1'b0, s0_t});
 
       // s0 -> s1
@@ -266,32 +284,20 @@ module update_unit #(
       wire [16:0] vsat = sat16({{15{s3_vsum_q[32]}}, s3_vsum_q});
 
       always @(posedge aclk) begin
-        if (!aresetn) begin
-          s1_at_q   <= 32'sd0;
-          s1_vt_q   <= 32'sd0;
-          s1_r_q    <= 16'sd0;
-          s1_v_q    <= 16'sd0;
-          s2_hp_q   <= 47'sd0;
-          s2_vsum_q <= 33'sd0;
-          s2_pos_q  <= 33'sd0;
-          s3_pos_q  <= 48'sd0;
-          s3_vsum_q <= 33'sd0;
-        end else begin
-          if (load[1]) begin
-            s1_at_q <= at_asr[31:0];
-            s1_vt_q <= vt_asr[31:0];
-            s1_r_q  <= r;
-            s1_v_q  <= v;
-          end
-          if (load[2]) begin
-            s2_hp_q   <= hp[46:0];
-            s2_vsum_q <= {{17{s1_v_q[15]}}, s1_v_q} + {s1_at_q[31], s1_at_q};
-            s2_pos_q  <= {{17{s1_r_q[15]}}, s1_r_q} + {s1_vt_q[31], s1_vt_q};
-          end
-          if (load[3]) begin
-            s3_pos_q  <= {{15{s2_pos_q[32]}}, s2_pos_q} + {half[46], half};
-            s3_vsum_q <= s2_vsum_q;
-          end
+        if (load[1]) begin
+          s1_at_q <= at_asr[31:0];
+          s1_vt_q <= vt_asr[31:0];
+          s1_r_q  <= r;
+          s1_v_q  <= v;
+        end
+        if (load[2]) begin
+          s2_hp_q   <= hp[46:0];
+          s2_vsum_q <= {{17{s1_v_q[15]}}, s1_v_q} + {s1_at_q[31], s1_at_q};
+          s2_pos_q  <= {{17{s1_r_q[15]}}, s1_r_q} + {s1_vt_q[31], s1_vt_q};
+        end
+        if (load[3]) begin
+          s3_pos_q  <= {{15{s2_pos_q[32]}}, s2_pos_q} + {half[46], half};
+          s3_vsum_q <= s2_vsum_q;
         end
       end
 
@@ -303,7 +309,9 @@ module update_unit #(
       wire unused_lane = ^{at_asr[33:32], vt_asr[33:32], hp[47]};
     end
 
-    assign out_data_d = {7'd0, |lane_ovf, lane_vel, lane_pos};
+    assign out_data_d = pack_prediction(lane_pos, lane_vel, |lane_ovf);
   end
 
 endmodule
+
+`default_nettype wire

@@ -33,6 +33,9 @@
 //     stop entry / invalid index: k + 2, no CORDIC.
 // The result comes straight from the rotate core's output register (rounding
 // to Q5.11 is combinational), so output back-pressure holds it there.
+`default_nettype none
+`include "mrca_axis_widths.vh"
+
 module velocity_selector #(
   parameter integer Policy         = 1,      // 0 thesis, 1 rvo
   parameter integer MagnitudeStep  = 1638,   // Fix16_14, 0.1 m/s
@@ -52,16 +55,53 @@ module velocity_selector #(
 
   input  wire        s_axis_candidate_tvalid,
   output wire        s_axis_candidate_tready,
-  input  wire [79:0] s_axis_candidate_tdata,
+  input  wire [`MRCA_VELOCITY_SELECTOR_CANDIDATE_W-1:0] s_axis_candidate_tdata,
   input  wire [15:0] s_axis_candidate_tuser,
   input  wire        s_axis_candidate_tlast,
 
   output wire        m_axis_velocity_tvalid,
   input  wire        m_axis_velocity_tready,
-  output wire [39:0] m_axis_velocity_tdata,
+  output wire [`MRCA_VELOCITY_SELECTOR_VELOCITY_W-1:0]  m_axis_velocity_tdata,
   output wire [15:0] m_axis_velocity_tuser,
   output wire        m_axis_velocity_tlast
 );
+
+`include "mrca_axis_fields.vh"
+
+  // TDATA fields (16 bits each) and the reserved bits above a beat's last field.
+  localparam integer CandVx    = VelocitySelectorCandidateVxLsb;
+  localparam integer CandVy    = VelocitySelectorCandidateVyLsb;
+  localparam integer CandSpeed = VelocitySelectorCandidateSpeedLsb;
+  localparam integer CandPhase = VelocitySelectorCandidatePhaseLsb;
+  localparam integer CandIndex = VelocitySelectorCandidateIndexLsb;
+  localparam integer DoutW     = CordicTranslateDoutW;
+  localparam integer DoutRsvd  = CordicTranslateDoutOverflowLsb + 1;  // first reserved bit
+
+  // The velocity beat: fields at their places, reserved bits 0.
+  function automatic [VelocitySelectorVelocityW-1:0] pack_velocity;
+    input [15:0] vx;
+    input [15:0] vy;
+    input        ovf;
+    input        valid;
+    begin
+      pack_velocity = {VelocitySelectorVelocityW{1'b0}};
+      pack_velocity[VelocitySelectorVelocityVxLsb +: 16] = vx;
+      pack_velocity[VelocitySelectorVelocityVyLsb +: 16] = vy;
+      pack_velocity[VelocitySelectorVelocityOverflowLsb] = ovf;
+      pack_velocity[VelocitySelectorVelocityValidLsb]    = valid;
+    end
+  endfunction
+
+  // A CORDIC cartesian beat.
+  function automatic [CordicTranslateCartesianW-1:0] pack_cartesian;
+    input [15:0] x;
+    input [15:0] y;
+    begin
+      pack_cartesian = {CordicTranslateCartesianW{1'b0}};
+      pack_cartesian[CordicTranslateCartesianXLsb +: 16] = x;
+      pack_cartesian[CordicTranslateCartesianYLsb +: 16] = y;
+    end
+  endfunction
   generate
     if (Policy != 0 && Policy != 1) begin : g_bad_policy
       $error("velocity_selector: Policy must be 0 (thesis) or 1 (rvo)");
@@ -137,7 +177,7 @@ module velocity_selector #(
                    S_RWAIT = 3'd5,  // rotate result = m_axis_velocity
                    S_LOCAL = 3'd6;  // local result (stop / invalid) = m_axis_velocity
 
-  reg  [2:0]  state_q;
+  reg  [2:0]  state_q, state_d;
   reg  [15:0] a_q;        // thesis: x (Fix16_14); rvo: speed
   reg  [15:0] b_q;        // thesis: y (Fix16_14); rvo: phase
   reg  [15:0] index_q;    // rvo
@@ -157,13 +197,13 @@ module velocity_selector #(
   wire accept = s_axis_candidate_tvalid & s_axis_candidate_tready;
 
   // Input conversion (thesis).
-  wire [16:0] cx = to_cordic(s_axis_candidate_tdata[15:0]);
-  wire [16:0] cy = to_cordic(s_axis_candidate_tdata[31:16]);
+  wire [16:0] cx = to_cordic(s_axis_candidate_tdata[CandVx +: 16]);
+  wire [16:0] cy = to_cordic(s_axis_candidate_tdata[CandVy +: 16]);
 
   // Translate core (thesis only).
   wire        tr_in_ready;
   wire        tr_out_valid;
-  wire [39:0] tr_out_data;
+  wire [DoutW-1:0] tr_out_data;
   wire        tr_out_ready;
 
   // Rotate core: rvo from the request register, thesis straight from the
@@ -175,13 +215,15 @@ module velocity_selector #(
   wire        rot_in_ready;
   wire        rot_ph_ready;
   wire        rot_out_valid;
-  wire [39:0] rot_out_data;
+  wire [DoutW-1:0] rot_out_data;
   wire        rot_out_ready = (state_q == S_RWAIT) & m_axis_velocity_tready;
 
   // Between translate and rotate (thesis).
-  wire signed [17:0] mag_d = $signed({{2{tr_out_data[15]}}, tr_out_data[15:0]}) - MStep;
+  wire [15:0]        tr_mag = tr_out_data[CordicTranslateDoutMagnitudeLsb +: 16];
+  wire [15:0]        tr_ph  = tr_out_data[CordicTranslateDoutPhaseLsb +: 16];
+  wire signed [17:0] mag_d = $signed({{2{tr_mag[15]}}, tr_mag}) - MStep;
   wire               reset_mag = (mag_d < MMin);
-  wire signed [17:0] tph_d = $signed({{2{tr_out_data[31]}}, tr_out_data[31:16]}) -
+  wire signed [17:0] tph_d = $signed({{2{tr_ph[15]}}, tr_ph}) -
                              (reset_mag ? PStep : 18'sd0);
   wire [15:0]        tmag_d = reset_mag ? MReset : mag_d[15:0];
 
@@ -219,13 +261,13 @@ module velocity_selector #(
         wire unused_q = ^q[24:16];
       end
       wire unused_rvo = ^{rom_num[15:8], tr_out_ready, tmag_d, tph_d, tr_in_ready, tr_out_valid, tr_out_data,
-                          cx, cy, s_axis_candidate_tdata[31:0]};
+                          cx, cy, s_axis_candidate_tdata[CandVx +: 16], s_axis_candidate_tdata[CandVy +: 16]};
       assign tr_in_ready  = 1'b0;
       assign tr_out_ready = 1'b0;
       assign rot_x_d      = rot_x_q;
       assign rot_ph_d     = rot_ph_q;
       assign tr_out_valid = 1'b0;
-      assign tr_out_data  = 40'd0;
+      assign tr_out_data  = {DoutW{1'b0}};
     end else begin : g_thesis
       assign rom_num = 16'd0;
       assign rom_off = 16'sd0;
@@ -234,8 +276,9 @@ module velocity_selector #(
       assign tr_out_ready = (state_q == S_TWAIT) & rot_in_ready;
       assign rot_x_d      = tmag_d;
       assign rot_ph_d     = wrap_phase(tph_d);
-      wire unused_thesis = ^{rom_num, rom_off, rom_hit, rvo_x_d, rph_d, index_q, rot_x_q, rot_ph_q, local_q, tr_out_data[39:33],
-                             s_axis_candidate_tdata[79:32]};
+      wire unused_thesis = ^{rom_num, rom_off, rom_hit, rvo_x_d, rph_d, index_q, rot_x_q, rot_ph_q, local_q,
+                             tr_out_data[DoutW-1:DoutRsvd], s_axis_candidate_tdata[CandSpeed +: 16],
+                             s_axis_candidate_tdata[CandPhase +: 16], s_axis_candidate_tdata[CandIndex +: 16]};
       wire [15:0] tr_out_user;
       wire        tr_out_last;
       wire        tr_ph_ready;
@@ -251,7 +294,7 @@ module velocity_selector #(
         .aresetn                (aresetn),
         .s_axis_cartesian_tvalid(state_q == S_TREQ),
         .s_axis_cartesian_tready(tr_in_ready),
-        .s_axis_cartesian_tdata ({b_q, a_q}),
+        .s_axis_cartesian_tdata (pack_cartesian(a_q, b_q)),
         .s_axis_cartesian_tuser (user_q),
         .s_axis_cartesian_tlast (last_q),
         .s_axis_phase_tvalid    (1'b0),
@@ -281,7 +324,7 @@ module velocity_selector #(
     .aresetn                (aresetn),
     .s_axis_cartesian_tvalid(rot_in_valid),
     .s_axis_cartesian_tready(rot_in_ready),
-    .s_axis_cartesian_tdata ({16'd0, rot_x_d}),
+    .s_axis_cartesian_tdata (pack_cartesian(rot_x_d, 16'd0)),
     .s_axis_cartesian_tuser (user_q),
     .s_axis_cartesian_tlast (last_q),
     .s_axis_phase_tvalid    (rot_in_valid),
@@ -293,84 +336,98 @@ module velocity_selector #(
     .m_axis_dout_tuser      (rot_out_user),
     .m_axis_dout_tlast      (rot_out_last)
   );
-  wire unused_rot = ^{rot_ph_ready, rot_out_user, rot_out_last, rot_out_data[39:33]};
+  wire unused_rot = ^{rot_ph_ready, rot_out_user, rot_out_last, rot_out_data[DoutW-1:DoutRsvd]};
 
-  always @(posedge aclk) begin
-    if (!aresetn) begin
-      state_q  <= S_IDLE;
-      a_q      <= 16'd0;
-      b_q      <= 16'd0;
-      index_q  <= 16'd0;
-      rot_x_q  <= 16'd0;
-      rot_ph_q <= 16'd0;
-      ovf_q    <= 1'b0;
-      local_q  <= 1'b0;
-      hit_q    <= 1'b0;
-      user_q   <= 16'd0;
-      last_q   <= 1'b0;
+  // Next state (two-process FSM: state_d here, state_q registered below).
+  always @(*) begin
+    state_d = state_q;
+    if (accept) begin  // from S_IDLE, or from S_RWAIT / S_LOCAL as their result transfers
+      state_d = (Policy == 0) ? S_TREQ : S_PREP;
     end else begin
-      if (accept) begin  // from S_IDLE, or from S_RWAIT / S_LOCAL as their result transfers
-        user_q  <= s_axis_candidate_tuser;
-        last_q  <= s_axis_candidate_tlast;
-        local_q <= 1'b0;
-        hit_q   <= 1'b1;
-        if (Policy == 0) begin
-          a_q     <= cx[15:0];
-          b_q     <= cy[15:0];
-          ovf_q   <= cx[16] | cy[16];
-          state_q <= S_TREQ;
-        end else begin
-          a_q     <= s_axis_candidate_tdata[47:32];
-          b_q     <= s_axis_candidate_tdata[63:48];
-          index_q <= s_axis_candidate_tdata[79:64];
-          ovf_q   <= 1'b0;
-          state_q <= S_PREP;
-        end
-      end else case (state_q)
-        S_IDLE: begin end
-        S_PREP: begin
-          rot_x_q  <= rvo_x_d;
-          rot_ph_q <= wrap_phase(rph_d);
-          hit_q    <= rom_hit;
-          local_q  <= ~rom_hit | (rom_num == 16'd0);
-          state_q  <= S_RREQ;
-        end
-        S_TREQ: begin
-          if (tr_in_ready) state_q <= S_TWAIT;
-        end
-        S_TWAIT: begin
-          // The translate result goes straight into the rotate core (the
-          // second own cycle); both handshakes happen at this edge.
-          if (tr_out_valid & rot_in_ready) begin
-            ovf_q   <= ovf_q | tr_out_data[32];
-            state_q <= S_RWAIT;
-          end
-        end
+      case (state_q)
+        S_IDLE:  state_d = S_IDLE;
+        S_PREP:  state_d = S_RREQ;
+        S_TREQ:  if (tr_in_ready) state_d = S_TWAIT;
+        // The translate result goes straight into the rotate core (the
+        // second own cycle); both handshakes happen at this edge.
+        S_TWAIT: if (tr_out_valid & rot_in_ready) state_d = S_RWAIT;
         S_RREQ: begin
           if (local_q) begin
-            state_q <= S_LOCAL;
+            state_d = S_LOCAL;
           end else if (rot_in_ready) begin
-            state_q <= S_RWAIT;
+            state_d = S_RWAIT;
           end
         end
-        S_RWAIT: begin
-          if (rot_out_valid & m_axis_velocity_tready) state_q <= S_IDLE;
-        end
-        S_LOCAL: begin
-          if (m_axis_velocity_tready) state_q <= S_IDLE;
-        end
-        default: state_q <= S_IDLE;
+        S_RWAIT: if (rot_out_valid & m_axis_velocity_tready) state_d = S_IDLE;
+        S_LOCAL: if (m_axis_velocity_tready) state_d = S_IDLE;
+        default: state_d = S_IDLE;
       endcase
     end
   end
 
+  // Control registers: reset. local_q selects the rotate request in S_RREQ,
+  // hit_q, user_q and last_q are visible on m_axis_velocity while it is
+  // idle, so they keep their reset too.
+  always @(posedge aclk) begin
+    if (!aresetn) begin
+      state_q <= S_IDLE;
+      local_q <= 1'b0;
+      hit_q   <= 1'b0;
+      user_q  <= 16'd0;
+      last_q  <= 1'b0;
+    end else begin
+      state_q <= state_d;
+      if (accept) begin
+        user_q  <= s_axis_candidate_tuser;
+        last_q  <= s_axis_candidate_tlast;
+        local_q <= 1'b0;
+        hit_q   <= 1'b1;
+      end else if (state_q == S_PREP) begin
+        hit_q   <= rom_hit;
+        local_q <= ~rom_hit | (rom_num == 16'd0);
+      end
+    end
+  end
+
+  // Datapath registers: no reset, each is written before it is read (the
+  // CORDIC request registers are read only while their TVALID is high, ovf_q
+  // only in S_RWAIT).
+  always @(posedge aclk) begin
+    if (accept) begin
+      if (Policy == 0) begin
+        a_q   <= cx[15:0];
+        b_q   <= cy[15:0];
+        ovf_q <= cx[16] | cy[16];
+      end else begin
+        a_q     <= s_axis_candidate_tdata[CandSpeed +: 16];
+        b_q     <= s_axis_candidate_tdata[CandPhase +: 16];
+        index_q <= s_axis_candidate_tdata[CandIndex +: 16];
+        ovf_q   <= 1'b0;
+      end
+    end else if (state_q == S_PREP) begin
+      rot_x_q  <= rvo_x_d;
+      rot_ph_q <= wrap_phase(rph_d);
+    end else if (state_q == S_TWAIT && tr_out_valid && rot_in_ready) begin
+      ovf_q <= ovf_q | tr_out_data[CordicTranslateDoutOverflowLsb];
+    end
+  end
+
   // --- output ---------------------------------------------------------------
-  wire [15:0] out_vx = from_cordic(rot_out_data[15:0]);
-  wire [15:0] out_vy = from_cordic(rot_out_data[31:16]);
+  wire [15:0] out_vx = from_cordic(rot_out_data[CordicRotateDoutXLsb +: 16]);
+  wire [15:0] out_vy = from_cordic(rot_out_data[CordicRotateDoutYLsb +: 16]);
   wire        in_rot = (state_q == S_RWAIT);
   assign m_axis_velocity_tvalid = (in_rot & rot_out_valid) | (state_q == S_LOCAL);
-  assign m_axis_velocity_tdata  = in_rot ? {6'd0, 1'b1, ovf_q | rot_out_data[32], out_vy, out_vx}
-                                         : {6'd0, hit_q, 1'b0, 32'd0};
+  assign m_axis_velocity_tdata  = in_rot ? pack_velocity(out_vx, out_vy, ovf_q | rot_out_data[CordicRotateDoutOverflowLsb], 1'b1)
+                                         : pack_velocity(16'd0, 16'd0, 1'b0, hit_q);
   assign m_axis_velocity_tuser  = user_q;
   assign m_axis_velocity_tlast  = last_q;
+
+`ifndef SYNTHESIS
+  axis_checker #(.DataWidth(VelocitySelectorVelocityW), .UserWidth(16)) u_velocity_check (
+    .aclk(aclk), .aresetn(aresetn), .tvalid(m_axis_velocity_tvalid), .tready(m_axis_velocity_tready),
+    .tdata(m_axis_velocity_tdata), .tuser(m_axis_velocity_tuser), .tlast(m_axis_velocity_tlast)
+  );
+`endif
 endmodule
+
+`default_nettype wire

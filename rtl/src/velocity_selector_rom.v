@@ -4,6 +4,8 @@
 // The rvo candidate ROM of velocity_selector for the parameters below:
 // entry `index` -> (speed_num, heading_offset Fix16_13), hit = 0 past the table.
 // Speeds = 4, Headings = 16: 65 entries, nearest-to-preferred first.
+`default_nettype none
+
 module velocity_selector_rom #(
   parameter integer Speeds   = 4,
   parameter integer Headings = 16
@@ -90,3 +92,5 @@ module velocity_selector_rom #(
     endcase
   end
 endmodule
+
+`default_nettype wire

@@ -1,5 +1,5 @@
-// The update unit as an approximately-timed TLM-2.0 target (DESIGN.md
-// section 4). Computes through golden::update_unit on the packed TDATA of
+// The update unit as an approximately-timed TLM-2.0 target (docs/design.md,
+// Interfaces). Computes through golden::update_unit on the packed TDATA of
 // axis::Unit::update_unit; timing (clock, latency, II) from its
 // micro-architecture (tlm/system/architecture.hpp: iterative 8/8, pipelined 4/1).
 #pragma once

@@ -26,8 +26,8 @@ class VelocitySelector : public protocol::ThreadedTarget {
     VelocitySelector(const sc_core::sc_module_name& name, const protocol::UnitTiming& timing,
                      const golden::VelocitySelectorParams& params, protocol::MemoryManager* mm = nullptr);
 
-    uint64_t cordic_calls() const { return cordic_calls_; }
-    uint64_t busy_cycles() const { return static_cast<uint64_t>(busy_time() / timing_.clock_period); }
+    // Its CORDIC calls so far (through translate and rotate).
+    uint64_t inner_operations() const override { return cordic_calls_; }
     const protocol::UnitTiming& timing() const { return timing_; }
 
   private:

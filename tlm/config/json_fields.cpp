@@ -146,15 +146,24 @@ Fields::Fields(const json& v, std::string path) : v_(v), path_(std::move(path)) 
     if (!v_.is_object()) throw ConfigError(path_, "expected a JSON object, got " + describe(v_));
 }
 
-void Fields::only(std::initializer_list<const char*> allowed) const {
-    for (const auto& item : v_.items()) {
+bool first_unknown_key(const json& v, std::initializer_list<const char*> allowed, std::string& key,
+                       std::string& allowed_list) {
+    for (const auto& item : v.items()) {
         bool known = false;
         for (const char* a : allowed) known = known || item.key() == a;
         if (known) continue;
-        std::string list;
-        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        throw ConfigError(join(path_, item.key()), "unknown key (expected one of: " + list + ")");
+        allowed_list.clear();
+        for (const char* a : allowed) allowed_list += (allowed_list.empty() ? "" : ", ") + std::string(a);
+        key = item.key();
+        return true;
     }
+    return false;
+}
+
+void Fields::only(std::initializer_list<const char*> allowed) const {
+    std::string key, list;
+    if (first_unknown_key(v_, allowed, key, list))
+        throw ConfigError(join(path_, key), "unknown key (expected one of: " + list + ")");
 }
 
 bool Fields::has(const char* key) const { return v_.contains(key); }

@@ -1,5 +1,5 @@
 // Strict reading of JSON objects whose fields are raw integers of the
-// accelerator's formats (DESIGN.md section 2), shared by the parameter file
+// accelerator's formats (docs/design.md, Number formats), shared by the parameter file
 // (params_json) and the `mrca eval` input lines.
 //
 // Strict means: every unknown key, wrong type or out-of-range value is an
@@ -45,6 +45,11 @@ std::string describe(const nlohmann::json& v);
 // appears twice in one object is an error (the second would silently win).
 // Throws ConfigError: syntax errors have an empty field.
 nlohmann::json parse_strict(const std::string& text);
+
+// Whether object v has a key that is not in `allowed`: then the first such
+// key, and `allowed` as a list for the message ("a, b, c").
+bool first_unknown_key(const nlohmann::json& v, std::initializer_list<const char*> allowed, std::string& key,
+                       std::string& allowed_list);
 
 // Reads the members of one JSON object, checking each against its format.
 class Fields {

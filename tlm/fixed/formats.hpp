@@ -1,4 +1,4 @@
-// Number formats of the accelerator (DESIGN.md section 2).
+// Number formats of the accelerator (docs/design.md, Number formats).
 //
 // Every value that crosses a block boundary has one of these types. They hold
 // the raw two's complement integer the hardware carries; converting to or from
@@ -26,7 +26,7 @@ class Overflow {
     bool raised_ = false;
 };
 
-// The collision unit's products need up to 68 bits (DESIGN.md section 2).
+// The collision unit's products need up to 68 bits (docs/design.md, Number formats).
 using Wide = __int128;
 
 // Arithmetic right shift, rounding towards minus infinity, for any sign.

@@ -7,6 +7,17 @@
 #include <utility>
 
 namespace mrca::axis {
+
+const char* to_string(Unit unit) {
+    switch (unit) {
+        case Unit::update_unit: return "update_unit";
+        case Unit::collision_unit: return "collision_unit";
+        case Unit::cordic_translate: return "cordic_translate";
+        case Unit::cordic_rotate: return "cordic_rotate";
+        case Unit::velocity_selector: break;
+    }
+    return "velocity_selector";
+}
 namespace {
 
 using fixed::Wide;

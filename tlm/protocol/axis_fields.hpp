@@ -1,5 +1,5 @@
 // AXI4-Stream TDATA of every block: the ONE definition of each channel's
-// fields and of their packing (DESIGN.md section 4). The TLM blocks, the RTL
+// fields and of their packing (docs/design.md, Interfaces). The TLM blocks, the RTL
 // transactors and docs/interfaces.md are all generated from these tables, so
 // the three cannot drift apart.
 //
@@ -38,7 +38,7 @@ using Bytes = std::vector<uint8_t>;
 
 // One field of a TDATA word.
 struct Field {
-    std::string name;    // as in DESIGN.md sections 2, 3 and 5
+    std::string name;    // as in docs/golden.md and docs/eval.md
     unsigned width = 0;  // significant bits, 1..127
     bool is_signed = false;  // two's complement
     std::string format;  // number format and unit, for the docs ("Q5.11 m")
@@ -63,12 +63,18 @@ struct Channel {
 // Places the fields by the rules above.
 Channel make_channel(std::string name, const std::vector<Field>& fields);
 
-// The blocks' transaction kinds (CORDIC has two channel sets, one per function).
+// The blocks' transaction kinds (CORDIC has two channel sets, one per
+// function): the one name of a unit kind in every layer (pools, RTL pins,
+// the CLI's evaluators).
 enum class Unit { update_unit, collision_unit, cordic_translate, cordic_rotate, velocity_selector };
+constexpr Unit kUnits[] = {Unit::update_unit, Unit::collision_unit, Unit::cordic_translate, Unit::cordic_rotate,
+                           Unit::velocity_selector};
+// "update_unit", "collision_unit", "cordic_translate", "cordic_rotate", "velocity_selector".
+const char* to_string(Unit unit);
 
 struct Interface {
     Unit unit;
-    std::string block;     // block name everywhere (DESIGN.md section 7)
+    std::string block;     // block name everywhere (docs/design.md, Blocks)
     std::string function;  // "" or the CORDIC function ("translate", "rotate")
     std::vector<Channel> inputs;   // request: one beat of each, in this order
     std::vector<Channel> outputs;  // response: one beat of each, in this order

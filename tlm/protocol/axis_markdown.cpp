@@ -150,13 +150,13 @@ Xilinx CORDIC v6.0 (PG105) does.
   unit copies it from its input beat to its output beat.
 - **Several input channels** (CORDIC rotate): the unit takes one beat from each
   input channel in the same transfer, as PG105 does in blocking flow control.
-- **Number formats** are those of DESIGN.md section 2: Q5.11 is a 16-bit two's
-  complement number with 11 fractional bits (1.0 = 2048); Fix16_14 and Fix16_13
-  are PG105's 1QN and 2QN formats; Q10.22 and Q20.44 are the collision unit's
-  exact squares and products.
+- **Number formats** are those of `docs/design.md` "Number formats": Q5.11 is
+  a 16-bit two's complement number with 11 fractional bits (1.0 = 2048);
+  Fix16_14 and Fix16_13 are PG105's 1QN and 2QN formats; Q10.22 and Q20.44
+  are the collision unit's exact squares and products.
 - **Flags beyond PG105.** PG105's dout has no overflow bit; ours adds one flag
-  byte after the phase / Y field (DESIGN.md section 2: nothing saturates
-  silently).
+  byte after the phase / Y field (nothing saturates silently:
+  `docs/design.md` "Number formats").
 
 ## The transaction in the TLM model
 

@@ -1,5 +1,5 @@
 // A base-protocol checker that sits beside the model, never inside it
-// (DESIGN.md section 9, as libsystemctlm-soc's checkers): a pass-through
+// (as libsystemctlm-soc's checkers): a pass-through
 // between one initiator socket and one target socket that records every
 // phase with its time and flags illegal sequences on that hop:
 //   - BEGIN_REQ while an earlier request has no END_REQ yet;

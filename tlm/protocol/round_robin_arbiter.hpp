@@ -1,8 +1,8 @@
-// Shares K units among M clients (DESIGN.md section 4: "shared by several
-// initiators through an arbiter"). Each request goes to a unit whose request
-// channel is free (the least loaded one: fewest transactions in flight, then
-// the lowest index); when none is free, requests wait here and are granted
-// round-robin over the clients, starting after the client granted last, so
+// Shares K units among M clients (a shared pool: docs/design.md, Timing).
+// Each request goes to a unit whose request channel is free (the least
+// loaded one: fewest transactions in flight, then the lowest index); when
+// none is free, requests wait here and are granted round-robin over the
+// clients, starting after the client granted last, so
 // no client waits more than M - 1 grants. Responses route back to the client
 // that sent the request. The arbiter adds no delay of its own (it is
 // combinational in hardware); how many units sit behind it, and how many
@@ -24,7 +24,7 @@
 // sees every TVALID visible at an edge. Granting in the waking delta itself
 // let a timed wake-up at t give a unit freed at t to a waiting client before
 // another client's request of t had arrived, so the outcome depended on the
-// order SystemC ran the processes of that delta (docs/rtl_control.md "Shared
+// order SystemC ran the processes of that delta (docs/rtl_accelerator.md "Shared
 // pools"). An uncontested pool (one client, or a controller and its own
 // selector, which never overlap) grants at once, as before: nothing can
 // change its grants, and its delta order (the trace's track numbering)

@@ -9,27 +9,26 @@ namespace mrca::protocol {
 using sc_core::sc_time;
 using sc_core::SC_ZERO_TIME;
 
-ThreadedTarget::ThreadedTarget(const sc_core::sc_module_name& name) : sc_module(name), socket("socket") {
-    socket.register_nb_transport_fw(this, &ThreadedTarget::nb_transport_fw);
+ThreadedTarget::ThreadedTarget(const sc_core::sc_module_name& name)
+    : UnitTarget(name, "mrca/protocol/threaded_target", SC_ZERO_TIME, 0, 0) {
     SC_HAS_PROCESS(ThreadedTarget);
     SC_THREAD(worker);
 }
 
-tlm::tlm_sync_enum ThreadedTarget::nb_transport_fw(tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase,
-                                                   sc_time& delay) {
-    if (phase == tlm::BEGIN_REQ) {
-        if (gp.has_mm()) gp.acquire();
-        queue_.push_back({&gp, sc_core::sc_time_stamp() + delay});
-        arrived_.notify(delay);
-        return tlm::TLM_ACCEPTED;  // END_REQ comes when the worker takes it
-    }
-    if (phase == tlm::END_RESP) {
-        response_open_ = false;
-        response_done_.notify(delay);
-        return tlm::TLM_COMPLETED;
-    }
-    SC_REPORT_ERROR(name(), "illegal phase on the forward path");
-    return tlm::TLM_COMPLETED;
+UnitStats ThreadedTarget::stats() const {
+    UnitStats s = base_stats();
+    s.completed = completed_;
+    return s;
+}
+
+void ThreadedTarget::begin_request(tlm::tlm_generic_payload& gp, const sc_time& arrival) {
+    queue_.push_back({&gp, arrival});
+    arrived_.notify(arrival - sc_core::sc_time_stamp());  // END_REQ comes when the worker takes it
+}
+
+void ThreadedTarget::end_response(tlm::tlm_generic_payload&, const sc_time& delay) {
+    response_open_ = false;
+    response_done_.notify(delay);
 }
 
 void ThreadedTarget::worker() {
@@ -38,15 +37,14 @@ void ThreadedTarget::worker() {
             if (queue_.empty()) wait(arrived_);
             else wait(queue_.front().arrival - sc_core::sc_time_stamp());
         }
-        if (period_ != SC_ZERO_TIME) {
-            const sc_time::value_type p = period_.value(), now = sc_core::sc_time_stamp().value();
-            const sc_time edge = std::max(sc_time::from_value((now + p - 1) / p * p), free_at_);
+        if (clock_period() != SC_ZERO_TIME) {
+            const sc_time edge = std::max(next_edge(sc_core::sc_time_stamp(), clock_period()), free_at_);
             if (edge > sc_core::sc_time_stamp()) wait(edge - sc_core::sc_time_stamp());
         }
         const Pending next = queue_.front();
         tlm::tlm_generic_payload* gp = next.gp;
         queue_.pop_front();
-        ++accepted_;
+        ++stats_.accepted;
         const sc_time start = sc_core::sc_time_stamp();
 
         tlm::tlm_phase phase = tlm::END_REQ;
@@ -54,7 +52,7 @@ void ThreadedTarget::worker() {
         socket->nb_transport_bw(*gp, phase, t);
 
         serve(*gp);
-        busy_ += sc_core::sc_time_stamp() - start;
+        account_busy(start, sc_core::sc_time_stamp());
         if (observer_) {
             TransactionTiming tt;
             tt.arrival = next.arrival;
@@ -66,7 +64,7 @@ void ThreadedTarget::worker() {
             observer_(tt);
         }
 
-        free_at_ = sc_core::sc_time_stamp() + period_ * recovery_;
+        free_at_ = sc_core::sc_time_stamp() + periods(clock_period(), recovery_);
         // One response at a time: wait for END_RESP (it may come inside the call).
         phase = tlm::BEGIN_RESP;
         t = SC_ZERO_TIME;

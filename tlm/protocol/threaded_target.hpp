@@ -15,27 +15,24 @@
 #include <tlm>
 #include <tlm_utils/simple_target_socket.h>
 
-#include "tlm/protocol/timed_target.hpp"
+#include "tlm/protocol/unit_target.hpp"
 
 namespace mrca::protocol {
 
-class ThreadedTarget : public sc_core::sc_module {
+class ThreadedTarget : public UnitTarget {
   public:
-    tlm_utils::simple_target_socket<ThreadedTarget> socket;
-
     explicit ThreadedTarget(const sc_core::sc_module_name& name);
 
-    uint64_t accepted() const { return accepted_; }
-    uint64_t completed() const { return completed_; }
-    sc_core::sc_time busy_time() const { return busy_; }
     // Called once per transaction when its response starts (traces, reports).
-    void set_observer(TimedTarget::Observer observer) { observer_ = std::move(observer); }
+    void set_observer(Observer observer) override { observer_ = std::move(observer); }
+    // accepted, completed; busy_cycles when clocked (set_clock).
+    UnitStats stats() const override;
     // A clocked FSM: requests are taken at clock edges (multiples of period),
     // the first edge at or after arrival, and no earlier than `recovery`
     // cycles after the previous response started (the cycle in which an RTL
     // FSM hands its result over). Unclocked (the default): at once.
     void set_clock(const sc_core::sc_time& period, unsigned recovery) {
-        period_ = period;
+        set_clock_period(period);
         recovery_ = recovery;
     }
 
@@ -45,7 +42,8 @@ class ThreadedTarget : public sc_core::sc_module {
     virtual void serve(tlm::tlm_generic_payload& gp) = 0;
 
   private:
-    tlm::tlm_sync_enum nb_transport_fw(tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase, sc_core::sc_time& delay);
+    void begin_request(tlm::tlm_generic_payload& gp, const sc_core::sc_time& arrival) override;
+    void end_response(tlm::tlm_generic_payload& gp, const sc_core::sc_time& delay) override;
     void worker();
 
     struct Pending {
@@ -53,16 +51,13 @@ class ThreadedTarget : public sc_core::sc_module {
         sc_core::sc_time arrival;
     };
     std::deque<Pending> queue_;
-    sc_core::sc_time period_ = sc_core::SC_ZERO_TIME;
     unsigned recovery_ = 0;
     sc_core::sc_time free_at_ = sc_core::SC_ZERO_TIME;  // clocked: earliest next acceptance
     sc_core::sc_event arrived_;
     sc_core::sc_event response_done_;
     bool response_open_ = false;
-    uint64_t accepted_ = 0;
     uint64_t completed_ = 0;
-    sc_core::sc_time busy_ = sc_core::SC_ZERO_TIME;
-    TimedTarget::Observer observer_;
+    Observer observer_;
 };
 
 }  // namespace mrca::protocol

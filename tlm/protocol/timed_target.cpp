@@ -12,25 +12,10 @@ namespace mrca::protocol {
 using sc_core::sc_time;
 using sc_core::SC_ZERO_TIME;
 
-namespace {
-// The first clock edge at or after t (edges at multiples of the period, as
-// every unit of one clock domain starts at time 0).
-sc_time next_edge(const sc_time& t, const sc_time& period) {
-    const sc_time::value_type p = period.value();
-    const sc_time::value_type k = (t.value() + p - 1) / p;
-    return sc_time::from_value(k * p);
-}
-// n clock periods, exactly (sc_time * double would go through a double).
-sc_time periods(const sc_time& period, unsigned n) { return sc_time::from_value(period.value() * n); }
-}  // namespace
-
 TimedTarget::TimedTarget(const sc_core::sc_module_name& name, const UnitTiming& timing, std::size_t request_bytes,
                          std::size_t response_bytes, Compute compute)
-    : sc_core::sc_module(name),
-      socket("socket"),
+    : UnitTarget(name, "mrca/protocol/timed_target", timing.clock_period, request_bytes, response_bytes),
       timing_(timing),
-      request_bytes_(request_bytes),
-      response_bytes_(response_bytes),
       compute_(std::move(compute)),
       end_request_peq_("end_request_peq"),
       response_peq_("response_peq"),
@@ -42,10 +27,6 @@ TimedTarget::TimedTarget(const sc_core::sc_module_name& name, const UnitTiming& 
           [this](const std::string& what) { report(what); }) {
     if (timing_.ii == 0) SC_REPORT_ERROR("mrca/protocol/timed_target", "initiation interval must be >= 1 cycle");
     if (timing_.clock_period == SC_ZERO_TIME) SC_REPORT_ERROR("mrca/protocol/timed_target", "clock period is zero");
-    socket.register_nb_transport_fw(this, &TimedTarget::nb_transport_fw);
-    socket.register_b_transport(this, &TimedTarget::b_transport);
-    socket.register_transport_dbg(this, &TimedTarget::transport_dbg);
-
     SC_HAS_PROCESS(TimedTarget);
     SC_METHOD(end_request_method);
     sensitive << end_request_peq_.get_event();
@@ -56,46 +37,22 @@ TimedTarget::TimedTarget(const sc_core::sc_module_name& name, const UnitTiming& 
 }
 
 UnitStats TimedTarget::stats() const {
-    UnitStats s = stats_;
+    UnitStats s = base_stats();
     s.completed = blocking_completed_ + response_.completed();
-    s.busy_cycles = cycles(busy_time_);
     return s;
-}
-
-uint64_t TimedTarget::cycles(const sc_time& t) const { return t.value() / timing_.clock_period.value(); }
-
-void TimedTarget::report(const std::string& what) const {
-    SC_REPORT_ERROR("mrca/protocol/timed_target", (std::string(name()) + ": " + what).c_str());
 }
 
 sc_time TimedTarget::reserve_slot(const sc_time& arrival) {
     const sc_time& T = timing_.clock_period;
     const sc_time accept = std::max(next_edge(arrival, T), next_accept_);
     next_accept_ = accept + periods(T, timing_.ii);
-    // Busy: union of the occupancy intervals. Accept times only grow and
-    // every interval has the same length, so one running end suffices.
-    const sc_time end = accept + periods(T, std::max(timing_.latency, timing_.ii));
-    if (accept >= busy_until_) {
-        busy_time_ += end - accept;
-    } else if (end > busy_until_) {
-        busy_time_ += end - busy_until_;
-    }
-    busy_until_ = std::max(busy_until_, end);
-    const sc_time wait = accept - arrival;
-    stats_.total_wait += wait;
-    stats_.max_wait = std::max(stats_.max_wait, wait);
+    account_busy(accept, accept + periods(T, std::max(timing_.latency, timing_.ii)));
+    account_wait(arrival, accept);
     return accept;
 }
 
 void TimedTarget::execute(tlm::tlm_generic_payload& gp) {
-    if (gp.get_command() != tlm::TLM_WRITE_COMMAND) {
-        gp.set_response_status(tlm::TLM_COMMAND_ERROR_RESPONSE);
-    } else if (gp.get_byte_enable_ptr() != nullptr) {
-        gp.set_response_status(tlm::TLM_BYTE_ENABLE_ERROR_RESPONSE);
-    } else if (gp.get_data_ptr() == nullptr || gp.get_data_length() != request_bytes_ + response_bytes_ ||
-               gp.get_streaming_width() < gp.get_data_length()) {
-        gp.set_response_status(tlm::TLM_BURST_ERROR_RESPONSE);
-    } else {
+    if (check_payload(gp)) {
         out_.clear();
         try {
             compute_(gp.get_data_ptr(), request_bytes_, out_);
@@ -115,24 +72,10 @@ void TimedTarget::execute(tlm::tlm_generic_payload& gp) {
     if (!gp.is_response_ok()) ++stats_.errors;
 }
 
-tlm::tlm_sync_enum TimedTarget::nb_transport_fw(tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase,
-                                                sc_time& delay) {
-    const sc_time now = sc_core::sc_time_stamp();
-    if (phase == tlm::BEGIN_REQ) {
-        // We keep the payload past this call: take a reference (TLM-2.0 rule).
-        if (gp.has_mm()) gp.acquire();
-        const sc_time arrival = now + delay;
-        const sc_time accept = reserve_slot(arrival);
-        arrivals_.push_back(arrival);
-        end_request_peq_.notify(gp, accept - now);
-        return tlm::TLM_ACCEPTED;
-    }
-    if (phase == tlm::END_RESP) {
-        response_.end_response(gp, delay);
-        return tlm::TLM_COMPLETED;
-    }
-    report(std::string("illegal phase on the forward path: ") + phase.get_name());
-    return tlm::TLM_COMPLETED;
+void TimedTarget::begin_request(tlm::tlm_generic_payload& gp, const sc_time& arrival) {
+    const sc_time accept = reserve_slot(arrival);
+    arrivals_.push_back(arrival);
+    end_request_peq_.notify(gp, accept - sc_core::sc_time_stamp());
 }
 
 void TimedTarget::end_request_method() {

@@ -1,5 +1,5 @@
-// An approximately-timed TLM-2.0 target for one arithmetic unit (DESIGN.md
-// section 4), modelled on Accellera's examples/tlm/at_4_phase target: the
+// An approximately-timed TLM-2.0 target for one arithmetic unit
+// (docs/timing.md), modelled on Accellera's examples/tlm/at_4_phase target: the
 // unit owns its timing, two payload event queues schedule END_REQ and
 // BEGIN_RESP, and the base protocol's four phases are used throughout.
 //
@@ -32,9 +32,9 @@
 #include <systemc>
 #include <tlm>
 #include <tlm_utils/peq_with_get.h>
-#include <tlm_utils/simple_target_socket.h>
 
 #include "tlm/protocol/response_channel.hpp"
+#include "tlm/protocol/unit_target.hpp"
 
 namespace mrca::protocol {
 
@@ -44,55 +44,35 @@ struct UnitTiming {
     unsigned ii = 1;       // initiation interval: cycles between acceptances, >= 1
 };
 
-struct UnitStats {
-    uint64_t accepted = 0;   // requests accepted (END_REQ sent, or b_transport)
-    uint64_t completed = 0;  // responses finished
-    uint64_t errors = 0;     // requests answered with an error response
-    // Cycles in which the unit held at least one transaction: the union over
-    // transactions of [accept, accept + max(L, II)). Idle = elapsed - busy.
-    uint64_t busy_cycles = 0;
-    sc_core::sc_time total_wait = sc_core::SC_ZERO_TIME;  // sum of END_REQ - BEGIN_REQ arrival
-    sc_core::sc_time max_wait = sc_core::SC_ZERO_TIME;
-};
-
-class TimedTarget : public sc_core::sc_module {
+class TimedTarget : public UnitTarget {
   public:
-    using Observer = TransactionObserver;
-
     // in: the request bytes (n of them); out: the response bytes to fill.
     // Throwing std::exception answers TLM_GENERIC_ERROR_RESPONSE.
     using Compute = std::function<void(const uint8_t* in, std::size_t n, std::vector<uint8_t>& out)>;
-
-    tlm_utils::simple_target_socket<TimedTarget> socket;
 
     // request_bytes / response_bytes: the block's beats (axis::request_bytes(unit), ...).
     TimedTarget(const sc_core::sc_module_name& name, const UnitTiming& timing, std::size_t request_bytes,
                 std::size_t response_bytes, Compute compute);
 
-    // Called once per transaction, at its BEGIN_RESP (for b_transport: on
-    // return). Keep it cheap; it runs inside the simulation.
-    void set_observer(Observer observer) { response_.set_observer(std::move(observer)); }
+    void set_observer(Observer observer) override { response_.set_observer(std::move(observer)); }
 
     const UnitTiming& timing() const { return timing_; }
-    UnitStats stats() const;
-    // Whole clock cycles in t (t / clock period, rounded down).
-    uint64_t cycles(const sc_core::sc_time& t) const;
+    UnitStats stats() const override;
 
   private:
-    tlm::tlm_sync_enum nb_transport_fw(tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase,
-                                       sc_core::sc_time& delay);
-    void b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay);
-    unsigned transport_dbg(tlm::tlm_generic_payload& gp);
+    void begin_request(tlm::tlm_generic_payload& gp, const sc_core::sc_time& arrival) override;
+    void end_response(tlm::tlm_generic_payload& gp, const sc_core::sc_time& delay) override {
+        response_.end_response(gp, delay);
+    }
+    void b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay) override;
+    unsigned transport_dbg(tlm::tlm_generic_payload& gp) override;
 
     sc_core::sc_time reserve_slot(const sc_core::sc_time& arrival);  // returns accept time
     void execute(tlm::tlm_generic_payload& gp);
     void end_request_method();
     void begin_response_method();
-    void report(const std::string& what) const;
 
     UnitTiming timing_;
-    std::size_t request_bytes_;
-    std::size_t response_bytes_;
     Compute compute_;
 
     tlm_utils::peq_with_get<tlm::tlm_generic_payload> end_request_peq_;
@@ -106,9 +86,6 @@ class TimedTarget : public sc_core::sc_module {
     uint64_t blocking_completed_ = 0;            // b_transport calls
 
     sc_core::sc_time next_accept_ = sc_core::SC_ZERO_TIME;  // earliest time of the next acceptance
-    sc_core::sc_time busy_until_ = sc_core::SC_ZERO_TIME;
-    sc_core::sc_time busy_time_ = sc_core::SC_ZERO_TIME;
-    UnitStats stats_;
     std::vector<uint8_t> out_;  // response scratch, reused
 };
 

@@ -8,6 +8,7 @@ add_library(mrca_system STATIC
   scheduler.cpp
   control_plane.cpp
   accelerator.cpp
+  accelerator_report.cpp
   timed_session.cpp
 )
 target_link_libraries(mrca_system PUBLIC mrca_blocks mrca_protocol mrca_config mrca_golden

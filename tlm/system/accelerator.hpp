@@ -1,4 +1,4 @@
-// The whole accelerator (DESIGN.md sections 1 and 4): N robot controllers,
+// The whole accelerator (docs/design.md, docs/timing.md): N robot controllers,
 // the scheduler with the port towards the world, and the unit pools the
 // architecture asks for, each pool behind a round-robin arbiter:
 //   per_robot: robot i's controller (and its selectors) own `count` units;
@@ -22,14 +22,28 @@
 #include "tlm/blocks/update_unit.hpp"
 #include "tlm/blocks/velocity_selector.hpp"
 #include "tlm/golden/robot_controller.hpp"
+#include "tlm/protocol/axis_fields.hpp"
 #include "tlm/protocol/memory_manager.hpp"
 #include "tlm/protocol/round_robin_arbiter.hpp"
+#include "tlm/protocol/unit_target.hpp"
 #include "tlm/system/architecture.hpp"
 #include "tlm/system/pool_unit.hpp"
 #include "tlm/system/control_plane.hpp"
 #include "tlm/system/trace_recorder.hpp"
 
 namespace mrca::system {
+
+// One arbiter and the units behind it. A CORDIC pool has two, one per
+// function (its unit j is unit j of both).
+struct PoolChannel {
+    axis::Unit unit;
+    std::unique_ptr<protocol::RoundRobinArbiter> arbiter;
+    std::vector<std::unique_ptr<protocol::UnitTarget>> units;
+};
+struct UnitPool {
+    const char* kind;  // "update_unit", "collision_unit", "velocity_selector", "cordic" (trace process names)
+    std::vector<PoolChannel> channels;
+};
 
 class Accelerator : public sc_core::sc_module {
   public:
@@ -40,26 +54,34 @@ class Accelerator : public sc_core::sc_module {
     ~Accelerator() override;
 
     // The port towards the world: one step per transaction (step_payload.hpp).
-    tlm_utils::simple_target_socket<protocol::ThreadedTarget>& socket() { return control_->target().socket; }
+    tlm_utils::simple_target_socket<protocol::UnitTarget>& socket() { return control_->target().socket; }
 
     std::size_t robots() const { return robots_; }
     // The scheduler and the controllers: step records, watchdog.
     const ControlPlane& control() const { return *control_; }
     const ArchitectureConfig& architecture() const { return arch_; }
-    // What a pool's units run as: "tlm", or "rtl" and the Verilated variant
-    // (PoolUnit::impl of the first unit).
-    std::string impl(PoolBlock block) const;
+    // What a unit kind runs as: "tlm", or "rtl" and the Verilated variant
+    // (UnitTarget::impl of its first unit).
+    std::string impl(axis::Unit unit) const;
     // Per block of the accelerator, "tlm" or "rtl" (summary.json's and
     // report.json's "impl").
     nlohmann::ordered_json impl_summary() const;
     sc_core::sc_time clock() const { return clock_; }
-
-    // Per unit: transactions, busy and idle cycles, arbitration wait; step
-    // latencies; as JSON (the latency report).
-    nlohmann::ordered_json report() const;
+    // Every pool: update units, collision units, velocity selectors, CORDIC
+    // (a shared CORDIC's selectors' own units last), in that order.
+    const std::vector<UnitPool>& pools() const { return pools_; }
 
   private:
-    struct Pools;
+    // One pool: per channel an arbiter (clients[c] on its client side,
+    // contested: several controllers) and k units, named base + j + suffix.
+    struct ChannelSpec {
+        axis::Unit unit;
+        const char* suffix;
+        std::vector<tlm::tlm_initiator_socket<>*> clients;
+    };
+    UnitPool& add_pool(const char* kind, const std::string& base, std::vector<ChannelSpec> channels, std::size_t k,
+                       bool contested);
+    std::unique_ptr<protocol::UnitTarget> make_unit(axis::Unit unit, const char* name);
     void build_pools();
 
     golden::ControllerParams params_;
@@ -70,7 +92,7 @@ class Accelerator : public sc_core::sc_module {
     protocol::MemoryManager mm_;
     std::size_t robots_;
     std::unique_ptr<ControlPlane> control_;
-    std::unique_ptr<Pools> pools_;
+    std::vector<UnitPool> pools_;
 };
 
 }  // namespace mrca::system

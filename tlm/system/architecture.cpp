@@ -144,4 +144,15 @@ nlohmann::ordered_json to_json(const ArchitectureConfig& a) {
     return j;
 }
 
+const UnitConfig& unit_config(const ArchitectureConfig& a, axis::Unit unit) {
+    switch (unit) {
+        case axis::Unit::update_unit: return a.update_unit;
+        case axis::Unit::collision_unit: return a.collision_unit;
+        case axis::Unit::cordic_translate:
+        case axis::Unit::cordic_rotate: return a.cordic;
+        case axis::Unit::velocity_selector: break;
+    }
+    return a.velocity_selector;
+}
+
 }  // namespace mrca::system

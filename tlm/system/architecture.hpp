@@ -1,4 +1,4 @@
-// The accelerator's micro-architecture as configuration (DESIGN.md section 4):
+// The accelerator's micro-architecture as configuration (docs/timing.md):
 // how many units of each kind, private to each robot's controller or shared
 // by all through a round-robin arbiter, and each unit's timing. Changing the
 // architecture is editing a JSON file, never the code.
@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tlm/golden/cordic.hpp"
+#include "tlm/protocol/axis_fields.hpp"
 
 namespace mrca::system {
 
@@ -81,5 +82,8 @@ void check_architecture(const ArchitectureConfig& a);
 nlohmann::ordered_json to_json(const ArchitectureConfig& a);
 
 const char* to_string(Mapping m);
+
+// The architecture's entry for a unit kind (both CORDIC channels: cordic).
+const UnitConfig& unit_config(const ArchitectureConfig& a, axis::Unit unit);
 
 }  // namespace mrca::system

@@ -19,14 +19,9 @@
 #include "tlm/protocol/memory_manager.hpp"
 #include "tlm/protocol/threaded_target.hpp"
 #include "tlm/system/architecture.hpp"
+#include "tlm/system/control_channel.hpp"
 
 namespace mrca::system {
-
-// A robot controller's unit channels.
-enum class ControlChannel { um, cd, vs, translate, rotate };
-constexpr ControlChannel kControlChannels[] = {ControlChannel::um, ControlChannel::cd, ControlChannel::vs,
-                                               ControlChannel::translate, ControlChannel::rotate};
-const char* to_string(ControlChannel c);
 
 struct StepRecord {
     uint64_t latency_cycles = 0;

@@ -7,7 +7,7 @@ namespace mrca::system {
 using sc_core::sc_time;
 
 // golden::Datapath over the controller's initiators, timed as the RTL
-// controller (docs/rtl_control.md): every decision is registered, so a
+// controller (docs/rtl_robot_controller.md): every decision is registered, so a
 // request's handshake comes `controller_cycles` (1) after the edge at which
 // the controller learned what it needs; a batch goes out one beat per clock
 // on its channel (units behind the arbiter then work on it in parallel or

@@ -8,7 +8,7 @@
 // Per step: (1) the robot's own prediction on its update unit (the
 // scheduler's "start the update units"), (2) wait for every robot's
 // prediction, (3) unless the robot reached its target, the candidate loop.
-// Its cycles are those of rtl/src/robot_controller.v (docs/rtl_control.md).
+// Its cycles are those of rtl/src/robot_controller.v (docs/rtl_robot_controller.md).
 #pragma once
 
 #include <cstddef>

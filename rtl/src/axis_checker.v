@@ -1,0 +1,52 @@
+// AXI4-Stream rules on one channel, as immediate assertions for simulation
+// (Verilated models are built with --assert, so a violation stops the test):
+//   - once TVALID is high without TREADY, TVALID stays high and TDATA, TUSER
+//     and TLAST stay stable until the beat is taken (AXI4-Stream 2.2.1);
+//   - out of reset, TVALID and TREADY are never X (4-state simulators).
+// A block instantiates one per output channel inside `ifndef SYNTHESIS, so
+// that synthesis never sees it; its body is empty under SYNTHESIS too.
+`default_nettype none
+
+module axis_checker #(
+  parameter integer DataWidth = 8,
+  parameter integer UserWidth = 16
+) (
+  input wire                 aclk,
+  input wire                 aresetn,
+  input wire                 tvalid,
+  input wire                 tready,
+  input wire [DataWidth-1:0] tdata,
+  input wire [UserWidth-1:0] tuser,
+  input wire                 tlast
+);
+
+`ifndef SYNTHESIS
+  reg                 stall_q;  // last edge: TVALID high, TREADY low
+  reg [DataWidth-1:0] data_q;
+  reg [UserWidth-1:0] user_q;
+  reg                 last_q;
+
+  always @(posedge aclk) begin
+    if (!aresetn) begin
+      stall_q <= 1'b0;
+    end else begin
+      assert (!$isunknown({tvalid, tready})) else $error("axis_checker %m: TVALID or TREADY is X");
+      if (stall_q) begin
+        assert (tvalid) else $error("axis_checker %m: TVALID dropped before TREADY");
+        assert (tdata == data_q && tuser == user_q && tlast == last_q)
+          else $error("axis_checker %m: TDATA/TUSER/TLAST changed while stalled");
+      end
+      stall_q <= tvalid && !tready;
+    end
+    // Datapath copies: compared only while stall_q, so no reset.
+    data_q <= tdata;
+    user_q <= tuser;
+    last_q <= tlast;
+  end
+`else
+  wire unused = ^{aclk, aresetn, tvalid, tready, tdata, tuser, tlast};
+`endif
+
+endmodule
+
+`default_nettype wire

@@ -1,0 +1,123 @@
+# The Verilated variants of the RTL blocks: ONE table, read by
+#   - rtl/CMakeLists.txt, which builds the `bridge` ones into mrca_rtl (the
+#     AT transactor's models, FST tracing) and writes, per block,
+#     mrca_rtl_variants_<block>.hpp: their #includes and an X-macro list
+#     MRCA_RTL_VARIANTS_<block>(X) of X(Model, Root, "K=V ...", key values...)
+#     with the block's key parameters (MRCA_RTL_VARIANT_KEYS_<block>, in that
+#     order), from which rtl/bridge/<block>_pins.cpp picks a run's model;
+#   - regress/equiv/<block>.cmake, which builds the `equiv` ones into the
+#     block's equivalence test (the test names the models).
+# An entry: block, name (the model is V<block>_<name>), use (bridge, equiv or
+# both), then the -G parameters as K=V. Every entry of a block sets each of
+# its keys. (The CORDIC's equivalence models have their own table, with the
+# golden parameters, in regress/equiv/cordic.cmake.)
+# Included by each reader (no include guard: the table is a variable, and a
+# directory's variables do not reach the others).
+
+set(MRCA_RTL_VARIANT_KEYS_update_unit Pipelined TFracBits)
+set(MRCA_RTL_VARIANT_KEYS_collision_unit Pipelined Policy TauQ8_8)
+set(MRCA_RTL_VARIANT_KEYS_cordic Function Serial)
+set(MRCA_RTL_VARIANT_KEYS_velocity_selector Policy Serial)
+set(MRCA_RTL_VARIANT_KEYS_scheduler Policy)
+
+set(MRCA_RTL_VARIANTS
+  # t_frac_bits 8: the rvo defaults (t = 26 is one 0.1 s control period).
+  "update_unit        iter          both    Pipelined=0 TFracBits=0"
+  "update_unit        pipe          both    Pipelined=1 TFracBits=0"
+  "update_unit        iter_f8       both    Pipelined=0 TFracBits=8"
+  "update_unit        pipe_f8       both    Pipelined=1 TFracBits=8"
+  # The bridge's at the default horizon; the equivalence test also takes
+  # the thesis policy at extreme horizons (its decision ignores tau, but
+  # within_horizon is still compared).
+  "collision_unit     iter_thesis   bridge  Pipelined=0 Policy=0 TauQ8_8=1024"
+  "collision_unit     iter_rvo      both    Pipelined=0 Policy=1 TauQ8_8=1024"
+  "collision_unit     pipe_thesis   bridge  Pipelined=1 Policy=0 TauQ8_8=1024"
+  "collision_unit     pipe_rvo      both    Pipelined=1 Policy=1 TauQ8_8=1024"
+  "collision_unit     iter_thesis_tau0      equiv  Pipelined=0 Policy=0 TauQ8_8=0"
+  "collision_unit     pipe_thesis_tau65535  equiv  Pipelined=1 Policy=0 TauQ8_8=65535"
+  # CORDIC and selector at the default CordicParams (16 iterations, 13 guard
+  # bits, coarse rotation, gain compensation), both micro-architectures.
+  "cordic             translate_par bridge  Function=0 Serial=0"
+  "cordic             translate_ser bridge  Function=0 Serial=1"
+  "cordic             rotate_par    bridge  Function=1 Serial=0"
+  "cordic             rotate_ser    bridge  Function=1 Serial=1"
+  "velocity_selector  thesis_par    both    Policy=0 Serial=0"
+  "velocity_selector  thesis_ser    both    Policy=0 Serial=1"
+  "velocity_selector  rvo_par       both    Policy=1 Serial=0"
+  "velocity_selector  rvo_ser       both    Policy=1 Serial=1"
+  # The scheduler with its robot controllers (docs/rtl_scheduler.md), NMax 8,
+  # the parameters of golden::default_params(policy) that differ between the
+  # policies (rtl/bridge/scheduler_pins.cpp checks the rest are defaults).
+  "scheduler          rvo           both    Policy=1 NMax=8"
+  "scheduler          thesis        both    Policy=0 NMax=8 T=1 R2=203004 RightHandRule=0"
+)
+
+# mrca_rtl_variant_list(block use out): the entries of `block` built for
+# `use` (bridge or equiv), each as "V<block>_<name> -GK=V ...".
+function(mrca_rtl_variant_list block use out)
+  set(_list "")
+  foreach(_e IN LISTS MRCA_RTL_VARIANTS)
+    separate_arguments(_f UNIX_COMMAND "${_e}")
+    list(POP_FRONT _f _block _name _use)
+    if(NOT _block STREQUAL block)
+      continue()
+    endif()
+    if(NOT (_use STREQUAL "both" OR _use STREQUAL use))
+      continue()
+    endif()
+    set(_item "V${_block}_${_name}")
+    foreach(_kv IN LISTS _f)
+      string(APPEND _item " -G${_kv}")
+    endforeach()
+    list(APPEND _list "${_item}")
+  endforeach()
+  set(${out} "${_list}" PARENT_SCOPE)
+endfunction()
+
+# mrca_rtl_variant_header(block use file): writes `file`, the includes and the
+# X-macro list of the block's `use` entries (see above).
+function(mrca_rtl_variant_header block use file)
+  set(_inc "")
+  set(_rows "")
+  set(_built "")
+  foreach(_e IN LISTS MRCA_RTL_VARIANTS)
+    separate_arguments(_f UNIX_COMMAND "${_e}")
+    list(POP_FRONT _f _block _name _use)
+    if(NOT _block STREQUAL block OR NOT (_use STREQUAL "both" OR _use STREQUAL use))
+      continue()
+    endif()
+    set(_model "V${_block}_${_name}")
+    string(APPEND _inc "#include \"${_model}.h\"\n#include \"${_model}___024root.h\"\n")
+    set(_values "")
+    foreach(_key IN LISTS MRCA_RTL_VARIANT_KEYS_${block})
+      set(_v "")
+      foreach(_kv IN LISTS _f)
+        if(_kv MATCHES "^${_key}=(.*)$")
+          set(_v "${CMAKE_MATCH_1}")
+        endif()
+      endforeach()
+      if(_v STREQUAL "")
+        message(FATAL_ERROR "rtl/variants.cmake: ${_model} does not set ${_key}")
+      endif()
+      string(APPEND _values ", ${_v}")
+    endforeach()
+    list(JOIN _f " " _params)
+    string(APPEND _rows "    X(${_model}, ${_model}___024root, \"${_params}\"${_values}) \\\n")
+    if(_built STREQUAL "")
+      set(_built "${_params}")
+    else()
+      string(APPEND _built "; ${_params}")
+    endif()
+  endforeach()
+  list(JOIN MRCA_RTL_VARIANT_KEYS_${block} ", " _keys)
+  file(GENERATE OUTPUT ${file} CONTENT
+"// Generated from rtl/variants.cmake (the Verilated variants of ${block}); do not edit.
+#pragma once
+${_inc}
+// X(Model, Root, \"parameters\", ${_keys})
+#define MRCA_RTL_VARIANTS_${block}(X) \\
+${_rows}
+// The built parameter sets, for error messages.
+#define MRCA_RTL_VARIANTS_${block}_BUILT \"${_built}\"
+")
+endfunction()
