@@ -51,7 +51,7 @@ enum class LogLevel { error, warning, info, debug };
 
 struct RunOptions {
     std::string scenario_file, out_dir = "out/run", policy = "rvo", arch_file, config_file;
-    std::string controller, log_level = "info", world = "ode";
+    std::string controller, log_level = "info", world = "ode", orca_symmetry = "turn", model = "timed";
     std::string rtl;  // --rtl LIST ("" : all TLM)
     std::string trace_rtl;  // --trace-rtl FILE.fst
     double duration_s = 0;
@@ -64,6 +64,8 @@ struct RunOptions {
     CLI::Option* duration_opt = nullptr;
     CLI::Option* seed_opt = nullptr;
     CLI::Option* controller_opt = nullptr;
+    CLI::Option* symmetry_opt = nullptr;
+    CLI::Option* model_opt = nullptr;
 };
 
 LogLevel g_log_level = LogLevel::info;
@@ -219,15 +221,19 @@ void print_table(const ordered_json& s, const std::vector<std::string>& files) {
     std::ostream& o = std::cout;
     const auto& acc = s["accelerator"];
     const auto& safety = s["safety"];
-    const bool software = s["architecture"].is_null();
+    const bool golden = s.contains("accelerator_model");
+    const bool software = s["architecture"].is_null() && !golden;
     const std::string world = s.contains("world") ? s["world"].get<std::string>() : "ode";
     o << "mrca run: " << s["scenario"].get<std::string>() << " (" << s["robot_count"].get<std::size_t>()
       << " robots, policy " << s["policy"].get<std::string>() << ", "
-      << (software ? std::string("software, no accelerator") : s["architecture"].get<std::string>()) << ", "
+      << (software ? std::string("software, no accelerator")
+                   : golden ? std::string("golden model, untimed")
+                            : s["architecture"].get<std::string>())
+      << ", "
       << (world == "ode" ? s["wheel_controller"].get<std::string>() + " wheels" : world + " world") << ")\n";
     std::string rtl;
-    bool all = !software;
-    if (!software) {
+    bool all = !software && !golden;
+    if (!software && !golden) {
         for (auto it = s["impl"].begin(); it != s["impl"].end(); ++it) {
             if (it.value() == "rtl") rtl += (rtl.empty() ? "" : ", ") + it.key();
             else all = false;
@@ -253,6 +259,12 @@ void print_table(const ordered_json& s, const std::vector<std::string>& files) {
         o << "  policy steps        " << acc["steps"].get<uint64_t>() << " (software, answered at the sample instant; "
           << acc["avoided"].get<uint64_t>() << " avoiding commands); wheel clips " << s["wheel_clips"].get<uint64_t>()
           << "\n";
+    } else if (golden) {
+        o << "  golden steps        " << acc["steps"].get<uint64_t>() << " (answered at the sample instant; "
+          << acc["avoided"].get<uint64_t>() << " avoiding commands)\n";
+        o << "  overflows/fallbacks " << acc["overflows"].get<uint64_t>() << " / " << acc["fallbacks"].get<uint64_t>()
+          << "; wheel clips " << s["wheel_clips"].get<uint64_t>() << "; quantisation saturations "
+          << s["quantisation_saturations"].get<uint64_t>() << "\n";
     } else {
         const auto& l = acc["latency_cycles"];
         o << "  latency (cycles)    p50 " << l["p50"].get<uint64_t>() << ", p99 " << l["p99"].get<uint64_t>()
@@ -291,10 +303,12 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
                    const ordered_json& params_json, const cosim::LoopResult& r, const system::TraceRecorder& trace,
                    double wall_s, const RtlSwap& swap);
 
-cosim::LoopConfig cfg_of(const scenario::Scenario& s, const golden::ControllerParams& params) {
+cosim::LoopConfig cfg_of(const RunOptions& o, const scenario::Scenario& s, const golden::ControllerParams& params) {
     cosim::LoopConfig c;
     c.scenario = s;
     c.params = params;
+    c.orca_symmetry = cosim::parse_orca_symmetry(o.orca_symmetry);
+    c.golden_accelerator = o.model == "golden" && !cosim::is_software_policy(o.policy);
     return c;
 }
 
@@ -317,6 +331,14 @@ int run(const RunOptions& o) {
                 throw UsageError("--policy orca: " + cosim::orca_unavailable_fix());
             if (!o.rtl.empty()) throw UsageError("--rtl: there is no accelerator under --policy " + o.policy);
         }
+        if (o.model == "golden") {
+            if (cosim::is_software_policy(o.policy))
+                throw UsageError("--accelerator-model: there is no accelerator under --policy " + o.policy);
+            if (!o.rtl.empty()) throw UsageError("--rtl: the golden accelerator model has no RTL twins");
+            if (o.arch_opt->count() > 0) throw UsageError("--arch: the golden accelerator model has no architecture");
+        }
+        if (o.symmetry_opt->count() > 0 && o.policy != "orca")
+            throw UsageError("--orca-symmetry: applies to --policy orca only");
         dir = o.out_dir;
         std::error_code ec;
         fs::create_directories(dir, ec);
@@ -337,9 +359,7 @@ int run(const RunOptions& o) {
 
     sc_core::sc_report_handler::set_handler(report_handler);
     system::TraceRecorder trace;
-    cosim::LoopConfig cfg;
-    cfg.scenario = s;
-    cfg.params = params;
+    cosim::LoopConfig cfg = cfg_of(o, s, params);
     cfg.arch = arch;
     cfg.trace_steps = o.trace_steps;
     cfg.units = swap.factories();
@@ -392,10 +412,11 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
     info.seed = s.seed;
     info.duration_s = s.duration_s;
     info.control_period_s = s.control_period_s;
-    info.trace_steps = r.software_policy ? 0 : o.trace_steps;
+    const bool untimed = r.software_policy || r.golden_accelerator;
+    info.trace_steps = untimed ? 0 : o.trace_steps;
     info.wall_s = wall_s;
-    // A software policy makes no transactions: no trace.
-    const bool traced = o.trace_steps > 0 && !r.software_policy;
+    // A software policy and the golden model make no transactions: no trace.
+    const bool traced = o.trace_steps > 0 && !untimed;
     if (traced) {
         trace.write((dir / "trace.json").string());
         info.trace_file = "trace.json";
@@ -403,7 +424,7 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
     }
     ordered_json config;
     config["accelerator"] = params_json;
-    config["architecture"] = system::to_json(arch);
+    config["architecture"] = r.golden_accelerator ? ordered_json(nullptr) : system::to_json(arch);
     config["scenario"] = ordered_json::parse(scenario::to_text(s));
     config["run"] = {{"wheel_controller", info.wheel_controller},
                      {"arrival_tolerance_m", r.tolerance_m},
@@ -413,8 +434,9 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
     // Only when they differ from the defaults, so ODE runs under the
     // accelerator keep their bytes.
     if (o.world != "ode") config["run"]["world"] = o.world;
+    if (r.golden_accelerator) config["run"]["accelerator_model"] = "golden";
     if (r.software_policy) {
-        const cosim::SoftwarePolicyParams sp = cosim::software_params(cfg_of(s, params));
+        const cosim::SoftwarePolicyParams sp = cosim::software_params(cfg_of(o, s, params));
         config["run"]["software_policy"] = {{"name", o.policy},
                                             {"time_step_s", sp.period_s},
                                             {"radius_m", sp.radius_m},
@@ -425,6 +447,15 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
                                             {"max_neighbors", sp.max_neighbors},
                                             {"time_horizon_s", sp.time_horizon_s},
                                             {"time_horizon_obst_s", sp.time_horizon_obst_s}};
+        if (o.policy == "orca") {
+            ordered_json& j = config["run"]["software_policy"];
+            j["symmetry"] = cosim::to_string(sp.symmetry);
+            if (sp.symmetry == cosim::OrcaSymmetry::turn) j["turn_rad"] = sp.turn_rad;
+            if (sp.symmetry == cosim::OrcaSymmetry::noise) {
+                j["noise_m_s"] = sp.noise_m_s;
+                j["noise_seed"] = sp.noise_seed;
+            }
+        }
     }
     write_text(dir / "config.json", config.dump(2) + "\n");
     const ordered_json summary = cosim::summary_json(r, info);
@@ -477,8 +508,22 @@ Command add_run_command(CLI::App& app) {
                       ->type_name("FILE");
     o->duration_opt = sub->add_option("--duration", o->duration_s, "Robot time limit, s (overrides the scenario's)")
                           ->type_name("S");
-    o->seed_opt = sub->add_option("--seed", o->seed, "Seed recorded with the run (the loop itself draws no random numbers)")
+    o->seed_opt = sub->add_option("--seed", o->seed,
+                                  "Seed recorded with the run; only --orca-symmetry noise draws random numbers from it")
                       ->type_name("N");
+    o->model_opt =
+        sub->add_option("--accelerator-model", o->model,
+                        "timed (the SystemC accelerator: cycles, architecture, --rtl) or golden (the golden model at the "
+                        "sample instant:\nthe same commands, no timing; the same motion while timed answers take under "
+                        "1 ms; fast at hundreds of robots)")
+            ->check(CLI::IsMember({"timed", "golden"}))
+            ->capture_default_str();
+    o->symmetry_opt =
+        sub->add_option("--orca-symmetry", o->orca_symmetry,
+                        "How --policy orca breaks exactly symmetric encounters: turn (every preferred velocity 0.05 rad "
+                        "clockwise),\nnoise (RVO2's examples' random perturbation, seeded by --seed) or none (pure ORCA)")
+            ->check(CLI::IsMember(cosim::orca_symmetry_names()))
+            ->capture_default_str();
     o->controller_opt = sub->add_option("--controller", o->controller, "Wheel controller (overrides the scenario's)")
                             ->check(CLI::IsMember(control::wheel_controller_names()));
     sub->add_option("--trace-steps", o->trace_steps, "Transaction trace of the first N control steps (0: no trace)")

@@ -27,6 +27,8 @@ SoftwarePolicyParams software_params(const LoopConfig& config) {
     p.v_max_m_s = config.params.planner.v_max.to_real();
     p.gain_per_s = config.params.planner.gain_q8_8 / 256.0;
     p.tolerance_m = config.params.target_tolerance.to_real();
+    p.symmetry = config.orca_symmetry;
+    p.noise_seed = config.scenario.seed.value_or(0);
     return p;
 }
 
@@ -40,7 +42,9 @@ RobotWorld::RobotWorld(const sc_core::sc_module_name& name, const LoopConfig& co
       separation_pairs_(kSeparationSkin_m) {
     const scenario::Scenario& s = cfg_.scenario;
     if (n_ == 0) throw std::invalid_argument("the scenario has no robots");
-    if (cfg_.software_policy.empty()) {
+    if (cfg_.software_policy.empty() && cfg_.golden_accelerator) {
+        result_.golden_accelerator = true;  // answers in answer_in_golden(), no port
+    } else if (cfg_.software_policy.empty()) {
         if (accelerator_ == nullptr) throw std::invalid_argument("no accelerator and no software policy");
         if (accelerator_->robots() != n_)
             throw std::invalid_argument("the accelerator was elaborated for " + std::to_string(accelerator_->robots()) +
@@ -98,7 +102,7 @@ RobotWorld::RobotWorld(const sc_core::sc_module_name& name, const LoopConfig& co
     }
     // Separation at t = 0 counts too.
     after_step();
-    if (trace_ != nullptr && (cfg_.trace_steps == 0 || policy_)) trace_->set_enabled(false);
+    if (trace_ != nullptr && (cfg_.trace_steps == 0 || policy_ || cfg_.golden_accelerator)) trace_->set_enabled(false);
     if (accelerator_ != nullptr) accelerator_steps_before_ = accelerator_->control().steps().size();
 
     SC_HAS_PROCESS(RobotWorld);
@@ -191,6 +195,9 @@ void RobotWorld::sample(int64_t period, bool end) {
     if (sent && policy_) {
         ++result_.steps_sent;
         answer_in_software(base, inputs);
+    } else if (sent && result_.golden_accelerator) {
+        ++result_.steps_sent;
+        answer_in_golden(base, states);
     } else if (sent) {
         request_ = system::pack_states(states);
         request_rows_ = base;
@@ -233,12 +240,52 @@ void RobotWorld::answer_in_software(std::size_t base, const std::vector<PolicyIn
         row.command.avoided = out[i].avoided;
         commands[i] = Command{out[i].vx, out[i].vy, out[i].reached, 0};
     }
+    deliver_now(base, std::move(commands));
+}
+
+// An answer at the sample instant (software policy, golden model): the
+// physics installs it from the next 1 ms step.
+void RobotWorld::deliver_now(std::size_t base, std::vector<Command> commands) {
     ++result_.steps_answered;
     result_.response_s.push_back(0.0);
     inbox_ = std::move(commands);
     inbox_rows_ = base;
     inbox_time_ = sc_core::sc_time_stamp();
     inbox_full_ = true;
+}
+
+// The golden model answers at the sample instant, installed from the next
+// 1 ms step as a software policy's answer is: where the timed accelerator's
+// answer also comes within that step, the motion is the same (a test).
+void RobotWorld::answer_in_golden(std::size_t base, const std::vector<golden::RobotState>& states) {
+    const golden::StepResult step = golden::accelerator_step(states, cfg_.params);
+    const double now = sc_core::sc_time_stamp().to_seconds();
+    add_counters(step.counters);
+    std::vector<Command> applied(n_);
+    for (std::size_t i = 0; i < n_; ++i) {
+        const golden::RobotCommand& c = step.commands[i];
+        applied[i] = Command{c.vx.to_real(), c.vy.to_real(), c.reached, c.free_steps};
+        TrajectoryRow& row = result_.rows[base + i];
+        row.answered = true;
+        row.answered_s = now;
+        row.command = c;
+        row.cmd_vx = applied[i].vx;
+        row.cmd_vy = applied[i].vy;
+    }
+    deliver_now(base, std::move(applied));
+}
+
+void RobotWorld::add_counters(const golden::StepCounters& k) {
+    golden::StepCounters& sum = result_.counters;
+    sum.iterations += k.iterations;
+    sum.fallbacks += k.fallbacks;
+    sum.overflows += k.overflows;
+    sum.reached += k.reached;
+    sum.avoided += k.avoided;
+    sum.um_ops += k.um_ops;
+    sum.cd_ops += k.cd_ops;
+    sum.vs_ops += k.vs_ops;
+    sum.cordic_ops += k.cordic_ops;
 }
 
 void RobotWorld::port_thread() {
@@ -264,17 +311,7 @@ void RobotWorld::port_thread() {
         ++result_.steps_answered;
         result_.latency_cycles.push_back(rec.latency_cycles);
         result_.response_s.push_back((answered - issued).to_seconds());
-        const golden::StepCounters& k = rec.counters;
-        golden::StepCounters& sum = result_.counters;
-        sum.iterations += k.iterations;
-        sum.fallbacks += k.fallbacks;
-        sum.overflows += k.overflows;
-        sum.reached += k.reached;
-        sum.avoided += k.avoided;
-        sum.um_ops += k.um_ops;
-        sum.cd_ops += k.cd_ops;
-        sum.vs_ops += k.vs_ops;
-        sum.cordic_ops += k.cordic_ops;
+        add_counters(rec.counters);
         if (answered >= deadline) ++result_.deadline_misses;
         const std::vector<golden::RobotCommand> commands =
             system::unpack_commands(response.data(), response.size());
@@ -418,7 +455,7 @@ void RobotWorld::finish() {
 LoopResult run_closed_loop(const LoopConfig& config, system::TraceRecorder* trace) {
     const std::size_t n = config.scenario.robots.size();
     std::unique_ptr<system::Accelerator> accelerator;
-    if (config.software_policy.empty())
+    if (config.software_policy.empty() && !config.golden_accelerator)
         accelerator = std::make_unique<system::Accelerator>("accelerator", n, config.params, config.arch, trace,
                                                             config.units);
     RobotWorld world("world", config, accelerator.get(), trace);

@@ -76,6 +76,13 @@ struct LoopConfig {
     // A software policy ("orca", "direct") instead of the accelerator; empty:
     // the accelerator. Its parameters come from `params` (software_params()).
     std::string software_policy;
+    // The accelerator's commands from the golden model (golden::accelerator_step)
+    // at the sample instant instead of the timed model: no cycles, no
+    // architecture; the same robot motion whenever the timed answers come
+    // within one physics step (docs/closed_loop.md "The golden accelerator").
+    bool golden_accelerator = false;
+    // orca's symmetry breaking; `noise` draws from the scenario's seed (0 if none).
+    OrcaSymmetry orca_symmetry = OrcaSymmetry::turn;
 };
 
 // The software policy's settings for a run: ORCA's time step is the control
@@ -145,6 +152,7 @@ struct LoopResult {
     uint64_t physics_steps = 0;
     std::size_t separation_rebuilds = 0;  // rebuilds of the separation pair list (diagnostics)
     bool software_policy = false;         // the commands came from a software policy, not the accelerator
+    bool golden_accelerator = false;      // the accelerator's commands, from the golden model (no timing)
     std::size_t trace_steps_recorded = 0;
     nlohmann::ordered_json accelerator_report;  // system::latency_report()
     // What each block ran as, "tlm" or "rtl" (system::Accelerator::impl_summary).
@@ -179,6 +187,9 @@ class RobotWorld : public sc_core::sc_module {
     };
     void install(const std::vector<Command>& commands);
     void answer_in_software(std::size_t row_base, const std::vector<PolicyInput>& in);
+    void answer_in_golden(std::size_t row_base, const std::vector<golden::RobotState>& states);
+    void add_counters(const golden::StepCounters& k);
+    void deliver_now(std::size_t row_base, std::vector<Command> commands);
     void after_step();
     bool everyone_home() const;
     void finish();

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <memory>
+#include <random>
 
 #include "env/cosim/software_policy.hpp"
 
@@ -11,12 +12,6 @@ namespace mrca::cosim {
 
 namespace {
 
-// Exactly symmetric encounters (a head-on pair, an antipodal circle) are
-// fixed points of ORCA: the robots slow down face to face and never pass.
-// Turning every preferred velocity by the same small angle clockwise breaks
-// the symmetry towards passing on the right, deterministically (RVO2's own
-// examples add random noise instead). Costs a path ratio of 1/cos(angle).
-constexpr double kSymmetryBreak_rad = 0.05;
 // RVO2 computes in float: two agents it keeps exactly a radius sum apart end
 // up nanometres closer. 10 um on top of the footprint radius absorbs that
 // rounding, so touching-but-not-overlapping stays no contact.
@@ -26,6 +21,7 @@ class OrcaPolicy final : public SoftwarePolicy {
   public:
     OrcaPolicy(const SoftwarePolicyParams& p, std::size_t robots)
         : p_(p),
+          rng_(p.noise_seed),
           sim_(static_cast<float>(p.period_s), static_cast<float>(p.neighbor_dist_m), p.max_neighbors,
                static_cast<float>(p.time_horizon_s), static_cast<float>(p.time_horizon_obst_s),
                static_cast<float>(p.radius_m + kFloatGuard_m), static_cast<float>(p.v_max_m_s)) {
@@ -36,11 +32,23 @@ class OrcaPolicy final : public SoftwarePolicy {
 
     void step(const std::vector<PolicyInput>& in, std::vector<PolicyOutput>& out) override {
         out.resize(in.size());
-        const double c = std::cos(kSymmetryBreak_rad), s = std::sin(-kSymmetryBreak_rad);
+        // Exactly symmetric encounters (a head-on pair, an antipodal circle)
+        // are fixed points of ORCA: the robots slow down face to face and
+        // never pass. `turn` rotates every preferred velocity by the same
+        // small angle clockwise, which breaks the symmetry towards passing on
+        // the right, deterministically, at a path ratio of 1/cos(angle);
+        // `noise` perturbs it as RVO2's own examples do; `none` is pure ORCA.
+        const double turn = p_.symmetry == OrcaSymmetry::turn ? p_.turn_rad : 0.0;
+        const double c = std::cos(turn), s = std::sin(-turn);
         for (std::size_t i = 0; i < in.size(); ++i) {
             const PolicyInput& r = in[i];
             PolicyOutput pref = preferred_velocity(r, p_);
-            const double px = c * pref.vx - s * pref.vy, py = s * pref.vx + c * pref.vy;
+            double px = c * pref.vx - s * pref.vy, py = s * pref.vx + c * pref.vy;
+            if (p_.symmetry == OrcaSymmetry::noise && !pref.reached) {
+                const double a = 2.0 * kPi * unit(), m = p_.noise_m_s * unit();
+                px += m * std::cos(a);
+                py += m * std::sin(a);
+            }
             out[i] = pref;
             out[i].vx = px;
             out[i].vy = py;
@@ -61,7 +69,13 @@ class OrcaPolicy final : public SoftwarePolicy {
     }
 
   private:
+    static constexpr double kPi = 3.14159265358979323846;
+    // Uniform in [0, 1) from the top 53 bits: the same draws on every
+    // standard library (uniform_real_distribution is not specified bit for bit).
+    double unit() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
+
     SoftwarePolicyParams p_;
+    std::mt19937_64 rng_;
     RVO::RVOSimulator sim_;
 };
 

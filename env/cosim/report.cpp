@@ -35,8 +35,11 @@ ordered_json summary_json(const LoopResult& r, const RunInfo& info) {
     for (const RobotResult& x : r.robots) reached += x.reached;
     j["scenario"] = info.scenario;
     j["policy"] = info.policy;
-    // No accelerator ran under a software policy: no architecture.
-    j["architecture"] = r.software_policy ? ordered_json(nullptr) : ordered_json(info.architecture);
+    // No architecture under a software policy or the untimed golden model.
+    const bool untimed = r.software_policy || r.golden_accelerator;
+    j["architecture"] = untimed ? ordered_json(nullptr) : ordered_json(info.architecture);
+    // Written only when it is the golden model, so that timed runs keep their bytes.
+    if (r.golden_accelerator) j["accelerator_model"] = "golden";
     // Written only for the kinematic world, so that ODE runs keep the bytes
     // they had before there was a choice (absent: "ode").
     if (info.world != "ode") j["world"] = info.world;
@@ -101,24 +104,37 @@ ordered_json summary_json(const LoopResult& r, const RunInfo& info) {
     safety["robots_off_floor"] = off;
     j["safety"] = safety;
 
+    // A software policy and the golden model answer every step at its
+    // sample instant: what only timing has (cycles, clock, the watchdog) is
+    // null; a software policy has no hardware counters either (selector,
+    // Q5.11 overflows, unit operations) and counts its avoiding commands
+    // from the rows. One key order for all three, so the bytes stay put.
     const system::LatencySummary l = system::summarise(r.latency_cycles);
     ordered_json acc;
-    if (r.software_policy) {
-        // A software policy answers every step at its sample instant. The
-        // step counters mean what they mean for the accelerator; what only
-        // hardware has (cycles, clock, units, the selector, Q5.11 overflows,
-        // the watchdog) is null.
-        acc["steps"] = r.steps_answered;
-        acc["steps_sent"] = r.steps_sent;
+    acc["steps"] = r.steps_answered;
+    acc["steps_sent"] = r.steps_sent;
+    if (untimed) {
         acc["latency_cycles"] = nullptr;
         acc["clock_ns"] = nullptr;
         acc["latency_us"] = nullptr;
         acc["max_response_s"] = 0.0;
-        acc["deadline_misses"] = r.deadline_misses;
-        acc["skipped_periods"] = r.skipped_periods;
-        acc["failed_steps"] = r.failed_steps;
-        acc["watchdog_trips"] = nullptr;
-        acc["in_flight_at_end"] = false;
+    } else {
+        acc["latency_cycles"] = {{"min", l.min}, {"p50", l.p50}, {"p99", l.p99}, {"max", l.max}, {"mean", l.mean}};
+        const double clock_ns = r.accelerator_report.value("clock_ns", 0.0);
+        acc["clock_ns"] = clock_ns;
+        acc["latency_us"] = {{"p50", static_cast<double>(l.p50) * clock_ns * 1e-3},
+                             {"p99", static_cast<double>(l.p99) * clock_ns * 1e-3},
+                             {"max", static_cast<double>(l.max) * clock_ns * 1e-3}};
+        double worst = 0;
+        for (double s : r.response_s) worst = std::max(worst, s);
+        acc["max_response_s"] = worst;
+    }
+    acc["deadline_misses"] = r.deadline_misses;
+    acc["skipped_periods"] = r.skipped_periods;
+    acc["failed_steps"] = r.failed_steps;
+    acc["watchdog_trips"] = untimed ? ordered_json(nullptr) : ordered_json(r.watchdog_trips);
+    acc["in_flight_at_end"] = !untimed && r.in_flight_at_end;
+    if (r.software_policy) {
         acc["overflows"] = nullptr;
         acc["fallbacks"] = nullptr;
         uint64_t avoided = 0;
@@ -127,30 +143,14 @@ ordered_json summary_json(const LoopResult& r, const RunInfo& info) {
         acc["selector_iterations"] = nullptr;
         acc["unit_ops"] = nullptr;
     } else {
-    acc["steps"] = r.steps_answered;
-    acc["steps_sent"] = r.steps_sent;
-    acc["latency_cycles"] = {{"min", l.min}, {"p50", l.p50}, {"p99", l.p99}, {"max", l.max}, {"mean", l.mean}};
-    const double clock_ns = r.accelerator_report.value("clock_ns", 0.0);
-    acc["clock_ns"] = clock_ns;
-    acc["latency_us"] = {{"p50", static_cast<double>(l.p50) * clock_ns * 1e-3},
-                         {"p99", static_cast<double>(l.p99) * clock_ns * 1e-3},
-                         {"max", static_cast<double>(l.max) * clock_ns * 1e-3}};
-    double worst = 0;
-    for (double s : r.response_s) worst = std::max(worst, s);
-    acc["max_response_s"] = worst;
-    acc["deadline_misses"] = r.deadline_misses;
-    acc["skipped_periods"] = r.skipped_periods;
-    acc["failed_steps"] = r.failed_steps;
-    acc["watchdog_trips"] = r.watchdog_trips;
-    acc["in_flight_at_end"] = r.in_flight_at_end;
-    acc["overflows"] = r.counters.overflows;
-    acc["fallbacks"] = r.counters.fallbacks;
-    acc["avoided"] = r.counters.avoided;
-    acc["selector_iterations"] = r.counters.iterations;
-    acc["unit_ops"] = {{"update_unit", r.counters.um_ops},
-                       {"collision_unit", r.counters.cd_ops},
-                       {"velocity_selector", r.counters.vs_ops},
-                       {"cordic", r.counters.cordic_ops}};
+        acc["overflows"] = r.counters.overflows;
+        acc["fallbacks"] = r.counters.fallbacks;
+        acc["avoided"] = r.counters.avoided;
+        acc["selector_iterations"] = r.counters.iterations;
+        acc["unit_ops"] = {{"update_unit", r.counters.um_ops},
+                           {"collision_unit", r.counters.cd_ops},
+                           {"velocity_selector", r.counters.vs_ops},
+                           {"cordic", r.counters.cordic_ops}};
     }
     j["accelerator"] = acc;
 

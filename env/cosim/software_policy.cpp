@@ -30,6 +30,24 @@ std::vector<std::string> software_policy_names() { return {"orca", "direct"}; }
 
 bool is_software_policy(const std::string& name) { return name == "orca" || name == "direct"; }
 
+std::vector<std::string> orca_symmetry_names() { return {"turn", "noise", "none"}; }
+
+OrcaSymmetry parse_orca_symmetry(const std::string& name) {
+    if (name == "turn") return OrcaSymmetry::turn;
+    if (name == "noise") return OrcaSymmetry::noise;
+    if (name == "none") return OrcaSymmetry::none;
+    throw std::invalid_argument("unknown orca symmetry breaking '" + name + "' (turn, noise, none)");
+}
+
+const char* to_string(OrcaSymmetry s) {
+    switch (s) {
+        case OrcaSymmetry::turn: return "turn";
+        case OrcaSymmetry::noise: return "noise";
+        case OrcaSymmetry::none: return "none";
+    }
+    return "?";
+}
+
 bool orca_available() {
 #ifdef MRCA_HAVE_RVO2
     return true;

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -28,6 +29,16 @@ struct PolicyOutput {
     bool avoided = false;   // the command differs from the preferred velocity
 };
 
+// How orca breaks the symmetry of exactly symmetric encounters (a head-on
+// pair, an antipodal circle), which are fixed points of ORCA where the robots
+// stop face to face: turn every preferred velocity by the same small angle
+// (deterministic), add RVO2's examples' random perturbation (seeded), or
+// nothing (pure ORCA).
+enum class OrcaSymmetry { turn, noise, none };
+std::vector<std::string> orca_symmetry_names();            // "turn", "noise", "none"
+OrcaSymmetry parse_orca_symmetry(const std::string& name);  // std::invalid_argument if unknown
+const char* to_string(OrcaSymmetry s);
+
 struct SoftwarePolicyParams {
     double period_s = 0.1;      // ORCA's time step: the control period
     double radius_m = 0.1098;   // the robot's footprint radius
@@ -38,6 +49,10 @@ struct SoftwarePolicyParams {
     std::size_t max_neighbors = 10;
     double time_horizon_s = 2.0;
     double time_horizon_obst_s = 2.0;
+    OrcaSymmetry symmetry = OrcaSymmetry::turn;
+    double turn_rad = 0.05;       // symmetry turn: clockwise, every robot, every step
+    double noise_m_s = 1e-4;      // symmetry noise: uniform direction, magnitude uniform in [0, noise_m_s)
+    uint64_t noise_seed = 0;      // the run's --seed
 };
 
 // A software policy that this build cannot provide (orca without RVO2).

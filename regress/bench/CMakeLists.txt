@@ -33,6 +33,17 @@ if(TARGET mrca_rtl)
     COMMENT "mrca run all-TLM vs --rtl mixes and all (default scene, circle of 8), and rtl_block_rate")
 endif()
 
+# mrca (rvo, thesis) beside ORCA (RVO2, three symmetry breakings) in the
+# kinematic world and ODE (docs/peer_orca.md; record in
+# regress/bench/results/peer_orca/):
+#   cmake --build build --target peer_orca_bench
+add_custom_target(peer_orca_bench
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/peer_orca.py
+          --mrca $<TARGET_FILE:mrca> --out ${CMAKE_CURRENT_BINARY_DIR}/peer_orca
+  DEPENDS mrca
+  USES_TERMINAL
+  COMMENT "mrca run: rvo, thesis and ORCA on circles, random scenes, thesis scenes, head-on and crossing")
+
 # Area (mrca synth, Yosys) against step latency (mrca accel), per architecture
 # (docs/synth.md):
 #   cmake --build build --target area_bench

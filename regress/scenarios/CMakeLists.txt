@@ -10,3 +10,6 @@ mrca_add_python_tests(${CMAKE_CURRENT_SOURCE_DIR}/reference_outputs_test.py scen
 # The kinematic world and the software policies (orca, direct) in the closed
 # loop: disc overlaps, command latency, determinism, head-on pairs.
 mrca_add_python_tests(${CMAKE_CURRENT_SOURCE_DIR}/world_policy_test.py scenarios "scenarios;world" 120)
+# The ORCA comparison's --quick scenes (regress/bench/peer_orca.py): every
+# row, numbers equal to the runs' summaries.
+mrca_add_python_tests(${CMAKE_CURRENT_SOURCE_DIR}/peer_orca_test.py scenarios "scenarios;peer" 300)

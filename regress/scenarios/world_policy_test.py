@@ -9,6 +9,8 @@ Every run goes through closed_loop_test.py's honesty check (check_report).
 Python standard library only; every test takes a few seconds at most.
 """
 
+import csv
+import json
 import math
 import os
 import sys
@@ -162,6 +164,91 @@ class WorldPolicyTest(closed_loop_test.ClosedLoopTestCase):
         run = self.run_ok(scene, "--policy", "orca")
         self.assertNotIn("world", run.summary)  # ODE, the default
         self.assert_orca_success(run, "head_on orca ode")
+
+    # ------------------------------------------------------------ the golden accelerator model
+
+    def trajectories(self, run):
+        with open(os.path.join(run.dir, "trajectories.csv")) as f:
+            return list(csv.DictReader(f))
+
+    def test_golden_accelerator_moves_robots_exactly_as_the_timed_one_when_answers_take_under_a_physics_step(self):
+        # The default architecture answers in microseconds, the golden model at
+        # the sample instant: both are installed by the next 1 ms physics step,
+        # so every pose, velocity and command is the same; only answered_s
+        # (sample + latency against the sample itself) differs.
+        scene = self.scene("circle", "--robots", "8")
+        for world in ("kinematic", "ode"):
+            timed = self.run_ok(scene, "--world", world)
+            golden = self.run_ok(scene, "--world", world, "--accelerator-model", "golden")
+            self.assertLess(timed.summary["accelerator"]["max_response_s"], PHYSICS_STEP_S)
+            self.assertEqual(golden.summary["accelerator_model"], "golden")
+            self.assertNotIn("accelerator_model", timed.summary)
+            self.assertIsNone(golden.summary["architecture"])
+            self.assertIsNone(golden.summary["accelerator"]["latency_cycles"])
+            a, b = self.trajectories(timed), self.trajectories(golden)
+            self.assertEqual(len(a), len(b))
+            for ra, rb in zip(a, b):
+                ra.pop("answered_s")
+                rb.pop("answered_s")
+                self.assertEqual(ra, rb, world)
+            for key in ("robots", "safety", "end_s", "all_reached"):
+                self.assertEqual(timed.summary[key], golden.summary[key], "%s: %s" % (world, key))
+            for key in ("steps", "overflows", "fallbacks", "avoided", "selector_iterations", "unit_ops"):
+                self.assertEqual(timed.summary["accelerator"][key], golden.summary["accelerator"][key], key)
+
+    def test_golden_accelerator_differs_from_timed_when_answers_take_longer_than_a_physics_step(self):
+        # A 100 us clock: answers take several 1 ms steps, which the golden
+        # model does not model, so the motion differs (its documented limit).
+        scene = self.scene("head_on")
+        arch = self.write_scene({"name": "slowish", "clock_ns": 100000}, "slowish.json")
+        timed = self.run_ok(scene, "--world", "kinematic", "--arch", arch)
+        golden = self.run_ok(scene, "--world", "kinematic", "--accelerator-model", "golden")
+        self.assertGreater(timed.summary["accelerator"]["max_response_s"], PHYSICS_STEP_S)
+        self.assertNotEqual([r["x_m"] for r in self.trajectories(timed)],
+                            [r["x_m"] for r in self.trajectories(golden)])
+
+    def test_golden_accelerator_with_arch_rtl_or_software_policy_rejected_naming_the_option(self):
+        scene = self.scene("head_on")
+        arch = self.write_scene({"name": "any", "clock_ns": 10}, "any_arch.json")
+        self.assert_rejected(scene, "--arch", "no architecture", args=["--accelerator-model", "golden", "--arch", arch])
+        self.assert_rejected(scene, "--rtl", "no RTL", args=["--accelerator-model", "golden", "--rtl", "um"])
+        self.assert_rejected(scene, "--accelerator-model", "direct",
+                             args=["--accelerator-model", "golden", "--policy", "direct"])
+
+    # ------------------------------------------------------------ orca's symmetry breaking
+
+    def test_pure_orca_head_on_in_discs_is_a_deadlock_that_turn_and_noise_break(self):
+        # An exactly symmetric head-on pair is a fixed point of ORCA: without
+        # symmetry breaking the discs stop face to face and never arrive; the
+        # deterministic turn (the default) and RVO2's seeded noise both pass.
+        scene = self.scene("head_on")
+        self.orca_or_skip(scene)
+        none = self.run_ok(scene, "--world", "kinematic", "--policy", "orca", "--orca-symmetry", "none")
+        self.assertEqual(none.summary["reached_count"], 0)
+        self.assertEqual(none.summary["safety"]["physical_contacts"], 0)
+        with open(os.path.join(none.dir, "config.json")) as f:
+            sp = json.load(f)["run"]["software_policy"]
+        self.assertEqual(sp["symmetry"], "none")
+        for args in (["--orca-symmetry", "turn"], ["--orca-symmetry", "noise", "--seed", "5"]):
+            run = self.run_ok(scene, "--world", "kinematic", "--policy", "orca", *args)
+            self.assert_orca_success(run, "head_on orca " + " ".join(args))
+
+    def test_orca_noise_is_reproducible_from_the_seed_and_changes_with_it(self):
+        scene = self.scene("circle", "--robots", "6")
+        self.orca_or_skip(scene)
+
+        def rows(seed):
+            run = self.run_ok(scene, "--world", "kinematic", "--policy", "orca", "--orca-symmetry", "noise",
+                              "--seed", str(seed))
+            with open(os.path.join(run.dir, "trajectories.csv"), "rb") as f:
+                return f.read()
+        a, b, c = rows(3), rows(3), rows(4)
+        self.assertEqual(a, b, "the same seed must give the same trajectories")
+        self.assertNotEqual(a, c, "a different seed must perturb the preferred velocities differently")
+
+    def test_orca_symmetry_without_orca_rejected_naming_the_option(self):
+        scene = self.scene("head_on")
+        self.assert_rejected(scene, "--orca-symmetry", "orca only", args=["--policy", "rvo", "--orca-symmetry", "none"])
 
     def assert_orca_success(self, run, what):
         s = run.summary
