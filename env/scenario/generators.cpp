@@ -58,7 +58,12 @@ void require_length(double v, const char* option) {
         throw ScenarioError(option, number_text(v) + " must be a positive number of metres");
 }
 
-double default_ring_radius(int n) { return std::max(2.5, n * kDefaultRingSpacing_m / (2.0 * kPi)); }
+// At most 12 m, so that the ring stays on the 25 m floor (from 151 robots
+// the neighbours come closer than 0.5 m; beyond ~340 they overlap, an error).
+constexpr double kMaxDefaultRing_m = 12.0;
+double default_ring_radius(int n) {
+    return std::min(kMaxDefaultRing_m, std::max(2.5, n * kDefaultRingSpacing_m / (2.0 * kPi)));
+}
 
 std::string short_number(double v) {
     char buf[32];

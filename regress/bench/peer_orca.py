@@ -53,7 +53,6 @@ POLICIES = {
 WORLDS = ["kinematic", "ode"]
 COLUMNS = ["scene", "family", "robots", "world", "policy", "arrived", "arrival_pct", "makespan_s", "ideal_s",
            "makespan_ratio", "path_ratio", "closest_m", "contacts", "end_s", "wall_s"]
-FLOOR_RING_MAX_M = 12.0  # the floor is 25 m: a ring of starts stays inside |x| <= 12.5
 Q5_11 = 2048.0           # the accelerator's v_max is Q5.11 (docs/config.md)
 
 
@@ -66,11 +65,7 @@ def scene_specs(max_robots, quick):
     for n in (4, 8, 16, 24, 32, 64, 128, 256):
         if n > max_robots:
             continue
-        ring = max(2.5, n * 0.5 / (2 * math.pi))  # the generator's default ring, kept on the floor
-        args = ["circle", "--robots", str(n)]
-        if ring > FLOOR_RING_MAX_M:
-            args += ["--radius", str(FLOOR_RING_MAX_M)]
-        specs.append((f"circle-{n}", "circle", n, args))
+        specs.append((f"circle-{n}", "circle", n, ["circle", "--robots", str(n)]))  # the default ring
     for n in (8, 16, 32, 64, 128, 256):
         if n > max_robots:
             continue

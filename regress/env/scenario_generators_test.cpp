@@ -1,6 +1,7 @@
 // The built-in scenes: valid, as specified, deterministic.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -60,6 +61,19 @@ TEST(ScenarioGenerators, CircleDefaultRadiusKeepsNeighboursHalfAMetreApartAlongT
     EXPECT_NEAR(r, 64 * 0.5 / (2 * 3.14159265358979323846), 1e-12);
     EXPECT_GT((s.robots[1].start - s.robots[0].start).norm(), 0.49);
     EXPECT_EQ(make_scenario("circle").robots[0].start.norm(), 2.5);  // 8 robots: the 2.5 m floor of the default
+}
+
+TEST(ScenarioGenerators, CircleDefaultRadiusStaysOnTheFloorUpTo256Robots) {
+    GeneratorOptions o;
+    for (int n : {128, 150, 151, 256, 300}) {
+        o.robots = n;
+        const Scenario s = make_scenario("circle", o);  // validated: on the floor, no overlap
+        EXPECT_LE(s.robots[0].start.norm(), 12.0) << n;
+        EXPECT_NEAR(s.robots[0].start.norm(), std::min(12.0, n * 0.5 / (2 * 3.14159265358979323846)), 1e-12) << n;
+    }
+    o.robots = 256;
+    const Scenario s = make_scenario("circle", o);
+    EXPECT_GT((s.robots[1].start - s.robots[0].start).norm(), 0.29);  // 75.4 m of ring for 256 robots
 }
 
 TEST(ScenarioGenerators, CircleTooSmallForItsRobotsIsRejectedAsOverlap) {
