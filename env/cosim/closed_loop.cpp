@@ -58,6 +58,7 @@ RobotWorld::RobotWorld(const sc_core::sc_module_name& name, const LoopConfig& co
 
     world_ = world::make_physics(cfg_.world, scenario::kPhysicsStep_s, s.wheel_controller);
     top_speed_ = world_->robot().top_speed_m_s();
+    holds_velocity_ = world_->holds_velocity_between_commands();
     period_s_ = s.control_period_s;
     steps_per_period_ = scenario::physics_steps_per_period(s);
     periods_ = scenario::control_steps(s);
@@ -159,7 +160,7 @@ void RobotWorld::sample(int64_t period, bool end) {
         if (spec.accel) {
             ps.ax = spec.accel->x();
             ps.ay = spec.accel->y();
-        } else if (period > 0) {
+        } else if (period > 0 && !holds_velocity_) {
             ps.ax = finite_difference(p.vx, track_[i].prev_vx, period_s_);
             ps.ay = finite_difference(p.vy, track_[i].prev_vy, period_s_);
         }

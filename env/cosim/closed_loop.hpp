@@ -236,6 +236,7 @@ class RobotWorld : public sc_core::sc_module {
     std::size_t inbox_rows_ = 0;
     std::size_t accelerator_steps_before_ = 0;
 
+    bool holds_velocity_ = false;  // the world's robots keep their velocity between commands: acceleration 0
     bool finished_ = false;
     LoopResult result_;
 };

@@ -22,6 +22,7 @@ class KinematicWorld final : public Physics {
     explicit KinematicWorld(double step_s, const RobotModel& robot = {}, double floor_half_m = 12.5);
 
     WorldKind kind() const override { return WorldKind::kinematic; }
+    bool holds_velocity_between_commands() const override { return true; }
     int add_robot(double x, double y, double heading_rad, double forward_speed_m_s) override;
     void add_marker(double x, double y, int robot) override { markers_.push_back({robot, x, y}); }
     DriveResult drive(int id, double vx, double vy) override;

@@ -15,6 +15,7 @@ class OdePhysics final : public Physics {
     OdePhysics(const WorldParams& params, control::WheelControllerKind wheels);
 
     WorldKind kind() const override { return WorldKind::ode; }
+    bool holds_velocity_between_commands() const override { return false; }
     int add_robot(double x, double y, double heading_rad, double forward_speed_m_s) override;
     void add_marker(double x, double y, int robot) override { world_.add_marker(x, y, robot); }
     DriveResult drive(int id, double vx, double vy) override;

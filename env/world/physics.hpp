@@ -35,6 +35,11 @@ class Physics {
   public:
     virtual ~Physics() = default;
     virtual WorldKind kind() const = 0;
+    // Whether a robot keeps its velocity exactly between two commands (the
+    // discs): then its acceleration at a sample is zero, and the velocity
+    // change over the last period is the last command's step, not an
+    // acceleration that goes on (docs/closed_loop.md "Sampling").
+    virtual bool holds_velocity_between_commands() const = 0;
 
     // A robot on the floor at (x, y), facing heading_rad, moving forward at
     // forward_speed_m_s (clipped to the top speed). Returns its index.

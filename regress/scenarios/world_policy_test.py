@@ -165,6 +165,20 @@ class WorldPolicyTest(closed_loop_test.ClosedLoopTestCase):
         self.assertNotIn("world", run.summary)  # ODE, the default
         self.assert_orca_success(run, "head_on orca ode")
 
+    def test_kinematic_discs_are_sampled_with_zero_acceleration_because_they_hold_their_velocity(self):
+        # A disc moves at exactly its command: at a sample its acceleration is
+        # 0. The velocity change over the last period is a command step, which
+        # the update unit would extrapolate as if it went on. ODE robots
+        # accelerate for real: there the finite difference stays.
+        scene = self.scene("head_on")
+        discs = self.trajectories(self.run_ok(scene, "--world", "kinematic"))
+        moved = [r for r in discs if float(r["vx_m_s"]) != 0.0]
+        self.assertGreater(len(moved), 20)
+        self.assertTrue(all(float(r["ax_m_s2"]) == 0.0 and float(r["ay_m_s2"]) == 0.0 for r in discs))
+        self.assertTrue(all(r["q_ax"] in ("", "0") and r["q_ay"] in ("", "0") for r in discs))
+        ode = self.trajectories(self.run_ok(scene))
+        self.assertGreater(sum(1 for r in ode if float(r["ax_m_s2"]) != 0.0), 20)
+
     # ------------------------------------------------------------ the golden accelerator model
 
     def trajectories(self, run):
