@@ -7,6 +7,7 @@ add_library(mrca_golden STATIC
   golden/velocity_selector.cpp
   golden/path_planner.cpp
   golden/robot_controller.cpp
+  golden/neighbour_select.cpp
 )
 target_include_directories(mrca_golden PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mrca_golden PRIVATE mrca_warnings)

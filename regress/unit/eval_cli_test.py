@@ -440,6 +440,38 @@ class BadUsage(EvalTestCase):
         self.assert_one_error_line(run(["simulate"]), "simulate")
 
 
+# ----------------------------------------------- neighbour defaults ----
+
+class StepNeighbours(EvalTestCase):
+    def config(self, text):
+        path = write_temp(text)
+        self.addCleanup(os.unlink, path)
+        return path
+
+    def test_step_with_every_robot_selected_reproduces_the_recorded_commands(self):
+        # steps_random.*expected.jsonl were recorded before neighbour selection
+        # existed; the default parameters and parameters that select every
+        # robot through the selection path must both reproduce them.
+        with open(os.path.join(VECTORS, "steps_random.jsonl")) as f:
+            inp = f.read()
+        for policy, name in (("rvo", "steps_random.expected.jsonl"), ("thesis", "steps_random.thesis.expected.jsonl")):
+            with open(os.path.join(VECTORS, name)) as f:
+                expected = f.read()
+            for cfg in ("{}", '{"max_neighbours": 65535}', '{"neighbour_radius": 32767}'):
+                with self.subTest(policy=policy, config=cfg):
+                    p = run(["eval", "step", "--policy", policy, "--config", self.config(cfg)], stdin_text=inp)
+                    self.assertEqual(p.returncode, 0, p.stderr)
+                    self.assertEqual(p.stdout, expected)
+
+    def test_step_with_fewer_neighbours_checks_fewer_pairs(self):
+        with open(os.path.join(VECTORS, "steps_random.jsonl")) as f:
+            lines = [json.loads(l) for l in f.read().splitlines()[:40]]
+        full = self.eval_ok("step", lines)
+        fewer = self.eval_ok("step", lines, "--config", self.config('{"max_neighbours": 2}'))
+        pairs = lambda out: sum(o["counters"]["cd_ops"] for o in out)
+        self.assertLess(pairs(fewer), pairs(full))
+
+
 # ------------------------------------------------------------ config ----
 
 class Config(EvalTestCase):

@@ -177,6 +177,8 @@ std::string control_params_difference(const golden::ControllerParams& given) {
     if (p.planner.v_max.raw() != d.planner.v_max.raw()) return differs("v_max", p.planner.v_max.raw(), d.planner.v_max.raw());
     if (p.planner.gain_q8_8 != d.planner.gain_q8_8) return differs("gain_q8_8", p.planner.gain_q8_8, d.planner.gain_q8_8);
     if (p.planner.bias.raw() != d.planner.bias.raw()) return differs("bias", p.planner.bias.raw(), d.planner.bias.raw());
+    if (!golden::selects_all(p.nbr))
+        return "neighbour selection (neighbour_radius, max_neighbours: the RTL scheduler checks every other robot)";
     if (golden::rvo_candidate_rom(p.vs.rvo).size() != golden::rvo_candidate_rom(d.vs.rvo).size())
         return "the rvo candidate table (the RTL scheduler is verilated with the default one)";
     return {};

@@ -106,6 +106,35 @@ fx::Q10_22 q10_22_or(const Fields& f, const char* key, fx::Q10_22 current) {
     return f.has(key) ? fx::Q10_22::from_raw(f.uint32(key)) : current;
 }
 
+// "neighbour_radius": "none" (every robot in range) or Q5.11 m in [0, 32767];
+// "max_neighbours": "all" (N - 1) or [1, 65535] (more than N - 1 limits nothing).
+void read_neighbours(const Fields& f, golden::NeighbourSelectParams& n) {
+    if (f.has("neighbour_radius")) {
+        const json& v = f.member("neighbour_radius");
+        if (v.is_string() && v.get<std::string>() == "none") {
+            n.limit_radius = false;
+            n.radius = fx::Q5_11{};
+        } else if (v.is_string()) {
+            throw ConfigError(f.path("neighbour_radius"),
+                              "expected \"none\" or an integer in [0, 32767], got " + describe(v));
+        } else {
+            n.limit_radius = true;
+            n.radius = fx::Q5_11::from_raw(
+                static_cast<int16_t>(integer_value(v, f.path("neighbour_radius"), 0, INT16_MAX)));
+        }
+    }
+    if (f.has("max_neighbours")) {
+        const json& v = f.member("max_neighbours");
+        if (v.is_string() && v.get<std::string>() == "all") {
+            n.max_neighbours = 0;
+        } else if (v.is_string()) {
+            throw ConfigError(f.path("max_neighbours"), "expected \"all\" or an integer in [1, 65535], got " + describe(v));
+        } else {
+            n.max_neighbours = static_cast<uint16_t>(integer_value(v, f.path("max_neighbours"), 1, UINT16_MAX));
+        }
+    }
+}
+
 }  // namespace
 
 Policy policy_from_text(const std::string& text, const std::string& field) {
@@ -128,6 +157,14 @@ ordered_json to_json(const ControllerParams& p) {
     j["candidates_per_batch"] = p.candidates_per_batch;
     j["right_hand_rule"] = p.right_hand_rule;
     j["near_r2"] = p.near_r2.raw();
+    // Written only when they select: at the defaults every file (and every
+    // run's config.json) stays byte for byte what it was before them.
+    if (!golden::selects_all(p.nbr)) {
+        if (p.nbr.limit_radius) j["neighbour_radius"] = p.nbr.radius.raw();
+        else j["neighbour_radius"] = "none";
+        if (p.nbr.max_neighbours == 0) j["max_neighbours"] = "all";
+        else j["max_neighbours"] = p.nbr.max_neighbours;
+    }
     j["cordic"] = cordic_json(p.cordic);
     j["velocity_selector"] = selector_json(p.vs);
     j["path_planner"] = planner_json(p.planner);
@@ -137,8 +174,8 @@ ordered_json to_json(const ControllerParams& p) {
 ControllerParams params_from_json(const json& j, Policy default_policy, const std::string& path) {
     Fields f(j, path);
     f.only({"policy", "t", "t_frac_bits", "r2", "tau_q8_8", "target_tolerance", "free_steps_k",
-            "max_iterations", "candidates_per_batch", "right_hand_rule", "near_r2", "cordic",
-            "velocity_selector", "path_planner"});
+            "max_iterations", "candidates_per_batch", "right_hand_rule", "near_r2", "neighbour_radius",
+            "max_neighbours", "cordic", "velocity_selector", "path_planner"});
     ControllerParams p = golden::default_params(policy_of(f, default_policy));
 
     p.t = u16_or(f, "t", 0, p.t);
@@ -152,6 +189,7 @@ ControllerParams params_from_json(const json& j, Policy default_policy, const st
     p.candidates_per_batch = u16_or(f, "candidates_per_batch", 1, p.candidates_per_batch);
     p.right_hand_rule = boolean_or(f, "right_hand_rule", p.right_hand_rule);
     p.near_r2 = q10_22_or(f, "near_r2", p.near_r2);
+    read_neighbours(f, p.nbr);
     if (f.has("cordic")) read_cordic(f.member("cordic"), f.path("cordic"), p.cordic);
     if (f.has("velocity_selector"))
         read_selector(f.member("velocity_selector"), f.path("velocity_selector"), p.vs);

@@ -14,7 +14,8 @@
 namespace mrca::config {
 
 // Every parameter, in the documented order. cd.policy and vs.policy are not
-// written: normalise() derives them from "policy".
+// written: normalise() derives them from "policy"; neighbour_radius and
+// max_neighbours only when they differ from "none"/"all" (the defaults).
 nlohmann::ordered_json to_json(const golden::ControllerParams& p);
 
 // Starts from golden::default_params(policy), where policy is the document's

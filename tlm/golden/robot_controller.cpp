@@ -99,7 +99,20 @@ class Controller {
                const ControllerParams& p, Datapath& dp)
         : i_(i), me_(robots[i]), robots_(robots), predicted_(predicted), reached_(reached), p_(p), dp_(dp) {
         for (std::size_t j = 0; j < robots.size(); ++j)
-            if (j != i) others_.push_back(j);
+            if (j != i) all_others_.push_back(j);
+        if (selects_all(p.nbr)) {
+            others_ = all_others_;
+        } else {
+            std::vector<NeighbourPosition> pos;
+            pos.reserve(robots.size());
+            for (const RobotState& r : robots) pos.push_back({r.x, r.y});
+            const NeighbourList near = neighbour_select(i, pos, p.nbr);
+            // The set matters, not its order (any collision rejects); id
+            // order keeps the CD transactions in the order they have without
+            // selection.
+            others_.assign(near.ids.begin(), near.ids.end());
+            std::sort(others_.begin(), others_.end());
+        }
     }
 
     RobotCommand run() {
@@ -186,12 +199,12 @@ class Controller {
     // moving at -direction, me as robot 2 standing still, r2 = near^2; then
     // overlap = close and approaching = (r_j - r_i) . direction > 0.
     bool someone_close_ahead() {
-        if (!p_.right_hand_rule || others_.empty()) return false;
+        if (!p_.right_hand_rule || all_others_.empty()) return false;
         const PlannerDirection& d = direction();
         const Q5_11 ux = Q5_11::from_raw(static_cast<int16_t>(-d.dir_x));
         const Q5_11 uy = Q5_11::from_raw(static_cast<int16_t>(-d.dir_y));
         std::vector<CollisionUnitIn> in;
-        for (std::size_t j : others_) {
+        for (std::size_t j : all_others_) {  // every robot: the rule senses, it does not avoid
             const RobotState& r = robots_[j];
             in.push_back({r.x, r.y, ux, uy, me_.x, me_.y, Q5_11{}, Q5_11{}, p_.near_r2});
         }
@@ -268,7 +281,8 @@ class Controller {
     const std::vector<bool>& reached_;
     const ControllerParams& p_;
     Datapath& dp_;
-    std::vector<std::size_t> others_;
+    std::vector<std::size_t> others_;      // the robots candidates are checked against
+    std::vector<std::size_t> all_others_;  // every robot but me
     RobotCommand cmd_;
     Overflow ovf_;
     PlannerDirection direction_;

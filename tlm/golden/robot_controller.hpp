@@ -18,6 +18,9 @@
 //             predictions with current velocities); against a robot that has
 //             reached its target (it will not move) the plain v' - v_j.
 //   no candidate free within the bound: safe fallback, stop (counted).
+//   neighbours: the CD checks candidates against robot i's neighbours only
+//     (neighbour_select.hpp: the k nearest within a radius, from the sampled
+//     positions), in id order; the defaults select every other robot.
 //
 // The algorithm is written once, against the Datapath interface: the golden
 // Datapath evaluates each unit at once; the timed model's issues transactions.
@@ -30,6 +33,7 @@
 #include "tlm/fixed/formats.hpp"
 #include "tlm/golden/collision_unit.hpp"
 #include "tlm/golden/cordic.hpp"
+#include "tlm/golden/neighbour_select.hpp"
 #include "tlm/golden/path_planner.hpp"
 #include "tlm/golden/update_unit.hpp"
 #include "tlm/golden/velocity_selector.hpp"
@@ -51,6 +55,7 @@ struct ControllerParams {
     uint16_t candidates_per_batch = 1; // rvo candidates checked together (timing only)
     bool right_hand_rule = true;       // rvo only
     fixed::Q10_22 near_r2 = fixed::Q10_22::from_raw(1u << 22);  // (1 m)^2, right-hand rule range
+    NeighbourSelectParams nbr;         // candidates checked against these robots (default: all)
 
     // Copies `policy` into the sub-blocks' parameters.
     void normalise() {
