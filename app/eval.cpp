@@ -87,7 +87,7 @@ int run_lines(const std::function<std::string(const nlohmann::json&)>& eval) {
 int run_eval(const EvalOptions& o) {
     try {
         if (o.block.empty() && !o.dump_config) {
-            throw UsageError("BLOCK is required (one of um, cd, cordic, vs, step)");
+            throw UsageError("BLOCK is required (one of um, cd, cordic, vs, step, nbr)");
         }
         const golden::ControllerParams params = load_params(o);
         if (o.dump_config) {

@@ -4,6 +4,7 @@
 #include "tlm/config/json_fields.hpp"
 #include "tlm/golden/collision_unit.hpp"
 #include "tlm/golden/cordic.hpp"
+#include "tlm/golden/neighbour_select.hpp"
 #include "tlm/golden/update_unit.hpp"
 #include "tlm/golden/velocity_selector.hpp"
 
@@ -194,6 +195,12 @@ std::string eval_step(const json& j, const golden::ControllerParams& p) {
     return step_output(golden::accelerator_step(step_input(j), p)).dump();
 }
 
+// ---- nbr -----------------------------------------------------------------------
+
+std::string eval_nbr(const json& j, const golden::ControllerParams& p) {
+    return nbr_output(golden::neighbour_select_all(nbr_input(j), p.nbr)).dump();
+}
+
 }  // namespace
 
 golden::UpdateUnitIn um_input(const json& j) {
@@ -250,6 +257,36 @@ JsonLine cd_output(const golden::CollisionUnitOut& o) {
         .flag("collision", o.collision);
 }
 
+std::vector<golden::NeighbourPosition> nbr_input(const json& j) {
+    Fields f(j, "");
+    f.only({"robots"});
+    const json& robots = f.member("robots");
+    if (!robots.is_array() || robots.empty() || robots.size() > kMaxRobots) {
+        throw ConfigError(f.path("robots"), "expected an array of 1 to " + std::to_string(kMaxRobots) +
+                                                " robot objects, got " + config::describe(robots));
+    }
+    std::vector<golden::NeighbourPosition> pos;
+    pos.reserve(robots.size());
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+        Fields r(robots[i], config::index("robots", i));
+        r.only({"x", "y"});
+        pos.push_back({q5_11(r, "x"), q5_11(r, "y")});
+    }
+    return pos;
+}
+
+ordered_json nbr_output(const std::vector<golden::NeighbourList>& lists) {
+    ordered_json out;
+    out["neighbours"] = ordered_json::array();
+    for (const golden::NeighbourList& l : lists) {
+        ordered_json one;
+        one["count"] = l.count();
+        one["ids"] = l.ids;
+        out["neighbours"].push_back(one);
+    }
+    return out;
+}
+
 std::vector<golden::RobotState> step_input(const json& j) {
     Fields f(j, "");
     f.only({"robots"});
@@ -276,6 +313,8 @@ const Block kBlocks[] = {
     {"vs", "velocity selector: thesis vx vy -> vx vy overflow; rvo speed phase index -> vx vy overflow valid",
      eval_vs},
     {"step", "one control step: robots[{x y vx vy ax ay tx ty free_steps?}] -> commands[] counters", eval_step},
+    {"nbr", "neighbour selection: robots[{x y}] -> neighbours[{count ids[]}] (neighbour_radius, max_neighbours)",
+     eval_nbr},
 };
 
 }  // namespace

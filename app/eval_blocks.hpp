@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/json_line.hpp"
+#include "tlm/golden/neighbour_select.hpp"
 #include "tlm/golden/robot_controller.hpp"
 #include "tlm/protocol/axis_fields.hpp"
 
@@ -23,7 +24,7 @@ struct Block {
     BlockFn golden;       // the bit-exact golden model
 };
 
-// um, cd, cordic, vs, step; nullptr for an unknown name.
+// um, cd, cordic, vs, step, nbr; nullptr for an unknown name.
 const Block* find_block(const std::string& name);
 // Names for the --help text and CLI11's check, in order.
 std::vector<std::string> block_names();
@@ -53,7 +54,12 @@ JsonLine vs_output(const golden::VelocitySelectorOut& o, const golden::Controlle
 std::vector<golden::RobotState> step_input(const nlohmann::json& in);
 nlohmann::ordered_json step_output(const golden::StepResult& r);
 
-// Most robots one `step` line may hold: a bound, so that one line (whose cost
+// The `nbr` block's input (robot positions) and output (every robot's
+// neighbour list). Throws ConfigError naming the field.
+std::vector<golden::NeighbourPosition> nbr_input(const nlohmann::json& in);
+nlohmann::ordered_json nbr_output(const std::vector<golden::NeighbourList>& lists);
+
+// Most robots one `step` (or `nbr`) line may hold: a bound, so that one line (whose cost
 // grows with the square of the robot count) cannot stall a regression.
 constexpr std::size_t kMaxRobots = 1024;
 

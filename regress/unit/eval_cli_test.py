@@ -440,6 +440,60 @@ class BadUsage(EvalTestCase):
         self.assert_one_error_line(run(["simulate"]), "simulate")
 
 
+# ---------------------------------------------------------------- nbr ----
+
+def nbr_robots(*xy):
+    return {"robots": [{"x": x, "y": y} for x, y in xy]}
+
+
+class NeighbourSelect(EvalTestCase):
+    def config(self, text):
+        path = write_temp(text)
+        self.addCleanup(os.unlink, path)
+        return path
+
+    def test_nbr_defaults_list_every_other_robot_nearest_first(self):
+        (o,) = self.eval_ok("nbr", [nbr_robots((0, 0), (3000, 4000), (100, 0), (-4000, 3000))])
+        self.assertEqual(list(o), ["neighbours"])
+        self.assertEqual(o["neighbours"][0], {"count": 3, "ids": [2, 1, 3]})  # 1 and 3 tie: by id
+        self.assertEqual([list(n) for n in o["neighbours"]], [["count", "ids"]] * 4)
+        self.assertEqual(o["neighbours"][2]["ids"], [0, 1, 3])
+
+    def test_nbr_radius_boundary_is_in_range_and_k_keeps_the_nearest(self):
+        line = nbr_robots((0, 0), (2048, 0), (2049, 0), (0, -1000))
+        (o,) = self.eval_ok("nbr", [line], "--config", self.config('{"neighbour_radius": 2048}'))
+        self.assertEqual(o["neighbours"][0], {"count": 2, "ids": [3, 1]})
+        (o,) = self.eval_ok("nbr", [line], "--config", self.config('{"max_neighbours": 1}'))
+        self.assertEqual([n["ids"] for n in o["neighbours"]], [[3], [2], [1], [0]])
+
+    def test_nbr_one_robot_has_no_neighbours(self):
+        (o,) = self.eval_ok("nbr", [nbr_robots((5, 5))], "--config", self.config('{"max_neighbours": 1}'))
+        self.assertEqual(o, {"neighbours": [{"count": 0, "ids": []}]})
+
+    def test_nbr_bad_input_names_the_field(self):
+        self.assert_bad_line("nbr", [nbr_robots((0, 0))], {"robots": [{"x": 0, "y": 40000}]}, "robots[0].y")
+        self.assert_bad_line("nbr", [nbr_robots((0, 0))], {"robots": [{"x": 0, "y": 0, "vx": 1}]}, "robots[0]")
+        self.assert_bad_line("nbr", [nbr_robots((0, 0))], {"robots": []}, "robots")
+
+    def test_nbr_bad_parameters_name_the_field(self):
+        for text, field in (('{"max_neighbours": 0}', "max_neighbours"), ('{"max_neighbours": "none"}', "max_neighbours"),
+                            ('{"neighbour_radius": -1}', "neighbour_radius"),
+                            ('{"neighbour_radius": "all"}', "neighbour_radius"),
+                            ('{"neighbour_radius": 1.5}', "neighbour_radius")):
+            with self.subTest(config=text):
+                p = run(["eval", "nbr", "--config", self.config(text)], [nbr_robots((0, 0))])
+                self.assertEqual(p.returncode, 2)
+                self.assertIn(": " + field + ": ", self.assert_one_error_line(p))
+                self.assertEqual(p.stdout, "")
+
+    def test_nbr_impl_tlm_and_rtl_are_refused(self):
+        for impl in ("tlm", "rtl"):
+            p = run(["eval", "nbr", "--impl", impl], [nbr_robots((0, 0))])
+            self.assertEqual(p.returncode, 2)
+            self.assert_one_error_line(p, "--impl " + impl)
+
+
+
 # ----------------------------------------------- neighbour defaults ----
 
 class StepNeighbours(EvalTestCase):
