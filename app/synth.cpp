@@ -164,12 +164,18 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
     all.push_back({"scheduler", "scheduler", {"scheduler.v", "robot_controller.v"}, sched});
     for (Job& j : pool_jobs(a, slots)) all.push_back(std::move(j));
     if (block == "all") return all;
+    // Not yet a block of the accelerator: synthesised by name only, so that
+    // `all` and its totals stay the accelerator's. NMax = the robots, the
+    // field tables' 8 neighbour slots.
+    all.push_back({"neighbour_select", "neighbour_select", {"neighbour_select.v"},
+                   {{"NMax", slots < 2 ? 2L : static_cast<long>(slots)},
+                    {"MaxNeighbours", static_cast<long>(axis::kNeighbourSlots)}}});
     std::vector<Job> chosen;
     for (const Job& j : all)
         if (j.name == block || j.top == block) chosen.push_back(j);
     if (chosen.empty())
         throw UsageError("BLOCK '" + block + "': no RTL (have update_unit, collision_unit, cordic, " +
-                         "velocity_selector, robot_controller, scheduler, and the architecture's pool_arbiter " +
+                         "velocity_selector, robot_controller, scheduler, neighbour_select, and the architecture's pool_arbiter " +
                          "(arbiter_<unit>) / unit_dispatch (dispatch_<unit>) jobs)");
     return chosen;
 }
@@ -309,8 +315,8 @@ nlohmann::ordered_json accelerator_total(const nlohmann::ordered_json& blocks, c
     for (const auto& b : blocks) {
         const std::string name = b["block"].get<std::string>();
         long k = 1;  // the scheduler, holding the robots' controllers
-        if (name == "robot_controller") {
-            k = 0;  // counted inside the scheduler
+        if (name == "robot_controller" || name == "neighbour_select") {
+            k = 0;  // inside the scheduler; neighbour_select: not in the accelerator yet
         } else if (name.rfind("arbiter_", 0) == 0) {
             k = 1;  // one per shared pool (pool_jobs)
         } else if (name.rfind("dispatch_", 0) == 0) {
@@ -380,7 +386,7 @@ Command add_synth_command(CLI::App& app) {
     CLI::App* sub = app.add_subcommand("synth", "Area of the RTL blocks (LUT, FF, DSP, BRAM) through Yosys");
     sub->add_option("BLOCK", o->block,
                     "update_unit, collision_unit, cordic, cordic_translate, cordic_rotate, velocity_selector, "
-                    "robot_controller, scheduler (with its controllers) or all")
+                    "robot_controller, scheduler (with its controllers), neighbour_select (not in all) or all")
         ->capture_default_str();
     sub->add_option("--target", o->target, "FPGA family")->check(CLI::IsMember({"xilinx", "ice40"}))->capture_default_str();
     o->arch_opt = sub->add_option("--arch", o->arch_file, "Architecture file: micro-architectures (docs/timing.md)")

@@ -19,6 +19,7 @@ set(MRCA_RTL_VARIANT_KEYS_collision_unit Pipelined Policy TauQ8_8)
 set(MRCA_RTL_VARIANT_KEYS_cordic Function Serial)
 set(MRCA_RTL_VARIANT_KEYS_velocity_selector Policy Serial)
 set(MRCA_RTL_VARIANT_KEYS_scheduler Policy)
+set(MRCA_RTL_VARIANT_KEYS_neighbour_select NMax MaxNeighbours)
 
 set(MRCA_RTL_VARIANTS
   # t_frac_bits 8: the rvo defaults (t = 26 is one 0.1 s control period).
@@ -50,6 +51,11 @@ set(MRCA_RTL_VARIANTS
   # policies (rtl/bridge/scheduler_pins.cpp checks the rest are defaults).
   "scheduler          rvo           both    Policy=1 NMax=8"
   "scheduler          thesis        both    Policy=0 NMax=8 T=1 R2=203004 RightHandRule=0"
+  # Neighbour selection (docs/rtl_neighbour_select.md), the field tables' 8
+  # neighbour slots; NMax 9 is not a power of two (ids and counters of
+  # unequal widths). No transactor yet: equivalence only.
+  "neighbour_select   n16           equiv   NMax=16 MaxNeighbours=8"
+  "neighbour_select   n9            equiv   NMax=9 MaxNeighbours=8"
 )
 
 # mrca_rtl_variant_list(block use out): the entries of `block` built for

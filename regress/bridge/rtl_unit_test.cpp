@@ -131,7 +131,8 @@ Bytes random_request(const Case& c, std::mt19937_64& rng) {
         case mrca::axis::Unit::cordic_translate: return mrca::axis::pack(mrca::axis::CordicTranslateIn{unit_range(), unit_range()});
         case mrca::axis::Unit::cordic_rotate:
             return mrca::axis::pack(mrca::axis::CordicRotateIn{unit_range(), unit_range(), phase()});
-        case mrca::axis::Unit::velocity_selector: break;
+        case mrca::axis::Unit::velocity_selector:
+        case mrca::axis::Unit::neighbour_select: break;  // no RTL unit transactor: never a case here
     }
     mrca::golden::VelocitySelectorIn in;
     in.vx = Q5_11::from_raw(any16(rng));
@@ -157,7 +158,8 @@ Bytes golden_response(const Case& c, const mrca::golden::ControllerParams& p, co
             const axis::CordicRotateIn v = axis::unpack_cordic_rotate_in(in, n);
             return axis::pack(golden::cordic_rotate(v.x, v.y, v.phase, p.cordic));
         }
-        case mrca::axis::Unit::velocity_selector: break;
+        case mrca::axis::Unit::velocity_selector:
+        case mrca::axis::Unit::neighbour_select: break;  // no RTL unit transactor: never a case here
     }
     golden::GoldenCordic cordic(p.cordic);
     return axis::pack(golden::velocity_selector(axis::unpack_velocity_selector_in(in, n), p.vs, cordic));

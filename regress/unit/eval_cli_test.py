@@ -466,6 +466,23 @@ class NeighbourSelect(EvalTestCase):
         (o,) = self.eval_ok("nbr", [line], "--config", self.config('{"max_neighbours": 1}'))
         self.assertEqual([n["ids"] for n in o["neighbours"]], [[3], [2], [1], [0]])
 
+    def test_nbr_parameters_are_dumped_when_they_select_and_round_trip(self):
+        for text, want in (('{"max_neighbours": 3}', ("none", 3)), ('{"neighbour_radius": 2048}', (2048, "all")),
+                           ('{"neighbour_radius": 0, "max_neighbours": 65535}', (0, 65535))):
+            with self.subTest(config=text):
+                p = run(["eval", "--dump-config", "--config", self.config(text)])
+                self.assertEqual(p.returncode, 0, p.stderr)
+                cfg = json.loads(p.stdout)
+                keys = list(cfg)
+                self.assertEqual(keys[keys.index("near_r2") + 1:keys.index("near_r2") + 3],
+                                 ["neighbour_radius", "max_neighbours"])
+                self.assertEqual((cfg["neighbour_radius"], cfg["max_neighbours"]), want)
+                again = run(["eval", "--dump-config", "--config", self.config(p.stdout)])
+                self.assertEqual(again.stdout, p.stdout)
+        # At the defaults they are not written: files stay as they were.
+        p = run(["eval", "--dump-config", "--config", self.config('{"neighbour_radius": "none", "max_neighbours": "all"}')])
+        self.assertNotIn("neighbour", p.stdout)
+
     def test_nbr_one_robot_has_no_neighbours(self):
         (o,) = self.eval_ok("nbr", [nbr_robots((5, 5))], "--config", self.config('{"max_neighbours": 1}'))
         self.assertEqual(o, {"neighbours": [{"count": 0, "ids": []}]})

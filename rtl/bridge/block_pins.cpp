@@ -21,6 +21,7 @@ std::unique_ptr<AxisPins> make_pins(axis::Unit block, const std::string& micro_a
             return make_cordic_pins(true, micro_architecture, params.cordic);
         case axis::Unit::velocity_selector:
             return make_velocity_selector_pins(micro_architecture, params.vs, params.cordic);
+        case axis::Unit::neighbour_select: break;  // no transactor yet
     }
     throw std::invalid_argument("no RTL for this block");
 }

@@ -14,9 +14,10 @@ const char* to_string(Unit unit) {
         case Unit::collision_unit: return "collision_unit";
         case Unit::cordic_translate: return "cordic_translate";
         case Unit::cordic_rotate: return "cordic_rotate";
-        case Unit::velocity_selector: break;
+        case Unit::velocity_selector: return "velocity_selector";
+        case Unit::neighbour_select: break;
     }
-    return "velocity_selector";
+    return "neighbour_select";
 }
 namespace {
 
@@ -90,6 +91,25 @@ std::vector<Interface> build_interfaces() {
                                  {s16("vx", "Q5.11 m/s"), s16("vy", "Q5.11 m/s"),
                                   flag("overflow", "saturated at the CORDIC boundary or in a result"),
                                   flag("valid", "0: rvo index beyond the table")})}});
+
+    std::vector<Field> nbr_out = {u16("count", "unsigned, neighbours in the list, 0..8")};
+    for (std::size_t s = 0; s < kNeighbourSlots; ++s) {
+        nbr_out.push_back({"id" + std::to_string(s), 16, false,
+                           s == 0 ? "unsigned, robot id of the nearest neighbour; 0 beyond count"
+                                  : "unsigned, robot id of neighbour " + std::to_string(s) + "; 0 beyond count"});
+    }
+    all.push_back({Unit::neighbour_select, "neighbour_select", "",
+                   {make_channel("s_axis_robot",
+                                 {s16("x", "Q5.11 m"), s16("y", "Q5.11 m"),
+                                  u16("max_neighbours", "unsigned, k; 0: all (the RTL keeps 8)"),
+                                  {"neighbour_radius", 15, false, "Q5.11 m, [0, 16); ignored when radius_none"},
+                                  flag("radius_none", "1: no radius, every robot in range")})},
+                   {make_channel("m_axis_neighbours", nbr_out)},
+                   "Packets, not single beats: the request is one `s_axis_robot` beat per robot of the step "
+                   "(robot id = place in the packet, TLAST on the last; every beat carries the same parameters, "
+                   "the RTL reads the first beat's), the response one `m_axis_neighbours` beat per robot, in "
+                   "robot order (TUSER = robot id, TLAST on the last). The byte counts below are one beat of "
+                   "each. docs/rtl_neighbour_select.md has the timing."});
     return all;
 }
 
@@ -306,6 +326,23 @@ Bytes pack(const golden::VelocitySelectorOut& v) {
     return pack_fields(out_of(Unit::velocity_selector), {v.vx.raw(), v.vy.raw(), b(v.overflow), b(v.valid)});
 }
 
+Bytes pack(const NeighbourSelectRobotIn& v) {
+    const golden::NeighbourSelectParams& p = v.params;
+    return pack_fields(in_of(Unit::neighbour_select),
+                       {v.position.x.raw(), v.position.y.raw(), p.max_neighbours, p.limit_radius ? p.radius.raw() : 0,
+                        b(!p.limit_radius)});
+}
+Bytes pack(const golden::NeighbourList& v) {
+    if (v.count() > kNeighbourSlots) {
+        throw std::out_of_range("axis: " + std::to_string(v.count()) + " neighbours do not fit the " +
+                                std::to_string(kNeighbourSlots) + " slots of m_axis_neighbours");
+    }
+    std::vector<Wide> values(1 + kNeighbourSlots, 0);
+    values[0] = static_cast<Wide>(v.count());
+    for (std::size_t s = 0; s < v.count(); ++s) values[1 + s] = v.ids[s];
+    return pack_fields(out_of(Unit::neighbour_select), values);
+}
+
 golden::UpdateUnitIn unpack_update_unit_in(const uint8_t* data, std::size_t n) {
     const auto f = unpack_checked(in_of(Unit::update_unit), data, n, "update_unit request");
     golden::UpdateUnitIn v;
@@ -399,6 +436,26 @@ golden::VelocitySelectorOut unpack_velocity_selector_out(const uint8_t* data, st
     v.vy = q(f[1]);
     v.overflow = f[2] != 0;
     v.valid = f[3] != 0;
+    return v;
+}
+
+NeighbourSelectRobotIn unpack_neighbour_select_in(const uint8_t* data, std::size_t n) {
+    const auto f = unpack_checked(in_of(Unit::neighbour_select), data, n, "neighbour_select request");
+    NeighbourSelectRobotIn v;
+    v.position = {q(f[0]), q(f[1])};
+    v.params.max_neighbours = static_cast<uint16_t>(f[2]);
+    v.params.limit_radius = f[4] == 0;
+    v.params.radius = v.params.limit_radius ? q(f[3]) : Q5_11{};
+    return v;
+}
+golden::NeighbourList unpack_neighbour_select_out(const uint8_t* data, std::size_t n) {
+    const auto f = unpack_checked(out_of(Unit::neighbour_select), data, n, "neighbour_select response");
+    if (f[0] > static_cast<Wide>(kNeighbourSlots)) {
+        throw std::invalid_argument("axis: neighbour_select count " + fixed::to_string(f[0]) + " exceeds " +
+                                    std::to_string(kNeighbourSlots) + " slots");
+    }
+    golden::NeighbourList v;
+    for (Wide s = 0; s < f[0]; ++s) v.ids.push_back(static_cast<uint16_t>(f[1 + static_cast<std::size_t>(s)]));
     return v;
 }
 

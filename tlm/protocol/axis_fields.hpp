@@ -29,6 +29,7 @@
 #include "tlm/fixed/formats.hpp"
 #include "tlm/golden/collision_unit.hpp"
 #include "tlm/golden/cordic.hpp"
+#include "tlm/golden/neighbour_select.hpp"
 #include "tlm/golden/update_unit.hpp"
 #include "tlm/golden/velocity_selector.hpp"
 
@@ -66,10 +67,13 @@ Channel make_channel(std::string name, const std::vector<Field>& fields);
 // The blocks' transaction kinds (CORDIC has two channel sets, one per
 // function): the one name of a unit kind in every layer (pools, RTL pins,
 // the CLI's evaluators).
-enum class Unit { update_unit, collision_unit, cordic_translate, cordic_rotate, velocity_selector };
+enum class Unit { update_unit, collision_unit, cordic_translate, cordic_rotate, velocity_selector, neighbour_select };
+// The accelerator's pool units (neighbour_select is a block of its own, not
+// yet wired into the accelerator).
 constexpr Unit kUnits[] = {Unit::update_unit, Unit::collision_unit, Unit::cordic_translate, Unit::cordic_rotate,
                            Unit::velocity_selector};
-// "update_unit", "collision_unit", "cordic_translate", "cordic_rotate", "velocity_selector".
+// "update_unit", "collision_unit", "cordic_translate", "cordic_rotate", "velocity_selector",
+// "neighbour_select".
 const char* to_string(Unit unit);
 
 struct Interface {
@@ -78,6 +82,7 @@ struct Interface {
     std::string function;  // "" or the CORDIC function ("translate", "rotate")
     std::vector<Channel> inputs;   // request: one beat of each, in this order
     std::vector<Channel> outputs;  // response: one beat of each, in this order
+    std::string note = "";         // for the docs: how the block's transfers differ, if they do
     std::size_t request_bytes() const;
     std::size_t response_bytes() const;
     std::string title() const;  // "cordic translate", "update_unit"
@@ -121,6 +126,20 @@ Bytes pack(const golden::CordicRotateOut& v);
 Bytes pack(const golden::VelocitySelectorIn& v);
 Bytes pack(const golden::VelocitySelectorOut& v);
 
+// neighbour_select moves packets: one s_axis_robot beat per robot of the
+// step (TLAST on the last), then one m_axis_neighbours beat per robot
+// (TUSER = its id, TLAST on the last), kNeighbourSlots id slots each (the
+// RTL's MaxNeighbours). The parameters ride on every input beat; the RTL
+// reads the first beat's.
+constexpr std::size_t kNeighbourSlots = 8;
+struct NeighbourSelectRobotIn {
+    golden::NeighbourPosition position;  // Q5.11 m
+    golden::NeighbourSelectParams params;  // max_neighbours 0 = all
+};
+Bytes pack(const NeighbourSelectRobotIn& v);
+// Throws std::out_of_range when the list has more than kNeighbourSlots ids.
+Bytes pack(const golden::NeighbourList& v);
+
 // Each reads exactly n == request/response_bytes(unit) bytes (else
 // std::invalid_argument).
 golden::UpdateUnitIn unpack_update_unit_in(const uint8_t* data, std::size_t n);
@@ -133,6 +152,9 @@ CordicRotateIn unpack_cordic_rotate_in(const uint8_t* data, std::size_t n);
 golden::CordicRotateOut unpack_cordic_rotate_out(const uint8_t* data, std::size_t n);
 golden::VelocitySelectorIn unpack_velocity_selector_in(const uint8_t* data, std::size_t n);
 golden::VelocitySelectorOut unpack_velocity_selector_out(const uint8_t* data, std::size_t n);
+NeighbourSelectRobotIn unpack_neighbour_select_in(const uint8_t* data, std::size_t n);
+// The ids of the first `count` slots (count above kNeighbourSlots: invalid_argument).
+golden::NeighbourList unpack_neighbour_select_out(const uint8_t* data, std::size_t n);
 
 // Compile-time map from a request struct to its unit and response struct, for
 // typed callers (TimedInitiator::call).

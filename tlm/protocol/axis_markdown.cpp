@@ -130,6 +130,17 @@ void examples_of(std::ostringstream& md, const Interface& i) {
             example(md, i, "thesis mode, v = (0.4, 0.4) m/s", pack(in), pack(golden::velocity_selector(in, p, cordic)));
             break;
         }
+        case Unit::neighbour_select: {
+            // Robot 0 of four; robots 1 and 3 tie at 2.44 m and go by id.
+            const std::vector<golden::NeighbourPosition> r = {
+                {q(0), q(0)}, {q(3000), q(4000)}, {q(100), q(0)}, {q(-4000), q(3000)}};
+            golden::NeighbourSelectParams p;
+            p.max_neighbours = 2;
+            const NeighbourSelectRobotIn in{r[0], p};
+            example(md, i, "robot 0 of (0, 0), (3000, 4000), (100, 0), (-4000, 3000); k = 2, no radius", pack(in),
+                    pack(golden::neighbour_select(0, r, p)));
+            break;
+        }
     }
 }
 
@@ -214,6 +225,7 @@ std::string interfaces_markdown() {
 
     for (const Interface& i : all_interfaces()) {
         md << "## " << i.title() << "\n\n";
+        if (!i.note.empty()) md << i.note << "\n\n";
         md << "Request " << i.request_bytes() << " bytes, response " << i.response_bytes()
            << " bytes (TLM data length " << i.request_bytes() + i.response_bytes() << ").\n\n";
         for (const Channel& c : i.inputs) channel_table(md, c, "in");

@@ -56,6 +56,8 @@ std::unique_ptr<protocol::UnitTarget> Accelerator::make_unit(axis::Unit unit, co
         case axis::Unit::cordic_translate:
         case axis::Unit::cordic_rotate: factory = &factories_.cordic; break;
         case axis::Unit::velocity_selector: factory = &factories_.velocity_selector; break;
+        case axis::Unit::neighbour_select:
+            throw std::invalid_argument("neighbour_select is not a unit of the accelerator");
     }
     if (*factory) return (*factory)(unit, name, clock_, arch_, params_);
     const UnitTiming timing = timing_of(unit_config(arch_, unit), clock_);
@@ -65,7 +67,8 @@ std::unique_ptr<protocol::UnitTarget> Accelerator::make_unit(axis::Unit unit, co
         case axis::Unit::cordic_translate:
         case axis::Unit::cordic_rotate:
             return blocks::make_cordic_channel(name, unit == axis::Unit::cordic_rotate, timing, params_.cordic);
-        case axis::Unit::velocity_selector: break;
+        case axis::Unit::velocity_selector:
+        case axis::Unit::neighbour_select: break;  // refused above
     }
     return std::make_unique<blocks::VelocitySelector>(name, timing, params_.vs, &mm_);
 }

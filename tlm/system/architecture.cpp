@@ -1,6 +1,7 @@
 #include "tlm/system/architecture.hpp"
 
 #include <cstring>
+#include <stdexcept>
 
 #include "tlm/config/json_fields.hpp"
 
@@ -151,6 +152,8 @@ const UnitConfig& unit_config(const ArchitectureConfig& a, axis::Unit unit) {
         case axis::Unit::cordic_translate:
         case axis::Unit::cordic_rotate: return a.cordic;
         case axis::Unit::velocity_selector: break;
+        case axis::Unit::neighbour_select:
+            throw std::invalid_argument("neighbour_select has no unit entry in an architecture");
     }
     return a.velocity_selector;
 }

@@ -1,0 +1,372 @@
+// Neighbour selection (nbr): for every robot i of a step, the k nearest other
+// robots within a radius, bit-exact with tlm/golden/neighbour_select.cpp:
+//
+//   dx = x_j - x_i, dy = y_j - y_i              (17 bits signed)
+//   d2 = dx^2 + dy^2                            (33 bits unsigned, Q10.22 m^2)
+//   in range: j != i and d2 <= limit            (the boundary is in range)
+//   limit = radius^2 (30 bits), or 2^33 - 1 when radius_none
+//   order: d2, then robot id; count = min(k, in range), k = 0: MaxNeighbours
+//
+// Micro-architecture (docs/rtl_neighbour_select.md): the robots of a step are
+// one input packet (one beat per robot, TLAST on the last), stored in
+// registers; then an all-pairs pipeline issues one pair (i, j) per cycle,
+// j fastest, through three stages (differences, squares, sum and range
+// compare) into a MaxNeighbours-entry insertion sorter. Because j rises
+// within robot i, an equal distance never goes before an entry already held,
+// which is the id tie-break for free. After the pair (i, n-1) the sorter is
+// robot i's result beat (TUSER = i, TLAST on robot n-1).
+//
+// Timing, TLAST accepted at edge A, output always ready: robot i's beat is
+// valid from edge A + 3 + (i + 1) n; one beat every n cycles. The pipeline
+// freezes only while a finished result waits for the output register. The
+// next packet is taken from the cycle after the last result was taken.
+//
+// TDATA: the field tables of neighbour_select (tlm/protocol/axis_fields.cpp,
+// docs/interfaces.md), through the generated mrca_axis_fields.vh:
+//   s_axis_robot_tdata       x, y (Q5.11 m), max_neighbours (0: all),
+//                            neighbour_radius (Q5.11 m, 15 bits), radius_none
+//   m_axis_neighbours_tdata  count, then 8 id slots, id0 .. id7 (id0 the
+//                            nearest; 0 beyond count)
+// MaxNeighbours sorter entries fill the first MaxNeighbours slots; the
+// slots past them are 0.
+// Parameters are read from the first beat of a packet; beats past NMax are
+// taken and dropped. Input TUSER is not used (a robot's id is its place in
+// the packet).
+//
+// Reset: synchronous, active low, on the control registers only (state,
+// counters, valid bits); data registers are loaded before they are read.
+`default_nettype none
+`include "mrca_axis_widths.vh"
+
+module neighbour_select #(
+  parameter integer NMax          = 16,  // robots per step, 2..65536
+  parameter integer MaxNeighbours = 8    // sorter entries, 1..8 (the table's id slots)
+) (
+  input  wire                         aclk,
+  input  wire                         aresetn,
+
+  input  wire                         s_axis_robot_tvalid,
+  output wire                         s_axis_robot_tready,
+  input  wire [`MRCA_NEIGHBOUR_SELECT_ROBOT_W-1:0] s_axis_robot_tdata,
+  input  wire [15:0]                  s_axis_robot_tuser,
+  input  wire                         s_axis_robot_tlast,
+
+  output wire                         m_axis_neighbours_tvalid,
+  input  wire                         m_axis_neighbours_tready,
+  output wire [`MRCA_NEIGHBOUR_SELECT_NEIGHBOURS_W-1:0] m_axis_neighbours_tdata,
+  output wire [15:0]                  m_axis_neighbours_tuser,
+  output wire                         m_axis_neighbours_tlast
+);
+
+`include "mrca_axis_fields.vh"
+
+  localparam integer IdBits   = (NMax > 1) ? $clog2(NMax) : 1;  // a robot id
+  localparam integer CntBits  = $clog2(NMax + 1);               // 0..NMax
+  localparam integer OutWidth = NeighbourSelectNeighboursW;
+  localparam integer DBits    = 33;                             // d2 < 2^33
+  localparam integer RadW     = NeighbourSelectRobotNeighbourRadiusW;  // 15
+  localparam integer SlotW    = NeighbourSelectNeighboursId0W;         // 16
+  // Slot s sits at Id0Lsb + s * Id0Span: the ids are consecutive fields of
+  // one size (the packing rules of tlm/protocol/axis_fields.hpp).
+  localparam integer SlotLsb  = NeighbourSelectNeighboursId0Lsb;
+  localparam integer SlotStep = NeighbourSelectNeighboursId0Span;
+  localparam integer Slots    = (OutWidth - SlotLsb) / SlotStep;    // 8: MaxNeighbours <= Slots
+  localparam integer PosW     = NeighbourSelectRobotXW;              // Q5.11
+  localparam integer KW       = NeighbourSelectRobotMaxNeighboursW;  // 16
+  localparam integer CountW   = NeighbourSelectNeighboursCountW;     // 16
+
+  localparam [CntBits-1:0] NFull  = NMax[CntBits-1:0];
+  localparam [KW-1:0]      KSlots = MaxNeighbours[KW-1:0];
+
+  localparam StLoad = 1'b0;  // taking the robots of a packet
+  localparam StRun  = 1'b1;  // pairs in flight, results going out
+
+  // ---------------------------------------------------------------- input
+  wire [PosW-1:0]  in_x    = s_axis_robot_tdata[NeighbourSelectRobotXLsb +: PosW];
+  wire [PosW-1:0]  in_y    = s_axis_robot_tdata[NeighbourSelectRobotYLsb +: PosW];
+  wire [KW-1:0]    in_k    = s_axis_robot_tdata[NeighbourSelectRobotMaxNeighboursLsb +: KW];
+  wire [RadW-1:0]  in_rad  = s_axis_robot_tdata[NeighbourSelectRobotNeighbourRadiusLsb +: RadW];
+  wire             in_none = s_axis_robot_tdata[NeighbourSelectRobotRadiusNoneLsb];
+  // Pad and reserved bits, and TUSER (a robot's id is its place in the
+  // packet), are not used.
+  wire unused_in = ^{s_axis_robot_tdata, s_axis_robot_tuser};
+
+  // ---------------------------------------------------------------- control
+  reg               state_q, state_d;
+  reg [CntBits-1:0] load_cnt_q, load_cnt_d;  // beats of this packet so far
+  reg               issuing_q, issuing_d;    // pairs left to issue
+  reg [CntBits-1:0] iss_i_q, iss_i_d;        // next pair (i, j)
+  reg [CntBits-1:0] iss_j_q, iss_j_d;
+  reg               s1_valid_q, s2_valid_q, s3_valid_q;
+  reg               out_valid_q;
+
+  // Packet data: loaded before use, so not reset.
+  reg [PosW*NMax-1:0] pos_x_q, pos_y_q;
+  reg [CntBits-1:0] n_q;                     // robots of the packet
+  reg [KW-1:0]      k_q;
+  reg [DBits-1:0]   limit_q;
+
+  wire accept = s_axis_robot_tvalid && s_axis_robot_tready;
+  wire [2*RadW-1:0] rad_sq = in_rad * in_rad;  // radius^2, exact in 30 bits
+  assign s_axis_robot_tready = (state_q == StLoad);
+
+  wire [CntBits-1:0] n_last = n_q - 1'b1;
+
+  // A finished result that cannot enter the output register freezes the
+  // pipeline; nothing else stalls it.
+  reg  s3_last_q;
+  wire out_en = !out_valid_q || m_axis_neighbours_tready;
+  wire adv    = !(s3_valid_q && s3_last_q) || out_en;
+  wire out_load = adv && s3_valid_q && s3_last_q;
+  reg  out_last_q;
+  wire out_take = out_valid_q && m_axis_neighbours_tready;
+
+  always @* begin
+    state_d    = state_q;
+    load_cnt_d = load_cnt_q;
+    issuing_d  = issuing_q;
+    iss_i_d    = iss_i_q;
+    iss_j_d    = iss_j_q;
+    case (state_q)
+      StLoad: begin
+        if (accept) begin
+          if (load_cnt_q != NFull) load_cnt_d = load_cnt_q + 1'b1;
+          if (s_axis_robot_tlast) begin
+            state_d    = StRun;
+            load_cnt_d = {CntBits{1'b0}};
+            issuing_d  = 1'b1;
+            iss_i_d    = {CntBits{1'b0}};
+            iss_j_d    = {CntBits{1'b0}};
+          end
+        end
+      end
+      default: begin
+        if (adv && issuing_q) begin
+          if (iss_j_q == n_last) begin
+            iss_j_d = {CntBits{1'b0}};
+            if (iss_i_q == n_last) issuing_d = 1'b0;
+            else iss_i_d = iss_i_q + 1'b1;
+          end else begin
+            iss_j_d = iss_j_q + 1'b1;
+          end
+        end
+        if (out_take && out_last_q) state_d = StLoad;
+      end
+    endcase
+  end
+
+  always @(posedge aclk) begin
+    if (!aresetn) begin
+      state_q    <= StLoad;
+      load_cnt_q <= {CntBits{1'b0}};
+      issuing_q  <= 1'b0;
+      iss_i_q    <= {CntBits{1'b0}};
+      iss_j_q    <= {CntBits{1'b0}};
+    end else begin
+      state_q    <= state_d;
+      load_cnt_q <= load_cnt_d;
+      issuing_q  <= issuing_d;
+      iss_i_q    <= iss_i_d;
+      iss_j_q    <= iss_j_d;
+    end
+  end
+
+  // Robot registers and the packet's parameters (from its first beat).
+  integer r;
+  always @(posedge aclk) begin
+    if (accept) begin
+      for (r = 0; r < NMax; r = r + 1) begin
+        if (load_cnt_q == r[CntBits-1:0]) begin
+          pos_x_q[PosW*r +: PosW] <= in_x;
+          pos_y_q[PosW*r +: PosW] <= in_y;
+        end
+      end
+      if (load_cnt_q == {CntBits{1'b0}}) begin
+        k_q     <= in_k;
+        limit_q <= in_none ? {DBits{1'b1}} : {{(DBits-2*RadW){1'b0}}, rad_sq};
+      end
+      if (s_axis_robot_tlast) n_q <= (load_cnt_q == NFull) ? NFull : load_cnt_q + 1'b1;
+    end
+  end
+
+  // ---------------------------------------------------------------- pairs
+  function automatic [16:0] diff17;
+    input [15:0] p;
+    input [15:0] q;
+    begin
+      diff17 = {p[15], p} - {q[15], q};
+    end
+  endfunction
+
+  wire [PosW-1:0] xi = pos_x_q[PosW*iss_i_q +: PosW];
+  wire [PosW-1:0] yi = pos_y_q[PosW*iss_i_q +: PosW];
+  wire [PosW-1:0] xj = pos_x_q[PosW*iss_j_q +: PosW];
+  wire [PosW-1:0] yj = pos_y_q[PosW*iss_j_q +: PosW];
+
+  // s1: differences; s2: squares; s3: d2 and the range test. Each stage
+  // carries the pair's ids and where it sits in robot i's row.
+  reg signed [16:0] s1_dx_q, s1_dy_q;
+  reg [IdBits-1:0]  s1_i_q, s1_j_q, s2_i_q, s2_j_q, s3_i_q, s3_j_q;
+  reg               s1_first_q, s1_last_q, s1_lasti_q, s1_self_q;
+  reg               s2_first_q, s2_last_q, s2_lasti_q, s2_self_q;
+  reg               s3_first_q, s3_lasti_q, s3_in_q;
+  reg [31:0]        s2_dx2_q, s2_dy2_q;      // each < 2^32
+  reg [DBits-1:0]   s3_d2_q;
+
+  wire signed [33:0] dx2 = s1_dx_q * s1_dx_q;
+  wire signed [33:0] dy2 = s1_dy_q * s1_dy_q;
+  wire [DBits-1:0]   d2  = {1'b0, s2_dx2_q} + {1'b0, s2_dy2_q};
+
+  always @(posedge aclk) begin
+    if (!aresetn) begin
+      s1_valid_q <= 1'b0;
+      s2_valid_q <= 1'b0;
+      s3_valid_q <= 1'b0;
+    end else if (adv) begin
+      s1_valid_q <= issuing_q;
+      s2_valid_q <= s1_valid_q;
+      s3_valid_q <= s2_valid_q;
+    end
+  end
+
+  always @(posedge aclk) begin
+    if (adv) begin
+      s1_dx_q    <= diff17(xj, xi);
+      s1_dy_q    <= diff17(yj, yi);
+      s1_i_q     <= iss_i_q[IdBits-1:0];
+      s1_j_q     <= iss_j_q[IdBits-1:0];
+      s1_first_q <= (iss_j_q == {CntBits{1'b0}});
+      s1_last_q  <= (iss_j_q == n_last);
+      s1_lasti_q <= (iss_i_q == n_last);
+      s1_self_q  <= (iss_j_q == iss_i_q);
+
+      s2_dx2_q   <= dx2[31:0];
+      s2_dy2_q   <= dy2[31:0];
+      s2_i_q     <= s1_i_q;
+      s2_j_q     <= s1_j_q;
+      s2_first_q <= s1_first_q;
+      s2_last_q  <= s1_last_q;
+      s2_lasti_q <= s1_lasti_q;
+      s2_self_q  <= s1_self_q;
+
+      s3_d2_q    <= d2;
+      s3_in_q    <= !s2_self_q && (d2 <= limit_q);
+      s3_i_q     <= s2_i_q;
+      s3_j_q     <= s2_j_q;
+      s3_first_q <= s2_first_q;
+      s3_last_q  <= s2_last_q;
+      s3_lasti_q <= s2_lasti_q;
+    end
+  end
+  wire unused_sign = ^{dx2[33:32], dy2[33:32]};
+
+  // ---------------------------------------------------------------- sorter
+  // Entries nearest first; valid entries form a prefix. A new pair goes
+  // after every held entry at most as far (held ids are smaller), the rest
+  // move down one, the last falls off. The first pair of a row starts empty.
+  reg [MaxNeighbours-1:0]        sv_q;
+  reg [DBits*MaxNeighbours-1:0]  sd_q;
+  reg [IdBits*MaxNeighbours-1:0] sid_q;
+
+  wire [MaxNeighbours-1:0] base_v = s3_first_q ? {MaxNeighbours{1'b0}} : sv_q;
+  wire [MaxNeighbours-1:0] ahead;
+  wire [MaxNeighbours-1:0]        new_v;
+  wire [DBits*MaxNeighbours-1:0]  new_d;
+  wire [IdBits*MaxNeighbours-1:0] new_id;
+
+  genvar e;
+  for (e = 0; e < MaxNeighbours; e = e + 1) begin : g_slot
+    assign ahead[e] = base_v[e] && (sd_q[DBits*e +: DBits] <= s3_d2_q);
+    if (e == 0) begin : g_head
+      wire take_new = s3_in_q && !ahead[0];
+      assign new_v[0]                = take_new | base_v[0];
+      assign new_d[0 +: DBits]       = take_new ? s3_d2_q : sd_q[0 +: DBits];
+      assign new_id[0 +: IdBits]     = take_new ? s3_j_q : sid_q[0 +: IdBits];
+    end else begin : g_body
+      wire take_new  = s3_in_q && !ahead[e] && ahead[e-1];
+      wire take_prev = s3_in_q && !ahead[e] && !ahead[e-1];
+      assign new_v[e] = take_new | (take_prev ? base_v[e-1] : base_v[e]);
+      assign new_d[DBits*e +: DBits] =
+          take_new  ? s3_d2_q :
+          take_prev ? sd_q[DBits*(e-1) +: DBits] : sd_q[DBits*e +: DBits];
+      assign new_id[IdBits*e +: IdBits] =
+          take_new  ? s3_j_q :
+          take_prev ? sid_q[IdBits*(e-1) +: IdBits] : sid_q[IdBits*e +: IdBits];
+    end
+  end
+
+  always @(posedge aclk) begin
+    if (!aresetn) begin
+      sv_q <= {MaxNeighbours{1'b0}};
+    end else if (adv && s3_valid_q) begin
+      sv_q <= new_v;
+    end
+  end
+  always @(posedge aclk) begin
+    if (adv && s3_valid_q) begin
+      sd_q  <= new_d;
+      sid_q <= new_id;
+    end
+  end
+
+  // ---------------------------------------------------------------- output
+  // count = min(entries held, k); k = 0 or k >= MaxNeighbours: every entry.
+  reg [CountW-1:0] held;
+  integer h;
+  always @* begin
+    held = {CountW{1'b0}};
+    for (h = 0; h < MaxNeighbours; h = h + 1) held = held + {{(CountW-1){1'b0}}, new_v[h]};
+  end
+  wire [KW-1:0]     k_eff = (k_q == {KW{1'b0}} || k_q > KSlots) ? KSlots : k_q;
+  wire [CountW-1:0] count = (held < k_eff) ? held : k_eff;
+
+  reg [OutWidth-1:0] result;
+  integer o;
+  always @* begin
+    result = {OutWidth{1'b0}};
+    result[NeighbourSelectNeighboursCountLsb +: CountW] = count;
+    for (o = 0; o < MaxNeighbours && o < Slots; o = o + 1) begin
+      if (o < count) result[SlotLsb + SlotStep * o +: SlotW] = {{(SlotW-IdBits){1'b0}}, new_id[IdBits*o +: IdBits]};
+    end
+  end
+
+  reg                out_valid_d;
+  reg [OutWidth-1:0] out_data_q;
+  reg [15:0]         out_user_q;
+
+  always @* begin
+    out_valid_d = out_valid_q;
+    if (out_load) out_valid_d = 1'b1;
+    else if (out_take) out_valid_d = 1'b0;
+  end
+
+  always @(posedge aclk) begin
+    if (!aresetn) begin
+      out_valid_q <= 1'b0;
+    end else begin
+      out_valid_q <= out_valid_d;
+    end
+  end
+
+  always @(posedge aclk) begin
+    if (out_load) begin
+      out_data_q <= result;
+      out_user_q <= {{(16-IdBits){1'b0}}, s3_i_q};
+      out_last_q <= s3_lasti_q;
+    end
+  end
+
+  assign m_axis_neighbours_tvalid = out_valid_q;
+  assign m_axis_neighbours_tdata  = out_data_q;
+  assign m_axis_neighbours_tuser  = out_user_q;
+  assign m_axis_neighbours_tlast  = out_last_q;
+
+`ifndef SYNTHESIS
+  axis_checker #(.DataWidth(OutWidth), .UserWidth(16)) u_neighbours_check (
+    .aclk(aclk), .aresetn(aresetn), .tvalid(m_axis_neighbours_tvalid), .tready(m_axis_neighbours_tready),
+    .tdata(m_axis_neighbours_tdata), .tuser(m_axis_neighbours_tuser), .tlast(m_axis_neighbours_tlast)
+  );
+`endif
+endmodule
+
+`default_nettype wire
