@@ -32,6 +32,9 @@ set_tests_properties(axis_spec_doc_up_to_date PROPERTIES LABELS tlm)
 mrca_add_sc_gtest(blocks_test blocks_test.cpp)
 # mrca_system: the micro-architectures' timing (architecture.hpp) the blocks are built with.
 target_link_libraries(blocks_test PRIVATE mrca_blocks mrca_system)
+# Neighbour selection: golden results and the RTL's timing.
+mrca_add_sc_gtest(neighbour_select_block_test neighbour_select_block_test.cpp)
+target_link_libraries(neighbour_select_block_test PRIVATE mrca_blocks)
 mrca_add_sc_gtest(accelerator_test accelerator_test.cpp)
 target_link_libraries(accelerator_test PRIVATE mrca_system)
 target_compile_definitions(accelerator_test PRIVATE MRCA_ARCH_DIR="${PROJECT_SOURCE_DIR}/arch")

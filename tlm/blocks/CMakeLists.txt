@@ -4,5 +4,6 @@ add_library(mrca_blocks STATIC
   collision_unit.cpp
   cordic.cpp
   velocity_selector.cpp
+  neighbour_select.cpp
 )
 target_link_libraries(mrca_blocks PUBLIC mrca_protocol mrca_golden PRIVATE mrca_warnings)
