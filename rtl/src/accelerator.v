@@ -114,14 +114,23 @@ module accelerator #(
   localparam integer RoRsW = CordicRotateResponseW;
   generate
     if (CdUnits < 1 || CdUnits > 255) begin : g_bad_cd_units
-      $error("accelerator: CdUnits must lie in 1..255");
+      initial begin
+        $display("%%Error: accelerator: CdUnits must lie in 1..255");
+        $finish;
+      end
     end
     if (UmUnits < 1 || UmUnits > 255 || VsUnits < 1 || VsUnits > 255 || CordicUnits < 1 || CordicUnits > 255) begin : g_bad_units
-      $error("accelerator: UmUnits, VsUnits and CordicUnits must lie in 1..255");
+      initial begin
+        $display("%%Error: accelerator: UmUnits, VsUnits and CordicUnits must lie in 1..255");
+        $finish;
+      end
     end
     if ((UmShared == 0 && UmUnits != 1) || (VsShared == 0 && VsUnits != 1) ||
         (CordicShared == 0 && CordicUnits != 1)) begin : g_bad_private
-      $error("accelerator: a private update unit, selector or CORDIC is one unit per robot");
+      initial begin
+        $display("%%Error: accelerator: a private update unit, selector or CORDIC is one unit per robot");
+        $finish;
+      end
     end
   endgenerate
 

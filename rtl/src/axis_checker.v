@@ -1,8 +1,10 @@
-// AXI4-Stream rules on one channel, as immediate assertions for simulation
-// (Verilated models are built with --assert, so a violation stops the test):
+// AXI4-Stream rules on one channel, checked in simulation: a violation prints
+// an %Error line and $stop's (Verilator aborts the model, so the test stops;
+// Icarus under vvp -n ends the run):
 //   - once TVALID is high without TREADY, TVALID stays high and TDATA, TUSER
 //     and TLAST stay stable until the beat is taken (AXI4-Stream 2.2.1);
 //   - out of reset, TVALID and TREADY are never X (4-state simulators).
+// Plain Verilog-2005 (no SystemVerilog assertions), so Icarus Verilog runs it.
 // A block instantiates one per output channel inside `ifndef SYNTHESIS, so
 // that synthesis never sees it; its body is empty under SYNTHESIS too.
 `default_nettype none
@@ -30,11 +32,19 @@ module axis_checker #(
     if (!aresetn) begin
       stall_q <= 1'b0;
     end else begin
-      assert (!$isunknown({tvalid, tready})) else $error("axis_checker %m: TVALID or TREADY is X");
-      if (stall_q) begin
-        assert (tvalid) else $error("axis_checker %m: TVALID dropped before TREADY");
-        assert (tdata == data_q && tuser == user_q && tlast == last_q)
-          else $error("axis_checker %m: TDATA/TUSER/TLAST changed while stalled");
+      // The XOR of the two is X when either is (=== compares X literally);
+      // 2-state simulators never see X.
+      if (^{tvalid, tready} === 1'bx) begin
+        $display("%%Error: axis_checker %m: TVALID or TREADY is X");
+        $stop;
+      end
+      if (stall_q && !tvalid) begin
+        $display("%%Error: axis_checker %m: TVALID dropped before TREADY");
+        $stop;
+      end
+      if (stall_q && !(tdata == data_q && tuser == user_q && tlast == last_q)) begin
+        $display("%%Error: axis_checker %m: TDATA/TUSER/TLAST changed while stalled");
+        $stop;
       end
       stall_q <= tvalid && !tready;
     end

@@ -57,30 +57,52 @@ module cordic #(
 
 `include "mrca_axis_fields.vh"
 
-  // --- parameter checks (elaboration errors) --------------------------------
+  // --- parameter checks: an %Error line, then $finish (Yosys stops at ------
+  // elaboration, simulators at time 0; Verilog-2005 has no $error task)
   generate
     // One port list serves both functions: their channels must agree.
     if (CordicTranslateCartesianW != CordicRotateCartesianW || CordicTranslateDoutW != CordicRotateDoutW)
     begin : g_bad_channels
-      $error("cordic: translate and rotate channel widths differ (tlm/protocol/axis_fields.cpp)");
+      initial begin
+        $display("%%Error: cordic: translate and rotate channel widths differ (tlm/protocol/axis_fields.cpp)");
+        $finish;
+      end
     end
     if (Function != 0 && Function != 1) begin : g_bad_function
-      $error("cordic: Function must be 0 (translate) or 1 (rotate)");
+      initial begin
+        $display("%%Error: cordic: Function must be 0 (translate) or 1 (rotate)");
+        $finish;
+      end
     end
     if (Iterations < 8 || Iterations > 24) begin : g_bad_iterations
-      $error("cordic: Iterations must lie in 8..24");
+      initial begin
+        $display("%%Error: cordic: Iterations must lie in 8..24");
+        $finish;
+      end
     end
     if (GuardBits < 0 || GuardBits > 24) begin : g_bad_guard_bits
-      $error("cordic: GuardBits must lie in 0..24");
+      initial begin
+        $display("%%Error: cordic: GuardBits must lie in 0..24");
+        $finish;
+      end
     end
     if (Serial != 0 && Serial != 1) begin : g_bad_serial
-      $error("cordic: Serial must be 0 (parallel) or 1 (word-serial)");
+      initial begin
+        $display("%%Error: cordic: Serial must be 0 (parallel) or 1 (word-serial)");
+        $finish;
+      end
     end
     if (CoarseRotation != 0 && CoarseRotation != 1) begin : g_bad_coarse
-      $error("cordic: CoarseRotation must be 0 or 1");
+      initial begin
+        $display("%%Error: cordic: CoarseRotation must be 0 or 1");
+        $finish;
+      end
     end
     if (GainCompensation != 0 && GainCompensation != 1) begin : g_bad_gain
-      $error("cordic: GainCompensation must be 0 or 1");
+      initial begin
+        $display("%%Error: cordic: GainCompensation must be 0 or 1");
+        $finish;
+      end
     end
   endgenerate
 

@@ -18,7 +18,10 @@ module cordic_round #(
 
   generate
     if (Shift < 0 || Shift >= InWidth) begin : g_bad_shift
-      $error("cordic_round: Shift must lie in [0, InWidth)");
+      initial begin
+        $display("%%Error: cordic_round: Shift must lie in [0, InWidth)");
+        $finish;
+      end
     end
     if (Shift == 0) begin : g_none
       assign r_o = v_i;

@@ -51,7 +51,10 @@ module cordic_serial #(
 
   generate
     if (N < 2) begin : g_bad_iterations
-      $error("cordic_serial: Iterations must be >= 2");
+      initial begin
+        $display("%%Error: cordic_serial: Iterations must be >= 2");
+        $finish;
+      end
     end
   endgenerate
 

@@ -100,13 +100,22 @@ module pool_arbiter #(
 );
   generate
     if (Clients < 1 || Clients > 255) begin : g_bad_clients
-      $error("pool_arbiter: Clients must lie in 1..255");
+      initial begin
+        $display("%%Error: pool_arbiter: Clients must lie in 1..255");
+        $finish;
+      end
     end
     if (Units < 1 || Units > 255) begin : g_bad_units
-      $error("pool_arbiter: Units must lie in 1..255");
+      initial begin
+        $display("%%Error: pool_arbiter: Units must lie in 1..255");
+        $finish;
+      end
     end
     if (Depth < 1 || Depth > 255) begin : g_bad_depth
-      $error("pool_arbiter: Depth must lie in 1..255");
+      initial begin
+        $display("%%Error: pool_arbiter: Depth must lie in 1..255");
+        $finish;
+      end
     end
   endgenerate
 

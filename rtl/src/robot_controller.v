@@ -207,13 +207,22 @@ module robot_controller #(
 
   generate
     if (Policy != 0 && Policy != 1) begin : g_bad_policy
-      $error("robot_controller: Policy must be 0 (thesis) or 1 (rvo)");
+      initial begin
+        $display("%%Error: robot_controller: Policy must be 0 (thesis) or 1 (rvo)");
+        $finish;
+      end
     end
     if (NMax < 1 || NMax > 255 || Index < 0 || Index >= NMax) begin : g_bad_index
-      $error("robot_controller: need 1 <= NMax <= 255 and 0 <= Index < NMax");
+      initial begin
+        $display("%%Error: robot_controller: need 1 <= NMax <= 255 and 0 <= Index < NMax");
+        $finish;
+      end
     end
     if (MaxIterations < 0 || MaxIterations > 65535 || RvoTable < 1 || RvoTable > 65535) begin : g_bad_iter
-      $error("robot_controller: MaxIterations must fit 16 bits, RvoTable 1..65535");
+      initial begin
+        $display("%%Error: robot_controller: MaxIterations must fit 16 bits, RvoTable 1..65535");
+        $finish;
+      end
     end
   endgenerate
 

@@ -148,13 +148,22 @@ module scheduler #(
 
   generate
     if (NMax < 1 || NMax > 255) begin : g_bad_nmax
-      $error("scheduler: NMax must lie in 1..255 (n_robots is 8 bits)");
+      initial begin
+        $display("%%Error: scheduler: NMax must lie in 1..255 (n_robots is 8 bits)");
+        $finish;
+      end
     end
     if (SchedulerCycles != 2) begin : g_bad_cycles
-      $error("scheduler: only SchedulerCycles = 2 is implemented");
+      initial begin
+        $display("%%Error: scheduler: only SchedulerCycles = 2 is implemented");
+        $finish;
+      end
     end
     if (Tolerance < -32768 || Tolerance > 32767) begin : g_bad_tol
-      $error("scheduler: Tolerance is a Q5.11 raw value (int16)");
+      initial begin
+        $display("%%Error: scheduler: Tolerance is a Q5.11 raw value (int16)");
+        $finish;
+      end
     end
   endgenerate
 

@@ -62,10 +62,16 @@ module unit_dispatch #(
 );
   generate
     if (Units < 1 || Units > 255) begin : g_bad_units
-      $error("unit_dispatch: Units must lie in 1..255");
+      initial begin
+        $display("%%Error: unit_dispatch: Units must lie in 1..255");
+        $finish;
+      end
     end
     if (Depth < 1 || Depth > 255) begin : g_bad_depth
-      $error("unit_dispatch: Depth must lie in 1..255");
+      initial begin
+        $display("%%Error: unit_dispatch: Depth must lie in 1..255");
+        $finish;
+      end
     end
   endgenerate
 

@@ -104,13 +104,22 @@ module velocity_selector #(
   endfunction
   generate
     if (Policy != 0 && Policy != 1) begin : g_bad_policy
-      $error("velocity_selector: Policy must be 0 (thesis) or 1 (rvo)");
+      initial begin
+        $display("%%Error: velocity_selector: Policy must be 0 (thesis) or 1 (rvo)");
+        $finish;
+      end
     end
     if (PhaseStep < 0 || PhaseStep > 51472) begin : g_bad_phase_step
-      $error("velocity_selector: PhaseStep must lie in [0, 2pi] (one wrap step)");
+      initial begin
+        $display("%%Error: velocity_selector: PhaseStep must lie in [0, 2pi] (one wrap step)");
+        $finish;
+      end
     end
     if (Speeds < 1 || Speeds > 255) begin : g_bad_speeds
-      $error("velocity_selector: Speeds must lie in 1..255");
+      initial begin
+        $display("%%Error: velocity_selector: Speeds must lie in 1..255");
+        $finish;
+      end
     end
   endgenerate
 

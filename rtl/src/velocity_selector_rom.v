@@ -17,7 +17,10 @@ module velocity_selector_rom #(
 );
   generate
     if (Speeds != 4 || Headings != 16) begin : g_bad_params
-      $error("velocity_selector_rom: generated for other Speeds/Headings; regenerate");
+      initial begin
+        $display("%%Error: velocity_selector_rom: generated for other Speeds/Headings; regenerate");
+        $finish;
+      end
     end
   endgenerate
   always @* begin
