@@ -12,8 +12,11 @@ add_executable(mrca
   run.cpp
   scenario_cmd.cpp
   explore.cpp
+  spec.cpp
+  spec_tb.cpp
 )
-target_compile_definitions(mrca PRIVATE MRCA_VERSION="${PROJECT_VERSION}" MRCA_RTL_DIR="${PROJECT_SOURCE_DIR}/rtl/src")
+target_compile_definitions(mrca PRIVATE MRCA_VERSION="${PROJECT_VERSION}" MRCA_RTL_DIR="${PROJECT_SOURCE_DIR}/rtl/src"
+                                        MRCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(mrca PRIVATE mrca_rtl mrca_cosim mrca_scenario mrca_system mrca_golden mrca_config mrca_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 # `mrca run` draws its plot with this script, found beside the binary (or,
 # failing that, in the source tree through the definition below).

@@ -30,5 +30,7 @@ Command add_run_command(CLI::App& app);
 Command add_explore_command(CLI::App& app);
 // `mrca scenario KIND ...` (app/scenario_cmd.cpp): writes a scenario file.
 Command add_scenario_command(CLI::App& app);
+// `mrca spec --out DIR ...` (app/spec.cpp): the hardware handoff package.
+Command add_spec_command(CLI::App& app);
 
 }  // namespace mrca::app

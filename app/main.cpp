@@ -55,6 +55,7 @@ extern "C" int sc_main(int argc, char** argv) {
     commands.push_back(add_run_command(app));
     commands.push_back(add_scenario_command(app));
     commands.push_back(add_explore_command(app));
+    commands.push_back(add_spec_command(app));
 
     try {
         app.parse(argc, argv);

@@ -1,0 +1,1108 @@
+// `mrca spec --out DIR`: the hardware handoff package of the AXI4-Stream
+// datapath blocks (docs/spec.md). Everything in it is generated from the
+// project's single sources: the field tables (tlm/protocol/axis_fields.cpp),
+// the timing tables (tlm/system/architecture.cpp), the parameters
+// (tlm/golden, tlm/config), the golden model, the RTL itself (copied, and its
+// ports read back through Yosys) and the thesis' tables (regress/vectors/).
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "app/eval_blocks.hpp"
+#include "app/options.hpp"
+#include "app/spec_tb.hpp"
+#include "tlm/config/json_fields.hpp"
+#include "tlm/config/params_json.hpp"
+#include "tlm/golden/collision_unit.hpp"
+#include "tlm/golden/cordic.hpp"
+#include "tlm/golden/update_unit.hpp"
+#include "tlm/golden/velocity_selector.hpp"
+#include "tlm/protocol/axis_fields.hpp"
+#include "tlm/system/architecture.hpp"
+
+#ifndef MRCA_RTL_DIR
+#define MRCA_RTL_DIR "rtl/src"
+#endif
+#ifndef MRCA_SOURCE_DIR
+#define MRCA_SOURCE_DIR "."
+#endif
+
+namespace mrca::app {
+
+namespace fs = std::filesystem;
+using config::ConfigError;
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+namespace {
+
+struct SpecOptions {
+    std::string out, arch_file, config_file, policy = "rvo", yosys = "yosys";
+    unsigned robots = 8, vectors = 10000;
+    uint64_t seed = 1;
+    CLI::Option* policy_opt = nullptr;
+    CLI::Option* config_opt = nullptr;
+    CLI::Option* arch_opt = nullptr;
+};
+
+// ---- small utilities -----------------------------------------------------------
+
+struct SplitMix {
+    uint64_t s;
+    uint64_t next() {
+        uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+        return z ^ (z >> 31);
+    }
+    long range(long lo, long hi) { return lo + static_cast<long>(next() % static_cast<uint64_t>(hi - lo + 1)); }
+    long i16() { return range(-32768, 32767); }
+};
+
+void write_file(const fs::path& p, const std::string& text) {
+    fs::create_directories(p.parent_path());
+    std::ofstream f(p, std::ios::binary);
+    f << text;
+    if (!f) throw UsageError("--out: cannot write " + p.string());
+}
+
+// Runs a shell command, returns its stdout; "" when it cannot run.
+std::string capture(const std::string& cmd) {
+    std::string out;
+    if (FILE* p = ::popen(cmd.c_str(), "r")) {
+        std::array<char, 4096> buf{};
+        std::size_t n;
+        while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+        ::pclose(p);
+    }
+    return out;
+}
+
+std::string first_line(const std::string& s) {
+    const std::string l = s.substr(0, s.find('\n'));
+    return l;
+}
+
+std::string shell_quote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+// SHA-256 (FIPS 180-4), for the manifest.
+std::string sha256_hex(const std::string& data) {
+    static const uint32_t k[64] = {
+        0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5,
+        0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174,
+        0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da,
+        0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967,
+        0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
+        0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070,
+        0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
+        0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
+    uint32_t h[8] = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a, 0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
+    std::string m = data;
+    const uint64_t bits = static_cast<uint64_t>(data.size()) * 8;
+    m += static_cast<char>(0x80);
+    while (m.size() % 64 != 56) m += '\0';
+    for (int i = 7; i >= 0; --i) m += static_cast<char>((bits >> (8 * i)) & 0xff);
+    auto rotr = [](uint32_t x, int n) { return (x >> n) | (x << (32 - n)); };
+    for (std::size_t off = 0; off < m.size(); off += 64) {
+        uint32_t w[64];
+        for (int i = 0; i < 16; ++i) {
+            w[i] = 0;
+            for (int b = 0; b < 4; ++b) w[i] = (w[i] << 8) | static_cast<uint8_t>(m[off + 4 * i + b]);
+        }
+        for (int i = 16; i < 64; ++i) {
+            const uint32_t s0 = rotr(w[i - 15], 7) ^ rotr(w[i - 15], 18) ^ (w[i - 15] >> 3);
+            const uint32_t s1 = rotr(w[i - 2], 17) ^ rotr(w[i - 2], 19) ^ (w[i - 2] >> 10);
+            w[i] = w[i - 16] + s0 + w[i - 7] + s1;
+        }
+        uint32_t a = h[0], b = h[1], c = h[2], d = h[3], e = h[4], f = h[5], g = h[6], hh = h[7];
+        for (int i = 0; i < 64; ++i) {
+            const uint32_t t1 = hh + (rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25)) + ((e & f) ^ (~e & g)) + k[i] + w[i];
+            const uint32_t t2 = (rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22)) + ((a & b) ^ (a & c) ^ (b & c));
+            hh = g; g = f; f = e; e = d + t1; d = c; c = b; b = a; a = t1 + t2;
+        }
+        h[0] += a; h[1] += b; h[2] += c; h[3] += d; h[4] += e; h[5] += f; h[6] += g; h[7] += hh;
+    }
+    char out[65];
+    for (int i = 0; i < 8; ++i) std::snprintf(out + 8 * i, 9, "%08x", h[i]);
+    return std::string(out, 64);
+}
+
+std::string read_all(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    std::ostringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+// TDATA bytes (little end first) as one hex word, most significant digit first.
+std::string hex_word(const uint8_t* d, std::size_t n) {
+    static const char* digits = "0123456789abcdef";
+    std::string s;
+    for (std::size_t i = n; i-- > 0;) {
+        s += digits[d[i] >> 4];
+        s += digits[d[i] & 15];
+    }
+    return s;
+}
+
+// ---- the blocks -----------------------------------------------------------------
+
+// One micro-architecture of a block, as the testbench sets it.
+struct Variant {
+    std::string name;   // "iterative", "rotate_word_serial"
+    std::string micro;  // the architecture's micro_architecture
+    std::vector<std::pair<std::string, long>> params;  // the DUT parameters it sets
+    long latency = 0, ii = 0;  // selector: own cycles, CORDIC latency
+    bool chosen = false;       // the --arch architecture's
+};
+
+// A vector set: one function of a block (the CORDIC has two).
+struct VectorSet {
+    std::string name;  // "" or "translate" / "rotate"
+    axis::Unit unit;
+    std::vector<std::string> inputs;    // JSON Lines in `mrca eval` format
+    std::vector<std::string> expected;  // mrca eval's output line for each
+    std::vector<std::vector<std::string>> in_hex;  // per input channel, one line per beat
+    std::vector<std::string> out_hex;
+    std::vector<unsigned> calls;  // selector: CORDIC calls per beat
+    std::size_t corners = 0;      // how many of the vectors are corner cases (first)
+};
+
+struct BlockSpec {
+    std::string block, module, eval;  // "update_unit", "update_unit", "um"
+    std::vector<std::pair<std::string, long>> params;  // DUT parameters from the configuration
+    std::vector<Variant> variants;
+    std::vector<VectorSet> sets;
+};
+
+// A counting CORDIC port: the selector's timing is its own cycles plus one
+// CORDIC latency per call (tlm/blocks/velocity_selector.cpp).
+class CountingCordic final : public golden::CordicPort {
+  public:
+    explicit CountingCordic(const golden::CordicParams& p) : c_(p) {}
+    golden::CordicTranslateOut translate(fixed::Fix16_14 x, fixed::Fix16_14 y) override {
+        ++calls;
+        return c_.translate(x, y);
+    }
+    golden::CordicRotateOut rotate(fixed::Fix16_14 x, fixed::Fix16_14 y, fixed::Fix16_13 phase) override {
+        ++calls;
+        return c_.rotate(x, y, phase);
+    }
+    unsigned calls = 0;
+
+  private:
+    golden::GoldenCordic c_;
+};
+
+// Evaluates one input line (mrca eval's parsers and golden functions) into the set.
+void add_vector(VectorSet& set, const json& in, const golden::ControllerParams& p) {
+    axis::Bytes req, resp;
+    std::string expected;
+    unsigned calls = 0;
+    switch (set.unit) {
+        case axis::Unit::update_unit: {
+            const golden::UpdateUnitIn i = um_input(in);
+            const golden::UpdateUnitOut o = golden::update_unit(i, p.um);
+            req = axis::pack(i);
+            resp = axis::pack(o);
+            expected = um_output(o).str();
+            break;
+        }
+        case axis::Unit::collision_unit: {
+            const golden::CollisionUnitIn i = cd_input(in);
+            const golden::CollisionUnitOut o = golden::collision_unit(i, p.cd);
+            req = axis::pack(i);
+            resp = axis::pack(o);
+            expected = cd_output(o).str();
+            break;
+        }
+        case axis::Unit::cordic_translate: {
+            const CordicInput i = cordic_input(in);
+            const golden::CordicTranslateOut o = golden::cordic_translate(i.translate.x, i.translate.y, p.cordic);
+            req = axis::pack(i.translate);
+            resp = axis::pack(o);
+            expected = cordic_output(o).str();
+            break;
+        }
+        case axis::Unit::cordic_rotate: {
+            const CordicInput i = cordic_input(in);
+            const golden::CordicRotateOut o =
+                golden::cordic_rotate(i.rotation.x, i.rotation.y, i.rotation.phase, p.cordic);
+            req = axis::pack(i.rotation);
+            resp = axis::pack(o);
+            expected = cordic_output(o).str();
+            break;
+        }
+        case axis::Unit::velocity_selector: {
+            const golden::VelocitySelectorIn i = vs_input(in, p);
+            CountingCordic cordic(p.cordic);
+            const golden::VelocitySelectorOut o = golden::velocity_selector(i, p.vs, cordic);
+            req = axis::pack(i);
+            resp = axis::pack(o);
+            expected = vs_output(o, p).str();
+            calls = cordic.calls;
+            break;
+        }
+    }
+    const axis::Interface& itf = axis::interface_of(set.unit);
+    if (set.in_hex.empty()) set.in_hex.resize(itf.inputs.size());
+    std::size_t off = 0;
+    for (std::size_t k = 0; k < itf.inputs.size(); ++k) {
+        set.in_hex[k].push_back(hex_word(req.data() + off, itf.inputs[k].bytes()));
+        off += itf.inputs[k].bytes();
+    }
+    set.out_hex.push_back(hex_word(resp.data(), resp.size()));
+    set.inputs.push_back(in.dump());
+    set.expected.push_back(expected);
+    set.calls.push_back(calls);
+}
+
+// The thesis' tables (regress/vectors/NAME.jsonl), as mrca eval inputs.
+std::vector<json> thesis_rows(const std::string& name) {
+    std::vector<json> rows;
+    std::ifstream f(fs::path(MRCA_SOURCE_DIR) / "regress" / "vectors" / (name + ".jsonl"));
+    std::string line;
+    while (std::getline(f, line))
+        if (line.find('{') != std::string::npos) rows.push_back(config::parse_strict(line));
+    return rows;
+}
+
+const long kI16[] = {-32768, -32767, -1, 0, 1, 32767};
+
+// ---- vector generators: corners first, then seeded random inputs ---------------
+
+std::vector<json> um_vectors(const golden::ControllerParams& p, unsigned n, SplitMix& rng, std::size_t& corners) {
+    std::vector<json> v = thesis_rows("thesis_um");
+    const long ts[] = {0, 1, static_cast<long>(p.t), 255, 256, 65535};
+    for (long t : ts)
+        for (long r : kI16)
+            for (long vel : kI16)
+                for (long a : kI16)
+                    v.push_back({{"x", r}, {"y", -1 - r}, {"vx", vel}, {"vy", a}, {"ax", a}, {"ay", vel}, {"t", t}});
+    corners = v.size();
+    while (v.size() < n) {
+        const unsigned kind = v.size() % 3;
+        json j;
+        if (kind == 0) {  // anything
+            j = {{"x", rng.i16()}, {"y", rng.i16()}, {"vx", rng.i16()}, {"vy", rng.i16()},
+                 {"ax", rng.i16()}, {"ay", rng.i16()}, {"t", rng.range(0, 65535)}};
+        } else if (kind == 1) {  // the operating range: |v| <= 1 m/s, |a| <= 2 m/s^2, the configured t
+            j = {{"x", rng.i16()}, {"y", rng.i16()}, {"vx", rng.range(-2048, 2048)}, {"vy", rng.range(-2048, 2048)},
+                 {"ax", rng.range(-4096, 4096)}, {"ay", rng.range(-4096, 4096)}, {"t", static_cast<long>(p.t)}};
+        } else {  // near the ends of the range, moving outwards: saturation
+            const long sx = rng.next() & 1 ? 1 : -1, sy = rng.next() & 1 ? 1 : -1;
+            j = {{"x", sx * rng.range(30000, 32767)}, {"y", sy * rng.range(30000, 32767)},
+                 {"vx", sx * rng.range(0, 32767)}, {"vy", sy * rng.range(0, 32767)},
+                 {"ax", rng.i16()}, {"ay", rng.i16()}, {"t", rng.range(0, 1024)}};
+        }
+        v.push_back(j);
+    }
+    return v;
+}
+
+std::vector<json> cd_vectors(const golden::ControllerParams& p, unsigned n, SplitMix& rng, std::size_t& corners) {
+    std::vector<json> v = thesis_rows("thesis_cd");
+    const long pairs[3][2] = {{32767, -32768}, {-32768, 32767}, {0, 0}};
+    const long r2s[] = {0, 1, static_cast<long>(p.r2.raw()), 4294967295L};
+    for (long r2 : r2s)
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b)
+                for (int c = 0; c < 3; ++c)
+                    for (int d = 0; d < 3; ++d)
+                        v.push_back({{"x1", pairs[a][0]}, {"y1", pairs[b][0]}, {"vx1", pairs[c][0]}, {"vy1", pairs[d][0]},
+                                     {"x2", pairs[a][1]}, {"y2", pairs[b][1]}, {"vx2", pairs[c][1]},
+                                     {"vy2", pairs[d][1]}, {"r2", r2}});
+    corners = v.size();
+    while (v.size() < n) {
+        const unsigned kind = v.size() % 3;
+        json j;
+        if (kind == 0) {
+            j = {{"x1", rng.i16()}, {"y1", rng.i16()}, {"vx1", rng.i16()}, {"vy1", rng.i16()}, {"x2", rng.i16()},
+                 {"y2", rng.i16()}, {"vx2", rng.i16()}, {"vy2", rng.i16()}, {"r2", rng.range(0, 4294967295L)}};
+        } else {  // robots within a few metres at robot speeds, the configured r2: every flag both ways
+            const long x1 = rng.range(-8192, 8192), y1 = rng.range(-8192, 8192);
+            const long spread = kind == 1 ? 4096 : 1024;
+            j = {{"x1", x1}, {"y1", y1}, {"vx1", rng.range(-1024, 1024)}, {"vy1", rng.range(-1024, 1024)},
+                 {"x2", x1 + rng.range(-spread, spread)}, {"y2", y1 + rng.range(-spread, spread)},
+                 {"vx2", rng.range(-1024, 1024)}, {"vy2", rng.range(-1024, 1024)},
+                 {"r2", static_cast<long>(p.r2.raw())}};
+        }
+        v.push_back(j);
+    }
+    return v;
+}
+
+std::vector<json> cordic_vectors(bool rotate, unsigned n, SplitMix& rng, std::size_t& corners) {
+    const long one = 16384, pi = fixed::kPiRaw;
+    const long xs[] = {-one, -one + 1, -one / 2, -1, 0, 1, one / 2, one - 1, one};
+    const long phases[] = {-pi, -pi + 1, -pi / 2, -1, 0, 1, pi / 2, pi - 1, pi};
+    std::vector<json> v;
+    for (long x : xs)
+        for (long y : xs) {
+            if (!rotate) {
+                v.push_back({{"mode", "translate"}, {"x", x}, {"y", y}});
+                continue;
+            }
+            for (long ph : phases) v.push_back({{"mode", "rotate"}, {"x", x}, {"y", y}, {"phase", ph}});
+        }
+    corners = v.size();
+    while (v.size() < n) {
+        const unsigned kind = v.size() % 3;
+        // anything, small values near zero, or on the unit circle's edge (saturation)
+        const long lim = kind == 1 ? 64 : one;
+        long x = rng.range(-lim, lim), y = rng.range(-lim, lim);
+        if (kind == 2) {
+            x = (rng.next() & 1 ? 1 : -1) * rng.range(11000, one);
+            y = (rng.next() & 1 ? 1 : -1) * rng.range(11000, one);
+        }
+        if (rotate) v.push_back({{"mode", "rotate"}, {"x", x}, {"y", y}, {"phase", rng.range(-pi, pi)}});
+        else v.push_back({{"mode", "translate"}, {"x", x}, {"y", y}});
+    }
+    return v;
+}
+
+std::vector<json> vs_vectors(const golden::ControllerParams& p, unsigned n, SplitMix& rng, std::size_t& corners) {
+    std::vector<json> v;
+    const long pi = fixed::kPiRaw, one = 16384;
+    if (p.policy == golden::Policy::thesis) {
+        const long vs[] = {-32768, -2049, -2048, -1, 0, 1, 2048, 2049, 32767};
+        for (long x : vs)
+            for (long y : vs) v.push_back({{"vx", x}, {"vy", y}});
+        corners = v.size();
+        while (v.size() < n) {
+            const long lim = v.size() % 2 ? 2048 : 32767;  // within the CORDIC's +-1 m/s, or anything
+            v.push_back({{"vx", rng.range(-lim - 1, lim)}, {"vy", rng.range(-lim - 1, lim)}});
+        }
+        return v;
+    }
+    const long table = static_cast<long>(golden::rvo_candidate_rom(p.vs.rvo).size());
+    const long speeds[] = {0, 1, one / 2, one - 1, one};
+    const long phases[] = {-pi, -1, 0, 1, pi};
+    const long indices[] = {0, 1, table - 2, table - 1, table, table + 1, 65535};
+    for (long s : speeds)
+        for (long ph : phases)
+            for (long i : indices) v.push_back({{"speed", s}, {"phase", ph}, {"index", i}});
+    corners = v.size();
+    while (v.size() < n) {
+        const long index = v.size() % 8 == 0 ? rng.range(0, 65535) : rng.range(0, table + 1);
+        v.push_back({{"speed", rng.range(0, one)}, {"phase", rng.range(-pi, pi)}, {"index", index}});
+    }
+    return v;
+}
+
+// ---- the configuration: DUT parameters and micro-architectures -------------------
+
+Variant variant(const char* unit, const std::string& micro, const std::string& name,
+                std::vector<std::pair<std::string, long>> params, const golden::CordicParams& cordic,
+                const std::string& chosen_micro) {
+    system::UnitConfig u;
+    u.micro_architecture = micro;
+    system::apply_micro_architecture(unit, u, cordic);
+    Variant v;
+    v.name = name;
+    v.micro = micro;
+    v.params = std::move(params);
+    v.latency = u.latency;
+    v.ii = u.ii;
+    v.chosen = micro == chosen_micro;
+    return v;
+}
+
+std::vector<std::pair<std::string, long>> cordic_params(const golden::CordicParams& c) {
+    return {{"Iterations", c.iterations}, {"GuardBits", c.guard_bits}, {"CoarseRotation", c.coarse_rotation ? 1 : 0},
+            {"GainCompensation", c.gain_compensation ? 1 : 0}};
+}
+
+std::vector<BlockSpec> blocks(const golden::ControllerParams& p, const system::ArchitectureConfig& arch) {
+    std::vector<BlockSpec> out;
+    const golden::CordicParams& c = p.cordic;
+    const long policy = p.policy == golden::Policy::thesis ? 0 : 1;
+    {
+        BlockSpec b{"update_unit", "update_unit", "um", {{"Pipelined", 0}, {"TFracBits", p.um.t_frac_bits}}, {}, {}};
+        for (const char* m : {"iterative", "pipelined"})
+            b.variants.push_back(variant("update_unit", m, m, {{"Pipelined", std::string(m) == "pipelined"}}, c,
+                                         arch.update_unit.micro_architecture));
+        b.sets.push_back({"", axis::Unit::update_unit, {}, {}, {}, {}, {}, 0});
+        out.push_back(b);
+    }
+    {
+        BlockSpec b{"collision_unit", "collision_unit", "cd",
+                    {{"Pipelined", 0}, {"Policy", policy}, {"TauQ8_8", p.cd.tau.raw()}}, {}, {}};
+        for (const char* m : {"iterative", "pipelined"})
+            b.variants.push_back(variant("collision_unit", m, m, {{"Pipelined", std::string(m) == "pipelined"}}, c,
+                                         arch.collision_unit.micro_architecture));
+        b.sets.push_back({"", axis::Unit::collision_unit, {}, {}, {}, {}, {}, 0});
+        out.push_back(b);
+    }
+    {
+        std::vector<std::pair<std::string, long>> dp = {{"Function", 0}};
+        for (const auto& kv : cordic_params(c)) dp.push_back(kv);
+        dp.insert(dp.begin() + 3, {"Serial", 0});
+        BlockSpec b{"cordic", "cordic", "cordic", dp, {}, {}};
+        for (const char* f : {"translate", "rotate"})
+            for (const char* m : {"parallel", "word_serial"})
+                b.variants.push_back(variant("cordic", m, std::string(f) + "_" + m,
+                                             {{"Function", std::string(f) == "rotate"},
+                                              {"Serial", std::string(m) == "word_serial"}},
+                                             c, arch.cordic.micro_architecture));
+        b.sets.push_back({"translate", axis::Unit::cordic_translate, {}, {}, {}, {}, {}, 0});
+        b.sets.push_back({"rotate", axis::Unit::cordic_rotate, {}, {}, {}, {}, {}, 0});
+        out.push_back(b);
+    }
+    {
+        const golden::VsThesisParams& t = p.vs.thesis;
+        std::vector<std::pair<std::string, long>> dp = {
+            {"Policy", policy},
+            {"MagnitudeStep", t.magnitude_step.raw()},
+            {"MagnitudeMin", t.magnitude_min.raw()},
+            {"MagnitudeReset", t.magnitude_reset.raw()},
+            {"PhaseStep", t.phase_step.raw()},
+            {"Speeds", p.vs.rvo.speeds},
+            {"Headings", p.vs.rvo.headings}};
+        for (const auto& kv : cordic_params(c)) dp.push_back(kv);
+        dp.insert(dp.begin() + 9, {"Serial", 0});
+        BlockSpec b{"velocity_selector", "velocity_selector", "vs", dp, {}, {}};
+        // The selector's FSM around its own CORDIC cores: those follow the
+        // architecture's CORDIC micro-architecture (app/eval_rtl.cpp).
+        system::UnitConfig own;
+        own.micro_architecture = "fsm";
+        system::apply_micro_architecture("velocity_selector", own, c);
+        for (const char* m : {"parallel", "word_serial"}) {
+            Variant v = variant("cordic", m, std::string("fsm_cordic_") + m, {{"Serial", std::string(m) == "word_serial"}},
+                                c, arch.cordic.micro_architecture);
+            v.micro = std::string("fsm, CORDIC ") + m;
+            v.ii = v.latency;  // the CORDIC's latency per call
+            v.latency = own.latency;  // the selector's own cycles
+            b.variants.push_back(v);
+        }
+        b.sets.push_back({"", axis::Unit::velocity_selector, {}, {}, {}, {}, {}, 0});
+        out.push_back(b);
+    }
+    return out;
+}
+
+// ---- the RTL: copied into the package, ports read back by Yosys -------------------
+
+struct Port {
+    std::string name, direction;
+    unsigned width = 0;
+};
+
+std::vector<Port> rtl_ports(const std::string& yosys, const fs::path& rtl, const std::string& module,
+                            const fs::path& tmp) {
+    const fs::path j = tmp / (module + ".ports.json");
+    const std::string script = "read_verilog -DSYNTHESIS -I" + rtl.string() + " " + (rtl / (module + ".v")).string() +
+                               "; hierarchy -top " + module + " -libdir " + rtl.string() + "; proc; write_json " + j.string();
+    const std::string cmd = shell_quote(yosys) + " -q -p " + shell_quote(script) + " > " +
+                            shell_quote((tmp / (module + ".yosys.log")).string()) + " 2>&1";
+    if (std::system(cmd.c_str()) != 0)
+        throw UsageError("--yosys: '" + yosys + "' could not read the ports of rtl/" + module + ".v (log: " +
+                         (tmp / (module + ".yosys.log")).string() + ")");
+    const ordered_json doc = ordered_json::parse(read_all(j));
+    std::vector<Port> ports;
+    for (const auto& [name, p] : doc.at("modules").at(module).at("ports").items())
+        ports.push_back({name, p.at("direction").get<std::string>(), static_cast<unsigned>(p.at("bits").size())});
+    fs::remove(j);
+    fs::remove(tmp / (module + ".yosys.log"));
+    return ports;
+}
+
+// The module's parameters with their defaults and comments, read from the RTL
+// source ("parameter integer Name = 16,  // comment").
+struct RtlParam {
+    std::string name, value, comment;
+};
+std::vector<RtlParam> rtl_params(const fs::path& file) {
+    std::vector<RtlParam> out;
+    std::ifstream f(file);
+    std::string line;
+    const std::regex re(R"(^\s*parameter\s+integer\s+(\w+)\s*=\s*([-\w']+)\s*,?\s*(?://\s*(.*))?$)");
+    while (std::getline(f, line)) {
+        std::smatch m;
+        if (std::regex_match(line, m, re)) out.push_back({m[1], m[2], m[3]});
+        if (line.find(") (") != std::string::npos) break;  // end of the parameter list
+    }
+    return out;
+}
+
+// ---- the datasheet ---------------------------------------------------------------
+
+std::string md_escape(const std::string& s) {
+    std::string o;
+    for (char c : s) o += c == '|' ? std::string("\\|") : std::string(1, c);
+    return o;
+}
+
+std::string channel_table(const axis::Channel& c) {
+    std::ostringstream o;
+    o << "| bits | field | width | signed | pad | format |\n|---|---|---|---|---|---|\n";
+    unsigned next = 0;
+    for (const axis::PlacedField& f : c.fields) {
+        const unsigned hi = f.lsb + f.span - 1;
+        o << "| " << (f.span == 1 ? std::to_string(f.lsb) : std::to_string(hi) + ":" + std::to_string(f.lsb)) << " | `"
+          << f.field.name << "` | " << f.field.width << " | " << (f.field.is_signed ? "yes" : "no") << " | ";
+        if (f.span > f.field.width)
+            o << (f.field.is_signed ? "sign" : "zero") << " [" << hi << ":" << f.lsb + f.field.width << "]";
+        else o << "-";
+        o << " | " << md_escape(f.field.format) << " |\n";
+        next = f.lsb + f.span;
+    }
+    if (next < c.tdata_bits)
+        o << "| " << (c.tdata_bits - 1 == next ? std::to_string(next) : std::to_string(c.tdata_bits - 1) + ":" + std::to_string(next))
+          << " | reserved | " << c.tdata_bits - next << " | - | - | 0 on output, ignored on input |\n";
+    return o.str();
+}
+
+struct BlockText {
+    const char* function;
+    const char* formats;
+    const char* limitations;
+};
+
+BlockText block_text(const std::string& block) {
+    if (block == "update_unit")
+        return {"Predicts a robot's state `t` ahead under constant acceleration, per axis: "
+                "`at = (a t) >>> f`, `v' = sat16(v + at)`, `r' = sat16(r + ((v t) >>> f) + (((at >>> 1) t) >>> f))`, "
+                "with `f = TFracBits`. Bit-exact with `tlm/golden/update_unit.cpp`.",
+                "Positions, velocities and accelerations are Q5.11 (int16, 1.0 = 2048); `t` is unsigned with "
+                "`TFracBits` fractional bits. Every shift is arithmetic (rounds towards minus infinity). "
+                "Intermediates are exact (48 bits); each of the four results saturates to [-32768, 32767] and "
+                "raises `overflow`.",
+                "One prediction per beat; no divider, no rounding to nearest. `t` is unsigned: predictions "
+                "go forward in time only."};
+    if (block == "collision_unit")
+        return {"The velocity-obstacle test of one robot pair: `a = x1 - x2`, `b = y1 - y2`, `c = vx1 - vx2`, "
+                "`d = vy1 - vy2`; `r_sq = a^2 + b^2`, `vab_sq = c^2 + d^2`, `dot = a c + b d`, `dot_sq = dot^2`, "
+                "`lhs = r_sq vab_sq - dot_sq`, `rhs = vab_sq r2`; flags `in_cone = lhs < rhs`, "
+                "`overlap = r_sq < r2`, `approaching = dot < 0`, `within_horizon = -dot * 256 <= TauQ8_8 * vab_sq`; "
+                "`collision` = `in_cone | overlap` (Policy 0, thesis) or "
+                "`approaching & (overlap | (in_cone & within_horizon))` (Policy 1, rvo). "
+                "Bit-exact with `tlm/golden/collision_unit.cpp`.",
+                "Inputs Q5.11, `r2` unsigned Q10.22. Every result is exact for any input (no rounding, no "
+                "saturation): squares and sums Q10.22 in 34/35 bits, products Q20.44 in up to 68 bits.",
+                "The thesis policy's cone is unbounded in time (it reacts to receding robots); the rvo "
+                "policy's horizon is a parameter of the unit, not of the beat."};
+    if (block == "cordic")
+        return {"CORDIC as one Xilinx CORDIC v6.0 (PG105) core per function: translate (x, y -> magnitude, "
+                "phase) or rotate (x, y by phase), full circle (coarse rotation), gain compensated. "
+                "Bit-exact with `tlm/golden/cordic.cpp`; the error bound is in `docs/cordic.md` of the project.",
+                "x, y, magnitude: Fix16_14 (PG105 1QN, 1.0 = 16384), inputs in [-1, 1]; phase: Fix16_13 "
+                "(2QN, pi = 25736) in [-pi, pi]. Internal widths carry `GuardBits` extra fractional bits; the "
+                "result rounds to nearest and saturates to the output format, raising `overflow` "
+                "(an addition to PG105).",
+                "One function per instance (`Function`); rotate joins its two input channels (both beats "
+                "transfer at one edge, as PG105's blocking mode). Translate has no phase channel "
+                "(`s_axis_phase_tready` is 0)."};
+    return {"Proposes the next candidate velocity. Policy 0 (thesis): v << 3 saturated to Fix16_14, translate, "
+            "magnitude minus `MagnitudeStep`; below `MagnitudeMin` back to `MagnitudeReset` and the phase "
+            "turned by `-PhaseStep`; rotate back, `(x + 4) >>> 3` to Q5.11. Policy 1 (rvo): entry `index` of the "
+            "candidate ROM (`Speeds` x `Headings` + stop, nearest first), rotate (speed * k / Speeds, 0) by "
+            "phase + offset; the stop entry gives (0, 0) without CORDIC, an index past the table `valid = 0`. "
+            "It has its own CORDIC cores (rtl/cordic.v). Bit-exact with `tlm/golden/velocity_selector.cpp`.",
+            "In and out Q5.11 velocities (thesis), Fix16_14 speed and Fix16_13 phase (rvo); the conversion to "
+            "the CORDIC saturates to +-1 m/s and raises `overflow`, back to Q5.11 rounds to nearest.",
+            "One selection at a time (not pipelined); its latency depends on the beat (CORDIC calls). The "
+            "rvo ROM is generated for the default `Speeds` and `Headings` (velocity_selector_rom.v)."};
+}
+
+std::string datasheet(const BlockSpec& b, const std::vector<Port>& ports, const std::vector<RtlParam>& rparams,
+                      const golden::ControllerParams& p, const system::ArchitectureConfig& arch, unsigned vectors) {
+    const BlockText t = block_text(b.block);
+    std::ostringstream o;
+    o << "# " << b.block << " datasheet\n\n"
+      << "<!-- Generated by mrca spec from the field tables, the timing tables, the parameters, the golden model "
+         "and the RTL (ports read by Yosys); do not edit. -->\n\n"
+      << "Verilog module `" << b.module << "` (`../rtl/" << b.module << ".v`), policy `" << golden::to_string(p.policy)
+      << "`, architecture `" << arch.name << "`, clock " << arch.clock_ns << " ns.\n\n"
+      << "## Function\n\n" << t.function << "\n\n"
+      << "## Number formats, rounding, saturation\n\n" << t.formats << "\n\n";
+
+    o << "## Ports\n\nRead from the RTL (Yosys `write_json`), in declaration order:\n\n"
+      << "| port | direction | width |\n|---|---|---|\n";
+    for (const Port& pt : ports) o << "| `" << pt.name << "` | " << pt.direction << " | " << pt.width << " |\n";
+    o << "\n";
+
+    o << "## AXI4-Stream channels\n\n"
+      << "TDATA fields are packed little end first, each on a byte boundary (signed pads repeat the sign, unsigned "
+         "pads are 0; consecutive flags share a byte). TUSER is 16 bits and carries the beat's robot id from input "
+         "to output; TLAST is 1 on every beat (a beat is a whole packet).\n\n";
+    for (const VectorSet& s : b.sets) {
+        const axis::Interface& itf = axis::interface_of(s.unit);
+        for (const auto* list : {&itf.inputs, &itf.outputs})
+            for (const axis::Channel& c : *list) {
+                o << "**" << c.name << "** (" << (list == &itf.inputs ? "in" : "out")
+                  << (s.name.empty() ? "" : ", " + s.name) << "), TDATA " << c.tdata_bits << " bits\n\n"
+                  << channel_table(c) << "\n";
+            }
+    }
+
+    o << "## Timing\n\n"
+      << "Latency as AMD PG085 defines it: from the rising edge that accepts an input beat (TVALID and TREADY "
+         "high) to the first edge after which the output beat's TVALID is high, unless the output is still "
+         "stalled by an earlier beat (then the output register loads at the edge that earlier beat is taken). "
+         "II: cycles between two accepted input beats.\n\n";
+    if (b.block == "velocity_selector") {
+        o << "| variant | micro-architecture | own cycles | CORDIC latency per call | latency | II | testbench parameters | this architecture |\n"
+             "|---|---|---|---|---|---|---|---|\n";
+        for (const Variant& v : b.variants) {
+            std::string lat = p.policy == golden::Policy::thesis
+                                  ? std::to_string(v.latency + 2 * v.ii) + " (two calls)"
+                                  : std::to_string(v.latency + v.ii) + " (one call; stop entry or index past the table: " +
+                                        std::to_string(v.latency) + ")";
+            o << "| " << v.name << " | " << v.micro << " | " << v.latency << " | " << v.ii << " | " << lat
+              << " | one selection at a time: the next is accepted at the edge the result is taken | ";
+            for (const auto& [k, val] : v.params) o << "`" << k << "=" << val << "` ";
+            o << "`OwnCycles=" << v.latency << "` `CordicLatency=" << v.ii << "` | " << (v.chosen ? "yes" : "") << " |\n";
+        }
+    } else {
+        o << "| variant | micro-architecture | latency | II | testbench parameters | this architecture |\n"
+             "|---|---|---|---|---|---|\n";
+        for (const Variant& v : b.variants) {
+            o << "| " << v.name << " | " << v.micro << " | " << v.latency << " | " << v.ii << " | ";
+            for (const auto& [k, val] : v.params) o << "`" << k << "=" << val << "` ";
+            o << "`Latency=" << v.latency << "` `II=" << v.ii << "` | " << (v.chosen ? "yes" : "") << " |\n";
+        }
+    }
+    o << "\n## Back-pressure and reset\n\n"
+      << "A stalled output (TVALID high, TREADY low) holds TVALID, TDATA, TUSER and TLAST stable until the beat "
+         "is taken; the unit keeps accepting while it has room and then lowers its input TREADY. Input TREADY "
+         "never depends on an input TVALID. `aresetn` is synchronous and active low: it clears the valids and "
+         "the output register (TDATA is 0 before the first beat); datapath registers are written before they "
+         "are read.\n\n";
+
+    o << "## Parameters\n\nRead from the RTL's parameter list (default and comment); the value column is this "
+         "package's configuration, which the testbench and the vectors use:\n\n"
+      << "| parameter | RTL default | this package | meaning and legal range (RTL comment) |\n|---|---|---|---|\n";
+    for (const RtlParam& rp : rparams) {
+        std::string here = "-";
+        for (const auto& [k, v] : b.params)
+            if (k == rp.name) here = std::to_string(v);
+        for (const Variant& v : b.variants)
+            for (const auto& [k, val] : v.params)
+                if (k == rp.name) here = "per variant";
+        o << "| `" << rp.name << "` | " << rp.value << " | " << here << " | " << md_escape(rp.comment) << " |\n";
+    }
+    o << "\n## Vectors and testbench\n\n";
+    for (const VectorSet& s : b.sets) {
+        const std::string dir = "../vectors/" + b.block + (s.name.empty() ? "" : "/" + s.name);
+        o << "- " << (s.name.empty() ? "" : s.name + ": ") << s.inputs.size() << " vectors (" << s.corners
+          << " corner cases first, then seeded random), `" << dir << "/`: ";
+        const axis::Interface& itf = axis::interface_of(s.unit);
+        for (const axis::Channel& c : itf.inputs) o << "`" << c.name << ".hex` ";
+        for (const axis::Channel& c : itf.outputs) o << "`" << c.name << ".hex` ";
+        o << "(`$readmemh`, one line per beat), `inputs.jsonl`, `expected.jsonl` (`mrca eval " << b.eval
+          << "` format)" << (b.block == "velocity_selector" ? ", `cordic_calls.hex` (CORDIC calls per beat)" : "")
+          << ".\n";
+    }
+    o << "- Testbench `../tb/tb_" << b.block << ".v` (" << vectors
+      << " beats per run); `../run_tests.sh` runs every variant on Icarus Verilog and Verilator.\n\n"
+      << "## Known limitations\n\n" << t.limitations << "\n";
+    return o.str();
+}
+
+// ---- run_tests.sh ------------------------------------------------------------------
+
+std::string run_tests(const std::vector<BlockSpec>& bs, unsigned vectors) {
+    std::ostringstream o;
+    o << "#!/bin/sh\n"
+      << "# Generated by mrca spec: runs every testbench (tb/) on Icarus Verilog and on Verilator.\n"
+      << "# Usage: ./run_tests.sh [BLOCK...]   (default: every block)\n"
+      << "#   MRCA_SPEC_SIMS=\"icarus verilator\"  the simulators (default both)\n"
+      << "#   MRCA_SPEC_BUILD=DIR               where the simulators build (default build/)\n"
+      << "# One line per block, variant and simulator; exit status 1 if any fails. A run passes only\n"
+      << "# when the simulator exits 0 and prints the exact line \"PASS <block> " << vectors << "/" << vectors
+      << "\".\n"
+      << "set -u\n"
+      << "cd \"$(dirname \"$0\")\" || exit 2\n"
+      << "SIMS=${MRCA_SPEC_SIMS:-icarus verilator}\n"
+      << "BUILD=${MRCA_SPEC_BUILD:-build}\n"
+      << "BLOCKS=${*:-" ;
+    for (std::size_t i = 0; i < bs.size(); ++i) o << (i ? " " : "") << bs[i].block;
+    o << "}\n"
+      << "N=" << vectors << "\n"
+      << "failed=0\n"
+      << "if command -v ccache >/dev/null 2>&1; then OBJCACHE=ccache; export OBJCACHE; fi\n\n"
+      << "# run SIM BLOCK VARIANT K=V...\n"
+      << "run() {\n"
+      << "  sim=$1; blk=$2; var=$3; shift 3\n"
+      << "  dir=$BUILD/$sim/$blk.$var\n"
+      << "  rm -rf \"$dir\"; mkdir -p \"$dir\"\n"
+      << "  log=$dir/run.log\n"
+      << "  if [ \"$sim\" = icarus ]; then\n"
+      << "    set --; for kv in $params; do set -- \"$@\" -Ptb_$blk.$kv; done\n"
+      << "    if iverilog -g2005 -Irtl -yrtl -s tb_$blk \"$@\" -o \"$dir/tb.vvp\" tb/tb_$blk.v >\"$dir/build.log\" 2>&1; then\n"
+      << "      vvp -n \"$dir/tb.vvp\" </dev/null >\"$log\" 2>&1; rc=$?\n"
+      << "    else rc=3; cp \"$dir/build.log\" \"$log\"; fi\n"
+      << "  else\n"
+      << "    set --; for kv in $params; do set -- \"$@\" -G$kv; done\n"
+      << "    if verilator --binary --timing -Wno-fatal -Wno-lint -Wno-style -O1 --timescale 1ns/1ps -Irtl -y rtl --top-module tb_$blk \"$@\" \\\n"
+      << "         -Mdir \"$dir/obj\" -o vtb tb/tb_$blk.v >\"$dir/build.log\" 2>&1; then\n"
+      << "      \"$dir/obj/vtb\" </dev/null >\"$log\" 2>&1; rc=$?\n"
+      << "    else rc=3; cp \"$dir/build.log\" \"$log\"; fi\n"
+      << "  fi\n"
+      << "  if [ $rc -eq 0 ] && grep -qx \"PASS $blk $N/$N\" \"$log\"; then\n"
+      << "    printf 'PASS %-9s %-18s %-26s %s\\n' \"$sim\" \"$blk\" \"$var\" \"$N/$N\"\n"
+      << "  else\n"
+      << "    printf 'FAIL %-9s %-18s %-26s exit %s, %s\\n' \"$sim\" \"$blk\" \"$var\" \"$rc\" \"$log\"\n"
+      << "    grep -m 5 -e MISMATCH -e FAIL -e '%Error' -e 'error' \"$log\" | sed 's/^/     /'\n"
+      << "    failed=1\n"
+      << "  fi\n"
+      << "}\n\n"
+      << "for sim in $SIMS; do\n"
+      << "  case $sim in\n"
+      << "    icarus) command -v iverilog >/dev/null || { echo \"FAIL icarus: iverilog not found\"; failed=1; continue; } ;;\n"
+      << "    verilator) command -v verilator >/dev/null || { echo \"FAIL verilator: verilator not found\"; failed=1; continue; } ;;\n"
+      << "    *) echo \"unknown simulator $sim\"; exit 2 ;;\n"
+      << "  esac\n"
+      << "  for blk in $BLOCKS; do\n"
+      << "    case $blk in\n";
+    for (const BlockSpec& b : bs) {
+        o << "      " << b.block << ")\n";
+        for (const Variant& v : b.variants) {
+            o << "        params=\"";
+            for (const auto& [k, val] : v.params) o << k << "=" << val << " ";
+            if (b.block == "velocity_selector") o << "OwnCycles=" << v.latency << " CordicLatency=" << v.ii;
+            else o << "Latency=" << v.latency << " II=" << v.ii;
+            o << "\"; run $sim " << b.block << " " << v.name << "\n";
+        }
+        o << "        ;;\n";
+    }
+    o << "      *) echo \"unknown block $blk\"; exit 2 ;;\n"
+      << "    esac\n  done\ndone\nexit $failed\n";
+    return o.str();
+}
+
+// ---- README.md and index.html of the package ------------------------------------------
+
+std::string package_readme(const std::vector<BlockSpec>& bs, const golden::ControllerParams& p,
+                           const system::ArchitectureConfig& arch, unsigned vectors) {
+    std::ostringstream o;
+    o << "# mrca hardware handoff package\n\n"
+      << "Generated by `mrca spec` (policy `" << golden::to_string(p.policy) << "`, architecture `" << arch.name
+      << "`); `manifest.json` records the tool versions, the configuration, the source commit and the sha256 of "
+         "every file. Nothing here is edited by hand.\n\n"
+      << "```sh\n./run_tests.sh                          # every testbench on Icarus Verilog and Verilator\n"
+      << "MRCA_SPEC_SIMS=icarus ./run_tests.sh cordic   # one simulator, one block\n```\n\n"
+      << "| block | datasheet | testbench | vectors | variants |\n|---|---|---|---|---|\n";
+    for (const BlockSpec& b : bs) {
+        std::size_t n = 0;
+        for (const VectorSet& s : b.sets) n += s.inputs.size();
+        o << "| " << b.block << " | [blocks/" << b.block << ".md](blocks/" << b.block << ".md) | [tb/tb_" << b.block
+          << ".v](tb/tb_" << b.block << ".v) | [vectors/" << b.block << "/](vectors/" << b.block << "/) (" << n
+          << ") | ";
+        for (std::size_t i = 0; i < b.variants.size(); ++i) o << (i ? ", " : "") << b.variants[i].name;
+        o << " |\n";
+    }
+    o << "\nLayout:\n\n"
+      << "- `rtl/`: the Verilog-2005 sources (a copy of the project's `rtl/src/`);\n"
+      << "- `blocks/<block>.md`: function, formats, ports (read from the RTL), TDATA/TUSER/TLAST bit maps, "
+         "latency and II per micro-architecture, back-pressure and reset, parameters, limitations;\n"
+      << "- `vectors/<block>/`: golden vectors, `<channel>.hex` for `$readmemh` (one line per beat, TDATA "
+         "layout) and `inputs.jsonl` / `expected.jsonl` in the `mrca eval` format (" << vectors
+      << " per set: corner cases, the thesis' tables, seeded random);\n"
+      << "- `tb/tb_<block>.v`: self-checking testbenches (plain Verilog-2005), random TVALID gaps and TREADY "
+         "back-pressure, every output beat compared, latency and II checked; they print `PASS <block> n/n` or "
+         "the first mismatches with their vector index;\n"
+      << "- `run_tests.sh`: every testbench and variant on both simulators; `index.html`: this overview.\n";
+    return o.str();
+}
+
+std::string index_html(const std::vector<BlockSpec>& bs, const golden::ControllerParams& p,
+                       const system::ArchitectureConfig& arch) {
+    std::ostringstream o;
+    o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\"><title>mrca hardware handoff "
+         "package</title></head>\n<body>\n<h1>mrca hardware handoff package</h1>\n"
+      << "<p>Policy <code>" << golden::to_string(p.policy) << "</code>, architecture <code>" << arch.name
+      << "</code>. Run <code>./run_tests.sh</code>; see <a href=\"README.md\">README.md</a> and <a "
+         "href=\"manifest.json\">manifest.json</a>.</p>\n<table border=\"1\">\n"
+      << "<tr><th>block</th><th>datasheet</th><th>testbench</th><th>vectors</th><th>latency / II</th></tr>\n";
+    for (const BlockSpec& b : bs) {
+        o << "<tr><td>" << b.block << "</td><td><a href=\"blocks/" << b.block << ".md\">blocks/" << b.block
+          << ".md</a></td><td><a href=\"tb/tb_" << b.block << ".v\">tb/tb_" << b.block << ".v</a></td><td>";
+        for (const VectorSet& s : b.sets) {
+            const std::string dir = "vectors/" + b.block + (s.name.empty() ? "" : "/" + s.name);
+            o << "<a href=\"" << dir << "/inputs.jsonl\">" << dir << "</a> (" << s.inputs.size() << ") ";
+        }
+        o << "</td><td>";
+        for (const Variant& v : b.variants) {
+            if (b.block == "velocity_selector")
+                o << v.name << ": " << v.latency << " own + " << v.ii << " per CORDIC call<br>";
+            else o << v.name << ": " << v.latency << " / " << v.ii << "<br>";
+        }
+        o << "</td></tr>\n";
+    }
+    o << "</table>\n<p><a href=\"run_tests.sh\">run_tests.sh</a></p>\n</body>\n</html>\n";
+    return o.str();
+}
+
+// ---- the command ---------------------------------------------------------------------
+
+std::string tool_version(const std::string& cmd) { return first_line(capture(cmd + " 2>&1")); }
+
+void check_configuration(const golden::ControllerParams& p, const system::ArchitectureConfig& arch) {
+    // The RTL has its micro-architectures' timing; an architecture that
+    // overrides latency or II describes hardware that does not exist.
+    const std::pair<const char*, const system::UnitConfig*> units[] = {
+        {"update_unit", &arch.update_unit}, {"collision_unit", &arch.collision_unit},
+        {"cordic", &arch.cordic}, {"velocity_selector", &arch.velocity_selector}};
+    for (const auto& [name, u] : units) {
+        system::UnitConfig standard = *u;
+        system::apply_micro_architecture(name, standard, p.cordic);
+        if (standard.latency != u->latency || standard.ii != u->ii)
+            throw UsageError(std::string("--arch: ") + name + ".latency: the architecture sets latency " +
+                             std::to_string(u->latency) + ", II " + std::to_string(u->ii) + "; the '" +
+                             u->micro_architecture + "' RTL has latency " + std::to_string(standard.latency) +
+                             ", II " + std::to_string(standard.ii));
+    }
+    const golden::RvoCandidateParams rom;
+    if (p.vs.rvo.speeds != rom.speeds || p.vs.rvo.headings != rom.headings)
+        throw UsageError("--config: vs.rvo: the RTL's candidate ROM (velocity_selector_rom.v) is generated for " +
+                         std::to_string(rom.speeds) + " speeds x " + std::to_string(rom.headings) + " headings");
+}
+
+int run_spec(const SpecOptions& o) {
+    try {
+        if (o.out.empty()) throw UsageError("--out: required (the package directory)");
+        const golden::ControllerParams params = [&] {
+            golden::ControllerParams p = load_params(o.policy, o.policy_opt->count() > 0,
+                                                     o.config_opt->count() > 0 ? &o.config_file : nullptr);
+            p.normalise();
+            return p;
+        }();
+        const system::ArchitectureConfig arch =
+            load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic);
+        check_configuration(params, arch);
+
+        const fs::path out(o.out);
+        std::error_code ec;
+        fs::create_directories(out, ec);
+        if (ec || !fs::is_directory(out)) throw UsageError("--out: cannot create directory " + o.out);
+        for (const char* sub : {"blocks", "vectors", "tb", "rtl"}) fs::remove_all(out / sub);
+
+        // The RTL, copied: the package's testbenches and datasheets use this copy.
+        const fs::path rtl = out / "rtl";
+        fs::create_directories(rtl);
+        std::vector<fs::path> sources;
+        for (const auto& e : fs::directory_iterator(MRCA_RTL_DIR)) {
+            const std::string ext = e.path().extension().string();
+            if (ext == ".v" || ext == ".vh") sources.push_back(e.path());
+        }
+        std::sort(sources.begin(), sources.end());
+        for (const fs::path& s : sources) fs::copy_file(s, rtl / s.filename(), fs::copy_options::overwrite_existing);
+        std::cerr << "mrca spec: copied " << sources.size() << " RTL files to " << rtl.string() << "\n";
+
+        std::vector<BlockSpec> bs = blocks(params, arch);
+        SplitMix rng{o.seed};
+        const unsigned full_rate = std::max(16u, o.vectors / 10);
+        for (BlockSpec& b : bs) {
+            std::cerr << "mrca spec: " << b.block << ": vectors" << std::flush;
+            for (VectorSet& s : b.sets) {
+                std::size_t corners = 0;
+                std::vector<json> in;
+                if (s.unit == axis::Unit::update_unit) in = um_vectors(params, o.vectors, rng, corners);
+                else if (s.unit == axis::Unit::collision_unit) in = cd_vectors(params, o.vectors, rng, corners);
+                else if (s.unit == axis::Unit::velocity_selector) in = vs_vectors(params, o.vectors, rng, corners);
+                else in = cordic_vectors(s.unit == axis::Unit::cordic_rotate, o.vectors, rng, corners);
+                if (in.size() > o.vectors)
+                    throw UsageError("--vectors: " + std::to_string(o.vectors) + " is fewer than the " +
+                                     std::to_string(in.size()) + " corner cases of " + b.block +
+                                     (s.name.empty() ? "" : " " + s.name));
+                for (const json& j : in) add_vector(s, j, params);
+                s.corners = corners;
+                const fs::path dir = out / "vectors" / b.block / s.name;
+                const axis::Interface& itf = axis::interface_of(s.unit);
+                auto lines = [](const std::vector<std::string>& v) {
+                    std::string t;
+                    for (const std::string& l : v) t += l + "\n";
+                    return t;
+                };
+                for (std::size_t k = 0; k < itf.inputs.size(); ++k)
+                    write_file(dir / (itf.inputs[k].name + ".hex"), lines(s.in_hex[k]));
+                write_file(dir / (itf.outputs[0].name + ".hex"), lines(s.out_hex));
+                write_file(dir / "inputs.jsonl", lines(s.inputs));
+                write_file(dir / "expected.jsonl", lines(s.expected));
+                if (s.unit == axis::Unit::velocity_selector) {
+                    std::string t;
+                    char buf[8];
+                    for (unsigned c : s.calls) {
+                        std::snprintf(buf, sizeof buf, "%02x\n", c);
+                        t += buf;
+                    }
+                    write_file(dir / "cordic_calls.hex", t);
+                }
+                std::cerr << " " << (s.name.empty() ? "" : s.name + " ") << s.inputs.size() << std::flush;
+            }
+
+            // Ports from the RTL; the testbench connects them by name.
+            std::cerr << ", ports (yosys)" << std::flush;
+            const std::vector<Port> ports = rtl_ports(o.yosys, rtl, b.module, out);
+            spec::TbSpec tb;
+            tb.block = b.block;
+            tb.module = b.module;
+            tb.parameters = b.params;
+            tb.vectors = o.vectors;
+            tb.full_rate = full_rate;
+            const Variant& v0 = b.variants.front();
+            tb.selector = b.block == "velocity_selector";
+            tb.latency = v0.latency;
+            tb.ii = v0.ii;
+            tb.own_cycles = v0.latency;
+            tb.cordic_latency = v0.ii;
+            long longest = 0;
+            for (const Variant& v : b.variants) longest = std::max(longest, v.latency + 2 * v.ii);
+            tb.timeout = 16 * longest + 64;
+            for (const VectorSet& s : b.sets) {
+                const axis::Interface& itf = axis::interface_of(s.unit);
+                const std::string dir = "vectors/" + b.block + (s.name.empty() ? "" : "/" + s.name) + "/";
+                spec::TbSet set;
+                if (s.unit == axis::Unit::cordic_translate) set.condition = "Function == 0";
+                if (s.unit == axis::Unit::cordic_rotate) set.condition = "Function == 1";
+                set.second_input_active = "(Function == 1)";
+                for (std::size_t k = 0; k < itf.inputs.size(); ++k)
+                    set.inputs.push_back({itf.inputs[k].name, itf.inputs[k].tdata_bits, k == 0, dir + itf.inputs[k].name + ".hex"});
+                set.output = {itf.outputs[0].name, itf.outputs[0].tdata_bits, true, dir + itf.outputs[0].name + ".hex"};
+                set.calls_file = dir + "cordic_calls.hex";
+                tb.sets.push_back(set);
+            }
+            // Every port of the RTL, mapped to the testbench's signals by its channel.
+            const spec::TbSet* widest = &tb.sets.front();
+            for (const spec::TbSet& s : tb.sets)
+                if (s.inputs.size() > widest->inputs.size()) widest = &s;
+            std::map<std::string, std::string> sig{{"aclk", "aclk"}, {"aresetn", "aresetn"}};
+            const char* sfx[] = {"tvalid", "tready", "tdata", "tuser", "tlast"};
+            const char* in_sig[] = {"v", "r", "d", "u", "l"};
+            const char* out_sig[] = {"vo", "ro", "dout", "uo", "lo"};
+            for (std::size_t k = 0; k < widest->inputs.size(); ++k)
+                for (int i = 0; i < 5; ++i)
+                    sig[widest->inputs[k].prefix + "_" + sfx[i]] = std::string(in_sig[i]) + std::to_string(k);
+            for (int i = 0; i < 5; ++i) sig[widest->output.prefix + "_" + sfx[i]] = out_sig[i];
+            for (const Port& pt : ports) {
+                const auto it = sig.find(pt.name);
+                if (it == sig.end())
+                    throw UsageError("rtl/" + b.module + ".v: port " + pt.name + ": not a channel of the field tables");
+                tb.ports.emplace_back(pt.name, it->second);
+            }
+            write_file(out / "tb" / ("tb_" + b.block + ".v"), spec::testbench(tb));
+            write_file(out / "blocks" / (b.block + ".md"),
+                       datasheet(b, ports, rtl_params(rtl / (b.module + ".v")), params, arch, o.vectors));
+            std::cerr << ", datasheet, testbench\n";
+        }
+
+        write_file(out / "run_tests.sh", run_tests(bs, o.vectors));
+        fs::permissions(out / "run_tests.sh", fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
+                        fs::perm_options::add);
+        write_file(out / "README.md", package_readme(bs, params, arch, o.vectors));
+        write_file(out / "index.html", index_html(bs, params, arch));
+
+        // The manifest: tools, configuration, source commit, every file's sha256.
+        ordered_json m;
+        m["generator"] = "mrca spec";
+        m["mrca_version"] = MRCA_VERSION;
+        const std::string src = shell_quote(MRCA_SOURCE_DIR);
+        const std::string commit = first_line(capture("git -C " + src + " rev-parse HEAD 2>/dev/null"));
+        m["git_commit"] = commit.empty() ? nullptr : ordered_json(commit);
+        m["git_dirty"] = !capture("git -C " + src + " status --porcelain 2>/dev/null").empty();
+        m["tools"] = {{"yosys", tool_version(shell_quote(o.yosys) + " -V")},
+                      {"iverilog", tool_version("iverilog -V")},
+                      {"verilator", tool_version("verilator --version")}};
+        m["configuration"] = {{"policy", golden::to_string(params.policy)},
+                              {"robots", o.robots},
+                              {"vectors_per_set", o.vectors},
+                              {"seed", o.seed},
+                              {"parameters", config::to_json(params)},
+                              {"architecture", system::to_json(arch)}};
+        ordered_json vb = ordered_json::object();
+        for (const BlockSpec& b : bs) {
+            ordered_json e;
+            for (const VectorSet& s : b.sets) e[s.name.empty() ? "vectors" : s.name] = s.inputs.size();
+            ordered_json vars = ordered_json::array();
+            for (const Variant& v : b.variants) {
+                ordered_json vj;
+                vj["name"] = v.name;
+                vj["micro_architecture"] = v.micro;
+                for (const auto& [k, val] : v.params) vj["parameters"][k] = val;
+                if (b.block == "velocity_selector") {
+                    vj["own_cycles"] = v.latency;
+                    vj["cordic_latency"] = v.ii;
+                } else {
+                    vj["latency"] = v.latency;
+                    vj["ii"] = v.ii;
+                }
+                vj["in_architecture"] = v.chosen;
+                vars.push_back(vj);
+            }
+            e["variants"] = vars;
+            system::UnitConfig u = system::unit_config(arch, b.sets.front().unit);
+            e["units_for_robots"] = u.units(o.robots);
+            vb[b.block] = e;
+        }
+        m["blocks"] = vb;
+        std::vector<fs::path> files;
+        for (const auto& e : fs::recursive_directory_iterator(out))
+            if (e.is_regular_file() && e.path().filename() != "manifest.json" &&
+                fs::relative(e.path(), out).begin()->string() != "build")
+                files.push_back(e.path());
+        std::sort(files.begin(), files.end());
+        ordered_json sums = ordered_json::object();
+        for (const fs::path& f : files) sums[fs::relative(f, out).generic_string()] = sha256_hex(read_all(f));
+        m["sha256"] = sums;
+        write_file(out / "manifest.json", m.dump(2) + "\n");
+        std::cerr << "mrca spec: wrote " << files.size() + 1 << " files to " << out.string() << "\n";
+        std::cout << (out / "README.md").string() << "\n";
+        return kExitOk;
+    } catch (const UsageError& e) {
+        std::cerr << "mrca spec: " << e.what() << "\n";
+        return kExitBadInput;
+    } catch (const ConfigError& e) {
+        std::cerr << "mrca spec: " << e.what() << "\n";
+        return kExitBadInput;
+    }
+}
+
+}  // namespace
+
+Command add_spec_command(CLI::App& app) {
+    auto o = std::make_shared<SpecOptions>();
+    CLI::App* sub = app.add_subcommand(
+        "spec", "Write the hardware handoff package: datasheets, golden vectors, Verilog testbenches, run_tests.sh");
+    sub->add_option("--out", o->out, "Package directory (created; its blocks/, vectors/, tb/, rtl/ are replaced)")
+        ->type_name("DIR");
+    o->arch_opt = sub->add_option("--arch", o->arch_file, "Architecture file (JSON, docs/timing.md): which "
+                                                          "micro-architectures it uses")
+                      ->type_name("FILE");
+    o->policy_opt = sub->add_option("--policy", o->policy, "Collision-avoidance policy (sets the parameters)")
+                        ->check(CLI::IsMember({"thesis", "rvo"}))
+                        ->capture_default_str();
+    o->config_opt = sub->add_option("--config", o->config_file, "Parameter file (JSON, docs/config.md)")->type_name("FILE");
+    sub->add_option("--robots", o->robots, "Robots N: the architecture's unit counts in the manifest")
+        ->check(CLI::Range(1u, 1024u))
+        ->capture_default_str();
+    sub->add_option("--vectors", o->vectors, "Vectors per block (per CORDIC function)")
+        ->check(CLI::Range(2000u, 1000000u))
+        ->capture_default_str();
+    sub->add_option("--seed", o->seed, "Seed of the random vectors")->capture_default_str();
+    sub->add_option("--yosys", o->yosys, "Yosys binary (reads the RTL's ports)")->capture_default_str();
+    sub->footer("Writes DIR/README.md, index.html, manifest.json, run_tests.sh, blocks/, vectors/, tb/, rtl/ "
+                "(docs/spec.md). A bad option: one line 'mrca spec: FIELD: problem', exit code 2.");
+    return {sub, [o] { return run_spec(*o); }};
+}
+
+}  // namespace mrca::app

@@ -1,0 +1,47 @@
+// The self-checking Verilog-2005 testbench `mrca spec` writes per block
+// (docs/spec.md "Testbenches"): one template, filled in per block from the
+// field tables, the RTL's ports and the timing tables (app/spec.cpp).
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace mrca::app::spec {
+
+// One input or output channel as the testbench drives or watches it.
+struct TbChannel {
+    std::string prefix;  // port prefix, e.g. "s_axis_state"
+    unsigned bits = 0;   // TDATA width
+    bool user_last = true;  // has TUSER and TLAST
+    std::string file;    // vector file, relative to the package root
+};
+
+// One vector set the testbench reads (CORDIC: translate and rotate, chosen by
+// a parameter; else one).
+struct TbSet {
+    std::string condition;  // Verilog condition selecting this set ("" : always)
+    std::vector<TbChannel> inputs;
+    TbChannel output;
+    std::string calls_file;  // velocity selector: CORDIC calls per beat
+    std::string second_input_active;  // Verilog condition: the second input channel is used
+};
+
+struct TbSpec {
+    std::string block;   // tb_<block>, PASS <block>
+    std::string module;  // the DUT
+    std::vector<std::pair<std::string, long>> parameters;  // DUT parameters and their defaults
+    // Timing parameters with their defaults (the first variant's).
+    long latency = 0, ii = 0;
+    bool selector = false;  // latency = OwnCycles + calls * CordicLatency, II = one selection at a time
+    long own_cycles = 0, cordic_latency = 0;
+    std::vector<TbSet> sets;  // all with the same channel shapes
+    std::vector<std::pair<std::string, std::string>> ports;  // DUT port -> tb signal
+    unsigned vectors = 0, full_rate = 0;
+    long timeout = 0;
+};
+
+// The testbench's text.
+std::string testbench(const TbSpec& s);
+
+}  // namespace mrca::app::spec

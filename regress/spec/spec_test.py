@@ -1,0 +1,353 @@
+"""`mrca spec`: the hardware handoff package (docs/spec.md).
+
+    spec_test.py MRCA_BINARY [TEST_NAME ...]
+
+Each test generates a small package (2,000 vectors per set instead of the
+default 10,000, to keep the label's run time short) in its own temporary
+directory and checks one promise of it: the files and the manifest, the
+vectors against `mrca eval`, every testbench on Icarus Verilog and on
+Verilator, that a wrong variant, mutated RTL or a corrupted vector fails,
+the datasheets against the timing tables and docs/interfaces.md, the links.
+"""
+import hashlib
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import mrca_unittest  # noqa: E402
+
+MRCA = os.environ.get("MRCA_BIN", "")
+REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+VECTORS = 2000
+BLOCKS = ["update_unit", "collision_unit", "cordic", "velocity_selector"]
+VARIANTS = {
+    "update_unit": ["iterative", "pipelined"],
+    "collision_unit": ["iterative", "pipelined"],
+    "cordic": ["translate_parallel", "translate_word_serial", "rotate_parallel", "rotate_word_serial"],
+    "velocity_selector": ["fsm_cordic_parallel", "fsm_cordic_word_serial"],
+}
+EVAL = {"update_unit": "um", "collision_unit": "cd", "cordic": "cordic", "velocity_selector": "vs"}
+
+
+class SpecCase(mrca_unittest.SceneCase):
+    tmp_prefix = "mrca-spec-test-"
+
+    def spec(self, *options, out="pkg"):
+        path = os.path.join(self.tmp, out)
+        p = subprocess.run([MRCA, "spec", "--out", path, "--vectors", str(VECTORS)] + list(options),
+                           capture_output=True, text=True, timeout=300)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        return path
+
+    def run_tests(self, pkg, sims, *blocks):
+        env = dict(os.environ, MRCA_SPEC_SIMS=sims, MRCA_SPEC_BUILD=os.path.join(self.tmp, "build"))
+        p = subprocess.run([os.path.join(pkg, "run_tests.sh")] + list(blocks), capture_output=True, text=True,
+                           timeout=1200, env=env)
+        return p.returncode, p.stdout
+
+    def icarus(self, pkg, block, params):
+        """One testbench on Icarus with the given -P parameters: (passed, log)."""
+        vvp = os.path.join(self.tmp, "tb_%s.vvp" % block)
+        cmd = ["iverilog", "-g2005", "-Irtl", "-yrtl", "-s", "tb_" + block, "-o", vvp]
+        cmd += ["-Ptb_%s.%s=%s" % (block, k, v) for k, v in params.items()]
+        p = subprocess.run(cmd + ["tb/tb_%s.v" % block], cwd=pkg, capture_output=True, text=True, timeout=300)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        r = subprocess.run(["vvp", "-n", vvp], cwd=pkg, capture_output=True, text=True, timeout=600,
+                           stdin=subprocess.DEVNULL)
+        passed = r.returncode == 0 and ("PASS %s %d/%d" % (block, VECTORS, VECTORS)) in r.stdout.splitlines()
+        return passed, r.stdout
+
+    def assert_all_pass(self, sims):
+        pkg = self.spec()
+        rc, out = self.run_tests(pkg, sims)
+        self.assertEqual(rc, 0, out)
+        lines = out.splitlines()
+        for sim in sims.split():
+            for block in BLOCKS:
+                for variant in VARIANTS[block]:
+                    want = re.compile(r"^PASS %s +%s +%s +%d/%d$" % (sim, block, variant, VECTORS, VECTORS))
+                    self.assertTrue(any(want.match(l) for l in lines), "%s %s %s:\n%s" % (sim, block, variant, out))
+        self.assertEqual(len(lines), len(sims.split()) * sum(len(v) for v in VARIANTS.values()), out)
+
+
+class GenerationTest(SpecCase):
+    def test_package_holds_every_promised_file_and_the_manifest_hashes_them(self):
+        pkg = self.spec()
+        for f in ["README.md", "index.html", "manifest.json", "run_tests.sh"]:
+            self.assertTrue(os.path.isfile(os.path.join(pkg, f)), f)
+        for b in BLOCKS:
+            self.assertTrue(os.path.isfile(os.path.join(pkg, "blocks", b + ".md")), b)
+            self.assertTrue(os.path.isfile(os.path.join(pkg, "tb", "tb_%s.v" % b)), b)
+        m = json.load(open(os.path.join(pkg, "manifest.json")))
+        for tool in ["yosys", "iverilog", "verilator"]:
+            self.assertTrue(m["tools"][tool], tool)
+        self.assertRegex(m["git_commit"], "^[0-9a-f]{40}$")
+        self.assertEqual(m["configuration"]["policy"], "rvo")
+        self.assertEqual(m["configuration"]["vectors_per_set"], VECTORS)
+        listed = set(m["sha256"])
+        on_disk = set()
+        for root, _, files in os.walk(pkg):
+            for f in files:
+                rel = os.path.relpath(os.path.join(root, f), pkg)
+                if rel != "manifest.json":
+                    on_disk.add(rel)
+        self.assertEqual(listed, on_disk)
+        for rel, digest in m["sha256"].items():
+            with open(os.path.join(pkg, rel), "rb") as f:
+                self.assertEqual(hashlib.sha256(f.read()).hexdigest(), digest, rel)
+
+    def test_vector_files_have_one_line_per_beat_of_the_channel_width(self):
+        pkg = self.spec()
+        widths = channel_widths(open(os.path.join(REPO, "docs", "interfaces.md")).read())
+        sets = {"update_unit": [("", "update_unit")], "collision_unit": [("", "collision_unit")],
+                "cordic": [("translate", "cordic translate"), ("rotate", "cordic rotate")],
+                "velocity_selector": [("", "velocity_selector")]}
+        for block, entries in sets.items():
+            for sub, section in entries:
+                d = os.path.join(pkg, "vectors", block, sub)
+                for channel, bits in widths[section].items():
+                    lines = open(os.path.join(d, channel + ".hex")).read().split()
+                    self.assertEqual(len(lines), VECTORS, (block, channel))
+                    self.assertTrue(all(len(l) == bits // 4 and re.fullmatch("[0-9a-f]+", l) for l in lines),
+                                    (block, channel))
+
+    def test_jsonl_vectors_are_what_mrca_eval_prints_for_them(self):
+        for policy in ["rvo", "thesis"]:
+            pkg = self.spec("--policy", policy, out="pkg_" + policy)
+            for block in BLOCKS:
+                for sub in (["translate", "rotate"] if block == "cordic" else [""]):
+                    d = os.path.join(pkg, "vectors", block, sub)
+                    with open(os.path.join(d, "inputs.jsonl")) as f:
+                        p = subprocess.run([MRCA, "eval", EVAL[block], "--policy", policy], stdin=f,
+                                           capture_output=True, text=True, timeout=300)
+                    self.assertEqual(p.returncode, 0, p.stderr)
+                    self.assertEqual(p.stdout, open(os.path.join(d, "expected.jsonl")).read(), (policy, block, sub))
+
+    def test_vectors_include_the_thesis_tables_and_saturating_corners(self):
+        pkg = self.spec("--policy", "thesis")
+        for name, block in [("thesis_um", "update_unit"), ("thesis_cd", "collision_unit")]:
+            rows = [l for l in open(os.path.join(REPO, "regress", "vectors", name + ".jsonl")).read().splitlines() if l]
+            expected = open(os.path.join(REPO, "regress", "vectors", name + ".expected.jsonl")).read().splitlines()
+            inputs = open(os.path.join(pkg, "vectors", block, "inputs.jsonl")).read().splitlines()
+            outputs = open(os.path.join(pkg, "vectors", block, "expected.jsonl")).read().splitlines()
+            for row, exp in zip(rows, expected):
+                i = [json.loads(l) for l in inputs].index(json.loads(row))
+                self.assertEqual(json.loads(outputs[i]), json.loads(exp), name)
+        um = [json.loads(l) for l in open(os.path.join(pkg, "vectors", "update_unit", "expected.jsonl"))]
+        self.assertTrue(any(o["overflow"] for o in um) and not all(o["overflow"] for o in um))
+        # the selector saturates above 1 m/s at its CORDIC boundary
+        vs = [json.loads(l) for l in open(os.path.join(pkg, "vectors", "velocity_selector", "expected.jsonl"))]
+        self.assertTrue(any(o["overflow"] for o in vs) and not all(o["overflow"] for o in vs))
+
+    def test_bad_options_are_one_line_naming_the_field_and_exit_2(self):
+        bad_arch = mrca_unittest.write_temp(json.dumps({"update_unit": {"micro_architecture": "iterative",
+                                                                        "latency": 5}}))
+        cases = [
+            ([], "--out"),
+            (["--out", os.path.join(self.tmp, "x"), "--vectors", "10"], "--vectors"),
+            (["--out", os.path.join(self.tmp, "x"), "--arch", bad_arch], "--arch"),
+            (["--out", os.path.join(self.tmp, "x"), "--arch", os.path.join(self.tmp, "missing.json")], "--arch"),
+            (["--out", os.path.join(self.tmp, "x"), "--policy", "nope"], "--policy"),
+        ]
+        try:
+            for args, field in cases:
+                p = subprocess.run([MRCA, "spec"] + args, capture_output=True, text=True, timeout=60)
+                self.assertEqual(p.returncode, 2, (args, p.stderr))
+                lines = p.stderr.strip().splitlines()
+                self.assertEqual(len(lines), 1, (args, p.stderr))
+                self.assertTrue(lines[0].startswith("mrca spec: ") and field in lines[0], (args, lines[0]))
+        finally:
+            os.remove(bad_arch)
+
+
+class SimulatorTest(SpecCase):
+    def test_every_testbench_passes_on_icarus(self):
+        self.assert_all_pass("icarus")
+
+    def test_every_testbench_passes_on_verilator(self):
+        self.assert_all_pass("verilator")
+
+    def test_another_micro_architectures_timing_fails_the_testbench(self):
+        pkg = self.spec()
+        # The pipelined update unit checked against the iterative unit's datasheet, and back.
+        ok, log = self.icarus(pkg, "update_unit", {"Pipelined": 1, "Latency": 8, "II": 8})
+        self.assertFalse(ok, log)
+        self.assertRegex(log, r"MISMATCH update_unit vector \d+: (latency|II)")
+        ok, log = self.icarus(pkg, "collision_unit", {"Pipelined": 0, "Latency": 6, "II": 1})
+        self.assertFalse(ok, log)
+        self.assertRegex(log, r"MISMATCH collision_unit vector \d+: (latency|II)")
+        # A selector whose CORDIC is claimed one cycle faster.
+        ok, log = self.icarus(pkg, "velocity_selector", {"CordicLatency": 17})
+        self.assertFalse(ok, log)
+        self.assertIn("latency", log)
+        # The right ones pass.
+        self.assertTrue(self.icarus(pkg, "update_unit", {"Pipelined": 1, "Latency": 4, "II": 1})[0])
+
+    def test_mutated_rtl_fails_with_the_vector_index(self):
+        pkg = self.spec()
+        mutations = [
+            # the update unit's saturation bound off by one
+            ("update_unit", "update_unit.v", "sat16 = {1'b1, 16'h7fff};", "sat16 = {1'b1, 16'h7ffe};", {}),
+            # the pipelined collision unit's cone test not strict (lhs == rhs: two identical robots)
+            ("collision_unit", "collision_unit.v", "wire in_cone = s5_lhs_q < {2'd0, s5_rhs_q};",
+             "wire in_cone = s5_lhs_q <= {2'd0, s5_rhs_q};", {"Pipelined": 1, "Latency": 6, "II": 1}),
+        ]
+        for block, f, old, new, params in mutations:
+            path = os.path.join(pkg, "rtl", f)
+            text = open(path).read()
+            self.assertIn(old, text)
+            open(path, "w").write(text.replace(old, new))
+            ok, log = self.icarus(pkg, block, params)
+            self.assertFalse(ok, log)
+            self.assertRegex(log, r"MISMATCH %s vector \d+: TDATA [0-9a-f]+, expected [0-9a-f]+" % block)
+            self.assertRegex(log, r"FAIL %s" % block)
+            open(path, "w").write(text)
+
+    def test_corrupted_vector_fails_naming_its_index(self):
+        pkg = self.spec()
+        for block, sub, channel, params in [("update_unit", "", "m_axis_prediction", {}),
+                                            ("cordic", "rotate", "m_axis_dout", {"Function": 1})]:
+            path = os.path.join(pkg, "vectors", block, sub, channel + ".hex")
+            lines = open(path).read().splitlines()
+            index = 1234
+            original = lines[index]
+            lines[index] = ("1" if original[0] == "0" else "0") + original[1:]
+            open(path, "w").write("\n".join(lines) + "\n")
+            ok, log = self.icarus(pkg, block, params)
+            self.assertFalse(ok, log)
+            self.assertIn("MISMATCH %s vector %d: TDATA" % (block, index), log)
+            self.assertIn("FAIL %s" % block, log)
+        # run_tests.sh reports it and fails
+        rc, out = self.run_tests(pkg, "icarus", "update_unit")
+        self.assertNotEqual(rc, 0, out)
+        self.assertRegex(out, r"(?m)^FAIL icarus +update_unit +iterative")
+
+
+class DatasheetTest(SpecCase):
+    def tlm_timing(self, micro):
+        """Latency and II per block from the timed model's effective architecture (mrca accel's config.json)."""
+        arch = {"name": "spec-test", "clock_ns": 10}
+        for block, m in micro.items():
+            arch[block] = {"mapping": "per_robot", "count": 1, "micro_architecture": m}
+        arch_file = os.path.join(self.tmp, "arch.json")
+        json.dump(arch, open(arch_file, "w"))
+        states = os.path.join(self.tmp, "states.jsonl")
+        robot = {"x": 0, "y": 0, "vx": 0, "vy": 0, "ax": 0, "ay": 0, "tx": 2048, "ty": 0}
+        open(states, "w").write(json.dumps({"robots": [robot, dict(robot, x=4096, tx=0)]}) + "\n")
+        out = os.path.join(self.tmp, "accel")
+        p = subprocess.run([MRCA, "accel", "--states", states, "--arch", arch_file, "--out", out],
+                           capture_output=True, text=True, timeout=300)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        return json.load(open(os.path.join(out, "config.json")))["architecture"]
+
+    def test_datasheet_latency_and_ii_equal_the_timed_models(self):
+        pkg = self.spec()
+        rows = {b: timing_rows(open(os.path.join(pkg, "blocks", b + ".md")).read()) for b in BLOCKS}
+        for m_ucd, m_cordic in [("iterative", "parallel"), ("pipelined", "word_serial")]:
+            a = self.tlm_timing({"update_unit": m_ucd, "collision_unit": m_ucd, "cordic": m_cordic,
+                                 "velocity_selector": "fsm"})
+            for block in ["update_unit", "collision_unit"]:
+                self.assertEqual(rows[block][m_ucd][1:3], [str(a[block]["latency"]), str(a[block]["ii"])], block)
+            for f in ["translate", "rotate"]:
+                r = rows["cordic"][f + "_" + m_cordic]
+                self.assertEqual(r[1:3], [str(a["cordic"]["latency"]), str(a["cordic"]["ii"])])
+            vs = rows["velocity_selector"]["fsm_cordic_" + m_cordic]
+            self.assertEqual(vs[1:3], [str(a["velocity_selector"]["latency"]), str(a["cordic"]["latency"])])
+            # rvo: one CORDIC call per candidate
+            self.assertTrue(vs[3].startswith(str(a["velocity_selector"]["latency"] + a["cordic"]["latency"]) + " "))
+
+    def test_datasheet_fields_and_port_widths_equal_the_field_tables(self):
+        pkg = self.spec()
+        ref = channel_tables(open(os.path.join(REPO, "docs", "interfaces.md")).read())
+        for block in BLOCKS:
+            text = open(os.path.join(pkg, "blocks", block + ".md")).read()
+            got = datasheet_tables(text, block)
+            want = {k: v for k, v in ref.items() if k[0].split()[0] == block}
+            self.assertEqual(set(got), set(want), block)
+            for k in want:
+                self.assertEqual(got[k], want[k], (block, k))
+            ports = dict(re.findall(r"^\| `(\w+)` \| (?:input|output) \| (\d+) \|$", text, re.M))
+            for (section, channel), (bits, _) in want.items():
+                self.assertEqual(int(ports[channel + "_tdata"]), bits, (block, channel))
+                if channel != "s_axis_phase":
+                    self.assertEqual(ports[channel + "_tuser"], "16")
+                    self.assertEqual(ports[channel + "_tlast"], "1")
+
+    def test_links_in_index_html_readme_and_datasheets_resolve(self):
+        pkg = self.spec()
+        pages = ["README.md", "index.html"] + [os.path.join("blocks", b + ".md") for b in BLOCKS]
+        checked = 0
+        for page in pages:
+            text = open(os.path.join(pkg, page)).read()
+            links = re.findall(r'href="([^"#]+)"', text) + re.findall(r"\]\(([^)#]+)\)", text)
+            links += re.findall(r"`(\.\./[^`]+)`", text)
+            for link in links:
+                target = os.path.normpath(os.path.join(pkg, os.path.dirname(page), link))
+                self.assertTrue(os.path.exists(target), "%s: %s" % (page, link))
+                checked += 1
+        self.assertGreater(checked, 20)
+
+
+# ---- parsing the generated pages and docs/interfaces.md ---------------------------------
+
+def channel_tables(text):
+    """{(section, channel): (tdata bits, [rows])} of docs/interfaces.md."""
+    out, section, key = {}, None, None
+    for line in text.splitlines():
+        m = re.match(r"^## (.+)$", line)
+        if m:
+            section, key = m.group(1), None
+            continue
+        m = re.match(r"^\*\*(\w+)\*\* \((in|out)\), TDATA (\d+) bits", line)
+        if m and section:
+            key = (section, m.group(1))
+            out[key] = (int(m.group(3)), [])
+            continue
+        if key and line.startswith("| ") and not line.startswith("| bits"):
+            out[key][1].append(line)
+        elif key and not line.startswith("|") and out[key][1]:
+            key = None
+    return out
+
+
+def channel_widths(text):
+    widths = {}
+    for (section, channel), (bits, _) in channel_tables(text).items():
+        widths.setdefault(section, {})[channel] = bits
+    return widths
+
+
+def datasheet_tables(text, block):
+    """The same, from a datasheet: sections named as docs/interfaces.md names them."""
+    out, key = {}, None
+    for line in text.splitlines():
+        m = re.match(r"^\*\*(\w+)\*\* \((in|out)(?:, (\w+))?\), TDATA (\d+) bits", line)
+        if m:
+            section = block + (" " + m.group(3) if m.group(3) else "")
+            key = (section, m.group(1))
+            out[key] = (int(m.group(4)), [])
+            continue
+        if key and line.startswith("| ") and not line.startswith("| bits"):
+            out[key][1].append(line)
+        elif key and not line.startswith("|") and out[key][1]:
+            key = None
+    return out
+
+
+def timing_rows(text):
+    """{variant: [cells...]} of a datasheet's timing table (cells after the variant name)."""
+    section = text.split("## Timing", 1)[1].split("\n## ", 1)[0]
+    rows = {}
+    for line in section.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) > 3 and cells[0] not in ("variant", "---") and not cells[0].startswith("---"):
+            rows[cells[0]] = cells[1:]
+    return rows
+
+
+if __name__ == "__main__":
+    mrca_unittest.main(__name__)
