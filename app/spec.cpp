@@ -893,6 +893,18 @@ int run_spec(const SpecOptions& o) {
 
         const fs::path out(o.out);
         std::error_code ec;
+        // Only a package of ours is replaced: --out . in a source tree must not
+        // lose its rtl/.
+        if (fs::is_directory(out) && !fs::is_empty(out)) {
+            bool ours = false;
+            try {
+                ours = json::parse(read_all(out / "manifest.json")).value("generator", "") == "mrca spec";
+            } catch (const std::exception&) {
+            }
+            if (!ours)
+                throw UsageError("--out: " + o.out + " is not empty and holds no package of mrca spec (manifest.json); "
+                                 "choose a new directory");
+        }
         fs::create_directories(out, ec);
         if (ec || !fs::is_directory(out)) throw UsageError("--out: cannot create directory " + o.out);
         for (const char* sub : {"blocks", "vectors", "tb", "rtl"}) fs::remove_all(out / sub);

@@ -99,6 +99,10 @@ class GenerationTest(SpecCase):
         for rel, digest in m["sha256"].items():
             with open(os.path.join(pkg, rel), "rb") as f:
                 self.assertEqual(hashlib.sha256(f.read()).hexdigest(), digest, rel)
+        # regenerating into the package gives the same files (seeded)
+        self.spec()
+        again = json.load(open(os.path.join(pkg, "manifest.json")))
+        self.assertEqual(again["sha256"], m["sha256"])
 
     def test_vector_files_have_one_line_per_beat_of_the_channel_width(self):
         pkg = self.spec()
@@ -152,7 +156,11 @@ class GenerationTest(SpecCase):
             (["--out", os.path.join(self.tmp, "x"), "--arch", bad_arch], "--arch"),
             (["--out", os.path.join(self.tmp, "x"), "--arch", os.path.join(self.tmp, "missing.json")], "--arch"),
             (["--out", os.path.join(self.tmp, "x"), "--policy", "nope"], "--policy"),
+            # a directory that is not a package: nothing in it is replaced
+            (["--out", os.path.join(self.tmp, "tree")], "--out"),
         ]
+        os.makedirs(os.path.join(self.tmp, "tree", "rtl"))
+        open(os.path.join(self.tmp, "tree", "rtl", "keep.v"), "w").write("module keep; endmodule\n")
         try:
             for args, field in cases:
                 p = subprocess.run([MRCA, "spec"] + args, capture_output=True, text=True, timeout=60)
@@ -160,6 +168,7 @@ class GenerationTest(SpecCase):
                 lines = p.stderr.strip().splitlines()
                 self.assertEqual(len(lines), 1, (args, p.stderr))
                 self.assertTrue(lines[0].startswith("mrca spec: ") and field in lines[0], (args, lines[0]))
+            self.assertTrue(os.path.isfile(os.path.join(self.tmp, "tree", "rtl", "keep.v")))
         finally:
             os.remove(bad_arch)
 
