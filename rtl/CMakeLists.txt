@@ -27,8 +27,10 @@ set_source_files_properties(${MRCA_RTL_BRIDGE_SOURCES} PROPERTIES COMPILE_OPTION
 # Time unit and precision 1 ps, SystemC's resolution. No --assert here: the
 # transactor snapshots a model as the bytes of its root object
 # (verilated_pins.hpp), and an assertion's state breaks that (Verilator 5.006:
-# a restored model with assertions hangs, regress/bridge/snapshot_test); the
-# equivalence tests' models carry the AXI4-Stream assertions instead.
+# a restored model with assertions hangs, regress/bridge/snapshot_test). The
+# AXI4-Stream checks of rtl/src/axis_checker.v are plain Verilog-2005 (no
+# assertions), so these models carry them too: their state is ordinary
+# registers, snapshotted with the rest.
 function(mrca_rtl_model source prefix)
   get_filename_component(top ${source} NAME_WE)
   verilate(mrca_rtl SOURCES ${MRCA_RTL_SRC}/${source} PREFIX ${prefix} TOP_MODULE ${top} TRACE_FST
