@@ -740,7 +740,7 @@ std::string run_tests(const std::vector<BlockSpec>& bs, unsigned vectors) {
       << "N=" << vectors << "\n"
       << "failed=0\n"
       << "if command -v ccache >/dev/null 2>&1; then OBJCACHE=ccache; export OBJCACHE; fi\n\n"
-      << "# run SIM BLOCK VARIANT K=V...\n"
+      << "# run SIM BLOCK VARIANT: one testbench run, with the parameters in $params (K=V ...)\n"
       << "run() {\n"
       << "  sim=$1; blk=$2; var=$3; shift 3\n"
       << "  dir=$BUILD/$sim/$blk.$var\n"
