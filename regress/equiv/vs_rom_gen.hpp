@@ -37,7 +37,11 @@ inline std::string rom_verilog(const mrca::golden::RvoCandidateParams& p) {
     s += "  generate\n";
     std::snprintf(buf, sizeof buf, "    if (Speeds != %u || Headings != %u) begin : g_bad_params\n", p.speeds, p.headings);
     s += buf;
-    s += "      $error(\"velocity_selector_rom: generated for other Speeds/Headings; regenerate\");\n";
+    // Verilog-2005 (Icarus runs it): an %Error line and $finish, not $error.
+    s += "      initial begin\n";
+    s += "        $display(\"%%Error: velocity_selector_rom: generated for other Speeds/Headings; regenerate\");\n";
+    s += "        $finish;\n";
+    s += "      end\n";
     s += "    end\n";
     s += "  endgenerate\n";
     s += "  always @* begin\n";

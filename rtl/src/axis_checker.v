@@ -5,6 +5,10 @@
 //     and TLAST stay stable until the beat is taken (AXI4-Stream 2.2.1);
 //   - out of reset, TVALID and TREADY are never X (4-state simulators).
 // Plain Verilog-2005 (no SystemVerilog assertions), so Icarus Verilog runs it.
+// No %m in the messages: with it a Verilated model registers scopes, and the
+// bridge's models then hung at exit (the scheduler model's destructor
+// waiting in Verilator's scope registry; the bridge copies models as bytes,
+// rtl/bridge/verilated_pins.hpp).
 // A block instantiates one per output channel inside `ifndef SYNTHESIS, so
 // that synthesis never sees it; its body is empty under SYNTHESIS too.
 `default_nettype none
@@ -35,15 +39,15 @@ module axis_checker #(
       // The XOR of the two is X when either is (=== compares X literally);
       // 2-state simulators never see X.
       if (^{tvalid, tready} === 1'bx) begin
-        $display("%%Error: axis_checker %m: TVALID or TREADY is X");
+        $display("%%Error: axis_checker: TVALID or TREADY is X");
         $stop;
       end
       if (stall_q && !tvalid) begin
-        $display("%%Error: axis_checker %m: TVALID dropped before TREADY");
+        $display("%%Error: axis_checker: TVALID dropped before TREADY");
         $stop;
       end
       if (stall_q && !(tdata == data_q && tuser == user_q && tlast == last_q)) begin
-        $display("%%Error: axis_checker %m: TDATA/TUSER/TLAST changed while stalled");
+        $display("%%Error: axis_checker: TDATA/TUSER/TLAST changed while stalled");
         $stop;
       end
       stall_q <= tvalid && !tready;
