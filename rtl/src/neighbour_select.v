@@ -75,6 +75,23 @@ module neighbour_select #(
   localparam integer KW       = NeighbourSelectRobotMaxNeighboursW;  // 16
   localparam integer CountW   = NeighbourSelectNeighboursCountW;     // 16
 
+  // --- parameter checks: an %Error line, then $finish (Yosys stops at
+  // elaboration, simulators at time 0; Verilog-2005 has no $error task)
+  generate
+    if (MaxNeighbours < 1 || MaxNeighbours > Slots) begin : g_bad_max_neighbours
+      initial begin
+        $display("%%Error: neighbour_select: MaxNeighbours must be 1..8 (the output's id slots)");
+        $finish;
+      end
+    end
+    if (NMax < 2) begin : g_bad_nmax
+      initial begin
+        $display("%%Error: neighbour_select: NMax must be at least 2");
+        $finish;
+      end
+    end
+  endgenerate
+
   localparam [CntBits-1:0] NFull  = NMax[CntBits-1:0];
   localparam [KW-1:0]      KSlots = MaxNeighbours[KW-1:0];
 
