@@ -260,20 +260,29 @@ void RobotWorld::deliver_now(std::size_t base, std::vector<Command> commands) {
 // answer also comes within that step, the motion is the same (a test).
 void RobotWorld::answer_in_golden(std::size_t base, const std::vector<golden::RobotState>& states) {
     const golden::StepResult step = golden::accelerator_step(states, cfg_.params);
-    const double now = sc_core::sc_time_stamp().to_seconds();
     add_counters(step.counters);
-    std::vector<Command> applied(n_);
-    for (std::size_t i = 0; i < n_; ++i) {
-        const golden::RobotCommand& c = step.commands[i];
+    deliver_now(base, record_commands(base, step.commands, sc_core::sc_time_stamp().to_seconds()));
+}
+
+// The accelerator's commands (timed or golden) into the step's rows, and as
+// the physics applies them.
+std::vector<RobotWorld::Command> RobotWorld::record_commands(std::size_t base,
+                                                             const std::vector<golden::RobotCommand>& commands,
+                                                             double answered_s) {
+    std::vector<Command> applied(commands.size());
+    for (std::size_t i = 0; i < commands.size(); ++i) {
+        const golden::RobotCommand& c = commands[i];
         applied[i] = Command{c.vx.to_real(), c.vy.to_real(), c.reached, c.free_steps};
+    }
+    for (std::size_t i = 0; i < n_ && i < commands.size() && base + i < result_.rows.size(); ++i) {
         TrajectoryRow& row = result_.rows[base + i];
         row.answered = true;
-        row.answered_s = now;
-        row.command = c;
+        row.answered_s = answered_s;
+        row.command = commands[i];
         row.cmd_vx = applied[i].vx;
         row.cmd_vy = applied[i].vy;
     }
-    deliver_now(base, std::move(applied));
+    return applied;
 }
 
 void RobotWorld::add_counters(const golden::StepCounters& k) {
@@ -314,22 +323,8 @@ void RobotWorld::port_thread() {
         result_.response_s.push_back((answered - issued).to_seconds());
         add_counters(rec.counters);
         if (answered >= deadline) ++result_.deadline_misses;
-        const std::vector<golden::RobotCommand> commands =
-            system::unpack_commands(response.data(), response.size());
-        std::vector<Command> applied(commands.size());
-        for (std::size_t i = 0; i < commands.size(); ++i) {
-            const golden::RobotCommand& c = commands[i];
-            applied[i] = Command{c.vx.to_real(), c.vy.to_real(), c.reached, c.free_steps};
-        }
-        for (std::size_t i = 0; i < n_ && rows + i < result_.rows.size(); ++i) {
-            TrajectoryRow& row = result_.rows[rows + i];
-            row.answered = true;
-            row.answered_s = answered.to_seconds();
-            row.command = commands[i];
-            row.cmd_vx = applied[i].vx;
-            row.cmd_vy = applied[i].vy;
-        }
-        inbox_ = std::move(applied);
+        inbox_ = record_commands(rows, system::unpack_commands(response.data(), response.size()),
+                                 answered.to_seconds());
         inbox_rows_ = rows;
         inbox_time_ = answered;
         inbox_full_ = true;

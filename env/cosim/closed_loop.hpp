@@ -190,6 +190,8 @@ class RobotWorld : public sc_core::sc_module {
     void answer_in_golden(std::size_t row_base, const std::vector<golden::RobotState>& states);
     void add_counters(const golden::StepCounters& k);
     void deliver_now(std::size_t row_base, std::vector<Command> commands);
+    std::vector<Command> record_commands(std::size_t row_base, const std::vector<golden::RobotCommand>& commands,
+                                         double answered_s);
     void after_step();
     bool everyone_home() const;
     void finish();

@@ -157,9 +157,13 @@ def markdown(rows, specs):
     return "\n".join(lines) + "\n"
 
 
-def verdict(rvo, orcas):
+def best_orca(orcas):
+    """The best ORCA row of a scene and world: most arrivals, then fewest contacts, then the shortest makespan."""
+    return max(orcas, key=lambda r: (r["arrived"], -r["contacts"], -(r["makespan_s"] or 1e9)))
+
+
+def verdict(rvo, best):
     """rvo against the best ORCA row of the same scene and world."""
-    best = max(orcas, key=lambda r: (r["arrived"], -r["contacts"], -(r["makespan_s"] or 1e9)))
     if rvo["arrived"] < rvo["robots"]:
         if rvo["arrived"] < best["arrived"]:
             return "loses: arrival"
@@ -187,9 +191,9 @@ def wins_table(rows, specs):
             orcas = [index[k] for k in ((name, world, p) for p in POLICIES if p.startswith("orca")) if k in index]
             if rvo is None or not orcas:
                 continue
-            v = verdict(rvo, orcas)
+            best = best_orca(orcas)
+            v = verdict(rvo, best)
             counts[v.split(":")[0]] = counts.get(v.split(":")[0], 0) + 1
-            best = max(orcas, key=lambda r: (r["arrived"], -r["contacts"], -(r["makespan_s"] or 1e9)))
             lines.append(f"| {name} | {world} | {rvo['arrived']}/{rvo['robots']}, {fmt(rvo['makespan_s'], 1)} s, "
                          f"{rvo['contacts']} contacts | {best['policy']}: {best['arrived']}/{best['robots']}, "
                          f"{fmt(best['makespan_s'], 1)} s, {best['contacts']} contacts | {v} |")

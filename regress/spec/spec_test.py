@@ -303,24 +303,31 @@ class DatasheetTest(SpecCase):
 
 # ---- parsing the generated pages and docs/interfaces.md ---------------------------------
 
-def channel_tables(text):
-    """{(section, channel): (tdata bits, [rows])} of docs/interfaces.md."""
-    out, section, key = {}, None, None
+def bit_tables(text, header, section_of):
+    """{(section, channel): (tdata bits, [rows])}: the bit-map tables under the
+    lines matching `header` (groups: channel, then bits as `bits`), in the
+    section that section_of(current "## " heading, match) names."""
+    out, heading, key = {}, None, None
     for line in text.splitlines():
         m = re.match(r"^## (.+)$", line)
         if m:
-            section, key = m.group(1), None
+            heading, key = m.group(1), None
             continue
-        m = re.match(r"^\*\*(\w+)\*\* \((in|out)\), TDATA (\d+) bits", line)
-        if m and section:
-            key = (section, m.group(1))
-            out[key] = (int(m.group(3)), [])
+        m = re.match(header, line)
+        if m and heading:
+            key = (section_of(heading, m), m.group(1))
+            out[key] = (int(m.group("bits")), [])
             continue
         if key and line.startswith("| ") and not line.startswith("| bits"):
             out[key][1].append(line)
         elif key and not line.startswith("|") and out[key][1]:
             key = None
     return out
+
+
+def channel_tables(text):
+    """{(section, channel): (tdata bits, [rows])} of docs/interfaces.md."""
+    return bit_tables(text, r"^\*\*(\w+)\*\* \((in|out)\), TDATA (?P<bits>\d+) bits", lambda heading, m: heading)
 
 
 def channel_widths(text):
@@ -332,19 +339,8 @@ def channel_widths(text):
 
 def datasheet_tables(text, block):
     """The same, from a datasheet: sections named as docs/interfaces.md names them."""
-    out, key = {}, None
-    for line in text.splitlines():
-        m = re.match(r"^\*\*(\w+)\*\* \((in|out)(?:, (\w+))?\), TDATA (\d+) bits", line)
-        if m:
-            section = block + (" " + m.group(3) if m.group(3) else "")
-            key = (section, m.group(1))
-            out[key] = (int(m.group(4)), [])
-            continue
-        if key and line.startswith("| ") and not line.startswith("| bits"):
-            out[key][1].append(line)
-        elif key and not line.startswith("|") and out[key][1]:
-            key = None
-    return out
+    return bit_tables(text, r"^\*\*(\w+)\*\* \((in|out)(?:, (\w+))?\), TDATA (?P<bits>\d+) bits",
+                      lambda heading, m: block + (" " + m.group(3) if m.group(3) else ""))
 
 
 def timing_rows(text):
