@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <future>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -17,6 +18,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -25,10 +27,12 @@
 #include "app/eval_blocks.hpp"
 #include "app/options.hpp"
 #include "app/spec_tb.hpp"
+#include "app/synth.hpp"
 #include "tlm/config/json_fields.hpp"
 #include "tlm/config/params_json.hpp"
 #include "tlm/golden/collision_unit.hpp"
 #include "tlm/golden/cordic.hpp"
+#include "tlm/golden/cordic_error.hpp"
 #include "tlm/golden/update_unit.hpp"
 #include "tlm/golden/velocity_selector.hpp"
 #include "tlm/protocol/axis_fields.hpp"
@@ -51,7 +55,7 @@ using nlohmann::ordered_json;
 namespace {
 
 struct SpecOptions {
-    std::string out, arch_file, config_file, policy = "rvo", yosys = "yosys";
+    std::string out, arch_file, config_file, policy = "rvo", yosys = "yosys", synth_cache;
     unsigned robots = 8, vectors = 10000;
     uint64_t seed = 1;
     CLI::Option* policy_opt = nullptr;
@@ -172,6 +176,10 @@ struct Variant {
     std::vector<std::pair<std::string, long>> params;  // the DUT parameters it sets
     long latency = 0, ii = 0;  // selector: own cycles, CORDIC latency
     bool chosen = false;       // the --arch architecture's
+    // Its area: `mrca synth area_block` with the architecture's area_unit
+    // ("update_unit", "collision_unit", "cordic") set to area_micro.
+    std::string area_block, area_unit, area_micro;
+    ordered_json area;  // lut, ff, dsp, bram (synth_area)
 };
 
 // A vector set: one function of a block (the CORDIC has two).
@@ -423,6 +431,9 @@ Variant variant(const char* unit, const std::string& micro, const std::string& n
     v.latency = u.latency;
     v.ii = u.ii;
     v.chosen = micro == chosen_micro;
+    v.area_block = unit;
+    v.area_unit = unit;
+    v.area_micro = micro;
     return v;
 }
 
@@ -458,11 +469,13 @@ std::vector<BlockSpec> blocks(const golden::ControllerParams& p, const system::A
         dp.insert(dp.begin() + 3, {"Serial", 0});
         BlockSpec b{"cordic", "cordic", "cordic", dp, {}, {}};
         for (const char* f : {"translate", "rotate"})
-            for (const char* m : {"parallel", "word_serial"})
+            for (const char* m : {"parallel", "word_serial"}) {
                 b.variants.push_back(variant("cordic", m, std::string(f) + "_" + m,
                                              {{"Function", std::string(f) == "rotate"},
                                               {"Serial", std::string(m) == "word_serial"}},
                                              c, arch.cordic.micro_architecture));
+                b.variants.back().area_block = std::string("cordic_") + f;
+            }
         b.sets.push_back({"translate", axis::Unit::cordic_translate, {}, {}, {}, {}, {}, 0});
         b.sets.push_back({"rotate", axis::Unit::cordic_rotate, {}, {}, {}, {}, {}, 0});
         out.push_back(b);
@@ -489,6 +502,7 @@ std::vector<BlockSpec> blocks(const golden::ControllerParams& p, const system::A
             Variant v = variant("cordic", m, std::string("fsm_cordic_") + m, {{"Serial", std::string(m) == "word_serial"}},
                                 c, arch.cordic.micro_architecture);
             v.micro = std::string("fsm, CORDIC ") + m;
+            v.area_block = "velocity_selector";
             v.ii = v.latency;  // the CORDIC's latency per call
             v.latency = own.latency;  // the selector's own cycles
             b.variants.push_back(v);
@@ -497,6 +511,37 @@ std::vector<BlockSpec> blocks(const golden::ControllerParams& p, const system::A
         out.push_back(b);
     }
     return out;
+}
+
+// ---- area: every variant through Yosys, as `mrca synth` (app/synth.hpp) -----------
+
+void synthesise_variants(std::vector<BlockSpec>& bs, const golden::ControllerParams& p,
+                         const system::ArchitectureConfig& arch, const AreaRequest& r) {
+    std::vector<Variant*> all;
+    for (BlockSpec& b : bs)
+        for (Variant& v : b.variants) all.push_back(&v);
+    // A few at a time: each Yosys run is one thread for seconds to a minute.
+    const std::size_t jobs = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
+    for (std::size_t i = 0; i < all.size(); i += jobs) {
+        std::vector<std::future<ordered_json>> running;
+        const std::size_t end = std::min(all.size(), i + jobs);
+        for (std::size_t k = i; k < end; ++k) {
+            system::ArchitectureConfig a = arch;
+            const std::string& unit = all[k]->area_unit;
+            system::UnitConfig& u = unit == "update_unit"      ? a.update_unit
+                                    : unit == "collision_unit" ? a.collision_unit
+                                                               : a.cordic;
+            u.micro_architecture = all[k]->area_micro;
+            running.push_back(std::async(std::launch::async,
+                                         [&p, &r, a, block = all[k]->area_block] { return synth_area(block, p, a, r); }));
+        }
+        for (std::size_t k = i; k < end; ++k) {
+            all[k]->area = running[k - i].get().at(0);
+            std::cerr << "mrca spec: area of " << all[k]->area_block << " " << all[k]->name << ": "
+                      << all[k]->area.at("lut") << " LUT, " << all[k]->area.at("ff") << " FF, "
+                      << all[k]->area.at("dsp") << " DSP\n";
+        }
+    }
 }
 
 // ---- the RTL: copied into the package, ports read back by Yosys -------------------
@@ -623,8 +668,74 @@ BlockText block_text(const std::string& block) {
             "rvo ROM is generated for the default `Speeds` and `Headings` (velocity_selector_rom.v)."};
 }
 
+// The CORDIC's error over the package's own vectors, against double precision
+// (golden/cordic_error.hpp); beats whose result saturates are left out.
+std::string cordic_error_section(const BlockSpec& b, const golden::CordicParams& c) {
+    std::ostringstream o;
+    o << "## Error against the exact result\n\n"
+      << "Measured over this package's vectors (the golden results, which the RTL equals bit for bit) against "
+         "double precision `hypot`, `atan2`, `cos` and `sin` of the integer inputs, in LSB of the output format; "
+         "phase errors modulo 2 pi. Beats whose result saturates (`overflow`) are left out.\n\n"
+      << "| function | quantity | vectors | max (LSB) | mean (LSB) | worst input |\n|---|---|---|---|---|---|\n";
+    char buf[64];
+    auto row = [&](const char* f, const char* q, long n, double mx, double sum, const std::string& worst) {
+        o << "| " << f << " | " << q << " | " << n << " | ";
+        std::snprintf(buf, sizeof buf, "%.3f | %.3f", mx, n ? sum / n : 0.0);
+        o << buf << " | `" << worst << "` |\n";
+    };
+    for (const VectorSet& s : b.sets) {
+        double mmax = 0, msum = 0, pmax = 0, psum = 0;
+        long n = 0;
+        std::string mworst, pworst;
+        for (const std::string& line : s.inputs) {
+            const json in = json::parse(line);
+            const int x = in.at("x").get<int>(), y = in.at("y").get<int>();
+            if (s.unit == axis::Unit::cordic_translate) {
+                golden::CordicTranslateOut r;
+                const golden::CordicTranslateError e = golden::cordic_translate_error(x, y, c, &r);
+                if (r.overflow) continue;
+                ++n;
+                msum += e.magnitude_lsb;
+                psum += e.phase_lsb;
+                if (e.magnitude_lsb > mmax || mworst.empty()) mmax = e.magnitude_lsb, mworst = line;
+                if (e.phase_lsb > pmax || pworst.empty()) pmax = e.phase_lsb, pworst = line;
+            } else {
+                golden::CordicRotateOut r;
+                const double e = golden::cordic_rotate_error(x, y, in.at("phase").get<int>(), c, &r);
+                if (r.overflow) continue;
+                ++n;
+                msum += e;
+                if (e > mmax || mworst.empty()) mmax = e, mworst = line;
+            }
+        }
+        if (s.unit == axis::Unit::cordic_translate) {
+            row("translate", "magnitude (Fix16_14)", n, mmax, msum, mworst);
+            row("translate", "phase (Fix16_13)", n, pmax, psum, pworst);
+        } else {
+            row("rotate", "x, y, the larger (Fix16_14)", n, mmax, msum, mworst);
+        }
+    }
+    o << "\n";
+    return o.str();
+}
+
+std::string resources_section(const BlockSpec& b, const std::string& yosys_version) {
+    std::ostringstream o;
+    o << "## Resources\n\n"
+      << yosys_version << ", `synth_xilinx -flatten` (7-series cells: LUT = LUT1-LUT6, FF = FD*, DSP = DSP48E1, "
+         "BRAM = RAMB*), the block alone, no timing constraints, with this package's parameters (as `mrca synth "
+         "BLOCK` reports it):\n\n"
+      << "| variant | module | LUT | FF | DSP | BRAM |\n|---|---|---|---|---|---|\n";
+    for (const Variant& v : b.variants)
+        o << "| " << v.name << " | " << v.area_block << " | " << v.area.at("lut") << " | " << v.area.at("ff") << " | "
+          << v.area.at("dsp") << " | " << v.area.at("bram") << " |\n";
+    o << "\n";
+    return o.str();
+}
+
 std::string datasheet(const BlockSpec& b, const std::vector<Port>& ports, const std::vector<RtlParam>& rparams,
-                      const golden::ControllerParams& p, const system::ArchitectureConfig& arch, unsigned vectors) {
+                      const golden::ControllerParams& p, const system::ArchitectureConfig& arch, unsigned vectors,
+                      const std::string& yosys_version) {
     const BlockText t = block_text(b.block);
     std::ostringstream o;
     o << "# " << b.block << " datasheet\n\n"
@@ -681,7 +792,9 @@ std::string datasheet(const BlockSpec& b, const std::vector<Port>& ports, const 
             o << "`Latency=" << v.latency << "` `II=" << v.ii << "` | " << (v.chosen ? "yes" : "") << " |\n";
         }
     }
-    o << "\n## Back-pressure and reset\n\n"
+    o << "\n" << resources_section(b, yosys_version);
+    if (b.block == "cordic") o << cordic_error_section(b, p.cordic);
+    o << "## Back-pressure and reset\n\n"
       << "A stalled output (TVALID high, TREADY low) holds TVALID, TDATA, TUSER and TLAST stable until the beat "
          "is taken; the unit keeps accepting while it has room and then lowers its input TREADY. Input TREADY "
          "never depends on an input TVALID. `aresetn` is synchronous and active low: it clears the valids and "
@@ -922,6 +1035,13 @@ int run_spec(const SpecOptions& o) {
         std::cerr << "mrca spec: copied " << sources.size() << " RTL files to " << rtl.string() << "\n";
 
         std::vector<BlockSpec> bs = blocks(params, arch);
+        const std::string yosys_version = synth_tool_version(o.yosys);
+        {
+            AreaRequest r;
+            r.yosys = o.yosys;
+            r.cache_dir = o.synth_cache.empty() ? (out / "build" / "synth").string() : o.synth_cache;
+            synthesise_variants(bs, params, arch, r);
+        }
         SplitMix rng{o.seed};
         const unsigned full_rate = std::max(16u, o.vectors / 10);
         for (BlockSpec& b : bs) {
@@ -1014,7 +1134,7 @@ int run_spec(const SpecOptions& o) {
             }
             write_file(out / "tb" / ("tb_" + b.block + ".v"), spec::testbench(tb));
             write_file(out / "blocks" / (b.block + ".md"),
-                       datasheet(b, ports, rtl_params(rtl / (b.module + ".v")), params, arch, o.vectors));
+                       datasheet(b, ports, rtl_params(rtl / (b.module + ".v")), params, arch, o.vectors, yosys_version));
             std::cerr << ", datasheet, testbench\n";
         }
 
@@ -1059,6 +1179,8 @@ int run_spec(const SpecOptions& o) {
                     vj["ii"] = v.ii;
                 }
                 vj["in_architecture"] = v.chosen;
+                vj["area"] = {{"lut", v.area.at("lut")}, {"ff", v.area.at("ff")}, {"dsp", v.area.at("dsp")},
+                              {"bram", v.area.at("bram")}};
                 vars.push_back(vj);
             }
             e["variants"] = vars;
@@ -1111,7 +1233,11 @@ Command add_spec_command(CLI::App& app) {
         ->check(CLI::Range(2000u, 1000000u))
         ->capture_default_str();
     sub->add_option("--seed", o->seed, "Seed of the random vectors")->capture_default_str();
-    sub->add_option("--yosys", o->yosys, "Yosys binary (reads the RTL's ports)")->capture_default_str();
+    sub->add_option("--yosys", o->yosys, "Yosys binary (reads the RTL's ports, synthesises every variant)")
+        ->capture_default_str();
+    sub->add_option("--synth-cache", o->synth_cache,
+                    "Keep each variant's synthesis result here and reuse it (default DIR/build/synth)")
+        ->type_name("DIR");
     sub->footer("Writes DIR/README.md, index.html, manifest.json, run_tests.sh, blocks/, vectors/, tb/, rtl/ "
                 "(docs/spec.md). A bad option: one line 'mrca spec: FIELD: problem', exit code 2.");
     return {sub, [o] { return run_spec(*o); }};

@@ -23,6 +23,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/synth.hpp"
+
+#include <atomic>
+
 #include "app/commands.hpp"
 #include "app/options.hpp"
 #include "tlm/protocol/axis_fields.hpp"
@@ -264,7 +268,10 @@ nlohmann::ordered_json synthesise_cached(const Job& job, const SynthOptions& o, 
 
 nlohmann::ordered_json synthesise(const Job& job, const SynthOptions& o) {
     namespace fs = std::filesystem;
-    const fs::path dir = fs::temp_directory_path() / ("mrca-synth-" + std::to_string(::getpid()));
+    // One directory per call: synth_area() may run several at once.
+    static std::atomic<unsigned> calls{0};
+    const fs::path dir = fs::temp_directory_path() /
+                         ("mrca-synth-" + std::to_string(::getpid()) + "-" + std::to_string(calls++));
     fs::create_directories(dir);
     const fs::path script = dir / (job.name + ".ys"), stat = dir / (job.name + ".json"), log = dir / (job.name + ".log");
     {
@@ -380,6 +387,22 @@ int run_synth(const SynthOptions& o) {
 }
 
 }  // namespace
+
+nlohmann::ordered_json synth_area(const std::string& block, const golden::ControllerParams& p,
+                                  const system::ArchitectureConfig& a, const AreaRequest& r) {
+    SynthOptions o;
+    o.block = block;
+    o.target = r.target;
+    o.yosys = r.yosys;
+    o.cache_dir = r.cache_dir;
+    const std::string version = yosys_version(o.yosys);
+    nlohmann::ordered_json out = nlohmann::ordered_json::array();
+    bool hit = false;
+    for (const Job& job : jobs_for(block, p, a, r.slots)) out.push_back(synthesise_cached(job, o, version, &hit));
+    return out;
+}
+
+std::string synth_tool_version(const std::string& yosys) { return yosys_version(yosys); }
 
 Command add_synth_command(CLI::App& app) {
     auto o = std::make_shared<SynthOptions>();

@@ -19,6 +19,10 @@ function(mrca_add_python_tests script prefix labels timeout)
   endforeach()
 endfunction()
 
+# One Yosys result cache for the suites that synthesise (explore, spec): a
+# block variant is synthesised once per build tree (app/synth.cpp --cache).
+set(MRCA_TEST_SYNTH_CACHE ${CMAKE_CURRENT_BINARY_DIR}/synth-cache)
+
 add_subdirectory(unit)
 add_subdirectory(bench)
 add_subdirectory(env)

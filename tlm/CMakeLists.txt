@@ -4,6 +4,7 @@ add_library(mrca_golden STATIC
   golden/update_unit.cpp
   golden/collision_unit.cpp
   golden/cordic.cpp
+  golden/cordic_error.cpp
   golden/velocity_selector.cpp
   golden/path_planner.cpp
   golden/robot_controller.cpp

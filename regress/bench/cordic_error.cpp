@@ -8,6 +8,7 @@
 // raw) for translate and the round trip; for rotate, (x, y) uniform in the
 // unit disc (rejection) and the phase uniform in [-kPiRaw, kPiRaw].
 #include "tlm/golden/cordic.hpp"
+#include "tlm/golden/cordic_error.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -22,7 +23,6 @@
 
 namespace {
 
-using mrca::fixed::Fix16_13;
 using mrca::fixed::Fix16_14;
 using mrca::fixed::kPiRaw;
 using mrca::golden::CordicParams;
@@ -30,21 +30,10 @@ using mrca::golden::cordic_rotate;
 using mrca::golden::cordic_translate;
 using nlohmann::json;
 
-constexpr double kXyOne = 16384.0;   // Fix16_14
-constexpr double kPhOne = 8192.0;    // Fix16_13
-constexpr double kTwoPi = 6.283185307179586476925286766559;
 
 using Rng = mrca::test::SplitMix64;
 
 Fix16_14 xy(int64_t raw) { return Fix16_14::from_raw(static_cast<int16_t>(raw)); }
-Fix16_13 ph(int64_t raw) { return Fix16_13::from_raw(static_cast<int16_t>(raw)); }
-
-// |phase error| in Fix16_13 LSB, modulo 2 pi (+pi and -pi are the same angle).
-double phase_err(int raw, double exact_rad) {
-    double d = raw / kPhOne - exact_rad;
-    d = std::remainder(d, kTwoPi);
-    return std::fabs(d) * kPhOne;
-}
 
 struct Stat {
     double max = 0.0;
@@ -64,25 +53,19 @@ struct Stat {
     }
 };
 
+// The shared measures (tlm/golden/cordic_error.hpp), in this file's terms.
 struct TranslateErr {
     double mag;
     double phase;
 };
 
 TranslateErr translate_err(int x, int y, const CordicParams& p, mrca::golden::CordicTranslateOut* o = nullptr) {
-    const auto r = cordic_translate(xy(x), xy(y), p);
-    if (o) *o = r;
-    return {std::fabs(r.magnitude.raw() - std::hypot(double(x), double(y))),
-            phase_err(r.phase.raw(), std::atan2(double(y), double(x)))};
+    const auto e = mrca::golden::cordic_translate_error(x, y, p, o);
+    return {e.magnitude_lsb, e.phase_lsb};
 }
 
 double rotate_err(int x, int y, int phase, const CordicParams& p, mrca::golden::CordicRotateOut* o = nullptr) {
-    const auto r = cordic_rotate(xy(x), xy(y), ph(phase), p);
-    if (o) *o = r;
-    const double t = phase / kPhOne;
-    const double ex = x * std::cos(t) - y * std::sin(t);
-    const double ey = x * std::sin(t) + y * std::cos(t);
-    return std::fmax(std::fabs(r.x.raw() - ex), std::fabs(r.y.raw() - ey));
+    return mrca::golden::cordic_rotate_error(x, y, phase, p, o);
 }
 
 // translate then rotate(magnitude, 0, phase): integer distance to (x, y).

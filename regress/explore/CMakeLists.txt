@@ -1,7 +1,7 @@
 # `mrca explore` (explore/): the sweep engine, driven through the real
 # command line, in the venv the set-up creates (it holds Optuna). One synth
 # cache for the whole suite: the first test fills it, the others reuse it.
-set(MRCA_EXPLORE_TEST_CACHE ${CMAKE_CURRENT_BINARY_DIR}/synth-cache)
+set(MRCA_EXPLORE_TEST_CACHE ${MRCA_TEST_SYNTH_CACHE})
 set(script ${CMAKE_CURRENT_SOURCE_DIR}/explore_cli_test.py)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${script})
 file(STRINGS ${script} defs REGEX "^    def test_[A-Za-z0-9_]+\\(self")

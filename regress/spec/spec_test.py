@@ -16,6 +16,7 @@ import re
 import shutil
 import subprocess
 import sys
+import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import mrca_unittest  # noqa: E402
@@ -23,6 +24,8 @@ import mrca_unittest  # noqa: E402
 MRCA = os.environ.get("MRCA_BIN", "")
 REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 VECTORS = 2000
+# The suite's Yosys results (regress/spec/CMakeLists.txt): the datasheets' areas.
+CACHE = os.environ.get("MRCA_SPEC_SYNTH_CACHE") or os.path.join(tempfile.gettempdir(), "mrca-spec-test-cache")
 BLOCKS = ["update_unit", "collision_unit", "cordic", "velocity_selector"]
 VARIANTS = {
     "update_unit": ["iterative", "pipelined"],
@@ -38,7 +41,8 @@ class SpecCase(mrca_unittest.SceneCase):
 
     def spec(self, *options, out="pkg"):
         path = os.path.join(self.tmp, out)
-        p = subprocess.run([MRCA, "spec", "--out", path, "--vectors", str(VECTORS)] + list(options),
+        p = subprocess.run([MRCA, "spec", "--out", path, "--vectors", str(VECTORS), "--synth-cache", CACHE] +
+                           list(options),
                            capture_output=True, text=True, timeout=300)
         self.assertEqual(p.returncode, 0, p.stderr)
         return path
@@ -269,6 +273,56 @@ class DatasheetTest(SpecCase):
             # rvo: one CORDIC call per candidate
             self.assertTrue(vs[3].startswith(str(a["velocity_selector"]["latency"] + a["cordic"]["latency"]) + " "))
 
+    # -- the fixture: fills CACHE with every variant --------------------------------
+    def test_datasheet_resources_are_what_yosys_gives_each_variant(self):
+        pkg = self.spec()
+        manifest = json.load(open(os.path.join(pkg, "manifest.json")))
+        # Each variant's row is `mrca synth` of that block with that
+        # micro-architecture (the same cache: this checks which variant is which).
+        micro = {"update_unit": ("update_unit", None), "collision_unit": ("collision_unit", None)}
+        checked = 0
+        for block in BLOCKS:
+            rows = resource_rows(open(os.path.join(pkg, "blocks", block + ".md")).read())
+            self.assertEqual(sorted(rows), sorted(VARIANTS[block]), block)
+            for variant, (module, area) in rows.items():
+                entry = [v for v in manifest["blocks"][block]["variants"] if v["name"] == variant][0]
+                self.assertEqual(entry["area"], area, (block, variant))
+                if block in micro:
+                    unit, m = block, variant
+                else:
+                    unit, m = "cordic", variant.split("_", 1)[1].replace("cordic_", "")
+                arch = {"name": "spec-area", "clock_ns": 10, unit: {"mapping": "per_robot", "count": 1,
+                                                                    "micro_architecture": m}}
+                arch_file = os.path.join(self.tmp, "area.json")
+                json.dump(arch, open(arch_file, "w"))
+                p = subprocess.run([MRCA, "synth", module, "--arch", arch_file, "--cache", CACHE],
+                                   capture_output=True, text=True, timeout=600)
+                self.assertEqual(p.returncode, 0, p.stderr)
+                got = json.loads(p.stdout)["blocks"][0]
+                self.assertEqual({k: got[k] for k in area}, area, (block, variant))
+                checked += 1
+        self.assertEqual(checked, sum(len(v) for v in VARIANTS.values()))
+        # The cache holds what Yosys says: one variant synthesised afresh.
+        fresh = subprocess.run([MRCA, "synth", "update_unit"], capture_output=True, text=True, timeout=600)
+        self.assertEqual(fresh.returncode, 0, fresh.stderr)
+        got = json.loads(fresh.stdout)["blocks"][0]
+        want = resource_rows(open(os.path.join(pkg, "blocks", "update_unit.md")).read())["iterative"][1]
+        self.assertEqual({k: got[k] for k in want}, want)
+        self.assertGreater(want["lut"], 0)
+
+    def test_cordic_datasheet_error_is_within_the_documented_bound(self):
+        pkg = self.spec()
+        text = open(os.path.join(pkg, "blocks", "cordic.md")).read()
+        rows = re.findall(r"^\| (translate|rotate) \| ([^|]+) \| (\d+) \| ([\d.]+) \| ([\d.]+) \|", text, re.M)
+        self.assertEqual([r[0] for r in rows], ["translate", "translate", "rotate"], text)
+        for function, quantity, n, mx, mean in rows:
+            self.assertGreater(int(n), VECTORS * 9 // 10, quantity)
+            # docs/cordic.md: 2 LSB contract; rounding alone is 0.5 LSB, so a
+            # correct core has a mean of a fraction of an LSB and a max above 0.5
+            self.assertLessEqual(float(mx), 2.0, quantity)
+            self.assertGreaterEqual(float(mx), 0.5, quantity)
+            self.assertLess(float(mean), 0.5, quantity)
+
     def test_datasheet_fields_and_port_widths_equal_the_field_tables(self):
         pkg = self.spec()
         ref = channel_tables(open(os.path.join(REPO, "docs", "interfaces.md")).read())
@@ -302,6 +356,16 @@ class DatasheetTest(SpecCase):
 
 
 # ---- parsing the generated pages and docs/interfaces.md ---------------------------------
+
+def resource_rows(text):
+    """The Resources table of a datasheet: {variant: (module, {lut, ff, dsp, bram})}."""
+    sec = text.split("## Resources", 1)[1].split("\n## ", 1)[0]
+    rows = {}
+    for v, module, lut, ff, dsp, bram in re.findall(r"^\| (\w+) \| (\w+) \| (\d+) \| (\d+) \| (\d+) \| (\d+) \|$",
+                                                   sec, re.M):
+        rows[v] = (module, {"lut": int(lut), "ff": int(ff), "dsp": int(dsp), "bram": int(bram)})
+    return rows
+
 
 def bit_tables(text, header, section_of):
     """{(section, channel): (tdata bits, [rows])}: the bit-map tables under the
