@@ -2,6 +2,7 @@
 
 #include "app/json_line.hpp"
 #include "tlm/config/json_fields.hpp"
+#include "tlm/config/params_json.hpp"
 #include "tlm/golden/collision_unit.hpp"
 #include "tlm/golden/cordic.hpp"
 #include "tlm/golden/neighbour_select.hpp"
@@ -197,8 +198,12 @@ std::string eval_step(const json& j, const golden::ControllerParams& p) {
 
 // ---- nbr -----------------------------------------------------------------------
 
+// A line may carry its own neighbour_radius / max_neighbours (as every
+// s_axis_robot beat does), overriding --config's for that line.
 std::string eval_nbr(const json& j, const golden::ControllerParams& p) {
-    return nbr_output(golden::neighbour_select_all(nbr_input(j), p.nbr)).dump();
+    golden::NeighbourSelectParams nbr = p.nbr;
+    if (j.is_object()) config::read_neighbours(config::Fields(j, ""), nbr);
+    return nbr_output(golden::neighbour_select_all(nbr_input(j), nbr)).dump();
 }
 
 }  // namespace
@@ -259,7 +264,7 @@ JsonLine cd_output(const golden::CollisionUnitOut& o) {
 
 std::vector<golden::NeighbourPosition> nbr_input(const json& j) {
     Fields f(j, "");
-    f.only({"robots"});
+    f.only({"robots", "neighbour_radius", "max_neighbours"});
     const json& robots = f.member("robots");
     if (!robots.is_array() || robots.empty() || robots.size() > kMaxRobots) {
         throw ConfigError(f.path("robots"), "expected an array of 1 to " + std::to_string(kMaxRobots) +

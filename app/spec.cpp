@@ -33,6 +33,8 @@
 #include "tlm/golden/collision_unit.hpp"
 #include "tlm/golden/cordic.hpp"
 #include "tlm/golden/cordic_error.hpp"
+#include "tlm/golden/neighbour_select.hpp"
+#include "tlm/blocks/neighbour_select.hpp"
 #include "tlm/golden/update_unit.hpp"
 #include "tlm/golden/velocity_selector.hpp"
 #include "tlm/protocol/axis_fields.hpp"
@@ -179,6 +181,7 @@ struct Variant {
     // Its area: `mrca synth area_block` with the architecture's area_unit
     // ("update_unit", "collision_unit", "cordic") set to area_micro.
     std::string area_block, area_unit, area_micro;
+    unsigned area_slots = 8;  // neighbour_select: NMax
     ordered_json area;  // lut, ff, dsp, bram (synth_area)
 };
 
@@ -258,6 +261,26 @@ void add_vector(VectorSet& set, const json& in, const golden::ControllerParams& 
             resp = axis::pack(o);
             expected = cordic_output(o).str();
             break;
+        }
+        case axis::Unit::neighbour_select: {
+            // A packet: one input beat per robot, one result beat per robot.
+            golden::NeighbourSelectParams np = p.nbr;
+            config::read_neighbours(config::Fields(in, ""), np);
+            const std::vector<golden::NeighbourPosition> robots = nbr_input(in);
+            const std::vector<golden::NeighbourList> lists = golden::neighbour_select_all(robots, np);
+            if (set.in_hex.empty()) set.in_hex.resize(1);
+            for (const golden::NeighbourPosition& r : robots) {
+                const axis::Bytes b = axis::pack(axis::NeighbourSelectRobotIn{r, np});
+                set.in_hex[0].push_back(hex_word(b.data(), b.size()));
+            }
+            for (const golden::NeighbourList& l : lists) {
+                const axis::Bytes b = axis::pack(l);
+                set.out_hex.push_back(hex_word(b.data(), b.size()));
+            }
+            set.inputs.push_back(in.dump());
+            set.expected.push_back(nbr_output(lists).dump());
+            set.calls.push_back(static_cast<unsigned>(robots.size()));  // robots of the packet
+            return;
         }
         case axis::Unit::velocity_selector: {
             const golden::VelocitySelectorIn i = vs_input(in, p);
@@ -416,6 +439,66 @@ std::vector<json> vs_vectors(const golden::ControllerParams& p, unsigned n, Spli
     return v;
 }
 
+// Packets of 1 to max_robots robots, each with its own radius and k (as every
+// beat carries them); no list longer than the 8 slots of m_axis_neighbours.
+std::vector<json> nbr_vectors(const golden::ControllerParams& p, unsigned n, unsigned max_robots, SplitMix& rng,
+                              std::size_t& corners) {
+    auto packet = [](const std::vector<std::pair<long, long>>& xy, json k, json radius) {
+        json j;
+        j["robots"] = json::array();
+        for (const auto& [x, y] : xy) j["robots"].push_back({{"x", x}, {"y", y}});
+        j["max_neighbours"] = k;
+        j["neighbour_radius"] = radius;
+        return j;
+    };
+    const json all = "all", none = "none";
+    std::vector<json> v = {
+        packet({{0, 0}}, all, none),                                  // one robot: an empty list
+        packet({{-32768, -32768}, {32767, 32767}}, all, none),        // the largest distance
+        packet({{-32768, -32768}, {32767, 32767}}, all, 32767),       // ... out of the largest radius
+        packet({{0, 0}, {2048, 0}, {0, -2047}, {0, 2049}}, all, 2048),  // on the radius, one LSB in, one out
+        packet({{0, 0}, {1200, 1600}, {-1200, -1601}}, all, 2000),    // 3-4-5: exactly 2000 away, and just out
+        packet({{0, 0}, {100, 0}, {-100, 0}, {0, 100}, {0, -100}}, all, none),  // ties by id
+        packet({{5, 5}, {5, 5}, {5, 5}}, all, 0),                     // one place, radius 0
+        packet({{0, 0}, {10, 0}, {20, 0}}, 1, none),                  // k = 1
+        packet({{0, 0}, {10, 0}, {20, 0}}, 65535, none),              // k beyond the slots
+        packet({{32767, -32768}, {-32768, 32767}, {32767, 32767}, {-32768, -32768}}, all, none),  // int16 corners
+    };
+    {
+        std::vector<std::pair<long, long>> ring;
+        for (unsigned i = 0; i < max_robots; ++i) ring.emplace_back(static_cast<long>(i) * 700, static_cast<long>(i % 4) * 300);
+        v.push_back(packet(ring, 8, none));  // the most robots, the slots full
+        v.push_back(packet(ring, 3, 1500));
+    }
+    corners = v.size();
+    while (v.size() < n) {
+        const unsigned kind = static_cast<unsigned>(v.size() % 4);
+        unsigned robots = static_cast<unsigned>(rng.range(1, max_robots));
+        if (kind == 0) robots = max_robots;
+        if (kind == 1) robots = static_cast<unsigned>(rng.range(1, 2));
+        const long scale = std::array<long, 4>{4, 512, 4096, 32767}[rng.next() % 4];  // 2 mm to 16 m
+        const long cx = rng.range(-32767 + scale, 32767 - scale), cy = rng.range(-32767 + scale, 32767 - scale);
+        std::vector<std::pair<long, long>> xy;
+        for (unsigned i = 0; i < robots; ++i) {
+            if (i > 0 && rng.next() % 8 == 0) xy.push_back(xy[rng.next() % i]);  // a repeated position: a tie
+            else xy.emplace_back(cx + rng.range(-scale, scale), cy + rng.range(-scale, scale));
+        }
+        json radius = rng.next() % 3 == 0 ? none : json(rng.range(0, 32767));
+        json k = rng.next() % 3 == 0 ? all : json(rng.range(1, 8));
+        json j = packet(xy, k, radius);
+        // k = all, or k past the slots, only where at most 8 are in range
+        golden::NeighbourSelectParams np = p.nbr;
+        config::read_neighbours(config::Fields(j, ""), np);
+        for (const golden::NeighbourList& l : golden::neighbour_select_all(nbr_input(j), np))
+            if (l.count() > axis::kNeighbourSlots) {
+                j["max_neighbours"] = rng.range(1, static_cast<long>(axis::kNeighbourSlots));
+                break;
+            }
+        v.push_back(j);
+    }
+    return v;
+}
+
 // ---- the configuration: DUT parameters and micro-architectures -------------------
 
 Variant variant(const char* unit, const std::string& micro, const std::string& name,
@@ -510,6 +593,23 @@ std::vector<BlockSpec> blocks(const golden::ControllerParams& p, const system::A
         b.sets.push_back({"", axis::Unit::velocity_selector, {}, {}, {}, {}, {}, 0});
         out.push_back(b);
     }
+    {
+        // Not yet wired into the accelerator (docs/rtl_neighbour_select.md);
+        // its variants are robot capacities, its timing depends on the packet.
+        BlockSpec b{"neighbour_select", "neighbour_select", "nbr",
+                    {{"NMax", 16}, {"MaxNeighbours", static_cast<long>(axis::kNeighbourSlots)}}, {}, {}};
+        for (long nmax : {16L, 17L}) {
+            Variant v;
+            v.name = "nmax" + std::to_string(nmax);
+            v.micro = "all-pairs pipeline, 8-entry insertion sorter";
+            v.params = {{"NMax", nmax}};
+            v.area_block = "neighbour_select";
+            v.area_slots = static_cast<unsigned>(nmax);
+            b.variants.push_back(v);
+        }
+        b.sets.push_back({"", axis::Unit::neighbour_select, {}, {}, {}, {}, {}, 0});
+        out.push_back(b);
+    }
     return out;
 }
 
@@ -531,9 +631,11 @@ void synthesise_variants(std::vector<BlockSpec>& bs, const golden::ControllerPar
             system::UnitConfig& u = unit == "update_unit"      ? a.update_unit
                                     : unit == "collision_unit" ? a.collision_unit
                                                                : a.cordic;
-            u.micro_architecture = all[k]->area_micro;
+            if (!all[k]->area_micro.empty()) u.micro_architecture = all[k]->area_micro;
+            AreaRequest rk = r;
+            rk.slots = all[k]->area_slots;
             running.push_back(std::async(std::launch::async,
-                                         [&p, &r, a, block = all[k]->area_block] { return synth_area(block, p, a, r); }));
+                                         [&p, rk, a, block = all[k]->area_block] { return synth_area(block, p, a, rk); }));
         }
         for (std::size_t k = i; k < end; ++k) {
             all[k]->area = running[k - i].get().at(0);
@@ -604,8 +706,11 @@ std::string channel_table(const axis::Channel& c) {
         const unsigned hi = f.lsb + f.span - 1;
         o << "| " << (f.span == 1 ? std::to_string(f.lsb) : std::to_string(hi) + ":" + std::to_string(f.lsb)) << " | `"
           << f.field.name << "` | " << f.field.width << " | " << (f.field.is_signed ? "yes" : "no") << " | ";
-        if (f.span > f.field.width)
-            o << (f.field.is_signed ? "sign" : "zero") << " [" << hi << ":" << f.lsb + f.field.width << "]";
+        if (f.span > f.field.width) {
+            const unsigned lo = f.lsb + f.field.width;
+            o << (f.field.is_signed ? "sign" : "zero") << " ["
+              << (hi == lo ? std::to_string(hi) : std::to_string(hi) + ":" + std::to_string(lo)) << "]";
+        }
         else o << "-";
         o << " | " << md_escape(f.field.format) << " |\n";
         next = f.lsb + f.span;
@@ -656,6 +761,18 @@ BlockText block_text(const std::string& block) {
                 "One function per instance (`Function`); rotate joins its two input channels (both beats "
                 "transfer at one edge, as PG105's blocking mode). Translate has no phase channel "
                 "(`s_axis_phase_tready` is 0)."};
+    if (block == "neighbour_select")
+        return {"For every robot of a packet (one control step), the ids of the k nearest other robots within a "
+                "radius: `d2 = (x_j - x_i)^2 + (y_j - y_i)^2`, in range when `j != i` and `d2 <= radius^2` (every "
+                "robot when `radius_none`), nearest first, ties by robot id, at most k (`max_neighbours`, 0: all). "
+                "An all-pairs pipeline (one pair per cycle) feeds an insertion sorter of `MaxNeighbours` entries. "
+                "Bit-exact with `tlm/golden/neighbour_select.cpp`. Not yet wired into the accelerator top.",
+                "Positions Q5.11 (int16); distances are exact unsigned Q10.22 (33 bits), the radius Q5.11 in 15 "
+                "bits ([0, 16) m); nothing rounds or saturates. Ids are the robots' places in the packet.",
+                "The RTL keeps at most `MaxNeighbours` (8 in the field tables' slots): k = 0 or k > 8 equals the "
+                "golden model only while at most 8 robots are in range (the vectors keep to that). A packet longer "
+                "than `NMax` robots: the beats past NMax are taken and dropped (no vectors here). The parameters "
+                "are read from the packet's first beat."};
     return {"Proposes the next candidate velocity. Policy 0 (thesis): v << 3 saturated to Fix16_14, translate, "
             "magnitude minus `MagnitudeStep`; below `MagnitudeMin` back to `MagnitudeReset` and the phase "
             "turned by `-PhaseStep`; rotate back, `(x + 4) >>> 3` to Q5.11. Policy 1 (rvo): entry `index` of the "
@@ -751,10 +868,15 @@ std::string datasheet(const BlockSpec& b, const std::vector<Port>& ports, const 
     for (const Port& pt : ports) o << "| `" << pt.name << "` | " << pt.direction << " | " << pt.width << " |\n";
     o << "\n";
 
+    const bool packet = b.block == "neighbour_select";
     o << "## AXI4-Stream channels\n\n"
       << "TDATA fields are packed little end first, each on a byte boundary (signed pads repeat the sign, unsigned "
-         "pads are 0; consecutive flags share a byte). TUSER is 16 bits and carries the beat's robot id from input "
-         "to output; TLAST is 1 on every beat (a beat is a whole packet).\n\n";
+         "pads are 0; consecutive flags share a byte). "
+      << (packet ? "A packet is one step: one `s_axis_robot` beat per robot, TLAST on the last (TUSER is not used: "
+                   "a robot's id is its place in the packet); one `m_axis_neighbours` beat per robot in robot "
+                   "order, TUSER = the robot's id, TLAST on the last.\n\n"
+                 : "TUSER is 16 bits and carries the beat's robot id from input to output; TLAST is 1 on every beat "
+                   "(a beat is a whole packet).\n\n");
     for (const VectorSet& s : b.sets) {
         const axis::Interface& itf = axis::interface_of(s.unit);
         for (const auto* list : {&itf.inputs, &itf.outputs})
@@ -770,7 +892,33 @@ std::string datasheet(const BlockSpec& b, const std::vector<Port>& ports, const 
          "high) to the first edge after which the output beat's TVALID is high, unless the output is still "
          "stalled by an earlier beat (then the output register loads at the edge that earlier beat is taken). "
          "II: cycles between two accepted input beats.\n\n";
-    if (b.block == "velocity_selector") {
+    if (packet) {
+        o << "For a packet of n robots whose TLAST beat is accepted at edge A, and results taken at once: robot "
+             "i's result is valid from edge `A + 3 + (i + 1) n` (first result after `n + 3` cycles, then one every "
+             "n cycles: n pairs per row, one pair per cycle), input beats one per cycle while loading, and the "
+             "next packet's first beat is accepted at the edge after the last result is taken. The computation "
+             "freezes only while a finished row waits for the output register. The testbench checks TVALID and "
+             "TREADY against this model in every cycle. Per packet, as the timed model "
+             "(`blocks::NeighbourSelect`) has it (first beat accepted to the last result's TVALID, and the first "
+             "beat to the next packet's first beat):\n\n"
+          << "| robots n | first result after TLAST | result spacing | packet latency | packet II |\n"
+             "|---|---|---|---|---|\n";
+        for (std::size_t n : {1, 2, 5, 8, 9, 16}) {
+            const protocol::UnitTiming tm =
+                blocks::NeighbourSelect::timing_for(n, sc_core::sc_time(arch.clock_ns, sc_core::SC_NS));
+            // TLAST comes n - 1 edges after the first beat, the last result
+            // (n - 1) n after the first one.
+            o << "| " << n << " | " << tm.latency - (n - 1) - (n - 1) * n << " | "
+              << (n > 1 ? std::to_string(n) : "-") << " | " << tm.latency << " | " << tm.ii << " |\n";
+        }
+        o << "\nVariants (robot capacity; the timing depends on the packet only):\n\n"
+             "| variant | micro-architecture | testbench parameters | this architecture |\n|---|---|---|---|\n";
+        for (const Variant& v : b.variants) {
+            o << "| " << v.name << " | " << v.micro << " | ";
+            for (const auto& [k, val] : v.params) o << "`" << k << "=" << val << "` ";
+            o << "| not wired in yet |\n";
+        }
+    } else if (b.block == "velocity_selector") {
         o << "| variant | micro-architecture | own cycles | CORDIC latency per call | latency | II | testbench parameters | this architecture |\n"
              "|---|---|---|---|---|---|---|---|\n";
         for (const Variant& v : b.variants) {
@@ -794,8 +942,13 @@ std::string datasheet(const BlockSpec& b, const std::vector<Port>& ports, const 
     }
     o << "\n" << resources_section(b, yosys_version);
     if (b.block == "cordic") o << cordic_error_section(b, p.cordic);
-    o << "## Back-pressure and reset\n\n"
-      << "A stalled output (TVALID high, TREADY low) holds TVALID, TDATA, TUSER and TLAST stable until the beat "
+    o << "## Back-pressure and reset\n\n";
+    if (packet)
+        o << "`s_axis_robot_tready` is 1 exactly while the block loads a packet. A stalled result (TVALID high, "
+             "TREADY low) holds TVALID, TDATA, TUSER and TLAST; the pairs of the next row run on until that row "
+             "finishes and needs the output register. `aresetn` is synchronous and active low: it forgets the "
+             "packet in flight and returns to loading.\n\n";
+    else o << "A stalled output (TVALID high, TREADY low) holds TVALID, TDATA, TUSER and TLAST stable until the beat "
          "is taken; the unit keeps accepting while it has room and then lowers its input TREADY. Input TREADY "
          "never depends on an input TVALID. `aresetn` is synchronous and active low: it clears the valids and "
          "the output register (TDATA is 0 before the first beat); datapath registers are written before they "
@@ -822,11 +975,12 @@ std::string datasheet(const BlockSpec& b, const std::vector<Port>& ports, const 
         for (const axis::Channel& c : itf.inputs) o << "`" << c.name << ".hex` ";
         for (const axis::Channel& c : itf.outputs) o << "`" << c.name << ".hex` ";
         o << "(`$readmemh`, one line per beat), `inputs.jsonl`, `expected.jsonl` (`mrca eval " << b.eval
-          << "` format)" << (b.block == "velocity_selector" ? ", `cordic_calls.hex` (CORDIC calls per beat)" : "")
-          << ".\n";
+          << "` format" << (packet ? ", one line per packet, each with its own radius and k" : "") << ")"
+          << (b.block == "velocity_selector" ? ", `cordic_calls.hex` (CORDIC calls per beat)" : "")
+          << (packet ? ", `packets.hex` (robots per packet)" : "") << ".\n";
     }
-    o << "- Testbench `../tb/tb_" << b.block << ".v` (" << vectors
-      << " beats per run); `../run_tests.sh` runs every variant on Icarus Verilog and Verilator.\n\n"
+    o << "- Testbench `../tb/tb_" << b.block << ".v` (" << vectors << (packet ? " packets" : " beats")
+      << " per run); `../run_tests.sh` runs every variant on Icarus Verilog and Verilator.\n\n"
       << "## Known limitations\n\n" << t.limitations << "\n";
     return o.str();
 }
@@ -893,7 +1047,7 @@ std::string run_tests(const std::vector<BlockSpec>& bs, unsigned vectors) {
             o << "        params=\"";
             for (const auto& [k, val] : v.params) o << k << "=" << val << " ";
             if (b.block == "velocity_selector") o << "OwnCycles=" << v.latency << " CordicLatency=" << v.ii;
-            else o << "Latency=" << v.latency << " II=" << v.ii;
+            else if (b.block != "neighbour_select") o << "Latency=" << v.latency << " II=" << v.ii;
             o << "\"; run $sim " << b.block << " " << v.name << "\n";
         }
         o << "        ;;\n";
@@ -958,6 +1112,8 @@ std::string index_html(const std::vector<BlockSpec>& bs, const golden::Controlle
         for (const Variant& v : b.variants) {
             if (b.block == "velocity_selector")
                 o << v.name << ": " << v.latency << " own + " << v.ii << " per CORDIC call<br>";
+            else if (b.block == "neighbour_select")
+                o << v.name << ": robot i of n after 3 + (i + 1) n<br>";
             else o << v.name << ": " << v.latency << " / " << v.ii << "<br>";
         }
         o << "</td></tr>\n";
@@ -1052,6 +1208,7 @@ int run_spec(const SpecOptions& o) {
                 if (s.unit == axis::Unit::update_unit) in = um_vectors(params, o.vectors, rng, corners);
                 else if (s.unit == axis::Unit::collision_unit) in = cd_vectors(params, o.vectors, rng, corners);
                 else if (s.unit == axis::Unit::velocity_selector) in = vs_vectors(params, o.vectors, rng, corners);
+                else if (s.unit == axis::Unit::neighbour_select) in = nbr_vectors(params, o.vectors, 16, rng, corners);
                 else in = cordic_vectors(s.unit == axis::Unit::cordic_rotate, o.vectors, rng, corners);
                 if (in.size() > o.vectors)
                     throw UsageError("--vectors: " + std::to_string(o.vectors) + " is fewer than the " +
@@ -1071,6 +1228,15 @@ int run_spec(const SpecOptions& o) {
                 write_file(dir / (itf.outputs[0].name + ".hex"), lines(s.out_hex));
                 write_file(dir / "inputs.jsonl", lines(s.inputs));
                 write_file(dir / "expected.jsonl", lines(s.expected));
+                if (s.unit == axis::Unit::neighbour_select) {
+                    std::string t;
+                    char buf[8];
+                    for (unsigned c : s.calls) {
+                        std::snprintf(buf, sizeof buf, "%04x\n", c);
+                        t += buf;
+                    }
+                    write_file(dir / "packets.hex", t);
+                }
                 if (s.unit == axis::Unit::velocity_selector) {
                     std::string t;
                     char buf[8];
@@ -1086,6 +1252,35 @@ int run_spec(const SpecOptions& o) {
             // Ports from the RTL; the testbench connects them by name.
             std::cerr << ", ports (yosys)" << std::flush;
             const std::vector<Port> ports = rtl_ports(o.yosys, rtl, b.module, out);
+            if (b.block == "neighbour_select") {
+                const VectorSet& s = b.sets.front();
+                const axis::Interface& itf = axis::interface_of(s.unit);
+                spec::PacketTbSpec tb;
+                tb.parameters = b.params;
+                tb.in_bits = itf.inputs[0].tdata_bits;
+                tb.out_bits = itf.outputs[0].tdata_bits;
+                tb.in_prefix = itf.inputs[0].name;
+                tb.out_prefix = itf.outputs[0].name;
+                const std::string dir = "vectors/" + b.block + "/";
+                tb.in_file = dir + tb.in_prefix + ".hex";
+                tb.out_file = dir + tb.out_prefix + ".hex";
+                tb.packets_file = dir + "packets.hex";
+                tb.packets = static_cast<unsigned>(s.inputs.size());
+                tb.beats = static_cast<unsigned>(s.out_hex.size());
+                tb.full_rate = full_rate;
+                tb.timeout = 64 * 16 * 16 + 64;  // a packet of 16 robots, many times over
+                // The testbench connects by name: every RTL port must be one it drives or watches.
+                for (const Port& pt : ports)
+                    if (pt.name != "aclk" && pt.name != "aresetn" && pt.name.rfind(tb.in_prefix + "_", 0) != 0 &&
+                        pt.name.rfind(tb.out_prefix + "_", 0) != 0)
+                        throw UsageError("rtl/" + b.module + ".v: port " + pt.name + ": not a channel of the field tables");
+                write_file(out / "tb" / ("tb_" + b.block + ".v"), spec::packet_testbench(tb));
+                write_file(out / "blocks" / (b.block + ".md"),
+                           datasheet(b, ports, rtl_params(rtl / (b.module + ".v")), params, arch, o.vectors,
+                                     yosys_version));
+                std::cerr << ", datasheet, testbench\n";
+                continue;
+            }
             spec::TbSpec tb;
             tb.block = b.block;
             tb.module = b.module;
@@ -1174,6 +1369,8 @@ int run_spec(const SpecOptions& o) {
                 if (b.block == "velocity_selector") {
                     vj["own_cycles"] = v.latency;
                     vj["cordic_latency"] = v.ii;
+                } else if (b.block == "neighbour_select") {
+                    vj["latency"] = "robot i of n: 3 + (i + 1) n cycles after the TLAST beat";
                 } else {
                     vj["latency"] = v.latency;
                     vj["ii"] = v.ii;
@@ -1184,8 +1381,12 @@ int run_spec(const SpecOptions& o) {
                 vars.push_back(vj);
             }
             e["variants"] = vars;
-            system::UnitConfig u = system::unit_config(arch, b.sets.front().unit);
-            e["units_for_robots"] = u.units(o.robots);
+            if (b.block == "neighbour_select") {
+                e["units_for_robots"] = nullptr;  // not in the accelerator yet
+            } else {
+                system::UnitConfig u = system::unit_config(arch, b.sets.front().unit);
+                e["units_for_robots"] = u.units(o.robots);
+            }
             vb[b.block] = e;
         }
         m["blocks"] = vb;

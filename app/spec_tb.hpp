@@ -45,3 +45,25 @@ struct TbSpec {
 std::string testbench(const TbSpec& s);
 
 }  // namespace mrca::app::spec
+
+namespace mrca::app::spec {
+
+// The packet testbench of neighbour_select (docs/spec.md "Testbenches"): one
+// packet of n s_axis_robot beats (TLAST on the last) in, n m_axis_neighbours
+// beats out; the timing is checked every cycle against the block's reference
+// model (docs/rtl_neighbour_select.md "Timing"): robot i's result is due
+// 3 + (i + 1) n advancing edges after the TLAST edge, the computation
+// freezes only while a finished row waits for the output register.
+struct PacketTbSpec {
+    std::string block = "neighbour_select", module = "neighbour_select";
+    std::vector<std::pair<std::string, long>> parameters;  // DUT parameters and their defaults
+    unsigned in_bits = 0, out_bits = 0;                     // TDATA widths
+    std::string in_prefix, out_prefix;                      // s_axis_robot, m_axis_neighbours
+    std::string in_file, out_file, packets_file;            // relative to the package root
+    unsigned packets = 0, beats = 0, full_rate = 0;         // full_rate: packets without gaps or back-pressure
+    long timeout = 0;
+};
+
+std::string packet_testbench(const PacketTbSpec& s);
+
+}  // namespace mrca::app::spec

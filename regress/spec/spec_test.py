@@ -26,14 +26,16 @@ REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), 
 VECTORS = 2000
 # The suite's Yosys results (regress/spec/CMakeLists.txt): the datasheets' areas.
 CACHE = os.environ.get("MRCA_SPEC_SYNTH_CACHE") or os.path.join(tempfile.gettempdir(), "mrca-spec-test-cache")
-BLOCKS = ["update_unit", "collision_unit", "cordic", "velocity_selector"]
+BLOCKS = ["update_unit", "collision_unit", "cordic", "velocity_selector", "neighbour_select"]
 VARIANTS = {
     "update_unit": ["iterative", "pipelined"],
     "collision_unit": ["iterative", "pipelined"],
     "cordic": ["translate_parallel", "translate_word_serial", "rotate_parallel", "rotate_word_serial"],
     "velocity_selector": ["fsm_cordic_parallel", "fsm_cordic_word_serial"],
+    "neighbour_select": ["nmax16", "nmax17"],
 }
-EVAL = {"update_unit": "um", "collision_unit": "cd", "cordic": "cordic", "velocity_selector": "vs"}
+EVAL = {"update_unit": "um", "collision_unit": "cd", "cordic": "cordic", "velocity_selector": "vs",
+        "neighbour_select": "nbr"}
 
 
 class SpecCase(mrca_unittest.SceneCase):
@@ -220,6 +222,38 @@ class SimulatorTest(SpecCase):
             self.assertRegex(log, r"FAIL %s" % block)
             open(path, "w").write(text)
 
+    def test_neighbour_select_packets_fail_on_mutated_rtl_and_a_corrupted_result(self):
+        pkg = self.spec()
+        # packets.hex: one line per packet; the beats add up
+        sizes = [int(l, 16) for l in open(os.path.join(pkg, "vectors", "neighbour_select", "packets.hex")).read().split()]
+        self.assertEqual(len(sizes), VECTORS)
+        self.assertEqual(max(sizes), 16)
+        self.assertIn(1, sizes)
+        for ch in ["s_axis_robot", "m_axis_neighbours"]:
+            beats = open(os.path.join(pkg, "vectors", "neighbour_select", ch + ".hex")).read().split()
+            self.assertEqual(len(beats), sum(sizes), ch)
+        self.assertTrue(self.icarus(pkg, "neighbour_select", {})[0])
+        # ties by id broken the other way: the sorter's "ahead" not inclusive
+        path = os.path.join(pkg, "rtl", "neighbour_select.v")
+        text = open(path).read()
+        old = "(sd_q[DBits*e +: DBits] <= s3_d2_q)"
+        self.assertIn(old, text)
+        open(path, "w").write(text.replace(old, "(sd_q[DBits*e +: DBits] < s3_d2_q)"))
+        ok, log = self.icarus(pkg, "neighbour_select", {})
+        self.assertFalse(ok, log)
+        self.assertRegex(log, r"MISMATCH neighbour_select packet \d+ robot \d+: TDATA")
+        open(path, "w").write(text)
+        # a corrupted result beat names its packet
+        path = os.path.join(pkg, "vectors", "neighbour_select", "m_axis_neighbours.hex")
+        lines = open(path).read().splitlines()
+        pk = next(k for k in range(1500, VECTORS) if sizes[k] >= 2)
+        index = sum(sizes[:pk]) + 1
+        lines[index] = ("1" if lines[index][0] == "0" else "0") + lines[index][1:]
+        open(path, "w").write("\n".join(lines) + "\n")
+        ok, log = self.icarus(pkg, "neighbour_select", {})
+        self.assertFalse(ok, log)
+        self.assertIn("MISMATCH neighbour_select packet %d robot 1: TDATA" % pk, log)
+
     def test_corrupted_vector_fails_naming_its_index(self):
         pkg = self.spec()
         for block, sub, channel, params in [("update_unit", "", "m_axis_prediction", {}),
@@ -287,6 +321,14 @@ class DatasheetTest(SpecCase):
             for variant, (module, area) in rows.items():
                 entry = [v for v in manifest["blocks"][block]["variants"] if v["name"] == variant][0]
                 self.assertEqual(entry["area"], area, (block, variant))
+                if block == "neighbour_select":
+                    p = subprocess.run([MRCA, "synth", module, "--robots", variant[4:], "--cache", CACHE],
+                                       capture_output=True, text=True, timeout=600)
+                    self.assertEqual(p.returncode, 0, p.stderr)
+                    got = [b for b in json.loads(p.stdout)["blocks"] if b["block"] == module][0]
+                    self.assertEqual({k: got[k] for k in area}, area, (block, variant))
+                    checked += 1
+                    continue
                 if block in micro:
                     unit, m = block, variant
                 else:

@@ -106,6 +106,8 @@ fx::Q10_22 q10_22_or(const Fields& f, const char* key, fx::Q10_22 current) {
     return f.has(key) ? fx::Q10_22::from_raw(f.uint32(key)) : current;
 }
 
+}  // namespace
+
 // "neighbour_radius": "none" (every robot in range) or Q5.11 m in [0, 32767];
 // "max_neighbours": "all" (N - 1) or [1, 65535] (more than N - 1 limits nothing).
 void read_neighbours(const Fields& f, golden::NeighbourSelectParams& n) {
@@ -134,8 +136,6 @@ void read_neighbours(const Fields& f, golden::NeighbourSelectParams& n) {
         }
     }
 }
-
-}  // namespace
 
 Policy policy_from_text(const std::string& text, const std::string& field) {
     Policy p;

@@ -26,6 +26,11 @@ nlohmann::ordered_json to_json(const golden::ControllerParams& p);
 golden::ControllerParams params_from_json(const nlohmann::json& j, golden::Policy default_policy,
                                           const std::string& path = "");
 
+// Reads "neighbour_radius" ("none" or Q5.11 m in [0, 32767]) and
+// "max_neighbours" ("all" or [1, 65535]) from f when present into n; throws
+// ConfigError naming the field. `mrca eval nbr` reads them per input line too.
+void read_neighbours(const Fields& f, golden::NeighbourSelectParams& n);
+
 // Parses a policy name ("thesis" | "rvo"); throws ConfigError naming `field`.
 golden::Policy policy_from_text(const std::string& text, const std::string& field);
 
