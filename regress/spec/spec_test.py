@@ -83,7 +83,7 @@ class SpecCase(mrca_unittest.SceneCase):
 class GenerationTest(SpecCase):
     def test_package_holds_every_promised_file_and_the_manifest_hashes_them(self):
         pkg = self.spec()
-        for f in ["README.md", "index.html", "manifest.json", "run_tests.sh"]:
+        for f in ["README.md", "index.html", "manifest.json", "run_tests.sh", "architecture.dot", "architecture.svg"]:
             self.assertTrue(os.path.isfile(os.path.join(pkg, f)), f)
         for b in BLOCKS:
             self.assertTrue(os.path.isfile(os.path.join(pkg, "blocks", b + ".md")), b)
@@ -382,13 +382,33 @@ class DatasheetTest(SpecCase):
                     self.assertEqual(ports[channel + "_tuser"], "16")
                     self.assertEqual(ports[channel + "_tlast"], "1")
 
+    def test_block_diagram_draws_the_architectures_units(self):
+        arch = os.path.join(REPO, "arch", "pipelined_shared.json")
+        pkg = self.spec("--arch", arch, "--robots", "5")
+        import xml.etree.ElementTree as ET
+        svg = ET.parse(os.path.join(pkg, "architecture.svg")).getroot()
+        text = " ".join(t.text or "" for t in svg.iter() if t.tag.endswith("text"))
+        # shared pools behind arbiters with the file's counts and timing, private selectors per robot
+        self.assertIn("2 x collision unit", text)
+        self.assertIn("pipelined, latency 6, II 1", text)
+        self.assertIn("5 clients, 2 units", text)
+        self.assertIn("robot_controller 4", text)
+        self.assertIn("... 2 more", text)
+        self.assertEqual(text.count("velocity selector (own CORDIC cores)"), 3)
+        # the default architecture: every unit private, n-1 collision units per robot
+        pkg = self.spec("--robots", "3", out="pkg_default")
+        svg = ET.parse(os.path.join(pkg, "architecture.svg")).getroot()
+        text = " ".join(t.text or "" for t in svg.iter() if t.tag.endswith("text"))
+        self.assertIn("2 x collision unit", text)
+        self.assertNotIn("pool_arbiter", text)
+
     def test_links_in_index_html_readme_and_datasheets_resolve(self):
         pkg = self.spec()
         pages = ["README.md", "index.html"] + [os.path.join("blocks", b + ".md") for b in BLOCKS]
         checked = 0
         for page in pages:
             text = open(os.path.join(pkg, page)).read()
-            links = re.findall(r'href="([^"#]+)"', text) + re.findall(r"\]\(([^)#]+)\)", text)
+            links = re.findall(r'(?:href|src)="([^"#]+)"', text) + re.findall(r"\]\(([^)#]+)\)", text)
             links += re.findall(r"`(\.\./[^`]+)`", text)
             for link in links:
                 target = os.path.normpath(os.path.join(pkg, os.path.dirname(page), link))
