@@ -72,6 +72,52 @@ class TimedCli(unittest.TestCase):
             self.assertEqual(a["commands"], b["commands"])
             self.assertLess(a["cycles"], b["cycles"], "one shared unit of each kind must be slower")
 
+    def test_neighbour_selection_adds_its_packet_time_and_keeps_the_golden_commands(self):
+        rng = random.Random(7)
+        for n in (2, 9):
+            steps = lines_of([random_step(rng, n) for _ in range(20)])
+            # k = 8 = N - 1 for 9 robots: every list is everyone, so the
+            # commands and the controllers' work are today's; the step waits
+            # for the block's packet instead of the target checker: n^2 + n + 2
+            # cycles to the last list, one edge to take it, in place of 2.
+            k8 = write_temp(json.dumps({"max_neighbours": 8}), ".json")
+            try:
+                base = [json.loads(l) for l in run(["eval", "step", "--impl", "tlm"], steps).stdout.splitlines()]
+                sel = run(["eval", "step", "--impl", "tlm", "--config", k8], steps)
+                self.assertEqual(sel.returncode, 0, sel.stderr)
+                sel = [json.loads(l) for l in sel.stdout.splitlines()]
+                gold = [json.loads(l) for l in run(["eval", "step", "--config", k8], steps).stdout.splitlines()]
+            finally:
+                os.remove(k8)
+            self.assertEqual(len(sel), 20)
+            for a, b, g in zip(base, sel, gold):
+                self.assertEqual(a["commands"], b["commands"])
+                self.assertEqual(b["commands"], g["commands"])
+                self.assertEqual(b["cycles"] - a["cycles"], n * n + n + 3 - 2, n)
+        # fewer neighbours than robots: the golden commands still, fewer checks
+        steps = lines_of([random_step(rng, 12) for _ in range(20)])
+        k3 = write_temp(json.dumps({"max_neighbours": 3, "neighbour_radius": 4096}), ".json")
+        try:
+            sel = [json.loads(l) for l in run(["eval", "step", "--impl", "tlm", "--config", k3], steps).stdout.splitlines()]
+            gold = [json.loads(l) for l in run(["eval", "step", "--config", k3], steps).stdout.splitlines()]
+        finally:
+            os.remove(k3)
+        base = [json.loads(l) for l in run(["eval", "step", "--impl", "tlm"], steps).stdout.splitlines()]
+        self.assertEqual([b["commands"] for b in sel], [g["commands"] for g in gold])
+        self.assertLess(sum(b["counters"]["cd_ops"] for b in sel), sum(a["counters"]["cd_ops"] for a in base))
+
+    def test_neighbour_selection_beyond_the_blocks_slots_is_refused_naming_the_field(self):
+        steps = lines_of([random_step(random.Random(8), 4)])
+        for cfg in ({"max_neighbours": 9}, {"neighbour_radius": 2048}):
+            f = write_temp(json.dumps(cfg), ".json")
+            try:
+                p = run(["eval", "step", "--impl", "tlm", "--config", f], steps)
+            finally:
+                os.remove(f)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+            self.assertIn("max_neighbours", p.stderr)
+
     def test_eval_step_tlm_rejects_a_line_with_another_robot_count(self):
         rng = random.Random(7)
         p = run(["eval", "step", "--impl", "tlm"], lines_of([random_step(rng, 3), random_step(rng, 4)]))

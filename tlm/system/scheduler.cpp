@@ -3,6 +3,8 @@
 #include <cstring>
 #include <string>
 
+#include "tlm/config/json_fields.hpp"
+#include "tlm/golden/neighbour_select.hpp"
 #include "tlm/system/step_payload.hpp"
 
 namespace mrca::system {
@@ -17,6 +19,18 @@ Scheduler::Scheduler(const sc_core::sc_module_name& name, const golden::Controll
       clock_(arch.clock_ns, sc_core::SC_NS),
       controllers_(std::move(controllers)) {
     params_.normalise();
+    if (!golden::selects_all(params_.nbr)) {
+        const uint16_t k = params_.nbr.max_neighbours;
+        if (k == 0 || k > axis::kNeighbourSlots)
+            throw config::ConfigError(
+                "max_neighbours",
+                (k == 0 ? std::string("\"all\" with a neighbour_radius") : std::to_string(k)) +
+                    ": the neighbour-selection block keeps at most " + std::to_string(axis::kNeighbourSlots) +
+                    " neighbours; set 1.." + std::to_string(axis::kNeighbourSlots));
+        nbr_port_ = std::make_unique<protocol::TimedInitiator>("nbr_port");
+        nbr_ = std::make_unique<blocks::NeighbourSelect>("neighbour_select", clock_, controllers_.size());
+        nbr_port_->socket.bind(nbr_->socket);
+    }
 }
 
 void Scheduler::serve(tlm::tlm_generic_payload& gp) {
@@ -31,7 +45,20 @@ void Scheduler::serve(tlm::tlm_generic_payload& gp) {
     s.predicted.assign(n, golden::UpdateUnitOut{});
     s.counters = {};
 
-    wait(clock_ * arch_.scheduler_cycles);  // target checker, all robots in parallel
+    if (nbr_) {
+        // One packet, a beat per robot, from the accepting edge, beside the
+        // target checker; the lists are taken at the edge after the last
+        // one's TVALID (the controllers then check those robots only).
+        axis::Bytes packet;
+        for (const golden::RobotState& r : s.robots) {
+            const axis::Bytes b = axis::pack(axis::NeighbourSelectRobotIn{{r.x, r.y}, params_.nbr});
+            packet.insert(packet.end(), b.begin(), b.end());
+        }
+        nbr_port_->transport(packet, n * axis::response_bytes(axis::Unit::neighbour_select), 0);
+        wait(clock_);
+    }
+    const sc_time checked = start + clock_ * arch_.scheduler_cycles;  // target checker, all robots in parallel
+    if (sc_core::sc_time_stamp() < checked) wait(checked - sc_core::sc_time_stamp());
     s.reached = golden::check_targets(s.robots, params_);
     s.prediction_in = golden::prediction_inputs(s.robots, s.reached, params_);
     s.predictions_pending = n;
