@@ -15,6 +15,7 @@ add_executable(mrca
   spec.cpp
   spec_tb.cpp
   spec_diagram.cpp
+  spec_control.cpp
 )
 target_compile_definitions(mrca PRIVATE MRCA_VERSION="${PROJECT_VERSION}" MRCA_RTL_DIR="${PROJECT_SOURCE_DIR}/rtl/src"
                                         MRCA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -17,3 +17,14 @@ foreach(def IN LISTS defs)
     set_tests_properties(spec.${name} PROPERTIES FIXTURES_REQUIRED spec_synth)
   endif()
 endforeach()
+# The control plane: the accelerator top, the scheduler and the controller
+# over whole control steps; the same synth cache (the datapath's datasheets).
+set(script ${CMAKE_CURRENT_SOURCE_DIR}/spec_control_test.py)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${script})
+file(STRINGS ${script} defs REGEX "^    def test_[A-Za-z0-9_]+\\(self")
+foreach(def IN LISTS defs)
+  string(REGEX REPLACE "^    def (test_[A-Za-z0-9_]+)\\(.*" "\\1" name "${def}")
+  add_test(NAME spec_control.${name} COMMAND ${Python3_EXECUTABLE} ${script} $<TARGET_FILE:mrca> ${name})
+  set_tests_properties(spec_control.${name} PROPERTIES LABELS "spec" TIMEOUT 900
+                       ENVIRONMENT "MRCA_SPEC_SYNTH_CACHE=${MRCA_TEST_SYNTH_CACHE}" FIXTURES_REQUIRED spec_synth)
+endforeach()

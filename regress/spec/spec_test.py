@@ -43,8 +43,9 @@ class SpecCase(mrca_unittest.SceneCase):
 
     def spec(self, *options, out="pkg"):
         path = os.path.join(self.tmp, out)
-        p = subprocess.run([MRCA, "spec", "--out", path, "--vectors", str(VECTORS), "--synth-cache", CACHE] +
-                           list(options),
+        # few control steps: spec_control_test.py checks those
+        p = subprocess.run([MRCA, "spec", "--out", path, "--vectors", str(VECTORS), "--synth-cache", CACHE,
+                            "--steps", "16"] + list(options),
                            capture_output=True, text=True, timeout=300)
         self.assertEqual(p.returncode, 0, p.stderr)
         return path
@@ -69,7 +70,7 @@ class SpecCase(mrca_unittest.SceneCase):
 
     def assert_all_pass(self, sims):
         pkg = self.spec()
-        rc, out = self.run_tests(pkg, sims)
+        rc, out = self.run_tests(pkg, sims, *BLOCKS)
         self.assertEqual(rc, 0, out)
         lines = out.splitlines()
         for sim in sims.split():
