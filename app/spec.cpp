@@ -60,7 +60,7 @@ namespace {
 
 struct SpecOptions {
     std::string out, arch_file, config_file, policy = "rvo", yosys = "yosys", synth_cache;
-    unsigned robots = 8, vectors = 10000, steps = 1000;
+    unsigned robots = 8, vectors = 10000, steps = 1000, icarus_steps = 100;
     uint64_t seed = 1;
     CLI::Option* policy_opt = nullptr;
     CLI::Option* config_opt = nullptr;
@@ -1168,7 +1168,7 @@ int run_spec(const SpecOptions& o) {
         const system::ArchitectureConfig arch =
             load_architecture(o.arch_opt->count() > 0 ? &o.arch_file : nullptr, params.cordic);
         check_configuration(params, arch);
-        spec::ControlOptions control_opts{o.out, fs::path(o.out) / "rtl", o.yosys, params, arch, o.robots, o.steps, o.seed};
+        spec::ControlOptions control_opts{o.out, fs::path(o.out) / "rtl", o.yosys, params, arch, o.robots, o.steps, o.seed, o.icarus_steps};
         spec::check_control(control_opts);
 
         const fs::path out(o.out);
@@ -1378,6 +1378,7 @@ int run_spec(const SpecOptions& o) {
                               {"robots", o.robots},
                               {"vectors_per_set", o.vectors},
                               {"steps", o.steps},
+                              {"icarus_steps", o.icarus_steps},
                               {"seed", o.seed},
                               {"parameters", config::to_json(params)},
                               {"architecture", system::to_json(arch)}};
@@ -1470,6 +1471,9 @@ Command add_spec_command(CLI::App& app) {
         ->check(CLI::Range(2000u, 1000000u))
         ->capture_default_str();
     sub->add_option("--steps", o->steps, "Whole control steps of the accelerator's vectors")
+        ->check(CLI::Range(1u, 100000u))
+        ->capture_default_str();
+    sub->add_option("--icarus-steps", o->icarus_steps, "Of those, the accelerator top's on Icarus (run_tests.sh)")
         ->check(CLI::Range(1u, 100000u))
         ->capture_default_str();
     sub->add_option("--seed", o->seed, "Seed of the random vectors")->capture_default_str();

@@ -371,6 +371,8 @@ std::string testbench(const std::vector<std::pair<std::string, long>>& params,
     for (const auto& [k, val] : params) v << "  parameter integer " << k << " = " << val << ";\n";
     v << "  parameter integer Seed = 1;  // TVALID gaps and TREADY back-pressure\n"
       << "  localparam integer NSteps = " << steps << ";\n"
+      << "  parameter integer Steps = NSteps;  // the first Steps steps run (run_tests.sh: fewer on Icarus)\n"
+      << "  localparam integer Run = (Steps < NSteps) ? Steps : NSteps;\n"
       << "  localparam integer SW = NMax * 144;  // step TDATA\n"
       << "  localparam integer CW = NMax * 80;   // commands TDATA\n"
       << "  localparam integer MaxShow = 10;     // failed checks printed; the run stops at the tenth\n"
@@ -423,9 +425,9 @@ std::string testbench(const std::vector<std::pair<std::string, long>>& params,
       << "      hold = hold - 1;\n      aresetn = hold == 0;\n"
       << "    end else if (aresetn) begin\n"
       << "      rs = xorshift(rs);\n"
-      << "      if (!sv && next < NSteps && nout == next && rst[next] != 0 && n_reset <= next) begin\n"
+      << "      if (!sv && next < Run && nout == next && rst[next] != 0 && n_reset <= next) begin\n"
       << "        n_reset = next + 1;\n        hold = 3;\n        aresetn = 1'b0;\n"
-      << "      end else if (!sv && next < NSteps && (rst[next] == 0 || n_reset > next) && present(rs, next)) begin\n"
+      << "      end else if (!sv && next < Run && (rst[next] == 0 || n_reset > next) && present(rs, next)) begin\n"
       << "        sv = 1'b1;\n        sd = step_d[next];\n        su = step_u[next];\n      end\n"
       << "      rc = xorshift(rc);\n      cr = ready(rc, nout);\n"
       << "    end\n  end\n\n";
@@ -468,18 +470,18 @@ std::string testbench(const std::vector<std::pair<std::string, long>>& params,
       << "      end\n"
       << "    end else begin\n      stall = 1'b0;\n      seen = 1'b0;\n      idle = 0;\n    end\n"
       << "    if (nerr >= MaxShow) begin\n"
-      << "      $display(\"FAIL accelerator %0d/%0d: stopped after %0d failed checks\", nout, NSteps, nerr);\n"
+      << "      $display(\"FAIL accelerator %0d/%0d: stopped after %0d failed checks\", nout, Run, nerr);\n"
       << "      $finish;\n    end\n"
       << "    if (idle > Timeout) begin\n"
       << "      $display(\"MISMATCH accelerator step %0d: nothing moved for %0d cycles (%0d accepted, %0d out)\", nout, Timeout, nacc, nout);\n"
-      << "      $display(\"FAIL accelerator %0d/%0d: timeout\", nout, NSteps);\n"
+      << "      $display(\"FAIL accelerator %0d/%0d: timeout\", nout, Run);\n"
       << "      $finish;\n    end\n"
-      << "    if (nout == NSteps) begin\n"
+      << "    if (nout == Run) begin\n"
       << "      // a few more cycles: no commands beat may follow the last one\n"
       << "      drain = drain + 1;\n"
       << "      if (drain > 64) begin\n"
-      << "        if (nerr == 0) $display(\"PASS accelerator %0d/%0d\", nout, NSteps);\n"
-      << "        else $display(\"FAIL accelerator %0d/%0d: %0d failed checks\", nout, NSteps, nerr);\n"
+      << "        if (nerr == 0) $display(\"PASS accelerator %0d/%0d\", nout, Run);\n"
+      << "        else $display(\"FAIL accelerator %0d/%0d: %0d failed checks\", nout, Run, nerr);\n"
       << "        $finish;\n      end\n    end\n"
       << "  end\n\nendmodule\n\n`default_nettype wire\n";
     return v.str();
@@ -585,8 +587,10 @@ std::string datasheet(const ControlOptions& o, const std::vector<RtlPort>& ports
          "targets." << (shared(o.arch) ? " With shared pools the steps are grouped by N and the top is reset "
                                           "before each group (the round-robin pointer carries over otherwise)."
                                         : "")
-      << "\n- Testbench `../tb/tb_accelerator.v`; `./run_tests.sh accelerator` in the package runs it on Icarus "
-         "Verilog and Verilator.\n\n"
+      << "\n- Testbench `../tb/tb_accelerator.v` (parameter `Steps`: the first Steps steps only); `./run_tests.sh "
+         "accelerator` in the package runs all " << steps.size() << " steps on Verilator and the first "
+      << cb.icarus_steps << " on Icarus Verilog (`MRCA_SPEC_ICARUS_STEPS` overrides; Icarus simulates the whole "
+         "top at a few hundred cycles a second).\n\n"
       << "## Known limitations\n\n"
       << "The package's vectors hold NMax robot slots: the testbench sets the top's NMax to " << o.robots
       << ". `candidates_per_batch` is 1 and every other robot is a neighbour (the RTL has no neighbour selection). "
@@ -1272,6 +1276,7 @@ std::vector<ControlBlock> write_control(const ControlOptions& o) {
     cb.what = "control steps";
     cb.variants = {{o.arch.name, {}}};
     cb.steps = static_cast<unsigned>(steps.size());
+    cb.icarus_steps = std::min(cb.steps, o.icarus_steps);
     std::vector<long> all;
     for (const Step& s : steps) all.push_back(static_cast<long>(s.cycles));
     cb.min_cycles = *std::min_element(all.begin(), all.end());
@@ -1308,6 +1313,7 @@ std::vector<ControlBlock> write_control(const ControlOptions& o) {
         b.block = b.module = block;
         b.what = "control steps, units played by the testbench";
         b.steps = cb.steps;
+        b.icarus_steps = cb.steps;
         b.min_cycles = cb.min_cycles;
         b.median_cycles = cb.median_cycles;
         b.max_cycles = cb.max_cycles;
@@ -1332,11 +1338,15 @@ std::string control_run_cases(const std::vector<ControlBlock>& cb) {
     std::ostringstream o;
     for (const ControlBlock& b : cb) {
         o << "      " << b.block << ")\n";
+        if (b.icarus_steps < b.steps)  // one step is thousands of cycles of the whole top: Icarus runs fewer
+            o << "        n=" << b.steps << "; [ \"$sim\" = icarus ] && n=${MRCA_SPEC_ICARUS_STEPS:-" << b.icarus_steps
+              << "}; [ \"$n\" -gt " << b.steps << " ] && n=" << b.steps << "\n";
         for (const ControlVariant& v : b.variants) {
             o << "        params=\"";
             for (std::size_t i = 0; i < v.params.size(); ++i)
                 o << (i ? " " : "") << v.params[i].first << "=" << v.params[i].second;
-            o << "\"; run $sim " << b.block << " " << v.name << " " << b.steps << "\n";
+            if (b.icarus_steps < b.steps) o << (v.params.empty() ? "" : " ") << "Steps=$n";
+            o << "\"; run $sim " << b.block << " " << v.name << " " << (b.icarus_steps < b.steps ? "$n" : std::to_string(b.steps)) << "\n";
         }
         o << "        ;;\n";
     }
@@ -1383,6 +1393,7 @@ ordered_json control_manifest(const std::vector<ControlBlock>& cb) {
         }
         ordered_json e;
         e["steps"] = b.steps;
+        e["icarus_steps"] = b.icarus_steps;
         e["variants"] = vars;
         e["cycles"] = {{"min", b.min_cycles}, {"median", b.median_cycles}, {"max", b.max_cycles}};
         m[b.block] = e;

@@ -38,6 +38,7 @@ struct ControlOptions {
     unsigned robots = 8;  // NMax
     unsigned steps = 1000;
     uint64_t seed = 1;
+    unsigned icarus_steps = 100;  // the accelerator's steps in run_tests.sh on Icarus
 };
 
 struct ControlVariant {
@@ -47,7 +48,7 @@ struct ControlVariant {
 struct ControlBlock {
     std::string block, module, what;  // "accelerator", "accelerator", "control steps"
     std::vector<ControlVariant> variants;
-    unsigned steps = 0;
+    unsigned steps = 0, icarus_steps = 0;  // run_tests.sh: steps on Verilator, on Icarus
     long min_cycles = 0, median_cycles = 0, max_cycles = 0;  // the timed model's step latency (accelerator)
 };
 

@@ -60,13 +60,15 @@ class ControlCase(mrca_unittest.SceneCase):
 
 class SimulatorTest(ControlCase):
     def test_control_testbenches_pass_on_icarus_and_verilator(self):
-        pkg = self.spec()
+        pkg = self.spec("--icarus-steps", "12")
         rc, out = self.run_tests(pkg, "icarus verilator", "accelerator", "scheduler", "robot_controller")
         self.assertEqual(rc, 0, out)
         for sim in ["icarus", "verilator"]:
             for block, variant in [("accelerator", "thesis-parallel"), ("scheduler", "responders"),
                                    ("robot_controller", "index0"), ("robot_controller", "index%d" % (ROBOTS - 1))]:
-                self.assertRegex(out, r"(?m)^PASS %s +%s +%s +%d/%d$" % (sim, block, variant, STEPS, STEPS))
+                # Icarus runs the first --icarus-steps steps of the whole top only
+                n = 12 if (sim, block) == ("icarus", "accelerator") else STEPS
+                self.assertRegex(out, r"(?m)^PASS %s +%s +%s +%d/%d$" % (sim, block, variant, n, n))
         self.assertEqual(len(out.splitlines()), 8, out)
 
     def test_other_architectures_and_the_thesis_policy_pass_on_icarus(self):
