@@ -501,6 +501,10 @@ std::vector<json> nbr_vectors(const golden::ControllerParams& p, unsigned n, uns
     return v;
 }
 
+// A packet holds 8.6 robots on average: --vectors / 8 packets are about
+// --vectors robot beats, in and out, as many as the other blocks' vectors.
+unsigned nbr_packets(unsigned vectors) { return (vectors + 7) / 8; }
+
 // ---- the configuration: DUT parameters and micro-architectures -------------------
 
 Variant variant(const char* unit, const std::string& micro, const std::string& name,
@@ -981,7 +985,8 @@ std::string datasheet(const BlockSpec& b, const std::vector<Port>& ports, const 
           << (b.block == "velocity_selector" ? ", `cordic_calls.hex` (CORDIC calls per beat)" : "")
           << (packet ? ", `packets.hex` (robots per packet)" : "") << ".\n";
     }
-    o << "- Testbench `../tb/tb_" << b.block << ".v` (" << vectors << (packet ? " packets" : " beats")
+    o << "- Testbench `../tb/tb_" << b.block << ".v` (" << (packet ? nbr_packets(vectors) : vectors)
+      << (packet ? " packets" : " beats")
       << " per run); `../run_tests.sh` runs every variant on Icarus Verilog and Verilator.\n\n"
       << "## Known limitations\n\n" << t.limitations << "\n";
     return o.str();
@@ -1052,7 +1057,9 @@ std::string run_tests(const std::vector<BlockSpec>& bs, unsigned vectors, const 
             for (const auto& [k, val] : v.params) o << k << "=" << val << " ";
             if (b.block == "velocity_selector") o << "OwnCycles=" << v.latency << " CordicLatency=" << v.ii;
             else if (b.block != "neighbour_select") o << "Latency=" << v.latency << " II=" << v.ii;
-            o << "\"; run $sim " << b.block << " " << v.name << "\n";
+            o << "\"; run $sim " << b.block << " " << v.name;
+            if (b.block == "neighbour_select") o << " " << nbr_packets(vectors);
+            o << "\n";
         }
         o << "        ;;\n";
     }
@@ -1219,7 +1226,8 @@ int run_spec(const SpecOptions& o) {
                 if (s.unit == axis::Unit::update_unit) in = um_vectors(params, o.vectors, rng, corners);
                 else if (s.unit == axis::Unit::collision_unit) in = cd_vectors(params, o.vectors, rng, corners);
                 else if (s.unit == axis::Unit::velocity_selector) in = vs_vectors(params, o.vectors, rng, corners);
-                else if (s.unit == axis::Unit::neighbour_select) in = nbr_vectors(params, o.vectors, 16, rng, corners);
+                else if (s.unit == axis::Unit::neighbour_select)
+                    in = nbr_vectors(params, nbr_packets(o.vectors), 16, rng, corners);
                 else in = cordic_vectors(s.unit == axis::Unit::cordic_rotate, o.vectors, rng, corners);
                 if (in.size() > o.vectors)
                     throw UsageError("--vectors: " + std::to_string(o.vectors) + " is fewer than the " +

@@ -20,6 +20,7 @@ import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import mrca_unittest  # noqa: E402
+import spec_packages  # noqa: E402
 
 MRCA = os.environ.get("MRCA_BIN", "")
 REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
@@ -34,9 +35,9 @@ class ControlCase(mrca_unittest.SceneCase):
 
     def spec(self, *options, out="pkg", steps=STEPS, robots=ROBOTS):
         path = os.path.join(self.tmp, out)
-        p = subprocess.run([MRCA, "spec", "--out", path, "--vectors", "2000", "--synth-cache", CACHE, "--steps", str(steps),
-                            "--robots", str(robots)] + list(options), capture_output=True, text=True, timeout=300)
-        self.assertEqual(p.returncode, 0, p.stderr)
+        args = ["--vectors", "2000", "--synth-cache", CACHE, "--steps", str(steps), "--robots", str(robots)]
+        rc, err = spec_packages.package(MRCA, args + list(options), path)
+        self.assertEqual(rc, 0, err)
         return path
 
     def run_tests(self, pkg, sims, *blocks):

@@ -20,10 +20,12 @@ import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import mrca_unittest  # noqa: E402
+import spec_packages  # noqa: E402
 
 MRCA = os.environ.get("MRCA_BIN", "")
 REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 VECTORS = 2000
+PACKETS = VECTORS // 8  # neighbour_select: --vectors / 8 packets, about --vectors robot beats
 # The suite's Yosys results (regress/spec/CMakeLists.txt): the datasheets' areas.
 CACHE = os.environ.get("MRCA_SPEC_SYNTH_CACHE") or os.path.join(tempfile.gettempdir(), "mrca-spec-test-cache")
 BLOCKS = ["update_unit", "collision_unit", "cordic", "velocity_selector", "neighbour_select"]
@@ -41,13 +43,17 @@ EVAL = {"update_unit": "um", "collision_unit": "cd", "cordic": "cordic", "veloci
 class SpecCase(mrca_unittest.SceneCase):
     tmp_prefix = "mrca-spec-test-"
 
-    def spec(self, *options, out="pkg"):
+    def spec(self, *options, out="pkg", fresh=False):
+        """A package in the test's directory: the suite's shared one for these options, or a new one."""
         path = os.path.join(self.tmp, out)
         # few control steps: spec_control_test.py checks those
-        p = subprocess.run([MRCA, "spec", "--out", path, "--vectors", str(VECTORS), "--synth-cache", CACHE,
-                            "--steps", "16"] + list(options),
-                           capture_output=True, text=True, timeout=300)
-        self.assertEqual(p.returncode, 0, p.stderr)
+        args = ["--vectors", str(VECTORS), "--synth-cache", CACHE, "--steps", "16"] + list(options)
+        if fresh:
+            p = subprocess.run([MRCA, "spec", "--out", path] + args, capture_output=True, text=True, timeout=300)
+            self.assertEqual(p.returncode, 0, p.stderr)
+        else:
+            rc, err = spec_packages.package(MRCA, args, path)
+            self.assertEqual(rc, 0, err)
         return path
 
     def run_tests(self, pkg, sims, *blocks):
@@ -65,7 +71,8 @@ class SpecCase(mrca_unittest.SceneCase):
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         r = subprocess.run(["vvp", "-n", vvp], cwd=pkg, capture_output=True, text=True, timeout=600,
                            stdin=subprocess.DEVNULL)
-        passed = r.returncode == 0 and ("PASS %s %d/%d" % (block, VECTORS, VECTORS)) in r.stdout.splitlines()
+        n = PACKETS if block == "neighbour_select" else VECTORS
+        passed = r.returncode == 0 and ("PASS %s %d/%d" % (block, n, n)) in r.stdout.splitlines()
         return passed, r.stdout
 
     def assert_all_pass(self, sims):
@@ -76,7 +83,8 @@ class SpecCase(mrca_unittest.SceneCase):
         for sim in sims.split():
             for block in BLOCKS:
                 for variant in VARIANTS[block]:
-                    want = re.compile(r"^PASS %s +%s +%s +%d/%d$" % (sim, block, variant, VECTORS, VECTORS))
+                    n = PACKETS if block == "neighbour_select" else VECTORS
+                    want = re.compile(r"^PASS %s +%s +%s +%d/%d$" % (sim, block, variant, n, n))
                     self.assertTrue(any(want.match(l) for l in lines), "%s %s %s:\n%s" % (sim, block, variant, out))
         self.assertEqual(len(lines), len(sims.split()) * sum(len(v) for v in VARIANTS.values()), out)
 
@@ -107,7 +115,7 @@ class GenerationTest(SpecCase):
             with open(os.path.join(pkg, rel), "rb") as f:
                 self.assertEqual(hashlib.sha256(f.read()).hexdigest(), digest, rel)
         # regenerating into the package gives the same files (seeded)
-        self.spec()
+        self.spec(fresh=True)
         again = json.load(open(os.path.join(pkg, "manifest.json")))
         self.assertEqual(again["sha256"], m["sha256"])
 
@@ -227,7 +235,8 @@ class SimulatorTest(SpecCase):
         pkg = self.spec()
         # packets.hex: one line per packet; the beats add up
         sizes = [int(l, 16) for l in open(os.path.join(pkg, "vectors", "neighbour_select", "packets.hex")).read().split()]
-        self.assertEqual(len(sizes), VECTORS)
+        self.assertEqual(len(sizes), PACKETS)
+        self.assertGreater(sum(sizes), VECTORS, "about --vectors robot beats")
         self.assertEqual(max(sizes), 16)
         self.assertIn(1, sizes)
         for ch in ["s_axis_robot", "m_axis_neighbours"]:
@@ -247,7 +256,7 @@ class SimulatorTest(SpecCase):
         # a corrupted result beat names its packet
         path = os.path.join(pkg, "vectors", "neighbour_select", "m_axis_neighbours.hex")
         lines = open(path).read().splitlines()
-        pk = next(k for k in range(1500, VECTORS) if sizes[k] >= 2)
+        pk = next(k for k in range(150, PACKETS) if sizes[k] >= 2)
         index = sum(sizes[:pk]) + 1
         lines[index] = ("1" if lines[index][0] == "0" else "0") + lines[index][1:]
         open(path, "w").write("\n".join(lines) + "\n")
