@@ -28,7 +28,9 @@
 #include "app/options.hpp"
 #include "app/spec_diagram.hpp"
 #include "app/spec_control.hpp"
+#include "app/spec_html.hpp"
 #include "app/spec_tb.hpp"
+#include "app/spec_wave.hpp"
 #include "app/synth.hpp"
 #include "tlm/config/json_fields.hpp"
 #include "tlm/config/params_json.hpp"
@@ -62,6 +64,7 @@ struct SpecOptions {
     std::string out, arch_file, config_file, policy = "rvo", yosys = "yosys", synth_cache;
     unsigned robots = 8, vectors = 10000, steps = 1000, icarus_steps = 100;
     uint64_t seed = 1;
+    bool no_waves = false;
     CLI::Option* policy_opt = nullptr;
     CLI::Option* config_opt = nullptr;
     CLI::Option* arch_opt = nullptr;
@@ -1103,7 +1106,9 @@ std::string package_readme(const std::vector<BlockSpec>& bs, const golden::Contr
       << "- `tb/tb_<block>.v`: self-checking testbenches (plain Verilog-2005), random TVALID gaps and TREADY "
          "back-pressure, every output beat compared, latency and II checked; they print `PASS <block> n/n` or "
          "the first mismatches with their vector index;\n"
-      << "- `run_tests.sh`: every testbench and variant on both simulators; `index.html`: this overview.\n";
+      << "- `run_tests.sh`: every testbench and variant on both simulators; `index.html`: this overview.\n"
+      << "- `blocks/wave/`: the datasheets' timing diagrams (SVG, and the WaveJSON they are drawn from), from a "
+         "Verilated run; `*.html`: every page as HTML (`style.css`).\n";
     return o.str();
 }
 
@@ -1136,6 +1141,23 @@ std::string index_html(const std::vector<BlockSpec>& bs, const golden::Controlle
     }
     o << "</table>\n<p><a href=\"run_tests.sh\">run_tests.sh</a></p>\n</body>\n</html>\n";
     return o.str();
+}
+
+// The datasheet's timing diagrams (app/spec_wave.cpp) of one block's variants.
+std::string timing_diagrams(const fs::path& out, const BlockSpec& b, const golden::ControllerParams& p,
+                            const std::string& wavedrom) {
+    std::vector<spec::WaveVariant> vs;
+    for (const Variant& v : b.variants) {
+        spec::WaveVariant w{v.name, v.micro, v.latency, v.ii, 0};
+        for (const auto& [k, val] : v.params) {
+            if (k == "Function") w.set = static_cast<std::size_t>(val);
+            if (k == "Serial") w.micro = val ? "word_serial" : "parallel";  // the selector's: its CORDIC's
+        }
+        vs.push_back(w);
+    }
+    std::vector<spec::WaveSet> sets;
+    for (const VectorSet& s : b.sets) sets.push_back({s.unit, s.in_hex, s.out_hex, s.calls});
+    return spec::timing_diagrams(out, b.block, vs, sets, p, wavedrom);
 }
 
 // ---- the command ---------------------------------------------------------------------
@@ -1177,6 +1199,11 @@ int run_spec(const SpecOptions& o) {
         check_configuration(params, arch);
         spec::ControlOptions control_opts{o.out, fs::path(o.out) / "rtl", o.yosys, params, arch, o.robots, o.steps, o.seed, o.icarus_steps};
         spec::check_control(control_opts);
+        const std::string wavedrom = o.no_waves ? "" : spec::wavedrom_binary();
+        if (!o.no_waves && wavedrom.empty())
+            throw UsageError("MRCA_WAVEDROM: no yowasp-wavedrom for the timing diagrams (run 'make configure', set "
+                             "MRCA_WAVEDROM, or pass --no-waves)");
+        if (!o.no_waves) spec::check_models(params);
 
         const fs::path out(o.out);
         std::error_code ec;
@@ -1347,9 +1374,11 @@ int run_spec(const SpecOptions& o) {
                 tb.ports.emplace_back(pt.name, it->second);
             }
             write_file(out / "tb" / ("tb_" + b.block + ".v"), spec::testbench(tb));
-            write_file(out / "blocks" / (b.block + ".md"),
-                       datasheet(b, ports, rtl_params(rtl / (b.module + ".v")), params, arch, o.vectors, yosys_version));
-            std::cerr << ", datasheet, testbench\n";
+            std::string sheet =
+                datasheet(b, ports, rtl_params(rtl / (b.module + ".v")), params, arch, o.vectors, yosys_version);
+            if (!o.no_waves) sheet = spec::with_section(sheet, timing_diagrams(out, b, params, wavedrom));
+            write_file(out / "blocks" / (b.block + ".md"), sheet);
+            std::cerr << ", datasheet, testbench" << (o.no_waves ? "" : ", timing diagrams") << "\n";
         }
 
         std::cerr << "mrca spec: accelerator: " << o.steps << " steps (golden and timed models), testbench, datasheet"
@@ -1370,6 +1399,8 @@ int run_spec(const SpecOptions& o) {
         write_file(out / "README.md", package_readme(bs, params, arch, o.vectors));
         write_file(out / "index.html", index_html(bs, params, arch));
         spec::link_control(out, control);
+
+        spec::write_html(out);  // every markdown page written above, as HTML
 
         // The manifest: tools, configuration, source commit, every file's sha256.
         ordered_json m;
@@ -1490,6 +1521,8 @@ Command add_spec_command(CLI::App& app) {
     sub->add_option("--synth-cache", o->synth_cache,
                     "Keep each variant's synthesis result here and reuse it (default DIR/build/synth)")
         ->type_name("DIR");
+    sub->add_flag("--no-waves", o->no_waves, "No timing diagrams (without yowasp-wavedrom, or for parameters "
+                                             "without a Verilated model)");
     sub->footer("Writes DIR/README.md, index.html, manifest.json, run_tests.sh, blocks/, vectors/, tb/, rtl/ "
                 "(docs/spec.md). A bad option: one line 'mrca spec: FIELD: problem', exit code 2.");
     return {sub, [o] { return run_spec(*o); }};

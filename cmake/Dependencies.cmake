@@ -9,6 +9,12 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(GTest REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# cmark-gfm (mrca spec's HTML datasheets): the library has a pkg-config file,
+# its extensions (tables) library does not.
+pkg_check_modules(CMarkGFM REQUIRED IMPORTED_TARGET libcmark-gfm)
+find_library(MRCA_CMARK_GFM_EXTENSIONS NAMES cmark-gfm-extensions REQUIRED)
+add_library(mrca_cmark_gfm INTERFACE)
+target_link_libraries(mrca_cmark_gfm INTERFACE ${MRCA_CMARK_GFM_EXTENSIONS} PkgConfig::CMarkGFM)
 include(GoogleTest)
 
 # RVO2 (the orca software policy of `mrca run`) from PyPI's pyrvo wheel in

@@ -17,6 +17,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import xml.etree.ElementTree as ET
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import mrca_unittest  # noqa: E402
@@ -97,6 +98,11 @@ class GenerationTest(SpecCase):
         for b in BLOCKS:
             self.assertTrue(os.path.isfile(os.path.join(pkg, "blocks", b + ".md")), b)
             self.assertTrue(os.path.isfile(os.path.join(pkg, "tb", "tb_%s.v" % b)), b)
+        # every markdown page has its HTML
+        self.assertTrue(os.path.isfile(os.path.join(pkg, "README.html")))
+        for page in os.listdir(os.path.join(pkg, "blocks")):
+            if page.endswith(".md"):
+                self.assertTrue(os.path.isfile(os.path.join(pkg, "blocks", page[:-3] + ".html")), page)
         m = json.load(open(os.path.join(pkg, "manifest.json")))
         for tool in ["yosys", "iverilog", "verilator"]:
             self.assertTrue(m["tools"][tool], tool)
@@ -111,6 +117,9 @@ class GenerationTest(SpecCase):
                 if rel != "manifest.json":
                     on_disk.add(rel)
         self.assertEqual(listed, on_disk)
+        self.assertTrue(any(f.startswith("blocks/wave/") and f.endswith(".svg") for f in listed))
+        self.assertIn("blocks/update_unit.html", listed)
+        self.assertIn("style.css", listed)
         for rel, digest in m["sha256"].items():
             with open(os.path.join(pkg, rel), "rb") as f:
                 self.assertEqual(hashlib.sha256(f.read()).hexdigest(), digest, rel)
@@ -165,12 +174,15 @@ class GenerationTest(SpecCase):
     def test_bad_options_are_one_line_naming_the_field_and_exit_2(self):
         bad_arch = mrca_unittest.write_temp(json.dumps({"update_unit": {"micro_architecture": "iterative",
                                                                         "latency": 5}}))
+        horizon = mrca_unittest.write_temp(json.dumps({"tau_q8_8": 512}))
         cases = [
             ([], "--out"),
             (["--out", os.path.join(self.tmp, "x"), "--vectors", "10"], "--vectors"),
             (["--out", os.path.join(self.tmp, "x"), "--arch", bad_arch], "--arch"),
             (["--out", os.path.join(self.tmp, "x"), "--arch", os.path.join(self.tmp, "missing.json")], "--arch"),
             (["--out", os.path.join(self.tmp, "x"), "--policy", "nope"], "--policy"),
+            # a collision horizon mrca has no Verilated model of: no timing diagrams (--no-waves)
+            (["--out", os.path.join(self.tmp, "x"), "--config", horizon], "--config"),
             # a directory that is not a package: nothing in it is replaced
             (["--out", os.path.join(self.tmp, "tree")], "--out"),
         ]
@@ -184,8 +196,77 @@ class GenerationTest(SpecCase):
                 self.assertEqual(len(lines), 1, (args, p.stderr))
                 self.assertTrue(lines[0].startswith("mrca spec: ") and field in lines[0], (args, lines[0]))
             self.assertTrue(os.path.isfile(os.path.join(self.tmp, "tree", "rtl", "keep.v")))
+            self.assertFalse(os.path.exists(os.path.join(self.tmp, "x")))
         finally:
             os.remove(bad_arch)
+            os.remove(horizon)
+
+
+class TimingDiagramTest(SpecCase):
+    def test_every_datasheet_shows_valid_svgs_whose_measured_timing_is_the_tables(self):
+        pkg = self.spec()
+        for block in BLOCKS:
+            text = open(os.path.join(pkg, "blocks", block + ".md")).read()
+            rows = timing_rows(text)
+            images = re.findall(r"!\[[^]]*\]\((wave/[^)]+\.svg)\)", text)
+            drawn = set()
+            for image in images:
+                svg = os.path.join(pkg, "blocks", image)
+                self.assertGreater(os.path.getsize(svg), 2000, image)
+                root = ET.parse(svg).getroot()
+                self.assertEqual(root.tag, "{http://www.w3.org/2000/svg}svg", image)
+                self.assertGreater(len(list(root.iter())), 50, image)
+                w = json.load(open(svg[:-4] + ".json"))["mrca"]
+                self.assertEqual(w["block"], block)
+                drawn.add((w["variant"], w["scenario"]))
+                row = rows[w["variant"]]
+                if block == "velocity_selector":
+                    calls = [int(l, 16) for l in open(os.path.join(pkg, "vectors", block, "cordic_calls.hex"))]
+                    own, per_call = int(row[1]), int(row[2])
+                    want = [own + calls[k] * per_call for k in range(w["beats"])]
+                    # one selection at a time: the next is accepted at the edge the result is taken
+                    if w["scenario"] == "back_to_back":
+                        self.assertEqual(w["accept_cycles"][1:], w["take_cycles"][:-1], image)
+                else:
+                    latency, ii = int(row[1]), int(row[2])
+                    want = [latency] * w["beats"]
+                    if w["scenario"] != "backpressure":
+                        self.assertEqual(w["ii"], [ii] * (w["beats"] - 1), image)
+                if w["scenario"] == "backpressure":
+                    self.assertEqual(w["latency"][0], want[0], image)
+                    self.assertTrue(all(a >= b for a, b in zip(w["latency"], want)), image)
+                else:
+                    self.assertEqual(w["latency"], want, image)
+            # every variant has its three scenarios, drawn or the same waves as a drawn one
+            for variant in VARIANTS[block]:
+                for scenario in ["single", "back_to_back", "backpressure"]:
+                    self.assertTrue((variant, scenario) in drawn or
+                                    re.search(r"^\| %s \| [^|]+ \| \d+ \| [^|]+ \| [^|]+ \| as \w+ \|$" % variant,
+                                              text, re.M), (block, variant, scenario))
+            self.assertGreaterEqual(len(images), 3, block)
+
+    def test_a_verilated_latency_that_disagrees_with_the_datasheet_is_refused(self):
+        env = dict(os.environ, MRCA_SPEC_TEST_LATENCY_SKEW="collision_unit")
+        out = os.path.join(self.tmp, "skewed")
+        p = subprocess.run([MRCA, "spec", "--out", out, "--vectors", str(VECTORS), "--synth-cache", CACHE],
+                           capture_output=True, text=True, timeout=300, env=env)
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertRegex(p.stderr, r"timing diagram collision_unit iterative single: beat 0: the Verilated run's "
+                                   r"latency is 10 cycles, the datasheet's 11")
+        self.assertFalse(os.path.exists(os.path.join(out, "manifest.json")))
+        # without WaveDrom: one line naming what is missing; --no-waves writes the package without diagrams
+        env = dict(os.environ, MRCA_WAVEDROM=os.path.join(self.tmp, "no-such-wavedrom"))
+        p = subprocess.run([MRCA, "spec", "--out", os.path.join(self.tmp, "w"), "--vectors", str(VECTORS),
+                            "--synth-cache", CACHE], capture_output=True, text=True, timeout=300, env=env)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+        self.assertRegex(p.stderr, r"^mrca spec: MRCA_WAVEDROM: .*--no-waves")
+        p = subprocess.run([MRCA, "spec", "--out", os.path.join(self.tmp, "w"), "--vectors", str(VECTORS),
+                            "--synth-cache", CACHE, "--no-waves"], capture_output=True, text=True, timeout=300,
+                           env=env)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp, "w", "blocks", "wave")))
+        self.assertTrue(os.path.isfile(os.path.join(self.tmp, "w", "blocks", "cordic.html")))
 
 
 class SimulatorTest(SpecCase):
@@ -414,7 +495,15 @@ class DatasheetTest(SpecCase):
 
     def test_links_in_index_html_readme_and_datasheets_resolve(self):
         pkg = self.spec()
-        pages = ["README.md", "index.html"] + [os.path.join("blocks", b + ".md") for b in BLOCKS]
+        pages = ["README.md", "index.html", "README.html"]
+        for page in sorted(os.listdir(os.path.join(pkg, "blocks"))):
+            if page.endswith(".md") or page.endswith(".html"):
+                pages.append(os.path.join("blocks", page))
+        self.assertGreaterEqual(len(pages), 3 + 2 * len(BLOCKS))
+        # index.html links the HTML datasheets
+        index = open(os.path.join(pkg, "index.html")).read()
+        for b in BLOCKS:
+            self.assertIn('href="blocks/%s.html"' % b, index)
         checked = 0
         for page in pages:
             text = open(os.path.join(pkg, page)).read()
@@ -424,6 +513,12 @@ class DatasheetTest(SpecCase):
                 target = os.path.normpath(os.path.join(pkg, os.path.dirname(page), link))
                 self.assertTrue(os.path.exists(target), "%s: %s" % (page, link))
                 checked += 1
+            if page.endswith(".html"):
+                # the HTML pages link each other, not the markdown
+                self.assertFalse([l for l in re.findall(r'href="([^"#]+)"', text) if l.endswith(".md")], page)
+                if page.startswith("blocks"):
+                    self.assertRegex(text, r'<img src="wave/\w+\.svg"', page)
+                    self.assertIn("<table>", text, page)
         self.assertGreater(checked, 20)
 
 
