@@ -43,6 +43,7 @@
 #include "tlm/golden/velocity_selector.hpp"
 #include "tlm/protocol/axis_fields.hpp"
 #include "tlm/system/architecture.hpp"
+#include "tlm/system/step_payload.hpp"
 
 #ifndef MRCA_RTL_DIR
 #define MRCA_RTL_DIR "rtl/src"
@@ -1084,6 +1085,25 @@ std::string package_readme(const std::vector<BlockSpec>& bs, const golden::Contr
       << "![block diagram of the architecture](architecture.svg)\n\n"
       << "The block diagram (`architecture.svg`, from `architecture.dot`) is drawn from the architecture file: "
          "which units each robot's controller owns and which are pools behind an arbiter, with their timing.\n\n"
+      << "## The control step\n\n"
+      << "1. The host sends one step on `s_axis_step`: every robot's state (position, velocity, acceleration, "
+         "target, free steps; " << system::kStateBytes * 8 << " bits per robot) in one beat, TUSER = the number of robots n. The scheduler "
+         "takes it when idle.\n"
+      << "2. The scheduler's target checker marks the robots within the tolerance of their targets ("
+      << arch.scheduler_cycles << " cycles), then starts the n robot controllers.\n"
+      << "3. Each controller predicts its robot on an update unit. A barrier waits until all n predictions are "
+         "in.\n"
+      << "4. The controller of each robot that has not arrived runs its candidate loop: the path planner's "
+         "preferred velocity (CORDIC translate, then rotate), its prediction, and the collision checks against "
+         "the other robots' predictions (one collision-unit beat per pair); on a collision the velocity selector "
+         "proposes the next candidate, at most " << p.max_iterations << " times, then the robot stops. Every "
+         "decision is registered: a request goes out " << arch.controller_cycles
+      << " cycle(s) after the edge that took the last result it needs.\n"
+      << "5. When every controller has its command, the scheduler sends them all on `m_axis_commands` ("
+      << system::kCommandBytes * 8 << " bits per robot; TUSER = the predictions that overflowed) and takes the next step from the edge after that "
+         "beat is taken.\n\n"
+      << "`blocks/accelerator.md` and `blocks/scheduler.md` have the bit maps and the timing; the units' "
+         "datasheets their own.\n\n"
       << "```sh\n./run_tests.sh                          # every testbench on Icarus Verilog and Verilator\n"
       << "MRCA_SPEC_SIMS=icarus ./run_tests.sh cordic   # one simulator, one block\n```\n\n"
       << "| block | datasheet | testbench | vectors | variants |\n|---|---|---|---|---|\n";
