@@ -26,6 +26,7 @@ import spec_packages  # noqa: E402
 MRCA = os.environ.get("MRCA_BIN", "")
 REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 VECTORS = 2000
+WAVE_BLOCKS = ["update_unit", "collision_unit", "cordic", "velocity_selector"]
 PACKETS = VECTORS // 8  # neighbour_select: --vectors / 8 packets, about --vectors robot beats
 # The suite's Yosys results (regress/spec/CMakeLists.txt): the datasheets' areas.
 CACHE = os.environ.get("MRCA_SPEC_SYNTH_CACHE") or os.path.join(tempfile.gettempdir(), "mrca-spec-test-cache")
@@ -205,7 +206,7 @@ class GenerationTest(SpecCase):
 class TimingDiagramTest(SpecCase):
     def test_every_datasheet_shows_valid_svgs_whose_measured_timing_is_the_tables(self):
         pkg = self.spec()
-        for block in BLOCKS:
+        for block in WAVE_BLOCKS:
             text = open(os.path.join(pkg, "blocks", block + ".md")).read()
             rows = timing_rows(text)
             images = re.findall(r"!\[[^]]*\]\((wave/[^)]+\.svg)\)", text)
@@ -517,7 +518,9 @@ class DatasheetTest(SpecCase):
                 # the HTML pages link each other, not the markdown
                 self.assertFalse([l for l in re.findall(r'href="([^"#]+)"', text) if l.endswith(".md")], page)
                 if page.startswith("blocks"):
-                    self.assertRegex(text, r'<img src="wave/\w+\.svg"', page)
+                    # timing diagrams: the one-beat datapath blocks (docs/spec.md)
+                    if os.path.basename(page)[:-5] in WAVE_BLOCKS:
+                        self.assertRegex(text, r'<img src="wave/\w+\.svg"', page)
                     self.assertIn("<table>", text, page)
         self.assertGreater(checked, 20)
 
