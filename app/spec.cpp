@@ -30,6 +30,7 @@
 #include "app/spec_control.hpp"
 #include "app/spec_html.hpp"
 #include "app/spec_tb.hpp"
+#include "app/splitmix.hpp"
 #include "app/spec_wave.hpp"
 #include "app/synth.hpp"
 #include "tlm/config/json_fields.hpp"
@@ -72,18 +73,6 @@ struct SpecOptions {
 };
 
 // ---- small utilities -----------------------------------------------------------
-
-struct SplitMix {
-    uint64_t s;
-    uint64_t next() {
-        uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-        return z ^ (z >> 31);
-    }
-    long range(long lo, long hi) { return lo + static_cast<long>(next() % static_cast<uint64_t>(hi - lo + 1)); }
-    long i16() { return range(-32768, 32767); }
-};
 
 void write_file(const fs::path& p, const std::string& text) {
     fs::create_directories(p.parent_path());

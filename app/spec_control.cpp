@@ -7,6 +7,9 @@
 // system::pack_states / pack_commands, ports from the RTL through Yosys.
 #include "app/spec_control.hpp"
 
+#include "app/splitmix.hpp"
+#include "app/synth.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -29,17 +32,6 @@ using nlohmann::ordered_json;
 
 namespace {
 
-struct Rng {  // SplitMix64: the same steps on every platform
-    uint64_t s;
-    uint64_t next() {
-        uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-        return z ^ (z >> 31);
-    }
-    long range(long lo, long hi) { return lo + static_cast<long>(next() % static_cast<uint64_t>(hi - lo + 1)); }
-};
-
 fixed::Q5_11 q(long v) { return fixed::Q5_11::from_raw(static_cast<int16_t>(std::clamp(v, -32768L, 32767L))); }
 
 bool shared(const system::ArchitectureConfig& a) {
@@ -49,37 +41,29 @@ bool shared(const system::ArchitectureConfig& a) {
 }
 
 // rtl/src/accelerator.v's parameters for this package (its header lists the
-// architectures it equals; the controller's as app/synth.cpp's controller_params).
+// architectures it equals): the controller's, as `mrca synth` sets them, then the top's own.
 std::vector<std::pair<std::string, long>> accelerator_params(const ControlOptions& o) {
     const golden::ControllerParams& p = o.params;
     const system::ArchitectureConfig& a = o.arch;
     auto is_shared = [](const system::UnitConfig& u) { return u.mapping == system::Mapping::shared ? 1L : 0L; };
-    return {{"NMax", o.robots},
-            {"Policy", p.policy == golden::Policy::rvo},
-            {"T", p.t},
-            {"R2", static_cast<long>(p.r2.raw())},
-            {"NearR2", static_cast<long>(p.near_r2.raw())},
-            {"FreeStepsK", p.free_steps_k},
-            {"MaxIterations", p.max_iterations},
-            {"RightHandRule", p.right_hand_rule},
-            {"VMax", p.planner.v_max.raw()},
-            {"GainQ8_8", p.planner.gain_q8_8},
-            {"Bias", p.planner.bias.raw()},
-            {"RvoTable", static_cast<long>(golden::rvo_candidate_rom(p.vs.rvo).size())},
-            {"Tolerance", p.target_tolerance.raw()},
-            {"UmPipelined", a.update_unit.micro_architecture == "pipelined"},
-            {"UmShared", is_shared(a.update_unit)},
-            {"UmUnits", a.update_unit.units(o.robots)},
-            {"TFracBits", p.um.t_frac_bits},
-            {"CdPipelined", a.collision_unit.micro_architecture == "pipelined"},
-            {"CdShared", is_shared(a.collision_unit)},
-            {"CdUnits", a.collision_unit.units(o.robots)},
-            {"TauQ8_8", p.cd.tau.raw()},
-            {"VsShared", is_shared(a.velocity_selector)},
-            {"VsUnits", a.velocity_selector.units(o.robots)},
-            {"CordicSerial", a.cordic.micro_architecture == "word_serial"},
-            {"CordicShared", is_shared(a.cordic)},
-            {"CordicUnits", a.cordic.units(o.robots)}};
+    std::vector<std::pair<std::string, long>> v = controller_params(p, o.robots);
+    const std::vector<std::pair<std::string, long>> rest = {
+        {"Tolerance", p.target_tolerance.raw()},
+        {"UmPipelined", a.update_unit.micro_architecture == "pipelined"},
+        {"UmShared", is_shared(a.update_unit)},
+        {"UmUnits", a.update_unit.units(o.robots)},
+        {"TFracBits", p.um.t_frac_bits},
+        {"CdPipelined", a.collision_unit.micro_architecture == "pipelined"},
+        {"CdShared", is_shared(a.collision_unit)},
+        {"CdUnits", a.collision_unit.units(o.robots)},
+        {"TauQ8_8", p.cd.tau.raw()},
+        {"VsShared", is_shared(a.velocity_selector)},
+        {"VsUnits", a.velocity_selector.units(o.robots)},
+        {"CordicSerial", a.cordic.micro_architecture == "word_serial"},
+        {"CordicShared", is_shared(a.cordic)},
+        {"CordicUnits", a.cordic.units(o.robots)}};
+    v.insert(v.end(), rest.begin(), rest.end());
+    return v;
 }
 
 // ---- the steps ---------------------------------------------------------------------
@@ -110,7 +94,7 @@ std::vector<golden::RobotState> scene_step(const scenario::Scenario& s) {
 
 // One random step of n robots; the kind cycles through crowded, sparse,
 // int16 extremes, at / just outside the target tolerance, all at targets.
-std::vector<golden::RobotState> random_step(unsigned n, unsigned kind, long tol, Rng& g) {
+std::vector<golden::RobotState> random_step(unsigned n, unsigned kind, long tol, SplitMix& g) {
     static const long ext[] = {-32768, -32767, -1, 0, 1, 32767};
     std::vector<golden::RobotState> rs;
     for (unsigned j = 0; j < n; ++j) {
@@ -175,7 +159,7 @@ std::vector<Step> make_steps(const ControlOptions& o) {
         g.robots = static_cast<int>(nmax);
         steps.push_back({scene_step(scenario::make_scenario("circle", g)), false, "scene circle", {}, 0});
     }
-    Rng g{o.seed * 0x2545f4914f6cdd1dULL + 7};
+    SplitMix g{o.seed * 0x2545f4914f6cdd1dULL + 7};
     for (unsigned i = 0; steps.size() < o.steps; ++i) {
         const unsigned n = 1 + i % nmax, kind = (i / nmax) % 5;
         steps.push_back({random_step(n, kind, tol, g), false, kinds[kind], {}, 0});

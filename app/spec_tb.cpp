@@ -31,6 +31,38 @@ void declare_inputs(std::ostringstream& o, const TbSpec& s) {
     }
 }
 
+// The testbench's random traffic, the same in every simulator: xorshift32 and
+// the four modes present()/ready() pick by the unit's index (beat or packet).
+void traffic_functions(std::ostringstream& o, const char* unit, const char* mode_bits, const char* period) {
+    o << "  // xorshift32: the same sequence in every simulator.\n"
+      << "  function [31:0] xorshift;\n    input [31:0] x;\n    reg [31:0] y;\n    begin\n"
+      << "      y = x ^ (x << 13);\n      y = y ^ (y >> 17);\n      xorshift = y ^ (y << 5);\n    end\n  endfunction\n\n"
+      << "  // Four traffic modes, " << period << " each in turn: gaps 1/4 and ready 5/8; no gaps and\n"
+      << "  // ready 1/4 (heavy back-pressure); gaps 3/4 and always ready; gaps and ready 1/2.\n"
+      << "  function present;  // an input channel presents its next beat this cycle\n"
+      << "    input [31:0] r;\n    input integer " << unit << ";\n    reg [1:0] mode;\n    begin\n"
+      << "      mode = " << unit << "[" << mode_bits << "];\n"
+      << "      if (" << unit << " < NFull) present = 1'b1;\n"
+      << "      else if (mode == 2'd0) present = r[1:0] != 2'd0;\n"
+      << "      else if (mode == 2'd1) present = 1'b1;\n"
+      << "      else if (mode == 2'd2) present = r[1:0] == 2'd0;\n"
+      << "      else present = r[0];\n    end\n  endfunction\n"
+      << "  function ready;  // the output is taken this cycle\n"
+      << "    input [31:0] r;\n    input integer " << unit << ";\n    reg [1:0] mode;\n    begin\n"
+      << "      mode = " << unit << "[" << mode_bits << "];\n"
+      << "      if (" << unit << " < NFull) ready = 1'b1;\n"
+      << "      else if (mode == 2'd0) ready = r[2:0] < 3'd5;\n"
+      << "      else if (mode == 2'd1) ready = r[1:0] == 2'd0;\n"
+      << "      else if (mode == 2'd2) ready = 1'b1;\n"
+      << "      else ready = r[0];\n    end\n  endfunction\n\n";
+}
+
+// One failed check: counted, printed while fewer than MaxShow.
+void fail_check(std::ostringstream& o, const std::string& indent, const std::string& fmt, const std::string& args) {
+    o << indent << "nerr = nerr + 1;\n"
+      << indent << "if (nerr <= MaxShow) $display(\"" << fmt << "\"" << (args.empty() ? "" : ", ") << args << ");\n";
+}
+
 }  // namespace
 
 std::string testbench(const TbSpec& s) {
@@ -93,27 +125,7 @@ std::string testbench(const TbSpec& s) {
           << "\n";
     o << "  );\n\n";
 
-    o << "  // xorshift32: the same sequence in every simulator.\n"
-      << "  function [31:0] xorshift;\n    input [31:0] x;\n    reg [31:0] y;\n    begin\n"
-      << "      y = x ^ (x << 13);\n      y = y ^ (y >> 17);\n      xorshift = y ^ (y << 5);\n    end\n  endfunction\n\n"
-      << "  // Four traffic modes, 512 beats each in turn: gaps 1/4 and ready 5/8; no gaps and\n"
-      << "  // ready 1/4 (heavy back-pressure); gaps 3/4 and always ready; gaps and ready 1/2.\n"
-      << "  function present;  // an input channel presents its next beat this cycle\n"
-      << "    input [31:0] r;\n    input integer beat;\n    reg [1:0] mode;\n    begin\n"
-      << "      mode = beat[10:9];\n"
-      << "      if (beat < NFull) present = 1'b1;\n"
-      << "      else if (mode == 2'd0) present = r[1:0] != 2'd0;\n"
-      << "      else if (mode == 2'd1) present = 1'b1;\n"
-      << "      else if (mode == 2'd2) present = r[1:0] == 2'd0;\n"
-      << "      else present = r[0];\n    end\n  endfunction\n"
-      << "  function ready;  // the output is taken this cycle\n"
-      << "    input [31:0] r;\n    input integer beat;\n    reg [1:0] mode;\n    begin\n"
-      << "      mode = beat[10:9];\n"
-      << "      if (beat < NFull) ready = 1'b1;\n"
-      << "      else if (mode == 2'd0) ready = r[2:0] < 3'd5;\n"
-      << "      else if (mode == 2'd1) ready = r[1:0] == 2'd0;\n"
-      << "      else if (mode == 2'd2) ready = 1'b1;\n"
-      << "      else ready = r[0];\n    end\n  endfunction\n\n";
+    traffic_functions(o, "beat", "10:9", "512 beats");
 
     o << "  integer cyc;        // rising edges since reset\n"
       << "  integer nacc;       // input beats accepted\n"
@@ -166,8 +178,7 @@ std::string testbench(const TbSpec& s) {
     o << "      rso = xorshift(rso);\n      ro = ready(rso, nout);\n    end\n  end\n\n";
 
     auto fail = [&](const std::string& indent, const std::string& fmt, const std::string& args) {
-        o << indent << "nerr = nerr + 1;\n"
-          << indent << "if (nerr <= MaxShow) $display(\"" << fmt << "\"" << (args.empty() ? "" : ", ") << args << ");\n";
+        fail_check(o, indent, fmt, args);
     };
 
     // The monitor: samples at each rising edge, before the DUT's registers change.
@@ -253,9 +264,6 @@ std::string testbench(const TbSpec& s) {
     return o.str();
 }
 
-}  // namespace mrca::app::spec
-
-namespace mrca::app::spec {
 
 std::string packet_testbench(const PacketTbSpec& s) {
     std::ostringstream o;
@@ -298,26 +306,9 @@ std::string packet_testbench(const PacketTbSpec& s) {
       << "    ." << s.in_prefix << "_tvalid(vi), ." << s.in_prefix << "_tready(ri), ." << s.in_prefix << "_tdata(di), ."
       << s.in_prefix << "_tuser(ui), ." << s.in_prefix << "_tlast(li),\n"
       << "    ." << s.out_prefix << "_tvalid(vo), ." << s.out_prefix << "_tready(ro), ." << s.out_prefix << "_tdata(dout), ."
-      << s.out_prefix << "_tuser(uo), ." << s.out_prefix << "_tlast(lo)\n  );\n\n"
-      << "  function [31:0] xorshift;\n    input [31:0] x;\n    reg [31:0] y;\n    begin\n"
-      << "      y = x ^ (x << 13);\n      y = y ^ (y >> 17);\n      xorshift = y ^ (y << 5);\n    end\n  endfunction\n\n"
-      << "  // Four traffic modes, 64 packets each in turn: gaps 1/4 and ready 5/8; no gaps and\n"
-      << "  // ready 1/4; gaps 3/4 and always ready; gaps and ready 1/2.\n"
-      << "  function present;\n    input [31:0] r;\n    input integer pk;\n    reg [1:0] mode;\n    begin\n"
-      << "      mode = pk[7:6];\n"
-      << "      if (pk < NFull) present = 1'b1;\n"
-      << "      else if (mode == 2'd0) present = r[1:0] != 2'd0;\n"
-      << "      else if (mode == 2'd1) present = 1'b1;\n"
-      << "      else if (mode == 2'd2) present = r[1:0] == 2'd0;\n"
-      << "      else present = r[0];\n    end\n  endfunction\n"
-      << "  function ready;\n    input [31:0] r;\n    input integer pk;\n    reg [1:0] mode;\n    begin\n"
-      << "      mode = pk[7:6];\n"
-      << "      if (pk < NFull) ready = 1'b1;\n"
-      << "      else if (mode == 2'd0) ready = r[2:0] < 3'd5;\n"
-      << "      else if (mode == 2'd1) ready = r[1:0] == 2'd0;\n"
-      << "      else if (mode == 2'd2) ready = 1'b1;\n"
-      << "      else ready = r[0];\n    end\n  endfunction\n\n"
-      << "  integer k, j, m, cyc, nerr, idle, drain;\n"
+      << s.out_prefix << "_tuser(uo), ." << s.out_prefix << "_tlast(lo)\n  );\n\n";
+    traffic_functions(o, "pk", "7:6", "64 packets");
+    o << "  integer k, j, m, cyc, nerr, idle, drain;\n"
       << "  integer next;      // the input beat presented next\n"
       << "  integer nout;      // result beats taken (over all packets)\n"
       << "  integer npk;       // packets whose results are all taken\n"
@@ -359,8 +350,7 @@ std::string packet_testbench(const PacketTbSpec& s) {
       << "      ui = rsi[31:16];  // not used by the block\n"
       << "      rso = xorshift(rso);\n      ro = ready(rso, npk);\n    end\n  end\n\n";
     auto fail = [&](const std::string& indent, const std::string& fmt, const std::string& args) {
-        o << indent << "nerr = nerr + 1;\n"
-          << indent << "if (nerr <= MaxShow) $display(\"" << fmt << "\"" << (args.empty() ? "" : ", ") << args << ");\n";
+        fail_check(o, indent, fmt, args);
     };
     o << "  always @(posedge aclk) begin\n    if (aresetn) begin\n"
       << "      cyc = cyc + 1;\n      idle = idle + 1;\n"

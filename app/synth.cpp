@@ -63,21 +63,6 @@ std::vector<std::string> cordic_files() {
             "cordic_pipe.v", "cordic_serial.v", "cordic_phase_post.v", "cordic_round.v"};
 }
 
-// The controller's parameters (rtl/src/robot_controller.v), from the run's.
-std::vector<std::pair<std::string, long>> controller_params(const golden::ControllerParams& p, unsigned slots) {
-    return {{"NMax", static_cast<long>(slots)},
-            {"Policy", p.policy == golden::Policy::rvo},
-            {"T", p.t},
-            {"R2", static_cast<long>(p.r2.raw())},
-            {"NearR2", static_cast<long>(p.near_r2.raw())},
-            {"FreeStepsK", p.free_steps_k},
-            {"MaxIterations", p.max_iterations},
-            {"RightHandRule", p.right_hand_rule},
-            {"VMax", p.planner.v_max.raw()},
-            {"GainQ8_8", p.planner.gain_q8_8},
-            {"Bias", p.planner.bias.raw()},
-            {"RvoTable", static_cast<long>(golden::rvo_candidate_rom(p.vs.rvo).size())}};
-}
 
 // The interconnect of the architecture's unit pools for n robots: a shared
 // pool's arbiter_<kind> (rtl/src/pool_arbiter.v, its clients the n
@@ -387,6 +372,21 @@ int run_synth(const SynthOptions& o) {
 }
 
 }  // namespace
+
+std::vector<std::pair<std::string, long>> controller_params(const golden::ControllerParams& p, unsigned slots) {
+    return {{"NMax", static_cast<long>(slots)},
+            {"Policy", p.policy == golden::Policy::rvo},
+            {"T", p.t},
+            {"R2", static_cast<long>(p.r2.raw())},
+            {"NearR2", static_cast<long>(p.near_r2.raw())},
+            {"FreeStepsK", p.free_steps_k},
+            {"MaxIterations", p.max_iterations},
+            {"RightHandRule", p.right_hand_rule},
+            {"VMax", p.planner.v_max.raw()},
+            {"GainQ8_8", p.planner.gain_q8_8},
+            {"Bias", p.planner.bias.raw()},
+            {"RvoTable", static_cast<long>(golden::rvo_candidate_rom(p.vs.rvo).size())}};
+}
 
 nlohmann::ordered_json synth_area(const std::string& block, const golden::ControllerParams& p,
                                   const system::ArchitectureConfig& a, const AreaRequest& r) {

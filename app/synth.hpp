@@ -3,6 +3,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -25,6 +27,10 @@ struct AreaRequest {
 // several threads at once.
 nlohmann::ordered_json synth_area(const std::string& block, const golden::ControllerParams& p,
                                   const system::ArchitectureConfig& a, const AreaRequest& r);
+
+// rtl/src/robot_controller.v's parameters from the run's (NMax = slots); the
+// scheduler's and the accelerator top's lists begin with them.
+std::vector<std::pair<std::string, long>> controller_params(const golden::ControllerParams& p, unsigned slots);
 
 // `yosys -V`, e.g. "Yosys 0.23 (git sha1 ...)"; throws UsageError when it cannot run.
 std::string synth_tool_version(const std::string& yosys);
