@@ -51,7 +51,7 @@ golden::ControllerParams load_params(const EvalOptions& o) {
 
 const Block& choose_block(const EvalOptions& o) {
     if (o.impl == "rtl" && o.block != "step" && !RtlBlockRunner::supports(o.block))
-        throw UsageError("--impl rtl: not available for '" + o.block + "' (um, cd, cordic, vs, step)");
+        throw UsageError("--impl rtl: not available for '" + o.block + "' (um, cd, cordic, vs, step, nbr)");
     if (o.impl == "tlm" && o.block != "step")
         throw UsageError("--impl tlm: available for 'step' (the timed blocks compute through the golden model; "
                          "their timing is in 'mrca accel')");

@@ -8,6 +8,7 @@
 #include "app/options.hpp"
 #include "rtl/bridge/rtl_unit.hpp"
 #include "tlm/config/json_fields.hpp"
+#include "tlm/config/params_json.hpp"
 #include "tlm/protocol/axis_fields.hpp"
 #include "tlm/protocol/timed_initiator.hpp"
 
@@ -88,11 +89,23 @@ const EvalBlock* eval_block(const std::string& block) {
 
 }  // namespace
 
-bool RtlBlockRunner::supports(const std::string& block) { return eval_block(block) != nullptr; }
+bool RtlBlockRunner::supports(const std::string& block) { return block == "nbr" || eval_block(block) != nullptr; }
 
 RtlBlockRunner::RtlBlockRunner(const std::string& block, const golden::ControllerParams& params,
                                const system::ArchitectureConfig& arch, rtl::RtlWaveforms* waves)
     : block_(block), params_(params) {
+    if (block == "nbr") {
+        nbr_ = rtl::make_neighbour_select_pins();
+        if (waves != nullptr) {
+            try {
+                nbr_->open_trace(waves->file_for("neighbour_select"),
+                                 static_cast<uint64_t>(arch.clock_ns * 1000.0 + 0.5));
+            } catch (const std::runtime_error& e) {
+                throw UsageError(e.what());
+            }
+        }
+        return;
+    }
     const EvalBlock* b = eval_block(block);
     if (b == nullptr) throw UsageError("--impl rtl: no RTL for '" + block + "' in this build");
     params_.normalise();
@@ -130,7 +143,35 @@ RtlBlockRunner::RtlBlockRunner(const std::string& block, const golden::Controlle
 
 RtlBlockRunner::~RtlBlockRunner() = default;
 
+std::string RtlBlockRunner::eval_nbr(const json& line) {
+    const std::vector<golden::NeighbourPosition> robots = nbr_input(line);
+    golden::NeighbourSelectParams nbr = params_.nbr;
+    config::read_neighbours(config::Fields(line, ""), nbr);
+    if (robots.size() > nbr_->max_robots())
+        throw config::ConfigError("robots", std::to_string(robots.size()) + " robots; the Verilated neighbour_select (" +
+                                                nbr_->variant() + ") holds at most " +
+                                                std::to_string(nbr_->max_robots()));
+    if (!golden::selects_all(nbr) && (nbr.max_neighbours == 0 || nbr.max_neighbours > axis::kNeighbourSlots))
+        throw config::ConfigError("max_neighbours", (nbr.max_neighbours == 0 ? std::string("\"all\" with a radius")
+                                                                            : std::to_string(nbr.max_neighbours)) +
+                                                        ": the block keeps at most " +
+                                                        std::to_string(axis::kNeighbourSlots) + " neighbours");
+    std::vector<std::vector<uint8_t>> beats;
+    beats.reserve(robots.size());
+    for (const golden::NeighbourPosition& r : robots) beats.push_back(axis::pack(axis::NeighbourSelectRobotIn{r, nbr}));
+    const rtl::NeighbourPacket packet = nbr_->run(beats);
+    std::vector<golden::NeighbourList> lists;
+    lists.reserve(packet.lists.size());
+    for (const std::vector<uint8_t>& l : packet.lists)
+        lists.push_back(axis::unpack_neighbour_select_out(l.data(), l.size()));
+    nlohmann::ordered_json out = nbr_output(lists);
+    out["cycles"] = packet.latency_cycles;
+    out["ii_cycles"] = packet.ii_cycles;
+    return out.dump();
+}
+
 std::string RtlBlockRunner::eval(const json& line) {
+    if (nbr_) return eval_nbr(line);
     protocol::TransactionTiming t;
     std::size_t used = 0;
     std::string out;

@@ -1200,7 +1200,8 @@ void check_control(const ControlOptions& o) {
     if (p.candidates_per_batch != 1)
         throw UsageError("--config: candidates_per_batch: the RTL controller checks one candidate per batch");
     if (!golden::selects_all(p.nbr))
-        throw UsageError("--config: nbr: the RTL accelerator checks every other robot (no neighbour selection)");
+        throw UsageError("--config: max_neighbours, neighbour_radius: the package's top is generated without "
+                         "neighbour selection (the scheduler's NbrSelect; docs/rtl_scheduler.md)");
     if (o.arch.scheduler_cycles != 2 || o.arch.controller_cycles != 1)
         throw UsageError("--arch: scheduler_cycles: the RTL scheduler takes 2 and the controller 1 (the architecture "
                          "sets " + std::to_string(o.arch.scheduler_cycles) + " / " +

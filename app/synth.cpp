@@ -150,15 +150,33 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
     std::vector<std::pair<std::string, long>> sched = controller_params(p, slots);
     sched.emplace_back("Tolerance", p.target_tolerance.raw());
     sched.emplace_back("SchedulerCycles", a.scheduler_cycles);
-    all.push_back({"scheduler", "scheduler", {"scheduler.v", "robot_controller.v"}, sched});
+    // With neighbour selection the scheduler holds the block (rtl/src/scheduler.v).
+    const bool select = !golden::selects_all(p.nbr) && slots >= 2;
+    if (select) {
+        const uint16_t k = p.nbr.max_neighbours;
+        if (k == 0 || k > axis::kNeighbourSlots)
+            throw UsageError("--config: max_neighbours " + (k == 0 ? std::string("\"all\" with a neighbour_radius")
+                                                                    : std::to_string(k)) +
+                             ": the neighbour-selection block keeps at most " +
+                             std::to_string(axis::kNeighbourSlots) + " neighbours");
+        sched.emplace_back("NbrSelect", 1);
+        sched.emplace_back("NbrMaxNeighbours", k);
+        sched.emplace_back("NbrRadius", p.nbr.limit_radius ? p.nbr.radius.raw() : 0);
+        sched.emplace_back("NbrRadiusNone", p.nbr.limit_radius ? 0 : 1);
+    }
+    all.push_back({"scheduler", "scheduler", {"scheduler.v", "robot_controller.v", "neighbour_select.v"}, sched});
     for (Job& j : pool_jobs(a, slots)) all.push_back(std::move(j));
-    if (block == "all") return all;
-    // Not yet a block of the accelerator: synthesised by name only, so that
-    // `all` and its totals stay the accelerator's. NMax = the robots, the
-    // field tables' 8 neighbour slots.
-    all.push_back({"neighbour_select", "neighbour_select", {"neighbour_select.v"},
-                   {{"NMax", slots < 2 ? 2L : static_cast<long>(slots)},
-                    {"MaxNeighbours", static_cast<long>(axis::kNeighbourSlots)}}});
+    // The block on its own: NMax = the robots, the field tables' 8 neighbour
+    // slots. In `all` only when the parameters select (inside the scheduler,
+    // as the controllers); else synthesised by name only.
+    Job nbr{"neighbour_select", "neighbour_select", {"neighbour_select.v"},
+            {{"NMax", slots < 2 ? 2L : static_cast<long>(slots)},
+             {"MaxNeighbours", static_cast<long>(axis::kNeighbourSlots)}}};
+    if (block == "all") {
+        if (select) all.push_back(std::move(nbr));
+        return all;
+    }
+    all.push_back(std::move(nbr));
     std::vector<Job> chosen;
     for (const Job& j : all)
         if (j.name == block || j.top == block) chosen.push_back(j);
@@ -308,7 +326,7 @@ nlohmann::ordered_json accelerator_total(const nlohmann::ordered_json& blocks, c
         const std::string name = b["block"].get<std::string>();
         long k = 1;  // the scheduler, holding the robots' controllers
         if (name == "robot_controller" || name == "neighbour_select") {
-            k = 0;  // inside the scheduler; neighbour_select: not in the accelerator yet
+            k = 0;  // inside the scheduler (neighbour_select: when the parameters select)
         } else if (name.rfind("arbiter_", 0) == 0) {
             k = 1;  // one per shared pool (pool_jobs)
         } else if (name.rfind("dispatch_", 0) == 0) {
@@ -352,7 +370,12 @@ int run_synth(const SynthOptions& o) {
         // The controllers the scheduler holds: the robots asked for, else
         // the simulated models' 8 (rtl/variants.cmake).
         const unsigned slots = o.robots > 0 ? o.robots : 8;
-        if (slots > 255) throw UsageError("--robots " + std::to_string(slots) + ": the RTL scheduler holds at most 255");
+        // The control plane's RTL has 8-bit robot ids; the units and the
+        // neighbour-selection block take any N.
+        const bool control = o.block == "all" || o.block == "scheduler" || o.block == "robot_controller";
+        if (slots > 255 && control)
+            throw UsageError("--robots " + std::to_string(slots) + ": the RTL scheduler holds at most 255 (the units "
+                             "and neighbour_select synthesise one by one for any N)");
         out["scheduler_slots"] = slots;
         const std::string version = yosys_version(o.yosys);
         out["tool"] = version;
@@ -409,7 +432,7 @@ Command add_synth_command(CLI::App& app) {
     CLI::App* sub = app.add_subcommand("synth", "Area of the RTL blocks (LUT, FF, DSP, BRAM) through Yosys");
     sub->add_option("BLOCK", o->block,
                     "update_unit, collision_unit, cordic, cordic_translate, cordic_rotate, velocity_selector, "
-                    "robot_controller, scheduler (with its controllers), neighbour_select (not in all) or all")
+                    "robot_controller, scheduler (with its controllers), neighbour_select (in all when --config selects neighbours) or all")
         ->capture_default_str();
     sub->add_option("--target", o->target, "FPGA family")->check(CLI::IsMember({"xilinx", "ice40"}))->capture_default_str();
     o->arch_opt = sub->add_option("--arch", o->arch_file, "Architecture file: micro-architectures (docs/timing.md)")

@@ -18,7 +18,7 @@ set(MRCA_RTL_VARIANT_KEYS_update_unit Pipelined TFracBits)
 set(MRCA_RTL_VARIANT_KEYS_collision_unit Pipelined Policy TauQ8_8)
 set(MRCA_RTL_VARIANT_KEYS_cordic Function Serial)
 set(MRCA_RTL_VARIANT_KEYS_velocity_selector Policy Serial)
-set(MRCA_RTL_VARIANT_KEYS_scheduler Policy)
+set(MRCA_RTL_VARIANT_KEYS_scheduler Policy NbrSelect NbrMaxNeighbours NbrRadius NbrRadiusNone)
 set(MRCA_RTL_VARIANT_KEYS_neighbour_select NMax MaxNeighbours)
 
 set(MRCA_RTL_VARIANTS
@@ -48,14 +48,19 @@ set(MRCA_RTL_VARIANTS
   "velocity_selector  rvo_ser       both    Policy=1 Serial=1"
   # The scheduler with its robot controllers (docs/rtl_scheduler.md), NMax 8,
   # the parameters of golden::default_params(policy) that differ between the
-  # policies (rtl/bridge/scheduler_pins.cpp checks the rest are defaults).
-  "scheduler          rvo           both    Policy=1 NMax=8"
-  "scheduler          thesis        both    Policy=0 NMax=8 T=1 R2=203004 RightHandRule=0"
+  # policies (rtl/bridge/scheduler_pins.cpp checks the rest are defaults);
+  # rvo_nbr selects each robot's 4 nearest within 2 m (4096 in Q5.11), the
+  # configuration of regress/cosim's mixed runs with neighbour selection.
+  "scheduler          rvo           both    Policy=1 NMax=8 NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1"
+  "scheduler          thesis        both    Policy=0 NMax=8 T=1 R2=203004 RightHandRule=0 NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1"
+  "scheduler          rvo_nbr       both    Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0"
   # Neighbour selection (docs/rtl_neighbour_select.md), the field tables' 8
   # neighbour slots; NMax 9 is not a power of two (ids and counters of
-  # unequal widths). No transactor yet: equivalence only.
+  # unequal widths). n64 is `mrca eval nbr --impl rtl`'s (one bridge
+  # variant: rtl/bridge/neighbour_select_pins.cpp takes the first).
   "neighbour_select   n16           equiv   NMax=16 MaxNeighbours=8"
   "neighbour_select   n9            equiv   NMax=9 MaxNeighbours=8"
+  "neighbour_select   n64           bridge  NMax=64 MaxNeighbours=8"
 )
 
 # mrca_rtl_variant_list(block use out): the entries of `block` built for

@@ -39,11 +39,13 @@ endforeach()
 gtest_discover_tests(robot_controller_equiv_test TEST_PREFIX robot_controller. DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS equiv TIMEOUT 300)
 
-# Lint: both policies, first / middle / last index, NMax 1, small tables.
+# Lint: both policies, first / middle / last index, NMax 1, small tables,
+# candidates against the selected neighbours (Select).
 set(_cmd "")
 foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0" "-GPolicy=1 -GIndex=7"
     "-GPolicy=0 -GIndex=3" "-GNMax=1 -GIndex=0" "-GPolicy=1 -GNMax=16 -GIndex=15 -GRightHandRule=0"
-    "-GPolicy=1 -GNMax=3 -GIndex=1 -GRvoTable=1 -GMaxIterations=0")
+    "-GPolicy=1 -GNMax=3 -GIndex=1 -GRvoTable=1 -GMaxIterations=0" "-GSelect=1 -GIndex=2"
+    "-GSelect=1 -GPolicy=0 -GNMax=255 -GIndex=254")
   string(APPEND _cmd "${RC_VERILATOR} --lint-only -Wall --assert -y ${RC_RTL_DIR} ${_p} ${RC_RTL} && ")
 endforeach()
 string(APPEND _cmd "true")

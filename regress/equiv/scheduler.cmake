@@ -4,7 +4,7 @@
 # Verilator lint (label lint) and a Yosys synth_xilinx check (label synth).
 # docs/rtl_scheduler.md is the contract.
 set(SCH_RTL_DIR ${PROJECT_SOURCE_DIR}/rtl/src)
-set(SCH_RTL ${SCH_RTL_DIR}/scheduler.v ${SCH_RTL_DIR}/robot_controller.v)
+set(SCH_RTL ${SCH_RTL_DIR}/scheduler.v ${SCH_RTL_DIR}/robot_controller.v ${SCH_RTL_DIR}/neighbour_select.v)
 find_program(SCH_VERILATOR verilator HINTS ${VERILATOR_ROOT}/bin /usr/bin REQUIRED)
 find_program(SCH_YOSYS yosys)
 
@@ -35,10 +35,12 @@ endforeach()
 gtest_discover_tests(scheduler_equiv_test TEST_PREFIX scheduler. DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS equiv TIMEOUT 300)
 
-# Lint: both policies, NMax 1 (no other robot), 2, 8 and 255 (n_robots' range).
+# Lint: both policies, NMax 1 (no other robot), 2, 8 and 255 (n_robots' range);
+# neighbour selection at NMax 8, 2 and 9 (ids of unequal widths).
 set(_cmd "")
 foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0" "-GPolicy=1 -GNMax=1"
-    "-GPolicy=0 -GNMax=2" "-GPolicy=1 -GNMax=255")
+    "-GPolicy=0 -GNMax=2" "-GPolicy=1 -GNMax=255" "-GNbrSelect=1 -GNbrMaxNeighbours=4 -GNbrRadius=4096 -GNbrRadiusNone=0"
+    "-GNbrSelect=1 -GNMax=2" "-GNbrSelect=1 -GNMax=9")
   string(APPEND _cmd "${SCH_VERILATOR} --lint-only -Wall --assert -y ${SCH_RTL_DIR} --top-module scheduler ${_p} "
                      "${SCH_RTL_DIR}/scheduler.v && ")
 endforeach()
@@ -48,18 +50,19 @@ set_tests_properties(lint.scheduler PROPERTIES LABELS lint TIMEOUT 120)
 
 # Synthesis: the scheduler with its NMax = 8 controllers maps to Xilinx
 # 7-series cells, no latch, checks pass (about 75 s per policy with Yosys
-# 0.23); statistics in scheduler_synth_<policy>.txt.
+# 0.23), with and without neighbour selection; statistics in
+# scheduler_synth_<name>.txt.
 set(SCH_SYNTH_NMAX 8)
 if(SCH_YOSYS)
-  foreach(_v IN ITEMS "thesis 0" "rvo 1")
+  foreach(_v IN ITEMS "thesis 0" "rvo 1" "rvo_nbr 1 -set NbrSelect 1 -set NbrMaxNeighbours 4 -set NbrRadius 4096 -set NbrRadiusNone 0")
     separate_arguments(_f UNIX_COMMAND "${_v}")
-    list(GET _f 0 _name)
-    list(GET _f 1 _policy)
+    list(POP_FRONT _f _name _policy)
     set(_ys "")
     foreach(_src IN LISTS SCH_RTL)
       string(APPEND _ys "read_verilog -defer -I${SCH_RTL_DIR} ${_src}\n")
     endforeach()
-    string(APPEND _ys "chparam -set Policy ${_policy} -set NMax ${SCH_SYNTH_NMAX} scheduler\n")
+    list(JOIN _f " " _set)
+    string(APPEND _ys "chparam -set Policy ${_policy} -set NMax ${SCH_SYNTH_NMAX} ${_set} scheduler\n")
     string(APPEND _ys "synth_xilinx -flatten -top scheduler\n")
     string(APPEND _ys "check -assert\n")
     string(APPEND _ys "select -assert-none t:LD*\n")

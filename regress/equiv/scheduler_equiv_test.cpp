@@ -12,7 +12,8 @@
 //     so the beats per channel type equal the golden step counters (um_ops,
 //     cd_ops, vs_ops; cordic_ops minus the selectors' own CORDIC calls);
 //   - docs/rtl_scheduler.md timing: step TREADY high exactly while idle; the
-//     prediction requests valid from just after A + 2 (A = step handshake);
+//     prediction requests valid from just after A + 2 (A = step handshake;
+//     A + n^2 + n + 4 with neighbour selection);
 //     every non-reached robot's first request after the barrier valid from
 //     just after P + 1 (P = the edge that took the last prediction); the
 //     commands beat valid from just after H, the edge at which the last
@@ -33,6 +34,7 @@
 #include <vector>
 
 #include "Vscheduler_rvo.h"
+#include "Vscheduler_rvo_nbr.h"
 #include "Vscheduler_thesis.h"
 #include "regress/common/random_states.hpp"
 #include "rtl/bridge/axis_monitor.hpp"
@@ -464,11 +466,14 @@ class Bench {
         uint64_t h = 0;  // the edge at which the last cmd_valid rose
         for (std::size_t j = 0; j < n; ++j) {
             const std::string rj = at + "robot " + std::to_string(j) + ": ";
-            // T2 + scheduler: start at A + 2, prediction valid from just after it.
-            if (beats[j][0]->valid_edge != accept + 3)
+            // T2 + scheduler: start at A + 2 (with neighbour selection at
+            // the last list's edge, A + n^2 + n + 4), prediction valid from
+            // just after it.
+            const uint64_t to_start = golden::selects_all(p_.nbr) ? 2 : n * n + n + 4;
+            if (beats[j][0]->valid_edge != accept + to_start + 1)
                 fail(rj + "prediction request first sampled valid at edge " +
-                     std::to_string(beats[j][0]->valid_edge) + ", want " + std::to_string(accept + 3) +
-                     " (valid from just after A + 2, A = " + std::to_string(accept) + ")");
+                     std::to_string(beats[j][0]->valid_edge) + ", want " + std::to_string(accept + to_start + 1) +
+                     " (valid from just after A + " + std::to_string(to_start) + ", A = " + std::to_string(accept) + ")");
             if (e.reached[j]) {
                 h = std::max(h, pred_taken + 1);
             } else {
@@ -698,7 +703,30 @@ std::vector<RobotState> step_states(uint64_t seed, uint64_t k, std::size_t n) {
     return s;
 }
 
-golden::ControllerParams params(Policy policy) { return golden::default_params(policy); }
+// Each model's parameters: the policy's defaults; rvo_nbr also selects the
+// 4 nearest robots within 2 m (rtl/variants.cmake).
+template <class M>
+struct ModelParams {
+    static golden::ControllerParams get(Policy policy) { return golden::default_params(policy); }
+    static constexpr bool kSelects = false;
+};
+template <>
+struct ModelParams<Vscheduler_rvo_nbr> {
+    static golden::ControllerParams get(Policy policy) {
+        golden::ControllerParams p = golden::default_params(policy);
+        p.nbr.max_neighbours = 4;
+        p.nbr.limit_radius = true;
+        p.nbr.radius = mrca::fixed::Q5_11::from_raw(4096);
+        return p;
+    }
+    static constexpr bool kSelects = true;
+};
+// The edges the neighbour-selection packet adds before the controllers
+// start: A + n^2 + n + 4 instead of A + 2 (docs/rtl_scheduler.md).
+template <class M>
+uint64_t selection_edges(std::size_t n) {
+    return ModelParams<M>::kSelects ? n * n + n + 2 : 0;
+}
 const char* policy_name(Policy p) { return p == Policy::rvo ? "rvo" : "thesis"; }
 
 template <class M>
@@ -719,7 +747,7 @@ template <class M>
 void run_random(Policy policy, std::size_t n, uint64_t count, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " N=" + std::to_string(n) + " seed " + hex(seed);
-    Bench<M> b(policy_name(policy), params(policy), seed);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed);
     const Traffic* profiles[] = {&kFixed, &kRandomLatency, &kBackPressure};
     for (uint64_t k = 0; k < count && b.ok(); ++k) {
         const Traffic& t = *profiles[k % 3];
@@ -747,7 +775,7 @@ template <class M>
 void mixed_n(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " mixed N seed " + hex(seed);
-    Bench<M> b(policy_name(policy), params(policy), seed);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed);
     std::mt19937_64 r(seed);
     const Traffic* profiles[] = {&kFixed, &kRandomLatency, &kBackPressure};
     for (uint64_t k = 0; k < 300 && b.ok(); ++k) {
@@ -766,7 +794,7 @@ void fixed_timing(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const unsigned L = 5;
     const Traffic t{"fixed L = 5", {{L, L, 1.0}, {L, L, 1.0}, {L, L, 1.0}, {L, L, 1.0}, {L, L, 1.0}}, 1.0, 0, false};
-    Bench<M> b(policy_name(policy), params(policy), seed);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed);
     b.set_traffic(t, seed);
     using mrca::fixed::Q5_11;
     auto at_target = [](std::size_t n) {
@@ -785,7 +813,8 @@ void fixed_timing(Policy policy, uint64_t seed) {
         // taken A + 4 + L = P), barrier sampled at P + 1, cmd_valid from just
         // after it: commands first sampled valid at A + 6 + L.
         b.step(at_target(n), p + " all at target N=" + std::to_string(n));
-        EXPECT_EQ(b.last_first_cmd_valid(), b.last_accept() + 6 + L) << p << " all at target N=" << n;
+        EXPECT_EQ(b.last_first_cmd_valid(), b.last_accept() + 6 + L + selection_edges<M>(n))
+            << p << " all at target N=" << n;
         const uint64_t prev = b.last_cmd_edge();
         b.step(at_target(n), p + " all at target again N=" + std::to_string(n));
         EXPECT_EQ(b.last_accept(), prev + 1) << p << ": back-to-back step not accepted at the next edge";
@@ -800,7 +829,8 @@ void fixed_timing(Policy policy, uint64_t seed) {
     one[0].ty = Q5_11::from_raw(-700);
     one[0].vx = Q5_11::from_raw(100);
     b.step(one, p + " one robot");
-    const uint64_t want = b.last_accept() + 6 + L + (policy == Policy::rvo ? 3 : 1) * (L + 2);
+    const uint64_t want =
+        b.last_accept() + 6 + L + (policy == Policy::rvo ? 3 : 1) * (L + 2) + selection_edges<M>(1);
     EXPECT_EQ(b.last_first_cmd_valid(), want) << p << " one robot";
     // Random steps at fixed latency, back to back.
     for (uint64_t k = 0; k < 100 && b.ok(); ++k) {
@@ -817,7 +847,7 @@ template <class M>
 void reset_mid_step(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " reset seed " + hex(seed);
-    Bench<M> b(policy_name(policy), params(policy), seed);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed);
     std::mt19937_64 r(seed);
     const Traffic* profiles[] = {&kFixed, &kRandomLatency, &kBackPressure};
     for (uint64_t k = 0; k < 120 && b.ok(); ++k) {
@@ -842,7 +872,7 @@ template <class M>
 void refused_steps(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " refused seed " + hex(seed);
-    Bench<M> b(policy_name(policy), params(policy), seed);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed);
     const Traffic* profiles[] = {&kFixed, &kBackPressure};
     const long bad[] = {0, static_cast<long>(kNmax) + 1, 255, 256, 0x8000, 0xFFFF};
     for (uint64_t k = 0; k < 24 && b.ok(); ++k) {
@@ -858,5 +888,6 @@ void refused_steps(Policy policy, uint64_t seed) {
 
 SCH_POLICY_TESTS(Rvo, Vscheduler_rvo, Policy::rvo, 0x5c4ed00)
 SCH_POLICY_TESTS(Thesis, Vscheduler_thesis, Policy::thesis, 0x7e5155c0)
+SCH_POLICY_TESTS(RvoNeighbours, Vscheduler_rvo_nbr, Policy::rvo, 0x4eb5e1ec)
 
 }  // namespace

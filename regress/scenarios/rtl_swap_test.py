@@ -135,6 +135,59 @@ class RtlSwapTest(mrca_unittest.SceneCase):
     def test_rtl_swap_circle_4_thesis_identical_trajectories(self):
         self.assert_swap_invisible(self.scene("circle", "--robots", "4"), ["--policy", "thesis"])
 
+    # Neighbour selection: the built rvo_nbr scheduler (rtl/variants.cmake),
+    # each robot's 4 nearest within 2 m.
+    NEIGHBOURS = {"max_neighbours": 4, "neighbour_radius": 4096}
+
+    def neighbour_config(self):
+        path = os.path.join(self.tmp, "neighbours.json")
+        with open(path, "w") as f:
+            json.dump(self.NEIGHBOURS, f)
+        return path
+
+    def test_rtl_swap_circle_8_neighbour_selection_identical_trajectories(self):
+        self.assert_swap_invisible(self.scene("circle", "--robots", "8"), ["--config", self.neighbour_config()],
+                                   mixes=(CONTROL, "all"))
+
+    def test_rtl_swap_eval_step_neighbour_selection_equals_golden_with_tlm_cycles(self):
+        # The RTL scheduler's neighbour_select and the controllers' masks: the
+        # golden commands and counters (fewer CD operations than without
+        # selection), the TLM's cycles; seed 9000 + n.
+        cfg = self.neighbour_config()
+        for n in (2, 3, 8):
+            lines = self.random_steps(9000 + n, n, 300)
+            out = {}
+            for impl, extra in (("golden", []), ("tlm", []), ("control", ["--rtl", CONTROL]), ("rtl", []),
+                                ("all-robots", [])):
+                args = ["eval", "step", "--impl", "tlm" if impl == "control" else
+                        ("golden" if impl == "all-robots" else impl)] + extra
+                if impl != "all-robots":
+                    args += ["--config", cfg]
+                p = subprocess.run([MRCA] + args, input=lines, capture_output=True, text=True, timeout=600)
+                self.assertEqual(p.returncode, 0, impl + ": " + p.stderr)
+                out[impl] = p.stdout.splitlines()
+                self.assertEqual(len(out[impl]), 300, impl)
+            fewer = 0
+            for k in range(300):
+                where = "n=%d seed %d step line %d" % (n, 9000 + n, k + 1)
+                self.assertEqual(out["control"][k], out["tlm"][k], where + ": --rtl controller,scheduler differs")
+                self.assertEqual(out["rtl"][k], out["tlm"][k], where + ": --impl rtl differs from --impl tlm")
+                r = json.loads(out["rtl"][k])
+                r.pop("cycles")
+                r.pop("latency_ns")
+                self.assertEqual(r, json.loads(out["golden"][k]), where + ": --impl rtl differs from golden")
+                every = json.loads(out["all-robots"][k])
+                fewer += r["counters"]["cd_ops"] < every["counters"]["cd_ops"]
+            if n == 8:
+                self.assertGreater(fewer, 0, "selection never saved a collision-unit check at n=8")
+
+    def test_rtl_swap_error_neighbour_selection_not_built(self):
+        cfg = os.path.join(self.tmp, "k3.json")
+        with open(cfg, "w") as f:
+            json.dump({"max_neighbours": 3, "neighbour_radius": 4096}, f)
+        self.assert_bad(["--config", cfg, "--rtl", CONTROL], "--rtl controller,scheduler:",
+                        "max_neighbours 3, neighbour_radius 4096", "Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4")
+
     def test_rtl_swap_pipelined_shared_pools_identical_trajectories(self):
         # Shared pools of II-1 units: the arbiter sees END_REQ in the same delta as with TLM.
         self.assert_swap_invisible(self.scene("circle", "--robots", "8"),

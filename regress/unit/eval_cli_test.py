@@ -503,11 +503,40 @@ class NeighbourSelect(EvalTestCase):
                 self.assertIn(": " + field + ": ", self.assert_one_error_line(p))
                 self.assertEqual(p.stdout, "")
 
-    def test_nbr_impl_tlm_and_rtl_are_refused(self):
-        for impl in ("tlm", "rtl"):
-            p = run(["eval", "nbr", "--impl", impl], [nbr_robots((0, 0))])
-            self.assertEqual(p.returncode, 2)
-            self.assert_one_error_line(p, "--impl " + impl)
+    def test_nbr_impl_tlm_is_refused(self):
+        p = run(["eval", "nbr", "--impl", "tlm"], [nbr_robots((0, 0))])
+        self.assertEqual(p.returncode, 2)
+        self.assert_one_error_line(p, "--impl tlm")
+
+    def test_nbr_impl_rtl_equals_golden_at_the_blocks_latency_and_ii(self):
+        # Packets of 1..64 robots (the bridge variant's NMax), each line with
+        # its own k and radius, crowded and spread, some on one spot (ties
+        # by id): the Verilated block's lists are golden's; its latency is
+        # n^2 + n + 2 and its II n^2 + n + 4, as docs/rtl_neighbour_select.md.
+        rng = random.Random(0x4eb)
+        lines = []
+        for t in range(160):
+            n = 64 if t < 4 else (1 if t == 4 else rng.randint(2, 64))
+            spread = rng.choice((0, 400, 4096, 32767))
+            line = {"robots": [{"x": rng.randint(-spread, spread), "y": rng.randint(-spread, spread)}
+                               for _ in range(n)]}
+            line["max_neighbours"] = rng.randint(1, 8)
+            if t % 3:
+                line["neighbour_radius"] = rng.choice((0, 1, 2048, 4096, rng.randint(0, 32767)))
+            lines.append(line)
+        rtl = self.eval_ok("nbr", lines, "--impl", "rtl")
+        gold = self.eval_ok("nbr", lines)
+        self.assertEqual(len(rtl), len(lines))
+        for k, (r, g, line) in enumerate(zip(rtl, gold, lines)):
+            n = len(line["robots"])
+            self.assertEqual((r.pop("cycles"), r.pop("ii_cycles")), (n * n + n + 2, n * n + n + 4), "line %d" % (k + 1))
+            self.assertEqual(r, g, "line %d: RTL lists differ from golden" % (k + 1))
+
+    def test_nbr_impl_rtl_refuses_what_the_block_cannot_hold(self):
+        too_many = {"robots": [{"x": i, "y": 0} for i in range(65)]}
+        self.assert_bad_line("nbr", [nbr_robots((0, 0))], too_many, "robots", "--impl", "rtl")
+        self.assert_bad_line("nbr", [nbr_robots((0, 0))], dict(nbr_robots((0, 0)), max_neighbours=9),
+                             "max_neighbours", "--impl", "rtl")
 
 
 

@@ -78,8 +78,9 @@ class TimedCli(unittest.TestCase):
             steps = lines_of([random_step(rng, n) for _ in range(20)])
             # k = 8 = N - 1 for 9 robots: every list is everyone, so the
             # commands and the controllers' work are today's; the step waits
-            # for the block's packet instead of the target checker: n^2 + n + 2
-            # cycles to the last list, one edge to take it, in place of 2.
+            # for the block's packet instead of the target checker: one edge
+            # to the first beat, n^2 + n + 2 cycles to the last list, one edge
+            # to take it, in place of 2.
             k8 = write_temp(json.dumps({"max_neighbours": 8}), ".json")
             try:
                 base = [json.loads(l) for l in run(["eval", "step", "--impl", "tlm"], steps).stdout.splitlines()]
@@ -93,7 +94,7 @@ class TimedCli(unittest.TestCase):
             for a, b, g in zip(base, sel, gold):
                 self.assertEqual(a["commands"], b["commands"])
                 self.assertEqual(b["commands"], g["commands"])
-                self.assertEqual(b["cycles"] - a["cycles"], n * n + n + 3 - 2, n)
+                self.assertEqual(b["cycles"] - a["cycles"], n * n + n + 4 - 2, n)
         # fewer neighbours than robots: the golden commands still, fewer checks
         steps = lines_of([random_step(rng, 12) for _ in range(20)])
         k3 = write_temp(json.dumps({"max_neighbours": 3, "neighbour_radius": 4096}), ".json")
@@ -260,6 +261,59 @@ class TimedCli(unittest.TestCase):
             self.assertEqual(t[k], sum(t["units"][n] * blocks[n][k] for n in blocks), k)
         # The pools' arbiters and interconnect are blocks now: nothing left out.
         self.assertEqual(t["excludes"], [])
+
+    def test_synth_scheduler_with_neighbour_selection_holds_the_block(self):
+        # --config selecting neighbours: the scheduler is synthesised with
+        # NbrSelect and the block inside it (docs/rtl_scheduler.md).
+        cfg = write_temp(json.dumps({"max_neighbours": 2, "neighbour_radius": 4096}), ".json")
+        try:
+            p = run(["synth", "scheduler", "--robots", "3", "--config", cfg], timeout=900)
+            q = run(["synth", "neighbour_select", "--robots", "3"], timeout=900)
+        finally:
+            os.remove(cfg)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(q.returncode, 0, q.stderr)
+        (sched,) = json.loads(p.stdout)["blocks"]
+        (nbr,) = json.loads(q.stdout)["blocks"]
+        params = sched["parameters"]
+        self.assertEqual((params["NMax"], params["NbrSelect"], params["NbrMaxNeighbours"], params["NbrRadius"],
+                          params["NbrRadiusNone"]), (3, 1, 2, 4096, 0))
+        self.assertEqual(nbr["parameters"], {"NMax": 3, "MaxNeighbours": 8})
+        for k in ("lut", "ff", "dsp"):
+            self.assertGreaterEqual(sched[k], nbr[k], k)
+
+    def test_synth_refuses_more_neighbours_than_the_block_keeps(self):
+        cfg = write_temp(json.dumps({"max_neighbours": 9}), ".json")
+        try:
+            p = run(["synth", "all", "--config", cfg])
+        finally:
+            os.remove(cfg)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+        self.assertIn("max_neighbours 9", p.stderr)
+
+    def test_swarm_256_answers_256_robots_within_a_millisecond_at_200_mhz(self):
+        # arch/swarm_256.json with each robot's 8 nearest within 2 m: a
+        # crowded random step and the circle's crowded moment (every robot
+        # near the centre), the golden commands, under 200,000 cycles (1 ms
+        # at its 5 ns clock). regress/bench/run_swarm_bench.py measures more.
+        sys.path.insert(0, os.path.join(HERE, "..", "..", "explore"))
+        from mrca_explore.workload import circle_steps, random_steps
+        steps = random_steps(1, 256, 1) + circle_steps(1, 256, 10).splitlines(keepends=True)[-1]
+        cfg = write_temp(json.dumps({"max_neighbours": 8, "neighbour_radius": 4096}), ".json")
+        try:
+            timed = run(["eval", "step", "--impl", "tlm", "--arch", os.path.join(ARCH, "swarm_256.json"),
+                         "--config", cfg], steps, timeout=600)
+            gold = run(["eval", "step", "--config", cfg], steps, timeout=600)
+        finally:
+            os.remove(cfg)
+        self.assertEqual(timed.returncode, 0, timed.stderr)
+        self.assertEqual(gold.returncode, 0, gold.stderr)
+        for t, g, what in zip(timed.stdout.splitlines(), gold.stdout.splitlines(), ("random", "circle")):
+            t, g = json.loads(t), json.loads(g)
+            self.assertEqual(t["commands"], g["commands"], what)
+            self.assertLess(t["cycles"], 200000, what)
+            self.assertEqual(t["latency_ns"], 5 * t["cycles"], what)
 
     def test_synth_unknown_block_is_one_error_line(self):
         p = run(["synth", "warp_drive"])

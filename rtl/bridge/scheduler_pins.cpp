@@ -1,6 +1,6 @@
 // scheduler adapter: the Verilated rtl/src/scheduler.v variants (one per
-// policy, NMax 8, each policy's default parameters; rtl/variants.cmake lists
-// them) behind ControlPins.
+// policy, NMax 8, each policy's default parameters, and rvo with neighbour
+// selection; rtl/variants.cmake lists them) behind ControlPins.
 // Robot r's channels are byte-aligned slices of flattened ports: its TDATA
 // at byte r * W/8, its TVALID/TREADY/TLAST at bit r, its TUSER at bits
 // [16r +: 16]. No SystemC here.
@@ -155,6 +155,29 @@ class SchedulerPins final : public ControlPins {
     uint64_t cycles_ = 0;
 };
 
+// A run's choice among the Verilated schedulers: the policy and the neighbour
+// selection, as the scheduler's parameters spell it.
+struct SchedulerKey {
+    int rvo, select, k, radius, none;
+    explicit SchedulerKey(const golden::ControllerParams& p)
+        : rvo(p.policy == golden::Policy::rvo ? 1 : 0),
+          select(golden::selects_all(p.nbr) ? 0 : 1),
+          k(select ? p.nbr.max_neighbours : 8),
+          radius(select && p.nbr.limit_radius ? p.nbr.radius.raw() : 0),
+          none(select && p.nbr.limit_radius ? 0 : 1) {}
+    bool is(int policy, int nbr_select, int nbr_k, int nbr_radius, int nbr_none) const {
+        return rvo == policy && select == nbr_select && k == nbr_k && radius == nbr_radius && none == nbr_none;
+    }
+};
+
+bool built(const SchedulerKey& key) {
+#define MRCA_BUILT(Model, Root, params, Policy, NbrSelect, NbrK, NbrRadius, NbrNone) \
+    if (key.is(Policy, NbrSelect, NbrK, NbrRadius, NbrNone)) return true;
+    MRCA_RTL_VARIANTS_scheduler(MRCA_BUILT)
+#undef MRCA_BUILT
+    return false;
+}
+
 }  // namespace
 
 std::string control_params_difference(const golden::ControllerParams& given) {
@@ -177,19 +200,24 @@ std::string control_params_difference(const golden::ControllerParams& given) {
     if (p.planner.v_max.raw() != d.planner.v_max.raw()) return differs("v_max", p.planner.v_max.raw(), d.planner.v_max.raw());
     if (p.planner.gain_q8_8 != d.planner.gain_q8_8) return differs("gain_q8_8", p.planner.gain_q8_8, d.planner.gain_q8_8);
     if (p.planner.bias.raw() != d.planner.bias.raw()) return differs("bias", p.planner.bias.raw(), d.planner.bias.raw());
-    if (!golden::selects_all(p.nbr))
-        return "neighbour selection (neighbour_radius, max_neighbours: the RTL scheduler checks every other robot)";
     if (golden::rvo_candidate_rom(p.vs.rvo).size() != golden::rvo_candidate_rom(d.vs.rvo).size())
         return "the rvo candidate table (the RTL scheduler is verilated with the default one)";
+    const SchedulerKey key(p);
+    if (key.select && !built(key))
+        return "neighbour selection max_neighbours " + std::to_string(key.k) + ", neighbour_radius " +
+               (key.none ? std::string("none") : std::to_string(key.radius)) + " with policy " +
+               (key.rvo ? "rvo" : "thesis") + ": no Verilated scheduler has it (built: " +
+               MRCA_RTL_VARIANTS_scheduler_BUILT + ")";
     return {};
 }
 
 std::unique_ptr<ControlPins> make_control_pins(const golden::ControllerParams& p) {
     const std::string why = control_params_difference(p);
     if (!why.empty()) throw std::invalid_argument(why);
-    const int rvo = p.policy == golden::Policy::rvo ? 1 : 0;
-#define MRCA_PICK(Model, Root, params, Policy) \
-    if (rvo == (Policy)) return std::make_unique<SchedulerPins<Model>>(std::string(#Model).substr(1));
+    const SchedulerKey key(p);
+#define MRCA_PICK(Model, Root, params, Policy, NbrSelect, NbrK, NbrRadius, NbrNone) \
+    if (key.is(Policy, NbrSelect, NbrK, NbrRadius, NbrNone))                        \
+        return std::make_unique<SchedulerPins<Model>>(std::string(#Model).substr(1));
     MRCA_RTL_VARIANTS_scheduler(MRCA_PICK)
 #undef MRCA_PICK
     throw std::invalid_argument("scheduler RTL: no Verilated model for this policy (built: " MRCA_RTL_VARIANTS_scheduler_BUILT ")");

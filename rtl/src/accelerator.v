@@ -68,6 +68,11 @@ module accelerator #(
   parameter integer RvoTable        = 65,
   parameter integer Tolerance       = 102,
   parameter integer SchedulerCycles = 2,
+  // Neighbour selection in the scheduler (rtl/src/scheduler.v; 0: every robot).
+  parameter integer NbrSelect        = 0,
+  parameter integer NbrMaxNeighbours = 8,
+  parameter integer NbrRadius        = 0,
+  parameter integer NbrRadiusNone    = 1,
   // The units.
   parameter integer UmPipelined     = 0,
   parameter integer UmShared        = 0,        // 0 per robot, 1 one pool
@@ -178,7 +183,9 @@ module accelerator #(
   scheduler #(
     .NMax(NMax), .Policy(Policy), .T(T), .R2(R2), .NearR2(NearR2), .FreeStepsK(FreeStepsK),
     .MaxIterations(MaxIterations), .RightHandRule(RightHandRule), .VMax(VMax), .GainQ8_8(GainQ8_8),
-    .Bias(Bias), .RvoTable(RvoTable), .Tolerance(Tolerance), .SchedulerCycles(SchedulerCycles)
+    .Bias(Bias), .RvoTable(RvoTable), .Tolerance(Tolerance), .SchedulerCycles(SchedulerCycles),
+    .NbrSelect(NbrSelect), .NbrMaxNeighbours(NbrMaxNeighbours), .NbrRadius(NbrRadius),
+    .NbrRadiusNone(NbrRadiusNone)
   ) u_scheduler (
     .aclk(aclk), .aresetn(aresetn),
     .s_axis_step_tvalid(s_axis_step_tvalid), .s_axis_step_tready(s_axis_step_tready),

@@ -17,7 +17,10 @@
 //     MaxIterations + 1): UM -> CD batch (reciprocal 2v' - v_i against
 //     robots that have not reached) -> free: commit; none: fallback.
 // A CD batch is the n_robots - 1 requests against every j != Index, j <
-// n_robots, in increasing j (candidates_per_batch = 1).
+// n_robots, in increasing j (candidates_per_batch = 1). With Select = 1 a
+// candidate's batch goes only to the robots set in `neighbours` (this
+// robot's selected neighbours, golden's `others_`), still in increasing j;
+// the right-hand rule's batch still senses every other robot.
 //
 // Formats: positions Q5.11 m, velocities Q5.11 m/s, accelerations Q5.11
 // m/s^2; CORDIC x/y/magnitude Fix16_14, phases Fix16_13 rad; r2 Q10.22 m^2.
@@ -57,7 +60,8 @@ module robot_controller #(
   parameter integer VMax          = 819,      // Q5.11 m/s
   parameter integer GainQ8_8      = 256,      // 1/s, unsigned Q8.8
   parameter integer Bias          = 2860,     // Fix16_13 rad (20 degrees)
-  parameter integer RvoTable      = 65        // rvo_candidate_rom(default).size()
+  parameter integer RvoTable      = 65,       // rvo_candidate_rom(default).size()
+  parameter integer Select        = 0         // 1: candidates checked against `neighbours` only
 ) (
   input  wire                aclk,
   input  wire                aresetn,  // synchronous, active low
@@ -68,6 +72,9 @@ module robot_controller #(
   input  wire [NMax-1:0]     reached,
   input  wire [NMax*64-1:0]  predicted,
   input  wire                all_predicted,
+  // Select = 1: robot j is a neighbour of this one (bit Index is 0); read
+  // from the first candidate batch on, stable until cmd_valid.
+  input  wire [NMax-1:0]     neighbours,
 
   output wire                pred_done,
   output wire [63:0]         pred,
@@ -218,6 +225,12 @@ module robot_controller #(
         $finish;
       end
     end
+    if (Select != 0 && Select != 1) begin : g_bad_select
+      initial begin
+        $display("%%Error: robot_controller: Select must be 0 or 1");
+        $finish;
+      end
+    end
     if (MaxIterations < 0 || MaxIterations > 65535 || RvoTable < 1 || RvoTable > 65535) begin : g_bad_iter
       initial begin
         $display("%%Error: robot_controller: MaxIterations must fit 16 bits, RvoTable 1..65535");
@@ -258,6 +271,7 @@ module robot_controller #(
 
   reg [3:0]  state_q, state_d;
   reg [7:0]  m_q;          // others in this step: n_robots - 1
+  reg [7:0]  bsz_q;        // requests of the current CD batch
   reg [7:0]  j_q;          // robot of the current CD request
   reg [7:0]  req_cnt_q;    // CD requests issued in this batch
   reg [7:0]  res_cnt_q;    // CD results taken in this batch
@@ -330,10 +344,41 @@ module robot_controller #(
     end
   end
 
-  // Next robot after j (skipping this one) and the first one.
-  wire [7:0] j_first = (Index8 == 8'd0) ? 8'd1 : 8'd0;
-  wire [7:0] j_inc   = j_q + 8'd1;
-  wire [7:0] j_next  = (j_inc == Index8) ? j_q + 8'd2 : j_inc;
+  // Next robot after j (skipping this one) and the first one: every other
+  // robot for the right-hand rule and without Select; with Select, the
+  // candidate batches walk the set bits of `neighbours`.
+  wire [7:0] j_first_all = (Index8 == 8'd0) ? 8'd1 : 8'd0;
+  wire [7:0] j_inc       = j_q + 8'd1;
+  wire [7:0] j_next_all  = (j_inc == Index8) ? j_q + 8'd2 : j_inc;
+
+  // The lowest set bit of v at or above `from` (NMax if none), and the
+  // number of set bits.
+  localparam [31:0] NMax32 = NMax;
+  function automatic [8:0] next_neighbour(input [NMax-1:0] v, input [8:0] from);
+    integer b;
+    begin
+      next_neighbour = NMax32[8:0];
+      for (b = NMax - 1; b >= 0; b = b - 1) begin
+        if (v[b] && b >= {23'd0, from}) next_neighbour = b[8:0];
+      end
+    end
+  endfunction
+  function automatic [7:0] neighbour_count(input [NMax-1:0] v);
+    integer b;
+    begin
+      neighbour_count = 8'd0;
+      for (b = 0; b < NMax; b = b + 1) begin
+        neighbour_count = neighbour_count + {7'd0, v[b]};
+      end
+    end
+  endfunction
+  wire [8:0] nb_first = next_neighbour(neighbours, 9'd0);
+  wire [8:0] nb_next  = next_neighbour(neighbours, {1'b0, j_q} + 9'd1);
+  // Robots a candidate is checked against (0: alone, every candidate free).
+  wire [7:0] mc       = (Select != 0) ? neighbour_count(neighbours) : m_q;
+  wire [7:0] j_first  = (Select != 0) ? nb_first[7:0] : j_first_all;
+  wire       walk_nb  = (Select != 0) && (state_q == S_CD);
+  wire [7:0] j_next   = walk_nb ? nb_next[7:0] : j_next_all;
 
   // --- request TDATA (from registers and the step's stable inputs) ------------
   // UM: the prediction (current v, a; zero if reached) or the candidate.
@@ -427,7 +472,7 @@ module robot_controller #(
   wire vs_res  = s_axis_vs_tvalid & (state_q == S_VS);
   wire tr_res  = s_axis_translate_tvalid & (state_q == S_TRANS);
   wire rot_res = s_axis_rotate_tvalid & (state_q == S_ROT);
-  wire cd_last = cd_res & (res_cnt_q + 8'd1 == m_q);
+  wire cd_last = cd_res & (res_cnt_q + 8'd1 == bsz_q);
   wire cd_flag = (state_q == S_NEAR) ? (s_axis_cd_tdata[CollisionUnitResultOverlapLsb] &
                                       s_axis_cd_tdata[CollisionUnitResultApproachingLsb])
                                      : s_axis_cd_tdata[CollisionUnitResultCollisionLsb];
@@ -465,7 +510,7 @@ module robot_controller #(
                   st_j[143:32], dir_x[16:13], dir_y[16:13], spd_g[38:16], rot_x4[2:0], rot_y4[2:0],
                   spd_p[7:0], dist_sh[20], ph_w[17:16], T32[31:16], Gain32[31:16], Bias32[31:16],
                   VMaxC32[31:16], Index32[31:16], MaxIt32[31:16], Limit32[31:16],
-                  K32[31:16]};
+                  K32[31:16], NMax32[31:9], nb_first[8], nb_next[8]};
 
   // Next state (two-process FSM: state_d here, state_q registered below,
   // with the registers each transition loads).
@@ -490,7 +535,7 @@ module robot_controller #(
       end
       S_NEAR:    if (cd_last) state_d = S_ROT;
       S_ROT:     if (rot_res) state_d = S_UM;
-      S_UM:      if (um_res) state_d = (m_q == 8'd0) ? S_IDLE : S_CD;
+      S_UM:      if (um_res) state_d = (mc == 8'd0) ? S_IDLE : S_CD;
       S_CD: begin
         if (cd_last) begin
           if (!cd_hit) begin
@@ -512,6 +557,7 @@ module robot_controller #(
     if (!aresetn) begin
       state_q     <= S_IDLE;
       m_q         <= 8'd0;
+      bsz_q       <= 8'd0;
       j_q         <= 8'd0;
       req_cnt_q   <= 8'd0;
       res_cnt_q   <= 8'd0;
@@ -546,7 +592,7 @@ module robot_controller #(
         req_cnt_q <= req_cnt_q + 8'd1;
         j_q       <= j_next;
         if (recip_ovf && state_q == S_CD) ovf_q <= 1'b1;
-        if (req_cnt_q + 8'd1 == m_q) cd_v_q <= 1'b0;
+        if (req_cnt_q + 8'd1 == bsz_q) cd_v_q <= 1'b0;
       end
       if (cd_res) begin
         res_cnt_q <= res_cnt_q + 8'd1;
@@ -601,7 +647,8 @@ module robot_controller #(
             if (s_axis_translate_tdata[CordicTranslateDoutOverflowLsb]) ovf_q <= 1'b1;
             if (Policy == 1 && RightHandRule != 0 && m_q != 8'd0) begin
               cd_v_q    <= 1'b1;
-              j_q       <= j_first;
+              j_q       <= j_first_all;
+              bsz_q     <= m_q;
               req_cnt_q <= 8'd0;
               res_cnt_q <= 8'd0;
               hit_q     <= 1'b0;
@@ -630,7 +677,7 @@ module robot_controller #(
         S_UM: begin
           if (um_res) begin
             mine_q <= um_pred;
-            if (m_q == 8'd0) begin
+            if (mc == 8'd0) begin
               // Alone: every candidate is free, and golden first_free returns
               // before it looks at the UM overflow.
               cmd_q       <= cmd_commit;
@@ -639,6 +686,7 @@ module robot_controller #(
               if (s_axis_um_tdata[UpdateUnitPredictionOverflowLsb]) ovf_q <= 1'b1;
               cd_v_q    <= 1'b1;
               j_q       <= j_first;
+              bsz_q     <= mc;
               req_cnt_q <= 8'd0;
               res_cnt_q <= 8'd0;
               hit_q     <= 1'b0;

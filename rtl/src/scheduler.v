@@ -39,6 +39,16 @@
 //            TDATA/TUSER until taken: the controllers hold cmd until their
 //            next start, which comes only after the next step;
 //   edge C   the commands handshake; idle (step TREADY high) from just after C.
+// Neighbour selection (NbrSelect = 1; the TLM scheduler's when the
+// parameters select neighbours): from edge A + 1 the scheduler streams the
+// registered positions, one beat per robot and clock, into its
+// neighbour_select (rtl/src/neighbour_select.v; every beat carries
+// NbrMaxNeighbours, NbrRadius, NbrRadiusNone), stores each robot's list as
+// a mask of NMax bits, and starts the controllers at the edge that takes the
+// last list, A + n^2 + n + 4 (the block's latency, docs/rtl_neighbour_select.md),
+// instead of A + 2. Each controller then checks its candidates against its
+// mask only (rtl/src/robot_controller.v, Select = 1).
+//
 // Robots >= n_robots do not exist: their controllers get no start and count
 // as done (their stale pred_done / cmd_valid are masked out).
 //
@@ -69,7 +79,12 @@ module scheduler #(
   parameter integer RvoTable        = 65,       // rvo candidate ROM entries
   // The scheduler's own.
   parameter integer Tolerance       = 102,      // Q5.11 m, target checker (5 cm)
-  parameter integer SchedulerCycles = 2         // accept -> controllers' start; only 2
+  parameter integer SchedulerCycles = 2,        // accept -> controllers' start; only 2
+  // Neighbour selection (golden NeighbourSelectParams; off: every robot).
+  parameter integer NbrSelect        = 0,       // 1: candidates against the k nearest only
+  parameter integer NbrMaxNeighbours = 8,       // k, 1..8 (the block's slots)
+  parameter integer NbrRadius        = 0,       // Q5.11 m, 0..32767
+  parameter integer NbrRadiusNone    = 1        // 1: no radius limit
 ) (
   input  wire                 aclk,
   input  wire                 aresetn,  // synchronous, active low
@@ -159,6 +174,20 @@ module scheduler #(
         $finish;
       end
     end
+    if (NbrSelect != 0 && NbrSelect != 1) begin : g_bad_nbr
+      initial begin
+        $display("%%Error: scheduler: NbrSelect must be 0 or 1");
+        $finish;
+      end
+    end
+    if (NbrSelect != 0 && (NMax < 2 || NbrMaxNeighbours < 1 || NbrMaxNeighbours > 8 ||
+                           NbrRadius < 0 || NbrRadius > 32767 ||
+                           (NbrRadiusNone != 0 && NbrRadiusNone != 1))) begin : g_bad_nbr_params
+      initial begin
+        $display("%%Error: scheduler: neighbour selection needs NMax >= 2, NbrMaxNeighbours 1..8, NbrRadius 0..32767, NbrRadiusNone 0 or 1");
+        $finish;
+      end
+    end
     if (Tolerance < -32768 || Tolerance > 32767) begin : g_bad_tol
       initial begin
         $display("%%Error: scheduler: Tolerance is a Q5.11 raw value (int16)");
@@ -178,12 +207,16 @@ module scheduler #(
                    S_CHECK  = 3'd1,  // A .. A+1: differences and squares
                    S_START  = 3'd2,  // A+1 .. A+2: compare; start high
                    S_RUN    = 3'd3,  // controllers running / commands beat
-                   S_REFUSE = 3'd4;  // refused step: zero commands beat
+                   S_REFUSE = 3'd4,  // refused step: zero commands beat
+                   S_NBR    = 3'd5;  // NbrSelect: waiting for the last list
 
   reg  [2:0]      state_q, state_d;
   reg  [7:0]      n_q;      // n_robots (valid steps only)
   reg  [NMax-1:0] exist_q;  // robot j < n_robots (all 0 when refused)
   reg  [NMax-1:0] start_q;  // one-cycle start, existing robots only
+  wire [NMax-1:0] start;    // the controllers' start (start_q, or the last list)
+  wire            nbr_done; // NbrSelect: the last list is taken at this edge
+  wire [NMax*NMax-1:0] nbr_masks;  // robot j's neighbours at [j*NMax +: NMax]
 
   wire step_hs = s_axis_step_tvalid & s_axis_step_tready;
   wire cmd_hs  = m_axis_commands_tvalid & m_axis_commands_tready;
@@ -249,7 +282,8 @@ module scheduler #(
     case (state_q)
       S_IDLE:           if (step_hs) state_d = refuse ? S_REFUSE : S_CHECK;
       S_CHECK:          state_d = S_START;
-      S_START:          state_d = S_RUN;
+      S_START:          state_d = (NbrSelect != 0) ? S_NBR : S_RUN;
+      S_NBR:            if (nbr_done) state_d = S_RUN;
       S_RUN, S_REFUSE:  if (cmd_hs) state_d = S_IDLE;
       default:          state_d = S_IDLE;
     endcase
@@ -263,13 +297,113 @@ module scheduler #(
       start_q <= {NMax{1'b0}};
     end else begin
       state_q <= state_d;
-      start_q <= (state_q == S_CHECK) ? exist_q : {NMax{1'b0}};
+      start_q <= (state_q == S_CHECK && NbrSelect == 0) ? exist_q : {NMax{1'b0}};
       if (state_q == S_IDLE && step_hs) begin
         n_q     <= s_axis_step_tuser[7:0];
         exist_q <= exist_d;
       end
     end
   end
+
+  // --- neighbour selection ------------------------------------------------------
+  generate
+    if (NbrSelect != 0) begin : g_nbr
+      localparam integer IdW = NeighbourSelectNeighboursId0W;
+      localparam [31:0]  K32 = NbrMaxNeighbours;
+      localparam [31:0]  Rad32 = NbrRadius;
+      localparam [31:0]  None32 = NbrRadiusNone;
+
+      // The packet: robot b's position from the registered states.
+      reg        feed_q;  // beats left to send
+      reg [7:0]  beat_q;  // robot of the current beat
+      reg [31:0] pos;     // its x, y
+      integer r;
+      always @(*) begin
+        pos = 32'd0;
+        for (r = 0; r < NMax; r = r + 1) begin
+          if (beat_q == r[7:0]) pos = states[r*144 +: 32];
+        end
+      end
+      wire last_beat = (beat_q + 8'd1 == n_q);
+      wire [NeighbourSelectRobotW-1:0] beat_data =
+          ({{(NeighbourSelectRobotW-32){1'b0}}, pos}) |
+          ({{(NeighbourSelectRobotW-16){1'b0}}, K32[15:0]} << NeighbourSelectRobotMaxNeighboursLsb) |
+          ({{(NeighbourSelectRobotW-15){1'b0}}, Rad32[14:0]} << NeighbourSelectRobotNeighbourRadiusLsb) |
+          ({{(NeighbourSelectRobotW-1){1'b0}}, None32[0]} << NeighbourSelectRobotRadiusNoneLsb);
+      wire robot_ready;
+      wire feed_hs = feed_q & robot_ready;
+
+      always @(posedge aclk) begin
+        if (!aresetn) begin
+          feed_q <= 1'b0;
+          beat_q <= 8'd0;
+        end else if (load && !refuse) begin
+          feed_q <= 1'b1;
+          beat_q <= 8'd0;
+        end else if (feed_hs) begin
+          beat_q <= beat_q + 8'd1;
+          if (last_beat) feed_q <= 1'b0;
+        end
+      end
+
+      wire                                  list_valid;
+      wire [NeighbourSelectNeighboursW-1:0] list_data;
+      wire [15:0]                           list_user;
+      wire                                  list_last;
+      neighbour_select #(
+        .NMax         (NMax),
+        .MaxNeighbours(8)
+      ) u_nbr (
+        .aclk                    (aclk),
+        .aresetn                 (aresetn),
+        .s_axis_robot_tvalid     (feed_q),
+        .s_axis_robot_tready     (robot_ready),
+        .s_axis_robot_tdata      (beat_data),
+        .s_axis_robot_tuser      ({8'd0, beat_q}),
+        .s_axis_robot_tlast      (last_beat),
+        .m_axis_neighbours_tvalid(list_valid),
+        .m_axis_neighbours_tready(1'b1),
+        .m_axis_neighbours_tdata (list_data),
+        .m_axis_neighbours_tuser (list_user),
+        .m_axis_neighbours_tlast (list_last)
+      );
+
+      // A list as a mask: the ids of its first `count` slots.
+      wire [15:0] count = list_data[NeighbourSelectNeighboursCountLsb +: 16];
+      reg [NMax-1:0] mask;
+      integer sl;
+      always @(*) begin
+        mask = {NMax{1'b0}};
+        for (sl = 0; sl < 8; sl = sl + 1) begin
+          if (sl < count) begin
+            mask = mask | ({{(NMax-1){1'b0}}, 1'b1} <<
+                           list_data[NeighbourSelectNeighboursId0Lsb + sl*NeighbourSelectNeighboursId0Span +: IdW]);
+          end
+        end
+      end
+      for (j = 0; j < NMax; j = j + 1) begin : g_mask
+        localparam [31:0] Slot32 = j;
+        reg [NMax-1:0] mask_q;
+        always @(posedge aclk) begin
+          if (!aresetn) begin
+            mask_q <= {NMax{1'b0}};
+          end else if (list_valid && list_user == Slot32[15:0]) begin
+            mask_q <= mask;
+          end
+        end
+        assign nbr_masks[j*NMax +: NMax] = mask_q;
+      end
+      assign nbr_done = (state_q == S_NBR) & list_valid & list_last;
+      assign start    = exist_q & {NMax{nbr_done}};
+      wire unused_nbr = ^{K32[31:16], Rad32[31:15], None32[31:1], list_data, list_user, start_q};
+    end else begin : g_all
+      assign nbr_done  = 1'b0;
+      assign start     = start_q;
+      for (j = 0; j < NMax; j = j + 1) begin : g_mask
+        assign nbr_masks[j*NMax +: NMax] = {NMax{1'b0}};
+      end
+    end
+  endgenerate
 
   // --- controllers -------------------------------------------------------------
   wire [NMax-1:0]    pred_done;
@@ -298,16 +432,18 @@ module scheduler #(
         .VMax         (VMax),
         .GainQ8_8     (GainQ8_8),
         .Bias         (Bias),
-        .RvoTable     (RvoTable)
+        .RvoTable     (RvoTable),
+        .Select       (NbrSelect)
       ) u_ctrl (
         .aclk         (aclk),
         .aresetn      (aresetn),
         .n_robots     (n_q),
-        .start        (start_q[j]),
+        .start        (start[j]),
         .states       (states),
         .reached      (reached),
         .predicted    (pred),
         .all_predicted(all_predicted),
+        .neighbours   (nbr_masks[j*NMax +: NMax]),
         .pred_done    (pred_done[j]),
         .pred         (pred[j*64 +: 64]),
         .pred_overflow(pred_overflow[j]),

@@ -46,9 +46,11 @@ void Scheduler::serve(tlm::tlm_generic_payload& gp) {
     s.counters = {};
 
     if (nbr_) {
-        // One packet, a beat per robot, from the accepting edge, beside the
-        // target checker; the lists are taken at the edge after the last
-        // one's TVALID (the controllers then check those robots only).
+        // One packet, a beat per robot, from the edge after the accepting
+        // one (the beats come from the registered states), beside the target
+        // checker; the controllers start at the edge that takes the last
+        // list (they then check those robots only), as the RTL scheduler.
+        wait(clock_);
         axis::Bytes packet;
         for (const golden::RobotState& r : s.robots) {
             const axis::Bytes b = axis::pack(axis::NeighbourSelectRobotIn{{r.x, r.y}, params_.nbr});
