@@ -44,6 +44,17 @@ add_custom_target(peer_orca_bench
   USES_TERMINAL
   COMMENT "mrca run: rvo, thesis and ORCA on circles, random scenes, thesis scenes, head-on and crossing")
 
+# 256 robots on arch/swarm_256.json, with and without neighbour selection:
+# latency at 200 MHz, collision-unit work, the units' area (record in
+# regress/bench/results/swarm_256.json):
+#   cmake --build build --target swarm_bench
+add_custom_target(swarm_bench
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_swarm_bench.py
+          --mrca $<TARGET_FILE:mrca> --out ${CMAKE_CURRENT_BINARY_DIR}/swarm_256.json
+  DEPENDS mrca
+  USES_TERMINAL
+  COMMENT "mrca accel: 256 crowded robots and a circle of 256 on arch/swarm_256.json; mrca synth of its units")
+
 # Area (mrca synth, Yosys) against step latency (mrca accel), per architecture
 # (docs/synth.md):
 #   cmake --build build --target area_bench
