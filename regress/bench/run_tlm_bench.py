@@ -1,10 +1,16 @@
 #!/usr/bin/env python3
 """Benchmark: simulated control steps per wall second of the timed accelerator,
 for N = 3, 16, 64, 256 robots in the all-parallel (thesis) and the all-shared
-architecture. Each configuration runs REPEATS times in its own process; the
-median is reported. Writes JSON (with the machine noted) and prints a table.
+architecture, beside the golden model's whole step on the same states in the
+same process (golden_steps_per_s; ratio = golden steps per second / timed
+steps per second, i.e. how many golden steps one timed step costs). Each
+configuration runs REPEATS times in its own process (seeds 1..REPEATS); the
+medians are reported. Writes JSON (with the machine noted) and prints a table.
+--before FILE (an earlier output of this script) puts that run's medians
+beside each configuration's, with the speed-up.
 
     python3 regress/bench/run_tlm_bench.py [--build build] [--out FILE] [--repeats 3]
+                                          [--robots 3 16 64] [--before FILE]
 """
 import argparse
 import json
@@ -40,7 +46,13 @@ def main():
     ap.add_argument("--out", default=None, help="JSON result file (default BUILD/bench/tlm_step_rate.json)")
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--robots", type=int, nargs="*", default=[3, 16, 64, 256])
+    ap.add_argument("--before", default=None, help="an earlier result file to show side by side")
     args = ap.parse_args()
+    before = {}
+    if args.before:
+        with open(args.before) as f:
+            for r in json.load(f)["results"]:
+                before[(r["robots"], r["architecture"])] = r
     exe = os.path.join(args.build, "regress", "bench", "tlm_step_rate")
     if not os.path.exists(exe):
         sys.exit(f"run_tlm_bench: {exe} not found: build first (make test or cmake --build build)")
@@ -56,11 +68,26 @@ def main():
                 runs.append(json.loads(out.stdout.strip().splitlines()[-1]))
             rates = [x["steps_per_s"] for x in runs]
             lat = [x["mean_latency_cycles"] for x in runs]
-            results.append({"robots": n, "architecture": arch, "steps_per_run": STEPS.get(n, 20),
-                            "repeats": args.repeats, "median_steps_per_s": statistics.median(rates),
-                            "steps_per_s": rates, "median_mean_latency_cycles": statistics.median(lat)})
-            print(f"N={n:4d} {arch:13s} {statistics.median(rates):10.4g} steps/s   "
-                  f"latency {statistics.median(lat):10.0f} cycles", flush=True)
+            golden = [x["golden_steps_per_s"] for x in runs]
+            ratios = [x["ratio"] for x in runs]
+            r = {"robots": n, "architecture": arch, "steps_per_run": STEPS.get(n, 20),
+                 "repeats": args.repeats, "median_steps_per_s": statistics.median(rates),
+                 "steps_per_s": rates, "median_mean_latency_cycles": statistics.median(lat),
+                 "median_golden_steps_per_s": statistics.median(golden), "golden_steps_per_s": golden,
+                 "median_ratio": statistics.median(ratios), "ratio": ratios}
+            line = (f"N={n:4d} {arch:13s} {r['median_steps_per_s']:10.4g} steps/s   "
+                    f"golden {r['median_golden_steps_per_s']:10.4g} steps/s   ratio {r['median_ratio']:8.1f}   "
+                    f"latency {statistics.median(lat):10.0f} cycles")
+            b = before.get((n, arch))
+            if b is not None:
+                r["before"] = {k: b[k] for k in ("median_steps_per_s", "median_golden_steps_per_s", "median_ratio",
+                                                 "median_mean_latency_cycles") if k in b}
+                r["speedup"] = r["median_steps_per_s"] / b["median_steps_per_s"]
+                line += f"   before {b['median_steps_per_s']:10.4g} steps/s (x{r['speedup']:.1f})"
+                if b.get("median_mean_latency_cycles") != r["median_mean_latency_cycles"]:
+                    line += "   LATENCY CHANGED"
+            results.append(r)
+            print(line, flush=True)
     doc = {"benchmark": "tlm_step_rate", "policy": "rvo", "machine": machine(), "results": results}
     out = args.out or os.path.join(args.build, "bench", "tlm_step_rate.json")
     os.makedirs(os.path.dirname(out), exist_ok=True)
