@@ -74,15 +74,23 @@ def main():
                  "repeats": args.repeats, "median_steps_per_s": statistics.median(rates),
                  "steps_per_s": rates, "median_mean_latency_cycles": statistics.median(lat),
                  "median_golden_steps_per_s": statistics.median(golden), "golden_steps_per_s": golden,
-                 "median_ratio": statistics.median(ratios), "ratio": ratios}
+                 "median_ratio": statistics.median(ratios), "ratio": ratios,
+                 # The same from the process's CPU time (less disturbed by other jobs).
+                 "median_cpu_steps_per_s": statistics.median(x["cpu_steps_per_s"] for x in runs),
+                 "median_golden_cpu_steps_per_s": statistics.median(x["golden_cpu_steps_per_s"] for x in runs),
+                 "median_cpu_ratio": statistics.median(x["cpu_ratio"] for x in runs)}
             line = (f"N={n:4d} {arch:13s} {r['median_steps_per_s']:10.4g} steps/s   "
                     f"golden {r['median_golden_steps_per_s']:10.4g} steps/s   ratio {r['median_ratio']:8.1f}   "
+                    f"(cpu: {r['median_cpu_steps_per_s']:10.4g}, ratio {r['median_cpu_ratio']:8.1f})   "
                     f"latency {statistics.median(lat):10.0f} cycles")
             b = before.get((n, arch))
             if b is not None:
                 r["before"] = {k: b[k] for k in ("median_steps_per_s", "median_golden_steps_per_s", "median_ratio",
-                                                 "median_mean_latency_cycles") if k in b}
+                                                 "median_cpu_steps_per_s", "median_golden_cpu_steps_per_s",
+                                                 "median_cpu_ratio", "median_mean_latency_cycles") if k in b}
                 r["speedup"] = r["median_steps_per_s"] / b["median_steps_per_s"]
+                if "median_cpu_steps_per_s" in b:
+                    r["cpu_speedup"] = r["median_cpu_steps_per_s"] / b["median_cpu_steps_per_s"]
                 line += f"   before {b['median_steps_per_s']:10.4g} steps/s (x{r['speedup']:.1f})"
                 if b.get("median_mean_latency_cycles") != r["median_mean_latency_cycles"]:
                     line += "   LATENCY CHANGED"

@@ -11,6 +11,7 @@
 // Exit 1 if a timed command differs from the golden one: a speed-up must not
 // change a value.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -70,6 +71,13 @@ int sc_main(int argc, char* argv[]) {
         const auto seconds_since = [](Clock::time_point t) {
             return std::chrono::duration<double>(Clock::now() - t).count();
         };
+        // CPU time of this process as well: a machine shared with other jobs
+        // disturbs it less than wall time.
+        const auto cpu_now = [] {
+            timespec t{};
+            clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+            return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+        };
 
         // Golden first: whole passes over the inputs until golden_min_s has
         // passed (one pass of 64 robots takes milliseconds).
@@ -77,6 +85,7 @@ int sc_main(int argc, char* argv[]) {
         for (const auto& s : inputs) expected.push_back(golden::accelerator_step(s, p));
         uint64_t golden_steps = 0;
         const auto g0 = Clock::now();
+        const double gc0 = cpu_now();
         double golden_wall = 0;
         do {
             for (const auto& s : inputs) {
@@ -86,8 +95,10 @@ int sc_main(int argc, char* argv[]) {
             golden_steps += inputs.size();
             golden_wall = seconds_since(g0);
         } while (golden_wall < golden_min_s);
+        const double golden_cpu = cpu_now() - gc0;
 
         const auto t0 = Clock::now();
+        const double c0 = cpu_now();
         uint64_t cycles = 0;
         std::vector<system::StepOutcome> outcomes;
         outcomes.reserve(inputs.size());
@@ -96,6 +107,7 @@ int sc_main(int argc, char* argv[]) {
             cycles += outcomes.back().latency_cycles;
         }
         const double wall = seconds_since(t0);
+        const double cpu = cpu_now() - c0;
 
         std::size_t differing = 0;
         for (std::size_t k = 0; k < inputs.size(); ++k) {
@@ -130,6 +142,11 @@ int sc_main(int argc, char* argv[]) {
         j["golden_steps_per_s"] = static_cast<double>(golden_steps) / golden_wall;
         // How many golden steps one timed step costs.
         j["ratio"] = (static_cast<double>(golden_steps) / golden_wall) / (steps / wall);
+        j["cpu_s"] = cpu;
+        j["cpu_steps_per_s"] = steps / cpu;
+        j["golden_cpu_s"] = golden_cpu;
+        j["golden_cpu_steps_per_s"] = static_cast<double>(golden_steps) / golden_cpu;
+        j["cpu_ratio"] = (static_cast<double>(golden_steps) / golden_cpu) / (steps / cpu);
         j["steps_differing_from_golden"] = differing;
         std::cout << j.dump() << std::endl;
         if (differing != 0) {
