@@ -8,8 +8,10 @@ CollisionUnit::CollisionUnit(const sc_core::sc_module_name& name, const protocol
                              const golden::CollisionUnitParams& params)
     : TimedTarget(name, timing, axis::request_bytes(axis::Unit::collision_unit),
                   axis::response_bytes(axis::Unit::collision_unit),
-                  [params](const uint8_t* in, std::size_t n, std::vector<uint8_t>& out) {
-                      out = axis::pack(golden::collision_unit(axis::unpack_collision_unit_in(in, n), params));
+                  [params, bytes = axis::response_bytes(axis::Unit::collision_unit)](const uint8_t* in, std::size_t n,
+                                                                                     std::vector<uint8_t>& out) {
+                      out.resize(bytes);  // the target's scratch keeps its capacity: no allocation
+                      axis::pack_into(golden::collision_unit(axis::unpack_collision_unit_in(in, n), params), out.data());
                   }) {}
 
 }  // namespace mrca::blocks

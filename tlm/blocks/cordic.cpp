@@ -12,14 +12,18 @@ std::size_t request_bytes(bool rotate) { return axis::request_bytes(rotate ? Uni
 std::size_t response_bytes(bool rotate) { return axis::response_bytes(rotate ? Unit::cordic_rotate : Unit::cordic_translate); }
 
 protocol::TimedTarget::Compute compute(bool rotate, const golden::CordicParams& params) {
+    // out: the target's scratch, which keeps its capacity (no allocation).
+    const std::size_t bytes = response_bytes(rotate);
     if (rotate)
-        return [params](const uint8_t* in, std::size_t n, std::vector<uint8_t>& out) {
+        return [params, bytes](const uint8_t* in, std::size_t n, std::vector<uint8_t>& out) {
             const axis::CordicRotateIn v = axis::unpack_cordic_rotate_in(in, n);
-            out = axis::pack(golden::cordic_rotate(v.x, v.y, v.phase, params));
+            out.resize(bytes);
+            axis::pack_into(golden::cordic_rotate(v.x, v.y, v.phase, params), out.data());
         };
-    return [params](const uint8_t* in, std::size_t n, std::vector<uint8_t>& out) {
+    return [params, bytes](const uint8_t* in, std::size_t n, std::vector<uint8_t>& out) {
         const axis::CordicTranslateIn v = axis::unpack_cordic_translate_in(in, n);
-        out = axis::pack(golden::cordic_translate(v.x, v.y, params));
+        out.resize(bytes);
+        axis::pack_into(golden::cordic_translate(v.x, v.y, params), out.data());
     };
 }
 

@@ -8,8 +8,10 @@ UpdateUnit::UpdateUnit(const sc_core::sc_module_name& name, const protocol::Unit
                        const golden::UpdateUnitParams& params)
     : TimedTarget(name, timing, axis::request_bytes(axis::Unit::update_unit),
                   axis::response_bytes(axis::Unit::update_unit),
-                  [params](const uint8_t* in, std::size_t n, std::vector<uint8_t>& out) {
-                      out = axis::pack(golden::update_unit(axis::unpack_update_unit_in(in, n), params));
+                  [params, bytes = axis::response_bytes(axis::Unit::update_unit)](const uint8_t* in, std::size_t n,
+                                                                                     std::vector<uint8_t>& out) {
+                      out.resize(bytes);  // the target's scratch keeps its capacity: no allocation
+                      axis::pack_into(golden::update_unit(axis::unpack_update_unit_in(in, n), params), out.data());
                   }) {}
 
 }  // namespace mrca::blocks

@@ -1,6 +1,5 @@
 #include "tlm/blocks/velocity_selector.hpp"
 
-#include <cstring>
 
 #include "tlm/protocol/axis_extension.hpp"
 #include "tlm/protocol/axis_fields.hpp"
@@ -43,8 +42,7 @@ void VelocitySelector::serve(tlm::tlm_generic_payload& gp) {
     const protocol::AxisExtension* ext = protocol::axis_of(gp);
     Cordic cordic(*this, ext ? ext->tuser : 0);
     const golden::VelocitySelectorIn in = axis::unpack_velocity_selector_in(gp.get_data_ptr(), req);
-    const axis::Bytes out = axis::pack(golden::velocity_selector(in, params_, cordic));
-    std::memcpy(gp.get_data_ptr() + req, out.data(), out.size());
+    axis::pack_into(golden::velocity_selector(in, params_, cordic), gp.get_data_ptr() + req);
     gp.set_response_status(tlm::TLM_OK_RESPONSE);
 }
 

@@ -2,6 +2,7 @@
 #include "tlm/protocol/axis_fields.hpp"
 
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -121,12 +122,6 @@ std::size_t total_bytes(const std::vector<Channel>& channels) {
     return n;
 }
 
-std::size_t total_fields(const std::vector<Channel>& channels) {
-    std::size_t n = 0;
-    for (const Channel& c : channels) n += c.fields.size();
-    return n;
-}
-
 void check_range(const Channel& c, const PlacedField& p, Wide v) {
     const unsigned w = p.field.width;
     const Wide lo = p.field.is_signed ? -(Wide{1} << (w - 1)) : Wide{0};
@@ -138,37 +133,107 @@ void check_range(const Channel& c, const PlacedField& p, Wide v) {
     }
 }
 
-// Writes the low `bits` bits of v at bit position lsb of the byte array.
-void put_bits(uint8_t* out, unsigned lsb, unsigned bits, UWide v) {
-    // Whole bytes at a time where the field is byte aligned (every field but
-    // the flags): this runs for every transaction of the timed model.
-    unsigned i = 0;
-    if (lsb % 8 == 0) {
-        for (; i + 8 <= bits; i += 8) out[(lsb + i) / 8] = static_cast<uint8_t>(out[(lsb + i) / 8] | static_cast<uint8_t>(v >> i));
-    }
-    for (; i < bits; ++i) {
-        const unsigned pos = lsb + i;
-        if ((v >> i) & 1u) out[pos / 8] = static_cast<uint8_t>(out[pos / 8] | (1u << (pos % 8)));
-    }
-}
-UWide get_bits(const uint8_t* in, unsigned lsb, unsigned bits) {
-    UWide v = 0;
-    unsigned i = 0;
-    if (lsb % 8 == 0) {
-        for (; i + 8 <= bits; i += 8) v |= UWide{in[(lsb + i) / 8]} << i;
-    }
-    for (; i < bits; ++i) {
-        const unsigned pos = lsb + i;
-        if ((in[pos / 8] >> (pos % 8)) & 1u) v |= UWide{1} << i;
-    }
-    return v;
-}
-
 Wide sign_extend(UWide v, unsigned width, bool is_signed) {
     const UWide mask = (UWide{1} << width) - 1;
     v &= mask;
     if (is_signed && ((v >> (width - 1)) & 1u)) v |= ~mask;
     return static_cast<Wide>(v);
+}
+
+// The packer proper works from a flat plan of the channels (every field's
+// byte, bit, width and range, worked out once): the typed pack/unpack below
+// run for every transaction of the timed model, where walking the tables
+// with 128-bit arithmetic was a quarter of the run. Their plans are cached,
+// their values stay on the stack and the bytes are written in place.
+struct FieldPlan {
+    std::size_t byte = 0;   // first byte of the field in the transaction's TDATA
+    unsigned bytes = 0;     // whole bytes (span / 8) of a byte-aligned field
+    unsigned bit = 0;       // a flag's bit in its byte
+    unsigned width = 0;
+    bool is_signed = false;
+    bool flag = false;
+    Wide lo = 0, hi = 0;    // the values that fit
+    const Channel* channel = nullptr;
+    const PlacedField* field = nullptr;
+};
+struct Plan {
+    std::vector<FieldPlan> fields;
+    std::size_t bytes = 0;
+};
+
+Plan make_plan(const std::vector<Channel>& channels) {
+    Plan plan;
+    std::size_t base = 0;  // first byte of the current channel
+    for (const Channel& c : channels) {
+        for (const PlacedField& p : c.fields) {
+            FieldPlan f;
+            const unsigned w = p.field.width;
+            f.width = w;
+            f.is_signed = p.field.is_signed;
+            f.flag = p.span % 8 != 0 || p.lsb % 8 != 0;  // only flags are not whole bytes
+            f.byte = base + p.lsb / 8;
+            f.bit = p.lsb % 8;
+            f.bytes = p.span / 8;
+            f.lo = p.field.is_signed ? -(Wide{1} << (w - 1)) : Wide{0};
+            f.hi = p.field.is_signed ? (Wide{1} << (w - 1)) - 1 : (Wide{1} << w) - 1;
+            f.channel = &c;
+            f.field = &p;
+            if (f.flag && (p.span != 1 || w != 1)) throw std::logic_error("axis: a field that is neither bytes nor a flag");
+            plan.fields.push_back(f);
+        }
+        base += c.bytes();
+    }
+    plan.bytes = base;
+    return plan;
+}
+
+// out: plan.bytes bytes, overwritten.
+void pack_values(const Plan& plan, const Wide* values, std::size_t count, uint8_t* out) {
+    if (count != plan.fields.size()) {
+        throw std::invalid_argument("axis: " + std::to_string(count) + " values for " +
+                                    std::to_string(plan.fields.size()) + " fields");
+    }
+    std::memset(out, 0, plan.bytes);
+    for (std::size_t k = 0; k < count; ++k) {
+        const FieldPlan& f = plan.fields[k];
+        const Wide v = values[k];
+        if (v < f.lo || v > f.hi) check_range(*f.channel, *f.field, v);  // throws, naming the field
+        if (f.flag) {
+            if (v != 0) out[f.byte] = static_cast<uint8_t>(out[f.byte] | (1u << f.bit));
+            continue;
+        }
+        // Two's complement of the 128-bit value: its low bytes are the field
+        // sign- (or zero-) extended into its pad.
+        const UWide u = static_cast<UWide>(v);
+        const uint64_t lo = static_cast<uint64_t>(u), hi = static_cast<uint64_t>(u >> 64);
+        uint8_t* p = out + f.byte;
+        for (unsigned b = 0; b < f.bytes && b < 8; ++b) p[b] = static_cast<uint8_t>(lo >> (8 * b));
+        for (unsigned b = 8; b < f.bytes; ++b) p[b] = static_cast<uint8_t>(hi >> (8 * (b - 8)));
+    }
+}
+
+// values: plan.fields.size() of them; the size of data was checked by the caller.
+void unpack_values(const Plan& plan, const uint8_t* data, Wide* values) {
+    for (std::size_t k = 0; k < plan.fields.size(); ++k) {
+        const FieldPlan& f = plan.fields[k];
+        if (f.flag) {
+            values[k] = (data[f.byte] >> f.bit) & 1u;
+            continue;
+        }
+        // Pad bits beyond the width are ignored (PG105), as sign_extend masks.
+        const uint8_t* p = data + f.byte;
+        uint64_t lo = 0, hi = 0;
+        for (unsigned b = 0; b < f.bytes && b < 8; ++b) lo |= uint64_t{p[b]} << (8 * b);
+        if (f.width <= 64) {
+            const uint64_t mask = f.width == 64 ? ~uint64_t{0} : (uint64_t{1} << f.width) - 1;
+            lo &= mask;
+            if (f.is_signed && ((lo >> (f.width - 1)) & 1u)) lo |= ~mask;
+            values[k] = f.is_signed ? Wide{static_cast<int64_t>(lo)} : Wide{lo};
+            continue;
+        }
+        for (unsigned b = 8; b < f.bytes; ++b) hi |= uint64_t{p[b]} << (8 * (b - 8));
+        values[k] = sign_extend((UWide{hi} << 64) | lo, f.width, f.is_signed);
+    }
 }
 
 void check_size(const std::vector<Channel>& channels, std::size_t n, const char* what) {
@@ -196,10 +261,83 @@ Fix16_13 f13(Wide v) { return Fix16_13::from_raw(static_cast<int16_t>(v)); }
 const std::vector<Channel>& in_of(Unit u) { return interface_of(u).inputs; }
 const std::vector<Channel>& out_of(Unit u) { return interface_of(u).outputs; }
 
-std::vector<Wide> unpack_checked(const std::vector<Channel>& channels, const uint8_t* data, std::size_t n,
-                                 const std::string& what) {
-    check_size(channels, n, what.c_str());
-    return unpack_fields(channels, data, n);
+// The plans of the block tables, built once (the tables never change) and
+// found by pointer identity: the typed functions pass in_of / out_of.
+const Plan& plan_of(const std::vector<Channel>& table) {
+    struct Plans {
+        std::vector<const std::vector<Channel>*> tables;
+        std::vector<Plan> plans;
+    };
+    static const Plans all = [] {
+        Plans p;
+        for (const Interface& i : all_interfaces()) {
+            for (const std::vector<Channel>* t : {&i.inputs, &i.outputs}) {
+                p.tables.push_back(t);
+                p.plans.push_back(make_plan(*t));
+            }
+        }
+        return p;
+    }();
+    for (std::size_t k = 0; k < all.tables.size(); ++k)
+        if (all.tables[k] == &table) return all.plans[k];
+    throw std::logic_error("axis: plan_of a table that is not a block's");
+}
+const Plan& in_plan(Unit u) {
+    static const std::vector<const Plan*> plans = [] {
+        std::vector<const Plan*> v;
+        for (Unit x : {Unit::update_unit, Unit::collision_unit, Unit::cordic_translate, Unit::cordic_rotate,
+                       Unit::velocity_selector, Unit::neighbour_select}) {
+            const auto k = static_cast<std::size_t>(x);
+            if (v.size() <= k) v.resize(k + 1, nullptr);
+            v[k] = &plan_of(in_of(x));
+        }
+        return v;
+    }();
+    return *plans.at(static_cast<std::size_t>(u));
+}
+const Plan& out_plan(Unit u) {
+    static const std::vector<const Plan*> plans = [] {
+        std::vector<const Plan*> v;
+        for (Unit x : {Unit::update_unit, Unit::collision_unit, Unit::cordic_translate, Unit::cordic_rotate,
+                       Unit::velocity_selector, Unit::neighbour_select}) {
+            const auto k = static_cast<std::size_t>(x);
+            if (v.size() <= k) v.resize(k + 1, nullptr);
+            v[k] = &plan_of(out_of(x));
+        }
+        return v;
+    }();
+    return *plans.at(static_cast<std::size_t>(u));
+}
+
+// One beat's values on the stack (the widest table, neighbour_select's
+// response, has 9 fields).
+constexpr std::size_t kMaxFields = 16;
+struct Values {
+    Wide v[kMaxFields];
+    const Wide& operator[](std::size_t i) const { return v[i]; }
+};
+
+Values unpack_checked(const Plan& plan, const uint8_t* data, std::size_t n, const char* what) {
+    if (n != plan.bytes) {
+        throw std::invalid_argument(std::string("axis: ") + what + " needs " + std::to_string(plan.bytes) +
+                                    " TDATA bytes, got " + std::to_string(n));
+    }
+    if (plan.fields.size() > kMaxFields) throw std::logic_error("axis: a table has more fields than kMaxFields");
+    Values f;
+    unpack_values(plan, data, f.v);
+    return f;
+}
+
+template <std::size_t N>
+void pack_array(const Plan& plan, const Wide (&values)[N], uint8_t* out) {
+    pack_values(plan, values, N, out);
+}
+
+template <class T>
+Bytes packed(const T& v, const Plan& plan) {
+    Bytes out(plan.bytes);
+    pack_into(v, out.data());
+    return out;
 }
 
 }  // namespace
@@ -244,87 +382,95 @@ const std::vector<Interface>& all_interfaces() {
 }
 
 const Interface& interface_of(Unit unit) {
-    for (const Interface& i : all_interfaces()) {
-        if (i.unit == unit) return i;
-    }
-    throw std::invalid_argument("axis: unknown unit");
+    // Indexed by the enum, built once: every pack and unpack asks.
+    static const std::vector<const Interface*> by_unit = [] {
+        std::vector<const Interface*> v;
+        for (const Interface& i : all_interfaces()) {
+            const auto k = static_cast<std::size_t>(i.unit);
+            if (v.size() <= k) v.resize(k + 1, nullptr);
+            v[k] = &i;
+        }
+        return v;
+    }();
+    const auto k = static_cast<std::size_t>(unit);
+    if (k >= by_unit.size() || by_unit[k] == nullptr) throw std::invalid_argument("axis: unknown unit");
+    return *by_unit[k];
 }
 
 std::size_t request_bytes(Unit unit) { return interface_of(unit).request_bytes(); }
 std::size_t response_bytes(Unit unit) { return interface_of(unit).response_bytes(); }
 
 Bytes pack_fields(const std::vector<Channel>& channels, const std::vector<Wide>& values) {
-    if (values.size() != total_fields(channels)) {
-        throw std::invalid_argument("axis: " + std::to_string(values.size()) + " values for " +
-                                    std::to_string(total_fields(channels)) + " fields");
-    }
-    Bytes out(total_bytes(channels), 0);
-    std::size_t k = 0;
-    std::size_t base = 0;  // first byte of the current channel
-    for (const Channel& c : channels) {
-        for (const PlacedField& p : c.fields) {
-            const Wide v = values[k++];
-            check_range(c, p, v);
-            // Two's complement of the 128-bit value: its low `span` bits are
-            // the field sign- (or zero-) extended into its pad.
-            put_bits(out.data() + base, p.lsb, p.span, static_cast<UWide>(v));
-        }
-        base += c.bytes();
-    }
+    const Plan plan = make_plan(channels);
+    Bytes out(plan.bytes, 0);
+    pack_values(plan, values.data(), values.size(), out.data());
     return out;
 }
 
 std::vector<Wide> unpack_fields(const std::vector<Channel>& channels, const uint8_t* data, std::size_t n) {
     check_size(channels, n, "unpack");
-    std::vector<Wide> values;
-    values.reserve(total_fields(channels));
-    std::size_t base = 0;
-    for (const Channel& c : channels) {
-        for (const PlacedField& p : c.fields) {
-            values.push_back(sign_extend(get_bits(data + base, p.lsb, p.field.width), p.field.width,
-                                         p.field.is_signed));
-        }
-        base += c.bytes();
-    }
+    const Plan plan = make_plan(channels);
+    std::vector<Wide> values(plan.fields.size());
+    unpack_values(plan, data, values.data());
     return values;
 }
 
 // --- typed packing ------------------------------------------------------------------
 
-Bytes pack(const golden::UpdateUnitIn& v) {
-    return pack_fields(in_of(Unit::update_unit),
-                       {v.x.raw(), v.y.raw(), v.vx.raw(), v.vy.raw(), v.ax.raw(), v.ay.raw(), v.t});
+void pack_into(const golden::UpdateUnitIn& v, uint8_t* out) {
+    const Wide f[] = {v.x.raw(), v.y.raw(), v.vx.raw(), v.vy.raw(), v.ax.raw(), v.ay.raw(), v.t};
+    pack_array(in_plan(Unit::update_unit), f, out);
 }
-Bytes pack(const golden::UpdateUnitOut& v) {
-    return pack_fields(out_of(Unit::update_unit),
-                       {v.xnew.raw(), v.ynew.raw(), v.vxnew.raw(), v.vynew.raw(), b(v.overflow)});
+void pack_into(const golden::UpdateUnitOut& v, uint8_t* out) {
+    const Wide f[] = {v.xnew.raw(), v.ynew.raw(), v.vxnew.raw(), v.vynew.raw(), b(v.overflow)};
+    pack_array(out_plan(Unit::update_unit), f, out);
 }
-Bytes pack(const golden::CollisionUnitIn& v) {
-    return pack_fields(in_of(Unit::collision_unit), {v.x1.raw(), v.y1.raw(), v.vx1.raw(), v.vy1.raw(), v.x2.raw(),
-                                                     v.y2.raw(), v.vx2.raw(), v.vy2.raw(), v.r2.raw()});
+void pack_into(const golden::CollisionUnitIn& v, uint8_t* out) {
+    const Wide f[] = {v.x1.raw(), v.y1.raw(), v.vx1.raw(), v.vy1.raw(), v.x2.raw(),
+                      v.y2.raw(), v.vx2.raw(), v.vy2.raw(), v.r2.raw()};
+    pack_array(in_plan(Unit::collision_unit), f, out);
 }
-Bytes pack(const golden::CollisionUnitOut& v) {
-    return pack_fields(out_of(Unit::collision_unit),
-                       {v.r_sq, v.vab_sq, v.dot, v.dot_sq, v.lhs, v.rhs, b(v.in_cone), b(v.overlap),
-                        b(v.approaching), b(v.within_horizon), b(v.collision)});
+void pack_into(const golden::CollisionUnitOut& v, uint8_t* out) {
+    const Wide f[] = {v.r_sq,         v.vab_sq,       v.dot,           v.dot_sq,
+                      v.lhs,          v.rhs,          b(v.in_cone),    b(v.overlap),
+                      b(v.approaching), b(v.within_horizon), b(v.collision)};
+    pack_array(out_plan(Unit::collision_unit), f, out);
 }
-Bytes pack(const CordicTranslateIn& v) { return pack_fields(in_of(Unit::cordic_translate), {v.x.raw(), v.y.raw()}); }
-Bytes pack(const golden::CordicTranslateOut& v) {
-    return pack_fields(out_of(Unit::cordic_translate), {v.magnitude.raw(), v.phase.raw(), b(v.overflow)});
+void pack_into(const CordicTranslateIn& v, uint8_t* out) {
+    const Wide f[] = {v.x.raw(), v.y.raw()};
+    pack_array(in_plan(Unit::cordic_translate), f, out);
 }
-Bytes pack(const CordicRotateIn& v) {
-    return pack_fields(in_of(Unit::cordic_rotate), {v.x.raw(), v.y.raw(), v.phase.raw()});
+void pack_into(const golden::CordicTranslateOut& v, uint8_t* out) {
+    const Wide f[] = {v.magnitude.raw(), v.phase.raw(), b(v.overflow)};
+    pack_array(out_plan(Unit::cordic_translate), f, out);
 }
-Bytes pack(const golden::CordicRotateOut& v) {
-    return pack_fields(out_of(Unit::cordic_rotate), {v.x.raw(), v.y.raw(), b(v.overflow)});
+void pack_into(const CordicRotateIn& v, uint8_t* out) {
+    const Wide f[] = {v.x.raw(), v.y.raw(), v.phase.raw()};
+    pack_array(in_plan(Unit::cordic_rotate), f, out);
 }
-Bytes pack(const golden::VelocitySelectorIn& v) {
-    return pack_fields(in_of(Unit::velocity_selector),
-                       {v.vx.raw(), v.vy.raw(), v.speed.raw(), v.phase.raw(), v.index});
+void pack_into(const golden::CordicRotateOut& v, uint8_t* out) {
+    const Wide f[] = {v.x.raw(), v.y.raw(), b(v.overflow)};
+    pack_array(out_plan(Unit::cordic_rotate), f, out);
 }
-Bytes pack(const golden::VelocitySelectorOut& v) {
-    return pack_fields(out_of(Unit::velocity_selector), {v.vx.raw(), v.vy.raw(), b(v.overflow), b(v.valid)});
+void pack_into(const golden::VelocitySelectorIn& v, uint8_t* out) {
+    const Wide f[] = {v.vx.raw(), v.vy.raw(), v.speed.raw(), v.phase.raw(), v.index};
+    pack_array(in_plan(Unit::velocity_selector), f, out);
 }
+void pack_into(const golden::VelocitySelectorOut& v, uint8_t* out) {
+    const Wide f[] = {v.vx.raw(), v.vy.raw(), b(v.overflow), b(v.valid)};
+    pack_array(out_plan(Unit::velocity_selector), f, out);
+}
+
+Bytes pack(const golden::UpdateUnitIn& v) { return packed(v, in_plan(Unit::update_unit)); }
+Bytes pack(const golden::UpdateUnitOut& v) { return packed(v, out_plan(Unit::update_unit)); }
+Bytes pack(const golden::CollisionUnitIn& v) { return packed(v, in_plan(Unit::collision_unit)); }
+Bytes pack(const golden::CollisionUnitOut& v) { return packed(v, out_plan(Unit::collision_unit)); }
+Bytes pack(const CordicTranslateIn& v) { return packed(v, in_plan(Unit::cordic_translate)); }
+Bytes pack(const golden::CordicTranslateOut& v) { return packed(v, out_plan(Unit::cordic_translate)); }
+Bytes pack(const CordicRotateIn& v) { return packed(v, in_plan(Unit::cordic_rotate)); }
+Bytes pack(const golden::CordicRotateOut& v) { return packed(v, out_plan(Unit::cordic_rotate)); }
+Bytes pack(const golden::VelocitySelectorIn& v) { return packed(v, in_plan(Unit::velocity_selector)); }
+Bytes pack(const golden::VelocitySelectorOut& v) { return packed(v, out_plan(Unit::velocity_selector)); }
 
 Bytes pack(const NeighbourSelectRobotIn& v) {
     const golden::NeighbourSelectParams& p = v.params;
@@ -344,7 +490,7 @@ Bytes pack(const golden::NeighbourList& v) {
 }
 
 golden::UpdateUnitIn unpack_update_unit_in(const uint8_t* data, std::size_t n) {
-    const auto f = unpack_checked(in_of(Unit::update_unit), data, n, "update_unit request");
+    const auto f = unpack_checked(in_plan(Unit::update_unit), data, n, "update_unit request");
     golden::UpdateUnitIn v;
     v.x = q(f[0]);
     v.y = q(f[1]);
@@ -356,7 +502,7 @@ golden::UpdateUnitIn unpack_update_unit_in(const uint8_t* data, std::size_t n) {
     return v;
 }
 golden::UpdateUnitOut unpack_update_unit_out(const uint8_t* data, std::size_t n) {
-    const auto f = unpack_checked(out_of(Unit::update_unit), data, n, "update_unit response");
+    const auto f = unpack_checked(out_plan(Unit::update_unit), data, n, "update_unit response");
     golden::UpdateUnitOut v;
     v.xnew = q(f[0]);
     v.ynew = q(f[1]);
@@ -366,7 +512,7 @@ golden::UpdateUnitOut unpack_update_unit_out(const uint8_t* data, std::size_t n)
     return v;
 }
 golden::CollisionUnitIn unpack_collision_unit_in(const uint8_t* data, std::size_t n) {
-    const auto f = unpack_checked(in_of(Unit::collision_unit), data, n, "collision_unit request");
+    const auto f = unpack_checked(in_plan(Unit::collision_unit), data, n, "collision_unit request");
     golden::CollisionUnitIn v;
     v.x1 = q(f[0]);
     v.y1 = q(f[1]);
@@ -380,7 +526,7 @@ golden::CollisionUnitIn unpack_collision_unit_in(const uint8_t* data, std::size_
     return v;
 }
 golden::CollisionUnitOut unpack_collision_unit_out(const uint8_t* data, std::size_t n) {
-    const auto f = unpack_checked(out_of(Unit::collision_unit), data, n, "collision_unit response");
+    const auto f = unpack_checked(out_plan(Unit::collision_unit), data, n, "collision_unit response");
     golden::CollisionUnitOut v;
     v.r_sq = static_cast<int64_t>(f[0]);
     v.vab_sq = static_cast<int64_t>(f[1]);
@@ -396,11 +542,11 @@ golden::CollisionUnitOut unpack_collision_unit_out(const uint8_t* data, std::siz
     return v;
 }
 CordicTranslateIn unpack_cordic_translate_in(const uint8_t* data, std::size_t n) {
-    const auto f = unpack_checked(in_of(Unit::cordic_translate), data, n, "cordic translate request");
+    const auto f = unpack_checked(in_plan(Unit::cordic_translate), data, n, "cordic translate request");
     return {f14(f[0]), f14(f[1])};
 }
 golden::CordicTranslateOut unpack_cordic_translate_out(const uint8_t* data, std::size_t n) {
-    const auto f = unpack_checked(out_of(Unit::cordic_translate), data, n, "cordic translate response");
+    const auto f = unpack_checked(out_plan(Unit::cordic_translate), data, n, "cordic translate response");
     golden::CordicTranslateOut v;
     v.magnitude = f14(f[0]);
     v.phase = f13(f[1]);
@@ -408,11 +554,11 @@ golden::CordicTranslateOut unpack_cordic_translate_out(const uint8_t* data, std:
     return v;
 }
 CordicRotateIn unpack_cordic_rotate_in(const uint8_t* data, std::size_t n) {
-    const auto f = unpack_checked(in_of(Unit::cordic_rotate), data, n, "cordic rotate request");
+    const auto f = unpack_checked(in_plan(Unit::cordic_rotate), data, n, "cordic rotate request");
     return {f14(f[0]), f14(f[1]), f13(f[2])};
 }
 golden::CordicRotateOut unpack_cordic_rotate_out(const uint8_t* data, std::size_t n) {
-    const auto f = unpack_checked(out_of(Unit::cordic_rotate), data, n, "cordic rotate response");
+    const auto f = unpack_checked(out_plan(Unit::cordic_rotate), data, n, "cordic rotate response");
     golden::CordicRotateOut v;
     v.x = f14(f[0]);
     v.y = f14(f[1]);
@@ -420,7 +566,7 @@ golden::CordicRotateOut unpack_cordic_rotate_out(const uint8_t* data, std::size_
     return v;
 }
 golden::VelocitySelectorIn unpack_velocity_selector_in(const uint8_t* data, std::size_t n) {
-    const auto f = unpack_checked(in_of(Unit::velocity_selector), data, n, "velocity_selector request");
+    const auto f = unpack_checked(in_plan(Unit::velocity_selector), data, n, "velocity_selector request");
     golden::VelocitySelectorIn v;
     v.vx = q(f[0]);
     v.vy = q(f[1]);
@@ -430,7 +576,7 @@ golden::VelocitySelectorIn unpack_velocity_selector_in(const uint8_t* data, std:
     return v;
 }
 golden::VelocitySelectorOut unpack_velocity_selector_out(const uint8_t* data, std::size_t n) {
-    const auto f = unpack_checked(out_of(Unit::velocity_selector), data, n, "velocity_selector response");
+    const auto f = unpack_checked(out_plan(Unit::velocity_selector), data, n, "velocity_selector response");
     golden::VelocitySelectorOut v;
     v.vx = q(f[0]);
     v.vy = q(f[1]);
@@ -440,7 +586,7 @@ golden::VelocitySelectorOut unpack_velocity_selector_out(const uint8_t* data, st
 }
 
 NeighbourSelectRobotIn unpack_neighbour_select_in(const uint8_t* data, std::size_t n) {
-    const auto f = unpack_checked(in_of(Unit::neighbour_select), data, n, "neighbour_select request");
+    const auto f = unpack_checked(in_plan(Unit::neighbour_select), data, n, "neighbour_select request");
     NeighbourSelectRobotIn v;
     v.position = {q(f[0]), q(f[1])};
     v.params.max_neighbours = static_cast<uint16_t>(f[2]);
@@ -449,7 +595,7 @@ NeighbourSelectRobotIn unpack_neighbour_select_in(const uint8_t* data, std::size
     return v;
 }
 golden::NeighbourList unpack_neighbour_select_out(const uint8_t* data, std::size_t n) {
-    const auto f = unpack_checked(out_of(Unit::neighbour_select), data, n, "neighbour_select response");
+    const auto f = unpack_checked(out_plan(Unit::neighbour_select), data, n, "neighbour_select response");
     if (f[0] > static_cast<Wide>(kNeighbourSlots)) {
         throw std::invalid_argument("axis: neighbour_select count " + fixed::to_string(f[0]) + " exceeds " +
                                     std::to_string(kNeighbourSlots) + " slots");

@@ -125,6 +125,19 @@ Bytes pack(const CordicRotateIn& v);
 Bytes pack(const golden::CordicRotateOut& v);
 Bytes pack(const golden::VelocitySelectorIn& v);
 Bytes pack(const golden::VelocitySelectorOut& v);
+// The same beats written into out (exactly request_bytes / response_bytes of
+// the unit, overwritten), without a heap allocation: the timed model packs
+// straight into its payloads.
+void pack_into(const golden::UpdateUnitIn& v, uint8_t* out);
+void pack_into(const golden::UpdateUnitOut& v, uint8_t* out);
+void pack_into(const golden::CollisionUnitIn& v, uint8_t* out);
+void pack_into(const golden::CollisionUnitOut& v, uint8_t* out);
+void pack_into(const CordicTranslateIn& v, uint8_t* out);
+void pack_into(const golden::CordicTranslateOut& v, uint8_t* out);
+void pack_into(const CordicRotateIn& v, uint8_t* out);
+void pack_into(const golden::CordicRotateOut& v, uint8_t* out);
+void pack_into(const golden::VelocitySelectorIn& v, uint8_t* out);
+void pack_into(const golden::VelocitySelectorOut& v, uint8_t* out);
 
 // neighbour_select moves packets: one s_axis_robot beat per robot of the
 // step (TLAST on the last), then one m_axis_neighbours beat per robot
