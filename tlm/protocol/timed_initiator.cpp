@@ -18,6 +18,44 @@ TimedInitiator::TimedInitiator(const sc_core::sc_module_name& name, MemoryManage
     socket.register_nb_transport_bw(this, &TimedInitiator::nb_transport_bw);
 }
 
+// The slot of an issued payload rides on the payload itself, so that each
+// phase finds it without a hash-map lookup (one per phase was a few % of a
+// 64-robot run). Not an auto extension: it stays with a pooled payload
+// through MemoryManager::free's reset() and is deleted with the payload.
+class TimedInitiator::SlotExtension final : public tlm::tlm_extension<SlotExtension> {
+  public:
+    const TimedInitiator* owner = nullptr;
+    Slot* slot = nullptr;  // nullptr: not in flight
+    tlm::tlm_extension_base* clone() const override {
+        auto* e = new SlotExtension;
+        e->owner = owner;
+        e->slot = slot;
+        return e;
+    }
+    void copy_from(const tlm::tlm_extension_base& other) override {
+        const auto& o = static_cast<const SlotExtension&>(other);
+        owner = o.owner;
+        slot = o.slot;
+    }
+};
+
+// The untyped calls: requests and responses as byte vectors.
+class TimedInitiator::BytesIo final : public BatchIo {
+  public:
+    BytesIo(const std::vector<AxisRequest>& requests, std::vector<axis::Bytes>& results)
+        : requests_(requests), results_(results) {}
+    std::size_t request_bytes(std::size_t i) const override { return requests_[i].tdata.size(); }
+    void write_request(std::size_t i, uint8_t* out) const override {
+        std::memcpy(out, requests_[i].tdata.data(), requests_[i].tdata.size());
+    }
+    uint16_t tuser(std::size_t i) const override { return requests_[i].tuser; }
+    void read_response(std::size_t i, const uint8_t* in, std::size_t n) override { results_[i].assign(in, in + n); }
+
+  private:
+    const std::vector<AxisRequest>& requests_;
+    std::vector<axis::Bytes>& results_;
+};
+
 axis::Bytes TimedInitiator::transport(const axis::Bytes& request, std::size_t response_bytes, uint16_t tuser) {
     std::vector<axis::Bytes> r = transport_batch({AxisRequest{request, tuser}}, response_bytes);
     return std::move(r.front());
@@ -26,8 +64,25 @@ axis::Bytes TimedInitiator::transport(const axis::Bytes& request, std::size_t re
 std::vector<axis::Bytes> TimedInitiator::transport_batch(const std::vector<AxisRequest>& requests,
                                                          std::size_t response_bytes) {
     std::vector<axis::Bytes> results(requests.size());
-    std::vector<Slot> slots(requests.size());  // sized once: active_ points into it
-    for (std::size_t i = 0; i < requests.size(); ++i) {
+    BytesIo io(requests, results);
+    run_batch(requests.size(), response_bytes, io);
+    return results;
+}
+
+void TimedInitiator::run_batch(std::size_t n, std::size_t response_bytes, BatchIo& io) {
+    // Slots are sized once (the payloads point at them); a single call, the
+    // most common, keeps its slot on the stack.
+    if (n == 1) {
+        Slot slot;
+        run_slots(&slot, 1, response_bytes, io);
+    } else {
+        std::vector<Slot> slots(n);
+        run_slots(slots.data(), n, response_bytes, io);
+    }
+}
+
+void TimedInitiator::run_slots(Slot* slots, std::size_t n, std::size_t response_bytes, BatchIo& io) {
+    for (std::size_t i = 0; i < n; ++i) {
         // One request in flight per socket (base protocol): wait for the
         // previous END_REQ, ours or another thread's.
         while (request_busy_) sc_core::wait(changed_);
@@ -35,28 +90,35 @@ std::vector<axis::Bytes> TimedInitiator::transport_batch(const std::vector<AxisR
             const sc_time earliest = last_end_request_ + beat_spacing_;
             if (sc_core::sc_time_stamp() < earliest) sc_core::wait(earliest - sc_core::sc_time_stamp());
         }
-        slots[i].out = &results[i];
-        issue(slots[i], requests[i], response_bytes);
+        slots[i].io = &io;
+        slots[i].index = i;
+        issue(slots[i], response_bytes);
         while (!slots[i].request_done) sc_core::wait(changed_);
     }
-    for (const Slot& s : slots) {
-        while (!s.response_done) sc_core::wait(changed_);
+    for (std::size_t i = 0; i < n; ++i) {
+        while (!slots[i].response_done) sc_core::wait(changed_);
     }
-    return results;
 }
 
-void TimedInitiator::issue(Slot& slot, const AxisRequest& request, std::size_t response_bytes) {
+void TimedInitiator::issue(Slot& slot, std::size_t response_bytes) {
     request_busy_ = true;
-    tlm::tlm_generic_payload* gp = mm_->allocate(request.tdata.size() + response_bytes);
+    const std::size_t request_bytes = slot.io->request_bytes(slot.index);
+    tlm::tlm_generic_payload* gp = mm_->allocate(request_bytes + response_bytes);
     gp->acquire();
-    std::memcpy(gp->get_data_ptr(), request.tdata.data(), request.tdata.size());
+    slot.io->write_request(slot.index, gp->get_data_ptr());
     AxisExtension* ext = gp->get_extension<AxisExtension>();
-    ext->tuser = request.tuser;
+    ext->tuser = slot.io->tuser(slot.index);
     ext->tlast = true;
     slot.gp = gp;
-    slot.request_bytes = request.tdata.size();
+    slot.request_bytes = request_bytes;
     slot.issued = sc_core::sc_time_stamp();
-    active_[gp] = &slot;
+    SlotExtension* route = gp->get_extension<SlotExtension>();
+    if (route == nullptr) {
+        route = new SlotExtension;
+        gp->set_extension(route);
+    }
+    route->owner = this;
+    route->slot = &slot;
 
     tlm::tlm_phase phase = tlm::BEGIN_REQ;
     sc_time delay = SC_ZERO_TIME;
@@ -71,11 +133,11 @@ void TimedInitiator::issue(Slot& slot, const AxisRequest& request, std::size_t r
 }
 
 TimedInitiator::Slot& TimedInitiator::slot_of(tlm::tlm_generic_payload& gp) {
-    auto it = active_.find(&gp);
-    if (it == active_.end()) {
+    const SlotExtension* route = gp.get_extension<SlotExtension>();
+    if (route == nullptr || route->owner != this || route->slot == nullptr) {
         SC_REPORT_FATAL("mrca/protocol/timed_initiator", (std::string(name()) + ": unknown transaction").c_str());
     }
-    return *it->second;
+    return *route->slot;
 }
 
 tlm::tlm_sync_enum TimedInitiator::nb_transport_bw(tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase,
@@ -115,17 +177,17 @@ void TimedInitiator::begin_response(Slot& slot) {
     end_request(slot);  // BEGIN_RESP implies END_REQ
     tlm::tlm_generic_payload& gp = *slot.gp;
     const std::size_t n = gp.get_data_length() - slot.request_bytes;
-    slot.out->assign(gp.get_data_ptr() + slot.request_bytes, gp.get_data_ptr() + slot.request_bytes + n);
+    slot.io->read_response(slot.index, gp.get_data_ptr() + slot.request_bytes, n);
 
     const sc_time latency = sc_core::sc_time_stamp() - slot.issued;
     ++stats_.transactions;
     stats_.total_latency += latency;
     stats_.max_latency = std::max(stats_.max_latency, latency);
     const bool ok = gp.is_response_ok();
-    const std::string status = gp.get_response_string();
+    const std::string status = ok ? std::string() : gp.get_response_string();  // a string only when needed
     if (!ok) ++stats_.errors;
 
-    active_.erase(&gp);
+    gp.get_extension<SlotExtension>()->slot = nullptr;
     if (!slot.completed_by_return) {
         tlm::tlm_phase phase = tlm::END_RESP;
         sc_time delay = end_resp_delay_;

@@ -19,7 +19,6 @@
 #include <cstdint>
 #include <memory>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include <systemc>
@@ -85,20 +84,40 @@ class TimedInitiator : public sc_core::sc_module {
     MemoryManager& memory_manager() { return *mm_; }
 
   private:
+    // How one batch's requests are written into their payloads and its
+    // responses read out of them: the typed calls pack and unpack in place,
+    // without intermediate byte vectors.
+    class BatchIo {
+      public:
+        virtual std::size_t request_bytes(std::size_t i) const = 0;
+        virtual void write_request(std::size_t i, uint8_t* out) const = 0;
+        virtual uint16_t tuser(std::size_t i) const = 0;
+        virtual void read_response(std::size_t i, const uint8_t* in, std::size_t n) = 0;
+
+      protected:
+        ~BatchIo() = default;
+    };
+    template <class In>
+    class TypedIo;
+    class BytesIo;
     struct Slot {
         tlm::tlm_generic_payload* gp = nullptr;
         std::size_t request_bytes = 0;
-        axis::Bytes* out = nullptr;
+        BatchIo* io = nullptr;
+        std::size_t index = 0;  // in the batch
         sc_core::sc_time issued;
         bool request_done = false;
         bool response_done = false;
         bool completed_by_return = false;  // no END_RESP to send
     };
+    class SlotExtension;
 
     tlm::tlm_sync_enum nb_transport_bw(tlm::tlm_generic_payload& gp, tlm::tlm_phase& phase,
                                        sc_core::sc_time& delay);
     void peq_callback(tlm::tlm_generic_payload& gp, const tlm::tlm_phase& phase);
-    void issue(Slot& slot, const AxisRequest& request, std::size_t response_bytes);
+    void run_batch(std::size_t n, std::size_t response_bytes, BatchIo& io);
+    void run_slots(Slot* slots, std::size_t n, std::size_t response_bytes, BatchIo& io);
+    void issue(Slot& slot, std::size_t response_bytes);
     void end_request(Slot& slot);
     void begin_response(Slot& slot);
     Slot& slot_of(tlm::tlm_generic_payload& gp);
@@ -106,7 +125,6 @@ class TimedInitiator : public sc_core::sc_module {
     std::unique_ptr<MemoryManager> own_mm_;
     MemoryManager* mm_;
     tlm_utils::peq_with_cb_and_phase<TimedInitiator> peq_;
-    std::unordered_map<const tlm::tlm_generic_payload*, Slot*> active_;
     bool request_busy_ = false;
     sc_core::sc_event changed_;
     sc_core::sc_time end_resp_delay_ = sc_core::SC_ZERO_TIME;
@@ -119,20 +137,43 @@ class TimedInitiator : public sc_core::sc_module {
 };
 
 template <class In>
-typename axis::UnitTraits<In>::Out TimedInitiator::call(const In& in, uint16_t tuser) {
+class TimedInitiator::TypedIo final : public BatchIo {
+  public:
     using Traits = axis::UnitTraits<In>;
-    const axis::Bytes r = transport(axis::pack(in), axis::response_bytes(Traits::unit), tuser);
-    return Traits::unpack_out(r.data(), r.size());
+    using Out = typename Traits::Out;
+    TypedIo(const In* in, Out* out, uint16_t tuser) : in_(in), out_(out), tuser_(tuser), bytes_(bytes()) {}
+    static std::size_t bytes() {
+        static const std::size_t n = axis::request_bytes(Traits::unit);  // a table search: once
+        return n;
+    }
+    static std::size_t response_bytes() {
+        static const std::size_t n = axis::response_bytes(Traits::unit);
+        return n;
+    }
+    std::size_t request_bytes(std::size_t) const override { return bytes_; }
+    void write_request(std::size_t i, uint8_t* out) const override { axis::pack_into(in_[i], out); }
+    uint16_t tuser(std::size_t) const override { return tuser_; }
+    void read_response(std::size_t i, const uint8_t* in, std::size_t n) override { out_[i] = Traits::unpack_out(in, n); }
+
+  private:
+    const In* in_;
+    Out* out_;
+    uint16_t tuser_;
+    std::size_t bytes_;
+};
+
+template <class In>
+typename axis::UnitTraits<In>::Out TimedInitiator::call(const In& in, uint16_t tuser) {
+    typename axis::UnitTraits<In>::Out out;
+    call_batch(&in, &out, 1, tuser);
+    return out;
 }
 
 template <class In>
 void TimedInitiator::call_batch(const In* in, typename axis::UnitTraits<In>::Out* out, std::size_t n,
                                 uint16_t tuser) {
-    using Traits = axis::UnitTraits<In>;
-    std::vector<AxisRequest> requests(n);
-    for (std::size_t i = 0; i < n; ++i) requests[i] = {axis::pack(in[i]), tuser};
-    const std::vector<axis::Bytes> r = transport_batch(requests, axis::response_bytes(Traits::unit));
-    for (std::size_t i = 0; i < n; ++i) out[i] = Traits::unpack_out(r[i].data(), r[i].size());
+    TypedIo<In> io(in, out, tuser);
+    run_batch(n, TypedIo<In>::response_bytes(), io);
 }
 
 }  // namespace mrca::protocol
