@@ -40,9 +40,10 @@
 
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/peq_with_get.h>
 #include <tlm_utils/simple_initiator_socket.h>
 #include <tlm_utils/simple_target_socket.h>
+
+#include "tlm/protocol/payload_event_queue.hpp"
 
 namespace mrca::protocol {
 
@@ -102,8 +103,8 @@ class RoundRobinArbiter : public sc_core::sc_module {
     std::vector<std::unique_ptr<ClientSocket>> clients_;
     std::vector<std::unique_ptr<UnitSocket>> units_;
 
-    tlm_utils::peq_with_get<Payload> arrival_peq_;   // client BEGIN_REQ at its annotated time
-    tlm_utils::peq_with_get<Payload> response_peq_;  // unit BEGIN_RESP at its annotated time
+    PayloadEventQueue<Payload> arrival_peq_;   // client BEGIN_REQ at its annotated time
+    PayloadEventQueue<Payload> response_peq_;  // unit BEGIN_RESP at its annotated time
     sc_core::sc_event wake_;
     sc_core::sc_event grant_event_;                   // grant_phase, one delta after service
     bool contested_ = false;

@@ -31,8 +31,8 @@
 
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/peq_with_get.h>
 
+#include "tlm/protocol/payload_event_queue.hpp"
 #include "tlm/protocol/response_channel.hpp"
 #include "tlm/protocol/unit_target.hpp"
 
@@ -75,8 +75,8 @@ class TimedTarget : public UnitTarget {
     UnitTiming timing_;
     Compute compute_;
 
-    tlm_utils::peq_with_get<tlm::tlm_generic_payload> end_request_peq_;
-    tlm_utils::peq_with_get<tlm::tlm_generic_payload> response_peq_;
+    PayloadEventQueue<tlm::tlm_generic_payload> end_request_peq_;
+    PayloadEventQueue<tlm::tlm_generic_payload> response_peq_;
     ResponseChannel response_;
 
     // Everything flows in order (accept times only grow, latency is fixed),
