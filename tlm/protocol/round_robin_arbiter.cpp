@@ -1,6 +1,7 @@
 #include "tlm/protocol/round_robin_arbiter.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 
 namespace mrca::protocol {
@@ -44,6 +45,57 @@ RoundRobinArbiter::RoundRobinArbiter(const sc_core::sc_module_name& name, std::s
     dont_initialize();
 }
 
+// A payload's route rides on the payload, so that each phase finds it
+// without a hash-map lookup (four per transaction were several % of a
+// 64-robot run). Not an auto extension: it stays with a pooled payload
+// through MemoryManager::free's reset() and is deleted with the payload. It
+// describes that payload object only: a copy is in flight nowhere, so
+// clone() gives a blank one and copy_from keeps ours.
+class RoundRobinArbiter::RouteExtension final : public tlm::tlm_extension<RouteExtension> {
+  public:
+    const RoundRobinArbiter* owner = nullptr;  // the arbiter the payload is in; nullptr: none
+    Route route;
+    tlm::tlm_extension_base* clone() const override { return new RouteExtension; }
+    void copy_from(const tlm::tlm_extension_base&) override {}
+};
+
+RoundRobinArbiter::Route* RoundRobinArbiter::find_route(Payload& gp) {
+    RouteExtension* e = gp.get_extension<RouteExtension>();
+    if (e != nullptr && e->owner == this) return &e->route;
+    if (routes_.empty()) return nullptr;
+    const auto it = routes_.find(&gp);
+    return it == routes_.end() ? nullptr : &it->second;
+}
+
+RoundRobinArbiter::Route& RoundRobinArbiter::route_of(Payload& gp) {
+    Route* r = find_route(gp);
+    if (r == nullptr) {
+        // std::out_of_range, as the map's at() threw before.
+        throw std::out_of_range(std::string(name()) + ": no route for a transaction");
+    }
+    return *r;
+}
+
+void RoundRobinArbiter::add_route(Payload& gp, const Route& r) {
+    RouteExtension* e = gp.get_extension<RouteExtension>();
+    if (e == nullptr) {
+        e = new RouteExtension;
+        gp.set_extension(e);
+    }
+    if (e->owner == nullptr || e->owner == this) {
+        e->owner = this;
+        e->route = r;
+    } else {
+        routes_[&gp] = r;
+    }
+}
+
+void RoundRobinArbiter::drop_route(Payload& gp) {
+    RouteExtension* e = gp.get_extension<RouteExtension>();
+    if (e != nullptr && e->owner == this) e->owner = nullptr;
+    else routes_.erase(&gp);
+}
+
 void RoundRobinArbiter::report(const std::string& what) const {
     SC_REPORT_ERROR("mrca/protocol/arbiter", (std::string(name()) + ": " + what).c_str());
 }
@@ -52,7 +104,7 @@ tlm::tlm_sync_enum RoundRobinArbiter::client_fw(int id, Payload& gp, tlm::tlm_ph
     const std::size_t c = static_cast<std::size_t>(id);
     if (phase == tlm::BEGIN_REQ) {
         if (gp.has_mm()) gp.acquire();  // kept in our queues past this call
-        routes_[&gp] = Route{c, kNone, sc_core::sc_time_stamp() + delay};
+        add_route(gp, Route{c, kNone, sc_core::sc_time_stamp() + delay});
         arrival_peq_.notify(gp, delay);
         return tlm::TLM_ACCEPTED;
     }
@@ -73,7 +125,7 @@ tlm::tlm_sync_enum RoundRobinArbiter::client_fw(int id, Payload& gp, tlm::tlm_ph
 
 tlm::tlm_sync_enum RoundRobinArbiter::unit_bw(int id, Payload& gp, tlm::tlm_phase& phase, sc_time& delay) {
     const std::size_t k = static_cast<std::size_t>(id);
-    if (routes_.find(&gp) == routes_.end()) {
+    if (find_route(gp) == nullptr) {
         report("unit " + std::to_string(k) + " answered an unknown transaction");
         return tlm::TLM_COMPLETED;
     }
@@ -95,7 +147,7 @@ tlm::tlm_sync_enum RoundRobinArbiter::unit_bw(int id, Payload& gp, tlm::tlm_phas
 }
 
 void RoundRobinArbiter::end_request(std::size_t unit, Payload& gp, sc_time& delay) {
-    Route& r = routes_.at(&gp);
+    Route& r = route_of(gp);
     unit_request_[unit] = nullptr;
     ClientStats& s = client_stats_[r.client];
     const sc_time wait = sc_core::sc_time_stamp() + delay - r.arrival;
@@ -108,23 +160,32 @@ void RoundRobinArbiter::end_request(std::size_t unit, Payload& gp, sc_time& dela
 }
 
 void RoundRobinArbiter::end_unit_response(Payload& gp, sc_time& delay) {
-    const Route r = routes_.at(&gp);
+    const Route r = route_of(gp);
     tlm::tlm_phase phase = tlm::END_RESP;
     (*units_[r.unit])->nb_transport_fw(gp, phase, delay);
-    routes_.erase(&gp);
+    drop_route(gp);
     if (gp.has_mm()) gp.release();
 }
 
 void RoundRobinArbiter::service() {
-    while (Payload* gp = arrival_peq_.get_next_transaction()) pending_[routes_.at(gp).client].push_back(gp);
-    while (Payload* gp = response_peq_.get_next_transaction()) ready_[routes_.at(gp).client].push_back(gp);
+    while (Payload* gp = arrival_peq_.get_next_transaction()) {
+        pending_[route_of(*gp).client].push_back(gp);
+        ++pending_count_;
+    }
+    while (Payload* gp = response_peq_.get_next_transaction()) {
+        ready_[route_of(*gp).client].push_back(gp);
+        ++ready_count_;
+    }
     if (contested_) grant_event_.notify(SC_ZERO_TIME);  // after this delta's requests are in (see the header)
     else grant();
     send_responses();
 }
 
 void RoundRobinArbiter::grant_phase() {
-    while (Payload* gp = arrival_peq_.get_next_transaction()) pending_[routes_.at(gp).client].push_back(gp);
+    while (Payload* gp = arrival_peq_.get_next_transaction()) {
+        pending_[route_of(*gp).client].push_back(gp);
+        ++pending_count_;
+    }
     grant();
 }
 
@@ -141,9 +202,14 @@ void RoundRobinArbiter::apply_releases() {
 }
 
 void RoundRobinArbiter::grant() {
+    // Nothing waits: no grant, and the releases can wait for the next grant
+    // (apply_releases at a later time gives that grant the same loads), so
+    // skip the scans of the units and the clients.
+    if (pending_count_ == 0) return;
     const std::size_t m = clients_.size();
     apply_releases();
     for (;;) {
+        if (pending_count_ == 0) return;
         std::size_t unit = kNone;
         for (std::size_t k = 0; k < units_.size(); ++k) {
             if (unit_request_[k] != nullptr) continue;
@@ -163,8 +229,9 @@ void RoundRobinArbiter::grant() {
 
         Payload* gp = pending_[client].front();
         pending_[client].pop_front();
+        --pending_count_;
         last_granted_ = client;
-        Route& r = routes_.at(gp);
+        Route& r = route_of(*gp);
         r.unit = unit;
         ClientStats& s = client_stats_[client];
         const sc_time wait = sc_core::sc_time_stamp() - r.arrival;
@@ -189,6 +256,7 @@ void RoundRobinArbiter::grant() {
 }
 
 void RoundRobinArbiter::send_responses() {
+    if (ready_count_ == 0) return;  // nothing to send: skip the scan of the clients
     const sc_time now = sc_core::sc_time_stamp();
     sc_time next_wake = SC_ZERO_TIME;
     for (std::size_t c = 0; c < clients_.size(); ++c) {
@@ -201,6 +269,7 @@ void RoundRobinArbiter::send_responses() {
             }
             Payload* gp = ready_[c].front();
             ready_[c].pop_front();
+            --ready_count_;
             tlm::tlm_phase phase = tlm::BEGIN_RESP;
             sc_time delay = SC_ZERO_TIME;
             const tlm::tlm_sync_enum status = (*clients_[c])->nb_transport_bw(*gp, phase, delay);

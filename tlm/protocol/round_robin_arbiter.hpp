@@ -85,6 +85,14 @@ class RoundRobinArbiter : public sc_core::sc_module {
         sc_core::sc_time arrival;
     };
     using Payload = tlm::tlm_generic_payload;
+    class RouteExtension;
+    // A payload's route: on the payload itself (RouteExtension), or in
+    // routes_ when another arbiter holds the payload's extension (arbiters
+    // in series). nullptr: not in this arbiter.
+    Route* find_route(Payload& gp);
+    Route& route_of(Payload& gp);  // reports an unknown payload
+    void add_route(Payload& gp, const Route& r);
+    void drop_route(Payload& gp);
 
     tlm::tlm_sync_enum client_fw(int id, Payload& gp, tlm::tlm_phase& phase, sc_core::sc_time& delay);
     void client_b_transport(int id, Payload& gp, sc_core::sc_time& delay);
@@ -109,8 +117,9 @@ class RoundRobinArbiter : public sc_core::sc_module {
     sc_core::sc_event grant_event_;                   // grant_phase, one delta after service
     bool contested_ = false;
 
-    std::unordered_map<const Payload*, Route> routes_;
+    std::unordered_map<const Payload*, Route> routes_;  // only for payloads held by another arbiter
     std::vector<std::deque<Payload*>> pending_;       // per client: requests waiting for a unit
+    std::size_t pending_count_ = 0;                   // requests in pending_, all clients
     std::size_t last_granted_;                        // round-robin pointer
     std::vector<Payload*> unit_request_;              // per unit: BEGIN_REQ sent, no END_REQ yet
     std::vector<std::size_t> unit_in_flight_;         // per unit: granted, response not shown before now
@@ -121,6 +130,7 @@ class RoundRobinArbiter : public sc_core::sc_module {
     std::vector<Payload*> client_response_;           // per client: BEGIN_RESP sent, no END_RESP yet
     std::vector<sc_core::sc_time> client_free_at_;    // per client: response channel free from
     std::vector<std::deque<Payload*>> ready_;         // per client: responses waiting
+    std::size_t ready_count_ = 0;                     // responses in ready_, all clients
     std::size_t next_b_unit_ = 0;
 
     std::vector<ClientStats> client_stats_;

@@ -22,21 +22,14 @@ TimedInitiator::TimedInitiator(const sc_core::sc_module_name& name, MemoryManage
 // phase finds it without a hash-map lookup (one per phase was a few % of a
 // 64-robot run). Not an auto extension: it stays with a pooled payload
 // through MemoryManager::free's reset() and is deleted with the payload.
+// It describes that payload object only: a copy of the payload is in
+// flight nowhere, so clone() gives a blank one and copy_from keeps ours.
 class TimedInitiator::SlotExtension final : public tlm::tlm_extension<SlotExtension> {
   public:
     const TimedInitiator* owner = nullptr;
     Slot* slot = nullptr;  // nullptr: not in flight
-    tlm::tlm_extension_base* clone() const override {
-        auto* e = new SlotExtension;
-        e->owner = owner;
-        e->slot = slot;
-        return e;
-    }
-    void copy_from(const tlm::tlm_extension_base& other) override {
-        const auto& o = static_cast<const SlotExtension&>(other);
-        owner = o.owner;
-        slot = o.slot;
-    }
+    tlm::tlm_extension_base* clone() const override { return new SlotExtension; }
+    void copy_from(const tlm::tlm_extension_base&) override {}
 };
 
 // The untyped calls: requests and responses as byte vectors.
