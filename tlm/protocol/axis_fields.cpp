@@ -202,11 +202,17 @@ void pack_values(const Plan& plan, const Wide* values, std::size_t count, uint8_
             if (v != 0) out[f.byte] = static_cast<uint8_t>(out[f.byte] | (1u << f.bit));
             continue;
         }
+        uint8_t* p = out + f.byte;
+        if (f.bytes == 2) {  // the 16-bit fields, most of them
+            const auto w = static_cast<uint16_t>(static_cast<uint64_t>(v));
+            p[0] = static_cast<uint8_t>(w);
+            p[1] = static_cast<uint8_t>(w >> 8);
+            continue;
+        }
         // Two's complement of the 128-bit value: its low bytes are the field
         // sign- (or zero-) extended into its pad.
         const UWide u = static_cast<UWide>(v);
         const uint64_t lo = static_cast<uint64_t>(u), hi = static_cast<uint64_t>(u >> 64);
-        uint8_t* p = out + f.byte;
         for (unsigned b = 0; b < f.bytes && b < 8; ++b) p[b] = static_cast<uint8_t>(lo >> (8 * b));
         for (unsigned b = 8; b < f.bytes; ++b) p[b] = static_cast<uint8_t>(hi >> (8 * (b - 8)));
     }
@@ -222,6 +228,11 @@ void unpack_values(const Plan& plan, const uint8_t* data, Wide* values) {
         }
         // Pad bits beyond the width are ignored (PG105), as sign_extend masks.
         const uint8_t* p = data + f.byte;
+        if (f.bytes == 2 && f.width == 16) {  // the 16-bit fields, most of them
+            const auto w = static_cast<uint16_t>(p[0] | (p[1] << 8));
+            values[k] = f.is_signed ? Wide{static_cast<int16_t>(w)} : Wide{w};
+            continue;
+        }
         uint64_t lo = 0, hi = 0;
         for (unsigned b = 0; b < f.bytes && b < 8; ++b) lo |= uint64_t{p[b]} << (8 * b);
         if (f.width <= 64) {
