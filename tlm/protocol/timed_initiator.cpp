@@ -75,6 +75,7 @@ void TimedInitiator::run_batch(std::size_t n, std::size_t response_bytes, BatchI
 }
 
 void TimedInitiator::run_slots(Slot* slots, std::size_t n, std::size_t response_bytes, BatchIo& io) {
+    std::size_t outstanding = n;
     for (std::size_t i = 0; i < n; ++i) {
         // One request in flight per socket (base protocol): wait for the
         // previous END_REQ, ours or another thread's.
@@ -85,6 +86,7 @@ void TimedInitiator::run_slots(Slot* slots, std::size_t n, std::size_t response_
         }
         slots[i].io = &io;
         slots[i].index = i;
+        slots[i].outstanding = &outstanding;
         issue(slots[i], response_bytes);
         while (!slots[i].request_done) sc_core::wait(changed_);
     }
@@ -189,7 +191,10 @@ void TimedInitiator::begin_response(Slot& slot) {
     gp.release();
     slot.gp = nullptr;
     slot.response_done = true;
-    changed_.notify();
+    // Only the batch's last response wakes its thread (it waits for them all,
+    // after its last END_REQ, which notified on its own): waking it for every
+    // response made it run and wait again up to once per beat, for nothing.
+    if (--*slot.outstanding == 0) changed_.notify();
     if (!ok) {
         last_error_ = status;
         if (errors_are_fatal_)

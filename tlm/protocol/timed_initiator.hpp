@@ -105,6 +105,7 @@ class TimedInitiator : public sc_core::sc_module {
         std::size_t request_bytes = 0;
         BatchIo* io = nullptr;
         std::size_t index = 0;  // in the batch
+        std::size_t* outstanding = nullptr;  // the batch's responses still to come
         sc_core::sc_time issued;
         bool request_done = false;
         bool response_done = false;
