@@ -293,30 +293,23 @@ const Plan& plan_of(const std::vector<Channel>& table) {
         if (all.tables[k] == &table) return all.plans[k];
     throw std::logic_error("axis: plan_of a table that is not a block's");
 }
+// Every unit's plan of one side (`side` = in_of or out_of), indexed by Unit.
+std::vector<const Plan*> unit_plans(const std::vector<Channel>& (*side)(Unit)) {
+    std::vector<const Plan*> v;
+    for (Unit x : {Unit::update_unit, Unit::collision_unit, Unit::cordic_translate, Unit::cordic_rotate,
+                   Unit::velocity_selector, Unit::neighbour_select}) {
+        const auto k = static_cast<std::size_t>(x);
+        if (v.size() <= k) v.resize(k + 1, nullptr);
+        v[k] = &plan_of(side(x));
+    }
+    return v;
+}
 const Plan& in_plan(Unit u) {
-    static const std::vector<const Plan*> plans = [] {
-        std::vector<const Plan*> v;
-        for (Unit x : {Unit::update_unit, Unit::collision_unit, Unit::cordic_translate, Unit::cordic_rotate,
-                       Unit::velocity_selector, Unit::neighbour_select}) {
-            const auto k = static_cast<std::size_t>(x);
-            if (v.size() <= k) v.resize(k + 1, nullptr);
-            v[k] = &plan_of(in_of(x));
-        }
-        return v;
-    }();
+    static const std::vector<const Plan*> plans = unit_plans(in_of);
     return *plans.at(static_cast<std::size_t>(u));
 }
 const Plan& out_plan(Unit u) {
-    static const std::vector<const Plan*> plans = [] {
-        std::vector<const Plan*> v;
-        for (Unit x : {Unit::update_unit, Unit::collision_unit, Unit::cordic_translate, Unit::cordic_rotate,
-                       Unit::velocity_selector, Unit::neighbour_select}) {
-            const auto k = static_cast<std::size_t>(x);
-            if (v.size() <= k) v.resize(k + 1, nullptr);
-            v[k] = &plan_of(out_of(x));
-        }
-        return v;
-    }();
+    static const std::vector<const Plan*> plans = unit_plans(out_of);
     return *plans.at(static_cast<std::size_t>(u));
 }
 
