@@ -315,7 +315,7 @@ const long kI16[] = {-32768, -32767, -1, 0, 1, 32767};
 
 // ---- vector generators: corners first, then seeded random inputs ---------------
 
-std::vector<json> um_vectors(const golden::ControllerParams& p, unsigned n, SplitMix& rng, std::size_t& corners) {
+std::vector<json> um_vectors(const golden::ControllerParams& p, unsigned n, SplitMix64& rng, std::size_t& corners) {
     std::vector<json> v = thesis_rows("thesis_um");
     const long ts[] = {0, 1, static_cast<long>(p.t), 255, 256, 65535};
     for (long t : ts)
@@ -329,22 +329,22 @@ std::vector<json> um_vectors(const golden::ControllerParams& p, unsigned n, Spli
         json j;
         if (kind == 0) {  // anything
             j = {{"x", rng.i16()}, {"y", rng.i16()}, {"vx", rng.i16()}, {"vy", rng.i16()},
-                 {"ax", rng.i16()}, {"ay", rng.i16()}, {"t", rng.range(0, 65535)}};
+                 {"ax", rng.i16()}, {"ay", rng.i16()}, {"t", rng.uniform(0, 65535)}};
         } else if (kind == 1) {  // the operating range: |v| <= 1 m/s, |a| <= 2 m/s^2, the configured t
-            j = {{"x", rng.i16()}, {"y", rng.i16()}, {"vx", rng.range(-2048, 2048)}, {"vy", rng.range(-2048, 2048)},
-                 {"ax", rng.range(-4096, 4096)}, {"ay", rng.range(-4096, 4096)}, {"t", static_cast<long>(p.t)}};
+            j = {{"x", rng.i16()}, {"y", rng.i16()}, {"vx", rng.uniform(-2048, 2048)}, {"vy", rng.uniform(-2048, 2048)},
+                 {"ax", rng.uniform(-4096, 4096)}, {"ay", rng.uniform(-4096, 4096)}, {"t", static_cast<long>(p.t)}};
         } else {  // near the ends of the range, moving outwards: saturation
             const long sx = rng.next() & 1 ? 1 : -1, sy = rng.next() & 1 ? 1 : -1;
-            j = {{"x", sx * rng.range(30000, 32767)}, {"y", sy * rng.range(30000, 32767)},
-                 {"vx", sx * rng.range(0, 32767)}, {"vy", sy * rng.range(0, 32767)},
-                 {"ax", rng.i16()}, {"ay", rng.i16()}, {"t", rng.range(0, 1024)}};
+            j = {{"x", sx * rng.uniform(30000, 32767)}, {"y", sy * rng.uniform(30000, 32767)},
+                 {"vx", sx * rng.uniform(0, 32767)}, {"vy", sy * rng.uniform(0, 32767)},
+                 {"ax", rng.i16()}, {"ay", rng.i16()}, {"t", rng.uniform(0, 1024)}};
         }
         v.push_back(j);
     }
     return v;
 }
 
-std::vector<json> cd_vectors(const golden::ControllerParams& p, unsigned n, SplitMix& rng, std::size_t& corners) {
+std::vector<json> cd_vectors(const golden::ControllerParams& p, unsigned n, SplitMix64& rng, std::size_t& corners) {
     std::vector<json> v = thesis_rows("thesis_cd");
     const long pairs[3][2] = {{32767, -32768}, {-32768, 32767}, {0, 0}};
     const long r2s[] = {0, 1, static_cast<long>(p.r2.raw()), 4294967295L};
@@ -362,13 +362,13 @@ std::vector<json> cd_vectors(const golden::ControllerParams& p, unsigned n, Spli
         json j;
         if (kind == 0) {
             j = {{"x1", rng.i16()}, {"y1", rng.i16()}, {"vx1", rng.i16()}, {"vy1", rng.i16()}, {"x2", rng.i16()},
-                 {"y2", rng.i16()}, {"vx2", rng.i16()}, {"vy2", rng.i16()}, {"r2", rng.range(0, 4294967295L)}};
+                 {"y2", rng.i16()}, {"vx2", rng.i16()}, {"vy2", rng.i16()}, {"r2", rng.uniform(0, 4294967295L)}};
         } else {  // robots within a few metres at robot speeds, the configured r2: every flag both ways
-            const long x1 = rng.range(-8192, 8192), y1 = rng.range(-8192, 8192);
+            const long x1 = rng.uniform(-8192, 8192), y1 = rng.uniform(-8192, 8192);
             const long spread = kind == 1 ? 4096 : 1024;
-            j = {{"x1", x1}, {"y1", y1}, {"vx1", rng.range(-1024, 1024)}, {"vy1", rng.range(-1024, 1024)},
-                 {"x2", x1 + rng.range(-spread, spread)}, {"y2", y1 + rng.range(-spread, spread)},
-                 {"vx2", rng.range(-1024, 1024)}, {"vy2", rng.range(-1024, 1024)},
+            j = {{"x1", x1}, {"y1", y1}, {"vx1", rng.uniform(-1024, 1024)}, {"vy1", rng.uniform(-1024, 1024)},
+                 {"x2", x1 + rng.uniform(-spread, spread)}, {"y2", y1 + rng.uniform(-spread, spread)},
+                 {"vx2", rng.uniform(-1024, 1024)}, {"vy2", rng.uniform(-1024, 1024)},
                  {"r2", static_cast<long>(p.r2.raw())}};
         }
         v.push_back(j);
@@ -376,7 +376,7 @@ std::vector<json> cd_vectors(const golden::ControllerParams& p, unsigned n, Spli
     return v;
 }
 
-std::vector<json> cordic_vectors(bool rotate, unsigned n, SplitMix& rng, std::size_t& corners) {
+std::vector<json> cordic_vectors(bool rotate, unsigned n, SplitMix64& rng, std::size_t& corners) {
     const long one = 16384, pi = fixed::kPiRaw;
     const long xs[] = {-one, -one + 1, -one / 2, -1, 0, 1, one / 2, one - 1, one};
     const long phases[] = {-pi, -pi + 1, -pi / 2, -1, 0, 1, pi / 2, pi - 1, pi};
@@ -394,18 +394,18 @@ std::vector<json> cordic_vectors(bool rotate, unsigned n, SplitMix& rng, std::si
         const unsigned kind = v.size() % 3;
         // anything, small values near zero, or on the unit circle's edge (saturation)
         const long lim = kind == 1 ? 64 : one;
-        long x = rng.range(-lim, lim), y = rng.range(-lim, lim);
+        long x = rng.uniform(-lim, lim), y = rng.uniform(-lim, lim);
         if (kind == 2) {
-            x = (rng.next() & 1 ? 1 : -1) * rng.range(11000, one);
-            y = (rng.next() & 1 ? 1 : -1) * rng.range(11000, one);
+            x = (rng.next() & 1 ? 1 : -1) * rng.uniform(11000, one);
+            y = (rng.next() & 1 ? 1 : -1) * rng.uniform(11000, one);
         }
-        if (rotate) v.push_back({{"mode", "rotate"}, {"x", x}, {"y", y}, {"phase", rng.range(-pi, pi)}});
+        if (rotate) v.push_back({{"mode", "rotate"}, {"x", x}, {"y", y}, {"phase", rng.uniform(-pi, pi)}});
         else v.push_back({{"mode", "translate"}, {"x", x}, {"y", y}});
     }
     return v;
 }
 
-std::vector<json> vs_vectors(const golden::ControllerParams& p, unsigned n, SplitMix& rng, std::size_t& corners) {
+std::vector<json> vs_vectors(const golden::ControllerParams& p, unsigned n, SplitMix64& rng, std::size_t& corners) {
     std::vector<json> v;
     const long pi = fixed::kPiRaw, one = 16384;
     if (p.policy == golden::Policy::thesis) {
@@ -415,7 +415,7 @@ std::vector<json> vs_vectors(const golden::ControllerParams& p, unsigned n, Spli
         corners = v.size();
         while (v.size() < n) {
             const long lim = v.size() % 2 ? 2048 : 32767;  // within the CORDIC's +-1 m/s, or anything
-            v.push_back({{"vx", rng.range(-lim - 1, lim)}, {"vy", rng.range(-lim - 1, lim)}});
+            v.push_back({{"vx", rng.uniform(-lim - 1, lim)}, {"vy", rng.uniform(-lim - 1, lim)}});
         }
         return v;
     }
@@ -428,15 +428,15 @@ std::vector<json> vs_vectors(const golden::ControllerParams& p, unsigned n, Spli
             for (long i : indices) v.push_back({{"speed", s}, {"phase", ph}, {"index", i}});
     corners = v.size();
     while (v.size() < n) {
-        const long index = v.size() % 8 == 0 ? rng.range(0, 65535) : rng.range(0, table + 1);
-        v.push_back({{"speed", rng.range(0, one)}, {"phase", rng.range(-pi, pi)}, {"index", index}});
+        const long index = v.size() % 8 == 0 ? rng.uniform(0, 65535) : rng.uniform(0, table + 1);
+        v.push_back({{"speed", rng.uniform(0, one)}, {"phase", rng.uniform(-pi, pi)}, {"index", index}});
     }
     return v;
 }
 
 // Packets of 1 to max_robots robots, each with its own radius and k (as every
 // beat carries them); no list longer than the 8 slots of m_axis_neighbours.
-std::vector<json> nbr_vectors(const golden::ControllerParams& p, unsigned n, unsigned max_robots, SplitMix& rng,
+std::vector<json> nbr_vectors(const golden::ControllerParams& p, unsigned n, unsigned max_robots, SplitMix64& rng,
                               std::size_t& corners) {
     auto packet = [](const std::vector<std::pair<long, long>>& xy, json k, json radius) {
         json j;
@@ -468,25 +468,25 @@ std::vector<json> nbr_vectors(const golden::ControllerParams& p, unsigned n, uns
     corners = v.size();
     while (v.size() < n) {
         const unsigned kind = static_cast<unsigned>(v.size() % 4);
-        unsigned robots = static_cast<unsigned>(rng.range(1, max_robots));
+        unsigned robots = static_cast<unsigned>(rng.uniform(1, max_robots));
         if (kind == 0) robots = max_robots;
-        if (kind == 1) robots = static_cast<unsigned>(rng.range(1, 2));
+        if (kind == 1) robots = static_cast<unsigned>(rng.uniform(1, 2));
         const long scale = std::array<long, 4>{4, 512, 4096, 32767}[rng.next() % 4];  // 2 mm to 16 m
-        const long cx = rng.range(-32767 + scale, 32767 - scale), cy = rng.range(-32767 + scale, 32767 - scale);
+        const long cx = rng.uniform(-32767 + scale, 32767 - scale), cy = rng.uniform(-32767 + scale, 32767 - scale);
         std::vector<std::pair<long, long>> xy;
         for (unsigned i = 0; i < robots; ++i) {
             if (i > 0 && rng.next() % 8 == 0) xy.push_back(xy[rng.next() % i]);  // a repeated position: a tie
-            else xy.emplace_back(cx + rng.range(-scale, scale), cy + rng.range(-scale, scale));
+            else xy.emplace_back(cx + rng.uniform(-scale, scale), cy + rng.uniform(-scale, scale));
         }
-        json radius = rng.next() % 3 == 0 ? none : json(rng.range(0, 32767));
-        json k = rng.next() % 3 == 0 ? all : json(rng.range(1, 8));
+        json radius = rng.next() % 3 == 0 ? none : json(rng.uniform(0, 32767));
+        json k = rng.next() % 3 == 0 ? all : json(rng.uniform(1, 8));
         json j = packet(xy, k, radius);
         // k = all, or k past the slots, only where at most 8 are in range
         golden::NeighbourSelectParams np = p.nbr;
         config::read_neighbours(config::Fields(j, ""), np);
         for (const golden::NeighbourList& l : golden::neighbour_select_all(nbr_input(j), np))
             if (l.count() > axis::kNeighbourSlots) {
-                j["max_neighbours"] = rng.range(1, static_cast<long>(axis::kNeighbourSlots));
+                j["max_neighbours"] = rng.uniform(1, static_cast<long>(axis::kNeighbourSlots));
                 break;
             }
         v.push_back(j);
@@ -1252,7 +1252,7 @@ int run_spec(const SpecOptions& o) {
             r.cache_dir = o.synth_cache.empty() ? (out / "build" / "synth").string() : o.synth_cache;
             synthesise_variants(bs, params, arch, r);
         }
-        SplitMix rng{o.seed};
+        SplitMix64 rng{o.seed};
         const unsigned full_rate = std::max(16u, o.vectors / 10);
         for (BlockSpec& b : bs) {
             std::cerr << "mrca spec: " << b.block << ": vectors" << std::flush;

@@ -94,21 +94,21 @@ std::vector<golden::RobotState> scene_step(const scenario::Scenario& s) {
 
 // One random step of n robots; the kind cycles through crowded, sparse,
 // int16 extremes, at / just outside the target tolerance, all at targets.
-std::vector<golden::RobotState> random_step(unsigned n, unsigned kind, long tol, SplitMix& g) {
+std::vector<golden::RobotState> random_step(unsigned n, unsigned kind, long tol, SplitMix64& g) {
     static const long ext[] = {-32768, -32767, -1, 0, 1, 32767};
     std::vector<golden::RobotState> rs;
     for (unsigned j = 0; j < n; ++j) {
         switch (kind % 5) {
             case 0: {  // crowded: within 1.5 m, robot speeds
-                const long x = g.range(-3072, 3072), y = g.range(-3072, 3072);
-                rs.push_back(robot(x, y, g.range(-1024, 1024), g.range(-1024, 1024), g.range(-64, 64), g.range(-64, 64),
-                                   g.range(-4096, 4096), g.range(-4096, 4096), g.range(0, 12)));
+                const long x = g.uniform(-3072, 3072), y = g.uniform(-3072, 3072);
+                rs.push_back(robot(x, y, g.uniform(-1024, 1024), g.uniform(-1024, 1024), g.uniform(-64, 64), g.uniform(-64, 64),
+                                   g.uniform(-4096, 4096), g.uniform(-4096, 4096), g.uniform(0, 12)));
                 break;
             }
             case 1:  // sparse: anywhere on the Q5.11 floor
-                rs.push_back(robot(g.range(-30000, 30000), g.range(-30000, 30000), g.range(-2048, 2048),
-                                   g.range(-2048, 2048), g.range(-256, 256), g.range(-256, 256),
-                                   g.range(-30000, 30000), g.range(-30000, 30000), g.range(0, 65535)));
+                rs.push_back(robot(g.uniform(-30000, 30000), g.uniform(-30000, 30000), g.uniform(-2048, 2048),
+                                   g.uniform(-2048, 2048), g.uniform(-256, 256), g.uniform(-256, 256),
+                                   g.uniform(-30000, 30000), g.uniform(-30000, 30000), g.uniform(0, 65535)));
                 break;
             case 2: {  // int16 extremes on every field
                 long f[9];
@@ -118,17 +118,17 @@ std::vector<golden::RobotState> random_step(unsigned n, unsigned kind, long tol,
             }
             case 3: {  // on the tolerance (reached) or one LSB outside, along an axis or diagonally; robot 0
                        // of every such step exactly on it along x (the checker's <= decides)
-                const long x = g.range(-8192, 8192), y = g.range(-8192, 8192);
+                const long x = g.uniform(-8192, 8192), y = g.uniform(-8192, 8192);
                 const long a = static_cast<long>(std::floor(tol / std::sqrt(2.0)));  // a^2 + a^2 <= tol^2
                 const long off[6][2] = {{tol, 0}, {tol + 1, 0}, {0, -tol}, {0, -tol - 1}, {a, a}, {a + 1, a + 1}};
                 const long* d = off[j == 0 ? 0 : g.next() % 6];
-                rs.push_back(robot(x, y, g.range(-512, 512), g.range(-512, 512), 0, 0, x + d[0], y + d[1], g.range(0, 9)));
+                rs.push_back(robot(x, y, g.uniform(-512, 512), g.uniform(-512, 512), 0, 0, x + d[0], y + d[1], g.uniform(0, 9)));
                 break;
             }
             default: {  // every robot at its target
-                const long x = g.range(-16000, 16000), y = g.range(-16000, 16000);
-                rs.push_back(robot(x, y, g.range(-300, 300), g.range(-300, 300), 0, 0, x + g.range(-tol / 2, tol / 2),
-                                   y + g.range(-tol / 2, tol / 2), g.range(0, 9)));
+                const long x = g.uniform(-16000, 16000), y = g.uniform(-16000, 16000);
+                rs.push_back(robot(x, y, g.uniform(-300, 300), g.uniform(-300, 300), 0, 0, x + g.uniform(-tol / 2, tol / 2),
+                                   y + g.uniform(-tol / 2, tol / 2), g.uniform(0, 9)));
             }
         }
     }
@@ -159,7 +159,7 @@ std::vector<Step> make_steps(const ControlOptions& o) {
         g.robots = static_cast<int>(nmax);
         steps.push_back({scene_step(scenario::make_scenario("circle", g)), false, "scene circle", {}, 0});
     }
-    SplitMix g{o.seed * 0x2545f4914f6cdd1dULL + 7};
+    SplitMix64 g{o.seed * 0x2545f4914f6cdd1dULL + 7};
     for (unsigned i = 0; steps.size() < o.steps; ++i) {
         const unsigned n = 1 + i % nmax, kind = (i / nmax) % 5;
         steps.push_back({random_step(n, kind, tol, g), false, kinds[kind], {}, 0});

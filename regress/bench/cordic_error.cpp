@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "regress/common/splitmix.hpp"
+#include "app/splitmix.hpp"
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -31,7 +31,7 @@ using mrca::golden::cordic_translate;
 using nlohmann::json;
 
 
-using Rng = mrca::test::SplitMix64;
+using Rng = mrca::app::SplitMix64;
 
 Fix16_14 xy(int64_t raw) { return Fix16_14::from_raw(static_cast<int16_t>(raw)); }
 

@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "regress/common/splitmix.hpp"
+#include "app/splitmix.hpp"
 #include "regress/equiv/cordic_dut.hpp"
 #include "regress/equiv/cordic_timing_model.hpp"
 #include "tlm/fixed/formats.hpp"
@@ -100,7 +100,7 @@ uint64_t base_seed() {
     return s != nullptr ? std::strtoull(s, nullptr, 0) : 1;
 }
 
-using Rng = mrca::test::SplitMix64;
+using Rng = mrca::app::SplitMix64;
 
 // One operation: its inputs, its beats, and the golden response beat.
 struct Txn {

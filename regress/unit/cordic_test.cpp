@@ -15,7 +15,7 @@
 #include <string>
 #include <utility>
 
-#include "regress/common/splitmix.hpp"
+#include "app/splitmix.hpp"
 namespace {
 
 using mrca::fixed::Fix16_13;
@@ -38,7 +38,7 @@ constexpr double kTwoPi = 6.283185307179586476925286766559;
 constexpr double kBoundLsb = 2.0;
 constexpr int kMaxReportedFailures = 5;
 
-using Rng = mrca::test::SplitMix64;
+using Rng = mrca::app::SplitMix64;
 constexpr uint64_t kRotateStream = 0x5EED5EED5EED5EEDULL;
 
 Fix16_14 xy(int raw) { return Fix16_14::from_raw(static_cast<int16_t>(raw)); }
