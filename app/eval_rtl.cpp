@@ -151,11 +151,8 @@ std::string RtlBlockRunner::eval_nbr(const json& line) {
         throw config::ConfigError("robots", std::to_string(robots.size()) + " robots; the Verilated neighbour_select (" +
                                                 nbr_->variant() + ") holds at most " +
                                                 std::to_string(nbr_->max_robots()));
-    if (!golden::selects_all(nbr) && (nbr.max_neighbours == 0 || nbr.max_neighbours > axis::kNeighbourSlots))
-        throw config::ConfigError("max_neighbours", (nbr.max_neighbours == 0 ? std::string("\"all\" with a radius")
-                                                                            : std::to_string(nbr.max_neighbours)) +
-                                                        ": the block keeps at most " +
-                                                        std::to_string(axis::kNeighbourSlots) + " neighbours");
+    const std::string problem = axis::neighbour_slots_problem(nbr);
+    if (!problem.empty()) throw config::ConfigError("max_neighbours", problem);
     std::vector<std::vector<uint8_t>> beats;
     beats.reserve(robots.size());
     for (const golden::NeighbourPosition& r : robots) beats.push_back(axis::pack(axis::NeighbourSelectRobotIn{r, nbr}));

@@ -153,14 +153,10 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
     // With neighbour selection the scheduler holds the block (rtl/src/scheduler.v).
     const bool select = !golden::selects_all(p.nbr) && slots >= 2;
     if (select) {
-        const uint16_t k = p.nbr.max_neighbours;
-        if (k == 0 || k > axis::kNeighbourSlots)
-            throw UsageError("--config: max_neighbours " + (k == 0 ? std::string("\"all\" with a neighbour_radius")
-                                                                    : std::to_string(k)) +
-                             ": the neighbour-selection block keeps at most " +
-                             std::to_string(axis::kNeighbourSlots) + " neighbours");
+        const std::string problem = axis::neighbour_slots_problem(p.nbr);
+        if (!problem.empty()) throw UsageError("--config: max_neighbours " + problem);
         sched.emplace_back("NbrSelect", 1);
-        sched.emplace_back("NbrMaxNeighbours", k);
+        sched.emplace_back("NbrMaxNeighbours", p.nbr.max_neighbours);
         sched.emplace_back("NbrRadius", p.nbr.limit_radius ? p.nbr.radius.raw() : 0);
         sched.emplace_back("NbrRadiusNone", p.nbr.limit_radius ? 0 : 1);
     }

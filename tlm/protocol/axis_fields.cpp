@@ -476,6 +476,14 @@ Bytes pack(const golden::CordicRotateOut& v) { return packed(v, out_plan(Unit::c
 Bytes pack(const golden::VelocitySelectorIn& v) { return packed(v, in_plan(Unit::velocity_selector)); }
 Bytes pack(const golden::VelocitySelectorOut& v) { return packed(v, out_plan(Unit::velocity_selector)); }
 
+std::string neighbour_slots_problem(const golden::NeighbourSelectParams& p) {
+    const uint16_t k = p.max_neighbours;
+    if (golden::selects_all(p) || (k >= 1 && k <= kNeighbourSlots)) return {};
+    return (k == 0 ? std::string("\"all\" with a neighbour_radius") : std::to_string(k)) +
+           ": the neighbour-selection block keeps at most " + std::to_string(kNeighbourSlots) + " neighbours; set 1.." +
+           std::to_string(kNeighbourSlots);
+}
+
 Bytes pack(const NeighbourSelectRobotIn& v) {
     const golden::NeighbourSelectParams& p = v.params;
     return pack_fields(in_of(Unit::neighbour_select),

@@ -145,6 +145,10 @@ void pack_into(const golden::VelocitySelectorOut& v, uint8_t* out);
 // RTL's MaxNeighbours). The parameters ride on every input beat; the RTL
 // reads the first beat's.
 constexpr std::size_t kNeighbourSlots = 8;
+// Why the block cannot hold p's selection ("" when it can, or when p selects
+// every robot): max_neighbours "all" with a radius, or above the slots. The
+// text starts with the value, for a message about `max_neighbours`.
+std::string neighbour_slots_problem(const golden::NeighbourSelectParams& p);
 struct NeighbourSelectRobotIn {
     golden::NeighbourPosition position;  // Q5.11 m
     golden::NeighbourSelectParams params;  // max_neighbours 0 = all

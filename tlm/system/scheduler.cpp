@@ -20,13 +20,8 @@ Scheduler::Scheduler(const sc_core::sc_module_name& name, const golden::Controll
       controllers_(std::move(controllers)) {
     params_.normalise();
     if (!golden::selects_all(params_.nbr)) {
-        const uint16_t k = params_.nbr.max_neighbours;
-        if (k == 0 || k > axis::kNeighbourSlots)
-            throw config::ConfigError(
-                "max_neighbours",
-                (k == 0 ? std::string("\"all\" with a neighbour_radius") : std::to_string(k)) +
-                    ": the neighbour-selection block keeps at most " + std::to_string(axis::kNeighbourSlots) +
-                    " neighbours; set 1.." + std::to_string(axis::kNeighbourSlots));
+        const std::string problem = axis::neighbour_slots_problem(params_.nbr);
+        if (!problem.empty()) throw config::ConfigError("max_neighbours", problem);
         nbr_port_ = std::make_unique<protocol::TimedInitiator>("nbr_port");
         nbr_ = std::make_unique<blocks::NeighbourSelect>("neighbour_select", clock_, controllers_.size());
         nbr_port_->socket.bind(nbr_->socket);
