@@ -6,6 +6,7 @@
 
 #include "mrca_rtl_variants_neighbour_select.hpp"
 #include "rtl/bridge/verilated_pins.hpp"
+#include "tlm/protocol/axis_fields.hpp"
 
 namespace mrca::rtl {
 
@@ -55,7 +56,7 @@ class Pins final : public NeighbourSelectPins {
                     throw std::runtime_error("neighbour_select RTL: list of robot " +
                                              std::to_string(m.m_axis_neighbours_tuser) + " where robot " +
                                              std::to_string(out.lists.size()) + "'s was due");
-                std::vector<uint8_t> list(kListBytes);
+                std::vector<uint8_t> list(axis::response_bytes(axis::Unit::neighbour_select));
                 detail::from_port(m.m_axis_neighbours_tdata, list.data(), list.size());
                 out.lists.push_back(std::move(list));
                 last_valid = edge_;  // valid since the previous edge
@@ -83,8 +84,6 @@ class Pins final : public NeighbourSelectPins {
     void open_trace(const std::string& path, uint64_t period_ps) override { v_.open_trace(path, period_ps); }
 
   private:
-    static constexpr std::size_t kListBytes = 18;  // m_axis_neighbours: count + 8 ids
-
     void tick() {
         ++edge_;
         v_.tick(edge_ * kPeriodPs);
