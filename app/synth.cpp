@@ -397,6 +397,7 @@ std::vector<std::pair<std::string, long>> controller_params(const golden::Contro
             {"Policy", p.policy == golden::Policy::rvo},
             {"T", p.t},
             {"R2", static_cast<long>(p.r2.raw())},
+            {"R2Reached", static_cast<long>(p.r2_reached.raw())},
             {"NearR2", static_cast<long>(p.near_r2.raw())},
             {"FreeStepsK", p.free_steps_k},
             {"MaxIterations", p.max_iterations},

@@ -52,7 +52,7 @@ set(MRCA_RTL_VARIANTS
   # rvo_nbr selects each robot's 4 nearest within 2 m (4096 in Q5.11), the
   # configuration of regress/cosim's mixed runs with neighbour selection.
   "scheduler          rvo           both    Policy=1 NMax=8 NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1"
-  "scheduler          thesis        both    Policy=0 NMax=8 T=1 R2=203004 RightHandRule=0 NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1"
+  "scheduler          thesis        both    Policy=0 NMax=8 T=1 R2=203004 R2Reached=203004 RightHandRule=0 NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1"
   "scheduler          rvo_nbr       both    Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0"
   # Neighbour selection (docs/rtl_neighbour_select.md), the field tables' 8
   # neighbour slots; NMax 9 is not a power of two (ids and counters of

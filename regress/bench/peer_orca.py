@@ -108,16 +108,19 @@ def metrics(summary, config):
     }
 
 
-def run_one(mrca, out, spec, world, policy, resume, model):
+def run_one(mrca, out, spec, world, policy, resume, model, extra=(), tag=None):
+    """One `mrca run`; extra: more run arguments (e.g. --config), tag: the
+    run directory's name when it is not world-policy."""
     name, family, _, _ = spec
     scene_file = os.path.join(out, "scenes", name + ".json")
-    rundir = os.path.join(out, "runs", name, f"{world}-{policy}")
+    rundir = os.path.join(out, "runs", name, tag or f"{world}-{policy}")
     done = os.path.join(rundir, "done")
     if not (resume and os.path.exists(done)):
         cmd = [mrca, "run", scene_file, "--world", world, "--out", rundir, "--no-plot", "--trace-steps", "0",
                "--log-level", "warning"] + POLICIES[policy][0]
         if POLICIES[policy][1]:
             cmd += ["--accelerator-model", model]
+        cmd += list(extra)
         p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         if p.returncode != 0:
             raise RuntimeError(f"{' '.join(cmd)}: exit {p.returncode}: {p.stderr.strip()}")
@@ -132,6 +135,39 @@ def run_one(mrca, out, spec, world, policy, resume, model):
     row = {"scene": name, "family": family, "world": world, "policy": policy}
     row.update(metrics(summary, config))
     return row
+
+
+def source_commit():
+    """The checkout's short commit, marked when it has uncommitted changes; None outside git."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                            cwd=here).stdout.strip()
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True, text=True,
+                           cwd=here).stdout.strip()
+    if commit and dirty:
+        commit += " with uncommitted changes"
+    return commit or None
+
+
+def read_rows(path):
+    """The rows of a peer_orca.csv, with the types metrics() gives them."""
+    ints = ("robots", "arrived", "contacts")
+    rows = []
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            if r["policy"] not in POLICIES or r["world"] not in WORLDS:
+                raise ValueError(f"unknown policy or world in row {r['scene']}/{r['world']}/{r['policy']}")
+            row = {}
+            for k in COLUMNS:
+                v = r[k]
+                if k in ("scene", "family", "world", "policy"):
+                    row[k] = v
+                elif k in ints:
+                    row[k] = int(v)
+                else:
+                    row[k] = float(v) if v != "" else None
+            rows.append(row)
+    return rows
 
 
 def fmt(v, digits=2):
@@ -281,6 +317,9 @@ def main():
     ap.add_argument("--policies", default=",".join(POLICIES), help="comma-separated of " + ", ".join(POLICIES))
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="runs in parallel")
     ap.add_argument("--quick", action="store_true", help="two small scenes (the regression's check)")
+    ap.add_argument("--keep-rows", metavar="CSV",
+                    help="a previous run's peer_orca.csv: its rows of the scenes, worlds and policies not run now "
+                         "join the tables (e.g. --policies rvo after a change of the rvo policy)")
     ap.add_argument("--resume", action="store_true",
                     help="reuse the runs that a previous, interrupted call completed in --out")
     a = ap.parse_args()
@@ -303,6 +342,12 @@ def main():
         bad("--jobs", "must be at least 1")
 
     specs = scene_specs(a.max_robots, a.quick)
+    kept = []
+    if a.keep_rows:
+        try:
+            kept = read_rows(a.keep_rows)
+        except (OSError, KeyError, ValueError) as e:
+            bad("--keep-rows", f"{a.keep_rows}: {e}")
     os.makedirs(os.path.join(a.out, "scenes"), exist_ok=True)
     for name, _, _, args in specs:
         subprocess.run([a.mrca, "scenario", *args, "--name", name, "-o", os.path.join(a.out, "scenes", name + ".json")],
@@ -330,6 +375,10 @@ def main():
             print(f"[{k}/{len(jobs)} {time.monotonic() - t0:.0f} s] {s[0]} {w} {p}: {r['arrived']}/{r['robots']} "
                   f"arrived, makespan {fmt(r['makespan_s'], 1)} s, {r['contacts']} contacts ({r['wall_s']:.1f} s)",
                   file=sys.stderr, flush=True)
+    ran = {(s[0], w, p) for s, w, p in jobs}
+    names = {s[0] for s in specs}
+    kept = [r for r in kept if r["scene"] in names and (r["scene"], r["world"], r["policy"]) not in ran]
+    rows += kept
     order = {s[0]: i for i, s in enumerate(specs)}
     rows.sort(key=lambda r: (order[r["scene"]], WORLDS.index(r["world"]), list(POLICIES).index(r["policy"])))
     with open(os.path.join(a.out, "peer_orca.csv"), "w", newline="") as f:
@@ -346,24 +395,21 @@ def main():
         f.write("## rvo against the best ORCA row, same scene and world\n\n" + wins + "\n")
         f.write("Verdicts: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())) + "\n\n")
         f.write("## Every run\n\n" + markdown(rows, specs))
-    here = os.path.dirname(os.path.abspath(__file__))
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
-                            cwd=here).stdout.strip()
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True, text=True,
-                           cwd=here).stdout.strip()
-    if commit and dirty:
-        commit += " with uncommitted changes"
+    commit = source_commit()
     with open(os.path.join(a.out, "config.json"), "w") as f:
         # The command without the binary's path (a machine path): --mrca is the build's app/mrca.
         args = [x for k, x in enumerate(sys.argv[1:]) if x != "--mrca" and (k == 0 or sys.argv[k] != "--mrca")]
-        json.dump({"commit": commit or None, "command": "python3 regress/bench/peer_orca.py " + " ".join(args),
+        json.dump({"commit": commit, "command": "python3 regress/bench/peer_orca.py " + " ".join(args),
                    "accelerator_model": model,
                    "worlds": worlds, "policies": {p: POLICIES[p][0] for p in policies},
                    "max_robots": a.max_robots, "mrca_max_robots": a.mrca_max_robots,
                    "ode_max_robots": a.ode_max_robots,
                    "scenes": {s[0]: s[3] for s in specs}, "runs": len(rows),
                    "wall_s": round(time.monotonic() - t0, 1), "runs_wall_s": round(sum(r["wall_s"] for r in rows), 1),
-                   "resumed": a.resume, "jobs": a.jobs}, f, indent=2)
+                   "resumed": a.resume, "jobs": a.jobs,
+                   "kept_rows": {"from": os.path.relpath(a.keep_rows), "rows": len(kept),
+                                 "policies": sorted({r["policy"] for r in kept})} if a.keep_rows else None},
+                  f, indent=2)
         f.write("\n")
     drew = not a.quick and plot(rows, os.path.join(a.out, "makespan_vs_n.png"))
     print(f"peer_orca: wrote {a.out}/peer_orca.md, peer_orca.csv, config.json" + (", makespan_vs_n.png" if drew else "")

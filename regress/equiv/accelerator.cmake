@@ -20,7 +20,7 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/accelerator_top_main.cpp
 target_include_directories(accelerator_top SYSTEM PRIVATE ${VERILATOR_ROOT}/include)
 target_link_libraries(accelerator_top PRIVATE nlohmann_json::nlohmann_json)
 set(_rvo "-GPolicy=1 -GTFracBits=8")
-set(_thesis "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0 -GTFracBits=0")
+set(_thesis "-GPolicy=0 -GT=1 -GR2=203004 -GR2Reached=203004 -GRightHandRule=0 -GTFracBits=0")
 set(_thesis_parallel "-GUmPipelined=0 -GCdPipelined=0 -GCdUnits=7 -GCordicSerial=0")
 set(_serial_cordic "-GUmPipelined=1 -GCdPipelined=1 -GCdUnits=2 -GCordicSerial=1")
 # Shared pools (pool_arbiter, clients the 8 controllers): arch/all_shared.json
@@ -61,7 +61,7 @@ endforeach()
 # pipelined_shared, both policies; pools of several units of every kind,
 # word-serial CORDIC; NMax 1 and 2 with every kind shared).
 set(_cmd "")
-foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0 -GTFracBits=0"
+foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GR2Reached=203004 -GRightHandRule=0 -GTFracBits=0"
     "-GNMax=1" "-GNMax=2 -GPolicy=0" "-GNMax=3 -GCdUnits=1"
     "-GUmPipelined=1 -GCdPipelined=1 -GCordicSerial=1 -GCdUnits=2"
     "${_rvo} ${_all_shared}" "${_thesis} ${_all_shared}"

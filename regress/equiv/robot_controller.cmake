@@ -26,7 +26,7 @@ foreach(_v IN ITEMS "rvo_i0 1 0" "rvo_i2 1 2" "rvo_i7 1 7" "thesis_i0 0 0" "thes
   list(GET _f 1 _policy)
   list(GET _f 2 _index)
   if(_policy EQUAL 0)
-    set(_extra -GT=1 -GR2=203004 -GRightHandRule=0)
+    set(_extra -GT=1 -GR2=203004 -GR2Reached=203004 -GRightHandRule=0)
   else()
     set(_extra "")
   endif()
@@ -42,7 +42,7 @@ gtest_discover_tests(robot_controller_equiv_test TEST_PREFIX robot_controller. D
 # Lint: both policies, first / middle / last index, NMax 1, small tables,
 # candidates against the selected neighbours (Select).
 set(_cmd "")
-foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0" "-GPolicy=1 -GIndex=7"
+foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GR2Reached=203004 -GRightHandRule=0" "-GPolicy=1 -GIndex=7"
     "-GPolicy=0 -GIndex=3" "-GNMax=1 -GIndex=0" "-GPolicy=1 -GNMax=16 -GIndex=15 -GRightHandRule=0"
     "-GPolicy=1 -GNMax=3 -GIndex=1 -GRvoTable=1 -GMaxIterations=0" "-GSelect=1 -GIndex=2"
     "-GSelect=1 -GPolicy=0 -GNMax=255 -GIndex=254")

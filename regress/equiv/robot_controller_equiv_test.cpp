@@ -535,6 +535,7 @@ TEST(Rvo, ParameterDefaultsEqualGoldenDefaultsIncludingRvoTableSize) {
     EXPECT_EQ(rtl_default(text, "Policy"), 1);
     EXPECT_EQ(rtl_default(text, "T"), p.t);
     EXPECT_EQ(rtl_default(text, "R2"), p.r2.raw());
+    EXPECT_EQ(rtl_default(text, "R2Reached"), p.r2_reached.raw());
     EXPECT_EQ(rtl_default(text, "NearR2"), p.near_r2.raw());
     EXPECT_EQ(rtl_default(text, "FreeStepsK"), p.free_steps_k);
     EXPECT_EQ(rtl_default(text, "MaxIterations"), p.max_iterations);
@@ -543,10 +544,11 @@ TEST(Rvo, ParameterDefaultsEqualGoldenDefaultsIncludingRvoTableSize) {
     EXPECT_EQ(rtl_default(text, "GainQ8_8"), p.planner.gain_q8_8);
     EXPECT_EQ(rtl_default(text, "Bias"), p.planner.bias.raw());
     EXPECT_EQ(p.candidates_per_batch, 1u);
-    // The thesis models are verilated with the thesis' T / R2 / RightHandRule.
+    // The thesis models are verilated with the thesis' T / R2 / R2Reached / RightHandRule.
     const golden::ControllerParams q = params(golden::Policy::thesis);
     EXPECT_EQ(q.t, 1);
     EXPECT_EQ(q.r2.raw(), 0x318FCu);
+    EXPECT_EQ(q.r2_reached.raw(), 0x318FCu);
     EXPECT_FALSE(q.right_hand_rule);
     EXPECT_EQ(q.um.t_frac_bits, 0u);
     EXPECT_EQ(p.um.t_frac_bits, 8u);

@@ -38,7 +38,7 @@ gtest_discover_tests(scheduler_equiv_test TEST_PREFIX scheduler. DISCOVERY_TIMEO
 # Lint: both policies, NMax 1 (no other robot), 2, 8 and 255 (n_robots' range);
 # neighbour selection at NMax 8, 2 and 9 (ids of unequal widths).
 set(_cmd "")
-foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GRightHandRule=0" "-GPolicy=1 -GNMax=1"
+foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GR2Reached=203004 -GRightHandRule=0" "-GPolicy=1 -GNMax=1"
     "-GPolicy=0 -GNMax=2" "-GPolicy=1 -GNMax=255" "-GNbrSelect=1 -GNbrMaxNeighbours=4 -GNbrRadius=4096 -GNbrRadiusNone=0"
     "-GNbrSelect=1 -GNMax=2" "-GNbrSelect=1 -GNMax=9")
   string(APPEND _cmd "${SCH_VERILATOR} --lint-only -Wall --assert -y ${SCH_RTL_DIR} --top-module scheduler ${_p} "

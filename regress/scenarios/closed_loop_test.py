@@ -29,6 +29,7 @@ SUM_OF_RADII_M = 0.22   # thesis R: two robots closer than this may touch
 # headings (between this and the footprint it depends on them).
 CHASSIS_WIDTH_M = 0.11
 R2_Q10_22_022 = 203004  # (0.22 m)^2: the thesis R, no rvo margin (docs/config.md)
+R2_Q10_22_032 = 429496  # (0.32 m)^2: rvo's r2, the margin against moving robots
 Q = 2048.0              # Q5.11: 1.0 = 2048
 WALL_FIELDS = ("wall_s", "real_time_factor")
 
@@ -257,6 +258,35 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
     def test_circle_8_rvo_no_contacts_all_arrive_within_duration(self):
         self.assert_success(self.run_ok(self.scene("circle", "--robots", "8"), "--policy", "rvo"), "circle 8 rvo")
 
+    # A wall of 17 parked robots (start = target) 0.58 m apart, one robot
+    # driving through the middle gap: 0.29 m from the two parked beside it.
+    # rvo keeps (0.32 m)^2 from moving robots, which would not fit, but only
+    # (0.26 m)^2 (r2_reached) from parked ones, which do not move: measured
+    # through in 11.0 s (discs) and 11.7 s (ODE), the straight line's 10 s,
+    # 0.27-0.28 m from the parked robots. With r2_reached = r2 the gap is
+    # closed and the robot is still on its way round at 18 s.
+    def gap_scene(self):
+        robots = [{"id": k + 8, "start": [0.0, 0.58 * k], "target": [0.0, 0.58 * k]} for k in range(-8, 9)]
+        robots.append({"id": 17, "start": [-2.0, 0.29], "target": [2.0, 0.29]})
+        return self.write_scene({"name": "gap", "duration_s": 18, "control_period_s": 0.1, "robots": robots},
+                                "gap.json")
+
+    def test_rvo_drives_through_a_gap_between_parked_robots_its_moving_margin_would_not_fit(self):
+        for world in ("kinematic", "ode"):
+            with self.subTest(world=world):
+                run = self.run_ok(self.gap_scene(), "--world", world)
+                self.assert_outcome(run, 18, 0)
+                me = run.summary["robots"][-1]
+                self.assertLess(me["arrival_s"], 13.0)       # straight through: 4 m at 0.4 m/s is 10 s
+                self.assertLess(me["path_length_m"], 4.1)
+                self.assertGreater(me["min_separation_m"], SUM_OF_RADII_M + 0.03)
+
+    def test_rvo_with_r2_reached_equal_to_r2_cannot_use_the_gap_and_misses_the_time_limit(self):
+        config = self.write_scene({"r2_reached": R2_Q10_22_032}, "r2_reached_032.json")
+        run = self.run_ok(self.gap_scene(), "--world", "kinematic", "--config", config)
+        self.assert_outcome(run, 17, 0)
+        self.assertFalse(run.summary["robots"][-1]["reached"])
+
     def test_head_on_rvo_turn_then_drive_wheels_no_contact(self):
         # The thesis' wheel controller stops to turn at every command change:
         # measured 23.3 s against 11.7 s with the smooth one, so a longer limit.
@@ -358,7 +388,7 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
     # home, but robots 8 and 11 touch three times from 6.2 s (3 events:
     # they part for longer than the debounce between them).
     def test_random_16_rvo_without_margin_collides_and_summary_counts_every_contact(self):
-        config = self.write_scene({"r2": R2_Q10_22_022}, "r2_022.json")
+        config = self.write_scene({"r2": R2_Q10_22_022, "r2_reached": R2_Q10_22_022}, "r2_022.json")
         run = self.run_ok(self.scene("random", "--robots", "16", "--seed", "2"), "--policy", "rvo", "--config", config)
         self.assert_contacts_counted(run, "random 16 seed 2 rvo R = 0.22 m")
         self.assert_outcome(run, 16, 3)

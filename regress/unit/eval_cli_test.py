@@ -550,16 +550,20 @@ class StepNeighbours(EvalTestCase):
 
     def test_step_with_every_robot_selected_reproduces_the_recorded_commands(self):
         # steps_random.*expected.jsonl were recorded before neighbour selection
-        # existed; the default parameters and parameters that select every
-        # robot through the selection path must both reproduce them.
+        # existed, and before rvo had its own radius against parked robots
+        # (r2_reached: the rvo file holds r2_reached = r2); the default
+        # neighbour parameters and parameters that select every robot through
+        # the selection path must both reproduce them.
         with open(os.path.join(VECTORS, "steps_random.jsonl")) as f:
             inp = f.read()
-        for policy, name in (("rvo", "steps_random.expected.jsonl"), ("thesis", "steps_random.thesis.expected.jsonl")):
+        for policy, name, radius in (("rvo", "steps_random.expected.jsonl", {"r2_reached": 429496}),
+                                     ("thesis", "steps_random.thesis.expected.jsonl", {})):
             with open(os.path.join(VECTORS, name)) as f:
                 expected = f.read()
-            for cfg in ("{}", '{"max_neighbours": 65535}', '{"neighbour_radius": 32767}'):
+            for cfg in ({}, {"max_neighbours": 65535}, {"neighbour_radius": 32767}):
                 with self.subTest(policy=policy, config=cfg):
-                    p = run(["eval", "step", "--policy", policy, "--config", self.config(cfg)], stdin_text=inp)
+                    doc = json.dumps(dict(cfg, **radius))
+                    p = run(["eval", "step", "--policy", policy, "--config", self.config(doc)], stdin_text=inp)
                     self.assertEqual(p.returncode, 0, p.stderr)
                     self.assertEqual(p.stdout, expected)
 
@@ -594,7 +598,7 @@ class Config(EvalTestCase):
 
     def test_dump_config_lists_every_documented_key(self):
         cfg = json.loads(self.dump())
-        self.assertEqual(list(cfg), ["policy", "t", "t_frac_bits", "r2", "tau_q8_8", "target_tolerance",
+        self.assertEqual(list(cfg), ["policy", "t", "t_frac_bits", "r2", "r2_reached", "tau_q8_8", "target_tolerance",
                                      "free_steps_k", "max_iterations", "candidates_per_batch",
                                      "right_hand_rule", "near_r2", "cordic", "velocity_selector",
                                      "path_planner"])

@@ -143,6 +143,33 @@ TEST(RobotController, RobotAtItsTargetIsCommandedToStop) {
     }
 }
 
+// Two robots 0.58 m apart, robot 0 heading for the middle of the gap (0.29 m
+// from each): (0.32 m)^2 against a moving robot does not fit, (0.26 m)^2
+// against a parked one (at its target) does.
+TEST(RobotController, RvoPassesBetweenParkedRobotsWithR2ReachedButNotBetweenStandingOnes) {
+    const ControllerParams p = default_params(Policy::rvo);
+    const std::vector<RobotState> parked = {at(-1.5, 0.29, 0, 0, 2, 0.29), at(0, 0, 0, 0, 0, 0),
+                                            at(0, 0.58, 0, 0, 0, 0.58)};
+    const StepResult through = accelerator_step(parked, p);
+    EXPECT_TRUE(through.commands[1].reached);
+    EXPECT_TRUE(through.commands[2].reached);
+    EXPECT_FALSE(through.commands[0].avoided);
+    EXPECT_FALSE(through.commands[0].biased);
+    EXPECT_EQ(through.commands[0].vx.raw(), p.planner.v_max.raw());  // straight on at top speed
+    EXPECT_EQ(through.commands[0].vy.raw(), 0);
+
+    ControllerParams one_radius = p;
+    one_radius.r2_reached = p.r2;
+    EXPECT_TRUE(accelerator_step(parked, one_radius).commands[0].avoided);
+
+    // The same two robots standing still but not at their targets: r2.
+    std::vector<RobotState> standing = parked;
+    standing[1].tx = standing[2].tx = m(5);
+    const StepResult around = accelerator_step(standing, p);
+    EXPECT_FALSE(around.commands[1].reached);
+    EXPECT_TRUE(around.commands[0].avoided);
+}
+
 TEST(RobotController, ThesisSelectorLoopStopsAtTheIterationBoundAndFallsBackToStop) {
     // Overlapping robots always "collide" under the thesis policy: no candidate can be free.
     ControllerParams p = default_params(Policy::thesis);

@@ -190,6 +190,8 @@ std::string control_params_difference(const golden::ControllerParams& given) {
     };
     if (p.t != d.t) return differs("t", p.t, d.t);
     if (p.r2.raw() != d.r2.raw()) return differs("r2", p.r2.raw(), d.r2.raw());
+    if (p.r2_reached.raw() != d.r2_reached.raw())
+        return differs("r2_reached", p.r2_reached.raw(), d.r2_reached.raw());
     if (p.near_r2.raw() != d.near_r2.raw()) return differs("near_r2", p.near_r2.raw(), d.near_r2.raw());
     if (p.free_steps_k != d.free_steps_k) return differs("free_steps_k", p.free_steps_k, d.free_steps_k);
     if (p.max_iterations != d.max_iterations) return differs("max_iterations", p.max_iterations, d.max_iterations);

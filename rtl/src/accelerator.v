@@ -58,6 +58,7 @@ module accelerator #(
   parameter integer Policy          = 1,        // 0 thesis, 1 rvo
   parameter integer T               = 26,       // [1]
   parameter [31:0]  R2              = 32'd429496,   // [0x318FC]
+  parameter [31:0]  R2Reached       = 32'd283535,   // [0x318FC]
   parameter [31:0]  NearR2          = 32'd4194304,
   parameter integer FreeStepsK      = 8,
   parameter integer MaxIterations   = 80,
@@ -181,7 +182,7 @@ module accelerator #(
   wire [NMax*RoRsW-1:0] rotate_rs_d;
 
   scheduler #(
-    .NMax(NMax), .Policy(Policy), .T(T), .R2(R2), .NearR2(NearR2), .FreeStepsK(FreeStepsK),
+    .NMax(NMax), .Policy(Policy), .T(T), .R2(R2), .R2Reached(R2Reached), .NearR2(NearR2), .FreeStepsK(FreeStepsK),
     .MaxIterations(MaxIterations), .RightHandRule(RightHandRule), .VMax(VMax), .GainQ8_8(GainQ8_8),
     .Bias(Bias), .RvoTable(RvoTable), .Tolerance(Tolerance), .SchedulerCycles(SchedulerCycles),
     .NbrSelect(NbrSelect), .NbrMaxNeighbours(NbrMaxNeighbours), .NbrRadius(NbrRadius),

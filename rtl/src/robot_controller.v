@@ -53,6 +53,7 @@ module robot_controller #(
   parameter integer Policy        = 1,        // 0 thesis, 1 rvo
   parameter integer T             = 26,       // UM prediction time (raw)
   parameter [31:0]  R2            = 32'd429496,   // Q10.22 m^2
+  parameter [31:0]  R2Reached     = 32'd283535,   // Q10.22 m^2, against a robot at its target
   parameter [31:0]  NearR2        = 32'd4194304,  // Q10.22 m^2, right-hand rule
   parameter integer FreeStepsK    = 8,        // thesis: planner after K free steps
   parameter integer MaxIterations = 80,       // selector calls per step
@@ -411,8 +412,10 @@ module robot_controller #(
   wire [15:0] cd_vx1 = recip ? rx[15:0] : mine_q[47:32];
   wire [15:0] cd_vy1 = recip ? ry[15:0] : mine_q[63:48];
   wire        recip_ovf = recip && (rx[16] || ry[16]);
+  // A robot at its target stands still: its own, usually smaller, radius.
+  wire [31:0] cd_r2 = re_j ? R2Reached : R2;
   wire [CollisionUnitPairW-1:0] cd_pair = pack_pair(mine_q[15:0], mine_q[31:16], cd_vx1, cd_vy1,
-                                                     pr_j[15:0], pr_j[31:16], pr_j[47:32], pr_j[63:48], R2);
+                                                     pr_j[15:0], pr_j[31:16], pr_j[47:32], pr_j[63:48], cd_r2);
   // CD, right-hand rule: robot j (sampled state) moving at -direction
   // against me standing still; overlap & approaching = close ahead.
   wire [15:0] ux = 16'd0 - dir_x[15:0];

@@ -150,6 +150,7 @@ ordered_json to_json(const ControllerParams& p) {
     j["t"] = p.t;
     j["t_frac_bits"] = p.um.t_frac_bits;
     j["r2"] = p.r2.raw();
+    j["r2_reached"] = p.r2_reached.raw();
     j["tau_q8_8"] = p.cd.tau.raw();
     j["target_tolerance"] = p.target_tolerance.raw();
     j["free_steps_k"] = p.free_steps_k;
@@ -173,7 +174,7 @@ ordered_json to_json(const ControllerParams& p) {
 
 ControllerParams params_from_json(const json& j, Policy default_policy, const std::string& path) {
     Fields f(j, path);
-    f.only({"policy", "t", "t_frac_bits", "r2", "tau_q8_8", "target_tolerance", "free_steps_k",
+    f.only({"policy", "t", "t_frac_bits", "r2", "r2_reached", "tau_q8_8", "target_tolerance", "free_steps_k",
             "max_iterations", "candidates_per_batch", "right_hand_rule", "near_r2", "neighbour_radius",
             "max_neighbours", "cordic", "velocity_selector", "path_planner"});
     ControllerParams p = golden::default_params(policy_of(f, default_policy));
@@ -181,6 +182,7 @@ ControllerParams params_from_json(const json& j, Policy default_policy, const st
     p.t = u16_or(f, "t", 0, p.t);
     p.um.t_frac_bits = unsigned_or(f, "t_frac_bits", 0, kMaxTFracBits, p.um.t_frac_bits);
     p.r2 = q10_22_or(f, "r2", p.r2);
+    p.r2_reached = q10_22_or(f, "r2_reached", p.r2_reached);
     if (f.has("tau_q8_8")) p.cd.tau = fx::Seconds_Q8_8::from_raw(f.uint16("tau_q8_8"));
     if (f.has("target_tolerance"))
         p.target_tolerance = fx::Q5_11::from_raw(static_cast<int16_t>(f.integer("target_tolerance", 0, INT16_MAX)));

@@ -17,6 +17,7 @@ ControllerParams default_params(Policy policy) {
         p.t = 1;  // thesis: raw 1 = 1 s, no fractional bits
         p.um.t_frac_bits = 0;
         p.r2 = Q10_22::from_raw(0x318FC);  // R = 0.22 m
+        p.r2_reached = p.r2;               // the thesis has one radius
         p.right_hand_rule = false;
     }
     p.normalise();
@@ -153,7 +154,8 @@ class Controller {
     CollisionUnitIn pair_input(const UpdateUnitOut& mine, std::size_t j) {
         const UpdateUnitOut& other = predicted_[j];
         CollisionUnitIn in{mine.xnew, mine.ynew, mine.vxnew, mine.vynew,
-                           other.xnew, other.ynew, other.vxnew, other.vynew, p_.r2};
+                           other.xnew, other.ynew, other.vxnew, other.vynew,
+                           reached_[j] ? p_.r2_reached : p_.r2};
         if (p_.policy == Policy::rvo && !reached_[j]) {
             // Reciprocal: the CD sees 2 v' - v_i as robot i's velocity, so its
             // relative velocity is 2 v' - v_i - v_j. A robot at its target

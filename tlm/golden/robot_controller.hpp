@@ -17,6 +17,8 @@
 //     rvo:    reciprocal: relative velocity 2 v' - v_i - v_j (v_i, v_j the
 //             predictions with current velocities); against a robot that has
 //             reached its target (it will not move) the plain v' - v_j.
+//     the CD's r2 is r2, or r2_reached against a robot that has reached its
+//     target (rvo: a smaller margin, so robots pass between parked ones).
 //   no candidate free within the bound: safe fallback, stop (counted).
 //   neighbours: the CD checks candidates against robot i's neighbours only
 //     (neighbour_select.hpp: the k nearest within a radius, from the sampled
@@ -45,6 +47,9 @@ struct ControllerParams {
     uint16_t t = 26;                   // UM prediction time (raw)
     UpdateUnitParams um{8};            // t_frac_bits: rvo default 26/256 s = one 0.1 s period
     fixed::Q10_22 r2 = fixed::Q10_22::from_raw(429496);  // (0.32 m)^2: 0.22 m + margin
+    // Against a robot that has reached its target: it stands still, so only
+    // my own latency and tracking error need a margin. (0.26 m)^2.
+    fixed::Q10_22 r2_reached = fixed::Q10_22::from_raw(283535);
     CollisionUnitParams cd;            // policy copied from `policy` by normalise()
     CordicParams cordic;
     VelocitySelectorParams vs;         // policy copied from `policy` by normalise()
