@@ -51,10 +51,10 @@ add_custom_target(peer_orca_bench
 add_custom_target(policy_sweep_bench
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/policy_sweep.py
           --mrca $<TARGET_FILE:mrca> --out ${CMAKE_CURRENT_BINARY_DIR}/policy_sweep
-          --key r2_reached --values 429496,377487,328834,283535,262144,241591
+          --key r2_reached --values 429496,377487,352741,328834,283535 --ode-max-robots 64
   DEPENDS mrca
   USES_TERMINAL
-  COMMENT "mrca run: rvo on the ORCA comparison's scenes for six radii against parked robots")
+  COMMENT "mrca run: rvo on the ORCA comparison's scenes for five radii against parked robots")
 
 # 256 robots on arch/swarm_256.json, with and without neighbour selection:
 # latency at 200 MHz, collision-unit work, the units' area (record in

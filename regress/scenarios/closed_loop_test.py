@@ -258,16 +258,18 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
     def test_circle_8_rvo_no_contacts_all_arrive_within_duration(self):
         self.assert_success(self.run_ok(self.scene("circle", "--robots", "8"), "--policy", "rvo"), "circle 8 rvo")
 
-    # A wall of 17 parked robots (start = target) 0.58 m apart, one robot
-    # driving through the middle gap: 0.29 m from the two parked beside it.
+    # A wall of 17 parked robots (start = target) 0.62 m apart, one robot
+    # driving through the middle gap: 0.31 m from the two parked beside it.
     # rvo keeps (0.32 m)^2 from moving robots, which would not fit, but only
-    # (0.26 m)^2 (r2_reached) from parked ones, which do not move: measured
-    # through in 11.0 s (discs) and 11.7 s (ODE), the straight line's 10 s,
-    # 0.27-0.28 m from the parked robots. With r2_reached = r2 the gap is
-    # closed and the robot is still on its way round at 18 s.
+    # (0.29 m)^2 (r2_reached) from parked ones, which do not move. Measured:
+    # discs straight through in 11.1 s (3.97 m; the straight line is 10 s);
+    # ODE through the next gap down in 16.5 s (4.29 m: the right-hand rule
+    # turned it there), 0.31 and 0.30 m from the parked robots. Round the
+    # 10 m wall would be over 10.8 m (27 s). With r2_reached = r2 every gap
+    # is closed and the robot is still on its way round at 18 s.
     def gap_scene(self):
-        robots = [{"id": k + 8, "start": [0.0, 0.58 * k], "target": [0.0, 0.58 * k]} for k in range(-8, 9)]
-        robots.append({"id": 17, "start": [-2.0, 0.29], "target": [2.0, 0.29]})
+        robots = [{"id": k + 8, "start": [0.0, 0.62 * k], "target": [0.0, 0.62 * k]} for k in range(-8, 9)]
+        robots.append({"id": 17, "start": [-2.0, 0.31], "target": [2.0, 0.31]})
         return self.write_scene({"name": "gap", "duration_s": 18, "control_period_s": 0.1, "robots": robots},
                                 "gap.json")
 
@@ -277,9 +279,8 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
                 run = self.run_ok(self.gap_scene(), "--world", world)
                 self.assert_outcome(run, 18, 0)
                 me = run.summary["robots"][-1]
-                self.assertLess(me["arrival_s"], 13.0)       # straight through: 4 m at 0.4 m/s is 10 s
-                self.assertLess(me["path_length_m"], 4.1)
-                self.assertGreater(me["min_separation_m"], SUM_OF_RADII_M + 0.03)
+                self.assertLess(me["path_length_m"], 5.0)  # through a gap, not round the wall
+                self.assertGreater(me["min_separation_m"], SUM_OF_RADII_M + 0.06)
 
     def test_rvo_with_r2_reached_equal_to_r2_cannot_use_the_gap_and_misses_the_time_limit(self):
         config = self.write_scene({"r2_reached": R2_Q10_22_032}, "r2_reached_032.json")

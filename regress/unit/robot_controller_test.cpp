@@ -143,13 +143,13 @@ TEST(RobotController, RobotAtItsTargetIsCommandedToStop) {
     }
 }
 
-// Two robots 0.58 m apart, robot 0 heading for the middle of the gap (0.29 m
-// from each): (0.32 m)^2 against a moving robot does not fit, (0.26 m)^2
+// Two robots 0.62 m apart, robot 0 heading for the middle of the gap (0.31 m
+// from each): (0.32 m)^2 against a moving robot does not fit, (0.29 m)^2
 // against a parked one (at its target) does.
 TEST(RobotController, RvoPassesBetweenParkedRobotsWithR2ReachedButNotBetweenStandingOnes) {
     const ControllerParams p = default_params(Policy::rvo);
-    const std::vector<RobotState> parked = {at(-1.5, 0.29, 0, 0, 2, 0.29), at(0, 0, 0, 0, 0, 0),
-                                            at(0, 0.58, 0, 0, 0, 0.58)};
+    const std::vector<RobotState> parked = {at(-1.5, 0.31, 0, 0, 2, 0.31), at(0, 0, 0, 0, 0, 0),
+                                            at(0, 0.62, 0, 0, 0, 0.62)};
     const StepResult through = accelerator_step(parked, p);
     EXPECT_TRUE(through.commands[1].reached);
     EXPECT_TRUE(through.commands[2].reached);

@@ -58,7 +58,7 @@ module accelerator #(
   parameter integer Policy          = 1,        // 0 thesis, 1 rvo
   parameter integer T               = 26,       // [1]
   parameter [31:0]  R2              = 32'd429496,   // [0x318FC]
-  parameter [31:0]  R2Reached       = 32'd283535,   // [0x318FC]
+  parameter [31:0]  R2Reached       = 32'd352741,   // [0x318FC]
   parameter [31:0]  NearR2          = 32'd4194304,
   parameter integer FreeStepsK      = 8,
   parameter integer MaxIterations   = 80,

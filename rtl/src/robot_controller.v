@@ -53,7 +53,7 @@ module robot_controller #(
   parameter integer Policy        = 1,        // 0 thesis, 1 rvo
   parameter integer T             = 26,       // UM prediction time (raw)
   parameter [31:0]  R2            = 32'd429496,   // Q10.22 m^2
-  parameter [31:0]  R2Reached     = 32'd283535,   // Q10.22 m^2, against a robot at its target
+  parameter [31:0]  R2Reached     = 32'd352741,   // Q10.22 m^2, against a robot at its target
   parameter [31:0]  NearR2        = 32'd4194304,  // Q10.22 m^2, right-hand rule
   parameter integer FreeStepsK    = 8,        // thesis: planner after K free steps
   parameter integer MaxIterations = 80,       // selector calls per step

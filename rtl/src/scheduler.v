@@ -69,7 +69,7 @@ module scheduler #(
   // defaults = golden::default_params(rvo), thesis values in brackets).
   parameter integer T               = 26,       // UM prediction time, raw [1]
   parameter [31:0]  R2              = 32'd429496,   // Q10.22 m^2, combined radius^2 [0x318FC]
-  parameter [31:0]  R2Reached       = 32'd283535,   // Q10.22 m^2, the same against a robot at its target [0x318FC]
+  parameter [31:0]  R2Reached       = 32'd352741,   // Q10.22 m^2, the same against a robot at its target [0x318FC]
   parameter [31:0]  NearR2          = 32'd4194304,  // Q10.22 m^2, right-hand rule range^2
   parameter integer FreeStepsK      = 8,        // thesis: planner after K free steps
   parameter integer MaxIterations   = 80,       // selector calls per robot per step

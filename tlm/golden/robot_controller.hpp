@@ -48,8 +48,8 @@ struct ControllerParams {
     UpdateUnitParams um{8};            // t_frac_bits: rvo default 26/256 s = one 0.1 s period
     fixed::Q10_22 r2 = fixed::Q10_22::from_raw(429496);  // (0.32 m)^2: 0.22 m + margin
     // Against a robot that has reached its target: it stands still, so only
-    // my own latency and tracking error need a margin. (0.26 m)^2.
-    fixed::Q10_22 r2_reached = fixed::Q10_22::from_raw(283535);
+    // my own latency and tracking error need a margin. (0.29 m)^2.
+    fixed::Q10_22 r2_reached = fixed::Q10_22::from_raw(352741);
     CollisionUnitParams cd;            // policy copied from `policy` by normalise()
     CordicParams cordic;
     VelocitySelectorParams vs;         // policy copied from `policy` by normalise()
