@@ -137,6 +137,25 @@ def run_one(mrca, out, spec, world, policy, resume, model, extra=(), tag=None):
     return row
 
 
+def bad_option(tool, field, problem):
+    """A bad command-line value: one line naming the option, exit 2."""
+    print(f"{tool}: {field}: {problem}", file=sys.stderr)
+    sys.exit(2)
+
+
+def checked_options(tool, mrca, worlds_text, jobs):
+    """The options peer_orca.py and policy_sweep.py share: the binary, the worlds, --jobs."""
+    if not os.access(mrca, os.X_OK):
+        bad_option(tool, "--mrca", f"{mrca} is not an executable (build it: cmake --build build --target mrca)")
+    worlds = [w for w in worlds_text.split(",") if w]
+    for w in worlds:
+        if w not in WORLDS:
+            bad_option(tool, "--worlds", f"unknown world '{w}' ({', '.join(WORLDS)})")
+    if jobs < 1:
+        bad_option(tool, "--jobs", "must be at least 1")
+    return worlds
+
+
 def source_commit():
     """The checkout's short commit, marked when it has uncommitted changes; None outside git."""
     here = os.path.dirname(os.path.abspath(__file__))
@@ -325,21 +344,13 @@ def main():
     a = ap.parse_args()
 
     def bad(field, problem):
-        print(f"peer_orca: {field}: {problem}", file=sys.stderr)
-        sys.exit(2)
+        bad_option("peer_orca", field, problem)
 
-    if not os.access(a.mrca, os.X_OK):
-        bad("--mrca", f"{a.mrca} is not an executable (build it: cmake --build build --target mrca)")
-    worlds = [w for w in a.worlds.split(",") if w]
+    worlds = checked_options("peer_orca", a.mrca, a.worlds, a.jobs)
     policies = [p for p in a.policies.split(",") if p]
-    for w in worlds:
-        if w not in WORLDS:
-            bad("--worlds", f"unknown world '{w}' ({', '.join(WORLDS)})")
     for p in policies:
         if p not in POLICIES:
             bad("--policies", f"unknown policy '{p}' ({', '.join(POLICIES)})")
-    if a.jobs < 1:
-        bad("--jobs", "must be at least 1")
 
     specs = scene_specs(a.max_robots, a.quick)
     kept = []

@@ -83,27 +83,19 @@ def main():
     a = ap.parse_args()
 
     def bad(field, problem):
-        print(f"policy_sweep: {field}: {problem}", file=sys.stderr)
-        sys.exit(2)
+        peer_orca.bad_option("policy_sweep", field, problem)
 
-    if not os.access(a.mrca, os.X_OK):
-        bad("--mrca", f"{a.mrca} is not an executable (build it: cmake --build build --target mrca)")
+    worlds = peer_orca.checked_options("policy_sweep", a.mrca, a.worlds, a.jobs)
     try:
         values = [int(v) for v in a.values.split(",") if v != ""]
     except ValueError:
         bad("--values", f"expected comma-separated integers, got '{a.values}'")
     if not values:
         bad("--values", "no value given")
-    worlds = [w for w in a.worlds.split(",") if w]
-    for w in worlds:
-        if w not in peer_orca.WORLDS:
-            bad("--worlds", f"unknown world '{w}' ({', '.join(peer_orca.WORLDS)})")
     families = [f for f in a.families.split(",") if f]
     for f in families:
         if f not in FAMILIES:
             bad("--families", f"unknown family '{f}' ({', '.join(FAMILIES)})")
-    if a.jobs < 1:
-        bad("--jobs", "must be at least 1")
 
     dump = subprocess.run([a.mrca, "eval", "--dump-config", "--policy", "rvo"], capture_output=True, text=True)
     defaults = json.loads(dump.stdout)

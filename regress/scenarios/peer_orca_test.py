@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The ORCA comparison (regress/bench/peer_orca.py, docs/peer_orca.md): its
 --quick scenes produce every row, and every number in the table is what the
-run's own summary.json says.
+run's own summary.json says; --keep-rows joins an earlier run's rows. The
+policy sweep (regress/bench/policy_sweep.py) scores each value from its own
+runs.
 
 Usage: peer_orca_test.py MRCA_BINARY [TEST_NAME ...]
 """
@@ -19,10 +21,11 @@ import peer_orca  # noqa: E402
 
 MRCA = os.environ.get("MRCA_BIN", "")
 SCRIPT = os.path.join(HERE, "..", "bench", "peer_orca.py")
+SWEEP = os.path.join(HERE, "..", "bench", "policy_sweep.py")
 
 
-def bench(*args):
-    return subprocess.run([sys.executable, SCRIPT, "--mrca", MRCA] + list(args), capture_output=True, text=True,
+def bench(*args, script=SCRIPT):
+    return subprocess.run([sys.executable, script, "--mrca", MRCA] + list(args), capture_output=True, text=True,
                           timeout=600)
 
 
@@ -80,6 +83,65 @@ class PeerOrcaTest(mrca_unittest.SceneCase):
         self.assertIsNone(m["makespan_s"])
         self.assertEqual(m["arrival_pct"], 50.0)
         self.assertAlmostEqual(m["ideal_s"], 10.0)
+
+    def test_keep_rows_joins_an_earlier_runs_rows_of_what_is_not_run_again(self):
+        out = os.path.join(self.tmp, "kept")
+        old = os.path.join(self.tmp, "old.csv")
+        rows = [{"scene": "head_on", "family": "head_on", "robots": 2, "world": "kinematic", "policy": "orca-turn",
+                 "arrived": 2, "arrival_pct": 100.0, "makespan_s": 11.0, "ideal_s": 10.0, "makespan_ratio": 1.1,
+                 "path_ratio": 1.01, "closest_m": 0.3, "contacts": 0, "end_s": 11.1, "wall_s": 0.5}]
+        rows.append(dict(rows[0], policy="rvo", arrived=1, makespan_s=None, makespan_ratio=None))  # run again
+        rows.append(dict(rows[0], scene="circle-99"))  # not a scene of this run: left out
+        with open(old, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=peer_orca.COLUMNS)
+            w.writeheader()
+            for r in rows:
+                w.writerow({k: "" if v is None else v for k, v in r.items()})
+        p = bench("--quick", "--out", out, "--policies", "rvo", "--worlds", "kinematic", "--keep-rows", old)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        got = peer_orca.read_rows(os.path.join(out, "peer_orca.csv"))
+        by = {(r["scene"], r["world"], r["policy"]): r for r in got}
+        self.assertEqual(set(by), {("head_on", "kinematic", "rvo"), ("circle-4", "kinematic", "rvo"),
+                                   ("head_on", "kinematic", "orca-turn")})
+        self.assertEqual(by[("head_on", "kinematic", "orca-turn")], rows[0])
+        self.assertEqual(by[("head_on", "kinematic", "rvo")]["arrived"], 2)  # this run's, not the kept one
+        with open(os.path.join(out, "peer_orca.md")) as f:
+            self.assertIn("| head_on | kinematic | 2/2, ", f.read())  # the verdict row: rvo against the kept ORCA
+        with open(os.path.join(out, "config.json")) as f:
+            kept = json.load(f)["kept_rows"]
+        self.assertEqual((kept["rows"], kept["policies"]), (1, ["orca-turn"]))
+
+    def test_policy_sweep_scores_each_value_from_its_own_runs_and_marks_the_default(self):
+        out = os.path.join(self.tmp, "sweep")
+        p = bench("--out", out, "--key", "r2_reached", "--values", "429496,352741", "--worlds", "kinematic",
+                  "--families", "head_on,crossing", "--jobs", "2", script=SWEEP)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(os.path.join(out, "policy_sweep.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual({(r["scene"], r["value"]) for r in rows},
+                         {(s, v) for s in ("head_on", "crossing") for v in ("429496", "352741")})
+        for r in rows:
+            run = os.path.join(out, "runs", r["scene"], "kinematic-r2_reached-" + r["value"])
+            with open(os.path.join(run, "summary.json")) as f:
+                s = json.load(f)
+            with open(os.path.join(run, "config.json")) as f:
+                self.assertEqual(json.load(f)["accelerator"]["r2_reached"], int(r["value"]))
+            self.assertEqual(int(r["arrived"]), s["reached_count"], r)
+            self.assertEqual(int(r["contacts"]), s["safety"]["physical_contacts"], r)
+        with open(os.path.join(out, "policy_sweep.md")) as f:
+            md = f.read()
+        self.assertIn("| 352741 (default) | 6/6 (100.0%) | 0 | 2/2 |", md)
+        self.assertIn("| 429496 | 6/6 (100.0%) | 0 | 2/2 |", md)
+
+    def test_policy_sweep_unknown_key_and_out_of_range_value_rejected_naming_the_option(self):
+        for args, option in ((["--key", "radius", "--values", "1"], "--key"),
+                             (["--key", "r2_reached", "--values", "1,-1"], "--values"),
+                             (["--key", "policy", "--values", "1"], "--key")):
+            with self.subTest(args=args):
+                p = bench("--out", os.path.join(self.tmp, "bad"), *args, script=SWEEP)
+                self.assertEqual(p.returncode, 2, p.stderr)
+                self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+                self.assertIn(option, p.stderr)
 
     def test_unknown_policy_rejected_in_one_line_naming_the_option(self):
         p = bench("--policies", "rvo,orca-magic", "--out", os.path.join(self.tmp, "bad"))
