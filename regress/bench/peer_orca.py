@@ -156,6 +156,21 @@ def checked_options(tool, mrca, worlds_text, jobs):
     return worlds
 
 
+def recorded_command(script, argv):
+    """The command line for config.json, without --mrca and --out and their
+    values: machine paths (the binary is the build's app/mrca; the output is
+    wherever the record is)."""
+    keep, skip = [], False
+    for x in argv:
+        if skip:
+            skip = False
+        elif x in ("--mrca", "--out"):
+            skip = True
+        elif not x.startswith(("--mrca=", "--out=")):
+            keep.append(x)
+    return " ".join(["python3", "regress/bench/" + script] + keep)
+
+
 def source_commit():
     """The checkout's short commit, marked when it has uncommitted changes; None outside git."""
     here = os.path.dirname(os.path.abspath(__file__))
@@ -408,9 +423,7 @@ def main():
         f.write("## Every run\n\n" + markdown(rows, specs))
     commit = source_commit()
     with open(os.path.join(a.out, "config.json"), "w") as f:
-        # The command without the binary's path (a machine path): --mrca is the build's app/mrca.
-        args = [x for k, x in enumerate(sys.argv[1:]) if x != "--mrca" and (k == 0 or sys.argv[k] != "--mrca")]
-        json.dump({"commit": commit, "command": "python3 regress/bench/peer_orca.py " + " ".join(args),
+        json.dump({"commit": commit, "command": recorded_command("peer_orca.py", sys.argv[1:]),
                    "accelerator_model": model,
                    "worlds": worlds, "policies": {p: POLICIES[p][0] for p in policies},
                    "max_robots": a.max_robots, "mrca_max_robots": a.mrca_max_robots,

@@ -148,8 +148,7 @@ def main():
                 "config.json says how): the rvo policy on the golden accelerator, the ORCA comparison's scenes.\n\n")
         f.write(tables(rows, values, defaults[a.key], worlds, families))
     with open(os.path.join(a.out, "config.json"), "w") as f:
-        args = [x for k, x in enumerate(sys.argv[1:]) if x != "--mrca" and (k == 0 or sys.argv[k] != "--mrca")]
-        json.dump({"commit": peer_orca.source_commit(), "command": "python3 regress/bench/policy_sweep.py " + " ".join(args),
+        json.dump({"commit": peer_orca.source_commit(), "command": peer_orca.recorded_command("policy_sweep.py", sys.argv[1:]),
                    "key": a.key, "values": values, "default": defaults[a.key], "worlds": worlds,
                    "scenes": {s[0]: s[3] for s in specs}, "runs": len(rows),
                    "wall_s": round(time.monotonic() - t0, 1)}, f, indent=2)
