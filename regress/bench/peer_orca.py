@@ -183,6 +183,23 @@ def source_commit():
     return commit or None
 
 
+def write_scenes(mrca, out, specs):
+    """Generates every scene of specs into OUT/scenes/<name>.json."""
+    os.makedirs(os.path.join(out, "scenes"), exist_ok=True)
+    for name, _, _, args in specs:
+        subprocess.run([mrca, "scenario", *args, "--name", name, "-o", os.path.join(out, "scenes", name + ".json")],
+                       check=True, stdout=subprocess.DEVNULL)
+
+
+def write_rows(path, rows, fields=COLUMNS):
+    """The rows as CSV: floats to 4 decimals, None as empty (read_rows reads them back)."""
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.4f}" if isinstance(v, float) else ("" if v is None else v)) for k, v in r.items()})
+
+
 def read_rows(path):
     """The rows of a peer_orca.csv, with the types metrics() gives them."""
     ints = ("robots", "arrived", "contacts")
@@ -374,10 +391,7 @@ def main():
             kept = read_rows(a.keep_rows)
         except (OSError, KeyError, ValueError) as e:
             bad("--keep-rows", f"{a.keep_rows}: {e}")
-    os.makedirs(os.path.join(a.out, "scenes"), exist_ok=True)
-    for name, _, _, args in specs:
-        subprocess.run([a.mrca, "scenario", *args, "--name", name, "-o", os.path.join(a.out, "scenes", name + ".json")],
-                       check=True, stdout=subprocess.DEVNULL)
+    write_scenes(a.mrca, a.out, specs)
     jobs = [(s, w, p) for s in specs for w in worlds for p in policies
             if not (POLICIES[p][1] and s[2] > a.mrca_max_robots) and not (w == "ode" and s[2] > a.ode_max_robots)]
     # Largest first, so the long runs do not finish last on one core.
@@ -407,11 +421,7 @@ def main():
     rows += kept
     order = {s[0]: i for i, s in enumerate(specs)}
     rows.sort(key=lambda r: (order[r["scene"]], WORLDS.index(r["world"]), list(POLICIES).index(r["policy"])))
-    with open(os.path.join(a.out, "peer_orca.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLUMNS)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: (f"{v:.4f}" if isinstance(v, float) else ("" if v is None else v)) for k, v in r.items()})
+    write_rows(os.path.join(a.out, "peer_orca.csv"), rows)
     wins, counts = wins_table(rows, specs)
     with open(os.path.join(a.out, "peer_orca.md"), "w") as f:
         f.write("# mrca beside ORCA (RVO2)\n\nMade by `regress/bench/peer_orca.py` (its config.json says how).\n\n")

@@ -17,7 +17,6 @@ kinematic world and up to a minute in ODE at 64 robots.
 """
 import argparse
 import concurrent.futures
-import csv
 import json
 import os
 import subprocess
@@ -101,7 +100,7 @@ def main():
     defaults = json.loads(dump.stdout)
     if a.key not in defaults or not isinstance(defaults[a.key], int) or isinstance(defaults[a.key], bool):
         bad("--key", f"'{a.key}' is not an integer key of the parameter file (docs/config.md)")
-    os.makedirs(os.path.join(a.out, "scenes"), exist_ok=True)
+    os.makedirs(a.out, exist_ok=True)
     configs = {}
     for v in values:  # mrca checks each value's range and names the field if it is out of it
         path = os.path.join(a.out, f"config-{a.key}-{v}.json")
@@ -113,9 +112,7 @@ def main():
             bad("--values", check.stderr.strip().splitlines()[-1] if check.stderr.strip() else f"{v} refused")
 
     specs = [s for s in peer_orca.scene_specs(a.max_robots, False) if s[1] in families]
-    for name, _, _, args in specs:
-        subprocess.run([a.mrca, "scenario", *args, "--name", name, "-o", os.path.join(a.out, "scenes", name + ".json")],
-                       check=True, stdout=subprocess.DEVNULL)
+    peer_orca.write_scenes(a.mrca, a.out, specs)
     jobs = [(s, w, v) for s in specs for w in worlds for v in values if not (w == "ode" and s[2] > a.ode_max_robots)]
     jobs.sort(key=lambda j: -j[0][2] * (1 + 5 * (j[1] == "ode")))  # long runs first
     print(f"policy_sweep: {len(jobs)} runs ({len(specs)} scenes x {worlds} x {len(values)} values of {a.key}), "
@@ -138,11 +135,7 @@ def main():
                   f"{r['arrived']}/{r['robots']} arrived, {r['contacts']} contacts", file=sys.stderr, flush=True)
     order = {s[0]: i for i, s in enumerate(specs)}
     rows.sort(key=lambda r: (values.index(r["value"]), peer_orca.WORLDS.index(r["world"]), order[r["scene"]]))
-    with open(os.path.join(a.out, "policy_sweep.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=["value"] + peer_orca.COLUMNS)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: (f"{x:.4f}" if isinstance(x, float) else ("" if x is None else x)) for k, x in r.items()})
+    peer_orca.write_rows(os.path.join(a.out, "policy_sweep.csv"), rows, ["value"] + peer_orca.COLUMNS)
     with open(os.path.join(a.out, "policy_sweep.md"), "w") as f:
         f.write(f"# rvo in closed loop against `{a.key}`\n\nMade by `regress/bench/policy_sweep.py` (its "
                 "config.json says how): the rvo policy on the golden accelerator, the ORCA comparison's scenes.\n\n")
