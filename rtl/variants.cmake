@@ -19,7 +19,7 @@ set(MRCA_RTL_VARIANT_KEYS_collision_unit Pipelined Policy TauQ8_8)
 set(MRCA_RTL_VARIANT_KEYS_cordic Function Serial)
 set(MRCA_RTL_VARIANT_KEYS_velocity_selector Policy Serial)
 set(MRCA_RTL_VARIANT_KEYS_scheduler Policy NbrSelect NbrMaxNeighbours NbrRadius NbrRadiusNone)
-set(MRCA_RTL_VARIANT_KEYS_neighbour_select NMax MaxNeighbours)
+set(MRCA_RTL_VARIANT_KEYS_neighbour_select NMax MaxNeighbours Lanes)
 
 set(MRCA_RTL_VARIANTS
   # t_frac_bits 8: the rvo defaults (t = 26 is one 0.1 s control period).
@@ -54,13 +54,19 @@ set(MRCA_RTL_VARIANTS
   "scheduler          rvo           both    Policy=1 NMax=8 NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1"
   "scheduler          thesis        both    Policy=0 NMax=8 T=1 R2=203004 R2Reached=203004 RightHandRule=0 NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1"
   "scheduler          rvo_nbr       both    Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0"
+  # The same through a neighbour-selection block of 3 distance lanes.
+  "scheduler          rvo_nbr_l3    equiv   Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0 NbrLanes=3"
   # Neighbour selection (docs/rtl_neighbour_select.md), the field tables' 8
   # neighbour slots; NMax 9 is not a power of two (ids and counters of
   # unequal widths). n64 is `mrca eval nbr --impl rtl`'s (one bridge
   # variant: rtl/bridge/neighbour_select_pins.cpp takes the first).
-  "neighbour_select   n16           equiv   NMax=16 MaxNeighbours=8"
-  "neighbour_select   n9            equiv   NMax=9 MaxNeighbours=8"
-  "neighbour_select   n64           bridge  NMax=64 MaxNeighbours=8"
+  "neighbour_select   n16           equiv   NMax=16 MaxNeighbours=8 Lanes=1"
+  "neighbour_select   n9            equiv   NMax=9 MaxNeighbours=8 Lanes=1"
+  # Distance lanes: 4 of 16 (groups fill), 3 of 9 (n = 9 fills three groups,
+  # other sizes leave the last one part empty).
+  "neighbour_select   n16l4         equiv   NMax=16 MaxNeighbours=8 Lanes=4"
+  "neighbour_select   n9l3          equiv   NMax=9 MaxNeighbours=8 Lanes=3"
+  "neighbour_select   n64           bridge  NMax=64 MaxNeighbours=8 Lanes=1"
 )
 
 # mrca_rtl_variant_list(block use out): the entries of `block` built for

@@ -6,7 +6,7 @@ include(${CMAKE_CURRENT_LIST_DIR}/unit_equiv_common.cmake)
 
 # Models: rtl/variants.cmake's neighbour_select entries (NMax 16, and 9: not
 # a power of two, ids and counters of unequal widths; the field tables' 8
-# neighbour slots).
+# neighbour slots; one lane, and 4 and 3 distance lanes).
 # ctest names: neighbour_select.<Config>.<Check>.
 add_executable(neighbour_select_equiv_test neighbour_select_equiv_test.cpp)
 set_source_files_properties(neighbour_select_equiv_test.cpp PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra;-Wshadow")
@@ -18,9 +18,10 @@ gtest_discover_tests(neighbour_select_equiv_test TEST_PREFIX neighbour_select. D
   PROPERTIES LABELS equiv TIMEOUT 300)
 
 # Lint: the tested shapes, the smallest, unequal and power-of-two edges
-# (MaxNeighbours up to the table's 8 slots).
+# (MaxNeighbours up to the table's 8 slots), one lane and several (as many
+# as the robots, and swarm_256's 8 of 256).
 add_test(NAME lint.neighbour_select
-  COMMAND sh -c "f=\"$1\"; d=\"$2\"; for p in '16 8' '9 8' '2 1' '3 2' '8 7' '5 3' '64 8' '17 4'; do set -- $p; \"$0\" --lint-only -Wall --assert -y \"$d\" -I\"$d\" -GNMax=$1 -GMaxNeighbours=$2 \"$f\" || exit 1; done"
+  COMMAND sh -c "f=\"$1\"; d=\"$2\"; for p in '16 8 1' '9 8 1' '2 1 1' '3 2 1' '8 7 1' '5 3 1' '64 8 1' '17 4 1' '16 8 4' '9 8 3' '2 1 2' '3 2 3' '64 8 8' '17 4 5' '256 8 8'; do set -- $p; \"$0\" --lint-only -Wall --assert -y \"$d\" -I\"$d\" -GNMax=$1 -GMaxNeighbours=$2 -GLanes=$3 \"$f\" || exit 1; done"
           ${UC_VERILATOR} ${UC_RTL}/neighbour_select.v ${UC_RTL})
 set_tests_properties(lint.neighbour_select PROPERTIES LABELS lint TIMEOUT 60)
 

@@ -21,7 +21,9 @@
 #include <vector>
 
 #include "Vneighbour_select_n16.h"
+#include "Vneighbour_select_n16l4.h"
 #include "Vneighbour_select_n9.h"
+#include "Vneighbour_select_n9l3.h"
 #include "tlm/golden/neighbour_select.hpp"
 #include "tlm/protocol/axis_fields.hpp"
 #include "uc_axis_bench.hpp"
@@ -154,7 +156,8 @@ struct Stats {
 template <class Model>
 class Bench {
   public:
-    Bench(std::string what, std::size_t nmax, uint64_t seed) : what_(std::move(what)), nmax_(nmax) {
+    Bench(std::string what, std::size_t nmax, std::size_t lanes, uint64_t seed)
+        : what_(std::move(what)), nmax_(nmax), lanes_(lanes) {
         ctx_.randReset(2);  // registers start random: the reset must clear every one that matters
         ctx_.randSeed(static_cast<int>(seed & 0x7fffffff));
         m_ = std::make_unique<Model>(&ctx_, "dut");
@@ -191,9 +194,10 @@ class Bench {
         bool offering = false;
         bool run_phase = false;         // reference model: RUN (else LOAD)
         std::size_t run_pk = 0, n = 0;  // the packet being computed, its robots
-        uint64_t progress = 0, accept_edge = 0, next_result = 0;
+        uint64_t progress = 0, accept_edge = 0;
         bool out_full = false, prev_stalled = false;
         std::size_t out_index = 0, taken_in_pk = 0, done = 0;
+        std::size_t next_group = 0, held = 0, next_held = 0;  // group's first robot; lanes waiting in hold
         uint64_t edge = 0, first_valid_edge = 0, first_beat_edge = 0;
         Bytes got(axis::response_bytes(axis::Unit::neighbour_select)), prev;
         uint16_t prev_user = 0;
@@ -204,7 +208,8 @@ class Bench {
             return what_ + " [" + t.name + ", traffic seed " + uc::hex(seed) + "] cycle before edge " +
                    std::to_string(e) + ": ";
         };
-        auto result_edge = [&](uint64_t r) { return 3 + (r + 1) * n; };  // in advancing edges after A
+        // Robot r = g lanes + l, in advancing edges after A: 3 + (g + 1) n + l.
+        auto result_edge = [&](uint64_t r) { return 3 + (r / lanes_ + 1) * n + r % lanes_; };
 
         while (done < packets.size()) {
             if (stop_after != 0 && edge >= stop_after) return "";
@@ -288,21 +293,36 @@ class Bench {
                     ++st.packets;
                 }
             }
-            if (run_phase && next_result < n) {
-                const bool finishing = progress + 1 == result_edge(next_result);
-                if (!finishing || out_en) {
+            // A group finishes when its row's last pair leaves s3; it waits
+            // while the output register cannot take its lane 0 or a held lane
+            // waits. Held lanes follow one per edge the register can load.
+            auto load = [&](std::size_t r) {
+                out_full = true;
+                out_index = r;
+                if (e - accept_edge == result_edge(out_index)) ++st.exact_latency;
+                if (run_pk == 0 && out_index == 0) {
+                    st.first_latency = e - accept_edge;
+                    first_valid_edge = e;
+                }
+                if (run_pk == 0 && out_index == 1) st.spacing = e - first_valid_edge;
+            };
+            bool loaded = false;
+            if (run_phase && next_group < n) {
+                const bool finishing = progress + 1 == 3 + (next_group / lanes_ + 1) * n;
+                if (!finishing || (out_en && held == 0)) {
                     ++progress;
                     if (finishing) {
-                        out_full = true;
-                        out_index = next_result++;
-                        if (e - accept_edge == result_edge(out_index)) ++st.exact_latency;
-                        if (run_pk == 0 && out_index == 0) {
-                            st.first_latency = e - accept_edge;
-                            first_valid_edge = e;
-                        }
-                        if (run_pk == 0 && out_index == 1) st.spacing = e - first_valid_edge;
+                        load(next_group);
+                        loaded = true;
+                        held = std::min(lanes_, n - next_group) - 1;
+                        next_held = next_group + 1;
+                        next_group += lanes_;
                     }
                 }
+            }
+            if (!loaded && held > 0 && out_en) {
+                load(next_held++);
+                --held;
             }
             if (fire_in) {
                 if (beat == 0 && pk == 0) first_beat_edge = e;
@@ -312,7 +332,7 @@ class Bench {
                     run_phase = true;
                     run_pk = pk;
                     n = std::min(nmax_, packets[pk].robots.size());
-                    progress = next_result = 0;
+                    progress = next_group = held = next_held = 0;
                     taken_in_pk = 0;
                     accept_edge = e;
                     beat = 0;
@@ -326,18 +346,24 @@ class Bench {
   private:
     std::string what_;
     std::size_t nmax_;
+    std::size_t lanes_;
     VerilatedContext ctx_;
     std::unique_ptr<Model> m_;
 };
 
-template <class M, std::size_t N>
+template <class M, std::size_t N, std::size_t L>
 struct Config {
     using Model = M;
     static constexpr std::size_t nmax = N;
-    static std::string name() { return "neighbour_select/NMax=" + std::to_string(N) + "/MaxNeighbours=8"; }
+    static constexpr std::size_t lanes = L;
+    static std::string name() {
+        return "neighbour_select/NMax=" + std::to_string(N) + "/MaxNeighbours=8/Lanes=" + std::to_string(L);
+    }
 };
-using N16 = Config<Vneighbour_select_n16, 16>;
-using N9 = Config<Vneighbour_select_n9, 9>;
+using N16 = Config<Vneighbour_select_n16, 16, 1>;
+using N9 = Config<Vneighbour_select_n9, 9, 1>;
+using N16L4 = Config<Vneighbour_select_n16l4, 16, 4>;
+using N9L3 = Config<Vneighbour_select_n9l3, 9, 3>;
 
 void print(const std::string& what, const Stats& st) {
     std::printf("%s: %" PRIu64 " packets, %" PRIu64 " result beats, %" PRIu64 " cycles, %" PRIu64
@@ -395,30 +421,43 @@ std::vector<Packet> corner_packets(std::size_t nmax) {
 
 template <class C>
 class NeighbourSelectEquiv : public ::testing::Test {};
-using Configs = ::testing::Types<N16, N9>;
+using Configs = ::testing::Types<N16, N9, N16L4, N9L3>;
 class ConfigNames {
   public:
     template <class T>
-    static std::string GetName(int) { return T::nmax == 16 ? "NMax16" : "NMax9"; }
+    static std::string GetName(int) {
+        return (T::nmax == 16 ? "NMax16" : "NMax9") + (T::lanes == 1 ? std::string() : "Lanes" + std::to_string(T::lanes));
+    }
 };
 TYPED_TEST_SUITE(NeighbourSelectEquiv, Configs, ConfigNames);
 
 // Latency and II as numbers, from the first two packets of a continuous run:
-// TLAST accepted at edge A, robot r's result valid at A + 3 + (r + 1) n; one
-// result every n cycles; a packet every n^2 + n + 4 cycles.
+// TLAST accepted at edge A, robot r = g L + l's result valid at
+// A + 3 + (g + 1) n + l (L lanes); one result every n cycles with one lane,
+// every cycle within a group with several; a packet every
+// (n - 1) + 3 + G n + l_last + 2 cycles (G groups, l_last the last robot's
+// lane): n^2 + n + 4 with one lane. Typed literals, per lane count.
 TYPED_TEST(NeighbourSelectEquiv, LatencyAndIiAreTheDocumentedNumbers) {
     using C = TypeParam;
     struct Expect {
-        std::size_t n;
+        std::size_t lanes, n;
         uint64_t first_latency, spacing, period;
     };
-    const Expect kTable[] = {{1, 4u, 0u, 6u}, {2, 5u, 2u, 10u}, {5, 8u, 5u, 34u}, {9, 12u, 9u, 94u}, {16, 19u, 16u, 276u}};
+    const Expect kAll[] = {
+        {1, 1, 4u, 0u, 6u},  {1, 2, 5u, 2u, 10u}, {1, 5, 8u, 5u, 34u}, {1, 9, 12u, 9u, 94u}, {1, 16, 19u, 16u, 276u},
+        {4, 1, 4u, 0u, 6u},  {4, 2, 5u, 1u, 9u},  {4, 5, 8u, 1u, 19u}, {4, 9, 12u, 1u, 40u}, {4, 16, 19u, 1u, 87u},
+        {3, 1, 4u, 0u, 6u},  {3, 2, 5u, 1u, 9u},  {3, 5, 8u, 1u, 20u}, {3, 9, 12u, 1u, 42u},
+    };
+    std::vector<Expect> kTable;
+    for (const Expect& x : kAll)
+        if (x.lanes == C::lanes) kTable.push_back(x);
+    ASSERT_FALSE(kTable.empty());
     for (const Expect& x : kTable) {
         if (x.n > C::nmax) continue;
         std::vector<NeighbourPosition> r;
         for (std::size_t i = 0; i < x.n; ++i) r.push_back(at(static_cast<int>(i * 300), static_cast<int>(i * 7)));
         const std::vector<Packet> two = {make_packet(r, prm(static_cast<int>(kSlots)), C::nmax), make_packet(r, prm(1), C::nmax)};
-        Bench<typename C::Model> b(C::name(), C::nmax, 3);
+        Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, 3);
         Stats st;
         ASSERT_EQ(b.run(two, kContinuous, 3, st), "");
         EXPECT_EQ(st.first_latency, x.first_latency) << C::name() << " n " << x.n;
@@ -432,7 +471,7 @@ TYPED_TEST(NeighbourSelectEquiv, CornerCasesBitExactWithGolden) {
     using C = TypeParam;
     const std::vector<Packet> v = corner_packets(C::nmax);
     for (const Traffic* t : {&kContinuous, &kBackPressure, &kHeavyBackPressure}) {
-        Bench<typename C::Model> b(C::name(), C::nmax, 5);
+        Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, 5);
         Stats st;
         ASSERT_EQ(b.run(v, *t, 5, st), "");
         ASSERT_EQ(st.packets, v.size());
@@ -444,7 +483,7 @@ TYPED_TEST(NeighbourSelectEquiv, CornerCasesBitExactWithGolden) {
 // every result bit-exact with golden and exactly on time.
 TYPED_TEST(NeighbourSelectEquiv, RandomPacketsBitExactWithGoldenBackToBack) {
     using C = TypeParam;
-    const uint64_t seed = uc::seed_or(0x4E420000u + C::nmax);
+    const uint64_t seed = uc::seed_or(0x4E420000u + C::nmax + 256 * (C::lanes - 1));
     const std::vector<Packet> v = random_packets(seed, kRandomPackets, C::nmax);
     std::size_t beats = 0, full_lists = 0, radius_cut = 0, empty = 0;
     for (const Packet& p : v) {
@@ -459,12 +498,12 @@ TYPED_TEST(NeighbourSelectEquiv, RandomPacketsBitExactWithGoldenBackToBack) {
     EXPECT_GT(full_lists, beats / 50);
     EXPECT_GT(empty, beats / 50);
     EXPECT_GT(radius_cut, v.size() / 4);
-    Bench<typename C::Model> b(C::name(), C::nmax, seed);
+    Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, seed);
     Stats st;
     ASSERT_EQ(b.run(v, kContinuous, seed, st), "");
     ASSERT_EQ(st.packets, kRandomPackets);
     EXPECT_EQ(st.beats, beats);
-    EXPECT_EQ(st.exact_latency, beats) << C::name() << ": every result must be valid at A + 3 + (r + 1) n";
+    EXPECT_EQ(st.exact_latency, beats) << C::name() << ": every result must be valid at A + 3 + (g + 1) n + l";
     EXPECT_EQ(st.stalled_cycles, 0u);
     print(C::name() + " random, continuous", st);
 }
@@ -477,11 +516,11 @@ TYPED_TEST(NeighbourSelectEquiv, RandomPacketsBitExactWithGoldenUnderInputGapsAn
     uint64_t mode = 0;
     std::size_t total = 0;
     for (const Traffic* t : {&kGaps, &kBackPressure, &kHeavyBackPressure}) {
-        const uint64_t seed = uc::seed_or(0x4E421000u + C::nmax + 64 * mode++);
+        const uint64_t seed = uc::seed_or(0x4E421000u + C::nmax + 256 * (C::lanes - 1) + 64 * mode++);
         const std::size_t n = t == &kHeavyBackPressure ? kRandomPackets / 5 : 2 * kRandomPackets / 5;
         total += n;
         const std::vector<Packet> v = random_packets(seed, n, C::nmax);
-        Bench<typename C::Model> b(C::name(), C::nmax, seed);
+        Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, seed);
         Stats st;
         ASSERT_EQ(b.run(v, *t, seed, st), "");
         ASSERT_EQ(st.packets, n);
@@ -497,8 +536,8 @@ TYPED_TEST(NeighbourSelectEquiv, RandomPacketsBitExactWithGoldenUnderInputGapsAn
 // packet in flight, then works from a clean state.
 TYPED_TEST(NeighbourSelectEquiv, ResetMidStreamForgetsThePacketInFlight) {
     using C = TypeParam;
-    const uint64_t seed = uc::seed_or(0x4E422000u + C::nmax);
-    Bench<typename C::Model> b(C::name(), C::nmax, seed);
+    const uint64_t seed = uc::seed_or(0x4E422000u + C::nmax + 256 * (C::lanes - 1));
+    Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, seed);
     for (uint64_t stop : {7u, 40u, 333u, 1501u}) {
         const std::vector<Packet> v = random_packets(seed + stop, 300, C::nmax);
         Stats junk;

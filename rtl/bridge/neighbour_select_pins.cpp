@@ -98,7 +98,7 @@ class Pins final : public NeighbourSelectPins {
 }  // namespace
 
 std::unique_ptr<NeighbourSelectPins> make_neighbour_select_pins() {
-#define MRCA_NBR(Model, Root, params, NMax, MaxNeighbours) \
+#define MRCA_NBR(Model, Root, params, NMax, MaxNeighbours, Lanes) \
     return std::make_unique<Pins<Model>>(std::string(#Model).substr(1), NMax);
     MRCA_RTL_VARIANTS_neighbour_select(MRCA_NBR)
 #undef MRCA_NBR
