@@ -159,6 +159,9 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
         sched.emplace_back("NbrMaxNeighbours", p.nbr.max_neighbours);
         sched.emplace_back("NbrRadius", p.nbr.limit_radius ? p.nbr.radius.raw() : 0);
         sched.emplace_back("NbrRadiusNone", p.nbr.limit_radius ? 0 : 1);
+        // The architecture's lanes (neighbour_select.lanes), at most one per robot.
+        if (a.neighbour_lanes != 1)
+            sched.emplace_back("NbrLanes", std::min<long>(a.neighbour_lanes, static_cast<long>(slots)));
     }
     all.push_back({"scheduler", "scheduler", {"scheduler.v", "robot_controller.v", "neighbour_select.v"}, sched});
     for (Job& j : pool_jobs(a, slots)) all.push_back(std::move(j));
@@ -168,6 +171,8 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
     Job nbr{"neighbour_select", "neighbour_select", {"neighbour_select.v"},
             {{"NMax", slots < 2 ? 2L : static_cast<long>(slots)},
              {"MaxNeighbours", static_cast<long>(axis::kNeighbourSlots)}}};
+    if (a.neighbour_lanes != 1)
+        nbr.params.emplace_back("Lanes", std::min<long>(a.neighbour_lanes, slots < 2 ? 2L : static_cast<long>(slots)));
     if (block == "all") {
         if (select) all.push_back(std::move(nbr));
         return all;

@@ -150,6 +150,29 @@ class EvalRtl(unittest.TestCase):
         self.assertEqual(p.returncode, 2)
         self.assertIn("--trace", p.stderr)
 
+    def test_rtl_scheduler_refuses_neighbour_lanes_it_was_not_built_with(self):
+        # The Verilated schedulers' selection block has one lane: a swap
+        # with another lane count would not take the timed model's cycles.
+        tmp = os.environ.get("TMPDIR", "/tmp")
+        cfg, arch = os.path.join(tmp, "mrca-eval-rtl-k4.json"), os.path.join(tmp, "mrca-eval-rtl-lanes2.json")
+        with open(cfg, "w") as f:
+            json.dump({"max_neighbours": 4, "neighbour_radius": 4096}, f)
+        with open(arch, "w") as f:
+            json.dump({"neighbour_select": {"lanes": 2}}, f)
+        try:
+            robot = {"x": 0, "y": 0, "vx": 0, "vy": 0, "ax": 0, "ay": 0, "tx": 2048, "ty": 0}
+            step = json.dumps({"robots": [robot, dict(robot, x=4096, tx=-2048)]}) + "\n"
+            p = run(["eval", "step", "--impl", "tlm", "--rtl", "controller,scheduler", "--config", cfg,
+                     "--arch", arch], step)
+            one = run(["eval", "step", "--impl", "tlm", "--rtl", "controller,scheduler", "--config", cfg], step)
+        finally:
+            os.remove(cfg)
+            os.remove(arch)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+        self.assertIn("neighbour_select.lanes 2", p.stderr)
+        self.assertEqual(one.returncode, 0, one.stderr)
+
     def test_bad_line_names_the_field(self):
         p = run(["eval", "um", "--impl", "rtl"], json.dumps(UM_4_1) + "\n" + '{"x":1}\n')
         self.assertEqual(p.returncode, 2)

@@ -35,6 +35,7 @@
 
 #include "Vscheduler_rvo.h"
 #include "Vscheduler_rvo_nbr.h"
+#include "Vscheduler_rvo_nbr_l3.h"
 #include "Vscheduler_thesis.h"
 #include "regress/common/random_states.hpp"
 #include "rtl/bridge/axis_monitor.hpp"
@@ -240,11 +241,21 @@ struct StepStats {
     uint64_t flags[5] = {}, pred_overflow_steps = 0, robots = 0;
 };
 
+// The accepting edge A to the edge that takes the last neighbour list, n
+// robots through a block of L distance lanes (docs/rtl_neighbour_select.md:
+// G = ceil(n / L) rows of n pairs, the last robot in lane n - 1 - (G - 1) L;
+// one lane: n^2 + n + 4).
+uint64_t nbr_packet_edges(std::size_t n, unsigned lanes) {
+    const uint64_t groups = (n + lanes - 1) / lanes;
+    return (n - 1) + 3 + groups * n + (n - 1 - (groups - 1) * lanes) + 2;
+}
+
 // --- the bench ----------------------------------------------------------------------
 template <class M>
 class Bench {
   public:
-    Bench(const char* name, const golden::ControllerParams& p, uint64_t seed) : name_(name), p_(p) {
+    Bench(const char* name, const golden::ControllerParams& p, uint64_t seed, unsigned nbr_lanes = 1)
+        : name_(name), p_(p), nbr_lanes_(nbr_lanes) {
         p_.normalise();
         up_.um = p_.um;
         up_.cd = p_.cd;
@@ -469,7 +480,7 @@ class Bench {
             // T2 + scheduler: start at A + 2 (with neighbour selection at
             // the last list's edge, A + n^2 + n + 4), prediction valid from
             // just after it.
-            const uint64_t to_start = golden::selects_all(p_.nbr) ? 2 : n * n + n + 4;
+            const uint64_t to_start = golden::selects_all(p_.nbr) ? 2 : nbr_packet_edges(n, nbr_lanes_);
             if (beats[j][0]->valid_edge != accept + to_start + 1)
                 fail(rj + "prediction request first sampled valid at edge " +
                      std::to_string(beats[j][0]->valid_edge) + ", want " + std::to_string(accept + to_start + 1) +
@@ -645,6 +656,7 @@ class Bench {
 
     const char* name_;
     golden::ControllerParams p_;
+    unsigned nbr_lanes_;
     eq::UnitParams up_;
     std::unique_ptr<VerilatedContext> ctx_;
     std::unique_ptr<M> m_;
@@ -709,6 +721,7 @@ template <class M>
 struct ModelParams {
     static golden::ControllerParams get(Policy policy) { return golden::default_params(policy); }
     static constexpr bool kSelects = false;
+    static constexpr unsigned kLanes = 1;
 };
 template <>
 struct ModelParams<Vscheduler_rvo_nbr> {
@@ -720,12 +733,18 @@ struct ModelParams<Vscheduler_rvo_nbr> {
         return p;
     }
     static constexpr bool kSelects = true;
+    static constexpr unsigned kLanes = 1;
+};
+// rvo_nbr_l3: the same selection through a block of 3 distance lanes.
+template <>
+struct ModelParams<Vscheduler_rvo_nbr_l3> : ModelParams<Vscheduler_rvo_nbr> {
+    static constexpr unsigned kLanes = 3;
 };
 // The edges the neighbour-selection packet adds before the controllers
-// start: A + n^2 + n + 4 instead of A + 2 (docs/rtl_scheduler.md).
+// start: A + n^2 + n + 4 instead of A + 2 with one lane (docs/rtl_scheduler.md).
 template <class M>
 uint64_t selection_edges(std::size_t n) {
-    return ModelParams<M>::kSelects ? n * n + n + 2 : 0;
+    return ModelParams<M>::kSelects ? nbr_packet_edges(n, ModelParams<M>::kLanes) - 2 : 0;
 }
 const char* policy_name(Policy p) { return p == Policy::rvo ? "rvo" : "thesis"; }
 
@@ -747,7 +766,7 @@ template <class M>
 void run_random(Policy policy, std::size_t n, uint64_t count, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " N=" + std::to_string(n) + " seed " + hex(seed);
-    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes);
     const Traffic* profiles[] = {&kFixed, &kRandomLatency, &kBackPressure};
     for (uint64_t k = 0; k < count && b.ok(); ++k) {
         const Traffic& t = *profiles[k % 3];
@@ -775,7 +794,7 @@ template <class M>
 void mixed_n(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " mixed N seed " + hex(seed);
-    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes);
     std::mt19937_64 r(seed);
     const Traffic* profiles[] = {&kFixed, &kRandomLatency, &kBackPressure};
     for (uint64_t k = 0; k < 300 && b.ok(); ++k) {
@@ -794,7 +813,7 @@ void fixed_timing(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const unsigned L = 5;
     const Traffic t{"fixed L = 5", {{L, L, 1.0}, {L, L, 1.0}, {L, L, 1.0}, {L, L, 1.0}, {L, L, 1.0}}, 1.0, 0, false};
-    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes);
     b.set_traffic(t, seed);
     using mrca::fixed::Q5_11;
     auto at_target = [](std::size_t n) {
@@ -847,7 +866,7 @@ template <class M>
 void reset_mid_step(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " reset seed " + hex(seed);
-    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes);
     std::mt19937_64 r(seed);
     const Traffic* profiles[] = {&kFixed, &kRandomLatency, &kBackPressure};
     for (uint64_t k = 0; k < 120 && b.ok(); ++k) {
@@ -872,7 +891,7 @@ template <class M>
 void refused_steps(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " refused seed " + hex(seed);
-    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes);
     const Traffic* profiles[] = {&kFixed, &kBackPressure};
     const long bad[] = {0, static_cast<long>(kNmax) + 1, 255, 256, 0x8000, 0xFFFF};
     for (uint64_t k = 0; k < 24 && b.ok(); ++k) {
@@ -889,5 +908,6 @@ void refused_steps(Policy policy, uint64_t seed) {
 SCH_POLICY_TESTS(Rvo, Vscheduler_rvo, Policy::rvo, 0x5c4ed00)
 SCH_POLICY_TESTS(Thesis, Vscheduler_thesis, Policy::thesis, 0x7e5155c0)
 SCH_POLICY_TESTS(RvoNeighbours, Vscheduler_rvo_nbr, Policy::rvo, 0x4eb5e1ec)
+SCH_POLICY_TESTS(RvoNeighboursThreeLanes, Vscheduler_rvo_nbr_l3, Policy::rvo, 0x4eb5e13c)
 
 }  // namespace

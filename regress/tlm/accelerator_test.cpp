@@ -249,6 +249,10 @@ TEST(Architecture, DefaultAndArchFilesGiveTheDocumentedCyclesPerUnit) {
     EXPECT_EQ(d.scheduler_cycles, 2u);
     EXPECT_EQ(d.controller_cycles, 1u);
     EXPECT_EQ(d.watchdog_cycles, 10000000u);
+    EXPECT_EQ(d.neighbour_lanes, 1u);
+    // swarm_256: eight distance lanes in its neighbour selection.
+    EXPECT_EQ(arch_file("swarm_256").neighbour_lanes, 8u);
+    EXPECT_EQ(arch_file("thesis_parallel").neighbour_lanes, 1u);
     const ArchitectureConfig s = arch_file("all_shared");
     expect_unit(s.update_unit, Mapping::shared, "iterative", 8, 8, "all-shared update_unit");
     expect_unit(s.collision_unit, Mapping::shared, "iterative", 10, 10, "all-shared collision_unit");

@@ -149,6 +149,32 @@ TEST(NeighbourSelectBlock, TimingIsTheRtlsForEveryRobotCount) {
     EXPECT_THROW(blocks::NeighbourSelect::timing_for(0, kT), std::invalid_argument);
 }
 
+// Distance lanes: the RTL bench's measured packet periods as typed numbers
+// (regress/equiv/neighbour_select_equiv_test.cpp, models n16l4 and n9l3;
+// latency = period - 2), and one lane is the formula above.
+TEST(NeighbourSelectBlock, TimingWithLanesIsTheRtlBenchsNumbers) {
+    struct LaneCase {
+        unsigned lanes;
+        std::size_t n;
+        unsigned latency, ii;
+    };
+    const LaneCase kLaneCases[] = {{4, 1, 4, 6},  {4, 2, 7, 9},  {4, 5, 17, 19}, {4, 9, 38, 40}, {4, 16, 85, 87},
+                                   {3, 1, 4, 6},  {3, 2, 7, 9},  {3, 5, 18, 20}, {3, 9, 40, 42}};
+    for (const LaneCase& c : kLaneCases) {
+        const protocol::UnitTiming t = blocks::NeighbourSelect::timing_for(c.n, kT, c.lanes);
+        EXPECT_EQ(t.latency, c.latency) << "lanes " << c.lanes << " n " << c.n;
+        EXPECT_EQ(t.ii, c.ii) << "lanes " << c.lanes << " n " << c.n;
+    }
+    for (std::size_t n = 1; n <= 64; ++n) {
+        EXPECT_EQ(blocks::NeighbourSelect::timing_for(n, kT, 1).latency, blocks::NeighbourSelect::timing_for(n, kT).latency);
+        // As many lanes as robots: one row of n pairs, then the lanes one a cycle.
+        EXPECT_EQ(blocks::NeighbourSelect::timing_for(n, kT, 64).latency, (n - 1) + 3 + n + (n - 1)) << n;
+    }
+    // 256 robots, 8 lanes (arch/swarm_256.json): 32 rows of 256 pairs instead of 256.
+    EXPECT_EQ(blocks::NeighbourSelect::timing_for(256, kT, 8).ii, 255u + 3u + 32u * 256u + 7u + 2u);
+    EXPECT_THROW(blocks::NeighbourSelect::timing_for(4, kT, 0), std::invalid_argument);
+}
+
 // 100,000 random packets of 8 robots, one at a time with random gaps before
 // each request and a consumer that takes each response after a random delay
 // (back-pressure on the response channel): every response byte for byte

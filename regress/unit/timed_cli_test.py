@@ -139,6 +139,14 @@ class TimedCli(unittest.TestCase):
         p = run(["eval", "step", "--impl", "tlm", "--arch", unknown], "")
         self.assertEqual(p.returncode, 2)
         self.assertIn("colision_unit", p.stderr)
+        for text, field in (('{"neighbour_select": {"lanes": 0}}', "neighbour_select.lanes"),
+                            ('{"neighbour_select": {"lanes": 65}}', "neighbour_select.lanes"),
+                            ('{"neighbour_select": {"lane": 2}}', "lane")):
+            bad = write_temp(text, ".json")
+            p = run(["eval", "step", "--impl", "tlm", "--arch", bad], "")
+            self.assertEqual(p.returncode, 2, text)
+            self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+            self.assertIn(field, p.stderr)
 
     def test_arch_needs_impl_tlm(self):
         p = run(["eval", "step", "--arch", os.path.join(ARCH, "all_shared.json")], "")

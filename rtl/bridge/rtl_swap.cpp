@@ -10,6 +10,7 @@
 #include "rtl/bridge/control_pins.hpp"
 #include "rtl/bridge/rtl_control_plane.hpp"
 #include "rtl/bridge/rtl_unit.hpp"
+#include "tlm/golden/neighbour_select.hpp"
 
 namespace mrca::rtl {
 
@@ -133,6 +134,10 @@ void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureCon
             throw std::invalid_argument(std::string(opt) + "scheduler_cycles " + std::to_string(arch.scheduler_cycles) +
                                         " / controller_cycles " + std::to_string(arch.controller_cycles) +
                                         " (the RTL FSMs take 2 / 1)");
+        if (arch.neighbour_lanes != 1 && !golden::selects_all(params.nbr))
+            throw std::invalid_argument(std::string(opt) + "neighbour_select.lanes " +
+                                        std::to_string(arch.neighbour_lanes) +
+                                        " (the Verilated schedulers' neighbour selection has 1 lane)");
     }
 }
 

@@ -74,6 +74,7 @@ module accelerator #(
   parameter integer NbrMaxNeighbours = 8,
   parameter integer NbrRadius        = 0,
   parameter integer NbrRadiusNone    = 1,
+  parameter integer NbrLanes         = 1,
   // The units.
   parameter integer UmPipelined     = 0,
   parameter integer UmShared        = 0,        // 0 per robot, 1 one pool
@@ -186,7 +187,7 @@ module accelerator #(
     .MaxIterations(MaxIterations), .RightHandRule(RightHandRule), .VMax(VMax), .GainQ8_8(GainQ8_8),
     .Bias(Bias), .RvoTable(RvoTable), .Tolerance(Tolerance), .SchedulerCycles(SchedulerCycles),
     .NbrSelect(NbrSelect), .NbrMaxNeighbours(NbrMaxNeighbours), .NbrRadius(NbrRadius),
-    .NbrRadiusNone(NbrRadiusNone)
+    .NbrRadiusNone(NbrRadiusNone), .NbrLanes(NbrLanes)
   ) u_scheduler (
     .aclk(aclk), .aresetn(aresetn),
     .s_axis_step_tvalid(s_axis_step_tvalid), .s_axis_step_tready(s_axis_step_tready),

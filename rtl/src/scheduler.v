@@ -85,7 +85,8 @@ module scheduler #(
   parameter integer NbrSelect        = 0,       // 1: candidates against the k nearest only
   parameter integer NbrMaxNeighbours = 8,       // k, 1..8 (the block's slots)
   parameter integer NbrRadius        = 0,       // Q5.11 m, 0..32767
-  parameter integer NbrRadiusNone    = 1        // 1: no radius limit
+  parameter integer NbrRadiusNone    = 1,       // 1: no radius limit
+  parameter integer NbrLanes         = 1        // the block's distance lanes, 1..64 (at most NMax)
 ) (
   input  wire                 aclk,
   input  wire                 aresetn,  // synchronous, active low
@@ -353,7 +354,8 @@ module scheduler #(
       wire                                  list_last;
       neighbour_select #(
         .NMax         (NMax),
-        .MaxNeighbours(8)
+        .MaxNeighbours(8),
+        .Lanes        (NbrLanes)
       ) u_nbr (
         .aclk                    (aclk),
         .aresetn                 (aresetn),

@@ -17,15 +17,21 @@ std::size_t at_least_one(std::size_t robots) {
 
 }  // namespace
 
-protocol::UnitTiming NeighbourSelect::timing_for(std::size_t robots, const sc_core::sc_time& clock_period) {
+protocol::UnitTiming NeighbourSelect::timing_for(std::size_t robots, const sc_core::sc_time& clock_period,
+                                                 unsigned lanes) {
     const std::size_t n = at_least_one(robots);
-    // n beats in, n^2 pairs, three pipeline stages (docs/rtl_neighbour_select.md).
-    return protocol::UnitTiming{clock_period, static_cast<unsigned>(n * n + n + 2), static_cast<unsigned>(n * n + n + 4)};
+    if (lanes == 0) throw std::invalid_argument("neighbour_select: lanes must be at least 1");
+    // n beats in, G rows of n pairs, three pipeline stages, then the last
+    // group's lanes one a cycle (docs/rtl_neighbour_select.md).
+    const std::size_t groups = (n + lanes - 1) / lanes;
+    const std::size_t last_lane = n - 1 - (groups - 1) * lanes;
+    const std::size_t latency = (n - 1) + 3 + groups * n + last_lane;
+    return protocol::UnitTiming{clock_period, static_cast<unsigned>(latency), static_cast<unsigned>(latency + 2)};
 }
 
 NeighbourSelect::NeighbourSelect(const sc_core::sc_module_name& name, const sc_core::sc_time& clock_period,
-                                 std::size_t robots)
-    : TimedTarget(name, timing_for(robots, clock_period),
+                                 std::size_t robots, unsigned lanes)
+    : TimedTarget(name, timing_for(robots, clock_period, lanes),
                   at_least_one(robots) * axis::request_bytes(axis::Unit::neighbour_select),
                   robots * axis::response_bytes(axis::Unit::neighbour_select),
                   [robots](const uint8_t* in, std::size_t n, std::vector<uint8_t>& out) {

@@ -7,9 +7,11 @@
 // tables is an error response, as the RTL cannot hold it.
 //
 // Timing is the RTL's (docs/rtl_neighbour_select.md) for a consumer that
-// takes every result at once, in cycles of n = robots: END_REQ at the first
-// beat's edge, the result at the last robot's TVALID:
-//   latency n^2 + n + 2, II n^2 + n + 4 (the next packet's first beat).
+// takes every result at once, in cycles of n = robots and L distance lanes
+// (G = ceil(n / L) groups of rows, the last robot in lane l = n - 1 - (G-1) L):
+// END_REQ at the first beat's edge, the result at the last robot's TVALID:
+//   latency (n - 1) + 3 + G n + l, II latency + 2 (the next packet's first
+//   beat); one lane: n^2 + n + 2 and n^2 + n + 4.
 #pragma once
 
 #include <cstddef>
@@ -20,10 +22,12 @@ namespace mrca::blocks {
 
 class NeighbourSelect : public protocol::TimedTarget {
   public:
-    NeighbourSelect(const sc_core::sc_module_name& name, const sc_core::sc_time& clock_period, std::size_t robots);
+    NeighbourSelect(const sc_core::sc_module_name& name, const sc_core::sc_time& clock_period, std::size_t robots,
+                    unsigned lanes = 1);
 
-    // The timing above for n robots (n >= 1).
-    static protocol::UnitTiming timing_for(std::size_t robots, const sc_core::sc_time& clock_period);
+    // The timing above for n robots (n >= 1) and L lanes (L >= 1).
+    static protocol::UnitTiming timing_for(std::size_t robots, const sc_core::sc_time& clock_period,
+                                           unsigned lanes = 1);
 
     std::size_t robots() const { return robots_; }
 

@@ -105,7 +105,7 @@ ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden:
     ArchitectureConfig a = default_architecture(cordic);
     const Fields f(j, "");
     f.only({"name", "clock_ns", "update_unit", "collision_unit", "velocity_selector", "cordic",
-            "scheduler_cycles", "controller_cycles", "watchdog_cycles"});
+            "scheduler_cycles", "controller_cycles", "watchdog_cycles", "neighbour_select"});
     if (f.has("name")) a.name = f.string("name");
     if (f.has("clock_ns")) {
         const nlohmann::json& c = f.member("clock_ns");
@@ -121,6 +121,11 @@ ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden:
     if (f.has("controller_cycles")) a.controller_cycles = static_cast<unsigned>(f.integer("controller_cycles", 0, 1000));
     if (f.has("watchdog_cycles"))
         a.watchdog_cycles = static_cast<uint64_t>(f.integer("watchdog_cycles", 1, INT64_MAX / 1000));
+    if (f.has("neighbour_select")) {
+        const Fields n(f.member("neighbour_select"), f.path("neighbour_select"));
+        n.only({"lanes"});
+        if (n.has("lanes")) a.neighbour_lanes = static_cast<unsigned>(n.integer("lanes", 1, 64));
+    }
     check_architecture(a);
     return a;
 }
@@ -142,6 +147,9 @@ nlohmann::ordered_json to_json(const ArchitectureConfig& a) {
     j["scheduler_cycles"] = a.scheduler_cycles;
     j["controller_cycles"] = a.controller_cycles;
     j["watchdog_cycles"] = a.watchdog_cycles;
+    // Written only when it differs from one lane: every earlier file and
+    // run's config.json stays byte for byte what it was.
+    if (a.neighbour_lanes != 1) j["neighbour_select"] = {{"lanes", a.neighbour_lanes}};
     return j;
 }
 

@@ -10,8 +10,12 @@
 //   "collision_unit":    {"mapping": "per_robot", "count": "n-1", "micro_architecture": "iterative"},
 //   "velocity_selector": {"mapping": "per_robot", "count": 1},
 //   "cordic":            {"mapping": "per_robot", "count": 1,     "micro_architecture": "parallel"},
-//   "scheduler_cycles": 2, "controller_cycles": 1, "watchdog_cycles": 10000000
+//   "scheduler_cycles": 2, "controller_cycles": 1, "watchdog_cycles": 10000000,
+//   "neighbour_select":  {"lanes": 1}
 // }
+// "neighbour_select" (optional) is the scheduler's neighbour-selection block,
+// used when the parameters select neighbours: its distance lanes, the rows
+// (robots) whose pairs it walks at once.
 // Every unit accepts optional "latency" and "ii" (cycles) that override the
 // micro-architecture's; the RTL must then be given the same.
 #pragma once
@@ -53,6 +57,7 @@ struct ArchitectureConfig {
     unsigned scheduler_cycles = 2;     // target checker: subtract, square-sum and compare
     unsigned controller_cycles = 1;    // registered decision: from the edge a controller learns an input to its request's handshake
     uint64_t watchdog_cycles = 10'000'000;  // a step longer than this reports itself
+    unsigned neighbour_lanes = 1;      // neighbour_select.lanes, 1..64
 };
 
 // Timing of each micro-architecture (cycles). The RTL implements exactly these.

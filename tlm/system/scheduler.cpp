@@ -23,7 +23,8 @@ Scheduler::Scheduler(const sc_core::sc_module_name& name, const golden::Controll
         const std::string problem = axis::neighbour_slots_problem(params_.nbr);
         if (!problem.empty()) throw config::ConfigError("max_neighbours", problem);
         nbr_port_ = std::make_unique<protocol::TimedInitiator>("nbr_port");
-        nbr_ = std::make_unique<blocks::NeighbourSelect>("neighbour_select", clock_, controllers_.size());
+        nbr_ = std::make_unique<blocks::NeighbourSelect>("neighbour_select", clock_, controllers_.size(),
+                                                         arch.neighbour_lanes);
         nbr_port_->socket.bind(nbr_->socket);
     }
 }
