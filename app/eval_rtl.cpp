@@ -95,7 +95,11 @@ RtlBlockRunner::RtlBlockRunner(const std::string& block, const golden::Controlle
                                const system::ArchitectureConfig& arch, rtl::RtlWaveforms* waves)
     : block_(block), params_(params) {
     if (block == "nbr") {
-        nbr_ = rtl::make_neighbour_select_pins();
+        try {
+            nbr_ = rtl::make_neighbour_select_pins(arch.neighbour_lanes);
+        } catch (const std::invalid_argument& e) {
+            throw UsageError(std::string("--arch: ") + e.what());
+        }
         if (waves != nullptr) {
             try {
                 nbr_->open_trace(waves->file_for("neighbour_select"),

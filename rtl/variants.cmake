@@ -58,8 +58,9 @@ set(MRCA_RTL_VARIANTS
   "scheduler          rvo_nbr_l3    equiv   Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0 NbrLanes=3"
   # Neighbour selection (docs/rtl_neighbour_select.md), the field tables' 8
   # neighbour slots; NMax 9 is not a power of two (ids and counters of
-  # unequal widths). n64 is `mrca eval nbr --impl rtl`'s (one bridge
-  # variant: rtl/bridge/neighbour_select_pins.cpp takes the first).
+  # unequal widths). n64 and n64l8 are `mrca eval nbr --impl rtl`'s
+  # (rtl/bridge/neighbour_select_pins.cpp takes the one with the
+  # architecture's lanes).
   "neighbour_select   n16           equiv   NMax=16 MaxNeighbours=8 Lanes=1"
   "neighbour_select   n9            equiv   NMax=9 MaxNeighbours=8 Lanes=1"
   # Distance lanes: 4 of 16 (groups fill), 3 of 9 (n = 9 fills three groups,
@@ -67,6 +68,8 @@ set(MRCA_RTL_VARIANTS
   "neighbour_select   n16l4         equiv   NMax=16 MaxNeighbours=8 Lanes=4"
   "neighbour_select   n9l3          equiv   NMax=9 MaxNeighbours=8 Lanes=3"
   "neighbour_select   n64           bridge  NMax=64 MaxNeighbours=8 Lanes=1"
+  # `mrca eval nbr --impl rtl --arch arch/swarm_256.json`: its 8 lanes.
+  "neighbour_select   n64l8         bridge  NMax=64 MaxNeighbours=8 Lanes=8"
 )
 
 # mrca_rtl_variant_list(block use out): the entries of `block` built for

@@ -532,6 +532,40 @@ class NeighbourSelect(EvalTestCase):
             self.assertEqual((r.pop("cycles"), r.pop("ii_cycles")), (n * n + n + 2, n * n + n + 4), "line %d" % (k + 1))
             self.assertEqual(r, g, "line %d: RTL lists differ from golden" % (k + 1))
 
+    def test_nbr_impl_rtl_with_eight_lanes_equals_golden_eight_times_sooner(self):
+        # arch/swarm_256.json's 8 distance lanes: the same lists as golden,
+        # latency (n - 1) + 3 + G n + l_last with G = ceil(n / 8) rows of n
+        # pairs and l_last the last robot's lane, II two more
+        # (docs/rtl_neighbour_select.md); 64 robots 585 instead of 4,162.
+        arch = os.path.join(HERE, "..", "..", "arch", "swarm_256.json")
+        rng = random.Random(0x4eb8)
+        lines = []
+        for t in range(60):
+            n = (64, 1, 8, 9, 16, 17)[t] if t < 6 else rng.randint(2, 64)
+            spread = rng.choice((0, 400, 4096, 32767))
+            line = {"robots": [{"x": rng.randint(-spread, spread), "y": rng.randint(-spread, spread)}
+                               for _ in range(n)], "max_neighbours": rng.randint(1, 8)}
+            if t % 2:
+                line["neighbour_radius"] = rng.choice((0, 2048, 4096, rng.randint(0, 32767)))
+            lines.append(line)
+        rtl = self.eval_ok("nbr", lines, "--impl", "rtl", "--arch", arch)
+        gold = self.eval_ok("nbr", lines)
+        self.assertEqual(len(rtl), len(lines))
+        self.assertEqual(rtl[0]["cycles"], 585)
+        for k, (r, g, line) in enumerate(zip(rtl, gold, lines)):
+            n = len(line["robots"])
+            groups = (n + 7) // 8
+            latency = (n - 1) + 3 + groups * n + (n - 1 - (groups - 1) * 8)
+            self.assertEqual((r.pop("cycles"), r.pop("ii_cycles")), (latency, latency + 2), "line %d" % (k + 1))
+            self.assertEqual(r, g, "line %d: RTL lists differ from golden" % (k + 1))
+
+    def test_nbr_impl_rtl_refuses_lanes_it_was_not_built_with(self):
+        arch = write_temp(json.dumps({"neighbour_select": {"lanes": 3}}))
+        self.addCleanup(os.unlink, arch)
+        p = run(["eval", "nbr", "--impl", "rtl", "--arch", arch], [nbr_robots((0, 0))])
+        self.assertEqual(p.returncode, 2)
+        self.assert_one_error_line(p, "neighbour_select.lanes 3")
+
     def test_nbr_impl_rtl_refuses_what_the_block_cannot_hold(self):
         too_many = {"robots": [{"x": i, "y": 0} for i in range(65)]}
         self.assert_bad_line("nbr", [nbr_robots((0, 0))], too_many, "robots", "--impl", "rtl")

@@ -97,12 +97,16 @@ class Pins final : public NeighbourSelectPins {
 
 }  // namespace
 
-std::unique_ptr<NeighbourSelectPins> make_neighbour_select_pins() {
-#define MRCA_NBR(Model, Root, params, NMax, MaxNeighbours, Lanes) \
-    return std::make_unique<Pins<Model>>(std::string(#Model).substr(1), NMax);
+std::unique_ptr<NeighbourSelectPins> make_neighbour_select_pins(unsigned lanes) {
+    std::string built;
+#define MRCA_NBR(Model, Root, params, NMax, MaxNeighbours, Lanes)                          \
+    if ((Lanes) == lanes) return std::make_unique<Pins<Model>>(std::string(#Model).substr(1), NMax); \
+    built += (built.empty() ? "" : ", ") + std::to_string(Lanes);
     MRCA_RTL_VARIANTS_neighbour_select(MRCA_NBR)
 #undef MRCA_NBR
-    throw std::logic_error("neighbour_select RTL: no bridge variant built (rtl/variants.cmake)");
+    if (built.empty()) throw std::logic_error("neighbour_select RTL: no bridge variant built (rtl/variants.cmake)");
+    throw std::invalid_argument("neighbour_select.lanes " + std::to_string(lanes) +
+                                ": this build's Verilated neighbour_select has " + built + " lanes");
 }
 
 }  // namespace mrca::rtl

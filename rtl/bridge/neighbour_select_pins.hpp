@@ -30,7 +30,9 @@ class NeighbourSelectPins {
     virtual void open_trace(const std::string& path, uint64_t period_ps) = 0;
 };
 
-// The built variant (MaxNeighbours = the field tables' 8 slots).
-std::unique_ptr<NeighbourSelectPins> make_neighbour_select_pins();
+// The built variant with `lanes` distance lanes (MaxNeighbours = the field
+// tables' 8 slots); std::invalid_argument naming the built lane counts if
+// none has that many.
+std::unique_ptr<NeighbourSelectPins> make_neighbour_select_pins(unsigned lanes = 1);
 
 }  // namespace mrca::rtl
