@@ -177,6 +177,7 @@ struct Variant {
     // ("update_unit", "collision_unit", "cordic") set to area_micro.
     std::string area_block, area_unit, area_micro;
     unsigned area_slots = 8;  // neighbour_select: NMax
+    unsigned area_lanes = 1;  // neighbour_select: Lanes (the architecture's neighbour_select.lanes)
     ordered_json area;  // lut, ff, dsp, bram (synth_area)
 };
 
@@ -593,17 +594,26 @@ std::vector<BlockSpec> blocks(const golden::ControllerParams& p, const system::A
         out.push_back(b);
     }
     {
-        // Not yet wired into the accelerator (docs/rtl_neighbour_select.md);
-        // its variants are robot capacities, its timing depends on the packet.
+        // Inside the scheduler when it selects neighbours (not in this
+        // package's control plane); its variants are robot capacities and
+        // distance lanes, its timing depends on the packet and the lanes.
         BlockSpec b{"neighbour_select", "neighbour_select", "nbr",
-                    {{"NMax", 16}, {"MaxNeighbours", static_cast<long>(axis::kNeighbourSlots)}}, {}, {}};
-        for (long nmax : {16L, 17L}) {
+                    {{"NMax", 16}, {"MaxNeighbours", static_cast<long>(axis::kNeighbourSlots)}, {"Lanes", 1}},
+                    {},
+                    {}};
+        // 17 and 3: widths that are not powers of two, a last group of lanes
+        // that is not full.
+        for (const auto& [nmax, lanes] : {std::pair{16L, 1L}, {17L, 1L}, {16L, 4L}, {17L, 3L}}) {
             Variant v;
-            v.name = "nmax" + std::to_string(nmax);
-            v.micro = "all-pairs pipeline, 8-entry insertion sorter";
-            v.params = {{"NMax", nmax}};
+            v.name = "nmax" + std::to_string(nmax) + (lanes == 1 ? "" : "_lanes" + std::to_string(lanes));
+            v.micro = lanes == 1 ? "all-pairs pipeline, 8-entry insertion sorter"
+                                 : std::to_string(lanes) + " distance lanes, each an all-pairs pipeline and an "
+                                                           "8-entry insertion sorter";
+            v.params = {{"NMax", nmax}, {"Lanes", lanes}};
             v.area_block = "neighbour_select";
             v.area_slots = static_cast<unsigned>(nmax);
+            v.area_lanes = static_cast<unsigned>(lanes);
+            v.chosen = static_cast<unsigned>(lanes) == arch.neighbour_lanes;
             b.variants.push_back(v);
         }
         b.sets.push_back({"", axis::Unit::neighbour_select, {}, {}, {}, {}, {}, 0});
@@ -631,6 +641,7 @@ void synthesise_variants(std::vector<BlockSpec>& bs, const golden::ControllerPar
                                     : unit == "collision_unit" ? a.collision_unit
                                                                : a.cordic;
             if (!all[k]->area_micro.empty()) u.micro_architecture = all[k]->area_micro;
+            a.neighbour_lanes = all[k]->area_lanes;
             AreaRequest rk = r;
             rk.slots = all[k]->area_slots;
             running.push_back(std::async(std::launch::async,
@@ -764,8 +775,11 @@ BlockText block_text(const std::string& block) {
         return {"For every robot of a packet (one control step), the ids of the k nearest other robots within a "
                 "radius: `d2 = (x_j - x_i)^2 + (y_j - y_i)^2`, in range when `j != i` and `d2 <= radius^2` (every "
                 "robot when `radius_none`), nearest first, ties by robot id, at most k (`max_neighbours`, 0: all). "
-                "An all-pairs pipeline (one pair per cycle) feeds an insertion sorter of `MaxNeighbours` entries. "
-                "Bit-exact with `tlm/golden/neighbour_select.cpp`. Not yet wired into the accelerator top.",
+                "An all-pairs pipeline (one pair per cycle) feeds an insertion sorter of `MaxNeighbours` entries; "
+                "with `Lanes` L > 1 there are L of them, each walking one robot's row of a group of L robots at "
+                "once. Bit-exact with `tlm/golden/neighbour_select.cpp`. In the accelerator it sits inside the "
+                "scheduler when that is built with `NbrSelect = 1` (this package's control-plane testbenches do "
+                "not select neighbours).",
                 "Positions Q5.11 (int16); distances are exact unsigned Q10.22 (33 bits), the radius Q5.11 in 15 "
                 "bits ([0, 16) m); nothing rounds or saturates. Ids are the robots' places in the packet.",
                 "The RTL keeps at most `MaxNeighbours` (8 in the field tables' slots): k = 0 or k > 8 equals the "
@@ -892,30 +906,38 @@ std::string datasheet(const BlockSpec& b, const std::vector<Port>& ports, const 
          "stalled by an earlier beat (then the output register loads at the edge that earlier beat is taken). "
          "II: cycles between two accepted input beats.\n\n";
     if (packet) {
-        o << "For a packet of n robots whose TLAST beat is accepted at edge A, and results taken at once: robot "
-             "i's result is valid from edge `A + 3 + (i + 1) n` (first result after `n + 3` cycles, then one every "
-             "n cycles: n pairs per row, one pair per cycle), input beats one per cycle while loading, and the "
-             "next packet's first beat is accepted at the edge after the last result is taken. The computation "
-             "freezes only while a finished row waits for the output register. The testbench checks TVALID and "
+        o << "For a packet of n robots whose TLAST beat is accepted at edge A, L = `Lanes` distance lanes, and "
+             "results taken at once: the block walks the rows of L robots at a time (n pairs per row, one pair "
+             "per cycle and lane), and robot `i = g L + l` (group g, lane l) is valid from edge "
+             "`A + 3 + (g + 1) n + l`. With one lane: robot i from `A + 3 + (i + 1) n`, the first after `n + 3` "
+             "cycles, then one every n cycles. Input beats come one per cycle while loading, and the next "
+             "packet's first beat is accepted at the edge after the last result is taken. A finished group "
+             "waits (and the computation freezes) while the output register is full or a lane of the previous "
+             "group still waits; the waiting lanes go out one per cycle. The testbench checks TVALID and "
              "TREADY against this model in every cycle. Per packet, as the timed model "
              "(`blocks::NeighbourSelect`) has it (first beat accepted to the last result's TVALID, and the first "
              "beat to the next packet's first beat):\n\n"
-          << "| robots n | first result after TLAST | result spacing | packet latency | packet II |\n"
+          << "| robots n | lanes L | first result after TLAST | packet latency | packet II |\n"
              "|---|---|---|---|---|\n";
-        for (std::size_t n : {1, 2, 5, 8, 9, 16}) {
-            const protocol::UnitTiming tm =
-                blocks::NeighbourSelect::timing_for(n, sc_core::sc_time(arch.clock_ns, sc_core::SC_NS));
-            // TLAST comes n - 1 edges after the first beat, the last result
-            // (n - 1) n after the first one.
-            o << "| " << n << " | " << tm.latency - (n - 1) - (n - 1) * n << " | "
-              << (n > 1 ? std::to_string(n) : "-") << " | " << tm.latency << " | " << tm.ii << " |\n";
-        }
-        o << "\nVariants (robot capacity; the timing depends on the packet only):\n\n"
+        std::vector<unsigned> lanes;
+        for (const Variant& v : b.variants)
+            if (std::find(lanes.begin(), lanes.end(), v.area_lanes) == lanes.end()) lanes.push_back(v.area_lanes);
+        std::sort(lanes.begin(), lanes.end());
+        for (unsigned l : lanes)
+            for (std::size_t n : {1, 2, 5, 8, 9, 16}) {
+                const protocol::UnitTiming tm =
+                    blocks::NeighbourSelect::timing_for(n, sc_core::sc_time(arch.clock_ns, sc_core::SC_NS), l);
+                // TLAST comes n - 1 edges after the first beat.
+                o << "| " << n << " | " << l << " | " << 3 + n << " | " << tm.latency << " | " << tm.ii << " |\n";
+            }
+        o << "\nVariants (robot capacity and lanes; the timing depends on the packet and the lanes; \"this "
+             "architecture\": the lanes of its `neighbour_select.lanes`, "
+          << arch.neighbour_lanes << "):\n\n"
              "| variant | micro-architecture | testbench parameters | this architecture |\n|---|---|---|---|\n";
         for (const Variant& v : b.variants) {
             o << "| " << v.name << " | " << v.micro << " | ";
             for (const auto& [k, val] : v.params) o << "`" << k << "=" << val << "` ";
-            o << "| not wired in yet |\n";
+            o << "| " << (v.chosen ? "yes" : "") << " |\n";
         }
     } else if (b.block == "velocity_selector") {
         o << "| variant | micro-architecture | own cycles | CORDIC latency per call | latency | II | testbench parameters | this architecture |\n"
@@ -944,8 +966,8 @@ std::string datasheet(const BlockSpec& b, const std::vector<Port>& ports, const 
     o << "## Back-pressure and reset\n\n";
     if (packet)
         o << "`s_axis_robot_tready` is 1 exactly while the block loads a packet. A stalled result (TVALID high, "
-             "TREADY low) holds TVALID, TDATA, TUSER and TLAST; the pairs of the next row run on until that row "
-             "finishes and needs the output register. `aresetn` is synchronous and active low: it forgets the "
+             "TREADY low) holds TVALID, TDATA, TUSER and TLAST; the pairs of the next row (group of lanes) run on "
+             "until it finishes and needs the output register. `aresetn` is synchronous and active low: it forgets the "
              "packet in flight and returns to loading.\n\n";
     else o << "A stalled output (TVALID high, TREADY low) holds TVALID, TDATA, TUSER and TLAST stable until the beat "
          "is taken; the unit keeps accepting while it has room and then lowers its input TREADY. Input TREADY "
@@ -1143,7 +1165,7 @@ std::string index_html(const std::vector<BlockSpec>& bs, const golden::Controlle
             if (b.block == "velocity_selector")
                 o << v.name << ": " << v.latency << " own + " << v.ii << " per CORDIC call<br>";
             else if (b.block == "neighbour_select")
-                o << v.name << ": robot i of n after 3 + (i + 1) n<br>";
+                o << v.name << ": robot g L + l of n after 3 + (g + 1) n + l<br>";
             else o << v.name << ": " << v.latency << " / " << v.ii << "<br>";
         }
         o << "</td></tr>\n";
@@ -1444,7 +1466,7 @@ int run_spec(const SpecOptions& o) {
                     vj["own_cycles"] = v.latency;
                     vj["cordic_latency"] = v.ii;
                 } else if (b.block == "neighbour_select") {
-                    vj["latency"] = "robot i of n: 3 + (i + 1) n cycles after the TLAST beat";
+                    vj["latency"] = "robot i = g L + l of n (L lanes): 3 + (g + 1) n + l cycles after the TLAST beat";
                 } else {
                     vj["latency"] = v.latency;
                     vj["ii"] = v.ii;
@@ -1456,7 +1478,7 @@ int run_spec(const SpecOptions& o) {
             }
             e["variants"] = vars;
             if (b.block == "neighbour_select") {
-                e["units_for_robots"] = nullptr;  // not in the accelerator yet
+                e["units_for_robots"] = nullptr;  // inside the scheduler, not a pool of units
             } else {
                 system::UnitConfig u = system::unit_config(arch, b.sets.front().unit);
                 e["units_for_robots"] = u.units(o.robots);

@@ -36,7 +36,7 @@ VARIANTS = {
     "collision_unit": ["iterative", "pipelined"],
     "cordic": ["translate_parallel", "translate_word_serial", "rotate_parallel", "rotate_word_serial"],
     "velocity_selector": ["fsm_cordic_parallel", "fsm_cordic_word_serial"],
-    "neighbour_select": ["nmax16", "nmax17"],
+    "neighbour_select": ["nmax16", "nmax17", "nmax16_lanes4", "nmax17_lanes3"],
 }
 EVAL = {"update_unit": "um", "collision_unit": "cd", "cordic": "cordic", "velocity_selector": "vs",
         "neighbour_select": "nbr"}
@@ -346,6 +346,26 @@ class SimulatorTest(SpecCase):
         self.assertFalse(ok, log)
         self.assertIn("MISMATCH neighbour_select packet %d robot 1: TDATA" % pk, log)
 
+    def test_neighbour_select_lanes_testbench_fails_when_a_group_overwrites_held_lanes(self):
+        pkg = self.spec()
+        lanes = {"NMax": 16, "Lanes": 4}
+        ok, log = self.icarus(pkg, "neighbour_select", lanes)
+        self.assertTrue(ok, log)
+        # a finished group loads although lanes of the group before still wait
+        path = os.path.join(pkg, "rtl", "neighbour_select.v")
+        text = open(path).read()
+        old = "wire adv      = !finished || (out_en && !hold_busy);"
+        self.assertIn(old, text)
+        open(path, "w").write(text.replace(old, "wire adv      = !finished || out_en;"))
+        try:
+            ok, log = self.icarus(pkg, "neighbour_select", lanes)
+            self.assertFalse(ok, log)
+            self.assertRegex(log, r"MISMATCH neighbour_select packet \d+ robot \d+: (latency|TDATA)")
+            # one lane has no held lanes: the same mutation changes nothing there
+            self.assertTrue(self.icarus(pkg, "neighbour_select", {})[0])
+        finally:
+            open(path, "w").write(text)
+
     def test_corrupted_vector_fails_naming_its_index(self):
         pkg = self.spec()
         for block, sub, channel, params in [("update_unit", "", "m_axis_prediction", {}),
@@ -414,7 +434,13 @@ class DatasheetTest(SpecCase):
                 entry = [v for v in manifest["blocks"][block]["variants"] if v["name"] == variant][0]
                 self.assertEqual(entry["area"], area, (block, variant))
                 if block == "neighbour_select":
-                    p = subprocess.run([MRCA, "synth", module, "--robots", variant[4:], "--cache", CACHE],
+                    nmax, _, lanes = variant[4:].partition("_lanes")
+                    arch = json.load(open(os.path.join(REPO, "arch", "thesis_parallel.json")))
+                    arch["neighbour_select"] = {"lanes": int(lanes or 1)}
+                    arch_file = os.path.join(self.tmp, "area_nbr.json")
+                    with open(arch_file, "w") as f:
+                        json.dump(arch, f)
+                    p = subprocess.run([MRCA, "synth", module, "--robots", nmax, "--arch", arch_file, "--cache", CACHE],
                                        capture_output=True, text=True, timeout=600)
                     self.assertEqual(p.returncode, 0, p.stderr)
                     got = [b for b in json.loads(p.stdout)["blocks"] if b["block"] == module][0]
