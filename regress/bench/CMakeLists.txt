@@ -14,6 +14,19 @@ add_custom_target(closed_loop_bench
   USES_TERMINAL
   COMMENT "mrca run on circle scenes (N = 3, 16, 64), 3 repetitions each")
 
+# The same at scale, with the 256-robot architecture and its neighbour
+# selection (each robot's 8 nearest within 2 m), circles of 64 and 128:
+#   cmake --build build --target closed_loop_scale_bench
+add_custom_target(closed_loop_scale_bench
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_closed_loop_bench.py
+          --mrca $<TARGET_FILE:mrca> --robots 64,128
+          --arch ${PROJECT_SOURCE_DIR}/arch/swarm_256.json
+          --config ${CMAKE_CURRENT_SOURCE_DIR}/select_8_within_2m.json
+          --out ${CMAKE_CURRENT_BINARY_DIR}/closed_loop_rtf_scale.json
+  DEPENDS mrca
+  USES_TERMINAL
+  COMMENT "mrca run on circles of 64 and 128, swarm-256 with neighbour selection, 3 repetitions each")
+
 # RTL twins against TLM and golden (docs/bridge.md): per-block evaluations per
 # second, and mrca run all-TLM / --rtl mixes / all (wall, RTF, ratios):
 #   cmake --build build --target rtl_bench

@@ -3,14 +3,16 @@
 
 Runs `mrca run` on the circle scene (robots on a ring swapping to the
 antipodal point, `mrca scenario circle --robots N`) for each N, several
-repetitions each, with the default thesis-parallel architecture and the rvo
-policy, and writes one JSON document with the medians and the machine it ran
-on; prints a table. The real-time factor is robot seconds per wall second
+repetitions each, with the rvo policy and the default thesis-parallel
+architecture (or --arch, and --config for parameters such as the neighbour
+selection), and writes one JSON document with the medians, the options and
+the machine it ran on; prints a table. The real-time factor is robot seconds per wall second
 (summary.json's real_time_factor); cpu_rtf is robot seconds per CPU second of
 the mrca process, which a machine shared with other jobs disturbs less.
 
 Usage: run_closed_loop_bench.py --mrca PATH [--robots 3,16,64] [--reps 3]
-                                [--duration S] [--out FILE.json]
+                                [--duration S] [--arch A.json] [--config C.json]
+                                [--out FILE.json]
 """
 
 import argparse
@@ -27,10 +29,20 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_host import children_cpu_s, machine_info  # noqa: E402
 
 
-def run_once(mrca, scene, out_dir, duration):
+def repo_path(path):
+    """A path as the recorded command shows it: from the repository's root, no machine path."""
+    repo = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+    return os.path.relpath(os.path.abspath(path), repo)
+
+
+def run_once(mrca, scene, out_dir, duration, arch, config):
     args = [mrca, "run", scene, "--out", out_dir, "--no-plot", "--trace-steps", "0", "--log-level", "error"]
     if duration:
         args += ["--duration", str(duration)]
+    if arch:
+        args += ["--arch", arch]
+    if config:
+        args += ["--config", config]
     cpu0 = children_cpu_s()
     t0 = time.monotonic()
     p = subprocess.run(args, capture_output=True, text=True)
@@ -65,11 +77,23 @@ def main():
     ap.add_argument("--robots", default="3,16,64", help="comma-separated robot counts")
     ap.add_argument("--reps", type=int, default=3)
     ap.add_argument("--duration", type=float, default=0, help="robot-time limit (default: the scene's)")
+    ap.add_argument("--arch", default="", help="architecture file (default: mrca's, thesis-parallel)")
+    ap.add_argument("--config", default="", help="parameters file, e.g. a neighbour selection (docs/config.md)")
     ap.add_argument("--out", default="", help="write the JSON here (default: stdout only)")
     o = ap.parse_args()
     if not o.mrca or not os.path.isfile(o.mrca):
         sys.exit("run_closed_loop_bench.py: --mrca PATH to the mrca binary is required")
-    counts = [int(x) for x in o.robots.split(",") if x]
+    for field in ("arch", "config"):
+        if getattr(o, field) and not os.path.isfile(getattr(o, field)):
+            sys.exit("run_closed_loop_bench.py: --%s: no such file: %s" % (field, getattr(o, field)))
+    try:
+        counts = [int(x) for x in o.robots.split(",") if x]
+    except ValueError:
+        sys.exit("run_closed_loop_bench.py: --robots: not a comma-separated list of integers: " + o.robots)
+    if not counts or min(counts) < 1 or o.reps < 1:
+        sys.exit("run_closed_loop_bench.py: --robots and --reps: at least one robot count and one repetition")
+    arch = json.load(open(o.arch)) if o.arch else None
+    config = json.load(open(o.config)) if o.config else {}
     tmp = tempfile.mkdtemp(prefix="mrca-closed-loop-bench-")
     try:
         machine = machine_info()
@@ -82,7 +106,8 @@ def main():
                 sys.exit("mrca scenario failed: " + p.stderr.strip())
             runs = []
             for k in range(o.reps):
-                runs.append(run_once(o.mrca, scene, os.path.join(tmp, "run%d_%d" % (n, k)), o.duration))
+                runs.append(run_once(o.mrca, scene, os.path.join(tmp, "run%d_%d" % (n, k)), o.duration,
+                                     o.arch, o.config))
                 print("  circle %d, run %d: RTF %.3f (cpu %.3f), %.1f s robot time in %.1f s"
                       % (n, k + 1, runs[-1]["real_time_factor"], runs[-1]["cpu_rtf"], runs[-1]["robot_s"],
                          runs[-1]["wall_s"]), file=sys.stderr)
@@ -94,6 +119,7 @@ def main():
                 "median_cpu_rtf": statistics.median(r["cpu_rtf"] for r in runs),
                 "median_wall_s": statistics.median(r["wall_s"] for r in runs),
                 "robot_s": runs[0]["robot_s"],
+                "deadline_misses": runs[0]["deadline_misses"],
                 "all_reached": runs[0]["all_reached"],
                 "contacts": runs[0]["contacts"],
                 "min_separation_m": runs[0]["min_separation_m"],
@@ -102,7 +128,14 @@ def main():
                 "runs": runs,
             })
         doc = {
-            "benchmark": "closed-loop real-time factor (mrca run, circle scene, rvo, thesis-parallel, all TLM)",
+            "benchmark": "closed-loop real-time factor (mrca run, circle scene, rvo, %s, all TLM)"
+                         % (arch["name"] if arch else "thesis-parallel"),
+            "command": " ".join(["run_closed_loop_bench.py", "--robots", o.robots, "--reps", str(o.reps)]
+                                + (["--duration", str(o.duration)] if o.duration else [])
+                                + (["--arch", repo_path(o.arch)] if o.arch else [])
+                                + (["--config", repo_path(o.config)] if o.config else [])),
+            "architecture": arch,
+            "config": config,
             "machine": machine,
             "results": results,
         }
