@@ -1,6 +1,8 @@
 // `mrca scenario KIND [options]`: writes a built-in scene as a scenario file
 // (docs/scenario.md), on stdout or into -o FILE. Bad options get one line
 // naming the option, exit 2.
+#include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -10,6 +12,7 @@
 #include "app/commands.hpp"
 #include "env/scenario/generators.hpp"
 #include "env/scenario/scenario_json.hpp"
+#include "tlm/golden/robot_controller.hpp"
 
 namespace mrca::app {
 
@@ -35,6 +38,45 @@ std::string option_of(const std::string& field) {
     return it == names.end() ? field : it->second;
 }
 
+// The closest two robots' starts (or targets), m, and which robots.
+struct Closest {
+    double d = INFINITY;
+    std::size_t a = 0, b = 0;
+};
+Closest closest_pair(const scenario::Scenario& s, bool targets) {
+    Closest c;
+    for (std::size_t i = 0; i < s.robots.size(); ++i)
+        for (std::size_t j = i + 1; j < s.robots.size(); ++j) {
+            const auto& p = targets ? s.robots[i].target : s.robots[i].start;
+            const auto& q = targets ? s.robots[j].target : s.robots[j].start;
+            const double d = (p - q).norm();
+            if (d < c.d) c = {d, i, j};
+        }
+    return c;
+}
+
+// A scene whose robots start closer than the rvo policy's collision radius
+// (r2), or whose targets are closer than its radius against a parked robot
+// (r2_reached), is legal but gives the policy no collision-free command
+// there: say so on stderr, one line each (the circle's ring stops growing
+// at the floor, so a circle of more than ~235 robots starts that way).
+void warn_if_crowded(const scenario::Scenario& s) {
+    const golden::ControllerParams p = golden::default_params(golden::Policy::rvo);
+    for (bool targets : {false, true}) {
+        const double r = std::sqrt((targets ? p.r2_reached : p.r2).to_real());
+        const Closest c = closest_pair(s, targets);
+        if (c.d >= r) continue;
+        char line[320];
+        std::snprintf(line, sizeof line,
+                      "mrca scenario: warning: robots %d and %d %s %.4f m apart, inside the rvo policy's %s of "
+                      "%.4f m (%s): there it finds no collision-free command; fewer robots or more room avoid that",
+                      s.robots[c.a].id, s.robots[c.b].id, targets ? "have targets" : "start", c.d,
+                      targets ? "radius against a parked robot" : "collision radius", r,
+                      targets ? "r2_reached" : "r2");
+        std::cerr << line << "\n";
+    }
+}
+
 int run_scenario(const ScenarioOptions& o) {
     try {
         scenario::GeneratorOptions g;
@@ -48,6 +90,7 @@ int run_scenario(const ScenarioOptions& o) {
         if (given(o, "--controller")) g.wheel_controller = control::parse_wheel_controller(o.controller);
         if (given(o, "--name")) g.name = o.name;
         const scenario::Scenario s = scenario::make_scenario(o.kind, g);
+        warn_if_crowded(s);
         if (o.output.empty() || o.output == "-") {
             std::cout << scenario::to_text(s) << std::flush;
         } else {

@@ -533,6 +533,27 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
         config = self.write_scene('{"tau_q8_8": "long"}', "config.json")
         self.assert_rejected(scene, "--config", "tau_q8_8", args=["--config", config])
 
+    def test_scenario_command_warns_when_robots_start_inside_the_collision_radius(self):
+        # 256 robots on the ring the floor allows start 0.295 m apart, inside
+        # r2's 0.32 m: the scene is written, with one warning line
+        path = os.path.join(self.tmp, "c256.json")
+        p = mrca(["scenario", "circle", "--robots", "256", "-o", path])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(len(json.load(open(path))["robots"]), 256)
+        lines = p.stderr.splitlines()
+        self.assertEqual(len(lines), 1, p.stderr)
+        self.assertRegex(lines[0], r"^mrca scenario: warning: robots \d+ and \d+ start 0\.2945 m apart, inside "
+                                   r"the rvo policy's collision radius of 0\.3200 m \(r2\)")
+        # targets closer than r2_reached (0.29 m) get their own line; roomy scenes none
+        p = mrca(["scenario", "random", "--robots", "64", "--spacing", "0.28"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual([l.split(" apart")[0].split()[-3] for l in p.stderr.splitlines()], ["start", "targets"],
+                         p.stderr)
+        self.assertIn("(r2_reached)", p.stderr)
+        for kind in (["circle", "--robots", "200"], ["random", "--robots", "64"], ["thesis1"], ["default"]):
+            p = mrca(["scenario"] + kind)
+            self.assertEqual((p.returncode, p.stderr), (0, ""), kind)
+
     def test_scenario_command_rejects_option_that_does_not_apply(self):
         p = mrca(["scenario", "thesis1", "--robots", "5"])
         self.assertEqual(p.returncode, 2)
