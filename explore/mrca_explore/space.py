@@ -16,6 +16,9 @@ import random
 UNITS = ("update_unit", "collision_unit", "velocity_selector", "cordic")
 UNIT_FIELDS = ("mapping", "count", "micro_architecture", "latency", "ii")
 ARCH_TOP = ("clock_ns", "scheduler_cycles", "controller_cycles", "watchdog_cycles")
+# The neighbour selection's distance lanes (docs/timing.md), 1..64.
+ARCH_NESTED = ("neighbour_select.lanes",)
+MAX_LANES = 64
 POLICIES = ("thesis", "rvo")
 MAPPINGS = ("per_robot", "shared")
 TOP_KEYS = ("name", "description", "base", "params", "policy", "robots", "axes", "workload", "constraints",
@@ -117,7 +120,7 @@ def _classify(path, field, defaults):
     axis may use."""
     if path in ("robots", "policy"):
         return path
-    if path in ARCH_TOP:
+    if path in ARCH_TOP or path in ARCH_NESTED:
         return "arch"
     keys = path.split(".")
     if len(keys) == 2 and keys[0] in UNITS and keys[1] in UNIT_FIELDS:
@@ -125,9 +128,10 @@ def _classify(path, field, defaults):
     node = defaults
     for k in keys:
         if not isinstance(node, dict) or k not in node:
-            raise SpaceError(field, "unknown key '%s' (expected robots, policy, %s, UNIT.FIELD with UNIT in %s "
-                             "and FIELD in %s, or a parameter of docs/config.md such as cordic.iterations)"
-                             % (path, ", ".join(ARCH_TOP), "/".join(UNITS), "/".join(UNIT_FIELDS)))
+            raise SpaceError(field, "unknown key '%s' (expected robots, policy, %s, %s, UNIT.FIELD with UNIT in "
+                             "%s and FIELD in %s, or a parameter of docs/config.md such as cordic.iterations)"
+                             % (path, ", ".join(ARCH_TOP), ", ".join(ARCH_NESTED), "/".join(UNITS),
+                                "/".join(UNIT_FIELDS)))
         node = node[k]
     if isinstance(node, dict):
         raise SpaceError(field, "'%s' is a group of parameters; name one of its keys (%s)"
@@ -148,6 +152,8 @@ def _check_value(axis_kind, path, v, field):
     elif path.endswith(".count"):
         if v != "n-1" and not (_is_int(v) and v >= 1):
             raise SpaceError(field, "expected a positive integer or \"n-1\", got %s" % json.dumps(v))
+    elif path == "neighbour_select.lanes":
+        _positive_int(v, field, MAX_LANES)
     elif path.endswith(".micro_architecture"):
         if not isinstance(v, str):
             raise SpaceError(field, "expected a string, got %s" % json.dumps(v))

@@ -121,6 +121,8 @@ class ExploreTest(unittest.TestCase):
             (dict(base, axes={"collision_unit.colour": [1]}), "axes.collision_unit.colour: unknown key"),
             (dict(base, axes={"cordic": [1]}), "axes.cordic: 'cordic' is a group"),
             (dict(base, axes={"robots": [3, 0]}), "axes.robots[1]"),
+            (dict(base, axes={"neighbour_select.lanes": [1, 65]}), "axes.neighbour_select.lanes[1]"),
+            (dict(base, axes={"neighbour_select.colour": [1]}), "axes.neighbour_select.colour: unknown key"),
             (dict(base, axes={"collision_unit.count": []}), "axes.collision_unit.count: expected a non-empty list"),
             (dict(base, axes={"policy": ["rvo", "rvo"]}), "axes.policy: a value is listed twice"),
             (dict(base, workload={"generate": "spiral"}), "workload.generate"),
@@ -208,6 +210,27 @@ class ExploreTest(unittest.TestCase):
         self.assertGreater(blocks["arbiter_collision_unit"]["lut"], 100)
         self.assertEqual(per_robot["feasible"], "false", "dsp budget 90 excludes three of everything")
         self.assertIn("dsp", per_robot["reason"])
+
+    def test_neighbour_lanes_axis_trades_dsp_for_the_selections_cycles(self):
+        # 3 robots, each keeping its 1 nearest: the scheduler's selection
+        # block walks 3 rows with one lane, all 3 at once with three
+        doc = {"name": "lanes3", "base": os.path.join(ARCH, "thesis_parallel.json"), "robots": 3,
+               "params": {"max_neighbours": 1}, "axes": {"neighbour_select.lanes": [1, 3]},
+               "workload": {"generate": "random", "steps": 20, "seed": 5}}
+        _, out, _ = self.sweep(doc)
+        rows = {r["neighbour_select.lanes"]: r for r in read_csv(os.path.join(out, "points.csv"))}
+        self.assertEqual(sorted(rows), ["1", "3"])
+        one, three = rows["1"], rows["3"]
+        cfg = json.load(open(os.path.join(out, "points", three["point"], "arch.json")))
+        self.assertEqual(cfg["neighbour_select"], {"lanes": 3})
+        # the timed model's selection, (n - 1) + 3 + ceil(n / L) n + l_last + 2 cycles
+        # before the controllers start: 2 + 3 + 9 + 0 + 2 = 16 with one lane,
+        # 2 + 3 + 3 + 2 + 2 = 12 with three; the rest of a step is the same
+        for k in ("latency_p50_cycles", "latency_p99_cycles", "latency_max_cycles"):
+            self.assertEqual(int(one[k]) - int(three[k]), 4, k)
+        # each lane past the first: its two squarers' DSPs
+        self.assertEqual(int(three["dsp"]) - int(one["dsp"]), 4)
+        self.assertGreater(int(three["lut"]), int(one["lut"]))
 
     def test_pareto_csv_holds_exactly_the_non_dominated_feasible_points(self):
         _, out, _ = self.sweep()
