@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Score values of one accelerator parameter in closed loop: the rvo policy's tuning bench.
 
-For each value of --key (a top-level key of the parameter file, docs/config.md),
+For each value of --key (an integer key of the parameter file, docs/config.md;
+a nested one by its dotted path, e.g. path_planner.bias),
 runs the rvo policy on the ORCA comparison's scenes (peer_orca.py's, filtered
 by --families and --max-robots) in each world, on the golden accelerator, and
 writes under --out:
@@ -72,7 +73,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--mrca", default="build/app/mrca", help="the mrca binary")
     ap.add_argument("--out", default="out/policy_sweep", help="output directory")
-    ap.add_argument("--key", required=True, help="top-level parameter key, e.g. r2_reached (docs/config.md)")
+    ap.add_argument("--key", required=True, help="integer parameter key, e.g. r2_reached or path_planner.bias "
+                    "(docs/config.md)")
     ap.add_argument("--values", required=True, help="comma-separated raw integers of the key")
     ap.add_argument("--worlds", default="kinematic,ode", help="comma-separated of kinematic, ode")
     ap.add_argument("--families", default=",".join(FAMILIES), help="comma-separated of " + ", ".join(FAMILIES))
@@ -97,15 +99,25 @@ def main():
             bad("--families", f"unknown family '{f}' ({', '.join(FAMILIES)})")
 
     dump = subprocess.run([a.mrca, "eval", "--dump-config", "--policy", "rvo"], capture_output=True, text=True)
-    defaults = json.loads(dump.stdout)
-    if a.key not in defaults or not isinstance(defaults[a.key], int) or isinstance(defaults[a.key], bool):
+    node = json.loads(dump.stdout)
+    for k in a.key.split("."):
+        node = node.get(k) if isinstance(node, dict) else None
+    if not isinstance(node, int) or isinstance(node, bool):
         bad("--key", f"'{a.key}' is not an integer key of the parameter file (docs/config.md)")
+    default = node
+
+    def config_of(v):
+        """The parameter file that sets the key to v ({"path_planner": {"bias": v}} for a dotted key)."""
+        doc = v
+        for k in reversed(a.key.split(".")):
+            doc = {k: doc}
+        return doc
     os.makedirs(a.out, exist_ok=True)
     configs = {}
     for v in values:  # mrca checks each value's range and names the field if it is out of it
         path = os.path.join(a.out, f"config-{a.key}-{v}.json")
         with open(path, "w") as f:
-            json.dump({a.key: v}, f)
+            json.dump(config_of(v), f)
         configs[v] = path
         check = subprocess.run([a.mrca, "eval", "--dump-config", "--config", path], capture_output=True, text=True)
         if check.returncode != 0:
@@ -139,10 +151,10 @@ def main():
     with open(os.path.join(a.out, "policy_sweep.md"), "w") as f:
         f.write(f"# rvo in closed loop against `{a.key}`\n\nMade by `regress/bench/policy_sweep.py` (its "
                 "config.json says how): the rvo policy on the golden accelerator, the ORCA comparison's scenes.\n\n")
-        f.write(tables(rows, values, defaults[a.key], worlds, families))
+        f.write(tables(rows, values, default, worlds, families))
     with open(os.path.join(a.out, "config.json"), "w") as f:
         json.dump({"commit": peer_orca.source_commit(), "command": peer_orca.recorded_command("policy_sweep.py", sys.argv[1:]),
-                   "key": a.key, "values": values, "default": defaults[a.key], "worlds": worlds,
+                   "key": a.key, "values": values, "default": default, "worlds": worlds,
                    "scenes": {s[0]: s[3] for s in specs}, "runs": len(rows),
                    "wall_s": round(time.monotonic() - t0, 1)}, f, indent=2)
         f.write("\n")

@@ -133,10 +133,23 @@ class PeerOrcaTest(mrca_unittest.SceneCase):
         self.assertIn("| 352741 (default) | 6/6 (100.0%) | 0 | 2/2 |", md)
         self.assertIn("| 429496 | 6/6 (100.0%) | 0 | 2/2 |", md)
 
+    def test_policy_sweep_sets_a_nested_key_by_its_dotted_path(self):
+        out = os.path.join(self.tmp, "sweep")
+        p = bench("--out", out, "--key", "path_planner.bias", "--values", "2860,4290", "--worlds", "kinematic",
+                  "--families", "head_on", "--jobs", "2", script=SWEEP)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        for v in (2860, 4290):
+            with open(os.path.join(out, "runs", "head_on", "kinematic-path_planner.bias-%d" % v, "config.json")) as f:
+                self.assertEqual(json.load(f)["accelerator"]["path_planner"]["bias"], v)
+        with open(os.path.join(out, "policy_sweep.md")) as f:
+            self.assertIn("| 2860 (default) |", f.read())
+
     def test_policy_sweep_unknown_key_and_out_of_range_value_rejected_naming_the_option(self):
         for args, option in ((["--key", "radius", "--values", "1"], "--key"),
                              (["--key", "r2_reached", "--values", "1,-1"], "--values"),
-                             (["--key", "policy", "--values", "1"], "--key")):
+                             (["--key", "policy", "--values", "1"], "--key"),
+                             (["--key", "path_planner", "--values", "1"], "--key"),
+                             (["--key", "path_planner.colour", "--values", "1"], "--key")):
             with self.subTest(args=args):
                 p = bench("--out", os.path.join(self.tmp, "bad"), *args, script=SWEEP)
                 self.assertEqual(p.returncode, 2, p.stderr)
