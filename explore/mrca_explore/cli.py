@@ -196,6 +196,11 @@ def main(argv=None):
         rows = [by_index[i] for i in indices]
     else:
         rows = [by_index[i] for i in sorted(by_index)]
+    # Feasibility is the space's judgement of measured metrics: a rerun with
+    # other constraints re-judges the points it reuses (the study keeps
+    # the judgement of the run that measured them).
+    rows = [r if r["refused"] else dict(r, **dict(zip(("feasible", "reason"), study.judge(r["metrics"], space))))
+            for r in rows]
     refused = sum(1 for r in rows if r["refused"])
     # Reused: measured before (this study, another worker, or a folder of an earlier sweep).
     print("mrca explore: %d points measured, %d reused, %d refused in %.1f s"

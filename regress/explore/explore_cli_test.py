@@ -264,6 +264,21 @@ class ExploreTest(unittest.TestCase):
         self.assertIn("0 points measured", p.stderr)
         for n in IDENTICAL:
             self.assertEqual(open(os.path.join(out, n), "rb").read(), before[n], n)
+        # Another budget measures nothing and judges every reused point again.
+        infeasible = {r["point"] for r in read_csv(os.path.join(out, "points.csv"))
+                      if r["feasible"] == "false" and not r["reason"].startswith("refused")}
+        self.assertTrue(infeasible, "dsp budget 90 excludes some points")
+        os.makedirs(os.path.join(self.tmp, "budget"))
+        p = explore(write_space(dict(MAPPINGS, constraints={"dsp": 100000}), os.path.join(self.tmp, "budget")), out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("0 points measured", p.stderr)
+        rows = {r["point"]: r for r in read_csv(os.path.join(out, "points.csv"))}
+        for h in infeasible:
+            self.assertEqual((rows[h]["feasible"], rows[h]["reason"]), ("true", ""), h)
+        p = explore(space, out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        for n in IDENTICAL:
+            self.assertEqual(open(os.path.join(out, n), "rb").read(), before[n], n)
         # Extended by one more axis value: only the new points are measured.
         doc = json.loads(json.dumps(MAPPINGS))
         doc["axes"]["collision_unit.count"] = [1, 2, 3]
