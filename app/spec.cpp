@@ -603,7 +603,12 @@ std::vector<BlockSpec> blocks(const golden::ControllerParams& p, const system::A
                     {}};
         // 17 and 3: widths that are not powers of two, a last group of lanes
         // that is not full.
-        for (const auto& [nmax, lanes] : {std::pair{16L, 1L}, {17L, 1L}, {16L, 4L}, {17L, 3L}}) {
+        std::vector<std::pair<long, long>> shapes = {{16, 1}, {17, 1}, {16, 4}, {17, 3}};
+        // The architecture's own lane count, when it is none of those.
+        const long arch_lanes = static_cast<long>(arch.neighbour_lanes);
+        if (std::none_of(shapes.begin(), shapes.end(), [&](const auto& sh) { return sh.second == arch_lanes; }))
+            shapes.emplace_back(std::max(16L, arch_lanes), arch_lanes);
+        for (const auto& [nmax, lanes] : shapes) {
             Variant v;
             v.name = "nmax" + std::to_string(nmax) + (lanes == 1 ? "" : "_lanes" + std::to_string(lanes));
             v.micro = lanes == 1 ? "all-pairs pipeline, 8-entry insertion sorter"

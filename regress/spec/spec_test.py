@@ -520,6 +520,22 @@ class DatasheetTest(SpecCase):
         self.assertIn("2 x collision unit", text)
         self.assertNotIn("pool_arbiter", text)
 
+    def test_an_architectures_own_lane_count_is_a_variant_marked_as_its(self):
+        arch = json.load(open(os.path.join(REPO, "arch", "thesis_parallel.json")))
+        arch["neighbour_select"] = {"lanes": 8}
+        arch_file = os.path.join(self.tmp, "lanes8.json")
+        with open(arch_file, "w") as f:
+            json.dump(arch, f)
+        pkg = self.spec("--arch", arch_file, out="pkg_lanes8")
+        text = open(os.path.join(pkg, "blocks", "neighbour_select.md")).read()
+        self.assertRegex(text, r"(?m)^\| nmax16_lanes8 \| 8 distance lanes, .* \| `NMax=16` `Lanes=8` \| yes \|$")
+        self.assertRegex(text, r"(?m)^\| nmax16 \| .* \| `NMax=16` `Lanes=1` \|  \|$")
+        self.assertRegex(text, r"(?m)^\| 16 \| 8 \| 19 \| 57 \| 59 \|$")  # (n - 1) + 3 + 2 n + 7
+        manifest = json.load(open(os.path.join(pkg, "manifest.json")))
+        names = [v["name"] for v in manifest["blocks"]["neighbour_select"]["variants"]]
+        self.assertEqual(names, VARIANTS["neighbour_select"] + ["nmax16_lanes8"])
+        self.assertTrue(self.icarus(pkg, "neighbour_select", {"NMax": 16, "Lanes": 8})[0])
+
     def test_links_in_index_html_readme_and_datasheets_resolve(self):
         pkg = self.spec()
         pages = ["README.md", "index.html", "README.html"]
