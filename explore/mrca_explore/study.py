@@ -280,15 +280,25 @@ class Sweep:
             t.join()
 
 
+def _lost_race(e):
+    """Did another process create the same table, type or study first? A
+    unique-key violation, or (PostgreSQL, CREATE TABLE racing CREATE TABLE)
+    a ProgrammingError whose driver error is DuplicateTable/DuplicateObject."""
+    import sqlalchemy.exc
+    if isinstance(e, (sqlalchemy.exc.IntegrityError, optuna.exceptions.DuplicatedStudyError)):
+        return True
+    return (isinstance(e, sqlalchemy.exc.ProgrammingError)
+            and type(getattr(e, "orig", None)).__name__ in ("DuplicateTable", "DuplicateObject"))
+
+
 def _retry(make, tries=5):
     """Processes that start together race to create the storage's tables and
-    the study (a unique-key violation for all but one): the losers retry."""
-    import sqlalchemy.exc
+    the study (all but one lose, see _lost_race): the losers retry."""
     for k in range(tries):
         try:
             return make()
-        except (sqlalchemy.exc.IntegrityError, optuna.exceptions.DuplicatedStudyError):
-            if k == tries - 1:
+        except Exception as e:  # noqa: BLE001 (re-raised unless it is a lost race)
+            if k == tries - 1 or not _lost_race(e):
                 raise
             time.sleep(0.5 + k)
 

@@ -367,6 +367,35 @@ class ExploreTest(unittest.TestCase):
         self.assertEqual(open(os.path.join(self.tmp, "coord", "points.csv")).read(),
                          open(os.path.join(ref, "points.csv")).read())
 
+    def test_a_process_that_loses_the_race_to_create_the_tables_retries(self):
+        # Two processes on one new PostgreSQL database both CREATE TABLE; the
+        # loser's error is a ProgrammingError (DuplicateTable), not an
+        # IntegrityError. It retries; any other error goes through at once.
+        sys.path.insert(0, os.path.join(ROOT, "explore"))
+        from mrca_explore import study
+        import psycopg2.errors
+        import sqlalchemy.exc
+        calls = []
+
+        def lose_once():
+            calls.append(1)
+            if len(calls) == 1:
+                raise sqlalchemy.exc.ProgrammingError("CREATE TABLE studies", {}, psycopg2.errors.DuplicateTable(
+                    'relation "studies" already exists'))
+            return "storage"
+
+        self.assertEqual(study._retry(lose_once), "storage")
+        self.assertEqual(len(calls), 2)
+        calls.clear()
+
+        def broken():
+            calls.append(1)
+            raise sqlalchemy.exc.ProgrammingError("SELECT", {}, psycopg2.errors.UndefinedTable("no such table"))
+
+        with self.assertRaises(sqlalchemy.exc.ProgrammingError):
+            study._retry(broken)
+        self.assertEqual(len(calls), 1)
+
     def test_shipped_spaces_are_valid(self):
         spaces = sorted(glob.glob(os.path.join(ARCH, "spaces", "*.json")))
         self.assertGreaterEqual(len(spaces), 2)
