@@ -157,9 +157,11 @@ def checked_options(tool, mrca, worlds_text, jobs):
 
 
 def recorded_command(script, argv):
-    """The command line for config.json, without --mrca and --out and their
-    values: machine paths (the binary is the build's app/mrca; the output is
-    wherever the record is)."""
+    """The command line for a record, without --mrca and --out and their
+    values (machine paths: the binary is the build's app/mrca; the output is
+    wherever the record is), and with absolute paths inside the repository
+    (an --arch or --config given by a CMake target) from its root."""
+    repo = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
     keep, skip = [], False
     for x in argv:
         if skip:
@@ -167,6 +169,9 @@ def recorded_command(script, argv):
         elif x in ("--mrca", "--out"):
             skip = True
         elif not x.startswith(("--mrca=", "--out=")):
+            option, eq, value = x.partition("=") if x.startswith("--") and "=" in x else ("", "", x)
+            if os.path.isabs(value) and os.path.commonpath([repo, os.path.normpath(value)]) == repo:
+                x = option + eq + os.path.relpath(value, repo)
             keep.append(x)
     return " ".join(["python3", "regress/bench/" + script] + keep)
 

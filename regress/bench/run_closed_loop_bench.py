@@ -27,12 +27,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_host import children_cpu_s, machine_info  # noqa: E402
-
-
-def repo_path(path):
-    """A path as the recorded command shows it: from the repository's root, no machine path."""
-    repo = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
-    return os.path.relpath(os.path.abspath(path), repo)
+from peer_orca import recorded_command  # noqa: E402
 
 
 def run_once(mrca, scene, out_dir, duration, arch, config):
@@ -130,10 +125,7 @@ def main():
         doc = {
             "benchmark": "closed-loop real-time factor (mrca run, circle scene, rvo, %s, all TLM)"
                          % (arch["name"] if arch else "thesis-parallel"),
-            "command": " ".join(["run_closed_loop_bench.py", "--robots", o.robots, "--reps", str(o.reps)]
-                                + (["--duration", str(o.duration)] if o.duration else [])
-                                + (["--arch", repo_path(o.arch)] if o.arch else [])
-                                + (["--config", repo_path(o.config)] if o.config else [])),
+            "command": recorded_command("run_closed_loop_bench.py", sys.argv[1:]),
             "architecture": arch,
             "config": config,
             "machine": machine,

@@ -22,6 +22,8 @@ import peer_orca  # noqa: E402
 MRCA = os.environ.get("MRCA_BIN", "")
 SCRIPT = os.path.join(HERE, "..", "bench", "peer_orca.py")
 SWEEP = os.path.join(HERE, "..", "bench", "policy_sweep.py")
+CLOSED_LOOP = os.path.join(HERE, "..", "bench", "run_closed_loop_bench.py")
+REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
 
 
 def bench(*args, script=SCRIPT):
@@ -143,6 +145,25 @@ class PeerOrcaTest(mrca_unittest.SceneCase):
                 self.assertEqual(json.load(f)["accelerator"]["path_planner"]["bias"], v)
         with open(os.path.join(out, "policy_sweep.md")) as f:
             self.assertIn("| 2860 (default) |", f.read())
+
+    def test_recorded_commands_carry_no_machine_path(self):
+        # as a CMake target calls the bench: absolute paths into the checkout
+        out = os.path.join(self.tmp, "rtf.json")
+        p = bench("--robots", "3", "--reps", "1", "--duration", "0.5",
+                  "--arch", os.path.join(REPO, "arch", "swarm_256.json"),
+                  "--config=" + os.path.join(REPO, "regress", "bench", "select_8_within_2m.json"),
+                  "--out", out, script=CLOSED_LOOP)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(out) as f:
+            doc = json.load(f)
+        self.assertEqual(doc["command"], "python3 regress/bench/run_closed_loop_bench.py --robots 3 --reps 1 "
+                         "--duration 0.5 --arch arch/swarm_256.json "
+                         "--config=regress/bench/select_8_within_2m.json")
+        self.assertEqual(doc["config"], {"max_neighbours": 8, "neighbour_radius": 4096})
+        self.assertEqual(doc["results"][0]["robots"], 3)
+        # a path outside the checkout is kept as given
+        self.assertIn("--scenes /elsewhere/s.json",
+                      peer_orca.recorded_command("peer_orca.py", ["--mrca", MRCA, "--scenes", "/elsewhere/s.json"]))
 
     def test_policy_sweep_unknown_key_and_out_of_range_value_rejected_naming_the_option(self):
         for args, option in ((["--key", "radius", "--values", "1"], "--key"),
