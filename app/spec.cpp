@@ -178,6 +178,7 @@ struct Variant {
     std::string area_block, area_unit, area_micro;
     unsigned area_slots = 8;  // neighbour_select: NMax
     unsigned area_lanes = 1;  // neighbour_select: Lanes (the architecture's neighbour_select.lanes)
+    unsigned area_per_stage = 1;  // CORDIC, selector: RotationsPerStage (cordic.rotations_per_stage)
     ordered_json area;  // lut, ff, dsp, bram (synth_area)
 };
 
@@ -520,6 +521,27 @@ Variant variant(const char* unit, const std::string& micro, const std::string& n
     return v;
 }
 
+// A parallel CORDIC of r micro-rotations per register stage (the
+// architecture's cordic.rotations_per_stage), the architecture's variant.
+Variant per_stage_variant(const std::string& function, unsigned r, const golden::CordicParams& cordic) {
+    system::UnitConfig u;
+    u.micro_architecture = "parallel";
+    u.rotations_per_stage = r;
+    system::apply_micro_architecture("cordic", u, cordic);
+    Variant v;
+    v.name = function + "_parallel_r" + std::to_string(r);
+    v.micro = "CORDIC parallel, " + std::to_string(r) + " micro-rotations per stage";
+    v.params = {{"Function", function == "rotate"}, {"Serial", 0}, {"RotationsPerStage", r}};
+    v.latency = u.latency;
+    v.ii = u.ii;
+    v.chosen = true;
+    v.area_block = "cordic_" + function;
+    v.area_unit = "cordic";
+    v.area_micro = "parallel";
+    v.area_per_stage = r;
+    return v;
+}
+
 std::vector<std::pair<std::string, long>> cordic_params(const golden::CordicParams& c) {
     return {{"Iterations", c.iterations}, {"GuardBits", c.guard_bits}, {"CoarseRotation", c.coarse_rotation ? 1 : 0},
             {"GainCompensation", c.gain_compensation ? 1 : 0}};
@@ -550,15 +572,22 @@ std::vector<BlockSpec> blocks(const golden::ControllerParams& p, const system::A
         std::vector<std::pair<std::string, long>> dp = {{"Function", 0}};
         for (const auto& kv : cordic_params(c)) dp.push_back(kv);
         dp.insert(dp.begin() + 3, {"Serial", 0});
+        const unsigned r = arch.cordic.rotations_per_stage;
+        // The testbench parameter only where a variant sets it (the other
+        // packages stay as they were).
+        if (r != 1) dp.insert(dp.begin() + 4, {"RotationsPerStage", 1});
         BlockSpec b{"cordic", "cordic", "cordic", dp, {}, {}};
-        for (const char* f : {"translate", "rotate"})
+        for (const char* f : {"translate", "rotate"}) {
             for (const char* m : {"parallel", "word_serial"}) {
                 b.variants.push_back(variant("cordic", m, std::string(f) + "_" + m,
                                              {{"Function", std::string(f) == "rotate"},
                                               {"Serial", std::string(m) == "word_serial"}},
-                                             c, arch.cordic.micro_architecture));
+                                             c, r == 1 ? arch.cordic.micro_architecture : ""));
                 b.variants.back().area_block = std::string("cordic_") + f;
             }
+            // The architecture's own micro-rotations per stage.
+            if (r != 1) b.variants.push_back(per_stage_variant(f, r, c));
+        }
         b.sets.push_back({"translate", axis::Unit::cordic_translate, {}, {}, {}, {}, {}, 0});
         b.sets.push_back({"rotate", axis::Unit::cordic_rotate, {}, {}, {}, {}, {}, 0});
         out.push_back(b);
@@ -575,19 +604,31 @@ std::vector<BlockSpec> blocks(const golden::ControllerParams& p, const system::A
             {"Headings", p.vs.rvo.headings}};
         for (const auto& kv : cordic_params(c)) dp.push_back(kv);
         dp.insert(dp.begin() + 9, {"Serial", 0});
+        if (arch.cordic.rotations_per_stage != 1) dp.insert(dp.begin() + 10, {"RotationsPerStage", 1});
         BlockSpec b{"velocity_selector", "velocity_selector", "vs", dp, {}, {}};
         // The selector's FSM around its own CORDIC cores: those follow the
         // architecture's CORDIC micro-architecture (app/eval_rtl.cpp).
         system::UnitConfig own;
         own.micro_architecture = "fsm";
         system::apply_micro_architecture("velocity_selector", own, c);
+        const unsigned r = arch.cordic.rotations_per_stage;
         for (const char* m : {"parallel", "word_serial"}) {
             Variant v = variant("cordic", m, std::string("fsm_cordic_") + m, {{"Serial", std::string(m) == "word_serial"}},
-                                c, arch.cordic.micro_architecture);
+                                c, r == 1 ? arch.cordic.micro_architecture : "");
             v.micro = std::string("fsm, CORDIC ") + m;
             v.area_block = "velocity_selector";
             v.ii = v.latency;  // the CORDIC's latency per call
             v.latency = own.latency;  // the selector's own cycles
+            b.variants.push_back(v);
+        }
+        if (r != 1) {
+            Variant v = per_stage_variant("", r, c);
+            v.name = "fsm_cordic_parallel_r" + std::to_string(r);
+            v.params = {{"Serial", 0}, {"RotationsPerStage", r}};
+            v.micro = "fsm, " + v.micro;
+            v.area_block = "velocity_selector";
+            v.ii = v.latency;
+            v.latency = own.latency;
             b.variants.push_back(v);
         }
         b.sets.push_back({"", axis::Unit::velocity_selector, {}, {}, {}, {}, {}, 0});
@@ -647,6 +688,7 @@ void synthesise_variants(std::vector<BlockSpec>& bs, const golden::ControllerPar
                                                                : a.cordic;
             if (!all[k]->area_micro.empty()) u.micro_architecture = all[k]->area_micro;
             a.neighbour_lanes = all[k]->area_lanes;
+            a.cordic.rotations_per_stage = all[k]->area_per_stage;
             AreaRequest rk = r;
             rk.slots = all[k]->area_slots;
             running.push_back(std::async(std::launch::async,
@@ -1188,6 +1230,7 @@ std::string timing_diagrams(const fs::path& out, const BlockSpec& b, const golde
         for (const auto& [k, val] : v.params) {
             if (k == "Function") w.set = static_cast<std::size_t>(val);
             if (k == "Serial") w.micro = val ? "word_serial" : "parallel";  // the selector's: its CORDIC's
+            if (k == "RotationsPerStage") w.per_stage = static_cast<unsigned>(val);
         }
         vs.push_back(w);
     }

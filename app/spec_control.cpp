@@ -63,6 +63,9 @@ std::vector<std::pair<std::string, long>> accelerator_params(const ControlOption
         {"CordicShared", is_shared(a.cordic)},
         {"CordicUnits", a.cordic.units(o.robots)}};
     v.insert(v.end(), rest.begin(), rest.end());
+    // Only when not the defaults, so that the other architectures' packages stay as they were.
+    if (a.cordic.rotations_per_stage != 1) v.emplace_back("CordicRotationsPerStage", a.cordic.rotations_per_stage);
+    if (a.overlapped_controller) v.emplace_back("CtrlOverlap", 1);
     return v;
 }
 

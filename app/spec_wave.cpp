@@ -289,8 +289,14 @@ std::string timing_diagrams(const fs::path& out, const std::string& block, const
         const WaveSet& set = sets.at(v.set);
         std::unique_ptr<rtl::AxisPins> pins;
         try {
-            pins = rtl::make_pins(set.unit, v.micro, params);
+            pins = rtl::make_pins(set.unit, v.micro, params, v.per_stage);
         } catch (const std::invalid_argument& e) {
+            if (v.per_stage != 1) {
+                // The build Verilates 1 and 4 micro-rotations per stage; the
+                // testbench still checks this variant, only its drawing is missing.
+                md << "| " << v.name << " | - | - | - | - | no Verilated model in this build, no diagram |\n";
+                continue;
+            }
             throw UsageError(std::string("--config: no Verilated model of these parameters for the timing diagrams (") +
                              e.what() + "); use --no-waves");
         }

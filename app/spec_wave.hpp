@@ -35,6 +35,7 @@ struct WaveVariant {
     std::string micro;       // the micro-architecture make_pins takes (selector: its CORDIC's)
     long latency = 0, ii = 0;  // selector: own cycles, CORDIC latency per call
     std::size_t set = 0;     // index into the block's sets (cordic: translate 0, rotate 1)
+    unsigned per_stage = 1;  // the CORDIC's (selector: its cores') micro-rotations per stage
 };
 
 // The Verilated run disagrees with the datasheet (or the golden vectors):

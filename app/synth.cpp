@@ -127,11 +127,19 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
                    {{"Pipelined", a.collision_unit.micro_architecture == "pipelined"},
                     {"Policy", p.policy == golden::Policy::rvo},
                     {"TauQ8_8", p.cd.tau.raw()}}});
+    // Set only when not 1, so that the one-per-stage jobs (and their cached
+    // results) stay what they were.
+    auto per_stage = [&a](std::vector<std::pair<std::string, long>> params) {
+        if (a.cordic.rotations_per_stage != 1) params.emplace_back("RotationsPerStage", a.cordic.rotations_per_stage);
+        return params;
+    };
     for (int function : {0, 1}) {
         all.push_back({function == 0 ? "cordic_translate" : "cordic_rotate", "cordic", cordic_files(),
-                       {{"Function", function}, {"Iterations", p.cordic.iterations}, {"GuardBits", p.cordic.guard_bits},
-                        {"Serial", a.cordic.micro_architecture == "word_serial"},
-                        {"CoarseRotation", p.cordic.coarse_rotation}, {"GainCompensation", p.cordic.gain_compensation}}});
+                       per_stage({{"Function", function}, {"Iterations", p.cordic.iterations},
+                                  {"GuardBits", p.cordic.guard_bits},
+                                  {"Serial", a.cordic.micro_architecture == "word_serial"},
+                                  {"CoarseRotation", p.cordic.coarse_rotation},
+                                  {"GainCompensation", p.cordic.gain_compensation}})});
     }
     std::vector<std::string> vs_files = {"velocity_selector.v", "velocity_selector_rom.v"};
     for (const std::string& f : cordic_files()) vs_files.push_back(f);
@@ -145,9 +153,15 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
                     {"Iterations", p.cordic.iterations}, {"GuardBits", p.cordic.guard_bits},
                     {"Serial", a.cordic.micro_architecture == "word_serial"},
                     {"CoarseRotation", p.cordic.coarse_rotation}, {"GainCompensation", p.cordic.gain_compensation}}});
+    if (a.cordic.rotations_per_stage != 1)
+        all.back().params.emplace_back("RotationsPerStage", a.cordic.rotations_per_stage);
     all.push_back({"robot_controller", "robot_controller", {"robot_controller.v"}, controller_params(p, slots)});
+    // The overlapped schedule's extra states (set only then: the other jobs
+    // and their cached results stay what they were).
+    if (a.overlapped_controller) all.back().params.emplace_back("Overlap", 1);
     // The scheduler holds `slots` controllers: its area is the control plane's.
     std::vector<std::pair<std::string, long>> sched = controller_params(p, slots);
+    if (a.overlapped_controller) sched.emplace_back("CtrlOverlap", 1);
     sched.emplace_back("Tolerance", p.target_tolerance.raw());
     sched.emplace_back("SchedulerCycles", a.scheduler_cycles);
     // With neighbour selection the scheduler holds the block (rtl/src/scheduler.v).

@@ -16,8 +16,8 @@
 
 set(MRCA_RTL_VARIANT_KEYS_update_unit Pipelined TFracBits)
 set(MRCA_RTL_VARIANT_KEYS_collision_unit Pipelined Policy TauQ8_8)
-set(MRCA_RTL_VARIANT_KEYS_cordic Function Serial)
-set(MRCA_RTL_VARIANT_KEYS_velocity_selector Policy Serial)
+set(MRCA_RTL_VARIANT_KEYS_cordic Function Serial RotationsPerStage)
+set(MRCA_RTL_VARIANT_KEYS_velocity_selector Policy Serial RotationsPerStage)
 set(MRCA_RTL_VARIANT_KEYS_scheduler Policy NbrSelect NbrMaxNeighbours NbrRadius NbrRadiusNone)
 set(MRCA_RTL_VARIANT_KEYS_neighbour_select NMax MaxNeighbours Lanes)
 
@@ -37,15 +37,21 @@ set(MRCA_RTL_VARIANTS
   "collision_unit     iter_thesis_tau0      equiv  Pipelined=0 Policy=0 TauQ8_8=0"
   "collision_unit     pipe_thesis_tau65535  equiv  Pipelined=1 Policy=0 TauQ8_8=65535"
   # CORDIC and selector at the default CordicParams (16 iterations, 13 guard
-  # bits, coarse rotation, gain compensation), both micro-architectures.
-  "cordic             translate_par bridge  Function=0 Serial=0"
-  "cordic             translate_ser bridge  Function=0 Serial=1"
-  "cordic             rotate_par    bridge  Function=1 Serial=0"
-  "cordic             rotate_ser    bridge  Function=1 Serial=1"
-  "velocity_selector  thesis_par    both    Policy=0 Serial=0"
-  "velocity_selector  thesis_ser    both    Policy=0 Serial=1"
-  "velocity_selector  rvo_par       both    Policy=1 Serial=0"
-  "velocity_selector  rvo_ser       both    Policy=1 Serial=1"
+  # bits, coarse rotation, gain compensation), both micro-architectures, and
+  # the parallel one with 4 micro-rotations per register stage
+  # (cordic.rotations_per_stage 4, arch/fast_3.json).
+  "cordic             translate_par bridge  Function=0 Serial=0 RotationsPerStage=1"
+  "cordic             translate_ser bridge  Function=0 Serial=1 RotationsPerStage=1"
+  "cordic             rotate_par    bridge  Function=1 Serial=0 RotationsPerStage=1"
+  "cordic             rotate_ser    bridge  Function=1 Serial=1 RotationsPerStage=1"
+  "cordic             translate_par_r4 bridge Function=0 Serial=0 RotationsPerStage=4"
+  "cordic             rotate_par_r4 bridge  Function=1 Serial=0 RotationsPerStage=4"
+  "velocity_selector  thesis_par    both    Policy=0 Serial=0 RotationsPerStage=1"
+  "velocity_selector  thesis_ser    both    Policy=0 Serial=1 RotationsPerStage=1"
+  "velocity_selector  rvo_par       both    Policy=1 Serial=0 RotationsPerStage=1"
+  "velocity_selector  rvo_ser       both    Policy=1 Serial=1 RotationsPerStage=1"
+  "velocity_selector  thesis_par_r4 both    Policy=0 Serial=0 RotationsPerStage=4"
+  "velocity_selector  rvo_par_r4    both    Policy=1 Serial=0 RotationsPerStage=4"
   # The scheduler with its robot controllers (docs/rtl_scheduler.md), NMax 8,
   # the parameters of golden::default_params(policy) that differ between the
   # policies (rtl/bridge/scheduler_pins.cpp checks the rest are defaults);

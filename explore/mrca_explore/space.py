@@ -15,10 +15,13 @@ import random
 
 UNITS = ("update_unit", "collision_unit", "velocity_selector", "cordic")
 UNIT_FIELDS = ("mapping", "count", "micro_architecture", "latency", "ii")
-ARCH_TOP = ("clock_ns", "scheduler_cycles", "controller_cycles", "watchdog_cycles")
-# The neighbour selection's distance lanes (docs/timing.md), 1..64.
-ARCH_NESTED = ("neighbour_select.lanes",)
+ARCH_TOP = ("clock_ns", "scheduler_cycles", "controller_cycles", "watchdog_cycles", "controller_schedule")
+# The neighbour selection's distance lanes, 1..64, and the parallel CORDIC's
+# micro-rotations per register stage (docs/timing.md).
+ARCH_NESTED = ("neighbour_select.lanes", "cordic.rotations_per_stage")
 MAX_LANES = 64
+MAX_ROTATIONS_PER_STAGE = 48  # the CORDIC's iteration cap; the model refuses more than its iterations
+SCHEDULES = ("sequential", "overlapped")
 POLICIES = ("thesis", "rvo")
 MAPPINGS = ("per_robot", "shared")
 TOP_KEYS = ("name", "description", "base", "params", "policy", "robots", "axes", "workload", "constraints",
@@ -154,6 +157,11 @@ def _check_value(axis_kind, path, v, field):
             raise SpaceError(field, "expected a positive integer or \"n-1\", got %s" % json.dumps(v))
     elif path == "neighbour_select.lanes":
         _positive_int(v, field, MAX_LANES)
+    elif path == "cordic.rotations_per_stage":
+        _positive_int(v, field, MAX_ROTATIONS_PER_STAGE)
+    elif path == "controller_schedule":
+        if v not in SCHEDULES:
+            raise SpaceError(field, "expected \"sequential\" or \"overlapped\", got %s" % json.dumps(v))
     elif path.endswith(".micro_architecture"):
         if not isinstance(v, str):
             raise SpaceError(field, "expected a string, got %s" % json.dumps(v))

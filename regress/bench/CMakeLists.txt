@@ -90,6 +90,18 @@ add_custom_target(area_bench
   USES_TERMINAL
   COMMENT "mrca synth all --robots 8 and mrca accel on 200 random steps, per architecture")
 
+# Closed-loop step latency (mrca run, the thesis scenes) and area (mrca synth
+# --robots 3) of thesis_parallel, serial_cordic and fast_3 (README "The
+# fastest architecture for 3 robots"; record in
+# regress/bench/results/step_latency_3.json):
+#   cmake --build build --target step_latency_bench
+add_custom_target(step_latency_bench
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_step_latency_bench.py
+          --mrca $<TARGET_FILE:mrca> --out ${CMAKE_CURRENT_BINARY_DIR}/step_latency.json
+  DEPENDS mrca
+  USES_TERMINAL
+  COMMENT "mrca run on the thesis scenes and mrca synth all --robots 3, per architecture")
+
 # The shipped exploration spaces, cold and warm, with their reports
 # (docs/explore.md; record in regress/bench/results/explore/):
 #   cmake --build build --target explore_bench

@@ -3,7 +3,7 @@
 # front of each robot's collision units, or shared pools behind
 # rtl/src/pool_arbiter.v): the whole accelerator in Verilog against
 # `mrca eval step --impl tlm` (cycles; thesis_parallel, serial_cordic,
-# all_shared, pipelined_shared, ...) and the golden commands (label equiv),
+# all_shared, pipelined_shared, fast_3, ...) and the golden commands (label equiv),
 # Verilator lint (label lint) and a Yosys synth_xilinx check (label synth).
 set(TOP_RTL_DIR ${PROJECT_SOURCE_DIR}/rtl/src)
 find_program(TOP_VERILATOR verilator HINTS ${VERILATOR_ROOT}/bin /usr/bin REQUIRED)
@@ -29,6 +29,11 @@ set(_serial_cordic "-GUmPipelined=1 -GCdPipelined=1 -GCdUnits=2 -GCordicSerial=1
 # with one pool of 2 iterative CDs instead of the private ones.
 set(_all_shared "-GUmShared=1 -GUmPipelined=0 -GCdShared=1 -GCdUnits=1 -GCdPipelined=0 -GVsShared=1 -GCordicShared=1 -GCordicSerial=0")
 set(_pipelined_shared "-GUmShared=1 -GUmPipelined=1 -GCdShared=1 -GCdUnits=2 -GCdPipelined=1 -GVsShared=0 -GCordicShared=1 -GCordicSerial=0")
+# arch/fast_3.json: per robot a pipelined UM and CD, parallel CORDICs of 4
+# micro-rotations per stage, the overlapped controller schedule; and
+# all_shared's pools with the overlapped schedule (predictions queue behind
+# the planners' work, so the controllers wait at S_PWAIT and S_BWAIT).
+set(_fast_3 "-GUmPipelined=1 -GCdPipelined=1 -GCdUnits=1 -GCordicSerial=0 -GCordicRotationsPerStage=4 -GCtrlOverlap=1")
 foreach(_v IN ITEMS "rvo ${_rvo} ${_thesis_parallel}"
                     "thesis ${_thesis} ${_thesis_parallel}"
                     "rvo_cd2 ${_rvo} -GUmPipelined=0 -GCdPipelined=0 -GCdUnits=2 -GCordicSerial=0"
@@ -38,7 +43,10 @@ foreach(_v IN ITEMS "rvo ${_rvo} ${_thesis_parallel}"
                     "thesis_all_shared ${_thesis} ${_all_shared}"
                     "rvo_pipelined_shared ${_rvo} ${_pipelined_shared}"
                     "thesis_pipelined_shared ${_thesis} ${_pipelined_shared}"
-                    "rvo_cd_pool2 ${_rvo} -GUmPipelined=0 -GCdShared=1 -GCdPipelined=0 -GCdUnits=2 -GCordicSerial=0")
+                    "rvo_cd_pool2 ${_rvo} -GUmPipelined=0 -GCdShared=1 -GCdPipelined=0 -GCdUnits=2 -GCordicSerial=0"
+                    "rvo_fast_3 ${_rvo} ${_fast_3}"
+                    "thesis_fast_3 ${_thesis} ${_fast_3}"
+                    "rvo_all_shared_overlap ${_rvo} ${_all_shared} -GCtrlOverlap=1")
   separate_arguments(_f UNIX_COMMAND "${_v}")
   list(POP_FRONT _f _name)
   verilate(accelerator_top SOURCES ${TOP_RTL_DIR}/accelerator.v TOP_MODULE accelerator
@@ -67,7 +75,8 @@ foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GR2Reached=20300
     "${_rvo} ${_all_shared}" "${_thesis} ${_all_shared}"
     "${_rvo} ${_pipelined_shared}" "${_thesis} ${_pipelined_shared}"
     "-GUmShared=1 -GUmUnits=2 -GCdShared=1 -GCdUnits=3 -GVsShared=1 -GVsUnits=2 -GCordicShared=1 -GCordicUnits=2 -GCordicSerial=1"
-    "-GNMax=1 ${_all_shared}" "-GNMax=2 -GPolicy=0 ${_all_shared}")
+    "-GNMax=1 ${_all_shared}" "-GNMax=2 -GPolicy=0 ${_all_shared}"
+    "${_rvo} ${_fast_3}" "${_thesis} ${_fast_3}" "-GNMax=1 ${_fast_3}" "${_rvo} ${_all_shared} -GCtrlOverlap=1")
   string(APPEND _cmd "${TOP_VERILATOR} --lint-only -Wall --assert -y ${TOP_RTL_DIR} --top-module accelerator ${_p} "
                      "${TOP_RTL_DIR}/accelerator.v && ")
 endforeach()

@@ -41,9 +41,12 @@
 #include "Vaccelerator_rvo_serial_cordic.h"
 #include "Vaccelerator_thesis.h"
 #include "Vaccelerator_rvo_all_shared.h"
+#include "Vaccelerator_rvo_all_shared_overlap.h"
 #include "Vaccelerator_rvo_cd_pool2.h"
+#include "Vaccelerator_rvo_fast_3.h"
 #include "Vaccelerator_rvo_pipelined_shared.h"
 #include "Vaccelerator_thesis_all_shared.h"
+#include "Vaccelerator_thesis_fast_3.h"
 #include "Vaccelerator_thesis_pipelined_shared.h"
 #include "Vaccelerator_thesis_serial_cordic.h"
 #include "verilated.h"
@@ -221,6 +224,9 @@ int main(int argc, char** argv) {
     if (model == "rvo_pipelined_shared") return run<Vaccelerator_rvo_pipelined_shared>();
     if (model == "thesis_pipelined_shared") return run<Vaccelerator_thesis_pipelined_shared>();
     if (model == "rvo_cd_pool2") return run<Vaccelerator_rvo_cd_pool2>();
+    if (model == "rvo_fast_3") return run<Vaccelerator_rvo_fast_3>();
+    if (model == "thesis_fast_3") return run<Vaccelerator_thesis_fast_3>();
+    if (model == "rvo_all_shared_overlap") return run<Vaccelerator_rvo_all_shared_overlap>();
     std::cerr << usage << "\n";
     return 2;
 }

@@ -13,7 +13,10 @@ must be equal. Architectures: thesis_parallel (the default; both policies),
 2 iterative collision units per robot (rvo: beats wait for a busy unit),
 arch/serial_cordic.json (both policies), the shared pools of
 arch/all_shared.json and arch/pipelined_shared.json (both policies) and one
-pool of 2 iterative collision units shared by all robots (rvo). The TLM's
+pool of 2 iterative collision units shared by all robots (rvo),
+arch/fast_3.json (both policies: four micro-rotations per CORDIC stage, the
+overlapped controller schedule) and all_shared with the overlapped schedule
+(rvo). The TLM's
 commands are the golden model's (regress/tlm checks that), and so is its
 overflow counter, which the top reports as the commands beat's TUSER.
 MRCA_EQUIV_SEED replays another seed. Python standard library only.
@@ -63,6 +66,9 @@ MODELS = {
     "rvo_pipelined_shared": ("rvo", os.path.join(ARCH, "pipelined_shared.json")),
     "thesis_pipelined_shared": ("thesis", os.path.join(ARCH, "pipelined_shared.json")),
     "rvo_cd_pool2": ("rvo", "cd_pool2"),
+    "rvo_fast_3": ("rvo", os.path.join(ARCH, "fast_3.json")),
+    "thesis_fast_3": ("thesis", os.path.join(ARCH, "fast_3.json")),
+    "rvo_all_shared_overlap": ("rvo", "all_shared_overlap"),
 }
 
 
@@ -77,6 +83,9 @@ def _arch(name, cd_mapping, cd_count):
 # thesis_parallel with two iterative collision units per robot, and with one
 # pool of two iterative collision units shared by all robots.
 INLINE = {"cd2": _arch("cd2", "per_robot", 2), "cd_pool2": _arch("cd-pool2", "shared", 2)}
+# arch/all_shared.json with the overlapped controller schedule.
+with open(os.path.join(ARCH, "all_shared.json")) as _f:
+    INLINE["all_shared_overlap"] = dict(json.load(_f), name="all-shared-overlapped", controller_schedule="overlapped")
 
 
 def tlm(model, text):
@@ -153,6 +162,15 @@ class AcceleratorTop(unittest.TestCase):
 
     def test_rvo_shared_pool_of_two_collision_units(self):
         self.random("rvo_cd_pool2")
+
+    def test_rvo_fast_3_overlapped_schedule_and_four_rotations_per_stage(self):
+        self.random("rvo_fast_3")
+
+    def test_thesis_fast_3_overlapped_schedule_and_four_rotations_per_stage(self):
+        self.random("thesis_fast_3")
+
+    def test_rvo_overlapped_schedule_behind_shared_pools(self):
+        self.random("rvo_all_shared_overlap")
 
     def test_known_step_cycles(self):
         # Three robots, seed 1 of random_steps: the TLM's cycles for its

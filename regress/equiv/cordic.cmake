@@ -14,25 +14,33 @@ set(MRCA_CORDIC_RTL
 )
 
 # The Verilated parameter sets: name function serial iterations guard_bits
-# coarse_rotation gain_compensation. The test takes its golden CordicParams
-# from this same table (cordic_models_table.inc). A subset can be built with
-# -DMRCA_CORDIC_MODELS="translate_parallel 0 0 16 13 1 1;..." (quick RTL work).
+# coarse_rotation gain_compensation rotations_per_stage. The test takes its
+# golden CordicParams and timing from this same table
+# (cordic_models_table.inc). A subset can be built with
+# -DMRCA_CORDIC_MODELS="translate_parallel 0 0 16 13 1 1 1;..." (quick RTL work).
 if(NOT DEFINED MRCA_CORDIC_MODELS)
 set(MRCA_CORDIC_MODELS
-  "translate_parallel              0  0 16 13  1  1"
-  "translate_serial                0  1 16 13  1  1"
-  "rotate_parallel                 1  0 16 13  1  1"
-  "rotate_serial                   1  1 16 13  1  1"
-  "translate_parallel_i12_g8       0  0 12  8  1  1"
-  "translate_serial_i12_g8         0  1 12  8  1  1"
-  "rotate_parallel_i12_g8          1  0 12  8  1  1"
-  "rotate_serial_i12_g8            1  1 12  8  1  1"
-  "translate_serial_i8_g0_nogain   0  1  8  0  1  0"
-  "rotate_parallel_i8_g0_nocoarse  1  0  8  0  0  1"
-  "translate_parallel_i24_g24      0  0 24 24  1  1"
-  "rotate_serial_i24_g24           1  1 24 24  1  1"
-  "translate_parallel_i10_g4_raw   0  0 10  4  0  0"
-  "rotate_serial_i10_g4_nogain     1  1 10  4  1  0"
+  "translate_parallel              0  0 16 13  1  1  1"
+  "translate_serial                0  1 16 13  1  1  1"
+  "rotate_parallel                 1  0 16 13  1  1  1"
+  "rotate_serial                   1  1 16 13  1  1  1"
+  "translate_parallel_i12_g8       0  0 12  8  1  1  1"
+  "translate_serial_i12_g8         0  1 12  8  1  1  1"
+  "rotate_parallel_i12_g8          1  0 12  8  1  1  1"
+  "rotate_serial_i12_g8            1  1 12  8  1  1  1"
+  "translate_serial_i8_g0_nogain   0  1  8  0  1  0  1"
+  "rotate_parallel_i8_g0_nocoarse  1  0  8  0  0  1  1"
+  "translate_parallel_i24_g24      0  0 24 24  1  1  1"
+  "rotate_serial_i24_g24           1  1 24 24  1  1  1"
+  "translate_parallel_i10_g4_raw   0  0 10  4  0  0  1"
+  "rotate_serial_i10_g4_nogain     1  1 10  4  1  0  1"
+  # Several micro-rotations per register stage (cordic.rotations_per_stage):
+  # 2 and 4 of 16, one stage of 16, and 3 of 10 (a last stage of one).
+  "translate_parallel_r2           0  0 16 13  1  1  2"
+  "rotate_parallel_r4              1  0 16 13  1  1  4"
+  "translate_parallel_r4           0  0 16 13  1  1  4"
+  "rotate_parallel_r16             1  0 16 13  1  1 16"
+  "translate_parallel_i10_r3_raw   0  0 10  4  0  0  3"
 )
 endif()
 
@@ -61,16 +69,18 @@ foreach(_m IN LISTS MRCA_CORDIC_MODELS)
   list(GET _f 4 _guard)
   list(GET _f 5 _coarse)
   list(GET _f 6 _gain)
+  list(GET _f 7 _per_stage)
   verilate(cordic_equiv_test
     SOURCES ${MRCA_CORDIC_RTL}
     TOP_MODULE cordic
     PREFIX Vcordic_${_name}
     OPT_FAST -O2
     VERILATOR_ARGS -Wall --assert -y ${MRCA_CORDIC_RTL_DIR} -I${MRCA_CORDIC_RTL_DIR} --x-assign unique --x-initial unique -GFunction=${_function} -GSerial=${_serial} -GIterations=${_iterations}
-                   -GGuardBits=${_guard} -GCoarseRotation=${_coarse} -GGainCompensation=${_gain})
+                   -GGuardBits=${_guard} -GCoarseRotation=${_coarse} -GGainCompensation=${_gain}
+                   -GRotationsPerStage=${_per_stage})
   string(APPEND _cordic_includes "#include \"Vcordic_${_name}.h\"\n")
   string(APPEND _cordic_table
-    "CORDIC_MODEL(${_name}, Vcordic_${_name}, ${_function}, ${_serial}, ${_iterations}, ${_guard}, ${_coarse}, ${_gain})\n")
+    "CORDIC_MODEL(${_name}, Vcordic_${_name}, ${_function}, ${_serial}, ${_iterations}, ${_guard}, ${_coarse}, ${_gain}, ${_per_stage})\n")
 endforeach()
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/cordic_models_include.inc CONTENT "${_cordic_includes}")
 file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/cordic_models_table.inc CONTENT "${_cordic_table}")
@@ -90,7 +100,8 @@ foreach(_src IN LISTS MRCA_CORDIC_RTL)
         "-GFunction=0 -GSerial=0 -GIterations=8 -GGuardBits=0" "-GFunction=1 -GSerial=1 -GIterations=8 -GGuardBits=0"
         "-GFunction=0 -GSerial=1 -GIterations=24 -GGuardBits=24" "-GFunction=1 -GSerial=0 -GIterations=24 -GGuardBits=24"
         "-GFunction=0 -GSerial=0 -GCoarseRotation=0 -GGainCompensation=0"
-        "-GFunction=1 -GSerial=1 -GCoarseRotation=0 -GGainCompensation=0")
+        "-GFunction=1 -GSerial=1 -GCoarseRotation=0 -GGainCompensation=0"
+        "-GFunction=0 -GSerial=0 -GRotationsPerStage=3" "-GFunction=1 -GSerial=0 -GRotationsPerStage=16")
       string(APPEND _cmd "${MRCA_VERILATOR} --lint-only -Wall --assert -y ${MRCA_CORDIC_RTL_DIR} --top-module cordic ${_p} ${_src} && ")
     endforeach()
     add_test(NAME cordic_lint_${_mod} COMMAND sh -c "${_cmd}true")

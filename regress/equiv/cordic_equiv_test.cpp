@@ -3,7 +3,8 @@
 // (docs/rtl_cordic.md). Every Verilated parameter set of
 // regress/equiv/cordic.cmake (translate / rotate x parallel / word-serial at
 // the defaults, plus non-default iteration counts, guard bits, coarse
-// rotation and gain compensation) runs every test:
+// rotation, gain compensation and micro-rotations per register stage) runs
+// every test:
 //   - RandomVectors: >= 100,000 seeded random inputs, continuous input;
 //   - EdgeCases: zero vector, axes, diagonals, quadrant boundaries, +-pi,
 //     the phase wrap, tiny vectors, int16 extremes that saturate, and
@@ -15,7 +16,8 @@
 // model of cordic_timing_model.hpp, every result's TDATA with the golden
 // result packed by tlm/protocol/axis_fields (the one TDATA definition), and
 // TUSER / TLAST with the input's. Without back-pressure every transaction's
-// latency must be exactly iterations + 2 and its acceptance exactly
+// latency must be exactly S + 2 (S register stages: iterations, or
+// ceil(iterations / rotations_per_stage) in parallel) and its acceptance exactly
 // max(offer, previous acceptance + II), the TLM timing.
 //
 // Seeds: MRCA_EQUIV_SEED=<n> replaces the default seed 1; every failure names
@@ -63,9 +65,10 @@ struct ModelInfo {
     bool rotate = false;
     bool serial = false;
     CordicParams params;
+    unsigned per_stage = 1;  // parallel: micro-rotations per register stage
     std::function<std::unique_ptr<CordicDut>()> make;
 
-    unsigned latency() const { return params.iterations + 2; }
+    unsigned latency() const { return (serial ? params.iterations : (params.iterations + per_stage - 1) / per_stage) + 2; }
     unsigned ii() const { return serial ? params.iterations : 1; }
 };
 
@@ -83,9 +86,9 @@ CordicParams params_of(unsigned iterations, unsigned guard_bits, bool coarse, bo
 
 const std::vector<ModelInfo>& all_models() {
     static const std::vector<ModelInfo> models = {
-#define CORDIC_MODEL(name, cls, function, serial, iterations, guard_bits, coarse, gain)                    \
+#define CORDIC_MODEL(name, cls, function, serial, iterations, guard_bits, coarse, gain, per_stage)         \
     {#name, (function) != 0, (serial) != 0, params_of(iterations, guard_bits, (coarse) != 0, (gain) != 0), \
-     [] { return std::unique_ptr<CordicDut>(new VerilatedCordic<cls>()); }},
+     (per_stage), [] { return std::unique_ptr<CordicDut>(new VerilatedCordic<cls>()); }},
 #include "cordic_models_table.inc"
 #undef CORDIC_MODEL
     };
@@ -297,7 +300,7 @@ RunStats run(const ModelInfo& m, CordicDut& dut, const std::vector<Txn>& txns, c
              const char* what) {
     Checker chk(m, seed, what);
     Rng rng(seed ^ 0xA5A5A5A5DEADBEEFULL);
-    CordicTimingModel model(m.serial, m.params.iterations);
+    CordicTimingModel model(m.serial, m.params.iterations, m.per_stage);
     const unsigned L = m.latency();
     const unsigned II = m.ii();
     RunStats st;

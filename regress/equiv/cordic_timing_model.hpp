@@ -7,8 +7,9 @@
 //
 // Without back-pressure it reduces to the TLM timing of
 // tlm/protocol/timed_target.hpp: accept(n) = max(offer(n), accept(n-1) + II),
-// output valid from accept(n) + L, with L = iterations + 2 and II = 1
-// (parallel) or iterations (word-serial).
+// output valid from accept(n) + L, with L = S + 2 and II = 1 (parallel,
+// S = ceil(iterations / rotations_per_stage) register stages) or L =
+// iterations + 2 and II = iterations (word-serial).
 #pragma once
 
 #include <algorithm>
@@ -22,10 +23,11 @@ class CordicTimingModel {
   public:
     static constexpr int64_t kEmpty = -1;
 
-    CordicTimingModel(bool serial, unsigned iterations)
-        : serial_(serial), n_(iterations), slots_(iterations + 3, kEmpty) {}
+    CordicTimingModel(bool serial, unsigned iterations, unsigned per_stage = 1)
+        : serial_(serial), n_(iterations), stages_(serial ? iterations : (iterations + per_stage - 1) / per_stage),
+          slots_(stages_ + 3, kEmpty) {}
 
-    unsigned latency() const { return n_ + 2; }
+    unsigned latency() const { return stages_ + 2; }
     unsigned ii() const { return serial_ ? n_ : 1; }
 
     void reset() {
@@ -88,7 +90,8 @@ class CordicTimingModel {
 
     bool serial_;
     unsigned n_;
-    std::vector<int64_t> slots_;  // parallel: stage 0, n micro-rotations, product, output
+    unsigned stages_;             // parallel: micro-rotation register stages
+    std::vector<int64_t> slots_;  // parallel: stage 0, the stages, product, output
     // serial: stage 0, iteration register (+ count), product, output
     int64_t pre_ = kEmpty, iter_ = kEmpty, mul_ = kEmpty, out_ = kEmpty;
     unsigned count_ = 0;

@@ -45,7 +45,7 @@ gtest_discover_tests(velocity_selector_equiv_test TEST_PREFIX velocity_selector.
 # the ROM on its own.
 set(_cmd "")
 foreach(_p IN ITEMS "-GPolicy=0 -GSerial=0" "-GPolicy=0 -GSerial=1" "-GPolicy=1 -GSerial=0" "-GPolicy=1 -GSerial=1"
-    "-GPolicy=0 -GIterations=8 -GGuardBits=0 -GCoarseRotation=0 -GGainCompensation=0"
+    "-GPolicy=0 -GIterations=8 -GGuardBits=0 -GCoarseRotation=0 -GGainCompensation=0" "-GPolicy=1 -GRotationsPerStage=4"
     "-GPolicy=1 -GSerial=1 -GIterations=24 -GGuardBits=24 -GSpeeds=4 -GHeadings=16")
   string(APPEND _cmd "${VS_VERILATOR} --lint-only -Wall --assert -y ${VS_RTL_DIR} --top-module velocity_selector ${_p} "
                      "${VS_RTL_DIR}/velocity_selector.v && ")

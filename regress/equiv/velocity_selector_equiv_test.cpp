@@ -13,8 +13,10 @@
 #include <sstream>
 
 #include "Vvelocity_selector_rvo_par.h"
+#include "Vvelocity_selector_rvo_par_r4.h"
 #include "Vvelocity_selector_rvo_ser.h"
 #include "Vvelocity_selector_thesis_par.h"
+#include "Vvelocity_selector_thesis_par_r4.h"
 #include "Vvelocity_selector_thesis_ser.h"
 #include "vs_bench.hpp"
 #include "vs_rom_gen.hpp"
@@ -27,6 +29,8 @@ using mrca::fixed::Q5_11;
 using vs::Vector;
 
 constexpr unsigned kCordicLatency = 16 + 2;  // Iterations + 2, parallel and serial alike
+// Four micro-rotations per register stage: ceil(16 / 4) + 2.
+constexpr unsigned kCordicLatencyR4 = 16 / 4 + 2;
 constexpr uint64_t kRandomVectors = 100000;
 
 vs::golden::VelocitySelectorParams params(vs::golden::Policy policy) {
@@ -137,35 +141,37 @@ std::vector<Vector> rvo_edges() {
 
 template <class M>
 void run_random(const char* name, vs::golden::Policy policy, Vector (*gen)(uint64_t, uint64_t), uint64_t seed,
-                double in_gap, double out_stall) {
+                double in_gap, double out_stall, unsigned cordic_latency) {
     seed = vs::seed_or(seed);
-    const auto st = vs::run<M>(name, params(policy), kCordicLatency, seed, kRandomVectors,
+    const auto st = vs::run<M>(name, params(policy), cordic_latency, seed, kRandomVectors,
                                [&](uint64_t i) { return gen(seed, i); }, in_gap, out_stall);
     report(st, kRandomVectors);
 }
 
 template <class M>
 void run_list(const char* name, vs::golden::Policy policy, const std::vector<Vector>& list, double in_gap,
-              double out_stall) {
+              double out_stall, unsigned cordic_latency) {
     const uint64_t seed = vs::seed_or(0xed9e);
-    const auto st = vs::run<M>(name, params(policy), kCordicLatency, seed, list.size(),
+    const auto st = vs::run<M>(name, params(policy), cordic_latency, seed, list.size(),
                                [&](uint64_t i) { return list[i]; }, in_gap, out_stall);
     report(st, list.size());
 }
 
-// The random and edge-case runs of one model.
-#define VS_MODEL_TESTS(Suite, Model, policy, gen, edges, seed)                                                   \
-    TEST(Suite, Random) { run_random<Model>(#Model, policy, gen, seed, 0.3, 0.4); }                              \
+// The random and edge-case runs of one model, its CORDIC cores' latency L.
+#define VS_MODEL_TESTS_L(Suite, Model, policy, gen, edges, seed, L)                                              \
+    TEST(Suite, Random) { run_random<Model>(#Model, policy, gen, seed, 0.3, 0.4, L); }                           \
     TEST(Suite, RandomNoBackPressure) {                                                                          \
         /* fewer vectors: input offered every cycle, output always ready */                                      \
         const uint64_t s = vs::seed_or((seed) + 1);                                                              \
         const uint64_t n = 20000;                                                                                \
-        const auto st = vs::run<Model>(#Model, params(policy), kCordicLatency, s, n,                             \
+        const auto st = vs::run<Model>(#Model, params(policy), L, s, n,                                          \
                                        [&](uint64_t i) { return gen(s, i); }, 0.0, 0.0);                         \
         report(st, n);                                                                                           \
     }                                                                                                            \
-    TEST(Suite, Edges) { run_list<Model>(#Model, policy, edges(), 0.0, 0.0); }                                   \
-    TEST(Suite, EdgesBackPressure) { run_list<Model>(#Model, policy, edges(), 0.5, 0.7); }
+    TEST(Suite, Edges) { run_list<Model>(#Model, policy, edges(), 0.0, 0.0, L); }                                \
+    TEST(Suite, EdgesBackPressure) { run_list<Model>(#Model, policy, edges(), 0.5, 0.7, L); }
+#define VS_MODEL_TESTS(Suite, Model, policy, gen, edges, seed) \
+    VS_MODEL_TESTS_L(Suite, Model, policy, gen, edges, seed, kCordicLatency)
 
 VS_MODEL_TESTS(Thesis, Vvelocity_selector_thesis_par, vs::golden::Policy::thesis, thesis_random, thesis_edges, 0x7e515)
 VS_MODEL_TESTS(Rvo, Vvelocity_selector_rvo_par, vs::golden::Policy::rvo, rvo_random, rvo_edges, 0x5a0)
@@ -174,6 +180,12 @@ VS_MODEL_TESTS(Rvo, Vvelocity_selector_rvo_par, vs::golden::Policy::rvo, rvo_ran
 VS_MODEL_TESTS(ThesisSerialCordic, Vvelocity_selector_thesis_ser, vs::golden::Policy::thesis, thesis_random,
                thesis_edges, 0x7e517)
 VS_MODEL_TESTS(RvoSerialCordic, Vvelocity_selector_rvo_ser, vs::golden::Policy::rvo, rvo_random, rvo_edges, 0x5a2)
+// Parallel cores with four micro-rotations per register stage (arch/fast_3.json):
+// the same values, thesis 2 + 2 x 6 and rvo 2 + 6 cycles.
+VS_MODEL_TESTS_L(ThesisFourRotationsPerStage, Vvelocity_selector_thesis_par_r4, vs::golden::Policy::thesis,
+                 thesis_random, thesis_edges, 0x7e519, kCordicLatencyR4)
+VS_MODEL_TESTS_L(RvoFourRotationsPerStage, Vvelocity_selector_rvo_par_r4, vs::golden::Policy::rvo, rvo_random,
+                 rvo_edges, 0x5a4, kCordicLatencyR4)
 
 // The checked-in ROM (rtl/src/velocity_selector_rom.v) is exactly what the
 // generator makes of golden::rvo_candidate_table(); MRCA_VS_REGEN=1 rewrites it.

@@ -123,6 +123,8 @@ class ExploreTest(unittest.TestCase):
             (dict(base, axes={"robots": [3, 0]}), "axes.robots[1]"),
             (dict(base, axes={"neighbour_select.lanes": [1, 65]}), "axes.neighbour_select.lanes[1]"),
             (dict(base, axes={"neighbour_select.colour": [1]}), "axes.neighbour_select.colour: unknown key"),
+            (dict(base, axes={"cordic.rotations_per_stage": [4, 0]}), "axes.cordic.rotations_per_stage[1]"),
+            (dict(base, axes={"controller_schedule": ["sequential", "eager"]}), "axes.controller_schedule[1]"),
             (dict(base, axes={"collision_unit.count": []}), "axes.collision_unit.count: expected a non-empty list"),
             (dict(base, axes={"policy": ["rvo", "rvo"]}), "axes.policy: a value is listed twice"),
             (dict(base, workload={"generate": "spiral"}), "workload.generate"),
@@ -231,6 +233,39 @@ class ExploreTest(unittest.TestCase):
         # each lane past the first: its two squarers' DSPs
         self.assertEqual(int(three["dsp"]) - int(one["dsp"]), 4)
         self.assertGreater(int(three["lut"]), int(one["lut"]))
+
+    def test_cordic_stages_and_overlapped_schedule_axes_shorten_the_step_as_mrca_accel_says(self):
+        # 3 robots on serial_cordic's units with a parallel CORDIC: four
+        # micro-rotations per stage (16 / 4 + 2 = 6 cycles, not 18) and the
+        # planner beside the prediction each shorten a step; every point's
+        # latencies are the ones `mrca accel` gives its arch.json.
+        base = dict(json.load(open(os.path.join(ARCH, "serial_cordic.json"))), name="stages")
+        base["cordic"] = dict(base["cordic"], micro_architecture="parallel")
+        doc = {"name": "stages", "base": base, "robots": 3,
+               "axes": {"cordic.rotations_per_stage": [1, 4], "controller_schedule": ["sequential", "overlapped"]},
+               "workload": {"generate": "random", "steps": 20, "seed": 5}}
+        _, out, _ = self.sweep(doc)
+        rows = {(r["cordic.rotations_per_stage"], r["controller_schedule"]): r
+                for r in read_csv(os.path.join(out, "points.csv"))}
+        self.assertEqual(len(rows), 4)
+        p50 = {k: int(r["latency_p50_cycles"]) for k, r in rows.items()}
+        self.assertLess(p50[("4", "sequential")], p50[("1", "sequential")])
+        self.assertLess(p50[("1", "overlapped")], p50[("1", "sequential")])
+        self.assertLess(p50[("4", "overlapped")], min(p50[("4", "sequential")], p50[("1", "overlapped")]))
+        steps = glob.glob(os.path.join(out, "work", "steps-*.jsonl"))
+        self.assertEqual(len(steps), 1, steps)
+        for (r, sched), row in rows.items():
+            arch = os.path.join(out, "points", row["point"], "arch.json")
+            cfg = json.load(open(arch))
+            self.assertEqual(cfg["cordic"].get("rotations_per_stage", 1), int(r))
+            self.assertEqual(cfg.get("controller_schedule", "sequential"), sched)
+            params = os.path.join(out, "points", row["point"], "params.json")
+            p = run(["accel", "--states", steps[0], "--arch", arch, "--config", params])
+            self.assertEqual(p.returncode, 0, p.stderr)
+            report = json.loads(p.stdout.splitlines()[-1])["report"]
+            self.assertEqual(report["latency_cycles"]["p50"], p50[(r, sched)], (r, sched))
+        # fewer registers in the CORDIC cores: fewer flip-flops
+        self.assertLess(int(rows[("4", "sequential")]["ff"]), int(rows[("1", "sequential")]["ff"]))
 
     def test_pareto_csv_holds_exactly_the_non_dominated_feasible_points(self):
         _, out, _ = self.sweep()

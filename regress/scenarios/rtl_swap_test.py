@@ -201,6 +201,17 @@ class RtlSwapTest(mrca_unittest.SceneCase):
                                    ["--arch", os.path.join(ARCH, "serial_cordic.json")],
                                    mixes=("um,cd", "cordic,vs", "um,cd,cordic,vs", CONTROL, "all"))
 
+    def test_rtl_swap_fast_3_four_rotations_per_stage_identical_trajectories(self):
+        # arch/fast_3.json: the CORDIC cores (the selectors' too) with four
+        # micro-rotations per register stage under the overlapped controller
+        # schedule; the Verilated schedulers are sequential, so the control
+        # plane stays TLM here (the accelerator top checks it in RTL).
+        self.assert_swap_invisible(self.scene("circle", "--robots", "4"),
+                                   ["--arch", os.path.join(ARCH, "fast_3.json")],
+                                   mixes=("um,cd", "cordic,vs", "um,cd,cordic,vs"))
+        self.assert_bad(["--arch", os.path.join(ARCH, "fast_3.json"), "--rtl", CONTROL],
+                        "--rtl controller,scheduler:", "controller_schedule overlapped")
+
     def test_rtl_swap_all_shared_identical_trajectories(self):
         self.assert_swap_invisible(self.scene("circle", "--robots", "8"),
                                    ["--arch", os.path.join(ARCH, "all_shared.json")], mixes=SHARED_MIXES)

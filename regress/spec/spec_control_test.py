@@ -75,6 +75,8 @@ class SimulatorTest(ControlCase):
     def test_other_architectures_and_the_thesis_policy_pass_on_icarus(self):
         for name, options in [("serial_cordic", ["--arch", os.path.join(REPO, "arch", "serial_cordic.json")]),
                               ("all_shared", ["--arch", os.path.join(REPO, "arch", "all_shared.json")]),
+                              # four micro-rotations per CORDIC stage, the overlapped controller schedule
+                              ("fast_3", ["--arch", os.path.join(REPO, "arch", "fast_3.json")]),
                               ("thesis", ["--policy", "thesis"])]:
             pkg = self.spec(*options, out="pkg_" + name)
             ok, log = self.icarus(pkg)

@@ -536,6 +536,32 @@ class DatasheetTest(SpecCase):
         self.assertEqual(names, VARIANTS["neighbour_select"] + ["nmax16_lanes8"])
         self.assertTrue(self.icarus(pkg, "neighbour_select", {"NMax": 16, "Lanes": 8})[0])
 
+    def test_an_architectures_cordic_stages_are_variants_marked_as_its(self):
+        # arch/fast_3.json: parallel CORDICs of four micro-rotations per
+        # stage, 16 / 4 + 2 = 6 cycles; its translate, rotate and selector
+        # variants join the package and pass (values as one per stage).
+        pkg = self.spec("--arch", os.path.join(REPO, "arch", "fast_3.json"), out="pkg_fast3")
+        text = open(os.path.join(pkg, "blocks", "cordic.md")).read()
+        for f, fn in (("translate", 0), ("rotate", 1)):
+            self.assertRegex(text, r"(?m)^\| %s_parallel_r4 \| CORDIC parallel, 4 micro-rotations per stage \| 6 \| 1 \| "
+                                   r"`Function=%d` `Serial=0` `RotationsPerStage=4` `Latency=6` `II=1` \| yes \|$" % (f, fn))
+            self.assertRegex(text, r"(?m)^\| %s_parallel \| parallel \| 18 \| 1 \| .* \|  \|$" % f)
+        manifest = json.load(open(os.path.join(pkg, "manifest.json")))
+        names = [v["name"] for v in manifest["blocks"]["cordic"]["variants"]]
+        self.assertEqual(names, ["translate_parallel", "translate_word_serial", "translate_parallel_r4",
+                                 "rotate_parallel", "rotate_word_serial", "rotate_parallel_r4"])
+        vs = [v["name"] for v in manifest["blocks"]["velocity_selector"]["variants"]]
+        self.assertEqual(vs, VARIANTS["velocity_selector"] + ["fsm_cordic_parallel_r4"])
+        for f in (0, 1):
+            ok, log = self.icarus(pkg, "cordic", {"Function": f, "Serial": 0, "RotationsPerStage": 4, "Latency": 6})
+            self.assertTrue(ok, log[-2000:])
+        ok, log = self.icarus(pkg, "velocity_selector",
+                              {"Serial": 0, "RotationsPerStage": 4, "OwnCycles": 2, "CordicLatency": 6})
+        self.assertTrue(ok, log[-2000:])
+        # The testbench checks the latency: the one-per-stage timing fails on these cores.
+        ok, _ = self.icarus(pkg, "cordic", {"Function": 1, "Serial": 0, "RotationsPerStage": 4, "Latency": 18})
+        self.assertFalse(ok)
+
     def test_links_in_index_html_readme_and_datasheets_resolve(self):
         pkg = self.spec()
         pages = ["README.md", "index.html", "README.html"]

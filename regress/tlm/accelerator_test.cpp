@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <systemc>
 
+#include "tlm/config/json_fields.hpp"
 #include "tlm/golden/robot_controller.hpp"
 #include "tlm/system/architecture.hpp"
 #include "tlm/system/accelerator_report.hpp"
@@ -214,6 +215,43 @@ TEST(Architecture, EveryMicroArchitectureHasTheDocumentedLatencyAndII) {
     }
 }
 
+// Several micro-rotations per register stage (cordic.rotations_per_stage R):
+// S = ceil(iterations / R) stages, latency S + 2, II 1 (the RTL equivalence
+// bench's cordic_timing_model.hpp types the same); only the parallel CORDIC
+// takes R != 1, and a file that leaves it at 1 writes what it always wrote.
+TEST(Architecture, RotationsPerStageShortensTheParallelCordicToCeilOfIterationsOverRPlus2) {
+    struct Case {
+        unsigned iterations, per_stage, latency;
+    };
+    for (const Case c : {Case{16, 1, 18}, Case{16, 2, 10}, Case{16, 3, 8}, Case{16, 4, 6}, Case{16, 16, 3},
+                         Case{10, 3, 6}, Case{24, 5, 7}}) {
+        golden::CordicParams cp;
+        cp.iterations = c.iterations;
+        const ArchitectureConfig a = system::architecture_from_json(
+            nlohmann::json::parse(R"({"cordic": {"rotations_per_stage": )" + std::to_string(c.per_stage) + "}}"), cp);
+        EXPECT_EQ(a.cordic.latency, c.latency) << c.iterations << " iterations, R " << c.per_stage;
+        EXPECT_EQ(a.cordic.ii, 1u);
+        EXPECT_EQ(system::to_json(a)["cordic"].contains("rotations_per_stage"), c.per_stage != 1);
+    }
+    const golden::CordicParams d;
+    // An explicit latency still overrides, read after the stages.
+    EXPECT_EQ(system::architecture_from_json(
+                  nlohmann::json::parse(R"({"cordic": {"rotations_per_stage": 4, "latency": 9}})"), d)
+                  .cordic.latency,
+              9u);
+    for (const char* bad : {R"({"cordic": {"rotations_per_stage": 0}})", R"({"cordic": {"rotations_per_stage": 17}})",
+                            R"({"cordic": {"micro_architecture": "word_serial", "rotations_per_stage": 2}})"}) {
+        try {
+            system::architecture_from_json(nlohmann::json::parse(bad), d);
+            ADD_FAILURE() << bad << " was accepted";
+        } catch (const config::ConfigError& e) {
+            EXPECT_NE(std::string(e.what()).find("cordic.rotations_per_stage"), std::string::npos) << e.what();
+        }
+    }
+    EXPECT_THROW(system::architecture_from_json(nlohmann::json::parse(R"({"update_unit": {"rotations_per_stage": 2}})"), d),
+                 config::ConfigError);
+}
+
 namespace {
 
 ArchitectureConfig arch_file(const std::string& name) {
@@ -269,6 +307,17 @@ TEST(Architecture, DefaultAndArchFilesGiveTheDocumentedCyclesPerUnit) {
     expect_unit(w.collision_unit, Mapping::per_robot, "pipelined", 6, 1, "serial-cordic collision_unit");
     expect_unit(w.velocity_selector, Mapping::per_robot, "fsm", 2, 2, "serial-cordic velocity_selector");
     expect_unit(w.cordic, Mapping::per_robot, "word_serial", 18, 16, "serial-cordic cordic");
+    EXPECT_FALSE(w.overlapped_controller);
+    // fast_3: four micro-rotations per CORDIC stage (16 / 4 + 2), the
+    // overlapped controller schedule.
+    const ArchitectureConfig f = arch_file("fast_3");
+    expect_unit(f.update_unit, Mapping::per_robot, "pipelined", 4, 1, "fast-3 update_unit");
+    expect_unit(f.collision_unit, Mapping::per_robot, "pipelined", 6, 1, "fast-3 collision_unit");
+    expect_unit(f.cordic, Mapping::per_robot, "parallel", 6, 1, "fast-3 cordic");
+    EXPECT_EQ(f.cordic.rotations_per_stage, 4u);
+    EXPECT_TRUE(f.overlapped_controller);
+    EXPECT_EQ(system::to_json(f)["controller_schedule"], "overlapped");
+    EXPECT_FALSE(system::to_json(d).contains("controller_schedule"));
 }
 
 // Two robots 2 m apart driving at each other: the path planner, a collision,
@@ -294,6 +343,9 @@ TEST(StepLatency, HeadOnStepTakesTheRtlCyclesInEveryShippedArchitecture) {
         {"pipelined_shared", Policy::thesis, 79}, {"serial_cordic", Policy::thesis, 77},
         {"thesis_parallel", Policy::rvo, 175},    {"all_shared", Policy::rvo, 204},
         {"pipelined_shared", Policy::rvo, 145},   {"serial_cordic", Policy::rvo, 143},
+        // The Verilated top of regress/equiv/accelerator_top_test.py (fast_3 is
+        // not among the bridge's control planes: its schedule is overlapped).
+        {"fast_3", Policy::thesis, 53},          {"fast_3", Policy::rvo, 80},
     };
     std::vector<std::unique_ptr<TimedSession>> sessions;  // all built before the first step
     for (const Case& c : cases)

@@ -256,3 +256,119 @@ TEST(RobotController, StepIsDeterministic) {
         EXPECT_EQ(a.counters.cd_ops, b.counters.cd_ops);
     }
 }
+
+namespace {
+
+// Records the calls a controller makes, answering them as the golden
+// datapath does.
+class RecordingDatapath final : public Datapath {
+  public:
+    explicit RecordingDatapath(const ControllerParams& p) : golden_(p) {}
+    enum Kind { um, cd, vs, translate_call, rotate_call, pair_barrier };
+    std::vector<Kind> calls;
+    std::vector<std::vector<CollisionUnitIn>> cd_batches;
+    std::vector<std::pair<int16_t, int16_t>> translates;
+
+    void update_units(const UpdateUnitIn* in, UpdateUnitOut* out, std::size_t n) override {
+        calls.push_back(um);
+        golden_.update_units(in, out, n);
+    }
+    void collision_units(const CollisionUnitIn* in, CollisionUnitOut* out, std::size_t n) override {
+        calls.push_back(cd);
+        cd_batches.emplace_back(in, in + n);
+        golden_.collision_units(in, out, n);
+    }
+    void velocity_selectors(const VelocitySelectorIn* in, VelocitySelectorOut* out, std::size_t n) override {
+        calls.push_back(vs);
+        golden_.velocity_selectors(in, out, n);
+    }
+    CordicTranslateOut translate(mrca::fixed::Fix16_14 x, mrca::fixed::Fix16_14 y) override {
+        calls.push_back(translate_call);
+        translates.emplace_back(x.raw(), y.raw());
+        return golden_.translate(x, y);
+    }
+    CordicRotateOut rotate(mrca::fixed::Fix16_14 x, mrca::fixed::Fix16_14 y, mrca::fixed::Fix16_13 phase) override {
+        calls.push_back(rotate_call);
+        return golden_.rotate(x, y, phase);
+    }
+    void before_pair_checks() override { calls.push_back(pair_barrier); }
+
+  private:
+    GoldenDatapath golden_;
+};
+
+bool same_pair(const CollisionUnitIn& a, const CollisionUnitIn& b) {
+    return a.x1.raw() == b.x1.raw() && a.y1.raw() == b.y1.raw() && a.vx1.raw() == b.vx1.raw() &&
+           a.vy1.raw() == b.vy1.raw() && a.x2.raw() == b.x2.raw() && a.y2.raw() == b.y2.raw() &&
+           a.vx2.raw() == b.vx2.raw() && a.vy2.raw() == b.vy2.raw() && a.r2.raw() == b.r2.raw();
+}
+
+}  // namespace
+
+// What an overlapped controller schedule issues beside the prediction
+// (planner_prefetch) is exactly the controller's own first calls: the
+// translate, then the right-hand rule's batch, before any candidate; and
+// every candidate pair batch comes after before_pair_checks(), the point
+// at which such a controller waits for the prediction barrier.
+TEST(RobotController, PlannerPrefetchIsTheControllersFirstCallsAndPairChecksWaitForTheBarrierHook) {
+    std::mt19937 rng(33);
+    std::uniform_real_distribution<double> pos(-3, 3), vel(-0.4, 0.4);
+    std::uniform_int_distribution<int> fs(0, 12);
+    int with_rh = 0, thesis_planner = 0, thesis_plain = 0;
+    for (Policy policy : {Policy::rvo, Policy::thesis}) {
+        const ControllerParams p = default_params(policy);
+        for (int n = 0; n < 200; ++n) {
+            const std::size_t robots = 1 + n % 6;
+            std::vector<RobotState> s;
+            for (std::size_t i = 0; i < robots; ++i) {
+                s.push_back(at(pos(rng), pos(rng), vel(rng), vel(rng), pos(rng), pos(rng)));
+                s.back().free_steps = static_cast<uint16_t>(fs(rng));
+            }
+            const std::vector<bool> reached = check_targets(s, p);
+            const std::vector<UpdateUnitIn> um_in = prediction_inputs(s, reached, p);
+            std::vector<UpdateUnitOut> predicted(s.size());
+            GoldenDatapath g(p);
+            g.update_units(um_in.data(), predicted.data(), um_in.size());
+            for (std::size_t i = 0; i < robots; ++i) {
+                const PlannerPrefetch f = planner_prefetch(i, s, reached, p);
+                RecordingDatapath dp(p);
+                robot_controller(i, s, predicted, reached, p, dp);
+                std::size_t k = 0;
+                const std::string where = std::string(to_string(policy)) + " state " + std::to_string(n) + " robot " +
+                                          std::to_string(i);
+                if (f.translate) {
+                    ASSERT_GT(dp.calls.size(), k) << where;
+                    EXPECT_EQ(dp.calls[k++], RecordingDatapath::translate_call) << where;
+                    EXPECT_EQ(dp.translates[0].first, f.translate_x.raw()) << where;
+                    EXPECT_EQ(dp.translates[0].second, f.translate_y.raw()) << where;
+                    if (policy == Policy::thesis) ++thesis_planner;
+                } else if (!reached[i] && policy == Policy::thesis) {
+                    ++thesis_plain;
+                }
+                if (!f.right_hand.empty()) {
+                    ++with_rh;
+                    ASSERT_GT(dp.calls.size(), k) << where;
+                    EXPECT_EQ(dp.calls[k++], RecordingDatapath::cd) << where;
+                    ASSERT_EQ(dp.cd_batches[0].size(), f.right_hand.size()) << where;
+                    for (std::size_t b = 0; b < f.right_hand.size(); ++b)
+                        EXPECT_TRUE(same_pair(dp.cd_batches[0][b], f.right_hand[b])) << where << " pair " << b;
+                }
+                // Nothing else of the prefetch's kinds before the first candidate's UM.
+                if (k < dp.calls.size()) {
+                    EXPECT_NE(dp.calls[k], RecordingDatapath::translate_call) << where;
+                }
+                bool barrier = false;
+                for (std::size_t c = k; c < dp.calls.size(); ++c) {
+                    if (dp.calls[c] == RecordingDatapath::pair_barrier) barrier = true;
+                    if (dp.calls[c] == RecordingDatapath::cd) {
+                        EXPECT_TRUE(barrier) << where << ": a pair batch before before_pair_checks()";
+                        EXPECT_EQ(dp.calls[c - 1], RecordingDatapath::pair_barrier) << where;
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_GT(with_rh, 100);
+    EXPECT_GT(thesis_planner, 20);
+    EXPECT_GT(thesis_plain, 20);
+}

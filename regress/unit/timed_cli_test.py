@@ -141,7 +141,12 @@ class TimedCli(unittest.TestCase):
         self.assertIn("colision_unit", p.stderr)
         for text, field in (('{"neighbour_select": {"lanes": 0}}', "neighbour_select.lanes"),
                             ('{"neighbour_select": {"lanes": 65}}', "neighbour_select.lanes"),
-                            ('{"neighbour_select": {"lane": 2}}', "lane")):
+                            ('{"neighbour_select": {"lane": 2}}', "lane"),
+                            ('{"cordic": {"rotations_per_stage": 0}}', "cordic.rotations_per_stage"),
+                            ('{"cordic": {"rotations_per_stage": 17}}', "cordic.rotations_per_stage"),
+                            ('{"cordic": {"micro_architecture": "word_serial", "rotations_per_stage": 2}}',
+                             "cordic.rotations_per_stage"),
+                            ('{"collision_unit": {"rotations_per_stage": 2}}', "rotations_per_stage")):
             bad = write_temp(text, ".json")
             p = run(["eval", "step", "--impl", "tlm", "--arch", bad], "")
             self.assertEqual(p.returncode, 2, text)

@@ -92,18 +92,21 @@ namespace mrca::rtl {
 // The CORDIC variants exist for the default CordicParams only.
 bool cordic_rtl_built(const golden::CordicParams& p);
 // One function of the CORDIC (rotate: true); micro_architecture "parallel"
-// or "word_serial" (tlm/system/architecture.hpp).
+// or "word_serial" (tlm/system/architecture.hpp), rotations_per_stage the
+// parallel one's micro-rotations per register stage.
 std::unique_ptr<AxisPins> make_cordic_pins(bool rotate, const std::string& micro_architecture,
-                                           const golden::CordicParams& p);
+                                           const golden::CordicParams& p, unsigned rotations_per_stage = 1);
 // The selector with its own CORDIC cores of the given micro-architecture.
 std::unique_ptr<AxisPins> make_velocity_selector_pins(const std::string& cordic_micro_architecture,
                                                       const golden::VelocitySelectorParams& p,
-                                                      const golden::CordicParams& cordic);
+                                                      const golden::CordicParams& cordic,
+                                                      unsigned rotations_per_stage = 1);
 
 // The pins of a block for a micro-architecture name (for the selector: its
 // CORDIC's) and the parameters the RTL is built with (t_frac_bits; policy
-// and tau; CORDIC and selector parameters). Throws std::invalid_argument
-// for an unbuilt variant.
+// and tau; CORDIC and selector parameters; the CORDIC's, also the
+// selector's, rotations per stage). Throws std::invalid_argument for an
+// unbuilt variant.
 std::unique_ptr<AxisPins> make_pins(axis::Unit block, const std::string& micro_architecture,
-                                    const golden::ControllerParams& params);
+                                    const golden::ControllerParams& params, unsigned cordic_rotations_per_stage = 1);
 }  // namespace mrca::rtl

@@ -8,7 +8,7 @@
 namespace mrca::rtl {
 
 std::unique_ptr<AxisPins> make_pins(axis::Unit block, const std::string& micro_architecture,
-                                    const golden::ControllerParams& params) {
+                                    const golden::ControllerParams& params, unsigned cordic_rotations_per_stage) {
     switch (block) {
         case axis::Unit::update_unit:
             return make_update_unit_pins(micro_architecture, params.um.t_frac_bits);
@@ -16,11 +16,12 @@ std::unique_ptr<AxisPins> make_pins(axis::Unit block, const std::string& micro_a
             return make_collision_unit_pins(micro_architecture, golden::to_string(params.cd.policy),
                                             params.cd.tau.raw());
         case axis::Unit::cordic_translate:
-            return make_cordic_pins(false, micro_architecture, params.cordic);
+            return make_cordic_pins(false, micro_architecture, params.cordic, cordic_rotations_per_stage);
         case axis::Unit::cordic_rotate:
-            return make_cordic_pins(true, micro_architecture, params.cordic);
+            return make_cordic_pins(true, micro_architecture, params.cordic, cordic_rotations_per_stage);
         case axis::Unit::velocity_selector:
-            return make_velocity_selector_pins(micro_architecture, params.vs, params.cordic);
+            return make_velocity_selector_pins(micro_architecture, params.vs, params.cordic,
+                                               cordic_rotations_per_stage);
         case axis::Unit::neighbour_select: break;  // no transactor yet
     }
     throw std::invalid_argument("no RTL for this block");

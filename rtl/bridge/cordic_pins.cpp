@@ -28,30 +28,32 @@ bool cordic_rtl_built(const golden::CordicParams& p) {
 }
 
 std::unique_ptr<AxisPins> make_cordic_pins(bool rotate, const std::string& micro_architecture,
-                                           const golden::CordicParams& p) {
+                                           const golden::CordicParams& p, unsigned rotations_per_stage) {
+    const unsigned r = rotations_per_stage;
     if (cordic_rtl_built(p)) {
         const std::string v = std::string(rotate ? "rotate " : "translate ") + micro_architecture +
-                              " Iterations=16 GuardBits=13";
+                              " Iterations=16 GuardBits=13" +
+                              (r != 1 ? " RotationsPerStage=" + std::to_string(r) : std::string());
         using axis::Unit;
         const int serial = micro_architecture == "word_serial" ? 1 : micro_architecture == "parallel" ? 0 : -1;
         const int function = rotate ? 1 : 0;
         // A model's ports are its function's (Function is the table's constant).
-#define MRCA_PICK(Model, Root, params, Function, Serial)                                     \
+#define MRCA_PICK(Model, Root, params, Function, Serial, PerStage)                           \
     if constexpr ((Function) == 0) {                                                       \
-        if (function == 0 && serial == (Serial))                                           \
+        if (function == 0 && serial == (Serial) && r == (PerStage))                        \
             return make<Model, Root, TranslatePorts>(Unit::cordic_translate, v);           \
     } else {                                                                               \
-        if (function == 1 && serial == (Serial))                                           \
+        if (function == 1 && serial == (Serial) && r == (PerStage))                        \
             return make<Model, Root, RotatePorts>(Unit::cordic_rotate, v);                 \
     }
         MRCA_RTL_VARIANTS_cordic(MRCA_PICK)
 #undef MRCA_PICK
     }
     throw std::invalid_argument("cordic RTL: no Verilated model for micro-architecture '" + micro_architecture +
-                                "', iterations " + std::to_string(p.iterations) + ", guard bits " +
-                                std::to_string(p.guard_bits) +
-                                " (built: parallel and word_serial at the defaults, 16 iterations, 13 guard bits, "
-                                "coarse rotation and gain compensation on)");
+                                "', rotations_per_stage " + std::to_string(r) + ", iterations " +
+                                std::to_string(p.iterations) + ", guard bits " + std::to_string(p.guard_bits) +
+                                " (built: parallel with 1 or 4 rotations per stage and word_serial, at the "
+                                "defaults: 16 iterations, 13 guard bits, coarse rotation and gain compensation on)");
 }
 
 }  // namespace mrca::rtl

@@ -87,7 +87,7 @@ void check_unit(const char* opt, const char* block, axis::Unit rtl_block, const 
     golden::ControllerParams p = params;
     p.normalise();
     try {
-        (void)make_pins(rtl_block, u.micro_architecture, p);
+        (void)make_pins(rtl_block, u.micro_architecture, p, u.rotations_per_stage);
     } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(std::string("--rtl ") + opt + ": " + e.what());
     }
@@ -121,7 +121,8 @@ void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureCon
         golden::ControllerParams p = params;
         p.normalise();
         try {
-            (void)make_pins(axis::Unit::velocity_selector, arch.cordic.micro_architecture, p);
+            (void)make_pins(axis::Unit::velocity_selector, arch.cordic.micro_architecture, p,
+                            arch.cordic.rotations_per_stage);
         } catch (const std::invalid_argument& e) {
             throw std::invalid_argument(std::string("--rtl vs: ") + e.what());
         }
@@ -134,6 +135,11 @@ void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureCon
             throw std::invalid_argument(std::string(opt) + "scheduler_cycles " + std::to_string(arch.scheduler_cycles) +
                                         " / controller_cycles " + std::to_string(arch.controller_cycles) +
                                         " (the RTL FSMs take 2 / 1)");
+        if (arch.overlapped_controller)
+            throw std::invalid_argument(std::string(opt) +
+                                        "controller_schedule overlapped (the Verilated schedulers run the sequential "
+                                        "schedule; the overlapped one is checked in the accelerator top, "
+                                        "regress/equiv/accelerator_top_test.py)");
         if (arch.neighbour_lanes != 1 && !golden::selects_all(params.nbr))
             throw std::invalid_argument(std::string(opt) + "neighbour_select.lanes " +
                                         std::to_string(arch.neighbour_lanes) +
@@ -177,7 +183,8 @@ system::UnitFactories rtl_unit_factories(const ImplChoice& choice, std::shared_p
                            const golden::ControllerParams& params) -> std::unique_ptr<protocol::UnitTarget> {
         const system::UnitConfig& u =
             unit == axis::Unit::velocity_selector ? arch.cordic : system::unit_config(arch, unit);
-        auto rtl = std::make_unique<RtlUnit>(name, clock, make_pins(unit, u.micro_architecture, params));
+        auto rtl = std::make_unique<RtlUnit>(name, clock,
+                                             make_pins(unit, u.micro_architecture, params, u.rotations_per_stage));
         trace(*rtl);
         return rtl;
     };

@@ -91,19 +91,22 @@ bool defaults(const golden::VelocitySelectorParams& p) {
 
 std::unique_ptr<AxisPins> make_velocity_selector_pins(const std::string& cordic_micro_architecture,
                                                       const golden::VelocitySelectorParams& p,
-                                                      const golden::CordicParams& cordic) {
+                                                      const golden::CordicParams& cordic,
+                                                      unsigned rotations_per_stage) {
     const bool serial = cordic_micro_architecture == "word_serial";
+    const unsigned r = rotations_per_stage;
     if (defaults(p) && cordic_rtl_built(cordic) && (serial || cordic_micro_architecture == "parallel")) {
-        const std::string v = std::string(golden::to_string(p.policy)) + ", cordic " + cordic_micro_architecture;
+        const std::string v = std::string(golden::to_string(p.policy)) + ", cordic " + cordic_micro_architecture +
+                              (r != 1 ? " x" + std::to_string(r) + " per stage" : std::string());
         const int rvo = p.policy == golden::Policy::rvo ? 1 : 0;
-#define MRCA_PICK(Model, Root, params, Policy, Serial) \
-    if (rvo == (Policy) && (serial ? 1 : 0) == (Serial)) return make<Model, Root>(v, p);
+#define MRCA_PICK(Model, Root, params, Policy, Serial, PerStage) \
+    if (rvo == (Policy) && (serial ? 1 : 0) == (Serial) && r == (PerStage)) return make<Model, Root>(v, p);
         MRCA_RTL_VARIANTS_velocity_selector(MRCA_PICK)
 #undef MRCA_PICK
     }
     throw std::invalid_argument("velocity_selector RTL: no Verilated model for these parameters (built: thesis and rvo "
-                                "selector defaults, 4 x 16 rvo table, CORDIC parallel or word_serial at 16 "
-                                "iterations, 13 guard bits)");
+                                "selector defaults, 4 x 16 rvo table, CORDIC parallel (1 or 4 rotations per "
+                                "stage) or word_serial at 16 iterations, 13 guard bits)");
 }
 
 }  // namespace mrca::rtl

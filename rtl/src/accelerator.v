@@ -30,7 +30,9 @@
 // never work; the TLM's arbiter would always pick unit 0).
 // The CORDIC cores run the default CordicParams (16 iterations, 13 guard
 // bits, coarse rotation, gain compensation); CordicSerial picks parallel (0)
-// or word-serial (1) for all of them, the selectors' included.
+// or word-serial (1) for all of them, the selectors' included, and
+// CordicRotationsPerStage the parallel cores' micro-rotations per register
+// stage (the TLM's cordic.rotations_per_stage).
 //
 // TLM architectures this equals at the pins, cycle for cycle, when NMax = n
 // robots run a step (regress/equiv/accelerator_top_test.py):
@@ -75,6 +77,7 @@ module accelerator #(
   parameter integer NbrRadius        = 0,
   parameter integer NbrRadiusNone    = 1,
   parameter integer NbrLanes         = 1,
+  parameter integer CtrlOverlap      = 0,  // controllers' schedule: 1 overlapped (scheduler.v)
   // The units.
   parameter integer UmPipelined     = 0,
   parameter integer UmShared        = 0,        // 0 per robot, 1 one pool
@@ -87,6 +90,7 @@ module accelerator #(
   parameter integer VsShared        = 0,
   parameter integer VsUnits         = 1,
   parameter integer CordicSerial    = 0,
+  parameter integer CordicRotationsPerStage = 1,  // parallel: micro-rotations per register stage, 1..16
   parameter integer CordicShared    = 0,
   parameter integer CordicUnits     = 1
 ) (
@@ -154,7 +158,8 @@ module accelerator #(
   localparam integer CdLat   = (CdPipelined != 0) ? CollisionUnitPipelinedLatency : CollisionUnitIterativeLatency;
   localparam integer VsLat   = VelocitySelectorFsmLatency;
   // The CORDICs run at the default CordicParams (16 iterations).
-  localparam integer CoLat   = (CordicSerial != 0) ? CordicWordSerialLatency : CordicParallelLatency;
+  localparam integer CoLat   = (CordicSerial != 0) ? CordicWordSerialLatency
+                             : (CordicIterationsDefault + CordicRotationsPerStage - 1) / CordicRotationsPerStage + 2;
   localparam integer UmDepth = (NMax < UmLat + 3) ? NMax : UmLat + 3;
   localparam integer CdDepth = (CdOut < CdLat + 3) ? CdOut : CdLat + 3;
   localparam integer VsDepth = (NMax < VsLat + 2) ? NMax : VsLat + 2;
@@ -187,7 +192,7 @@ module accelerator #(
     .MaxIterations(MaxIterations), .RightHandRule(RightHandRule), .VMax(VMax), .GainQ8_8(GainQ8_8),
     .Bias(Bias), .RvoTable(RvoTable), .Tolerance(Tolerance), .SchedulerCycles(SchedulerCycles),
     .NbrSelect(NbrSelect), .NbrMaxNeighbours(NbrMaxNeighbours), .NbrRadius(NbrRadius),
-    .NbrRadiusNone(NbrRadiusNone), .NbrLanes(NbrLanes)
+    .NbrRadiusNone(NbrRadiusNone), .NbrLanes(NbrLanes), .CtrlOverlap(CtrlOverlap)
   ) u_scheduler (
     .aclk(aclk), .aresetn(aresetn),
     .s_axis_step_tvalid(s_axis_step_tvalid), .s_axis_step_tready(s_axis_step_tready),
@@ -333,7 +338,7 @@ module accelerator #(
       assign vs_rs_u = vsu_rs_u;  assign vs_rs_l = vsu_rs_l;
     end
     for (k = 0; k < NVs; k = k + 1) begin : g_vs
-      velocity_selector #(.Policy(Policy), .Serial(CordicSerial)) u_vs (
+      velocity_selector #(.Policy(Policy), .Serial(CordicSerial), .RotationsPerStage(CordicRotationsPerStage)) u_vs (
         .aclk(aclk), .aresetn(aresetn),
         .s_axis_candidate_tvalid(vsu_rq_v[k]), .s_axis_candidate_tready(vsu_rq_r[k]),
         .s_axis_candidate_tdata(vsu_rq_d[k*VsRqW +: VsRqW]), .s_axis_candidate_tuser(vsu_rq_u[k*16 +: 16]),
@@ -390,7 +395,7 @@ module accelerator #(
     for (k = 0; k < NCo; k = k + 1) begin : g_cordic
       // Translate: the cartesian channel only (the phase channel is unused).
       wire tr_phase_ready;
-      cordic #(.Function(0), .Serial(CordicSerial)) u_translate (
+      cordic #(.Function(0), .Serial(CordicSerial), .RotationsPerStage(CordicRotationsPerStage)) u_translate (
         .aclk(aclk), .aresetn(aresetn),
         .s_axis_cartesian_tvalid(tru_rq_v[k]), .s_axis_cartesian_tready(tru_rq_r[k]),
         .s_axis_cartesian_tdata(tru_rq_d[k*TrRqW +: TrRqW]), .s_axis_cartesian_tuser(tru_rq_u[k*16 +: 16]),
@@ -408,7 +413,7 @@ module accelerator #(
       // TVALID, which an arbiter's grant makes combinational). The phase
       // TDATA is read only at that edge.
       wire rot_phase_ready;
-      cordic #(.Function(1), .Serial(CordicSerial)) u_rotate (
+      cordic #(.Function(1), .Serial(CordicSerial), .RotationsPerStage(CordicRotationsPerStage)) u_rotate (
         .aclk(aclk), .aresetn(aresetn),
         .s_axis_cartesian_tvalid(rou_rq_v[k]), .s_axis_cartesian_tready(rou_rq_r[k]),
         .s_axis_cartesian_tdata(rou_rq_d[k*RoRqW +: CordicRotateCartesianW]), .s_axis_cartesian_tuser(rou_rq_u[k*16 +: 16]),

@@ -15,9 +15,10 @@
 //   s_axis_cartesian to m_axis_dout.
 //
 // Timing: an input transferred at edge k makes m_axis_dout_tvalid high from
-// edge k + Iterations + 2 on unless the output stalls; the next input can be
-// transferred at edge k + 1 (Serial = 0) or k + Iterations (Serial = 1) at
-// the earliest.
+// edge k + S + 2 on unless the output stalls, S = Iterations (Serial = 1)
+// or ceil(Iterations / RotationsPerStage) (Serial = 0); the next input can
+// be transferred at edge k + 1 (Serial = 0) or k + Iterations (Serial = 1)
+// at the earliest.
 //
 // Rotate join rule: an operation starts when both s_axis_cartesian and
 // s_axis_phase hold a beat; both beats transfer at the same edge (each
@@ -32,6 +33,7 @@ module cordic #(
   parameter integer Iterations       = 16,  // micro-rotations, 8..24
   parameter integer GuardBits        = 13,  // extra fractional bits, 0..24
   parameter integer Serial           = 0,   // 0 parallel (II 1), 1 word-serial (II Iterations)
+  parameter integer RotationsPerStage = 1,  // parallel: micro-rotations per register stage, 1..Iterations
   parameter integer CoarseRotation   = 1,   // full-circle pre-rotation
   parameter integer GainCompensation = 1    // multiply by 1/K
 ) (
@@ -89,6 +91,13 @@ module cordic #(
     if (Serial != 0 && Serial != 1) begin : g_bad_serial
       initial begin
         $display("%%Error: cordic: Serial must be 0 (parallel) or 1 (word-serial)");
+        $finish;
+      end
+    end
+    if (RotationsPerStage < 1 || RotationsPerStage > Iterations ||
+        (Serial != 0 && RotationsPerStage != 1)) begin : g_bad_per_stage
+      initial begin
+        $display("%%Error: cordic: RotationsPerStage must lie in 1..Iterations (1 when Serial)");
         $finish;
       end
     end
@@ -318,6 +327,7 @@ module cordic #(
       cordic_pipe #(
         .Function  (Function),
         .Iterations(Iterations),
+        .RotationsPerStage(RotationsPerStage),
         .XyWidth   (XW),
         .ZWidth    (ZW),
         .SideWidth (SW),

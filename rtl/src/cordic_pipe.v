@@ -1,7 +1,9 @@
-// Parallel (unrolled, pipelined) CORDIC core: one register stage per
-// micro-rotation, II 1. Stage s (1..Iterations) holds the result of
-// micro-rotation i = s - 1 applied to stage s - 1 (stage 0 is the caller's
-// input register).
+// Parallel (unrolled, pipelined) CORDIC core, II 1: RotationsPerStage (R)
+// micro-rotations, chained combinationally, per register stage. Stage s
+// (1..S, S = ceil(Iterations / R)) holds the result of micro-rotations
+// i = (s - 1) R .. min(s R, Iterations) - 1 applied to stage s - 1 (stage 0
+// is the caller's input register). R = 1 is one adder per register; a
+// larger R trades clock period for S fewer cycles of latency.
 //
 // Stall scheme (elastic, bubbles collapse): stage s may load when it is
 // free, free(s) = !valid(s) | free(s + 1), with free(Iterations + 1) =
@@ -14,6 +16,7 @@
 module cordic_pipe #(
   parameter integer Function   = 0,   // 0 translate, 1 rotate
   parameter integer Iterations = 16,
+  parameter integer RotationsPerStage = 1,  // 1..Iterations
   parameter integer XyWidth    = 31,
   parameter integer ZWidth     = 30,
   parameter integer SideWidth  = 17,  // side band carried along (robot id, tlast, flags)
@@ -35,7 +38,8 @@ module cordic_pipe #(
   output wire signed [ZWidth-1:0]  z_o,
   output wire [SideWidth-1:0]      side_o
 );
-  localparam integer N = Iterations;
+  localparam integer R = RotationsPerStage;
+  localparam integer N = (Iterations + R - 1) / R;  // register stages
 
   // Stage s's signals at slot s of these vectors; slot 0 is the input.
   wire [(N+1)*XyWidth-1:0]   x_v;
@@ -51,35 +55,54 @@ module cordic_pipe #(
   assign side_v[0 +: SideWidth] = side_i;
   assign valid_v[0]             = in_valid_i;
 
-  genvar s;
+  genvar s, r;
   generate
     for (s = 1; s <= N; s = s + 1) begin : g_stage
-      localparam integer I = s - 1;  // micro-rotation index
-      localparam [63:0] A64 = AtanTable[I*64 +: 64];
-      localparam [ZWidth-1:0] A = A64[ZWidth-1:0];
+      // Micro-rotations I0 .. I0 + RS - 1 of this stage, chained.
+      localparam integer I0 = (s - 1) * R;
+      localparam integer RS = (I0 + R <= Iterations) ? R : Iterations - I0;
 
-      wire signed [XyWidth-1:0] x_p = x_v[(s-1)*XyWidth +: XyWidth];
-      wire signed [XyWidth-1:0] y_p = y_v[(s-1)*XyWidth +: XyWidth];
-      wire signed [ZWidth-1:0]  z_p = z_v[(s-1)*ZWidth +: ZWidth];
-      wire signed [XyWidth-1:0] x_d;
-      wire signed [XyWidth-1:0] y_d;
-      wire signed [ZWidth-1:0]  z_d;
+      wire signed [(RS+1)*XyWidth-1:0] x_c;
+      wire signed [(RS+1)*XyWidth-1:0] y_c;
+      wire signed [(RS+1)*ZWidth-1:0]  z_c;
+      assign x_c[0 +: XyWidth] = x_v[(s-1)*XyWidth +: XyWidth];
+      assign y_c[0 +: XyWidth] = y_v[(s-1)*XyWidth +: XyWidth];
+      assign z_c[0 +: ZWidth]  = z_v[(s-1)*ZWidth +: ZWidth];
 
-      cordic_micro #(
-        .Function(Function),
-        .XyWidth (XyWidth),
-        .ZWidth  (ZWidth)
-      ) u_micro (
-        .x_i (x_p),
-        .y_i (y_p),
-        .z_i (z_p),
-        .dx_i(y_p >>> I),
-        .dy_i(x_p >>> I),
-        .a_i (A),
-        .x_o (x_d),
-        .y_o (y_d),
-        .z_o (z_d)
-      );
+      for (r = 0; r < RS; r = r + 1) begin : g_rot
+        localparam integer I = I0 + r;  // micro-rotation index
+        localparam [63:0] A64 = AtanTable[I*64 +: 64];
+        localparam [ZWidth-1:0] A = A64[ZWidth-1:0];
+        wire signed [XyWidth-1:0] x_p = x_c[r*XyWidth +: XyWidth];
+        wire signed [XyWidth-1:0] y_p = y_c[r*XyWidth +: XyWidth];
+        wire signed [ZWidth-1:0]  z_p = z_c[r*ZWidth +: ZWidth];
+        wire signed [XyWidth-1:0] x_r;
+        wire signed [XyWidth-1:0] y_r;
+        wire signed [ZWidth-1:0]  z_r;
+
+        cordic_micro #(
+          .Function(Function),
+          .XyWidth (XyWidth),
+          .ZWidth  (ZWidth)
+        ) u_micro (
+          .x_i (x_p),
+          .y_i (y_p),
+          .z_i (z_p),
+          .dx_i(y_p >>> I),
+          .dy_i(x_p >>> I),
+          .a_i (A),
+          .x_o (x_r),
+          .y_o (y_r),
+          .z_o (z_r)
+        );
+        assign x_c[(r+1)*XyWidth +: XyWidth] = x_r;
+        assign y_c[(r+1)*XyWidth +: XyWidth] = y_r;
+        assign z_c[(r+1)*ZWidth +: ZWidth]   = z_r;
+      end
+
+      wire signed [XyWidth-1:0] x_d = x_c[RS*XyWidth +: XyWidth];
+      wire signed [XyWidth-1:0] y_d = y_c[RS*XyWidth +: XyWidth];
+      wire signed [ZWidth-1:0]  z_d = z_c[RS*ZWidth +: ZWidth];
 
       reg                      valid_q;
       reg signed [XyWidth-1:0] x_q;

@@ -16,6 +16,13 @@
 //     c = 0 (preferred), 1.. (VS index c), at most min(RvoTable,
 //     MaxIterations + 1): UM -> CD batch (reciprocal 2v' - v_i against
 //     robots that have not reached) -> free: commit; none: fallback.
+// Overlap = 1 (the TLM's controller_schedule "overlapped"): the planner's
+// translate and the right-hand rule's batch need only the sampled states,
+// so they go out with the prediction at T2 (S_PLAN); the rotate follows the
+// later of their results; the candidate's UM waits for this robot's own
+// prediction (S_PWAIT) and its CD batch for all_predicted (S_BWAIT). The
+// same calls, in the same order per channel; a thesis robot before K free
+// steps issues its candidate's UM after its prediction, without the barrier.
 // A CD batch is the n_robots - 1 requests against every j != Index, j <
 // n_robots, in increasing j (candidates_per_batch = 1). With Select = 1 a
 // candidate's batch goes only to the robots set in `neighbours` (this
@@ -62,7 +69,8 @@ module robot_controller #(
   parameter integer GainQ8_8      = 256,      // 1/s, unsigned Q8.8
   parameter integer Bias          = 2860,     // Fix16_13 rad (20 degrees)
   parameter integer RvoTable      = 65,       // rvo_candidate_rom(default).size()
-  parameter integer Select        = 0         // 1: candidates checked against `neighbours` only
+  parameter integer Select        = 0,        // 1: candidates checked against `neighbours` only
+  parameter integer Overlap       = 0         // 1: planner beside the prediction (controller_schedule "overlapped")
 ) (
   input  wire                aclk,
   input  wire                aresetn,  // synchronous, active low
@@ -232,6 +240,12 @@ module robot_controller #(
         $finish;
       end
     end
+    if (Overlap != 0 && Overlap != 1) begin : g_bad_overlap
+      initial begin
+        $display("%%Error: robot_controller: Overlap must be 0 or 1");
+        $finish;
+      end
+    end
     if (MaxIterations < 0 || MaxIterations > 65535 || RvoTable < 1 || RvoTable > 65535) begin : g_bad_iter
       initial begin
         $display("%%Error: robot_controller: MaxIterations must fit 16 bits, RvoTable 1..65535");
@@ -268,7 +282,11 @@ module robot_controller #(
                    S_ROT     = 4'd5,  // planner velocity: rotate
                    S_UM      = 4'd6,  // candidate UM
                    S_CD      = 4'd7,  // candidate CD batch
-                   S_VS      = 4'd8;  // next candidate from the selector
+                   S_VS      = 4'd8,  // next candidate from the selector
+                   // Overlap = 1 only:
+                   S_PLAN    = 4'd9,  // translate and right-hand-rule batch beside the prediction
+                   S_PWAIT   = 4'd10, // candidate ready, own prediction not yet
+                   S_BWAIT   = 4'd11; // candidate's UM done, all_predicted not yet
 
   reg [3:0]  state_q, state_d;
   reg [7:0]  m_q;          // others in this step: n_robots - 1
@@ -286,6 +304,9 @@ module robot_controller #(
   reg [15:0] dist_q;       // translate magnitude (Fix16_14, scaled 2^-shift)
   reg [15:0] bearing_q;    // translate phase (Fix16_13)
   reg        biased_q;
+  reg        pred_sent_q;  // Overlap: the prediction's request has transferred
+  reg        tr_done_q;    // S_PLAN: the translate result is in
+  reg        near_done_q;  // S_PLAN: the right-hand-rule batch is in (or not needed)
   reg        ovf_q;        // sticky: some result saturated in this command
   reg [15:0] iter_q;       // thesis: selector calls; rvo: candidate index
   reg        cmd_valid_q;
@@ -383,7 +404,9 @@ module robot_controller #(
 
   // --- request TDATA (from registers and the step's stable inputs) ------------
   // UM: the prediction (current v, a; zero if reached) or the candidate.
-  wire        pred_phase = (state_q == S_PRED);
+  // Overlap: the prediction's request may still wait for TREADY while the
+  // controller is in S_PLAN, S_ROT or S_PWAIT (its first UM handshake).
+  wire        pred_phase = (state_q == S_PRED) | ((Overlap != 0) & ~pred_sent_q);
   wire [15:0] um_vx = pred_phase ? (me_reached ? 16'd0 : me_vx) : cand_vx_q;
   wire [15:0] um_vy = pred_phase ? (me_reached ? 16'd0 : me_vy) : cand_vy_q;
   wire [15:0] um_ax = (pred_phase && me_reached) ? 16'd0 : me_ax;
@@ -422,7 +445,8 @@ module robot_controller #(
   wire [15:0] uy = 16'd0 - dir_y[15:0];
   wire [CollisionUnitPairW-1:0] cd_near = pack_pair(st_j[15:0], st_j[31:16], ux, uy, me_x, me_y, 16'd0, 16'd0,
                                                      NearR2);
-  assign m_axis_cd_tdata = (state_q == S_NEAR) ? cd_near : cd_pair;
+  wire sensing = (state_q == S_NEAR) | (state_q == S_PLAN);  // the right-hand rule's batch
+  assign m_axis_cd_tdata = sensing ? cd_near : cd_pair;
 
   // VS: thesis the collided candidate; rvo the preferred velocity in polar
   // form and the candidate index.
@@ -471,12 +495,17 @@ module robot_controller #(
   // Results count only in the state that waits for them (none else is
   // outstanding: a batch ends when its last result is in).
   wire um_res  = s_axis_um_tvalid & ((state_q == S_PRED) | (state_q == S_UM));
-  wire cd_res  = s_axis_cd_tvalid & ((state_q == S_NEAR) | (state_q == S_CD));
+  wire cd_res  = s_axis_cd_tvalid & (sensing | (state_q == S_CD));
   wire vs_res  = s_axis_vs_tvalid & (state_q == S_VS);
-  wire tr_res  = s_axis_translate_tvalid & (state_q == S_TRANS);
+  wire tr_res  = s_axis_translate_tvalid & ((state_q == S_TRANS) | (state_q == S_PLAN));
+  // Overlap: a UM result while the prediction is outstanding and the
+  // controller is ahead of it is the prediction (the candidate's UM waits
+  // for it, so it is the only one in flight).
+  wire pred_res_ahead = (Overlap != 0) & s_axis_um_tvalid & ~pred_done_q &
+                        ((state_q == S_PLAN) | (state_q == S_ROT) | (state_q == S_PWAIT));
   wire rot_res = s_axis_rotate_tvalid & (state_q == S_ROT);
   wire cd_last = cd_res & (res_cnt_q + 8'd1 == bsz_q);
-  wire cd_flag = (state_q == S_NEAR) ? (s_axis_cd_tdata[CollisionUnitResultOverlapLsb] &
+  wire cd_flag = sensing ? (s_axis_cd_tdata[CollisionUnitResultOverlapLsb] &
                                       s_axis_cd_tdata[CollisionUnitResultApproachingLsb])
                                      : s_axis_cd_tdata[CollisionUnitResultCollisionLsb];
   wire cd_hit  = hit_q | cd_flag;  // with the batch's last result
@@ -515,13 +544,34 @@ module robot_controller #(
                   VMaxC32[31:16], Index32[31:16], MaxIt32[31:16], Limit32[31:16],
                   K32[31:16], NMax32[31:9], nb_first[8], nb_next[8]};
 
+  // Overlap: at the start, does the planner (and the right-hand rule) run
+  // beside the prediction? The same conditions as S_BARRIER's and S_TRANS's.
+  wire plan_ahead = (Overlap != 0) && !me_reached && (Policy == 1 || me_fs >= K32[15:0]);
+  wire near_ahead = plan_ahead && Policy == 1 && RightHandRule != 0 && n_robots != 8'd1;
+  // S_PLAN ends at the edge that takes the later of the two results.
+  wire plan_done  = (tr_done_q | tr_res) & (near_done_q | cd_last);
+
+  // The CD batches' starts: the right-hand rule's at the start (Overlap) or
+  // after the translate; a candidate's after its UM, once all_predicted.
+  wire near_after_tr = Policy == 1 && RightHandRule != 0 && m_q != 8'd0;
+  wire near_go = (state_q == S_IDLE && start && n_robots > Index8 && near_ahead) ||
+                 (state_q == S_TRANS && tr_res && near_after_tr);
+  wire [7:0] near_n = (state_q == S_IDLE) ? n_robots - 8'd1 : m_q;
+  wire pair_go = (state_q == S_UM && um_res && mc != 8'd0 && (all_predicted || Overlap == 0)) ||
+                 (state_q == S_BWAIT && all_predicted);
+
   // Next state (two-process FSM: state_d here, state_q registered below,
   // with the registers each transition loads).
   always @(*) begin
     state_d = state_q;
     case (state_q)
-      S_IDLE:    if (start && n_robots > Index8) state_d = S_PRED;
-      S_PRED:    if (um_res) state_d = S_BARRIER;
+      S_IDLE:    if (start && n_robots > Index8) state_d = plan_ahead ? S_PLAN : S_PRED;
+      // Overlap: only a reached robot waits for the barrier here; a thesis
+      // robot before K takes its current velocity as the candidate.
+      S_PRED:    if (um_res) state_d = (Overlap != 0 && !me_reached) ? S_PWAIT : S_BARRIER;
+      S_PLAN:    if (plan_done) state_d = S_ROT;
+      S_PWAIT:   if (pred_done_q) state_d = S_UM;
+      S_BWAIT:   if (all_predicted) state_d = S_CD;
       S_BARRIER: begin
         if (all_predicted) begin
           if (me_reached) begin
@@ -534,11 +584,13 @@ module robot_controller #(
         end
       end
       S_TRANS: begin
-        if (tr_res) state_d = (Policy == 1 && RightHandRule != 0 && m_q != 8'd0) ? S_NEAR : S_ROT;
+        if (tr_res) state_d = near_after_tr ? S_NEAR : S_ROT;
       end
       S_NEAR:    if (cd_last) state_d = S_ROT;
-      S_ROT:     if (rot_res) state_d = S_UM;
-      S_UM:      if (um_res) state_d = (mc == 8'd0) ? S_IDLE : S_CD;
+      S_ROT:     if (rot_res) state_d = pred_done_q ? S_UM : S_PWAIT;
+      S_UM: begin
+        if (um_res) state_d = (mc == 8'd0) ? S_IDLE : (all_predicted || Overlap == 0) ? S_CD : S_BWAIT;
+      end
       S_CD: begin
         if (cd_last) begin
           if (!cd_hit) begin
@@ -579,6 +631,9 @@ module robot_controller #(
       dist_q      <= 16'd0;
       bearing_q   <= 16'd0;
       biased_q    <= 1'b0;
+      pred_sent_q <= 1'b0;
+      tr_done_q   <= 1'b0;
+      near_done_q <= 1'b0;
       ovf_q       <= 1'b0;
       iter_q      <= 16'd0;
       cmd_valid_q <= 1'b0;
@@ -587,7 +642,10 @@ module robot_controller #(
       state_q <= state_d;
       // Request handshakes: single-beat batches drop TVALID; a CD batch
       // presents the next robot at once (T3).
-      if (um_v_q && m_axis_um_tready) um_v_q <= 1'b0;
+      if (um_v_q && m_axis_um_tready) begin
+        um_v_q      <= 1'b0;
+        pred_sent_q <= 1'b1;
+      end
       if (vs_v_q && m_axis_vs_tready) vs_v_q <= 1'b0;
       if (tr_v_q && m_axis_translate_tready) tr_v_q <= 1'b0;
       if (rot_v_q && m_axis_rotate_tready) rot_v_q <= 1'b0;
@@ -600,6 +658,11 @@ module robot_controller #(
       if (cd_res) begin
         res_cnt_q <= res_cnt_q + 8'd1;
         hit_q     <= hit_q | cd_flag;
+      end
+      if (pred_res_ahead) begin
+        pred_q      <= um_pred;
+        pred_ovf_q  <= s_axis_um_tdata[UpdateUnitPredictionOverflowLsb];
+        pred_done_q <= 1'b1;  // T5
       end
 
       case (state_q)
@@ -614,8 +677,14 @@ module robot_controller #(
             ovf_q       <= 1'b0;
             biased_q    <= 1'b0;
             iter_q      <= 16'd0;
+            pred_sent_q <= 1'b0;
             if (n_robots > Index8) begin
               um_v_q  <= 1'b1;  // T2
+            end
+            if (n_robots > Index8 && plan_ahead) begin
+              tr_v_q      <= 1'b1;  // T2, beside the prediction (and near_go's batch)
+              tr_done_q   <= 1'b0;
+              near_done_q <= !near_ahead;
             end
           end
         end
@@ -625,7 +694,29 @@ module robot_controller #(
             pred_q      <= um_pred;
             pred_ovf_q  <= s_axis_um_tdata[UpdateUnitPredictionOverflowLsb];
             pred_done_q <= 1'b1;  // T5
+            if (Overlap != 0 && !me_reached) begin
+              cand_vx_q <= me_vx;
+              cand_vy_q <= me_vy;
+            end
           end
+        end
+
+        S_PLAN: begin
+          if (tr_res) begin
+            dist_q    <= s_axis_translate_tdata[CordicTranslateDoutMagnitudeLsb +: 16];
+            bearing_q <= s_axis_translate_tdata[CordicTranslateDoutPhaseLsb +: 16];
+            if (s_axis_translate_tdata[CordicTranslateDoutOverflowLsb]) ovf_q <= 1'b1;
+            tr_done_q <= 1'b1;
+          end
+          if (cd_last) begin
+            biased_q    <= cd_hit;
+            near_done_q <= 1'b1;
+          end
+          if (plan_done) rot_v_q <= 1'b1;
+        end
+
+        S_PWAIT: begin
+          if (pred_done_q) um_v_q <= 1'b1;
         end
 
         S_BARRIER: begin
@@ -648,16 +739,7 @@ module robot_controller #(
             dist_q    <= s_axis_translate_tdata[CordicTranslateDoutMagnitudeLsb +: 16];
             bearing_q <= s_axis_translate_tdata[CordicTranslateDoutPhaseLsb +: 16];
             if (s_axis_translate_tdata[CordicTranslateDoutOverflowLsb]) ovf_q <= 1'b1;
-            if (Policy == 1 && RightHandRule != 0 && m_q != 8'd0) begin
-              cd_v_q    <= 1'b1;
-              j_q       <= j_first_all;
-              bsz_q     <= m_q;
-              req_cnt_q <= 8'd0;
-              res_cnt_q <= 8'd0;
-              hit_q     <= 1'b0;
-            end else begin
-              rot_v_q <= 1'b1;
-            end
+            if (!near_after_tr) rot_v_q <= 1'b1;  // else near_go starts the right-hand rule's batch
           end
         end
 
@@ -673,7 +755,7 @@ module robot_controller #(
             cand_vx_q <= {{2{rot_x4[16]}}, rot_x4[16:3]};
             cand_vy_q <= {{2{rot_y4[16]}}, rot_y4[16:3]};
             if (s_axis_rotate_tdata[CordicRotateDoutOverflowLsb] || VMaxOvf) ovf_q <= 1'b1;
-            um_v_q  <= 1'b1;
+            if (pred_done_q) um_v_q <= 1'b1;  // Overlap: else S_PWAIT issues it
           end
         end
 
@@ -687,12 +769,7 @@ module robot_controller #(
               cmd_valid_q <= 1'b1;
             end else begin
               if (s_axis_um_tdata[UpdateUnitPredictionOverflowLsb]) ovf_q <= 1'b1;
-              cd_v_q    <= 1'b1;
-              j_q       <= j_first;
-              bsz_q     <= mc;
-              req_cnt_q <= 8'd0;
-              res_cnt_q <= 8'd0;
-              hit_q     <= 1'b0;
+              // pair_go starts the batch (Overlap: in S_BWAIT if all_predicted is not yet high)
             end
           end
         end
@@ -725,6 +802,18 @@ module robot_controller #(
 
         default: begin end
       endcase
+
+      // A CD batch starts (after the case: no beat of another batch is in
+      // flight then): the right-hand rule's against every other robot, or a
+      // candidate's against its others.
+      if (near_go || pair_go) begin
+        cd_v_q    <= 1'b1;
+        j_q       <= near_go ? j_first_all : j_first;
+        bsz_q     <= near_go ? near_n : mc;
+        req_cnt_q <= 8'd0;
+        res_cnt_q <= 8'd0;
+        hit_q     <= 1'b0;
+      end
     end
   end
 

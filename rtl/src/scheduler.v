@@ -86,7 +86,10 @@ module scheduler #(
   parameter integer NbrMaxNeighbours = 8,       // k, 1..8 (the block's slots)
   parameter integer NbrRadius        = 0,       // Q5.11 m, 0..32767
   parameter integer NbrRadiusNone    = 1,       // 1: no radius limit
-  parameter integer NbrLanes         = 1        // the block's distance lanes, 1..64 (at most NMax)
+  parameter integer NbrLanes         = 1,       // the block's distance lanes, 1..64 (at most NMax)
+  // The controllers' schedule: 1 runs the path planner beside the
+  // prediction (robot_controller.v Overlap; controller_schedule "overlapped").
+  parameter integer CtrlOverlap      = 0
 ) (
   input  wire                 aclk,
   input  wire                 aresetn,  // synchronous, active low
@@ -437,7 +440,8 @@ module scheduler #(
         .GainQ8_8     (GainQ8_8),
         .Bias         (Bias),
         .RvoTable     (RvoTable),
-        .Select       (NbrSelect)
+        .Select       (NbrSelect),
+        .Overlap      (CtrlOverlap)
       ) u_ctrl (
         .aclk         (aclk),
         .aresetn      (aresetn),

@@ -22,13 +22,15 @@
 // Timing (docs/rtl_velocity_selector.md): one selection at a time
 // (s_axis_candidate_tready while idle and in the cycle the result transfers,
 // so the next selection can start at that edge), 2 own cycles + the CORDIC
-// latencies L = Iterations + 2 (18), as tlm/blocks/velocity_selector.cpp. A
-// beat accepted at edge k gives m_axis_velocity_tvalid from edge
-//   thesis: k + 38: the converted request waits one cycle in a register
-//     (translate transfer at k + 1); the translate result, in the core's
-//     output register from k + 19, goes through subtract/compare/wrap
-//     straight into the rotate core at k + 20 (the second own cycle);
-//   rvo: k + 20: ROM, scaling and wrap in the first cycle, the request waits
+// latencies L (Iterations + 2 = 18 at the defaults; ceil(Iterations /
+// RotationsPerStage) + 2 in parallel), as tlm/blocks/velocity_selector.cpp.
+// A beat accepted at edge k gives m_axis_velocity_tvalid from edge
+//   thesis: k + 2 L + 2 (38): the converted request waits one cycle in a
+//     register (translate transfer at k + 1); the translate result, in the
+//     core's output register from k + L + 1, goes through
+//     subtract/compare/wrap straight into the rotate core at k + L + 2 (the
+//     second own cycle);
+//   rvo: k + L + 2 (20): ROM, scaling and wrap in the first cycle, the request waits
 //     in a register in the second (rotate transfer at k + 2);
 //     stop entry / invalid index: k + 2, no CORDIC.
 // The result comes straight from the rotate core's output register (rounding
@@ -47,6 +49,7 @@ module velocity_selector #(
   parameter integer Iterations     = 16,     // CORDIC
   parameter integer GuardBits      = 13,     // CORDIC
   parameter integer Serial         = 0,      // CORDIC micro-architecture
+  parameter integer RotationsPerStage = 1,   // CORDIC, parallel: micro-rotations per register stage
   parameter integer CoarseRotation   = 1,    // CORDIC
   parameter integer GainCompensation = 1     // CORDIC
 ) (
@@ -296,6 +299,7 @@ module velocity_selector #(
         .Iterations(Iterations),
         .GuardBits (GuardBits),
         .Serial    (Serial),
+        .RotationsPerStage(RotationsPerStage),
     .CoarseRotation  (CoarseRotation),
     .GainCompensation(GainCompensation)
       ) u_translate (
@@ -326,6 +330,7 @@ module velocity_selector #(
     .Iterations(Iterations),
     .GuardBits (GuardBits),
     .Serial    (Serial),
+    .RotationsPerStage(RotationsPerStage),
     .CoarseRotation  (CoarseRotation),
     .GainCompensation(GainCompensation)
   ) u_rotate (

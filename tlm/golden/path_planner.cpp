@@ -20,7 +20,7 @@ bool target_reached(Q5_11 x, Q5_11 y, Q5_11 tx, Q5_11 ty, Q5_11 tolerance) {
     return dx * dx + dy * dy <= tol * tol;
 }
 
-PlannerDirection path_planner_direction(Q5_11 x, Q5_11 y, Q5_11 tx, Q5_11 ty, CordicPort& cordic) {
+PlannerDirection path_planner_offset(Q5_11 x, Q5_11 y, Q5_11 tx, Q5_11 ty) {
     const int64_t dx = int64_t{tx.raw()} - x.raw();  // 17 bits
     const int64_t dy = int64_t{ty.raw()} - y.raw();
     // Normalise: the CORDIC takes [-1, 1] m (Q5.11 << 3), so shift the 17-bit
@@ -29,9 +29,15 @@ PlannerDirection path_planner_direction(Q5_11 x, Q5_11 y, Q5_11 tx, Q5_11 ty, Co
     while (std::llabs(asr(dx, d.shift)) > 2048 || std::llabs(asr(dy, d.shift)) > 2048) ++d.shift;
     d.dir_x = static_cast<int16_t>(asr(dx, d.shift));
     d.dir_y = static_cast<int16_t>(asr(dy, d.shift));
+    return d;
+}
+
+Fix16_14 planner_translate_input(int16_t dir) { return Fix16_14::from_raw(static_cast<int16_t>(dir * 8)); }
+
+PlannerDirection path_planner_direction(Q5_11 x, Q5_11 y, Q5_11 tx, Q5_11 ty, CordicPort& cordic) {
+    PlannerDirection d = path_planner_offset(x, y, tx, ty);
     const CordicTranslateOut polar =
-        cordic.translate(Fix16_14::from_raw(static_cast<int16_t>(d.dir_x * 8)),
-                         Fix16_14::from_raw(static_cast<int16_t>(d.dir_y * 8)));
+        cordic.translate(planner_translate_input(d.dir_x), planner_translate_input(d.dir_y));
     d.distance = polar.magnitude;
     d.bearing = polar.phase;
     d.overflow = polar.overflow;

@@ -35,6 +35,12 @@ struct PlannerDirection {
     bool overflow = false;
 };
 
+// The first half without its CORDIC call: dir_x, dir_y and shift (distance
+// and bearing left 0), which the right-hand rule needs before the translate.
+PlannerDirection path_planner_offset(fixed::Q5_11 x, fixed::Q5_11 y, fixed::Q5_11 tx, fixed::Q5_11 ty);
+// The translate's input for that offset: dir * 8, Fix16_14 in [-1, 1].
+fixed::Fix16_14 planner_translate_input(int16_t dir);
+
 PlannerDirection path_planner_direction(fixed::Q5_11 x, fixed::Q5_11 y, fixed::Q5_11 tx,
                                         fixed::Q5_11 ty, CordicPort& cordic);
 

@@ -92,6 +92,35 @@ struct Velocity {
     Q5_11 vx, vy;
 };
 
+// Does robot `me`'s controller run the path planner this step (rvo always,
+// thesis after K collision-free steps)? For a robot that has not reached.
+bool planner_runs(const RobotState& me, const ControllerParams& p) {
+    return p.policy == Policy::rvo || me.free_steps >= p.free_steps_k;
+}
+
+bool right_hand_rule_runs(const ControllerParams& p, std::size_t robots) {
+    return p.policy == Policy::rvo && p.right_hand_rule && robots > 1;
+}
+
+// Right-hand rule: is another robot within near_r2 and ahead along the
+// bearing to my target? The collision unit answers it: robot j as robot 1
+// moving at -direction, me as robot 2 standing still, r2 = near^2; then
+// overlap = close and approaching = (r_j - r_i) . direction > 0. Needs only
+// the planner's offset (d.dir_x, d.dir_y), not its translate.
+std::vector<CollisionUnitIn> right_hand_rule_pairs(std::size_t i, const std::vector<RobotState>& robots,
+                                                   const PlannerDirection& d, const ControllerParams& p) {
+    const RobotState& me = robots[i];
+    const Q5_11 ux = Q5_11::from_raw(static_cast<int16_t>(-d.dir_x));
+    const Q5_11 uy = Q5_11::from_raw(static_cast<int16_t>(-d.dir_y));
+    std::vector<CollisionUnitIn> in;
+    for (std::size_t j = 0; j < robots.size(); ++j) {  // every robot: the rule senses, it does not avoid
+        if (j == i) continue;
+        const RobotState& r = robots[j];
+        in.push_back({r.x, r.y, ux, uy, me.x, me.y, Q5_11{}, Q5_11{}, p.near_r2});
+    }
+    return in;
+}
+
 // One robot's controller for one step: holds what every candidate check needs.
 class Controller {
   public:
@@ -132,6 +161,7 @@ class Controller {
         for (std::size_t k = 0; k < n; ++k) um_in[k] = {me_.x, me_.y, cand[k].vx, cand[k].vy, me_.ax, me_.ay, p_.t};
         dp_.update_units(um_in.data(), um_out.data(), n);
         if (others_.empty()) return 0;
+        dp_.before_pair_checks();
 
         const std::size_t m = others_.size();
         std::vector<CollisionUnitIn> cd_in(n * m);
@@ -196,20 +226,11 @@ class Controller {
         return direction_;
     }
 
-    // Right-hand rule: is another robot within near_r2 and ahead along the
-    // bearing to my target? The collision unit answers it: robot j as robot 1
-    // moving at -direction, me as robot 2 standing still, r2 = near^2; then
-    // overlap = close and approaching = (r_j - r_i) . direction > 0.
+    // Right-hand rule (right_hand_rule_pairs): someone close ahead?
     bool someone_close_ahead() {
-        if (!p_.right_hand_rule || all_others_.empty()) return false;
+        if (!right_hand_rule_runs(p_, robots_.size())) return false;
         const PlannerDirection& d = direction();
-        const Q5_11 ux = Q5_11::from_raw(static_cast<int16_t>(-d.dir_x));
-        const Q5_11 uy = Q5_11::from_raw(static_cast<int16_t>(-d.dir_y));
-        std::vector<CollisionUnitIn> in;
-        for (std::size_t j : all_others_) {  // every robot: the rule senses, it does not avoid
-            const RobotState& r = robots_[j];
-            in.push_back({r.x, r.y, ux, uy, me_.x, me_.y, Q5_11{}, Q5_11{}, p_.near_r2});
-        }
+        const std::vector<CollisionUnitIn> in = right_hand_rule_pairs(i_, robots_, d, p_);
         std::vector<CollisionUnitOut> out(in.size());
         dp_.collision_units(in.data(), out.data(), in.size());
         return std::any_of(out.begin(), out.end(),
@@ -218,7 +239,7 @@ class Controller {
 
     void run_thesis() {
         Velocity cand{me_.vx, me_.vy};
-        if (me_.free_steps >= p_.free_steps_k) {
+        if (planner_runs(me_, p_)) {
             const PlannerVelocity v = plan(false);
             cand = {v.vx, v.vy};
         }
@@ -303,6 +324,19 @@ RobotCommand robot_controller(std::size_t i, const std::vector<RobotState>& robo
         return idle;
     }
     return Controller(i, robots, predicted, reached, p, dp).run();
+}
+
+PlannerPrefetch planner_prefetch(std::size_t i, const std::vector<RobotState>& robots,
+                                 const std::vector<bool>& reached, const ControllerParams& p) {
+    PlannerPrefetch f;
+    const RobotState& me = robots[i];
+    if (reached[i] || !planner_runs(me, p)) return f;
+    const PlannerDirection d = path_planner_offset(me.x, me.y, me.tx, me.ty);
+    f.translate = true;
+    f.translate_x = planner_translate_input(d.dir_x);
+    f.translate_y = planner_translate_input(d.dir_y);
+    if (right_hand_rule_runs(p, robots.size())) f.right_hand = right_hand_rule_pairs(i, robots, d, p);
+    return f;
 }
 
 StepResult accelerator_step(const std::vector<RobotState>& robots, const ControllerParams& p, Datapath& dp) {

@@ -112,7 +112,24 @@ class Datapath : public CordicPort {
     virtual void collision_units(const CollisionUnitIn* in, CollisionUnitOut* out, std::size_t n) = 0;
     virtual void velocity_selectors(const VelocitySelectorIn* in, VelocitySelectorOut* out,
                                     std::size_t n) = 0;
+    // Called before each batch of candidate pair checks, the first calls that
+    // read the other robots' predictions (a controller that runs ahead of
+    // the prediction barrier waits here); a no-op by default.
+    virtual void before_pair_checks() {}
 };
+
+// The calls robot i's controller makes before it reads any prediction, in
+// its order: the path planner's translate (when the planner runs) and the
+// rvo right-hand rule's batch (every other robot's sampled state against
+// mine). An overlapped controller schedule (docs/timing.md) issues them
+// beside the prediction; robot_controller() makes exactly these calls.
+struct PlannerPrefetch {
+    bool translate = false;
+    fixed::Fix16_14 translate_x, translate_y;
+    std::vector<CollisionUnitIn> right_hand;  // empty: no right-hand-rule batch
+};
+PlannerPrefetch planner_prefetch(std::size_t i, const std::vector<RobotState>& robots,
+                                 const std::vector<bool>& reached, const ControllerParams& p);
 
 // The golden datapath: each unit's golden function, called at once, counted.
 class GoldenDatapath final : public Datapath {

@@ -1,5 +1,6 @@
 #include "tlm/system/architecture.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -22,7 +23,12 @@ void apply_micro_architecture(const char* block, UnitConfig& u, const golden::Co
         if (m == "iterative") { u.latency = 10; u.ii = 10; return; }
         if (m == "pipelined") { u.latency = 6; u.ii = 1; return; }
     } else if (b == "cordic") {
-        if (m == "parallel") { u.latency = cordic.iterations + 2; u.ii = 1; return; }
+        if (m == "parallel") {
+            const unsigned r = u.rotations_per_stage == 0 ? 1 : u.rotations_per_stage;
+            u.latency = (cordic.iterations + r - 1) / r + 2;
+            u.ii = 1;
+            return;
+        }
         if (m == "word_serial") { u.latency = cordic.iterations + 2; u.ii = cordic.iterations; return; }
     } else if (b == "velocity_selector") {
         if (m == "fsm") { u.latency = 2; u.ii = 2; return; }  // own cycles; CORDIC calls come on top
@@ -45,7 +51,10 @@ UnitConfig unit(const char* block, Mapping mapping, unsigned count, const char* 
 void read_unit(const Fields& top, const char* block, UnitConfig& u, const golden::CordicParams& cordic) {
     if (!top.has(block)) return;
     const Fields f(top.member(block), top.path(block));
-    f.only({"mapping", "count", "micro_architecture", "latency", "ii"});
+    if (std::strcmp(block, "cordic") == 0)
+        f.only({"mapping", "count", "micro_architecture", "rotations_per_stage", "latency", "ii"});
+    else
+        f.only({"mapping", "count", "micro_architecture", "latency", "ii"});
     if (f.has("mapping")) {
         const std::string m = f.string("mapping");
         if (m == "per_robot") u.mapping = Mapping::per_robot;
@@ -71,6 +80,17 @@ void read_unit(const Fields& top, const char* block, UnitConfig& u, const golden
             throw ConfigError(f.path("micro_architecture"), "unknown micro-architecture '" + u.micro_architecture + "'");
         }
     }
+    if (f.has("rotations_per_stage")) {
+        // More than one micro-rotation between registers: fewer stages, a
+        // longer combinational path (the clock is the architect's to choose).
+        const int64_t most = std::max<int64_t>(1, cordic.iterations);
+        u.rotations_per_stage = static_cast<unsigned>(f.integer("rotations_per_stage", 1, most));
+        if (u.micro_architecture != "parallel" && u.rotations_per_stage != 1)
+            throw ConfigError(f.path("rotations_per_stage"),
+                              "only the parallel CORDIC chains micro-rotations; " + u.micro_architecture +
+                                  " takes 1, got " + std::to_string(u.rotations_per_stage));
+        apply_micro_architecture(block, u, cordic);
+    }
     if (f.has("latency")) u.latency = static_cast<unsigned>(f.integer("latency", 1, 100000));
     if (f.has("ii")) u.ii = static_cast<unsigned>(f.integer("ii", 1, 100000));
     if (u.mapping == Mapping::shared && u.count_n_minus_1)
@@ -83,6 +103,8 @@ nlohmann::ordered_json unit_json(const UnitConfig& u) {
     if (u.count_n_minus_1) j["count"] = "n-1";
     else j["count"] = u.count;
     j["micro_architecture"] = u.micro_architecture;
+    // Written only when not 1: earlier files and config.json stay as they were.
+    if (u.rotations_per_stage != 1) j["rotations_per_stage"] = u.rotations_per_stage;
     j["latency"] = u.latency;
     j["ii"] = u.ii;
     return j;
@@ -105,7 +127,7 @@ ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden:
     ArchitectureConfig a = default_architecture(cordic);
     const Fields f(j, "");
     f.only({"name", "clock_ns", "update_unit", "collision_unit", "velocity_selector", "cordic",
-            "scheduler_cycles", "controller_cycles", "watchdog_cycles", "neighbour_select"});
+            "scheduler_cycles", "controller_cycles", "watchdog_cycles", "neighbour_select", "controller_schedule"});
     if (f.has("name")) a.name = f.string("name");
     if (f.has("clock_ns")) {
         const nlohmann::json& c = f.member("clock_ns");
@@ -125,6 +147,12 @@ ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden:
         const Fields n(f.member("neighbour_select"), f.path("neighbour_select"));
         n.only({"lanes"});
         if (n.has("lanes")) a.neighbour_lanes = static_cast<unsigned>(n.integer("lanes", 1, 64));
+    }
+    if (f.has("controller_schedule")) {
+        const std::string c = f.string("controller_schedule");
+        if (c == "overlapped") a.overlapped_controller = true;
+        else if (c == "sequential") a.overlapped_controller = false;
+        else throw ConfigError(f.path("controller_schedule"), "expected \"sequential\" or \"overlapped\", got \"" + c + "\"");
     }
     check_architecture(a);
     return a;
@@ -150,6 +178,7 @@ nlohmann::ordered_json to_json(const ArchitectureConfig& a) {
     // Written only when it differs from one lane: every earlier file and
     // run's config.json stays byte for byte what it was.
     if (a.neighbour_lanes != 1) j["neighbour_select"] = {{"lanes", a.neighbour_lanes}};
+    if (a.overlapped_controller) j["controller_schedule"] = "overlapped";
     return j;
 }
 

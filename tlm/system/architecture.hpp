@@ -39,6 +39,7 @@ struct UnitConfig {
     std::string micro_architecture;
     unsigned latency = 1;         // cycles from acceptance to result
     unsigned ii = 1;              // initiation interval, cycles
+    unsigned rotations_per_stage = 1;  // cordic parallel: micro-rotations per register stage
 
     // Units per pool for n robots.
     unsigned units(unsigned n_robots) const {
@@ -58,6 +59,11 @@ struct ArchitectureConfig {
     unsigned controller_cycles = 1;    // registered decision: from the edge a controller learns an input to its request's handshake
     uint64_t watchdog_cycles = 10'000'000;  // a step longer than this reports itself
     unsigned neighbour_lanes = 1;      // neighbour_select.lanes, 1..64
+    // controller_schedule "overlapped": each controller issues its path
+    // planner's translate and right-hand-rule batch beside its prediction and
+    // waits for the prediction barrier only before its first candidate pair
+    // checks ("sequential", the default: after the barrier, as the thesis).
+    bool overlapped_controller = false;
 };
 
 // Timing of each micro-architecture (cycles). The RTL implements exactly these.
@@ -65,7 +71,8 @@ struct ArchitectureConfig {
 //                  pipelined: latency 4,  II 1
 //   collision_unit iterative: latency 10, II 10 (thesis)
 //                  pipelined: latency 6,  II 1
-//   cordic         parallel:    latency iterations + 2, II 1
+//   cordic         parallel:    latency ceil(iterations / R) + 2, II 1, with
+//                               R = rotations_per_stage (1: iterations + 2)
 //                  word_serial: latency iterations + 2, II iterations
 //   velocity_selector: an FSM around its CORDIC calls: thesis 2 own cycles,
 //                  rvo 1 (II = one whole selection).

@@ -1,5 +1,8 @@
 #include "tlm/system/robot_controller.hpp"
 
+#include <algorithm>
+#include <stdexcept>
+
 #include "tlm/protocol/axis_fields.hpp"
 
 namespace mrca::system {
@@ -18,13 +21,36 @@ class RobotController::TimedDatapath final : public golden::Datapath {
   public:
     TimedDatapath(RobotController& c, StepContext& ctx) : c_(c), ctx_(ctx), id_(static_cast<uint16_t>(c.index_)) {}
 
+    // Overlapped schedule (the controller's own datapath): the prefetched
+    // translate and right-hand-rule batch, already timed and counted, answer
+    // the controller's first such calls; a candidate's UM waits for the
+    // robot's own prediction, its pair checks for the barrier.
+    void run_ahead(const golden::PlannerPrefetch& f, const golden::CordicTranslateOut& translated,
+                   const std::vector<golden::CollisionUnitOut>& sensed) {
+        ahead_ = true;
+        prefetch_ = &f;
+        translated_ = translated;
+        sensed_ = &sensed;
+        translate_left_ = f.translate;
+        sense_left_ = !f.right_hand.empty();
+    }
+
     void update_units(const golden::UpdateUnitIn* in, golden::UpdateUnitOut* out, std::size_t n) override {
+        if (ahead_) c_.await_own_prediction();
         c_.issue_wait();
         c_.um.call_batch(in, out, n, id_);
         c_.result_wait();
         ctx_.counters.um_ops += n;
     }
     void collision_units(const golden::CollisionUnitIn* in, golden::CollisionUnitOut* out, std::size_t n) override {
+        if (sense_left_) {
+            sense_left_ = false;
+            const std::vector<golden::CollisionUnitIn>& want = prefetch_->right_hand;
+            if (n != want.size() || !std::equal(in, in + n, want.begin(), same_pair))
+                throw std::logic_error("overlapped controller: the right-hand rule's batch differs from its prefetch");
+            std::copy(sensed_->begin(), sensed_->end(), out);
+            return;
+        }
         c_.issue_wait();
         c_.cd.call_batch(in, out, n, id_);
         c_.result_wait();  // the OR of the flags and the next state are decided at this edge
@@ -38,6 +64,12 @@ class RobotController::TimedDatapath final : public golden::Datapath {
         ctx_.counters.vs_ops += n;
     }
     golden::CordicTranslateOut translate(fixed::Fix16_14 x, fixed::Fix16_14 y) override {
+        if (translate_left_) {
+            translate_left_ = false;
+            if (x.raw() != prefetch_->translate_x.raw() || y.raw() != prefetch_->translate_y.raw())
+                throw std::logic_error("overlapped controller: the planner's translate differs from its prefetch");
+            return translated_;
+        }
         ++ctx_.counters.cordic_ops;
         c_.issue_wait();
         const golden::CordicTranslateOut r = c_.translate.call(axis::CordicTranslateIn{x, y}, id_);
@@ -51,11 +83,25 @@ class RobotController::TimedDatapath final : public golden::Datapath {
         c_.result_wait();
         return r;
     }
+    void before_pair_checks() override {
+        if (ahead_) c_.await_barrier();
+    }
 
   private:
+    static bool same_pair(const golden::CollisionUnitIn& a, const golden::CollisionUnitIn& b) {
+        return a.x1.raw() == b.x1.raw() && a.y1.raw() == b.y1.raw() && a.vx1.raw() == b.vx1.raw() &&
+               a.vy1.raw() == b.vy1.raw() && a.x2.raw() == b.x2.raw() && a.y2.raw() == b.y2.raw() &&
+               a.vx2.raw() == b.vx2.raw() && a.vy2.raw() == b.vy2.raw() && a.r2.raw() == b.r2.raw();
+    }
+
     RobotController& c_;
     StepContext& ctx_;
     uint16_t id_;
+    bool ahead_ = false;
+    const golden::PlannerPrefetch* prefetch_ = nullptr;
+    golden::CordicTranslateOut translated_;
+    const std::vector<golden::CollisionUnitOut>* sensed_ = nullptr;
+    bool translate_left_ = false, sense_left_ = false;
 };
 
 RobotController::RobotController(const sc_core::sc_module_name& name, std::size_t index,
@@ -70,7 +116,8 @@ RobotController::RobotController(const sc_core::sc_module_name& name, std::size_
       index_(index),
       params_(params),
       clock_(arch.clock_ns, sc_core::SC_NS),
-      issue_time_(clock_ * arch.controller_cycles) {
+      issue_time_(clock_ * arch.controller_cycles),
+      overlapped_(arch.overlapped_controller) {
     params_.normalise();
     for (protocol::TimedInitiator* port : {&um, &cd, &vs, &translate, &rotate}) {
         port->set_beat_spacing(clock_);
@@ -78,6 +125,10 @@ RobotController::RobotController(const sc_core::sc_module_name& name, std::size_
     }
     SC_HAS_PROCESS(RobotController);
     SC_THREAD(run);
+    if (overlapped_) {
+        SC_THREAD(predictor);
+        SC_THREAD(sensor);
+    }
 }
 
 void RobotController::start(StepContext& ctx) {
@@ -85,22 +136,101 @@ void RobotController::start(StepContext& ctx) {
     start_.notify(sc_core::SC_ZERO_TIME);
 }
 
+void RobotController::predicted(StepContext& s) {
+    if (--s.predictions_pending == 0) {
+        s.all_predicted_at = sc_core::sc_time_stamp();
+        s.predicted_all.notify(sc_core::SC_ZERO_TIME);
+    }
+}
+
 void RobotController::run() {
     for (;;) {
         wait(start_);
         StepContext& s = *ctx_;
         const std::size_t i = index_;
-        TimedDatapath dp(*this, s);
+        if (overlapped_) {
+            run_overlapped(s);
+        } else {
+            TimedDatapath dp(*this, s);
+            dp.update_units(&s.prediction_in[i], &s.predicted[i], 1);
+            predicted(s);
+            while (s.predictions_pending > 0) wait(s.predicted_all);
+            wait(clock_);  // the barrier (AND of the registered done flags) is sampled at the next edge
 
-        dp.update_units(&s.prediction_in[i], &s.predicted[i], 1);
-        if (--s.predictions_pending == 0) s.predicted_all.notify(sc_core::SC_ZERO_TIME);
-        while (s.predictions_pending > 0) wait(s.predicted_all);
-        wait(clock_);  // the barrier (AND of the registered done flags) is sampled at the next edge
-
-        // A robot at its target idles: robot_controller returns at once.
-        s.commands[i] = golden::robot_controller(i, s.robots, s.predicted, s.reached, params_, dp);
+            // A robot at its target idles: robot_controller returns at once.
+            s.commands[i] = golden::robot_controller(i, s.robots, s.predicted, s.reached, params_, dp);
+        }
         if (--s.controllers_pending == 0) s.all_done.notify(sc_core::SC_ZERO_TIME);
     }
+}
+
+// The prediction, the translate and the right-hand rule's batch leave at
+// the same edge (three channels); the rotate follows the later of the two
+// planner results, as the RTL's S_PLAN.
+void RobotController::run_overlapped(StepContext& s) {
+    const std::size_t i = index_;
+    own_predicted_done_ = false;
+    predict_go_.notify();
+    if (s.reached[i]) {
+        await_barrier();
+        TimedDatapath dp(*this, s);
+        s.commands[i] = golden::robot_controller(i, s.robots, s.predicted, s.reached, params_, dp);
+        return;
+    }
+    const golden::PlannerPrefetch f = golden::planner_prefetch(i, s.robots, s.reached, params_);
+    prefetch_ = &f;
+    if (!f.right_hand.empty()) {
+        sensed_done_ = false;
+        sense_go_.notify();
+    }
+    golden::CordicTranslateOut translated;
+    if (f.translate) {
+        TimedDatapath plain(*this, s);
+        translated = plain.translate(f.translate_x, f.translate_y);
+    }
+    while (!f.right_hand.empty() && !sensed_done_) wait(sensed_);
+    TimedDatapath dp(*this, s);
+    dp.run_ahead(f, translated, right_hand_out_);
+    s.commands[i] = golden::robot_controller(i, s.robots, s.predicted, s.reached, params_, dp);
+    prefetch_ = nullptr;
+}
+
+void RobotController::predictor() {
+    for (;;) {
+        wait(predict_go_);
+        StepContext& s = *ctx_;
+        TimedDatapath dp(*this, s);
+        dp.update_units(&s.prediction_in[index_], &s.predicted[index_], 1);
+        own_predicted_at_ = sc_core::sc_time_stamp();
+        own_predicted_done_ = true;
+        own_predicted_.notify();
+        predicted(s);
+    }
+}
+
+void RobotController::sensor() {
+    for (;;) {
+        wait(sense_go_);
+        const std::vector<golden::CollisionUnitIn>& in = prefetch_->right_hand;
+        right_hand_out_.assign(in.size(), golden::CollisionUnitOut{});
+        TimedDatapath dp(*this, *ctx_);
+        dp.collision_units(in.data(), right_hand_out_.data(), in.size());
+        sensed_done_ = true;
+        sensed_.notify();
+    }
+}
+
+// A done flag registered at edge E is seen from edge E + 1 on.
+void RobotController::await_own_prediction() {
+    while (!own_predicted_done_) wait(own_predicted_);
+    const sc_time ready = own_predicted_at_ + clock_;
+    if (sc_core::sc_time_stamp() < ready) wait(ready - sc_core::sc_time_stamp());
+}
+
+void RobotController::await_barrier() {
+    while (ctx_->predictions_pending > 0) wait(ctx_->predicted_all);
+    const sc_time ready = ctx_->all_predicted_at + clock_;
+    if (sc_core::sc_time_stamp() < ready) wait(ready - sc_core::sc_time_stamp());
 }
 
 void RobotController::issue_wait() { wait(issue_time_); }

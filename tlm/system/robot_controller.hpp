@@ -8,6 +8,10 @@
 // Per step: (1) the robot's own prediction on its update unit (the
 // scheduler's "start the update units"), (2) wait for every robot's
 // prediction, (3) unless the robot reached its target, the candidate loop.
+// With the architecture's controller_schedule "overlapped", the path
+// planner's translate and the right-hand rule's batch (golden::
+// planner_prefetch) go out beside the prediction, the candidate's UM waits
+// only for the robot's own prediction and the pair checks for the barrier.
 // Its cycles are those of rtl/src/robot_controller.v (docs/rtl_robot_controller.md).
 #pragma once
 
@@ -33,6 +37,7 @@ struct StepContext {
     golden::StepCounters counters;  // unit operations, summed by the controllers
     std::size_t predictions_pending = 0;
     std::size_t controllers_pending = 0;
+    sc_core::sc_time all_predicted_at;  // the edge that took the last prediction
     sc_core::sc_event predicted_all;
     sc_core::sc_event all_done;
 };
@@ -54,15 +59,28 @@ class RobotController : public sc_core::sc_module {
   private:
     class TimedDatapath;
     void run();
+    void run_overlapped(StepContext& s);
+    void predictor();    // overlapped: the robot's prediction
+    void sensor();       // overlapped: the right-hand rule's batch
+    void predicted(StepContext& s);  // counts this robot's prediction in
     void issue_wait();   // from a decision edge to the request's earliest handshake
     void result_wait();  // from BEGIN_RESP to the edge that takes and registers the result
+    void await_own_prediction();  // overlapped: before the candidate's UM
+    void await_barrier();         // overlapped: before the candidate pair checks
 
     std::size_t index_;
     golden::ControllerParams params_;
     sc_core::sc_time clock_;
     sc_core::sc_time issue_time_;  // controller_cycles
+    bool overlapped_;
     StepContext* ctx_ = nullptr;
     sc_core::sc_event start_;
+    // Overlapped schedule: the helpers' hand-offs.
+    sc_core::sc_event predict_go_, sense_go_, own_predicted_, sensed_;
+    bool own_predicted_done_ = false, sensed_done_ = false;
+    sc_core::sc_time own_predicted_at_;
+    const golden::PlannerPrefetch* prefetch_ = nullptr;
+    std::vector<golden::CollisionUnitOut> right_hand_out_;
 };
 
 }  // namespace mrca::system
