@@ -28,17 +28,58 @@ import bench_host  # noqa: E402
 import peer_orca  # noqa: E402  (recorded_command)
 
 
+# The README's fast_3 table: the shipped architectures and what each of
+# fast_3's two changes buys on its own, and more rotations per stage.
+DEFAULT_ARCHS = [
+    "thesis_parallel", "serial_cordic",
+    "fast_3@cordic.rotations_per_stage=1@name=fast-3, one rotation per stage",
+    "fast_3@controller_schedule=sequential@name=fast-3, sequential schedule",
+    "fast_3",
+    "fast_3@cordic.rotations_per_stage=8@name=fast-3, 8 rotations per stage",
+    "fast_3@cordic.rotations_per_stage=16@name=fast-3, 16 rotations per stage",
+]
+
+
 def fail(msg):
     sys.exit("run_step_latency_bench: " + msg)
 
 
-def arch_path(name):
-    if os.path.isfile(name):
-        return os.path.abspath(name)
-    p = os.path.join(ROOT, "arch", name + ".json")
-    if not os.path.isfile(p):
-        fail("--archs: %s: neither a file nor a name of arch/*.json" % name)
-    return p
+def load_arch(spec):
+    """An --archs entry: an arch/*.json name or a file, then any number of
+    @KEY=VALUE changes (KEY a dotted path, VALUE JSON or a plain string),
+    e.g. fast_3@cordic.rotations_per_stage=1@name=fast-3-r1. Returns the
+    architecture and how to record it (the repository-relative file, or the
+    entry itself when it changes the file)."""
+    base, *changes = spec.split("@")
+    path = base if os.path.isfile(base) else os.path.join(ROOT, "arch", base + ".json")
+    if not os.path.isfile(path):
+        fail("--archs: %s: neither a file nor a name of arch/*.json" % base)
+    try:
+        with open(path) as f:
+            arch = json.load(f)
+    except (OSError, ValueError) as e:
+        fail("--archs: %s: %s" % (base, e))
+    for c in changes:
+        key, eq, text = c.partition("=")
+        if not eq or not key:
+            fail("--archs: %s: expected @KEY=VALUE, got @%s" % (spec, c))
+        try:
+            value = json.loads(text)
+        except ValueError:
+            value = text
+        node = arch
+        keys = key.split(".")
+        for k in keys[:-1]:
+            node = node.setdefault(k, {})
+            if not isinstance(node, dict):
+                fail("--archs: %s: %s is not an object" % (spec, k))
+        node[keys[-1]] = value
+    inside = os.path.commonpath([ROOT, os.path.abspath(path)]) == ROOT
+    if changes or not inside:
+        # No machine path in a record: the entry, with its file repository-relative.
+        label = (os.path.relpath(os.path.abspath(path), ROOT) if inside else arch.get("name", "architecture"))
+        return arch, "@".join([label] + changes) if inside else arch
+    return arch, os.path.relpath(os.path.abspath(path), ROOT)
 
 
 def run(cmd, what):
@@ -52,8 +93,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--mrca", default=os.path.join(ROOT, "build", "app", "mrca"), help="the mrca binary")
     ap.add_argument("--out", default=os.path.join(ROOT, "build", "bench", "step_latency.json"))
-    ap.add_argument("--archs", default="thesis_parallel,serial_cordic,fast_3",
-                    help="comma-separated arch/*.json names or architecture files")
+    ap.add_argument("--archs", default=",".join(DEFAULT_ARCHS),
+                    help="comma-separated arch/*.json names or files, each with optional @KEY=VALUE changes")
     ap.add_argument("--scenes", default="thesis1,thesis2", help="comma-separated `mrca scenario` kinds")
     ap.add_argument("--robots", type=int, default=3, help="robots of the generated scenes and of the synthesis")
     ap.add_argument("--no-synth", action="store_true", help="latency only")
@@ -62,7 +103,7 @@ def main():
         fail("--mrca %s: not an executable (build it first)" % a.mrca)
     if a.robots < 1:
         fail("--robots %d: expected at least 1" % a.robots)
-    archs = [arch_path(n) for n in a.archs.split(",") if n]
+    archs = [load_arch(n) for n in a.archs.split(",") if n]
     scenes = [s for s in a.scenes.split(",") if s]
     if not archs or not scenes:
         fail("--archs and --scenes need at least one entry each")
@@ -75,12 +116,12 @@ def main():
             if s in ("circle", "random"):
                 args += ["--robots", str(a.robots)]
             run(args, "mrca scenario " + s)
-        for k, arch in enumerate(archs):
-            doc_arch = json.load(open(arch))
-            name = doc_arch.get("name", os.path.basename(arch))
-            inside = os.path.commonpath([ROOT, arch]) == ROOT
-            # A file outside the checkout is recorded by its content (no machine path).
-            row = {"architecture": os.path.relpath(arch, ROOT) if inside else doc_arch, "name": name, "scenes": {}}
+        for k, (doc_arch, recorded) in enumerate(archs):
+            name = doc_arch.get("name", "architecture %d" % (k + 1))
+            arch = os.path.join(tmp, "arch-%d.json" % k)
+            with open(arch, "w") as f:
+                json.dump(doc_arch, f)
+            row = {"architecture": recorded, "name": name, "scenes": {}}
             for s in scenes:
                 print("run_step_latency_bench: [%d/%d] %s on %s ..." % (k + 1, len(archs), name, s), file=sys.stderr)
                 out = os.path.join(tmp, "run")
