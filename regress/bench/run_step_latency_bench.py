@@ -32,11 +32,11 @@ import peer_orca  # noqa: E402  (recorded_command)
 # fast_3's two changes buys on its own, and more rotations per stage.
 DEFAULT_ARCHS = [
     "thesis_parallel", "serial_cordic",
-    "fast_3@cordic.rotations_per_stage=1@name=fast-3, one rotation per stage",
-    "fast_3@controller_schedule=sequential@name=fast-3, sequential schedule",
+    "fast_3@cordic.rotations_per_stage=1@name=fast-3-r1",
+    "fast_3@controller_schedule=sequential@name=fast-3-sequential",
     "fast_3",
-    "fast_3@cordic.rotations_per_stage=8@name=fast-3, 8 rotations per stage",
-    "fast_3@cordic.rotations_per_stage=16@name=fast-3, 16 rotations per stage",
+    "fast_3@cordic.rotations_per_stage=8@name=fast-3-r8",
+    "fast_3@cordic.rotations_per_stage=16@name=fast-3-r16",
 ]
 
 
@@ -103,7 +103,7 @@ def main():
         fail("--mrca %s: not an executable (build it first)" % a.mrca)
     if a.robots < 1:
         fail("--robots %d: expected at least 1" % a.robots)
-    archs = [load_arch(n) for n in a.archs.split(",") if n]
+    archs = [load_arch(n) for n in a.archs.split(",") if n]  # so no value may hold a comma
     scenes = [s for s in a.scenes.split(",") if s]
     if not archs or not scenes:
         fail("--archs and --scenes need at least one entry each")
