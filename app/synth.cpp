@@ -153,8 +153,7 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
                     {"Iterations", p.cordic.iterations}, {"GuardBits", p.cordic.guard_bits},
                     {"Serial", a.cordic.micro_architecture == "word_serial"},
                     {"CoarseRotation", p.cordic.coarse_rotation}, {"GainCompensation", p.cordic.gain_compensation}}});
-    if (a.cordic.rotations_per_stage != 1)
-        all.back().params.emplace_back("RotationsPerStage", a.cordic.rotations_per_stage);
+    all.back().params = per_stage(all.back().params);
     all.push_back({"robot_controller", "robot_controller", {"robot_controller.v"}, controller_params(p, slots)});
     // The overlapped schedule's extra states (set only then: the other jobs
     // and their cached results stay what they were).

@@ -297,12 +297,6 @@ class RecordingDatapath final : public Datapath {
     GoldenDatapath golden_;
 };
 
-bool same_pair(const CollisionUnitIn& a, const CollisionUnitIn& b) {
-    return a.x1.raw() == b.x1.raw() && a.y1.raw() == b.y1.raw() && a.vx1.raw() == b.vx1.raw() &&
-           a.vy1.raw() == b.vy1.raw() && a.x2.raw() == b.x2.raw() && a.y2.raw() == b.y2.raw() &&
-           a.vx2.raw() == b.vx2.raw() && a.vy2.raw() == b.vy2.raw() && a.r2.raw() == b.r2.raw();
-}
-
 }  // namespace
 
 // What an overlapped controller schedule issues beside the prediction
@@ -351,7 +345,7 @@ TEST(RobotController, PlannerPrefetchIsTheControllersFirstCallsAndPairChecksWait
                     EXPECT_EQ(dp.calls[k++], RecordingDatapath::cd) << where;
                     ASSERT_EQ(dp.cd_batches[0].size(), f.right_hand.size()) << where;
                     for (std::size_t b = 0; b < f.right_hand.size(); ++b)
-                        EXPECT_TRUE(same_pair(dp.cd_batches[0][b], f.right_hand[b])) << where << " pair " << b;
+                        EXPECT_TRUE(dp.cd_batches[0][b] == f.right_hand[b]) << where << " pair " << b;
                 }
                 // Nothing else of the prefetch's kinds before the first candidate's UM.
                 if (k < dp.calls.size()) {

@@ -26,6 +26,10 @@ struct CollisionUnitIn {
     fixed::Q5_11 x2, y2, vx2, vy2;  // robot 2
     fixed::Q10_22 r2;               // squared combined radius, m^2
 };
+inline bool operator==(const CollisionUnitIn& a, const CollisionUnitIn& b) {
+    return a.x1 == b.x1 && a.y1 == b.y1 && a.vx1 == b.vx1 && a.vy1 == b.vy1 && a.x2 == b.x2 && a.y2 == b.y2 &&
+           a.vx2 == b.vx2 && a.vy2 == b.vy2 && a.r2 == b.r2;
+}
 
 struct CollisionUnitOut {
     int64_t r_sq = 0;       // Q10.22 m^2, < 2^34

@@ -46,7 +46,7 @@ class RobotController::TimedDatapath final : public golden::Datapath {
         if (sense_left_) {
             sense_left_ = false;
             const std::vector<golden::CollisionUnitIn>& want = prefetch_->right_hand;
-            if (n != want.size() || !std::equal(in, in + n, want.begin(), same_pair))
+            if (n != want.size() || !std::equal(in, in + n, want.begin()))
                 throw std::logic_error("overlapped controller: the right-hand rule's batch differs from its prefetch");
             std::copy(sensed_->begin(), sensed_->end(), out);
             return;
@@ -88,12 +88,6 @@ class RobotController::TimedDatapath final : public golden::Datapath {
     }
 
   private:
-    static bool same_pair(const golden::CollisionUnitIn& a, const golden::CollisionUnitIn& b) {
-        return a.x1.raw() == b.x1.raw() && a.y1.raw() == b.y1.raw() && a.vx1.raw() == b.vx1.raw() &&
-               a.vy1.raw() == b.vy1.raw() && a.x2.raw() == b.x2.raw() && a.y2.raw() == b.y2.raw() &&
-               a.vx2.raw() == b.vx2.raw() && a.vy2.raw() == b.vy2.raw() && a.r2.raw() == b.r2.raw();
-    }
-
     RobotController& c_;
     StepContext& ctx_;
     uint16_t id_;
@@ -154,8 +148,7 @@ void RobotController::run() {
             TimedDatapath dp(*this, s);
             dp.update_units(&s.prediction_in[i], &s.predicted[i], 1);
             predicted(s);
-            while (s.predictions_pending > 0) wait(s.predicted_all);
-            wait(clock_);  // the barrier (AND of the registered done flags) is sampled at the next edge
+            await_barrier();
 
             // A robot at its target idles: robot_controller returns at once.
             s.commands[i] = golden::robot_controller(i, s.robots, s.predicted, s.reached, params_, dp);
@@ -227,6 +220,8 @@ void RobotController::await_own_prediction() {
     if (sc_core::sc_time_stamp() < ready) wait(ready - sc_core::sc_time_stamp());
 }
 
+// The barrier (AND of the registered done flags) is sampled at the edge
+// after the last prediction's.
 void RobotController::await_barrier() {
     while (ctx_->predictions_pending > 0) wait(ctx_->predicted_all);
     const sc_time ready = ctx_->all_predicted_at + clock_;

@@ -66,7 +66,7 @@ class RobotController : public sc_core::sc_module {
     void issue_wait();   // from a decision edge to the request's earliest handshake
     void result_wait();  // from BEGIN_RESP to the edge that takes and registers the result
     void await_own_prediction();  // overlapped: before the candidate's UM
-    void await_barrier();         // overlapped: before the candidate pair checks
+    void await_barrier();         // before the controller (overlapped: before the candidate pair checks)
 
     std::size_t index_;
     golden::ControllerParams params_;
