@@ -96,7 +96,7 @@ RtlBlockRunner::RtlBlockRunner(const std::string& block, const golden::Controlle
     : block_(block), params_(params) {
     if (block == "nbr") {
         try {
-            nbr_ = rtl::make_neighbour_select_pins(arch.neighbour_lanes);
+            nbr_ = rtl::make_neighbour_select_pins(arch.neighbour_lanes, arch.neighbour_grid_bits);
         } catch (const std::invalid_argument& e) {
             throw UsageError(std::string("--arch: ") + e.what());
         }

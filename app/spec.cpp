@@ -178,6 +178,7 @@ struct Variant {
     std::string area_block, area_unit, area_micro;
     unsigned area_slots = 8;  // neighbour_select: NMax
     unsigned area_lanes = 1;  // neighbour_select: Lanes (the architecture's neighbour_select.lanes)
+    unsigned area_grid_bits = 0;  // neighbour_select: GridBits (0: all pairs; the architecture's grid_bits)
     unsigned area_per_stage = 1;  // CORDIC, selector: RotationsPerStage (cordic.rotations_per_stage)
     ordered_json area;  // lut, ff, dsp, bram (synth_area)
 };
@@ -636,30 +637,44 @@ std::vector<BlockSpec> blocks(const golden::ControllerParams& p, const system::A
     }
     {
         // Inside the scheduler when it selects neighbours (not in this
-        // package's control plane); its variants are robot capacities and
-        // distance lanes, its timing depends on the packet and the lanes.
+        // package's control plane); its variants are robot capacities,
+        // distance lanes and the spatial grid, its timing depends on the
+        // packet, the lanes and, with the grid, where the robots are.
         BlockSpec b{"neighbour_select", "neighbour_select", "nbr",
-                    {{"NMax", 16}, {"MaxNeighbours", static_cast<long>(axis::kNeighbourSlots)}, {"Lanes", 1}},
+                    {{"NMax", 16}, {"MaxNeighbours", static_cast<long>(axis::kNeighbourSlots)}, {"Lanes", 1},
+                     {"GridBits", 0}},
                     {},
                     {}};
+        struct Shape {
+            long nmax, lanes, grid_bits;
+        };
         // 17 and 3: widths that are not powers of two, a last group of lanes
-        // that is not full.
-        std::vector<std::pair<long, long>> shapes = {{16, 1}, {17, 1}, {16, 4}, {17, 3}};
-        // The architecture's own lane count, when it is none of those.
+        // that is not full; the grid of 16 x 16 cells.
+        std::vector<Shape> shapes = {{16, 1, 0}, {17, 1, 0}, {16, 4, 0}, {17, 3, 0}, {16, 1, 4}};
+        // The architecture's own lane count or grid, when it is none of those.
         const long arch_lanes = static_cast<long>(arch.neighbour_lanes);
-        if (std::none_of(shapes.begin(), shapes.end(), [&](const auto& sh) { return sh.second == arch_lanes; }))
-            shapes.emplace_back(std::max(16L, arch_lanes), arch_lanes);
-        for (const auto& [nmax, lanes] : shapes) {
+        const long arch_grid = static_cast<long>(arch.neighbour_grid_bits);
+        if (std::none_of(shapes.begin(), shapes.end(),
+                         [&](const Shape& sh) { return sh.lanes == arch_lanes && sh.grid_bits == arch_grid; }))
+            shapes.push_back({std::max(16L, arch_lanes), arch_lanes, arch_grid});
+        for (const Shape& sh : shapes) {
             Variant v;
-            v.name = "nmax" + std::to_string(nmax) + (lanes == 1 ? "" : "_lanes" + std::to_string(lanes));
-            v.micro = lanes == 1 ? "all-pairs pipeline, 8-entry insertion sorter"
-                                 : std::to_string(lanes) + " distance lanes, each an all-pairs pipeline and an "
-                                                           "8-entry insertion sorter";
-            v.params = {{"NMax", nmax}, {"Lanes", lanes}};
+            v.name = "nmax" + std::to_string(sh.nmax) + (sh.lanes == 1 ? "" : "_lanes" + std::to_string(sh.lanes)) +
+                     (sh.grid_bits == 0 ? "" : "_grid" + std::to_string(sh.grid_bits));
+            const std::string side = std::to_string(1L << sh.grid_bits);
+            v.micro = sh.grid_bits != 0 ? "spatial grid of " + side + " x " + side +
+                                              " cells, one pair per cycle from the 3 x 3 cells around each robot, "
+                                              "8-entry insertion sorter"
+                      : sh.lanes == 1 ? "all-pairs pipeline, 8-entry insertion sorter"
+                                      : std::to_string(sh.lanes) + " distance lanes, each an all-pairs pipeline and an "
+                                                                   "8-entry insertion sorter";
+            v.params = {{"NMax", sh.nmax}, {"Lanes", sh.lanes}};
+            if (sh.grid_bits != 0) v.params.emplace_back("GridBits", sh.grid_bits);
             v.area_block = "neighbour_select";
-            v.area_slots = static_cast<unsigned>(nmax);
-            v.area_lanes = static_cast<unsigned>(lanes);
-            v.chosen = static_cast<unsigned>(lanes) == arch.neighbour_lanes;
+            v.area_slots = static_cast<unsigned>(sh.nmax);
+            v.area_lanes = static_cast<unsigned>(sh.lanes);
+            v.area_grid_bits = static_cast<unsigned>(sh.grid_bits);
+            v.chosen = sh.lanes == arch_lanes && sh.grid_bits == arch_grid;
             b.variants.push_back(v);
         }
         b.sets.push_back({"", axis::Unit::neighbour_select, {}, {}, {}, {}, {}, 0});
@@ -688,6 +703,7 @@ void synthesise_variants(std::vector<BlockSpec>& bs, const golden::ControllerPar
                                                                : a.cordic;
             if (!all[k]->area_micro.empty()) u.micro_architecture = all[k]->area_micro;
             a.neighbour_lanes = all[k]->area_lanes;
+            a.neighbour_grid_bits = all[k]->area_grid_bits;
             a.cordic.rotations_per_stage = all[k]->area_per_stage;
             AreaRequest rk = r;
             rk.slots = all[k]->area_slots;
@@ -968,7 +984,8 @@ std::string datasheet(const BlockSpec& b, const std::vector<Port>& ports, const 
              "|---|---|---|---|---|\n";
         std::vector<unsigned> lanes;
         for (const Variant& v : b.variants)
-            if (std::find(lanes.begin(), lanes.end(), v.area_lanes) == lanes.end()) lanes.push_back(v.area_lanes);
+            if (v.area_grid_bits == 0 && std::find(lanes.begin(), lanes.end(), v.area_lanes) == lanes.end())
+                lanes.push_back(v.area_lanes);
         std::sort(lanes.begin(), lanes.end());
         for (unsigned l : lanes)
             for (std::size_t n : {1, 2, 5, 8, 9, 16}) {
@@ -977,9 +994,19 @@ std::string datasheet(const BlockSpec& b, const std::vector<Port>& ports, const 
                 // TLAST comes n - 1 edges after the first beat.
                 o << "| " << n << " | " << l << " | " << 3 + n << " | " << tm.latency << " | " << tm.ii << " |\n";
             }
-        o << "\nVariants (robot capacity and lanes; the timing depends on the packet and the lanes; \"this "
-             "architecture\": the lanes of its `neighbour_select.lanes`, "
-          << arch.neighbour_lanes << "):\n\n"
+        o << "\nWith `GridBits` G > 0 (the spatial grid, one lane) the robots are binned while they load into "
+             "2^G x 2^G cells of side 2^s LSB, s = max(ceil(log2(radius)), 16 - G) (16 without a radius: one "
+             "cell), robot j's cell `((x + 2^15) >> s, (y + 2^15) >> s)`; robot i's row takes a start cycle and "
+             "one cycle per robot in its 3 x 3 cells (itself included), c_i, so robot i is valid from edge "
+             "`A + 3 + R_i`, `R_i` the sum over m <= i of `1 + c_m`, and a packet takes `(n - 1) + 3 + R_(n-1)` "
+             "cycles to its last result (the timed model's per-packet latency), 2 more to the next packet. "
+             "Without a radius every row is `n + 1` cycles. The testbench computes the same cells and rows from "
+             "the vectors.\n\n"
+             "Variants (robot capacity, lanes and grid; the timing depends on the packet, the lanes and, with the "
+             "grid, the positions; \"this architecture\": its `neighbour_select` "
+          << (arch.neighbour_grid_bits != 0 ? "grid, grid_bits " + std::to_string(arch.neighbour_grid_bits)
+                                            : "lanes, " + std::to_string(arch.neighbour_lanes))
+          << "):\n\n"
              "| variant | micro-architecture | testbench parameters | this architecture |\n|---|---|---|---|\n";
         for (const Variant& v : b.variants) {
             o << "| " << v.name << " | " << v.micro << " | ";
@@ -1394,6 +1421,12 @@ int run_spec(const SpecOptions& o) {
                 tb.beats = static_cast<unsigned>(s.out_hex.size());
                 tb.full_rate = full_rate;
                 tb.timeout = 64 * 16 * 16 + 64;  // a packet of 16 robots, many times over
+                for (const axis::PlacedField& f : itf.inputs[0].fields) {
+                    if (f.field.name == "x") tb.x_lsb = f.lsb;
+                    if (f.field.name == "y") tb.y_lsb = f.lsb;
+                    if (f.field.name == "neighbour_radius") tb.radius_lsb = f.lsb;
+                    if (f.field.name == "radius_none") tb.none_lsb = f.lsb;
+                }
                 // The testbench connects by name: every RTL port must be one it drives or watches.
                 for (const Port& pt : ports)
                     if (pt.name != "aclk" && pt.name != "aresetn" && pt.name.rfind(tb.in_prefix + "_", 0) != 0 &&
@@ -1514,7 +1547,11 @@ int run_spec(const SpecOptions& o) {
                     vj["own_cycles"] = v.latency;
                     vj["cordic_latency"] = v.ii;
                 } else if (b.block == "neighbour_select") {
-                    vj["latency"] = "robot i = g L + l of n (L lanes): 3 + (g + 1) n + l cycles after the TLAST beat";
+                    vj["latency"] =
+                        v.area_grid_bits != 0
+                            ? "robot i: 3 + R_i cycles after the TLAST beat, R_i the sum over m <= i of 1 + the robots "
+                              "in robot m's 3 x 3 cells"
+                            : "robot i = g L + l of n (L lanes): 3 + (g + 1) n + l cycles after the TLAST beat";
                 } else {
                     vj["latency"] = v.latency;
                     vj["ii"] = v.ii;

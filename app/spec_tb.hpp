@@ -62,6 +62,9 @@ struct PacketTbSpec {
     std::string in_file, out_file, packets_file;            // relative to the package root
     unsigned packets = 0, beats = 0, full_rate = 0;         // full_rate: packets without gaps or back-pressure
     long timeout = 0;
+    // The input beat's fields the spatial grid's timing model reads (LSB
+    // places): x, y (16 bits), neighbour_radius (15), radius_none (1).
+    unsigned x_lsb = 0, y_lsb = 0, radius_lsb = 0, none_lsb = 0;
 };
 
 std::string packet_testbench(const PacketTbSpec& s);

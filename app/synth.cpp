@@ -58,6 +58,11 @@ struct Job {
 // part of each result's cache key, as the sources are.
 std::vector<std::string> rtl_headers() { return {"mrca_axis_fields.vh", "mrca_axis_widths.vh"}; }
 
+// The block and its two micro-architectures (rtl/src/neighbour_select.v).
+std::vector<std::string> neighbour_select_files() {
+    return {"neighbour_select.v", "neighbour_select_pairs.v", "neighbour_select_grid.v"};
+}
+
 std::vector<std::string> cordic_files() {
     return {"cordic.v", "cordic_pre_translate.v", "cordic_pre_rotate.v", "cordic_micro.v",
             "cordic_pipe.v", "cordic_serial.v", "cordic_phase_post.v", "cordic_round.v"};
@@ -172,20 +177,25 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
         sched.emplace_back("NbrMaxNeighbours", p.nbr.max_neighbours);
         sched.emplace_back("NbrRadius", p.nbr.limit_radius ? p.nbr.radius.raw() : 0);
         sched.emplace_back("NbrRadiusNone", p.nbr.limit_radius ? 0 : 1);
-        // The architecture's lanes (neighbour_select.lanes), at most one per robot.
+        // The architecture's lanes (neighbour_select.lanes), at most one per robot,
+        // or its spatial grid.
         if (a.neighbour_lanes != 1)
             sched.emplace_back("NbrLanes", std::min<long>(a.neighbour_lanes, static_cast<long>(slots)));
+        if (a.neighbour_grid_bits != 0) sched.emplace_back("NbrGridBits", a.neighbour_grid_bits);
     }
-    all.push_back({"scheduler", "scheduler", {"scheduler.v", "robot_controller.v", "neighbour_select.v"}, sched});
+    std::vector<std::string> sched_files = {"scheduler.v", "robot_controller.v"};
+    for (const std::string& f : neighbour_select_files()) sched_files.push_back(f);
+    all.push_back({"scheduler", "scheduler", sched_files, sched});
     for (Job& j : pool_jobs(a, slots)) all.push_back(std::move(j));
     // The block on its own: NMax = the robots, the field tables' 8 neighbour
     // slots. In `all` only when the parameters select (inside the scheduler,
     // as the controllers); else synthesised by name only.
-    Job nbr{"neighbour_select", "neighbour_select", {"neighbour_select.v"},
+    Job nbr{"neighbour_select", "neighbour_select", neighbour_select_files(),
             {{"NMax", slots < 2 ? 2L : static_cast<long>(slots)},
              {"MaxNeighbours", static_cast<long>(axis::kNeighbourSlots)}}};
     if (a.neighbour_lanes != 1)
         nbr.params.emplace_back("Lanes", std::min<long>(a.neighbour_lanes, slots < 2 ? 2L : static_cast<long>(slots)));
+    if (a.neighbour_grid_bits != 0) nbr.params.emplace_back("GridBits", a.neighbour_grid_bits);
     if (block == "all") {
         if (select) all.push_back(std::move(nbr));
         return all;
@@ -207,6 +217,21 @@ long count(const nlohmann::json& cells, std::initializer_list<const char*> prefi
     for (auto it = cells.begin(); it != cells.end(); ++it)
         for (const char* p : prefixes)
             if (it.key().rfind(p, 0) == 0) n += it.value().get<long>();
+    return n;
+}
+
+// 7-series LUTs used as memory (distributed RAM and shift registers in
+// SLICEM LUTs), which Yosys counts as RAM* / SRL* cells, not LUT*: each
+// cell's LUT6 sites, so that "lut" + "lutram" is the LUTs used.
+long xilinx_lutram(const nlohmann::json& cells) {
+    static const std::pair<const char*, long> kSites[] = {
+        {"RAM32M16", 8}, {"RAM64M8", 8}, {"RAM32M", 4},   {"RAM64M", 4},    {"RAM256X1S", 4}, {"RAM256X1D", 8},
+        {"RAM128X1D", 4}, {"RAM128X1S", 2}, {"RAM64X1D", 2}, {"RAM32X1D", 2}, {"RAM64X1S", 1}, {"RAM32X1S", 1},
+        {"RAM32X2S", 1}, {"RAM16X1S", 1}, {"RAM16X1D", 2}, {"SRL16E", 1}, {"SRLC16E", 1}, {"SRLC32E", 1}};
+    long n = 0;
+    for (auto it = cells.begin(); it != cells.end(); ++it)
+        for (const auto& [name, sites] : kSites)
+            if (it.key() == name) n += sites * it.value().get<long>();
     return n;
 }
 
@@ -266,7 +291,8 @@ nlohmann::ordered_json synthesise_cached(const Job& job, const SynthOptions& o, 
     nlohmann::ordered_json r;
     if (std::ifstream in(result); in) {
         r = nlohmann::ordered_json::parse(in, nullptr, false);
-        if (!r.is_discarded() && r.contains("lut")) *hit = true;
+        // A result from before the lutram count is synthesised again.
+        if (!r.is_discarded() && r.contains("lut") && r.contains("lutram")) *hit = true;
     }
     if (!*hit) {
         try {
@@ -318,6 +344,7 @@ nlohmann::ordered_json synthesise(const Job& job, const SynthOptions& o) {
     r["ff"] = x ? count(cells, {"FD"}) : count(cells, {"SB_DFF"});
     r["dsp"] = x ? count(cells, {"DSP48"}) : count(cells, {"SB_MAC16"});
     r["bram"] = x ? count(cells, {"RAMB"}) : count(cells, {"SB_RAM40"});
+    r["lutram"] = x ? xilinx_lutram(cells) : 0L;  // iCE40 has no LUT memory
     r["cells"] = j["design"]["num_cells"];
     fs::remove_all(dir);
     return r;
@@ -335,7 +362,7 @@ const system::UnitConfig& unit_of(const std::string& block, const system::Archit
 nlohmann::ordered_json accelerator_total(const nlohmann::ordered_json& blocks, const system::ArchitectureConfig& a,
                                          unsigned n) {
     nlohmann::ordered_json units = nlohmann::ordered_json::object();
-    long lut = 0, ff = 0, dsp = 0, bram = 0;
+    long lut = 0, ff = 0, dsp = 0, bram = 0, lutram = 0;
     for (const auto& b : blocks) {
         const std::string name = b["block"].get<std::string>();
         long k = 1;  // the scheduler, holding the robots' controllers
@@ -354,6 +381,7 @@ nlohmann::ordered_json accelerator_total(const nlohmann::ordered_json& blocks, c
         ff += k * b["ff"].get<long>();
         dsp += k * b["dsp"].get<long>();
         bram += k * b["bram"].get<long>();
+        lutram += k * b["lutram"].get<long>();
     }
     nlohmann::ordered_json t;
     t["robots"] = n;
@@ -362,6 +390,7 @@ nlohmann::ordered_json accelerator_total(const nlohmann::ordered_json& blocks, c
     t["ff"] = ff;
     t["dsp"] = dsp;
     t["bram"] = bram;
+    t["lutram"] = lutram;
     // What the sum leaves out, so that nobody reads it as the whole chip:
     // nothing since the pools' arbiters and interconnect are blocks too.
     t["excludes"] = nlohmann::ordered_json::array();

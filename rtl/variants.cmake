@@ -19,7 +19,7 @@ set(MRCA_RTL_VARIANT_KEYS_collision_unit Pipelined Policy TauQ8_8)
 set(MRCA_RTL_VARIANT_KEYS_cordic Function Serial RotationsPerStage)
 set(MRCA_RTL_VARIANT_KEYS_velocity_selector Policy Serial RotationsPerStage)
 set(MRCA_RTL_VARIANT_KEYS_scheduler Policy NbrSelect NbrMaxNeighbours NbrRadius NbrRadiusNone)
-set(MRCA_RTL_VARIANT_KEYS_neighbour_select NMax MaxNeighbours Lanes)
+set(MRCA_RTL_VARIANT_KEYS_neighbour_select NMax MaxNeighbours Lanes GridBits)
 
 set(MRCA_RTL_VARIANTS
   # t_frac_bits 8: the rvo defaults (t = 26 is one 0.1 s control period).
@@ -62,20 +62,26 @@ set(MRCA_RTL_VARIANTS
   "scheduler          rvo_nbr       both    Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0"
   # The same through a neighbour-selection block of 3 distance lanes.
   "scheduler          rvo_nbr_l3    equiv   Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0 NbrLanes=3"
+  # ... and through the spatial grid of 16 x 16 cells.
+  "scheduler          rvo_nbr_g4    equiv   Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0 NbrGridBits=4"
   # Neighbour selection (docs/rtl_neighbour_select.md), the field tables' 8
   # neighbour slots; NMax 9 is not a power of two (ids and counters of
   # unequal widths). n64 and n64l8 are `mrca eval nbr --impl rtl`'s
   # (rtl/bridge/neighbour_select_pins.cpp takes the one with the
   # architecture's lanes).
-  "neighbour_select   n16           equiv   NMax=16 MaxNeighbours=8 Lanes=1"
-  "neighbour_select   n9            equiv   NMax=9 MaxNeighbours=8 Lanes=1"
+  "neighbour_select   n16           equiv   NMax=16 MaxNeighbours=8 Lanes=1 GridBits=0"
+  "neighbour_select   n9            equiv   NMax=9 MaxNeighbours=8 Lanes=1 GridBits=0"
   # Distance lanes: 4 of 16 (groups fill), 3 of 9 (n = 9 fills three groups,
   # other sizes leave the last one part empty).
-  "neighbour_select   n16l4         equiv   NMax=16 MaxNeighbours=8 Lanes=4"
-  "neighbour_select   n9l3          equiv   NMax=9 MaxNeighbours=8 Lanes=3"
-  "neighbour_select   n64           bridge  NMax=64 MaxNeighbours=8 Lanes=1"
+  "neighbour_select   n16l4         equiv   NMax=16 MaxNeighbours=8 Lanes=4 GridBits=0"
+  "neighbour_select   n9l3          equiv   NMax=9 MaxNeighbours=8 Lanes=3 GridBits=0"
+  # The spatial grid: 16 x 16 cells, and 4 x 4 (crowded cells, borders).
+  "neighbour_select   n16g4         equiv   NMax=16 MaxNeighbours=8 Lanes=1 GridBits=4"
+  "neighbour_select   n9g2          equiv   NMax=9 MaxNeighbours=8 Lanes=1 GridBits=2"
+  "neighbour_select   n64           bridge  NMax=64 MaxNeighbours=8 Lanes=1 GridBits=0"
   # `mrca eval nbr --impl rtl --arch arch/swarm_256.json`: its 8 lanes.
-  "neighbour_select   n64l8         bridge  NMax=64 MaxNeighbours=8 Lanes=8"
+  "neighbour_select   n64l8         bridge  NMax=64 MaxNeighbours=8 Lanes=8 GridBits=0"
+  "neighbour_select   n64g4         bridge  NMax=64 MaxNeighbours=8 Lanes=1 GridBits=4"
 )
 
 # mrca_rtl_variant_list(block use out): the entries of `block` built for

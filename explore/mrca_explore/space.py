@@ -16,10 +16,14 @@ import random
 UNITS = ("update_unit", "collision_unit", "velocity_selector", "cordic")
 UNIT_FIELDS = ("mapping", "count", "micro_architecture", "latency", "ii")
 ARCH_TOP = ("clock_ns", "scheduler_cycles", "controller_cycles", "watchdog_cycles", "controller_schedule")
-# The neighbour selection's distance lanes, 1..64, and the parallel CORDIC's
-# micro-rotations per register stage (docs/timing.md).
-ARCH_NESTED = ("neighbour_select.lanes", "cordic.rotations_per_stage")
+# The neighbour selection's micro-architecture ("all_pairs" or "grid"), its
+# distance lanes, 1..64, and its grid's cells a side, 2^(1..6), and the
+# parallel CORDIC's micro-rotations per register stage (docs/timing.md).
+ARCH_NESTED = ("neighbour_select.micro_architecture", "neighbour_select.lanes", "neighbour_select.grid_bits",
+               "cordic.rotations_per_stage")
+NEIGHBOUR_MICRO = ("all_pairs", "grid")
 MAX_LANES = 64
+MAX_GRID_BITS = 6
 MAX_ROTATIONS_PER_STAGE = 48  # the CORDIC's iteration cap; the model refuses more than its iterations
 SCHEDULES = ("sequential", "overlapped")
 POLICIES = ("thesis", "rvo")
@@ -157,6 +161,11 @@ def _check_value(axis_kind, path, v, field):
             raise SpaceError(field, "expected a positive integer or \"n-1\", got %s" % json.dumps(v))
     elif path == "neighbour_select.lanes":
         _positive_int(v, field, MAX_LANES)
+    elif path == "neighbour_select.grid_bits":
+        _positive_int(v, field, MAX_GRID_BITS)
+    elif path == "neighbour_select.micro_architecture":
+        if v not in NEIGHBOUR_MICRO:
+            raise SpaceError(field, "expected \"all_pairs\" or \"grid\", got %s" % json.dumps(v))
     elif path == "cordic.rotations_per_stage":
         _positive_int(v, field, MAX_ROTATIONS_PER_STAGE)
     elif path == "controller_schedule":

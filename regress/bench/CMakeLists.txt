@@ -80,6 +80,18 @@ add_custom_target(swarm_bench
   USES_TERMINAL
   COMMENT "mrca accel: 256 crowded robots and a circle of 256 on arch/swarm_256.json; mrca synth of its units")
 
+# The same workloads with selection on arch/swarm_256_grid.json (the spatial
+# grid instead of 8 distance lanes; record in
+# regress/bench/results/swarm_256_grid.json):
+#   cmake --build build --target swarm_grid_bench
+add_custom_target(swarm_grid_bench
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_swarm_bench.py
+          --mrca $<TARGET_FILE:mrca> --arch ${PROJECT_SOURCE_DIR}/arch/swarm_256_grid.json --steps-all 0
+          --out ${CMAKE_CURRENT_BINARY_DIR}/swarm_256_grid.json
+  DEPENDS mrca
+  USES_TERMINAL
+  COMMENT "mrca accel: 256 crowded robots and a circle of 256 on arch/swarm_256_grid.json; mrca synth of its units")
+
 # Area (mrca synth, Yosys) against step latency (mrca accel), per architecture
 # (docs/synth.md):
 #   cmake --build build --target area_bench

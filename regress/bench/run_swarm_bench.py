@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Benchmark: 256 robots on arch/swarm_256.json (issue: sub-millisecond steps
-in a DSP budget). The timed accelerator (`mrca accel`, 200 MHz) replays
+"""Benchmark: 256 robots on arch/swarm_256.json, or another architecture
+with --arch (arch/swarm_256_grid.json: its neighbour selection as the
+spatial grid; sub-millisecond steps in a DSP budget). The timed accelerator (`mrca accel`, 200 MHz) replays
 crowded random steps (three seeds) and the crowded moments of a circle of
 256 (explore/mrca_explore/workload.py, the generators of `mrca explore`),
 with neighbour selection (each robot's 8 nearest within 2 m) and, on the
@@ -79,8 +80,9 @@ def area(mrca, arch, config, robots, cache):
     counts = {"update_unit": a["update_unit"]["count"], "collision_unit": a["collision_unit"]["count"],
               "cordic_translate": a["cordic"]["count"], "cordic_rotate": a["cordic"]["count"],
               "velocity_selector": a["velocity_selector"]["count"], "neighbour_select": 1}
-    total = {k: sum(counts[b] * blocks[b][k] for b in blocks) for k in ("lut", "ff", "dsp", "bram")}
-    return {"blocks": {b: {k: blocks[b][k] for k in ("parameters", "lut", "ff", "dsp", "bram")} for b in blocks},
+    keys = ("lut", "lutram", "ff", "dsp", "bram")  # lutram: LUTs used as distributed RAM, beside lut
+    total = {k: sum(counts[b] * blocks[b][k] for b in blocks) for k in keys}
+    return {"blocks": {b: {k: blocks[b][k] for k in ("parameters",) + keys} for b in blocks},
             "counts": counts, "total": total}
 
 
@@ -90,7 +92,8 @@ def main():
     ap.add_argument("--arch", default=os.path.join(ROOT, "arch", "swarm_256.json"))
     ap.add_argument("--robots", type=int, default=256)
     ap.add_argument("--steps", type=int, default=10, help="steps per workload with selection")
-    ap.add_argument("--steps-all", type=int, default=2, help="steps per workload without selection (slow)")
+    ap.add_argument("--steps-all", type=int, default=2,
+                    help="steps per workload without selection (slow; 0: none, they do not use the block)")
     ap.add_argument("--synth-cache", default=os.path.join(ROOT, "build", "synth"))
     ap.add_argument("--no-synth", action="store_true", help="skip the area")
     ap.add_argument("--out", default=None)
@@ -104,7 +107,7 @@ def main():
         workloads = [("random seed %d" % s, random_steps(s, n, args.steps)) for s in (1, 2, 3)]
         workloads.append(("circle", circle_steps(1, n, args.steps)))
         for name, text in workloads:
-            for selection in (True, False):
+            for selection in (True, False) if args.steps_all > 0 else (True,):
                 lines = text.splitlines(keepends=True)[: (args.steps if selection else args.steps_all)]
                 states = os.path.join(tmp, "states.jsonl")
                 with open(states, "w") as f:
@@ -150,8 +153,8 @@ def main():
             format(round(r["cd_ops_per_step"]), ","), r["wall_s_per_step"]))
     if synth:
         t = synth["total"]
-        print("\nunits + neighbour_select: %s LUT, %s FF, %d DSP, %d BRAM" % (
-            format(t["lut"], ","), format(t["ff"], ","), t["dsp"], t["bram"]))
+        print("\nunits + neighbour_select: %s LUT (and %s as memory), %s FF, %d DSP, %d BRAM" % (
+            format(t["lut"], ","), format(t["lutram"], ","), format(t["ff"], ","), t["dsp"], t["bram"]))
     print("wrote " + out)
 
 

@@ -173,6 +173,36 @@ class EvalRtl(unittest.TestCase):
         self.assertIn("neighbour_select.lanes 2", p.stderr)
         self.assertEqual(one.returncode, 0, one.stderr)
 
+    def test_rtl_scheduler_refuses_the_grid_it_was_not_built_with_and_eval_nbr_runs_the_grid(self):
+        # The bridge's Verilated schedulers walk all pairs: the grid's steps
+        # would not take the timed model's cycles there. `mrca eval nbr
+        # --impl rtl` has a grid model of its own: its cycles are the timed
+        # block's for the same packet ((n - 1) + 3 + the rows' start cycles
+        # and cell robots), here 4 robots in two far-apart pairs at 1 m.
+        tmp = os.environ.get("TMPDIR", "/tmp")
+        cfg = os.path.join(tmp, "mrca-eval-rtl-grid-k4.json")
+        with open(cfg, "w") as f:
+            json.dump({"max_neighbours": 4, "neighbour_radius": 2048}, f)
+        grid = os.path.join(ARCH, "swarm_256_grid.json")
+        try:
+            robot = {"x": 0, "y": 0, "vx": 0, "vy": 0, "ax": 0, "ay": 0, "tx": 2048, "ty": 0}
+            step = json.dumps({"robots": [robot, dict(robot, x=4096, tx=-2048)]}) + "\n"
+            p = run(["eval", "step", "--impl", "tlm", "--rtl", "controller,scheduler", "--config", cfg,
+                     "--arch", grid], step)
+            packet = json.dumps({"robots": [{"x": 0, "y": 0}, {"x": 1000, "y": 0},
+                                            {"x": 20000, "y": 20000}, {"x": 21000, "y": 20000}]}) + "\n"
+            nbr = run(["eval", "nbr", "--impl", "rtl", "--config", cfg, "--arch", grid], packet)
+        finally:
+            os.remove(cfg)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+        self.assertIn("neighbour_select.micro_architecture grid", p.stderr)
+        self.assertEqual(nbr.returncode, 0, nbr.stderr)
+        out = json.loads(nbr.stdout)
+        # rows of 1 + 2 cycles each (a robot and its partner in its cells)
+        self.assertEqual(out["cycles"], 3 + 3 + 4 * 3)
+        self.assertEqual(out["ii_cycles"], out["cycles"] + 2)
+
     def test_bad_line_names_the_field(self):
         p = run(["eval", "um", "--impl", "rtl"], json.dumps(UM_4_1) + "\n" + '{"x":1}\n')
         self.assertEqual(p.returncode, 2)

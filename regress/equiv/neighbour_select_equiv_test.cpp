@@ -21,8 +21,10 @@
 #include <vector>
 
 #include "Vneighbour_select_n16.h"
+#include "Vneighbour_select_n16g4.h"
 #include "Vneighbour_select_n16l4.h"
 #include "Vneighbour_select_n9.h"
+#include "Vneighbour_select_n9g2.h"
 #include "Vneighbour_select_n9l3.h"
 #include "tlm/golden/neighbour_select.hpp"
 #include "tlm/protocol/axis_fields.hpp"
@@ -156,8 +158,9 @@ struct Stats {
 template <class Model>
 class Bench {
   public:
-    Bench(std::string what, std::size_t nmax, std::size_t lanes, uint64_t seed)
-        : what_(std::move(what)), nmax_(nmax), lanes_(lanes) {
+    // grid_bits 0: all pairs through `lanes` lanes; else the spatial grid.
+    Bench(std::string what, std::size_t nmax, std::size_t lanes, unsigned grid_bits, uint64_t seed)
+        : what_(std::move(what)), nmax_(nmax), lanes_(lanes), grid_bits_(grid_bits) {
         ctx_.randReset(2);  // registers start random: the reset must clear every one that matters
         ctx_.randSeed(static_cast<int>(seed & 0x7fffffff));
         m_ = std::make_unique<Model>(&ctx_, "dut");
@@ -208,8 +211,11 @@ class Bench {
             return what_ + " [" + t.name + ", traffic seed " + uc::hex(seed) + "] cycle before edge " +
                    std::to_string(e) + ": ";
         };
-        // Robot r = g lanes + l, in advancing edges after A: 3 + (g + 1) n + l.
-        auto result_edge = [&](uint64_t r) { return 3 + (r / lanes_ + 1) * n + r % lanes_; };
+        // Robot r = g lanes + l, in advancing edges after A: 3 + row_end[g] + l,
+        // row_end[g] the issue cycles of rows 0..g: (g + 1) n for all pairs,
+        // sum over m <= g of (1 + c_m) for the grid (c_m: golden::grid_row_pairs).
+        std::vector<uint64_t> row_end;
+        auto result_edge = [&](uint64_t r) { return 3 + row_end[r / lanes_] + r % lanes_; };
 
         while (done < packets.size()) {
             if (stop_after != 0 && edge >= stop_after) return "";
@@ -308,7 +314,7 @@ class Bench {
             };
             bool loaded = false;
             if (run_phase && next_group < n) {
-                const bool finishing = progress + 1 == 3 + (next_group / lanes_ + 1) * n;
+                const bool finishing = progress + 1 == 3 + row_end[next_group / lanes_];
                 if (!finishing || (out_en && held == 0)) {
                     ++progress;
                     if (finishing) {
@@ -332,6 +338,7 @@ class Bench {
                     run_phase = true;
                     run_pk = pk;
                     n = std::min(nmax_, packets[pk].robots.size());
+                    row_end = rows_of(packets[pk], n);
                     progress = next_group = held = next_held = 0;
                     taken_in_pk = 0;
                     accept_edge = e;
@@ -344,26 +351,45 @@ class Bench {
     }
 
   private:
+    std::vector<uint64_t> rows_of(const Packet& p, std::size_t n) const {
+        std::vector<uint64_t> end;
+        uint64_t sum = 0;
+        if (grid_bits_ == 0) {
+            for (std::size_t g = 0; g < (n + lanes_ - 1) / lanes_; ++g) end.push_back((g + 1) * n);
+            return end;
+        }
+        const std::vector<NeighbourPosition> kept(p.robots.begin(), p.robots.begin() + static_cast<long>(n));
+        for (std::size_t c : mrca::golden::grid_row_pairs(kept, p.params, grid_bits_)) end.push_back(sum += 1 + c);
+        return end;
+    }
+
     std::string what_;
     std::size_t nmax_;
     std::size_t lanes_;
+    unsigned grid_bits_;
     VerilatedContext ctx_;
     std::unique_ptr<Model> m_;
 };
 
-template <class M, std::size_t N, std::size_t L>
+template <class M, std::size_t N, std::size_t L, unsigned G = 0>
 struct Config {
     using Model = M;
     static constexpr std::size_t nmax = N;
     static constexpr std::size_t lanes = L;
+    static constexpr unsigned grid_bits = G;
     static std::string name() {
-        return "neighbour_select/NMax=" + std::to_string(N) + "/MaxNeighbours=8/Lanes=" + std::to_string(L);
+        return "neighbour_select/NMax=" + std::to_string(N) + "/MaxNeighbours=8/Lanes=" + std::to_string(L) +
+               "/GridBits=" + std::to_string(G);
     }
 };
 using N16 = Config<Vneighbour_select_n16, 16, 1>;
 using N9 = Config<Vneighbour_select_n9, 9, 1>;
 using N16L4 = Config<Vneighbour_select_n16l4, 16, 4>;
 using N9L3 = Config<Vneighbour_select_n9l3, 9, 3>;
+// The spatial grid: 16 x 16 cells (2 m at a 2 m radius), and 4 x 4 cells
+// of at least 8 m (crowded cells, and cells off the grid at every border).
+using N16G4 = Config<Vneighbour_select_n16g4, 16, 1, 4>;
+using N9G2 = Config<Vneighbour_select_n9g2, 9, 1, 2>;
 
 void print(const std::string& what, const Stats& st) {
     std::printf("%s: %" PRIu64 " packets, %" PRIu64 " result beats, %" PRIu64 " cycles, %" PRIu64
@@ -412,6 +438,16 @@ std::vector<Packet> corner_packets(std::size_t nmax) {
     for (std::size_t i = 0; i < nmax; ++i)
         corners.push_back(at(i % 2 ? 32767 : -32768, i % 4 < 2 ? 32767 : -32768));
     add(corners, prm(static_cast<int>(kSlots)));
+    // The grid's edges: robots a cell side apart with the side as the radius
+    // (in range across a cell border), robots in the border cells (the cells
+    // beyond are off the grid), and everyone in one cell.
+    std::vector<NeighbourPosition> sides;
+    for (std::size_t i = 0; i < nmax; ++i) sides.push_back(at(static_cast<int>(4096 * (i % 8)) - 16384, static_cast<int>(i / 8) * 4096 - 1));
+    add(sides, prm(static_cast<int>(kSlots), 4096));
+    add(sides, prm(2, 4095));
+    add(corners, prm(static_cast<int>(kSlots), 32767));
+    add(corners, prm(static_cast<int>(kSlots), 4096));
+    add(same, prm(static_cast<int>(kSlots), 1));
     // Beats past NMax are taken and dropped: the answer is for the first NMax.
     std::vector<NeighbourPosition> longer = line;
     for (int i = 0; i < 3; ++i) longer.push_back(at(-8000 + 1, 1));
@@ -421,12 +457,13 @@ std::vector<Packet> corner_packets(std::size_t nmax) {
 
 template <class C>
 class NeighbourSelectEquiv : public ::testing::Test {};
-using Configs = ::testing::Types<N16, N9, N16L4, N9L3>;
+using Configs = ::testing::Types<N16, N9, N16L4, N9L3, N16G4, N9G2>;
 class ConfigNames {
   public:
     template <class T>
     static std::string GetName(int) {
-        return (T::nmax == 16 ? "NMax16" : "NMax9") + (T::lanes == 1 ? std::string() : "Lanes" + std::to_string(T::lanes));
+        return (T::nmax == 16 ? "NMax16" : "NMax9") + (T::lanes == 1 ? std::string() : "Lanes" + std::to_string(T::lanes)) +
+               (T::grid_bits == 0 ? std::string() : "Grid" + std::to_string(T::grid_bits));
     }
 };
 TYPED_TEST_SUITE(NeighbourSelectEquiv, Configs, ConfigNames);
@@ -440,24 +477,32 @@ TYPED_TEST_SUITE(NeighbourSelectEquiv, Configs, ConfigNames);
 TYPED_TEST(NeighbourSelectEquiv, LatencyAndIiAreTheDocumentedNumbers) {
     using C = TypeParam;
     struct Expect {
-        std::size_t lanes, n;
+        std::size_t lanes;
+        bool grid;
+        std::size_t n;
         uint64_t first_latency, spacing, period;
     };
+    // The grid without a radius is one cell: every row is a start cycle and
+    // n pairs, n + 1 cycles, a packet every n^2 + 2n + 4.
     const Expect kAll[] = {
-        {1, 1, 4u, 0u, 6u},  {1, 2, 5u, 2u, 10u}, {1, 5, 8u, 5u, 34u}, {1, 9, 12u, 9u, 94u}, {1, 16, 19u, 16u, 276u},
-        {4, 1, 4u, 0u, 6u},  {4, 2, 5u, 1u, 9u},  {4, 5, 8u, 1u, 19u}, {4, 9, 12u, 1u, 40u}, {4, 16, 19u, 1u, 87u},
-        {3, 1, 4u, 0u, 6u},  {3, 2, 5u, 1u, 9u},  {3, 5, 8u, 1u, 20u}, {3, 9, 12u, 1u, 42u},
+        {1, false, 1, 4u, 0u, 6u},  {1, false, 2, 5u, 2u, 10u}, {1, false, 5, 8u, 5u, 34u},
+        {1, false, 9, 12u, 9u, 94u}, {1, false, 16, 19u, 16u, 276u},
+        {4, false, 1, 4u, 0u, 6u},  {4, false, 2, 5u, 1u, 9u},  {4, false, 5, 8u, 1u, 19u},
+        {4, false, 9, 12u, 1u, 40u}, {4, false, 16, 19u, 1u, 87u},
+        {3, false, 1, 4u, 0u, 6u},  {3, false, 2, 5u, 1u, 9u},  {3, false, 5, 8u, 1u, 20u}, {3, false, 9, 12u, 1u, 42u},
+        {1, true, 1, 5u, 0u, 7u},   {1, true, 2, 6u, 3u, 12u},  {1, true, 5, 9u, 6u, 39u},
+        {1, true, 9, 13u, 10u, 103u}, {1, true, 16, 20u, 17u, 292u},
     };
     std::vector<Expect> kTable;
     for (const Expect& x : kAll)
-        if (x.lanes == C::lanes) kTable.push_back(x);
+        if (x.lanes == C::lanes && x.grid == (C::grid_bits != 0)) kTable.push_back(x);
     ASSERT_FALSE(kTable.empty());
     for (const Expect& x : kTable) {
         if (x.n > C::nmax) continue;
         std::vector<NeighbourPosition> r;
         for (std::size_t i = 0; i < x.n; ++i) r.push_back(at(static_cast<int>(i * 300), static_cast<int>(i * 7)));
         const std::vector<Packet> two = {make_packet(r, prm(static_cast<int>(kSlots)), C::nmax), make_packet(r, prm(1), C::nmax)};
-        Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, 3);
+        Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, C::grid_bits, 3);
         Stats st;
         ASSERT_EQ(b.run(two, kContinuous, 3, st), "");
         EXPECT_EQ(st.first_latency, x.first_latency) << C::name() << " n " << x.n;
@@ -467,11 +512,46 @@ TYPED_TEST(NeighbourSelectEquiv, LatencyAndIiAreTheDocumentedNumbers) {
     }
 }
 
+// The grid's latency follows where the robots are: 5 robots (cells along x
+// 8, 9, 11, 11 and one far off in y, at 2 m cells) at a 2 m radius. With
+// 16 x 16 cells each row walks 2, 2, 2, 2, 1 robots; with 4 x 4 cells (8 m)
+// 5, 5, 5, 4, 4. Row i takes 1 + c_i cycles; typed literals.
+template <class C>
+class NeighbourSelectGrid : public ::testing::Test {};
+using GridConfigs = ::testing::Types<N16G4, N9G2>;
+TYPED_TEST_SUITE(NeighbourSelectGrid, GridConfigs, ConfigNames);
+
+TYPED_TEST(NeighbourSelectGrid, LatencyFollowsTheRobotsInEachRowsThreeByThreeCells) {
+    using C = TypeParam;
+    const std::vector<NeighbourPosition> r = {at(0, 0), at(4096, 0), at(12288, 100), at(14000, -100), at(0, 30000)};
+    const bool fine = C::grid_bits == 4;
+    const uint64_t first = fine ? 6u : 9u, spacing = fine ? 3u : 6u, period = fine ? 23u : 37u;
+    const std::vector<Packet> two = {make_packet(r, prm(static_cast<int>(kSlots), 4096), C::nmax),
+                                     make_packet(r, prm(1, 4096), C::nmax)};
+    Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, C::grid_bits, 3);
+    Stats st;
+    ASSERT_EQ(b.run(two, kContinuous, 3, st), "");
+    EXPECT_EQ(st.first_latency, first) << C::name();
+    EXPECT_EQ(st.spacing, spacing) << C::name();
+    EXPECT_EQ(st.period, period) << C::name();
+    EXPECT_EQ(st.exact_latency, 10u) << C::name();
+    // Spread over the plane at a small radius the grid walks few pairs: 16
+    // robots 3 m apart on a line (or 9), each row its own cell and one
+    // neighbour's at most, against n + 1 cycles a row in one cell.
+    std::vector<NeighbourPosition> line;
+    for (std::size_t i = 0; i < C::nmax; ++i) line.push_back(at(static_cast<int>(6144 * (i % 9)) - 27000, static_cast<int>(i / 9) * 9000));
+    Stats spread, packed;
+    ASSERT_EQ(b.run({make_packet(line, prm(static_cast<int>(kSlots), 2048), C::nmax)}, kContinuous, 4, spread), "");
+    ASSERT_EQ(b.run({make_packet(line, prm(static_cast<int>(kSlots)), C::nmax)}, kContinuous, 4, packed), "");
+    EXPECT_EQ(spread.exact_latency, C::nmax);
+    EXPECT_LT(spread.cycles * (fine ? 3 : 1), packed.cycles) << C::name();
+}
+
 TYPED_TEST(NeighbourSelectEquiv, CornerCasesBitExactWithGolden) {
     using C = TypeParam;
     const std::vector<Packet> v = corner_packets(C::nmax);
     for (const Traffic* t : {&kContinuous, &kBackPressure, &kHeavyBackPressure}) {
-        Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, 5);
+        Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, C::grid_bits, 5);
         Stats st;
         ASSERT_EQ(b.run(v, *t, 5, st), "");
         ASSERT_EQ(st.packets, v.size());
@@ -483,7 +563,7 @@ TYPED_TEST(NeighbourSelectEquiv, CornerCasesBitExactWithGolden) {
 // every result bit-exact with golden and exactly on time.
 TYPED_TEST(NeighbourSelectEquiv, RandomPacketsBitExactWithGoldenBackToBack) {
     using C = TypeParam;
-    const uint64_t seed = uc::seed_or(0x4E420000u + C::nmax + 256 * (C::lanes - 1));
+    const uint64_t seed = uc::seed_or(0x4E420000u + C::nmax + 256 * (C::lanes - 1) + 4096 * C::grid_bits);
     const std::vector<Packet> v = random_packets(seed, kRandomPackets, C::nmax);
     std::size_t beats = 0, full_lists = 0, radius_cut = 0, empty = 0;
     for (const Packet& p : v) {
@@ -498,7 +578,7 @@ TYPED_TEST(NeighbourSelectEquiv, RandomPacketsBitExactWithGoldenBackToBack) {
     EXPECT_GT(full_lists, beats / 50);
     EXPECT_GT(empty, beats / 50);
     EXPECT_GT(radius_cut, v.size() / 4);
-    Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, seed);
+    Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, C::grid_bits, seed);
     Stats st;
     ASSERT_EQ(b.run(v, kContinuous, seed, st), "");
     ASSERT_EQ(st.packets, kRandomPackets);
@@ -516,11 +596,11 @@ TYPED_TEST(NeighbourSelectEquiv, RandomPacketsBitExactWithGoldenUnderInputGapsAn
     uint64_t mode = 0;
     std::size_t total = 0;
     for (const Traffic* t : {&kGaps, &kBackPressure, &kHeavyBackPressure}) {
-        const uint64_t seed = uc::seed_or(0x4E421000u + C::nmax + 256 * (C::lanes - 1) + 64 * mode++);
+        const uint64_t seed = uc::seed_or(0x4E421000u + C::nmax + 256 * (C::lanes - 1) + 4096 * C::grid_bits + 64 * mode++);
         const std::size_t n = t == &kHeavyBackPressure ? kRandomPackets / 5 : 2 * kRandomPackets / 5;
         total += n;
         const std::vector<Packet> v = random_packets(seed, n, C::nmax);
-        Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, seed);
+        Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, C::grid_bits, seed);
         Stats st;
         ASSERT_EQ(b.run(v, *t, seed, st), "");
         ASSERT_EQ(st.packets, n);
@@ -536,8 +616,8 @@ TYPED_TEST(NeighbourSelectEquiv, RandomPacketsBitExactWithGoldenUnderInputGapsAn
 // packet in flight, then works from a clean state.
 TYPED_TEST(NeighbourSelectEquiv, ResetMidStreamForgetsThePacketInFlight) {
     using C = TypeParam;
-    const uint64_t seed = uc::seed_or(0x4E422000u + C::nmax + 256 * (C::lanes - 1));
-    Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, seed);
+    const uint64_t seed = uc::seed_or(0x4E422000u + C::nmax + 256 * (C::lanes - 1) + 4096 * C::grid_bits);
+    Bench<typename C::Model> b(C::name(), C::nmax, C::lanes, C::grid_bits, seed);
     for (uint64_t stop : {7u, 40u, 333u, 1501u}) {
         const std::vector<Packet> v = random_packets(seed + stop, 300, C::nmax);
         Stats junk;

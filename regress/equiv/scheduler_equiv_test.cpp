@@ -35,6 +35,7 @@
 
 #include "Vscheduler_rvo.h"
 #include "Vscheduler_rvo_nbr.h"
+#include "Vscheduler_rvo_nbr_g4.h"
 #include "Vscheduler_rvo_nbr_l3.h"
 #include "Vscheduler_thesis.h"
 #include "regress/common/random_states.hpp"
@@ -249,13 +250,27 @@ uint64_t nbr_packet_edges(std::size_t n, unsigned lanes) {
     const uint64_t groups = (n + lanes - 1) / lanes;
     return (n - 1) + 3 + groups * n + (n - 1 - (groups - 1) * lanes) + 2;
 }
+// The same for a step's robots; with the spatial grid (grid_bits > 0) it
+// depends on where they are: (n - 1) + 3 + sum of (1 + c_i) + 2, c_i the
+// robots in robot i's 3 x 3 cells (golden::grid_row_pairs).
+uint64_t nbr_packet_edges(const std::vector<RobotState>& robots, const golden::ControllerParams& p, unsigned lanes,
+                          unsigned grid_bits) {
+    const std::size_t n = robots.size();
+    if (grid_bits == 0) return nbr_packet_edges(n, lanes);
+    std::vector<golden::NeighbourPosition> pos;
+    for (const RobotState& r : robots) pos.push_back({r.x, r.y});
+    uint64_t walk = 0;
+    for (std::size_t c : golden::grid_row_pairs(pos, p.nbr, grid_bits)) walk += 1 + c;
+    return (n - 1) + 3 + walk + 2;
+}
 
 // --- the bench ----------------------------------------------------------------------
 template <class M>
 class Bench {
   public:
-    Bench(const char* name, const golden::ControllerParams& p, uint64_t seed, unsigned nbr_lanes = 1)
-        : name_(name), p_(p), nbr_lanes_(nbr_lanes) {
+    Bench(const char* name, const golden::ControllerParams& p, uint64_t seed, unsigned nbr_lanes = 1,
+          unsigned nbr_grid_bits = 0)
+        : name_(name), p_(p), nbr_lanes_(nbr_lanes), nbr_grid_bits_(nbr_grid_bits) {
         p_.normalise();
         up_.um = p_.um;
         up_.cd = p_.cd;
@@ -480,7 +495,8 @@ class Bench {
             // T2 + scheduler: start at A + 2 (with neighbour selection at
             // the last list's edge, A + n^2 + n + 4), prediction valid from
             // just after it.
-            const uint64_t to_start = golden::selects_all(p_.nbr) ? 2 : nbr_packet_edges(n, nbr_lanes_);
+            const uint64_t to_start =
+                golden::selects_all(p_.nbr) ? 2 : nbr_packet_edges(robots, p_, nbr_lanes_, nbr_grid_bits_);
             if (beats[j][0]->valid_edge != accept + to_start + 1)
                 fail(rj + "prediction request first sampled valid at edge " +
                      std::to_string(beats[j][0]->valid_edge) + ", want " + std::to_string(accept + to_start + 1) +
@@ -657,6 +673,7 @@ class Bench {
     const char* name_;
     golden::ControllerParams p_;
     unsigned nbr_lanes_;
+    unsigned nbr_grid_bits_;
     eq::UnitParams up_;
     std::unique_ptr<VerilatedContext> ctx_;
     std::unique_ptr<M> m_;
@@ -722,6 +739,7 @@ struct ModelParams {
     static golden::ControllerParams get(Policy policy) { return golden::default_params(policy); }
     static constexpr bool kSelects = false;
     static constexpr unsigned kLanes = 1;
+    static constexpr unsigned kGridBits = 0;
 };
 template <>
 struct ModelParams<Vscheduler_rvo_nbr> {
@@ -734,17 +752,25 @@ struct ModelParams<Vscheduler_rvo_nbr> {
     }
     static constexpr bool kSelects = true;
     static constexpr unsigned kLanes = 1;
+    static constexpr unsigned kGridBits = 0;
 };
 // rvo_nbr_l3: the same selection through a block of 3 distance lanes.
 template <>
 struct ModelParams<Vscheduler_rvo_nbr_l3> : ModelParams<Vscheduler_rvo_nbr> {
     static constexpr unsigned kLanes = 3;
 };
+// rvo_nbr_g4: the same selection through the spatial grid (16 x 16 cells).
+template <>
+struct ModelParams<Vscheduler_rvo_nbr_g4> : ModelParams<Vscheduler_rvo_nbr> {
+    static constexpr unsigned kGridBits = 4;
+};
 // The edges the neighbour-selection packet adds before the controllers
 // start: A + n^2 + n + 4 instead of A + 2 with one lane (docs/rtl_scheduler.md).
 template <class M>
-uint64_t selection_edges(std::size_t n) {
-    return ModelParams<M>::kSelects ? nbr_packet_edges(n, ModelParams<M>::kLanes) - 2 : 0;
+uint64_t selection_edges(const std::vector<RobotState>& robots, Policy policy) {
+    return ModelParams<M>::kSelects ? nbr_packet_edges(robots, ModelParams<M>::get(policy), ModelParams<M>::kLanes,
+                                                       ModelParams<M>::kGridBits) - 2
+                                    : 0;
 }
 const char* policy_name(Policy p) { return p == Policy::rvo ? "rvo" : "thesis"; }
 
@@ -766,7 +792,8 @@ template <class M>
 void run_random(Policy policy, std::size_t n, uint64_t count, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " N=" + std::to_string(n) + " seed " + hex(seed);
-    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes,
+              ModelParams<M>::kGridBits);
     const Traffic* profiles[] = {&kFixed, &kRandomLatency, &kBackPressure};
     for (uint64_t k = 0; k < count && b.ok(); ++k) {
         const Traffic& t = *profiles[k % 3];
@@ -794,7 +821,8 @@ template <class M>
 void mixed_n(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " mixed N seed " + hex(seed);
-    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes,
+              ModelParams<M>::kGridBits);
     std::mt19937_64 r(seed);
     const Traffic* profiles[] = {&kFixed, &kRandomLatency, &kBackPressure};
     for (uint64_t k = 0; k < 300 && b.ok(); ++k) {
@@ -813,7 +841,8 @@ void fixed_timing(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const unsigned L = 5;
     const Traffic t{"fixed L = 5", {{L, L, 1.0}, {L, L, 1.0}, {L, L, 1.0}, {L, L, 1.0}, {L, L, 1.0}}, 1.0, 0, false};
-    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes,
+              ModelParams<M>::kGridBits);
     b.set_traffic(t, seed);
     using mrca::fixed::Q5_11;
     auto at_target = [](std::size_t n) {
@@ -832,7 +861,7 @@ void fixed_timing(Policy policy, uint64_t seed) {
         // taken A + 4 + L = P), barrier sampled at P + 1, cmd_valid from just
         // after it: commands first sampled valid at A + 6 + L.
         b.step(at_target(n), p + " all at target N=" + std::to_string(n));
-        EXPECT_EQ(b.last_first_cmd_valid(), b.last_accept() + 6 + L + selection_edges<M>(n))
+        EXPECT_EQ(b.last_first_cmd_valid(), b.last_accept() + 6 + L + selection_edges<M>(at_target(n), policy))
             << p << " all at target N=" << n;
         const uint64_t prev = b.last_cmd_edge();
         b.step(at_target(n), p + " all at target again N=" + std::to_string(n));
@@ -849,7 +878,7 @@ void fixed_timing(Policy policy, uint64_t seed) {
     one[0].vx = Q5_11::from_raw(100);
     b.step(one, p + " one robot");
     const uint64_t want =
-        b.last_accept() + 6 + L + (policy == Policy::rvo ? 3 : 1) * (L + 2) + selection_edges<M>(1);
+        b.last_accept() + 6 + L + (policy == Policy::rvo ? 3 : 1) * (L + 2) + selection_edges<M>(one, policy);
     EXPECT_EQ(b.last_first_cmd_valid(), want) << p << " one robot";
     // Random steps at fixed latency, back to back.
     for (uint64_t k = 0; k < 100 && b.ok(); ++k) {
@@ -866,7 +895,8 @@ template <class M>
 void reset_mid_step(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " reset seed " + hex(seed);
-    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes,
+              ModelParams<M>::kGridBits);
     std::mt19937_64 r(seed);
     const Traffic* profiles[] = {&kFixed, &kRandomLatency, &kBackPressure};
     for (uint64_t k = 0; k < 120 && b.ok(); ++k) {
@@ -891,7 +921,8 @@ template <class M>
 void refused_steps(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " refused seed " + hex(seed);
-    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes,
+              ModelParams<M>::kGridBits);
     const Traffic* profiles[] = {&kFixed, &kBackPressure};
     const long bad[] = {0, static_cast<long>(kNmax) + 1, 255, 256, 0x8000, 0xFFFF};
     for (uint64_t k = 0; k < 24 && b.ok(); ++k) {
@@ -909,5 +940,6 @@ SCH_POLICY_TESTS(Rvo, Vscheduler_rvo, Policy::rvo, 0x5c4ed00)
 SCH_POLICY_TESTS(Thesis, Vscheduler_thesis, Policy::thesis, 0x7e5155c0)
 SCH_POLICY_TESTS(RvoNeighbours, Vscheduler_rvo_nbr, Policy::rvo, 0x4eb5e1ec)
 SCH_POLICY_TESTS(RvoNeighboursThreeLanes, Vscheduler_rvo_nbr_l3, Policy::rvo, 0x4eb5e13c)
+SCH_POLICY_TESTS(RvoNeighboursGrid, Vscheduler_rvo_nbr_g4, Policy::rvo, 0x4eb5e16c)
 
 }  // namespace

@@ -234,6 +234,46 @@ class ExploreTest(unittest.TestCase):
         self.assertEqual(int(three["dsp"]) - int(one["dsp"]), 4)
         self.assertGreater(int(three["lut"]), int(one["lut"]))
 
+    def test_neighbour_grid_axis_points_time_and_synthesise_the_grid_as_mrca_accel_and_synth_say(self):
+        # 3 robots, each keeping its nearest within 1 m, all pairs against
+        # the spatial grid (16 x 16 cells): each point's arch.json names its
+        # micro-architecture, its latencies are `mrca accel`'s on that file
+        # (the grid's depend on where the robots are), and its scheduler is
+        # synthesised with the grid (more LUTs used as memory: its lists).
+        doc = {"name": "grid3", "base": os.path.join(ARCH, "thesis_parallel.json"), "robots": 3,
+               "params": {"max_neighbours": 1, "neighbour_radius": 2048},
+               "axes": {"neighbour_select.micro_architecture": ["all_pairs", "grid"]},
+               "workload": {"generate": "random", "steps": 20, "seed": 5}}
+        _, out, _ = self.sweep(doc)
+        rows = {r["neighbour_select.micro_architecture"]: r for r in read_csv(os.path.join(out, "points.csv"))}
+        self.assertEqual(sorted(rows), ["all_pairs", "grid"])
+        steps = glob.glob(os.path.join(out, "work", "steps-*.jsonl"))
+        self.assertEqual(len(steps), 1, steps)
+        lutram = {}
+        for micro, row in rows.items():
+            arch = os.path.join(out, "points", row["point"], "arch.json")
+            cfg = json.load(open(arch))
+            want = {"micro_architecture": "grid", "grid_bits": 4} if micro == "grid" else None
+            self.assertEqual(cfg.get("neighbour_select"), want, micro)
+            params = os.path.join(out, "points", row["point"], "params.json")
+            p = run(["accel", "--states", steps[0], "--arch", arch, "--config", params])
+            self.assertEqual(p.returncode, 0, p.stderr)
+            report = json.loads(p.stdout.splitlines()[-1])["report"]
+            for k in ("p50", "p99", "max"):
+                self.assertEqual(report["latency_cycles"][k], int(row["latency_%s_cycles" % k]), (micro, k))
+            blocks = {b["block"]: b for b in json.load(open(os.path.join(out, "points", row["point"],
+                                                                          "synth.json")))["blocks"]}
+            self.assertEqual(blocks["scheduler"]["parameters"].get("NbrGridBits"), 4 if micro == "grid" else None)
+            lutram[micro] = blocks["scheduler"]["lutram"]
+        # the grid's positions, cells and lists in LUT memory, beside the
+        # controllers' own (shift registers)
+        self.assertGreater(lutram["grid"], lutram["all_pairs"])
+        # a bad value names its axis
+        bad = dict(doc, name="grid3bad", axes={"neighbour_select.micro_architecture": ["all_pairs", "bins"]})
+        p = explore(write_space(bad, self.tmp), os.path.join(self.tmp, "bad-out"))
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("axes.neighbour_select.micro_architecture[1]", p.stderr)
+
     def test_cordic_stages_and_overlapped_schedule_axes_shorten_the_step_as_mrca_accel_says(self):
         # 3 robots on serial_cordic's units with a parallel CORDIC: four
         # micro-rotations per stage (16 / 4 + 2 = 6 cycles, not 18) and the

@@ -36,7 +36,7 @@ VARIANTS = {
     "collision_unit": ["iterative", "pipelined"],
     "cordic": ["translate_parallel", "translate_word_serial", "rotate_parallel", "rotate_word_serial"],
     "velocity_selector": ["fsm_cordic_parallel", "fsm_cordic_word_serial"],
-    "neighbour_select": ["nmax16", "nmax17", "nmax16_lanes4", "nmax17_lanes3"],
+    "neighbour_select": ["nmax16", "nmax17", "nmax16_lanes4", "nmax17_lanes3", "nmax16_grid4"],
 }
 EVAL = {"update_unit": "um", "collision_unit": "cd", "cordic": "cordic", "velocity_selector": "vs",
         "neighbour_select": "nbr"}
@@ -326,7 +326,7 @@ class SimulatorTest(SpecCase):
             self.assertEqual(len(beats), sum(sizes), ch)
         self.assertTrue(self.icarus(pkg, "neighbour_select", {})[0])
         # ties by id broken the other way: the sorter's "ahead" not inclusive
-        path = os.path.join(pkg, "rtl", "neighbour_select.v")
+        path = os.path.join(pkg, "rtl", "neighbour_select_pairs.v")
         text = open(path).read()
         old = "(sd_q[DBits*e +: DBits] <= s3_d2_q)"
         self.assertIn(old, text)
@@ -352,7 +352,7 @@ class SimulatorTest(SpecCase):
         ok, log = self.icarus(pkg, "neighbour_select", lanes)
         self.assertTrue(ok, log)
         # a finished group loads although lanes of the group before still wait
-        path = os.path.join(pkg, "rtl", "neighbour_select.v")
+        path = os.path.join(pkg, "rtl", "neighbour_select_pairs.v")
         text = open(path).read()
         old = "wire adv      = !finished || (out_en && !hold_busy);"
         self.assertIn(old, text)
@@ -365,6 +365,31 @@ class SimulatorTest(SpecCase):
             self.assertTrue(self.icarus(pkg, "neighbour_select", {})[0])
         finally:
             open(path, "w").write(text)
+
+    def test_neighbour_select_grid_testbench_checks_the_rows_timing_and_the_id_tie_break(self):
+        pkg = self.spec()
+        grid = {"NMax": 16, "GridBits": 4}
+        ok, log = self.icarus(pkg, "neighbour_select", grid)
+        self.assertTrue(ok, log)
+        path = os.path.join(pkg, "rtl", "neighbour_select_grid.v")
+        text = open(path).read()
+        # equal distances ordered by the larger id first: the lists differ
+        old = "(de == s3_d2_q && ie < s3_j_q)"
+        self.assertIn(old, text)
+        # robot 0's row ends at its first pair: robot 0 is early and
+        # misses neighbours, the rows after start sooner than the model says
+        self.assertIn("(mask_q == 9'd0)", text)
+        for mutated, what in ((text.replace(old, "(de == s3_d2_q && ie > s3_j_q)"), "TDATA"),
+                              (text.replace("(mask_q == 9'd0)", "(mask_q == 9'd0 || wi_q == 0)"), "(latency|TDATA)")):
+            open(path, "w").write(mutated)
+            try:
+                ok, log = self.icarus(pkg, "neighbour_select", grid)
+                self.assertFalse(ok, log)
+                self.assertRegex(log, r"MISMATCH neighbour_select packet \d+ robot \d+: " + what)
+                # all pairs does not use the grid's file
+                self.assertTrue(self.icarus(pkg, "neighbour_select", {})[0])
+            finally:
+                open(path, "w").write(text)
 
     def test_corrupted_vector_fails_naming_its_index(self):
         pkg = self.spec()
@@ -434,9 +459,11 @@ class DatasheetTest(SpecCase):
                 entry = [v for v in manifest["blocks"][block]["variants"] if v["name"] == variant][0]
                 self.assertEqual(entry["area"], area, (block, variant))
                 if block == "neighbour_select":
-                    nmax, _, lanes = variant[4:].partition("_lanes")
+                    nmax, _, grid = variant[4:].partition("_grid")
+                    nmax, _, lanes = nmax.partition("_lanes")
                     arch = json.load(open(os.path.join(REPO, "arch", "thesis_parallel.json")))
-                    arch["neighbour_select"] = {"lanes": int(lanes or 1)}
+                    arch["neighbour_select"] = ({"micro_architecture": "grid", "grid_bits": int(grid)} if grid
+                                                else {"lanes": int(lanes or 1)})
                     arch_file = os.path.join(self.tmp, "area_nbr.json")
                     with open(arch_file, "w") as f:
                         json.dump(arch, f)
@@ -535,6 +562,20 @@ class DatasheetTest(SpecCase):
         names = [v["name"] for v in manifest["blocks"]["neighbour_select"]["variants"]]
         self.assertEqual(names, VARIANTS["neighbour_select"] + ["nmax16_lanes8"])
         self.assertTrue(self.icarus(pkg, "neighbour_select", {"NMax": 16, "Lanes": 8})[0])
+
+    def test_an_architectures_grid_is_its_variant(self):
+        # arch/swarm_256_grid.json: the 16 x 16 grid, one of the package's own
+        pkg = self.spec("--arch", os.path.join(REPO, "arch", "swarm_256_grid.json"), out="pkg_grid")
+        text = open(os.path.join(pkg, "blocks", "neighbour_select.md")).read()
+        self.assertRegex(text, r"(?m)^\| nmax16_grid4 \| spatial grid of 16 x 16 cells, .* \| `NMax=16` `Lanes=1` "
+                               r"`GridBits=4` \| yes \|$")
+        self.assertRegex(text, r"(?m)^\| nmax16 \| .* \| `NMax=16` `Lanes=1` \|  \|$")
+        manifest = json.load(open(os.path.join(pkg, "manifest.json")))
+        variants = manifest["blocks"]["neighbour_select"]["variants"]
+        self.assertEqual([v["name"] for v in variants], VARIANTS["neighbour_select"])
+        chosen = [v["name"] for v in variants if v["in_architecture"]]
+        self.assertEqual(chosen, ["nmax16_grid4"])
+        self.assertIn("3 x 3 cells", [v for v in variants if v["name"] == "nmax16_grid4"][0]["latency"])
 
     def test_an_architectures_cordic_stages_are_variants_marked_as_its(self):
         # arch/fast_3.json: parallel CORDICs of four micro-rotations per

@@ -252,6 +252,36 @@ TEST(Architecture, RotationsPerStageShortensTheParallelCordicToCeilOfIterationsO
                  config::ConfigError);
 }
 
+// neighbour_select's micro-architecture: "grid" with grid_bits (default 4,
+// 16 x 16 cells) and one lane; all pairs writes what it always wrote, the
+// grid its two keys; a bad value names its field.
+TEST(Architecture, NeighbourGridTakesGridBitsOneToSixAndOneLane) {
+    const golden::CordicParams d;
+    auto read = [&d](const char* text) { return system::architecture_from_json(nlohmann::json::parse(text), d); };
+    EXPECT_EQ(read(R"({"neighbour_select": {"micro_architecture": "grid"}})").neighbour_grid_bits, 4u);
+    EXPECT_EQ(read(R"({"neighbour_select": {"micro_architecture": "grid", "grid_bits": 6}})").neighbour_grid_bits, 6u);
+    EXPECT_EQ(read(R"({"neighbour_select": {"micro_architecture": "all_pairs", "lanes": 3}})").neighbour_grid_bits, 0u);
+    EXPECT_FALSE(system::to_json(read("{}")).contains("neighbour_select"));
+    EXPECT_EQ(system::to_json(read(R"({"neighbour_select": {"micro_architecture": "grid", "grid_bits": 2}})"))["neighbour_select"],
+              nlohmann::ordered_json::parse(R"({"micro_architecture": "grid", "grid_bits": 2})"));
+    EXPECT_EQ(system::to_json(read(R"({"neighbour_select": {"lanes": 8}})"))["neighbour_select"],
+              nlohmann::ordered_json::parse(R"({"lanes": 8})"));
+    const std::pair<const char*, const char*> bad[] = {
+        {R"({"neighbour_select": {"micro_architecture": "binning"}})", "neighbour_select.micro_architecture"},
+        {R"({"neighbour_select": {"micro_architecture": "grid", "grid_bits": 0}})", "neighbour_select.grid_bits"},
+        {R"({"neighbour_select": {"micro_architecture": "grid", "grid_bits": 7}})", "neighbour_select.grid_bits"},
+        {R"({"neighbour_select": {"grid_bits": 4}})", "neighbour_select.grid_bits"},
+        {R"({"neighbour_select": {"micro_architecture": "grid", "lanes": 2}})", "neighbour_select.lanes"}};
+    for (const auto& [text, field] : bad) {
+        try {
+            read(text);
+            ADD_FAILURE() << text << " was accepted";
+        } catch (const config::ConfigError& e) {
+            EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+        }
+    }
+}
+
 namespace {
 
 ArchitectureConfig arch_file(const std::string& name) {
@@ -291,6 +321,12 @@ TEST(Architecture, DefaultAndArchFilesGiveTheDocumentedCyclesPerUnit) {
     // swarm_256: eight distance lanes in its neighbour selection.
     EXPECT_EQ(arch_file("swarm_256").neighbour_lanes, 8u);
     EXPECT_EQ(arch_file("thesis_parallel").neighbour_lanes, 1u);
+    // swarm_256_grid: the same pools, the selection as the 16 x 16 grid.
+    const ArchitectureConfig g = arch_file("swarm_256_grid");
+    EXPECT_EQ(g.neighbour_grid_bits, 4u);
+    EXPECT_EQ(g.neighbour_lanes, 1u);
+    EXPECT_EQ(g.clock_ns, 5.0);
+    EXPECT_EQ(g.collision_unit.count, arch_file("swarm_256").collision_unit.count);
     const ArchitectureConfig s = arch_file("all_shared");
     expect_unit(s.update_unit, Mapping::shared, "iterative", 8, 8, "all-shared update_unit");
     expect_unit(s.collision_unit, Mapping::shared, "iterative", 10, 10, "all-shared collision_unit");

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <set>
 #include <vector>
 
 #include <systemc>
@@ -229,4 +230,76 @@ TEST(NeighbourSelectBlock, RandomPacketsBitExactWithGoldenUnderRequestGapsAndRes
     EXPECT_GT(limited, kPackets / 4);
     EXPECT_GT(lists_full, kPackets);
     EXPECT_GT(lists_empty, kPackets / 10);
+}
+
+// The spatial grid (grid_bits 4): each packet's own latency, (n - 1) + 3 +
+// sum of (1 + c_i), c_i the robots in robot i's 3 x 3 cells, II two more.
+// The 5 robots of the RTL bench's grid timing test as typed numbers (rows
+// of 2, 2, 2, 2, 1 robots: latency 21, II 23, the bench's period), then 300
+// random packets of 8 back to back: each accepted its predecessor's II
+// after it, each ready its own latency after acceptance, every response the
+// golden lists, through a protocol checker.
+TEST(NeighbourSelectBlock, GridTimingFollowsWhereTheRobotsAreAndResultsMatchGolden) {
+    constexpr std::size_t kN = 8;
+    const Packet five{{{q(0), q(0)}, {q(4096), q(0)}, {q(12288), q(100)}, {q(14000), q(-100)}, {q(0), q(30000)}},
+                      [] {
+                          golden::NeighbourSelectParams p;
+                          p.max_neighbours = 8;
+                          p.limit_radius = true;
+                          p.radius = q(4096);
+                          return p;
+                      }()};
+    const axis::Bytes five_req = request(five);
+    const auto five_timing = blocks::NeighbourSelect::grid_timing(five_req.data(), five_req.size(), 4);
+    EXPECT_EQ(five_timing.first, 21u);
+    EXPECT_EQ(five_timing.second, 23u);
+    // No radius: one cell, n + 1 cycles a row.
+    Packet one_cell = five;
+    one_cell.params.limit_radius = false;
+    const axis::Bytes one_req = request(one_cell);
+    EXPECT_EQ(blocks::NeighbourSelect::grid_timing(one_req.data(), one_req.size(), 4).first, 4u + 3u + 5u * 6u);
+
+    blocks::NeighbourSelect unit("nbr_grid", kT, kN, 1, 4);
+    protocol::TimedInitiator init("init");
+    protocol::ProtocolChecker check("check");
+    init.socket.bind(check.target_socket);
+    check.initiator_socket.bind(unit.socket);
+    std::vector<TransactionTiming> log;
+    unit.set_observer([&log](const TransactionTiming& t) { log.push_back(t); });
+    std::vector<Packet> packets;
+    std::set<unsigned> latencies;
+    bool finished = false;
+    test::Runner runner("runner", [&] {
+        std::mt19937_64 rng(0x47524944u);
+        std::vector<protocol::AxisRequest> reqs;
+        for (int k = 0; k < 300; ++k) {
+            packets.push_back(random_packet(rng, kN));
+            reqs.push_back({request(packets.back()), 0});
+        }
+        const std::vector<axis::Bytes> out =
+            init.transport_batch(reqs, kN * axis::response_bytes(axis::Unit::neighbour_select));
+        for (std::size_t k = 0; k < packets.size(); ++k) ASSERT_EQ(out[k], expected(packets[k])) << "packet " << k;
+        finished = true;
+    });
+    sc_core::sc_start();
+    ASSERT_TRUE(finished);
+    EXPECT_TRUE(check.violations().empty());
+    ASSERT_EQ(log.size(), packets.size());
+    unsigned prev_ii = 0;
+    for (std::size_t k = 0; k < log.size(); ++k) {
+        unsigned walk = 0;
+        for (std::size_t c : golden::grid_row_pairs(packets[k].robots, packets[k].params, 4))
+            walk += 1 + static_cast<unsigned>(c);
+        const unsigned latency = static_cast<unsigned>(kN - 1) + 3 + walk;
+        latencies.insert(latency);
+        ASSERT_EQ(log[k].ready - log[k].accept, kT * latency) << "packet " << k;
+        if (k > 0) {
+            ASSERT_EQ(log[k].accept - log[k - 1].accept, kT * prev_ii) << "packet " << k;
+        }
+        prev_ii = latency + 2;
+    }
+    // The packets' spread and radii give many different latencies, from
+    // robots alone in their cells to one crowded cell.
+    EXPECT_GE(latencies.size(), 8u);
+    EXPECT_EQ(*latencies.rbegin(), static_cast<unsigned>(kN - 1) + 3 + kN * (kN + 1));
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <random>
 
 #include "tlm/golden/neighbour_select.hpp"
@@ -121,6 +122,77 @@ TEST(NeighbourSelect, EqualsAnIndependentReferenceOnRandomSets) {
         const std::size_t i = rng() % n;
         ASSERT_EQ(neighbour_select(i, r, p).ids, reference(i, r, p)) << "trial " << t << " n " << n << " k " << k;
     }
+}
+
+// ------------------------------------------------ the spatial grid's cells
+
+// The side is the smallest power of two at least the radius, never finer
+// than the grid covers (16 - grid_bits), and the whole plane without a radius.
+TEST(NeighbourGrid, CellSideIsTheRadiusRoundedUpToAPowerOfTwoWithinTheGrid) {
+    EXPECT_EQ(grid_cell_shift(params(0, 4096), 4), 12u);   // 2 m radius: 2 m cells, 16 x 16
+    EXPECT_EQ(grid_cell_shift(params(0, 4097), 4), 13u);
+    EXPECT_EQ(grid_cell_shift(params(0, 2048), 4), 12u);   // 1 m: the grid's 16 cells still cover the plane
+    EXPECT_EQ(grid_cell_shift(params(0, 2048), 5), 11u);
+    EXPECT_EQ(grid_cell_shift(params(0, 0), 6), 10u);
+    EXPECT_EQ(grid_cell_shift(params(0, 32767), 6), 15u);
+    EXPECT_EQ(grid_cell_shift(params(3), 4), 16u);         // no radius: one cell
+    EXPECT_THROW(grid_cell_shift(params(0, 10), 0), std::invalid_argument);
+    EXPECT_THROW(grid_cell_shift(params(0, 10), kGridBitsMax + 1), std::invalid_argument);
+    EXPECT_EQ(grid_cell(at(-32768, 32767), 12).cx, 0u);
+    EXPECT_EQ(grid_cell(at(-32768, 32767), 12).cy, 15u);
+    EXPECT_EQ(grid_cell(at(0, -1), 12).cx, 8u);
+    EXPECT_EQ(grid_cell(at(0, -1), 12).cy, 7u);
+    EXPECT_EQ(grid_cell(at(123, -4567), 16).cx, 0u);
+}
+
+// Hand-counted rows: 2 m cells, robots in cells 8, 9, 11, 11 along x (and
+// one far away in y); each row counts the robots in the 3 x 3 cells around.
+TEST(NeighbourGrid, RowPairsAreTheRobotsInTheThreeByThreeCells) {
+    const std::vector<NeighbourPosition> r = {at(0, 0), at(4096, 0), at(12288, 100), at(14000, -100), at(0, 30000)};
+    EXPECT_EQ(grid_row_pairs(r, params(0, 4096), 4), (std::vector<std::size_t>{2, 2, 2, 2, 1}));
+    // No radius: one cell, every row is every robot.
+    EXPECT_EQ(grid_row_pairs(r, params(2), 4), (std::vector<std::size_t>(5, 5)));
+    // Coarse grid (2 x 2 cells of 16 m): robot 4 is in cell (1, 1), the rest in (1, 0) or (1, 1).
+    EXPECT_EQ(grid_row_pairs(r, params(0, 100), 1), (std::vector<std::size_t>(5, 5)));
+}
+
+// Why the grid may skip the other cells: every robot in range (the golden
+// list, any k) lies in the 3 x 3 cells, on random sets of every scale.
+TEST(NeighbourGrid, EveryRobotInRangeLiesInTheThreeByThreeCells) {
+    std::mt19937_64 rng(23);
+    std::size_t checked = 0;
+    for (int t = 0; t < 20000; ++t) {
+        const std::size_t n = 1 + rng() % 24;
+        const int span = 1 << (4 + rng() % 12);
+        std::vector<NeighbourPosition> r;
+        for (std::size_t i = 0; i < n; ++i) {
+            auto c = [&] { return std::clamp<int>(static_cast<int>(rng() % (2 * span + 1)) - span, -32768, 32767); };
+            r.push_back(rng() % 8 == 0 ? at(static_cast<int16_t>(rng()), static_cast<int16_t>(rng())) : at(c(), c()));
+        }
+        const int radius = rng() % 4 == 0 ? -1 : static_cast<int>(rng() % (2 * span + 1)) % 32768;
+        const NeighbourSelectParams p = params(0, radius);
+        const unsigned bits = 1 + rng() % kGridBitsMax;
+        const unsigned shift = grid_cell_shift(p, bits);
+        const std::vector<std::size_t> pairs = grid_row_pairs(r, p, bits);
+        for (std::size_t i = 0; i < n; ++i) {
+            const GridCell ci = grid_cell(r[i], shift);
+            ASSERT_LT(ci.cx, 1u << bits);
+            ASSERT_LT(ci.cy, 1u << bits);
+            std::size_t in_block = 0;
+            for (std::size_t j = 0; j < n; ++j) {
+                const GridCell cj = grid_cell(r[j], shift);
+                in_block += std::abs(int{cj.cx} - int{ci.cx}) <= 1 && std::abs(int{cj.cy} - int{ci.cy}) <= 1;
+            }
+            ASSERT_EQ(pairs[i], in_block) << "trial " << t;
+            for (uint16_t j : neighbour_select(i, r, p).ids) {
+                const GridCell cj = grid_cell(r[j], shift);
+                ASSERT_LE(std::abs(int{cj.cx} - int{ci.cx}), 1) << "trial " << t << " robot " << i << " neighbour " << j;
+                ASSERT_LE(std::abs(int{cj.cy} - int{ci.cy}), 1) << "trial " << t << " robot " << i << " neighbour " << j;
+                ++checked;
+            }
+        }
+    }
+    EXPECT_GT(checked, 50000u);
 }
 
 // ------------------------------------------------ the controller with selection

@@ -306,27 +306,33 @@ class TimedCli(unittest.TestCase):
         self.assertIn("max_neighbours 9", p.stderr)
 
     def test_swarm_256_answers_256_robots_within_a_millisecond_at_200_mhz(self):
-        # arch/swarm_256.json with each robot's 8 nearest within 2 m: a
-        # crowded random step and the circle's crowded moment (every robot
-        # near the centre), the golden commands, under 200,000 cycles (1 ms
-        # at its 5 ns clock). regress/bench/run_swarm_bench.py measures more.
+        # arch/swarm_256.json (8 distance lanes) and swarm_256_grid.json (the
+        # spatial grid) with each robot's 8 nearest within 2 m: a crowded
+        # random step and the circle's crowded moment (every robot near the
+        # centre), the golden commands, under 200,000 cycles (1 ms at their
+        # 5 ns clock). On the random step, spread over the floor, the grid
+        # answers sooner. regress/bench/run_swarm_bench.py measures more.
         sys.path.insert(0, os.path.join(HERE, "..", "..", "explore"))
         from mrca_explore.workload import circle_steps, random_steps
         steps = random_steps(1, 256, 1) + circle_steps(1, 256, 10).splitlines(keepends=True)[-1]
         cfg = write_temp(json.dumps({"max_neighbours": 8, "neighbour_radius": 4096}), ".json")
+        cycles = {}
         try:
-            timed = run(["eval", "step", "--impl", "tlm", "--arch", os.path.join(ARCH, "swarm_256.json"),
-                         "--config", cfg], steps, timeout=600)
             gold = run(["eval", "step", "--config", cfg], steps, timeout=600)
+            self.assertEqual(gold.returncode, 0, gold.stderr)
+            for arch in ("swarm_256.json", "swarm_256_grid.json"):
+                timed = run(["eval", "step", "--impl", "tlm", "--arch", os.path.join(ARCH, arch),
+                             "--config", cfg], steps, timeout=600)
+                self.assertEqual(timed.returncode, 0, timed.stderr)
+                for t, g, what in zip(timed.stdout.splitlines(), gold.stdout.splitlines(), ("random", "circle")):
+                    t, g = json.loads(t), json.loads(g)
+                    self.assertEqual(t["commands"], g["commands"], (arch, what))
+                    self.assertLess(t["cycles"], 200000, (arch, what))
+                    self.assertEqual(t["latency_ns"], 5 * t["cycles"], (arch, what))
+                    cycles[(arch, what)] = t["cycles"]
         finally:
             os.remove(cfg)
-        self.assertEqual(timed.returncode, 0, timed.stderr)
-        self.assertEqual(gold.returncode, 0, gold.stderr)
-        for t, g, what in zip(timed.stdout.splitlines(), gold.stdout.splitlines(), ("random", "circle")):
-            t, g = json.loads(t), json.loads(g)
-            self.assertEqual(t["commands"], g["commands"], what)
-            self.assertLess(t["cycles"], 200000, what)
-            self.assertEqual(t["latency_ns"], 5 * t["cycles"], what)
+        self.assertLess(cycles[("swarm_256_grid.json", "random")], cycles[("swarm_256.json", "random")])
 
     def test_synth_unknown_block_is_one_error_line(self):
         p = run(["synth", "warp_drive"])

@@ -97,16 +97,22 @@ class Pins final : public NeighbourSelectPins {
 
 }  // namespace
 
-std::unique_ptr<NeighbourSelectPins> make_neighbour_select_pins(unsigned lanes) {
+std::unique_ptr<NeighbourSelectPins> make_neighbour_select_pins(unsigned lanes, unsigned grid_bits) {
     std::string built;
-#define MRCA_NBR(Model, Root, params, NMax, MaxNeighbours, Lanes)                          \
-    if ((Lanes) == lanes) return std::make_unique<Pins<Model>>(std::string(#Model).substr(1), NMax); \
-    built += (built.empty() ? "" : ", ") + std::to_string(Lanes);
+    // A variant as the architecture file says it: "grid_bits G" or "lanes L".
+    auto shape = [](unsigned l, unsigned g) {
+        return g != 0 ? "grid_bits " + std::to_string(g) : "lanes " + std::to_string(l);
+    };
+#define MRCA_NBR(Model, Root, params, NMax, MaxNeighbours, Lanes, GridBits)                          \
+    if ((Lanes) == lanes && (GridBits) == grid_bits)                                                 \
+        return std::make_unique<Pins<Model>>(std::string(#Model).substr(1), NMax);                   \
+    built += (built.empty() ? "" : ", ") + shape(Lanes, GridBits);
     MRCA_RTL_VARIANTS_neighbour_select(MRCA_NBR)
 #undef MRCA_NBR
     if (built.empty()) throw std::logic_error("neighbour_select RTL: no bridge variant built (rtl/variants.cmake)");
-    throw std::invalid_argument("neighbour_select.lanes " + std::to_string(lanes) +
-                                ": this build's Verilated neighbour_select has " + built + " lanes");
+    throw std::invalid_argument(std::string(grid_bits != 0 ? "neighbour_select.grid_bits" : "neighbour_select.lanes") +
+                                " " + std::to_string(grid_bits != 0 ? grid_bits : lanes) +
+                                ": this build's Verilated neighbour_select has " + built);
 }
 
 }  // namespace mrca::rtl

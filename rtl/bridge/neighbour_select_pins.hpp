@@ -30,9 +30,9 @@ class NeighbourSelectPins {
     virtual void open_trace(const std::string& path, uint64_t period_ps) = 0;
 };
 
-// The built variant with `lanes` distance lanes (MaxNeighbours = the field
-// tables' 8 slots); std::invalid_argument naming the built lane counts if
-// none has that many.
-std::unique_ptr<NeighbourSelectPins> make_neighbour_select_pins(unsigned lanes = 1);
+// The built variant with `lanes` distance lanes, or the spatial grid of
+// 2^grid_bits cells a side when grid_bits > 0 (MaxNeighbours = the field
+// tables' 8 slots); std::invalid_argument naming the built ones if none is.
+std::unique_ptr<NeighbourSelectPins> make_neighbour_select_pins(unsigned lanes = 1, unsigned grid_bits = 0);
 
 }  // namespace mrca::rtl

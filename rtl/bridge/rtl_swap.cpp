@@ -144,6 +144,11 @@ void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureCon
             throw std::invalid_argument(std::string(opt) + "neighbour_select.lanes " +
                                         std::to_string(arch.neighbour_lanes) +
                                         " (the Verilated schedulers' neighbour selection has 1 lane)");
+        if (arch.neighbour_grid_bits != 0 && !golden::selects_all(params.nbr))
+            throw std::invalid_argument(std::string(opt) +
+                                        "neighbour_select.micro_architecture grid (the Verilated schedulers' neighbour "
+                                        "selection walks all pairs; the grid is checked at the block's pins, "
+                                        "regress/equiv/neighbour_select_equiv_test.cpp)");
     }
 }
 

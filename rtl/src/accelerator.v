@@ -77,6 +77,7 @@ module accelerator #(
   parameter integer NbrRadius        = 0,
   parameter integer NbrRadiusNone    = 1,
   parameter integer NbrLanes         = 1,
+  parameter integer NbrGridBits      = 0,  // neighbour_select's spatial grid (scheduler.v)
   parameter integer CtrlOverlap      = 0,  // controllers' schedule: 1 overlapped (scheduler.v)
   // The units.
   parameter integer UmPipelined     = 0,
@@ -192,7 +193,7 @@ module accelerator #(
     .MaxIterations(MaxIterations), .RightHandRule(RightHandRule), .VMax(VMax), .GainQ8_8(GainQ8_8),
     .Bias(Bias), .RvoTable(RvoTable), .Tolerance(Tolerance), .SchedulerCycles(SchedulerCycles),
     .NbrSelect(NbrSelect), .NbrMaxNeighbours(NbrMaxNeighbours), .NbrRadius(NbrRadius),
-    .NbrRadiusNone(NbrRadiusNone), .NbrLanes(NbrLanes), .CtrlOverlap(CtrlOverlap)
+    .NbrRadiusNone(NbrRadiusNone), .NbrLanes(NbrLanes), .NbrGridBits(NbrGridBits), .CtrlOverlap(CtrlOverlap)
   ) u_scheduler (
     .aclk(aclk), .aresetn(aresetn),
     .s_axis_step_tvalid(s_axis_step_tvalid), .s_axis_step_tready(s_axis_step_tready),

@@ -45,8 +45,9 @@
 // neighbour_select (rtl/src/neighbour_select.v; every beat carries
 // NbrMaxNeighbours, NbrRadius, NbrRadiusNone), stores each robot's list as
 // a mask of NMax bits, and starts the controllers at the edge that takes the
-// last list, A + n^2 + n + 4 (the block's latency, docs/rtl_neighbour_select.md),
-// instead of A + 2. Each controller then checks its candidates against its
+// last list, A + n^2 + n + 4 with one lane of all pairs (the block's latency,
+// docs/rtl_neighbour_select.md; with NbrGridBits > 0 the spatial grid's,
+// which depends on where the robots are), instead of A + 2. Each controller then checks its candidates against its
 // mask only (rtl/src/robot_controller.v, Select = 1).
 //
 // Robots >= n_robots do not exist: their controllers get no start and count
@@ -87,6 +88,7 @@ module scheduler #(
   parameter integer NbrRadius        = 0,       // Q5.11 m, 0..32767
   parameter integer NbrRadiusNone    = 1,       // 1: no radius limit
   parameter integer NbrLanes         = 1,       // the block's distance lanes, 1..64 (at most NMax)
+  parameter integer NbrGridBits      = 0,       // 0: all pairs; 1..6: the block's spatial grid (Lanes 1)
   // The controllers' schedule: 1 runs the path planner beside the
   // prediction (robot_controller.v Overlap; controller_schedule "overlapped").
   parameter integer CtrlOverlap      = 0
@@ -358,7 +360,8 @@ module scheduler #(
       neighbour_select #(
         .NMax         (NMax),
         .MaxNeighbours(8),
-        .Lanes        (NbrLanes)
+        .Lanes        (NbrLanes),
+        .GridBits     (NbrGridBits)
       ) u_nbr (
         .aclk                    (aclk),
         .aresetn                 (aresetn),

@@ -12,9 +12,15 @@
 // END_REQ at the first beat's edge, the result at the last robot's TVALID:
 //   latency (n - 1) + 3 + G n + l, II latency + 2 (the next packet's first
 //   beat); one lane: n^2 + n + 2 and n^2 + n + 4.
+// With the spatial grid (grid_bits > 0, one lane) the timing depends on the
+// packet: latency (n - 1) + 3 + sum over robots of (1 + c_i), c_i the robots
+// in robot i's 3 x 3 cells (golden::grid_row_pairs), II latency + 2; the
+// fixed timing() is then the worst case, every robot in one cell.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 
 #include "tlm/protocol/timed_target.hpp"
 
@@ -23,11 +29,14 @@ namespace mrca::blocks {
 class NeighbourSelect : public protocol::TimedTarget {
   public:
     NeighbourSelect(const sc_core::sc_module_name& name, const sc_core::sc_time& clock_period, std::size_t robots,
-                    unsigned lanes = 1);
+                    unsigned lanes = 1, unsigned grid_bits = 0);
 
     // The timing above for n robots (n >= 1) and L lanes (L >= 1).
     static protocol::UnitTiming timing_for(std::size_t robots, const sc_core::sc_time& clock_period,
                                            unsigned lanes = 1);
+    // The grid's timing of one packet (its s_axis_robot beats), cycles:
+    // {latency, ii}.
+    static std::pair<unsigned, unsigned> grid_timing(const uint8_t* packet, std::size_t bytes, unsigned grid_bits);
 
     std::size_t robots() const { return robots_; }
 

@@ -53,4 +53,29 @@ std::vector<NeighbourList> neighbour_select_all(const std::vector<NeighbourPosit
 // controller then checks every other robot, exactly as without selection.
 inline bool selects_all(const NeighbourSelectParams& p) { return !p.limit_radius && p.max_neighbours == 0; }
 
+// ---- The spatial grid (the block's "grid" micro-architecture) --------------
+// Not arithmetic of the list (that is neighbour_select above, whichever way it
+// is computed) but which pairs the grid walks, so the timed block and the RTL
+// bench share one count (docs/rtl_neighbour_select.md "The spatial grid").
+// The Q5.11 plane is cut into 2^grid_bits x 2^grid_bits square cells of side
+// 2^shift LSB, shift = max(ceil(log2(radius)), 16 - grid_bits) (16 for "no
+// radius": one cell). A cell's side is at least the radius, so a robot in
+// range of robot i sits in i's cell or one of its 8 neighbours: the grid
+// walks those 3 x 3 cells and nothing else, and its list equals the
+// all-pairs list.
+constexpr unsigned kGridBitsMax = 6;  // 4,096 cells
+
+// The cell side's log2 in LSB (0..16) for p and grid_bits (1..kGridBitsMax).
+unsigned grid_cell_shift(const NeighbourSelectParams& p, unsigned grid_bits);
+
+struct GridCell {
+    uint16_t cx, cy;  // (x + 2^15) >> shift, (y + 2^15) >> shift: 0 .. 2^grid_bits - 1
+};
+GridCell grid_cell(const NeighbourPosition& a, unsigned shift);
+
+// For every robot i, the robots (i itself included) in the 3 x 3 cells
+// around i's: the pairs the grid walks for i's row.
+std::vector<std::size_t> grid_row_pairs(const std::vector<NeighbourPosition>& robots,
+                                        const NeighbourSelectParams& p, unsigned grid_bits);
+
 }  // namespace mrca::golden

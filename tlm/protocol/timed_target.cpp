@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <exception>
+#include <tuple>
 #include <utility>
 
 #include "tlm/protocol/axis_extension.hpp"
@@ -42,11 +43,21 @@ UnitStats TimedTarget::stats() const {
     return s;
 }
 
-sc_time TimedTarget::reserve_slot(const sc_time& arrival) {
+sc_time TimedTarget::reserve_slot(const sc_time& arrival, tlm::tlm_generic_payload& gp, unsigned& latency) {
     const sc_time& T = timing_.clock_period;
+    latency = timing_.latency;
+    unsigned ii = timing_.ii;
+    if (timing_of_ && gp.get_data_length() >= request_bytes_) {
+        std::tie(latency, ii) = timing_of_(gp.get_data_ptr(), request_bytes_);
+        if (ii == 0) report("the request's timing has an initiation interval of 0 cycles");
+        ii = std::max(ii, 1u);
+    }
     const sc_time accept = std::max(next_edge(arrival, T), next_accept_);
-    next_accept_ = accept + periods(T, timing_.ii);
-    account_busy(accept, accept + periods(T, std::max(timing_.latency, timing_.ii)));
+    next_accept_ = accept + periods(T, ii);
+    const sc_time ready = accept + periods(T, latency);
+    if (ready < last_ready_) report("a request's result would be ready before the one accepted before it");
+    last_ready_ = std::max(ready, last_ready_);
+    account_busy(accept, accept + periods(T, std::max(latency, ii)));
     account_wait(arrival, accept);
     return accept;
 }
@@ -73,18 +84,19 @@ void TimedTarget::execute(tlm::tlm_generic_payload& gp) {
 }
 
 void TimedTarget::begin_request(tlm::tlm_generic_payload& gp, const sc_time& arrival) {
-    const sc_time accept = reserve_slot(arrival);
-    arrivals_.push_back(arrival);
+    unsigned latency = 0;
+    const sc_time accept = reserve_slot(arrival, gp, latency);
+    arrivals_.emplace_back(arrival, latency);
     end_request_peq_.notify(gp, accept - sc_core::sc_time_stamp());
 }
 
 void TimedTarget::end_request_method() {
     while (tlm::tlm_generic_payload* gp = end_request_peq_.get_next_transaction()) {
         TransactionTiming t;
-        t.arrival = arrivals_.front();
-        arrivals_.pop_front();
+        t.arrival = arrivals_.front().first;
         t.accept = sc_core::sc_time_stamp();
-        t.ready = t.accept + periods(timing_.clock_period, timing_.latency);
+        t.ready = t.accept + periods(timing_.clock_period, arrivals_.front().second);
+        arrivals_.pop_front();
         ++stats_.accepted;
         tlm::tlm_phase phase = tlm::END_REQ;
         sc_time delay = SC_ZERO_TIME;
@@ -112,8 +124,9 @@ void TimedTarget::b_transport(tlm::tlm_generic_payload& gp, sc_time& delay) {
     const sc_time now = sc_core::sc_time_stamp();
     TransactionTiming t;
     t.arrival = now + delay;
-    t.accept = reserve_slot(t.arrival);
-    t.ready = t.accept + periods(timing_.clock_period, timing_.latency);
+    unsigned latency = 0;
+    t.accept = reserve_slot(t.arrival, gp, latency);
+    t.ready = t.accept + periods(timing_.clock_period, latency);
     t.begin_resp = t.ready;
     t.blocking = true;
     ++stats_.accepted;

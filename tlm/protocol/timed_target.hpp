@@ -16,6 +16,12 @@
 // b_transport takes the same accept slot and returns with the delay
 // annotated to ready(n), so simple blocking callers see the same timing.
 //
+// A block whose timing depends on the data (neighbour_select's spatial grid)
+// gives a TimingOf hook: each request's own latency and II from its bytes,
+// in place of the fixed ones, at its acceptance. Results must still be
+// ready in request order (an II of at least the latency keeps them so);
+// one that would pass the one before it is reported as an error.
+//
 // Payload: the stream convention of axis_extension.hpp. The compute callback
 // gets the request bytes and fills the response bytes; it runs when the
 // result is ready (at ready(n)), as at_4_phase executes its memory operation.
@@ -49,12 +55,15 @@ class TimedTarget : public UnitTarget {
     // in: the request bytes (n of them); out: the response bytes to fill.
     // Throwing std::exception answers TLM_GENERIC_ERROR_RESPONSE.
     using Compute = std::function<void(const uint8_t* in, std::size_t n, std::vector<uint8_t>& out)>;
+    // in: the request bytes; returns {latency, ii} in cycles (ii >= 1).
+    using TimingOf = std::function<std::pair<unsigned, unsigned>(const uint8_t* in, std::size_t n)>;
 
     // request_bytes / response_bytes: the block's beats (axis::request_bytes(unit), ...).
     TimedTarget(const sc_core::sc_module_name& name, const UnitTiming& timing, std::size_t request_bytes,
                 std::size_t response_bytes, Compute compute);
 
     void set_observer(Observer observer) override { response_.set_observer(std::move(observer)); }
+    void set_timing_of(TimingOf timing_of) { timing_of_ = std::move(timing_of); }
 
     const UnitTiming& timing() const { return timing_; }
     UnitStats stats() const override;
@@ -67,25 +76,28 @@ class TimedTarget : public UnitTarget {
     void b_transport(tlm::tlm_generic_payload& gp, sc_core::sc_time& delay) override;
     unsigned transport_dbg(tlm::tlm_generic_payload& gp) override;
 
-    sc_core::sc_time reserve_slot(const sc_core::sc_time& arrival);  // returns accept time
+    // Returns the accept time; latency: the request's own (cycles).
+    sc_core::sc_time reserve_slot(const sc_core::sc_time& arrival, tlm::tlm_generic_payload& gp, unsigned& latency);
     void execute(tlm::tlm_generic_payload& gp);
     void end_request_method();
     void begin_response_method();
 
     UnitTiming timing_;
     Compute compute_;
+    TimingOf timing_of_;  // empty: the fixed timing_
 
     PayloadEventQueue<tlm::tlm_generic_payload> end_request_peq_;
     PayloadEventQueue<tlm::tlm_generic_payload> response_peq_;
     ResponseChannel response_;
 
-    // Everything flows in order (accept times only grow, latency is fixed),
+    // Everything flows in order (accept times only grow, ready times too),
     // so plain FIFOs carry each transaction's times from phase to phase.
-    std::deque<sc_core::sc_time> arrivals_;      // requests not yet END_REQ'd
+    std::deque<std::pair<sc_core::sc_time, unsigned>> arrivals_;  // not yet END_REQ'd: arrival, latency
     std::deque<TransactionTiming> computing_;    // END_REQ'd, result not ready yet
     uint64_t blocking_completed_ = 0;            // b_transport calls
 
     sc_core::sc_time next_accept_ = sc_core::SC_ZERO_TIME;  // earliest time of the next acceptance
+    sc_core::sc_time last_ready_ = sc_core::SC_ZERO_TIME;   // the previous request's ready time
     std::vector<uint8_t> out_;  // response scratch, reused
 };
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "tlm/config/json_fields.hpp"
+#include "tlm/golden/neighbour_select.hpp"
 
 namespace mrca::system {
 
@@ -145,8 +146,20 @@ ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden:
         a.watchdog_cycles = static_cast<uint64_t>(f.integer("watchdog_cycles", 1, INT64_MAX / 1000));
     if (f.has("neighbour_select")) {
         const Fields n(f.member("neighbour_select"), f.path("neighbour_select"));
-        n.only({"lanes"});
+        n.only({"micro_architecture", "lanes", "grid_bits"});
+        const std::string micro = n.has("micro_architecture") ? n.string("micro_architecture") : "all_pairs";
+        if (micro != "all_pairs" && micro != "grid")
+            throw ConfigError(n.path("micro_architecture"), "expected \"all_pairs\" or \"grid\", got \"" + micro + "\"");
         if (n.has("lanes")) a.neighbour_lanes = static_cast<unsigned>(n.integer("lanes", 1, 64));
+        if (micro == "grid") {
+            a.neighbour_grid_bits = 4;  // 16 x 16 cells: 2 m cells at a 2 m radius cover the 32 m plane
+            if (n.has("grid_bits"))
+                a.neighbour_grid_bits = static_cast<unsigned>(n.integer("grid_bits", 1, golden::kGridBitsMax));
+            if (a.neighbour_lanes != 1)
+                throw ConfigError(n.path("lanes"), "the grid walks one robot's cells at a time: lanes must be 1 with \"grid\"");
+        } else if (n.has("grid_bits")) {
+            throw ConfigError(n.path("grid_bits"), "applies to \"micro_architecture\": \"grid\" only");
+        }
     }
     if (f.has("controller_schedule")) {
         const std::string c = f.string("controller_schedule");
@@ -175,9 +188,12 @@ nlohmann::ordered_json to_json(const ArchitectureConfig& a) {
     j["scheduler_cycles"] = a.scheduler_cycles;
     j["controller_cycles"] = a.controller_cycles;
     j["watchdog_cycles"] = a.watchdog_cycles;
-    // Written only when it differs from one lane: every earlier file and
+    // Written only when it differs from all pairs in one lane: every earlier file and
     // run's config.json stays byte for byte what it was.
-    if (a.neighbour_lanes != 1) j["neighbour_select"] = {{"lanes", a.neighbour_lanes}};
+    if (a.neighbour_grid_bits != 0)
+        j["neighbour_select"] = {{"micro_architecture", "grid"}, {"grid_bits", a.neighbour_grid_bits}};
+    else if (a.neighbour_lanes != 1)
+        j["neighbour_select"] = {{"lanes", a.neighbour_lanes}};
     if (a.overlapped_controller) j["controller_schedule"] = "overlapped";
     return j;
 }

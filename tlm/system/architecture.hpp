@@ -11,11 +11,13 @@
 //   "velocity_selector": {"mapping": "per_robot", "count": 1},
 //   "cordic":            {"mapping": "per_robot", "count": 1,     "micro_architecture": "parallel"},
 //   "scheduler_cycles": 2, "controller_cycles": 1, "watchdog_cycles": 10000000,
-//   "neighbour_select":  {"lanes": 1}
+//   "neighbour_select":  {"micro_architecture": "all_pairs", "lanes": 1}
 // }
 // "neighbour_select" (optional) is the scheduler's neighbour-selection block,
-// used when the parameters select neighbours: its distance lanes, the rows
-// (robots) whose pairs it walks at once.
+// used when the parameters select neighbours: "all_pairs" (the default)
+// walks every pair through "lanes" distance lanes (the rows, robots, whose
+// pairs it walks at once); "grid" bins the robots into 2^"grid_bits" cells
+// a side (1..6, default 4) and walks each robot's 3 x 3 cells only, one lane.
 // Every unit accepts optional "latency" and "ii" (cycles) that override the
 // micro-architecture's; the RTL must then be given the same.
 #pragma once
@@ -59,6 +61,7 @@ struct ArchitectureConfig {
     unsigned controller_cycles = 1;    // registered decision: from the edge a controller learns an input to its request's handshake
     uint64_t watchdog_cycles = 10'000'000;  // a step longer than this reports itself
     unsigned neighbour_lanes = 1;      // neighbour_select.lanes, 1..64
+    unsigned neighbour_grid_bits = 0;  // neighbour_select "grid": its grid_bits, 1..6; 0: "all_pairs"
     // controller_schedule "overlapped": each controller issues its path
     // planner's translate and right-hand-rule batch beside its prediction and
     // waits for the prediction barrier only before its first candidate pair

@@ -24,7 +24,7 @@ Scheduler::Scheduler(const sc_core::sc_module_name& name, const golden::Controll
         if (!problem.empty()) throw config::ConfigError("max_neighbours", problem);
         nbr_port_ = std::make_unique<protocol::TimedInitiator>("nbr_port");
         nbr_ = std::make_unique<blocks::NeighbourSelect>("neighbour_select", clock_, controllers_.size(),
-                                                         arch.neighbour_lanes);
+                                                         arch.neighbour_lanes, arch.neighbour_grid_bits);
         nbr_port_->socket.bind(nbr_->socket);
     }
 }
