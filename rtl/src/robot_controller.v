@@ -503,6 +503,8 @@ module robot_controller #(
   // for it, so it is the only one in flight).
   wire pred_res_ahead = (Overlap != 0) & s_axis_um_tvalid & ~pred_done_q &
                         ((state_q == S_PLAN) | (state_q == S_ROT) | (state_q == S_PWAIT));
+  // The robot's own prediction, in S_PRED or (Overlap) ahead of it.
+  wire pred_res = (um_res & (state_q == S_PRED)) | pred_res_ahead;
   wire rot_res = s_axis_rotate_tvalid & (state_q == S_ROT);
   wire cd_last = cd_res & (res_cnt_q + 8'd1 == bsz_q);
   wire cd_flag = sensing ? (s_axis_cd_tdata[CollisionUnitResultOverlapLsb] &
@@ -659,11 +661,20 @@ module robot_controller #(
         res_cnt_q <= res_cnt_q + 8'd1;
         hit_q     <= hit_q | cd_flag;
       end
-      if (pred_res_ahead) begin
+      // Results taken in more than one state, each in one place: the
+      // prediction, the planner's translate (S_TRANS, S_PLAN) and the
+      // right-hand rule's batch (S_NEAR, S_PLAN).
+      if (pred_res) begin
         pred_q      <= um_pred;
         pred_ovf_q  <= s_axis_um_tdata[UpdateUnitPredictionOverflowLsb];
         pred_done_q <= 1'b1;  // T5
       end
+      if (tr_res) begin
+        dist_q    <= s_axis_translate_tdata[CordicTranslateDoutMagnitudeLsb +: 16];
+        bearing_q <= s_axis_translate_tdata[CordicTranslateDoutPhaseLsb +: 16];
+        if (s_axis_translate_tdata[CordicTranslateDoutOverflowLsb]) ovf_q <= 1'b1;
+      end
+      if (cd_last && sensing) biased_q <= cd_hit;
 
       case (state_q)
         S_IDLE: begin
@@ -691,9 +702,6 @@ module robot_controller #(
 
         S_PRED: begin
           if (um_res) begin
-            pred_q      <= um_pred;
-            pred_ovf_q  <= s_axis_um_tdata[UpdateUnitPredictionOverflowLsb];
-            pred_done_q <= 1'b1;  // T5
             if (Overlap != 0 && !me_reached) begin
               cand_vx_q <= me_vx;
               cand_vy_q <= me_vy;
@@ -702,16 +710,8 @@ module robot_controller #(
         end
 
         S_PLAN: begin
-          if (tr_res) begin
-            dist_q    <= s_axis_translate_tdata[CordicTranslateDoutMagnitudeLsb +: 16];
-            bearing_q <= s_axis_translate_tdata[CordicTranslateDoutPhaseLsb +: 16];
-            if (s_axis_translate_tdata[CordicTranslateDoutOverflowLsb]) ovf_q <= 1'b1;
-            tr_done_q <= 1'b1;
-          end
-          if (cd_last) begin
-            biased_q    <= cd_hit;
-            near_done_q <= 1'b1;
-          end
+          if (tr_res) tr_done_q <= 1'b1;
+          if (cd_last) near_done_q <= 1'b1;
           if (plan_done) rot_v_q <= 1'b1;
         end
 
@@ -735,19 +735,12 @@ module robot_controller #(
         end
 
         S_TRANS: begin
-          if (tr_res) begin
-            dist_q    <= s_axis_translate_tdata[CordicTranslateDoutMagnitudeLsb +: 16];
-            bearing_q <= s_axis_translate_tdata[CordicTranslateDoutPhaseLsb +: 16];
-            if (s_axis_translate_tdata[CordicTranslateDoutOverflowLsb]) ovf_q <= 1'b1;
-            if (!near_after_tr) rot_v_q <= 1'b1;  // else near_go starts the right-hand rule's batch
-          end
+          // else near_go starts the right-hand rule's batch
+          if (tr_res && !near_after_tr) rot_v_q <= 1'b1;
         end
 
         S_NEAR: begin
-          if (cd_last) begin
-            biased_q <= cd_hit;
-            rot_v_q  <= 1'b1;
-          end
+          if (cd_last) rot_v_q <= 1'b1;
         end
 
         S_ROT: begin
