@@ -178,11 +178,12 @@ class EvalRtl(unittest.TestCase):
         # would not take the timed model's cycles there. `mrca eval nbr
         # --impl rtl` has a grid model of its own: its cycles are the timed
         # block's for the same packet ((n - 1) + 3 + the rows' start cycles
-        # and cell robots), here 4 robots in two far-apart pairs at 1 m.
+        # and cell robots), here 4 robots in two far-apart pairs, 2 m cells.
+        # k 4 within 2 m: the selection the bridge's rvo_nbr scheduler has.
         tmp = os.environ.get("TMPDIR", "/tmp")
         cfg = os.path.join(tmp, "mrca-eval-rtl-grid-k4.json")
         with open(cfg, "w") as f:
-            json.dump({"max_neighbours": 4, "neighbour_radius": 2048}, f)
+            json.dump({"max_neighbours": 4, "neighbour_radius": 4096}, f)
         grid = os.path.join(ARCH, "swarm_256_grid.json")
         try:
             robot = {"x": 0, "y": 0, "vx": 0, "vy": 0, "ax": 0, "ay": 0, "tx": 2048, "ty": 0}
