@@ -58,9 +58,9 @@ struct Job {
 // part of each result's cache key, as the sources are.
 std::vector<std::string> rtl_headers() { return {"mrca_axis_fields.vh", "mrca_axis_widths.vh"}; }
 
-// The block and its two micro-architectures (rtl/src/neighbour_select.v).
+// The block, its two micro-architectures and their lane (rtl/src/neighbour_select.v).
 std::vector<std::string> neighbour_select_files() {
-    return {"neighbour_select.v", "neighbour_select_pairs.v", "neighbour_select_grid.v"};
+    return {"neighbour_select.v", "neighbour_select_pairs.v", "neighbour_select_grid.v", "neighbour_select_lane.v"};
 }
 
 std::vector<std::string> cordic_files() {

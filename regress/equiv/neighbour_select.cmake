@@ -36,7 +36,7 @@ if(UC_YOSYS)
       set(_name synth.neighbour_select_grid)
     endif()
     add_test(NAME ${_name}
-      COMMAND ${UC_YOSYS} -q -p "read_verilog -I${UC_RTL} ${UC_RTL}/neighbour_select.v ${UC_RTL}/neighbour_select_pairs.v ${UC_RTL}/neighbour_select_grid.v; chparam -set GridBits ${_g} neighbour_select; hierarchy -check -top neighbour_select; proc; check -assert; synth_xilinx -flatten -top neighbour_select; select -assert-none t:LDCE t:LDPE t:$_DLATCH_*; tee -o /dev/stdout stat")
+      COMMAND ${UC_YOSYS} -q -p "read_verilog -I${UC_RTL} ${UC_RTL}/neighbour_select.v ${UC_RTL}/neighbour_select_pairs.v ${UC_RTL}/neighbour_select_grid.v ${UC_RTL}/neighbour_select_lane.v; chparam -set GridBits ${_g} neighbour_select; hierarchy -check -top neighbour_select; proc; check -assert; synth_xilinx -flatten -top neighbour_select; select -assert-none t:LDCE t:LDPE t:$_DLATCH_*; tee -o /dev/stdout stat")
     set_tests_properties(${_name} PROPERTIES LABELS synth TIMEOUT 300)
   endforeach()
 endif()

@@ -326,11 +326,11 @@ class SimulatorTest(SpecCase):
             self.assertEqual(len(beats), sum(sizes), ch)
         self.assertTrue(self.icarus(pkg, "neighbour_select", {})[0])
         # ties by id broken the other way: the sorter's "ahead" not inclusive
-        path = os.path.join(pkg, "rtl", "neighbour_select_pairs.v")
+        path = os.path.join(pkg, "rtl", "neighbour_select_lane.v")
         text = open(path).read()
-        old = "(sd_q[DBits*e +: DBits] <= s3_d2_q)"
+        old = "(de <= s3_d2_q)"
         self.assertIn(old, text)
-        open(path, "w").write(text.replace(old, "(sd_q[DBits*e +: DBits] < s3_d2_q)"))
+        open(path, "w").write(text.replace(old, "(de < s3_d2_q)"))
         ok, log = self.icarus(pkg, "neighbour_select", {})
         self.assertFalse(ok, log)
         self.assertRegex(log, r"MISMATCH neighbour_select packet \d+ robot \d+: TDATA")
@@ -371,22 +371,25 @@ class SimulatorTest(SpecCase):
         grid = {"NMax": 16, "GridBits": 4}
         ok, log = self.icarus(pkg, "neighbour_select", grid)
         self.assertTrue(ok, log)
-        path = os.path.join(pkg, "rtl", "neighbour_select_grid.v")
-        text = open(path).read()
+        lane = os.path.join(pkg, "rtl", "neighbour_select_lane.v")
+        grid_v = os.path.join(pkg, "rtl", "neighbour_select_grid.v")
+        lane_text, grid_text = open(lane).read(), open(grid_v).read()
         # equal distances ordered by the larger id first: the lists differ
-        old = "(de == s3_d2_q && ie < s3_j_q)"
-        self.assertIn(old, text)
+        old = "(de == s3_d2_q && ie < s3_j)"
+        self.assertIn(old, lane_text)
         # robot 0's row ends at its first pair: robot 0 is early and
         # misses neighbours, the rows after start sooner than the model says
-        self.assertIn("(mask_q == 9'd0)", text)
-        for mutated, what in ((text.replace(old, "(de == s3_d2_q && ie > s3_j_q)"), "TDATA"),
-                              (text.replace("(mask_q == 9'd0)", "(mask_q == 9'd0 || wi_q == 0)"), "(latency|TDATA)")):
+        self.assertIn("(mask_q == 9'd0)", grid_text)
+        for path, text, mutated, what in (
+                (lane, lane_text, lane_text.replace(old, "(de == s3_d2_q && ie > s3_j)"), "TDATA"),
+                (grid_v, grid_text, grid_text.replace("(mask_q == 9'd0)", "(mask_q == 9'd0 || wi_q == 0)"),
+                 "(latency|TDATA)")):
             open(path, "w").write(mutated)
             try:
                 ok, log = self.icarus(pkg, "neighbour_select", grid)
                 self.assertFalse(ok, log)
                 self.assertRegex(log, r"MISMATCH neighbour_select packet \d+ robot \d+: " + what)
-                # all pairs does not use the grid's file
+                # all pairs uses neither the grid nor the lane's id comparison
                 self.assertTrue(self.icarus(pkg, "neighbour_select", {})[0])
             finally:
                 open(path, "w").write(text)

@@ -19,10 +19,9 @@
 // dropped as the pair j = i), following each list and going on to the next
 // cell in the cycle a list ends. So row i takes 1 + c_i cycles, c_i the
 // robots in its 3 x 3 cells (golden::grid_row_pairs). Each pair goes
-// through the all-pairs block's three stages (differences, squares, sum
-// and range compare) into the MaxNeighbours-entry insertion sorter; the
-// lists do not visit j in id order, so the sorter compares ids on equal
-// distances.
+// through the all-pairs block's lane (neighbour_select_lane.v: three stages
+// and the MaxNeighbours-entry insertion sorter); the lists do not visit j
+// in id order, so the lane compares ids on equal distances.
 //
 // Timing, TLAST accepted at edge A, output always ready: robot i's beat is
 // valid from edge A + 3 + R_i, R_i = sum over m <= i of (1 + c_m). A row
@@ -62,19 +61,13 @@ module neighbour_select_grid #(
   localparam integer OutWidth = NeighbourSelectNeighboursW;
   localparam integer DBits    = 33;                             // d2 < 2^33
   localparam integer RadW     = NeighbourSelectRobotNeighbourRadiusW;  // 15
-  localparam integer SlotW    = NeighbourSelectNeighboursId0W;         // 16
-  localparam integer SlotLsb  = NeighbourSelectNeighboursId0Lsb;
-  localparam integer SlotStep = NeighbourSelectNeighboursId0Span;
-  localparam integer Slots    = (OutWidth - SlotLsb) / SlotStep;    // 8: MaxNeighbours <= Slots
   localparam integer PosW     = NeighbourSelectRobotXW;              // Q5.11
   localparam integer KW       = NeighbourSelectRobotMaxNeighboursW;  // 16
-  localparam integer CountW   = NeighbourSelectNeighboursCountW;     // 16
   localparam integer GB       = GridBits;                            // a cell coordinate
   localparam integer CellBits = 2 * GridBits;                        // a cell: {cx, cy}
   localparam integer Cells    = 1 << CellBits;
 
   localparam [CntBits-1:0] NFull    = NMax[CntBits-1:0];
-  localparam [KW-1:0]      KSlots   = MaxNeighbours[KW-1:0];
   localparam [4:0]         MinShift = 5'd16 - GridBits[4:0];  // the grid covers the plane
 
   localparam StLoad = 1'b0;  // taking the robots of a packet, binning them
@@ -324,26 +317,10 @@ module neighbour_select_grid #(
   end
 
   // ---------------------------------------------------------------- pairs
-  function automatic [16:0] diff17;
-    input [15:0] p;
-    input [15:0] q;
-    begin
-      diff17 = {p[15], p} - {q[15], q};
-    end
-  endfunction
-
-  // s1: differences; s2: squares; s3: d2 and the range test.
+  // The row's bookkeeping, beside the lane's three stages.
   reg [IdBits-1:0]  s1_j_q, s2_j_q, s3_j_q;
   reg [CntBits-1:0] s1_i_q, s2_i_q, s3_i_q;
   reg               s1_first_q, s1_last_q, s2_first_q, s2_last_q, s3_first_q;
-  reg signed [16:0] s1_dx_q, s1_dy_q;
-  reg               s1_self_q, s2_self_q, s3_in_q;
-  reg [31:0]        s2_dx2_q, s2_dy2_q;  // each < 2^32
-  reg [DBits-1:0]   s3_d2_q;
-  wire signed [33:0] dx2 = s1_dx_q * s1_dx_q;
-  wire signed [33:0] dy2 = s1_dy_q * s1_dy_q;
-  wire [DBits-1:0]   d2  = {1'b0, s2_dx2_q} + {1'b0, s2_dy2_q};
-  wire unused_sign = ^{dx2[33:32], dy2[33:32]};
 
   always @(posedge aclk) begin
     if (!aresetn) begin
@@ -363,97 +340,43 @@ module neighbour_select_grid #(
       s1_j_q     <= ptr_q;
       s1_first_q <= first_q;
       s1_last_q  <= row_last;
-      s1_dx_q    <= diff17(x_rd, xi_q);
-      s1_dy_q    <= diff17(y_rd, yi_q);
-      s1_self_q  <= (ptr_q == wi_id);
       s2_i_q     <= s1_i_q;
       s2_j_q     <= s1_j_q;
       s2_first_q <= s1_first_q;
       s2_last_q  <= s1_last_q;
-      s2_dx2_q   <= dx2[31:0];
-      s2_dy2_q   <= dy2[31:0];
-      s2_self_q  <= s1_self_q;
       s3_i_q     <= s2_i_q;
       s3_j_q     <= s2_j_q;
       s3_first_q <= s2_first_q;
       s3_last_q  <= s2_last_q;
-      s3_d2_q    <= d2;
-      s3_in_q    <= !s2_self_q && (d2 <= limit_q);
     end
   end
 
-  // Sorter: entries nearest first, ties by id; valid entries form a prefix.
-  // A new pair goes after every held entry that is nearer, or as near with
-  // a smaller id; the rest move down one, the last falls off. The row's
-  // first pair starts from an empty sorter.
-  reg [MaxNeighbours-1:0]        sv_q;
-  reg [DBits*MaxNeighbours-1:0]  sd_q;
-  reg [IdBits*MaxNeighbours-1:0] sid_q;
 
-  wire [MaxNeighbours-1:0]        base_v = s3_first_q ? {MaxNeighbours{1'b0}} : sv_q;
-  wire [MaxNeighbours-1:0]        ahead;
-  wire [MaxNeighbours-1:0]        new_v;
-  wire [DBits*MaxNeighbours-1:0]  new_d;
-  wire [IdBits*MaxNeighbours-1:0] new_id;
-
-  genvar e;
-  generate
-    for (e = 0; e < MaxNeighbours; e = e + 1) begin : g_slot
-      wire [DBits-1:0]  de = sd_q[DBits*e +: DBits];
-      wire [IdBits-1:0] ie = sid_q[IdBits*e +: IdBits];
-      assign ahead[e] = base_v[e] && ((de < s3_d2_q) || (de == s3_d2_q && ie < s3_j_q));
-      if (e == 0) begin : g_head
-        wire take_new = s3_in_q && !ahead[0];
-        assign new_v[0]            = take_new | base_v[0];
-        assign new_d[0 +: DBits]   = take_new ? s3_d2_q : de;
-        assign new_id[0 +: IdBits] = take_new ? s3_j_q : ie;
-      end else begin : g_body
-        wire take_new  = s3_in_q && !ahead[e] && ahead[e-1];
-        wire take_prev = s3_in_q && !ahead[e] && !ahead[e-1];
-        assign new_v[e] = take_new | (take_prev ? base_v[e-1] : base_v[e]);
-        assign new_d[DBits*e +: DBits] =
-            take_new  ? s3_d2_q :
-            take_prev ? sd_q[DBits*(e-1) +: DBits] : de;
-        assign new_id[IdBits*e +: IdBits] =
-            take_new  ? s3_j_q :
-            take_prev ? sid_q[IdBits*(e-1) +: IdBits] : ie;
-      end
-    end
-  endgenerate
-
-  always @(posedge aclk) begin
-    if (!aresetn) begin
-      sv_q <= {MaxNeighbours{1'b0}};
-    end else if (adv && s3_valid_q) begin
-      sv_q <= new_v;
-    end
-  end
-  always @(posedge aclk) begin
-    if (adv && s3_valid_q) begin
-      sd_q  <= new_d;
-      sid_q <= new_id;
-    end
-  end
-
-  // count = min(entries held, k); k = 0 or k >= MaxNeighbours: every entry.
-  wire [KW-1:0] k_eff = (k_q == {KW{1'b0}} || k_q > KSlots) ? KSlots : k_q;
-  reg [CountW-1:0] held;
-  integer h;
-  always @* begin
-    held = {CountW{1'b0}};
-    for (h = 0; h < MaxNeighbours; h = h + 1) held = held + {{(CountW-1){1'b0}}, new_v[h]};
-  end
-  wire [CountW-1:0] count = (held < k_eff) ? held : k_eff;
-
-  reg [OutWidth-1:0] result;
-  integer o;
-  always @* begin
-    result = {OutWidth{1'b0}};
-    result[NeighbourSelectNeighboursCountLsb +: CountW] = count;
-    for (o = 0; o < MaxNeighbours && o < Slots; o = o + 1) begin
-      if (o < count) result[SlotLsb + SlotStep * o +: SlotW] = {{(SlotW-IdBits){1'b0}}, new_id[IdBits*o +: IdBits]};
-    end
-  end
+  wire [OutWidth-1:0] result;
+  wire                row_act;  // always 1: the grid walks robot i's own row
+  neighbour_select_lane #(
+    .MaxNeighbours(MaxNeighbours),
+    .IdBits       (IdBits),
+    .IdOrder      (1)  // the cell lists are not in id order
+  ) u_lane (
+    .aclk     (aclk),
+    .aresetn  (aresetn),
+    .adv      (adv),
+    .xi       (xi_q),
+    .yi       (yi_q),
+    .xj       (x_rd),
+    .yj       (y_rd),
+    .pair_act (1'b1),
+    .pair_self(ptr_q == wi_id),
+    .limit    (limit_q),
+    .s3_valid (s3_valid_q),
+    .s3_first (s3_first_q),
+    .s3_j     (s3_j_q),
+    .k        (k_q),
+    .row_act  (row_act),
+    .result   (result)
+  );
+  wire unused_act = row_act;
 
   // ---------------------------------------------------------------- output
   reg [OutWidth-1:0] out_data_q;

@@ -14,7 +14,8 @@
 // registers; then an all-pairs pipeline issues one j per cycle to Lanes
 // distance lanes at once, lane l holding robot i = g Lanes + l of group g,
 // through three stages (differences, squares, sum and range compare) into
-// each lane's MaxNeighbours-entry insertion sorter. Because j rises within
+// each lane's MaxNeighbours-entry insertion sorter (neighbour_select_lane.v,
+// one instance per lane). Because j rises within
 // a row, an equal distance never goes before an entry already held, which
 // is the id tie-break for free. After j = n-1 each lane's sorter is its
 // robot's result beat (TUSER = i, TLAST on robot n-1): lane 0 goes to the
@@ -60,19 +61,10 @@ module neighbour_select_pairs #(
   localparam integer OutWidth = NeighbourSelectNeighboursW;
   localparam integer DBits    = 33;                             // d2 < 2^33
   localparam integer RadW     = NeighbourSelectRobotNeighbourRadiusW;  // 15
-  localparam integer SlotW    = NeighbourSelectNeighboursId0W;         // 16
-  // Slot s sits at Id0Lsb + s * Id0Span: the ids are consecutive fields of
-  // one size (the packing rules of tlm/protocol/axis_fields.hpp).
-  localparam integer SlotLsb  = NeighbourSelectNeighboursId0Lsb;
-  localparam integer SlotStep = NeighbourSelectNeighboursId0Span;
-  localparam integer Slots    = (OutWidth - SlotLsb) / SlotStep;    // 8: MaxNeighbours <= Slots
   localparam integer PosW     = NeighbourSelectRobotXW;              // Q5.11
   localparam integer KW       = NeighbourSelectRobotMaxNeighboursW;  // 16
-  localparam integer CountW   = NeighbourSelectNeighboursCountW;     // 16
-
 
   localparam [CntBits-1:0] NFull  = NMax[CntBits-1:0];
-  localparam [KW-1:0]      KSlots = MaxNeighbours[KW-1:0];
   localparam [WBits-1:0]   LanesW = Lanes[WBits-1:0];
 
   localparam StLoad = 1'b0;  // taking the robots of a packet
@@ -195,14 +187,6 @@ module neighbour_select_pairs #(
   end
 
   // ---------------------------------------------------------------- pairs
-  function automatic [16:0] diff17;
-    input [15:0] p;
-    input [15:0] q;
-    begin
-      diff17 = {p[15], p} - {q[15], q};
-    end
-  endfunction
-
   // Every lane reads the same robot j; lane l's own robot sits in its
   // registers (no NMax-way read per lane): taken from the packet's beat l,
   // and for the next group captured as j passes it in this group's row.
@@ -243,15 +227,13 @@ module neighbour_select_pairs #(
     end
   end
 
-  // count = min(entries held, k); k = 0 or k >= MaxNeighbours: every entry.
-  wire [KW-1:0] k_eff = (k_q == {KW{1'b0}} || k_q > KSlots) ? KSlots : k_q;
 
   // Each lane's result beat after the row's last j, and whether it has a robot.
   wire [OutWidth*Lanes-1:0] lane_result;
   wire [Lanes-1:0]          lane_active;   // in s3: robot s3_i + l exists
   wire [Lanes-1:0]          lane_lasti;    // in s3: robot s3_i + l is robot n - 1
 
-  genvar ln, e;
+  genvar ln;
   generate
     for (ln = 0; ln < Lanes; ln = ln + 1) begin : g_lane
       localparam [WBits-1:0] L = ln;
@@ -272,100 +254,29 @@ module neighbour_select_pairs #(
         end
       end
 
-      // s1: differences; s2: squares; s3: d2 and the range test.
-      reg signed [16:0] s1_dx_q, s1_dy_q;
-      reg               s1_self_q, s1_act_q, s2_self_q, s2_act_q, s3_in_q, s3_act_q;
-      reg [31:0]        s2_dx2_q, s2_dy2_q;  // each < 2^32
-      reg [DBits-1:0]   s3_d2_q;
-      wire signed [33:0] dx2 = s1_dx_q * s1_dx_q;
-      wire signed [33:0] dy2 = s1_dy_q * s1_dy_q;
-      wire [DBits-1:0]   d2  = {1'b0, s2_dx2_q} + {1'b0, s2_dy2_q};
-      wire unused_sign = ^{dx2[33:32], dy2[33:32]};
-
-      always @(posedge aclk) begin
-        if (adv) begin
-          s1_dx_q   <= diff17(xj, xi_q);
-          s1_dy_q   <= diff17(yj, yi_q);
-          s1_self_q <= (j_w == i_w + L);
-          s1_act_q  <= (i_w + L < n_w);
-          s2_dx2_q  <= dx2[31:0];
-          s2_dy2_q  <= dy2[31:0];
-          s2_self_q <= s1_self_q;
-          s2_act_q  <= s1_act_q;
-          s3_d2_q   <= d2;
-          s3_in_q   <= s2_act_q && !s2_self_q && (d2 <= limit_q);
-          s3_act_q  <= s2_act_q;
-        end
-      end
-      assign lane_active[ln] = s3_act_q;
-      assign lane_lasti[ln]  = ({{(WBits-CntBits){1'b0}}, s3_i_q} + L == n_w - 1'b1);
-
-      // Sorter: entries nearest first; valid entries form a prefix. A new
-      // pair goes after every held entry at most as far (held ids are
-      // smaller), the rest move down one, the last falls off. The first pair
-      // of a row starts empty.
-      reg [MaxNeighbours-1:0]        sv_q;
-      reg [DBits*MaxNeighbours-1:0]  sd_q;
-      reg [IdBits*MaxNeighbours-1:0] sid_q;
-
-      wire [MaxNeighbours-1:0] base_v = s3_first_q ? {MaxNeighbours{1'b0}} : sv_q;
-      wire [MaxNeighbours-1:0] ahead;
-      wire [MaxNeighbours-1:0]        new_v;
-      wire [DBits*MaxNeighbours-1:0]  new_d;
-      wire [IdBits*MaxNeighbours-1:0] new_id;
-
-      for (e = 0; e < MaxNeighbours; e = e + 1) begin : g_slot
-        assign ahead[e] = base_v[e] && (sd_q[DBits*e +: DBits] <= s3_d2_q);
-        if (e == 0) begin : g_head
-          wire take_new = s3_in_q && !ahead[0];
-          assign new_v[0]            = take_new | base_v[0];
-          assign new_d[0 +: DBits]   = take_new ? s3_d2_q : sd_q[0 +: DBits];
-          assign new_id[0 +: IdBits] = take_new ? s3_j_q : sid_q[0 +: IdBits];
-        end else begin : g_body
-          wire take_new  = s3_in_q && !ahead[e] && ahead[e-1];
-          wire take_prev = s3_in_q && !ahead[e] && !ahead[e-1];
-          assign new_v[e] = take_new | (take_prev ? base_v[e-1] : base_v[e]);
-          assign new_d[DBits*e +: DBits] =
-              take_new  ? s3_d2_q :
-              take_prev ? sd_q[DBits*(e-1) +: DBits] : sd_q[DBits*e +: DBits];
-          assign new_id[IdBits*e +: IdBits] =
-              take_new  ? s3_j_q :
-              take_prev ? sid_q[IdBits*(e-1) +: IdBits] : sid_q[IdBits*e +: IdBits];
-        end
-      end
-
-      always @(posedge aclk) begin
-        if (!aresetn) begin
-          sv_q <= {MaxNeighbours{1'b0}};
-        end else if (adv && s3_valid_q) begin
-          sv_q <= new_v;
-        end
-      end
-      always @(posedge aclk) begin
-        if (adv && s3_valid_q) begin
-          sd_q  <= new_d;
-          sid_q <= new_id;
-        end
-      end
-
-      reg [CountW-1:0] held;
-      integer h;
-      always @* begin
-        held = {CountW{1'b0}};
-        for (h = 0; h < MaxNeighbours; h = h + 1) held = held + {{(CountW-1){1'b0}}, new_v[h]};
-      end
-      wire [CountW-1:0] count = (held < k_eff) ? held : k_eff;
-
-      reg [OutWidth-1:0] result;
-      integer o;
-      always @* begin
-        result = {OutWidth{1'b0}};
-        result[NeighbourSelectNeighboursCountLsb +: CountW] = count;
-        for (o = 0; o < MaxNeighbours && o < Slots; o = o + 1) begin
-          if (o < count) result[SlotLsb + SlotStep * o +: SlotW] = {{(SlotW-IdBits){1'b0}}, new_id[IdBits*o +: IdBits]};
-        end
-      end
-      assign lane_result[OutWidth*ln +: OutWidth] = result;
+      neighbour_select_lane #(
+        .MaxNeighbours(MaxNeighbours),
+        .IdBits       (IdBits),
+        .IdOrder      (0)  // j rises along a row: ties keep the held entry first
+      ) u_lane (
+        .aclk     (aclk),
+        .aresetn  (aresetn),
+        .adv      (adv),
+        .xi       (xi_q),
+        .yi       (yi_q),
+        .xj       (xj),
+        .yj       (yj),
+        .pair_act (i_w + L < n_w),
+        .pair_self(j_w == i_w + L),
+        .limit    (limit_q),
+        .s3_valid (s3_valid_q),
+        .s3_first (s3_first_q),
+        .s3_j     (s3_j_q),
+        .k        (k_q),
+        .row_act  (lane_active[ln]),
+        .result   (lane_result[OutWidth*ln +: OutWidth])
+      );
+      assign lane_lasti[ln] = ({{(WBits-CntBits){1'b0}}, s3_i_q} + L == n_w - 1'b1);
     end
   endgenerate
 
