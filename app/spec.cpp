@@ -612,25 +612,26 @@ std::vector<BlockSpec> blocks(const golden::ControllerParams& p, const system::A
         system::UnitConfig own;
         own.micro_architecture = "fsm";
         system::apply_micro_architecture("velocity_selector", own, c);
-        const unsigned r = arch.cordic.rotations_per_stage;
-        for (const char* m : {"parallel", "word_serial"}) {
-            Variant v = variant("cordic", m, std::string("fsm_cordic_") + m, {{"Serial", std::string(m) == "word_serial"}},
-                                c, r == 1 ? arch.cordic.micro_architecture : "");
-            v.micro = std::string("fsm, CORDIC ") + m;
-            v.area_block = "velocity_selector";
-            v.ii = v.latency;  // the CORDIC's latency per call
-            v.latency = own.latency;  // the selector's own cycles
-            b.variants.push_back(v);
-        }
-        if (r != 1) {
-            Variant v = per_stage_variant("", r, c);
-            v.name = "fsm_cordic_parallel_r" + std::to_string(r);
-            v.params = {{"Serial", 0}, {"RotationsPerStage", r}};
-            v.micro = "fsm, " + v.micro;
+        // A CORDIC variant as the selector's: the CORDIC's latency is its
+        // time per call, the selector's own cycles its latency.
+        auto around = [&own](Variant v, const std::string& name, std::vector<std::pair<std::string, long>> params,
+                             const std::string& micro) {
+            v.name = name;
+            v.params = std::move(params);
+            v.micro = "fsm, " + micro;
             v.area_block = "velocity_selector";
             v.ii = v.latency;
             v.latency = own.latency;
-            b.variants.push_back(v);
+            return v;
+        };
+        const unsigned r = arch.cordic.rotations_per_stage;
+        for (const std::string m : {"parallel", "word_serial"})
+            b.variants.push_back(around(variant("cordic", m, "", {}, c, r == 1 ? arch.cordic.micro_architecture : ""),
+                                        "fsm_cordic_" + m, {{"Serial", m == "word_serial"}}, "CORDIC " + m));
+        if (r != 1) {
+            const Variant v = per_stage_variant("", r, c);
+            b.variants.push_back(around(v, "fsm_cordic_parallel_r" + std::to_string(r),
+                                        {{"Serial", 0}, {"RotationsPerStage", r}}, v.micro));
         }
         b.sets.push_back({"", axis::Unit::velocity_selector, {}, {}, {}, {}, {}, 0});
         out.push_back(b);
