@@ -1209,6 +1209,9 @@ void check_control(const ControlOptions& o) {
         throw UsageError("--arch: scheduler_cycles: the RTL scheduler takes 2 and the controller 1 (the architecture "
                          "sets " + std::to_string(o.arch.scheduler_cycles) + " / " +
                          std::to_string(o.arch.controller_cycles) + ")");
+    if (o.arch.target_checkers != 0)
+        throw UsageError("--arch: target_checkers: the package's top is generated with one target checker per robot "
+                         "(the architecture sets " + std::to_string(o.arch.target_checkers) + ")");
     if (o.robots > 255)
         throw UsageError("--robots: the RTL top holds at most 255 robots (NMax), and " + std::to_string(o.robots) +
                          " are asked for");

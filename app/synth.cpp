@@ -168,6 +168,9 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
     if (a.overlapped_controller) sched.emplace_back("CtrlOverlap", 1);
     sched.emplace_back("Tolerance", p.target_tolerance.raw());
     sched.emplace_back("SchedulerCycles", a.scheduler_cycles);
+    // Shared target checkers (set only then, as Overlap), at most one per robot.
+    if (a.target_checkers != 0)
+        sched.emplace_back("TargetCheckers", std::min<long>(a.target_checkers, static_cast<long>(slots)));
     // With neighbour selection the scheduler holds the block (rtl/src/scheduler.v).
     const bool select = !golden::selects_all(p.nbr) && slots >= 2;
     if (select) {
@@ -183,7 +186,7 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
             sched.emplace_back("NbrLanes", std::min<long>(a.neighbour_lanes, static_cast<long>(slots)));
         if (a.neighbour_grid_bits != 0) sched.emplace_back("NbrGridBits", a.neighbour_grid_bits);
     }
-    std::vector<std::string> sched_files = {"scheduler.v", "robot_controller.v"};
+    std::vector<std::string> sched_files = {"scheduler.v", "scheduler_target_check.v", "robot_controller.v"};
     for (const std::string& f : neighbour_select_files()) sched_files.push_back(f);
     all.push_back({"scheduler", "scheduler", sched_files, sched});
     for (Job& j : pool_jobs(a, slots)) all.push_back(std::move(j));

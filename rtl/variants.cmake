@@ -64,6 +64,8 @@ set(MRCA_RTL_VARIANTS
   "scheduler          rvo_nbr_l3    equiv   Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0 NbrLanes=3"
   # ... and through the spatial grid of 16 x 16 cells.
   "scheduler          rvo_nbr_g4    equiv   Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0 NbrGridBits=4"
+  # Three target checkers shared by the 8 robots (groups of 3, 3 and 2).
+  "scheduler          rvo_tc3       equiv   Policy=1 NMax=8 NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1 TargetCheckers=3"
   # Neighbour selection (docs/rtl_neighbour_select.md), the field tables' 8
   # neighbour slots; NMax 9 is not a power of two (ids and counters of
   # unequal widths). n64 and n64l8 are `mrca eval nbr --impl rtl`'s

@@ -15,7 +15,9 @@ import random
 
 UNITS = ("update_unit", "collision_unit", "velocity_selector", "cordic")
 UNIT_FIELDS = ("mapping", "count", "micro_architecture", "latency", "ii")
-ARCH_TOP = ("clock_ns", "scheduler_cycles", "controller_cycles", "watchdog_cycles", "controller_schedule")
+ARCH_TOP = ("clock_ns", "scheduler_cycles", "controller_cycles", "watchdog_cycles", "controller_schedule",
+            "target_checkers")
+MAX_TARGET_CHECKERS = 1024  # 0: one per robot; the RTL takes at most one per robot
 # The neighbour selection's micro-architecture ("all_pairs" or "grid"), its
 # distance lanes, 1..64, and its grid's cells a side, 2^(1..6), and the
 # parallel CORDIC's micro-rotations per register stage (docs/timing.md).
@@ -159,6 +161,10 @@ def _check_value(axis_kind, path, v, field):
     elif path.endswith(".count"):
         if v != "n-1" and not (_is_int(v) and v >= 1):
             raise SpaceError(field, "expected a positive integer or \"n-1\", got %s" % json.dumps(v))
+    elif path == "target_checkers":
+        if not (_is_int(v) and 0 <= v <= MAX_TARGET_CHECKERS):
+            raise SpaceError(field, "expected 0 (one per robot) or a number of shared checkers up to %d, got %s"
+                             % (MAX_TARGET_CHECKERS, json.dumps(v)))
     elif path == "neighbour_select.lanes":
         _positive_int(v, field, MAX_LANES)
     elif path == "neighbour_select.grid_bits":

@@ -4,7 +4,7 @@
 # Verilator lint (label lint) and a Yosys synth_xilinx check (label synth).
 # docs/rtl_scheduler.md is the contract.
 set(SCH_RTL_DIR ${PROJECT_SOURCE_DIR}/rtl/src)
-set(SCH_RTL ${SCH_RTL_DIR}/scheduler.v ${SCH_RTL_DIR}/robot_controller.v ${SCH_RTL_DIR}/neighbour_select.v
+set(SCH_RTL ${SCH_RTL_DIR}/scheduler.v ${SCH_RTL_DIR}/scheduler_target_check.v ${SCH_RTL_DIR}/robot_controller.v ${SCH_RTL_DIR}/neighbour_select.v
   ${SCH_RTL_DIR}/neighbour_select_pairs.v ${SCH_RTL_DIR}/neighbour_select_grid.v ${SCH_RTL_DIR}/neighbour_select_lane.v)
 find_program(SCH_VERILATOR verilator HINTS ${VERILATOR_ROOT}/bin /usr/bin REQUIRED)
 find_program(SCH_YOSYS yosys)
@@ -37,11 +37,15 @@ gtest_discover_tests(scheduler_equiv_test TEST_PREFIX scheduler. DISCOVERY_TIMEO
   PROPERTIES LABELS equiv TIMEOUT 300)
 
 # Lint: both policies, NMax 1 (no other robot), 2, 8 and 255 (n_robots' range);
-# neighbour selection at NMax 8, 2 and 9 (ids of unequal widths).
+# neighbour selection at NMax 8, 2 and 9 (ids of unequal widths); shared
+# target checkers: 1, 3 (groups of unequal fill) and NMax of them, with and
+# without selection.
 set(_cmd "")
 foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GR2Reached=203004 -GRightHandRule=0" "-GPolicy=1 -GNMax=1"
     "-GPolicy=0 -GNMax=2" "-GPolicy=1 -GNMax=255" "-GNbrSelect=1 -GNbrMaxNeighbours=4 -GNbrRadius=4096 -GNbrRadiusNone=0"
-    "-GNbrSelect=1 -GNMax=2" "-GNbrSelect=1 -GNMax=9")
+    "-GNbrSelect=1 -GNMax=2" "-GNbrSelect=1 -GNMax=9" "-GTargetCheckers=1 -GNMax=1" "-GTargetCheckers=3"
+    "-GTargetCheckers=8" "-GTargetCheckers=4 -GNMax=255"
+    "-GTargetCheckers=3 -GNbrSelect=1 -GNbrMaxNeighbours=4 -GNbrRadius=4096 -GNbrRadiusNone=0")
   string(APPEND _cmd "${SCH_VERILATOR} --lint-only -Wall --assert -y ${SCH_RTL_DIR} --top-module scheduler ${_p} "
                      "${SCH_RTL_DIR}/scheduler.v && ")
 endforeach()

@@ -37,6 +37,7 @@
 #include "Vscheduler_rvo_nbr.h"
 #include "Vscheduler_rvo_nbr_g4.h"
 #include "Vscheduler_rvo_nbr_l3.h"
+#include "Vscheduler_rvo_tc3.h"
 #include "Vscheduler_thesis.h"
 #include "regress/common/random_states.hpp"
 #include "rtl/bridge/axis_monitor.hpp"
@@ -263,14 +264,25 @@ uint64_t nbr_packet_edges(const std::vector<RobotState>& robots, const golden::C
     for (std::size_t c : golden::grid_row_pairs(pos, p.nbr, grid_bits)) walk += 1 + c;
     return (n - 1) + 3 + walk + 2;
 }
+// The accepting edge A to the edge at which the controllers sample their
+// start (docs/rtl_scheduler.md): A + 2 with a target checker per robot;
+// A + 2 + ceil(n / K) with K shared checkers (each group's compare is
+// registered); with neighbour selection the last list's edge, which comes
+// later than either.
+uint64_t start_edges(const std::vector<RobotState>& robots, const golden::ControllerParams& p, unsigned lanes,
+                     unsigned grid_bits, unsigned checkers) {
+    const std::size_t n = robots.size();
+    const uint64_t checked = 2 + (checkers == 0 ? 0 : (n + checkers - 1) / checkers);
+    return golden::selects_all(p.nbr) ? checked : std::max(checked, nbr_packet_edges(robots, p, lanes, grid_bits));
+}
 
 // --- the bench ----------------------------------------------------------------------
 template <class M>
 class Bench {
   public:
     Bench(const char* name, const golden::ControllerParams& p, uint64_t seed, unsigned nbr_lanes = 1,
-          unsigned nbr_grid_bits = 0)
-        : name_(name), p_(p), nbr_lanes_(nbr_lanes), nbr_grid_bits_(nbr_grid_bits) {
+          unsigned nbr_grid_bits = 0, unsigned target_checkers = 0)
+        : name_(name), p_(p), nbr_lanes_(nbr_lanes), nbr_grid_bits_(nbr_grid_bits), checkers_(target_checkers) {
         p_.normalise();
         up_.um = p_.um;
         up_.cd = p_.cd;
@@ -492,11 +504,10 @@ class Bench {
         uint64_t h = 0;  // the edge at which the last cmd_valid rose
         for (std::size_t j = 0; j < n; ++j) {
             const std::string rj = at + "robot " + std::to_string(j) + ": ";
-            // T2 + scheduler: start at A + 2 (with neighbour selection at
-            // the last list's edge, A + n^2 + n + 4), prediction valid from
-            // just after it.
-            const uint64_t to_start =
-                golden::selects_all(p_.nbr) ? 2 : nbr_packet_edges(robots, p_, nbr_lanes_, nbr_grid_bits_);
+            // T2 + scheduler: start at A + 2 (shared target checkers: A + 2
+            // + ceil(n / K); with neighbour selection at the last list's
+            // edge, A + n^2 + n + 4), prediction valid from just after it.
+            const uint64_t to_start = start_edges(robots, p_, nbr_lanes_, nbr_grid_bits_, checkers_);
             if (beats[j][0]->valid_edge != accept + to_start + 1)
                 fail(rj + "prediction request first sampled valid at edge " +
                      std::to_string(beats[j][0]->valid_edge) + ", want " + std::to_string(accept + to_start + 1) +
@@ -673,6 +684,7 @@ class Bench {
     const char* name_;
     golden::ControllerParams p_;
     unsigned nbr_lanes_;
+    unsigned checkers_;  // shared target checkers (0: one per robot)
     unsigned nbr_grid_bits_;
     eq::UnitParams up_;
     std::unique_ptr<VerilatedContext> ctx_;
@@ -740,6 +752,7 @@ struct ModelParams {
     static constexpr bool kSelects = false;
     static constexpr unsigned kLanes = 1;
     static constexpr unsigned kGridBits = 0;
+    static constexpr unsigned kTargetCheckers = 0;
 };
 template <>
 struct ModelParams<Vscheduler_rvo_nbr> {
@@ -753,6 +766,7 @@ struct ModelParams<Vscheduler_rvo_nbr> {
     static constexpr bool kSelects = true;
     static constexpr unsigned kLanes = 1;
     static constexpr unsigned kGridBits = 0;
+    static constexpr unsigned kTargetCheckers = 0;
 };
 // rvo_nbr_l3: the same selection through a block of 3 distance lanes.
 template <>
@@ -764,13 +778,18 @@ template <>
 struct ModelParams<Vscheduler_rvo_nbr_g4> : ModelParams<Vscheduler_rvo_nbr> {
     static constexpr unsigned kGridBits = 4;
 };
-// The edges the neighbour-selection packet adds before the controllers
-// start: A + n^2 + n + 4 instead of A + 2 with one lane (docs/rtl_scheduler.md).
+// rvo_tc3: three target checkers shared by the 8 robots.
+template <>
+struct ModelParams<Vscheduler_rvo_tc3> : ModelParams<Vscheduler_rvo> {
+    static constexpr unsigned kTargetCheckers = 3;
+};
+// The edges the neighbour-selection packet or shared target checkers add
+// before the controllers start: A + n^2 + n + 4 instead of A + 2 with one
+// lane, A + 2 + ceil(n / K) with K checkers (docs/rtl_scheduler.md).
 template <class M>
 uint64_t selection_edges(const std::vector<RobotState>& robots, Policy policy) {
-    return ModelParams<M>::kSelects ? nbr_packet_edges(robots, ModelParams<M>::get(policy), ModelParams<M>::kLanes,
-                                                       ModelParams<M>::kGridBits) - 2
-                                    : 0;
+    return start_edges(robots, ModelParams<M>::get(policy), ModelParams<M>::kLanes, ModelParams<M>::kGridBits,
+                       ModelParams<M>::kTargetCheckers) - 2;
 }
 const char* policy_name(Policy p) { return p == Policy::rvo ? "rvo" : "thesis"; }
 
@@ -793,7 +812,7 @@ void run_random(Policy policy, std::size_t n, uint64_t count, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " N=" + std::to_string(n) + " seed " + hex(seed);
     Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes,
-              ModelParams<M>::kGridBits);
+              ModelParams<M>::kGridBits, ModelParams<M>::kTargetCheckers);
     const Traffic* profiles[] = {&kFixed, &kRandomLatency, &kBackPressure};
     for (uint64_t k = 0; k < count && b.ok(); ++k) {
         const Traffic& t = *profiles[k % 3];
@@ -822,7 +841,7 @@ void mixed_n(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " mixed N seed " + hex(seed);
     Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes,
-              ModelParams<M>::kGridBits);
+              ModelParams<M>::kGridBits, ModelParams<M>::kTargetCheckers);
     std::mt19937_64 r(seed);
     const Traffic* profiles[] = {&kFixed, &kRandomLatency, &kBackPressure};
     for (uint64_t k = 0; k < 300 && b.ok(); ++k) {
@@ -842,7 +861,7 @@ void fixed_timing(Policy policy, uint64_t seed) {
     const unsigned L = 5;
     const Traffic t{"fixed L = 5", {{L, L, 1.0}, {L, L, 1.0}, {L, L, 1.0}, {L, L, 1.0}, {L, L, 1.0}}, 1.0, 0, false};
     Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes,
-              ModelParams<M>::kGridBits);
+              ModelParams<M>::kGridBits, ModelParams<M>::kTargetCheckers);
     b.set_traffic(t, seed);
     using mrca::fixed::Q5_11;
     auto at_target = [](std::size_t n) {
@@ -896,7 +915,7 @@ void reset_mid_step(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " reset seed " + hex(seed);
     Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes,
-              ModelParams<M>::kGridBits);
+              ModelParams<M>::kGridBits, ModelParams<M>::kTargetCheckers);
     std::mt19937_64 r(seed);
     const Traffic* profiles[] = {&kFixed, &kRandomLatency, &kBackPressure};
     for (uint64_t k = 0; k < 120 && b.ok(); ++k) {
@@ -922,7 +941,7 @@ void refused_steps(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " refused seed " + hex(seed);
     Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes,
-              ModelParams<M>::kGridBits);
+              ModelParams<M>::kGridBits, ModelParams<M>::kTargetCheckers);
     const Traffic* profiles[] = {&kFixed, &kBackPressure};
     const long bad[] = {0, static_cast<long>(kNmax) + 1, 255, 256, 0x8000, 0xFFFF};
     for (uint64_t k = 0; k < 24 && b.ok(); ++k) {
@@ -941,5 +960,6 @@ SCH_POLICY_TESTS(Thesis, Vscheduler_thesis, Policy::thesis, 0x7e5155c0)
 SCH_POLICY_TESTS(RvoNeighbours, Vscheduler_rvo_nbr, Policy::rvo, 0x4eb5e1ec)
 SCH_POLICY_TESTS(RvoNeighboursThreeLanes, Vscheduler_rvo_nbr_l3, Policy::rvo, 0x4eb5e13c)
 SCH_POLICY_TESTS(RvoNeighboursGrid, Vscheduler_rvo_nbr_g4, Policy::rvo, 0x4eb5e16c)
+SCH_POLICY_TESTS(RvoSharedTargetCheckers, Vscheduler_rvo_tc3, Policy::rvo, 0x7c3c4ec3)
 
 }  // namespace

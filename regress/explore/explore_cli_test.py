@@ -125,6 +125,7 @@ class ExploreTest(unittest.TestCase):
             (dict(base, axes={"neighbour_select.colour": [1]}), "axes.neighbour_select.colour: unknown key"),
             (dict(base, axes={"cordic.rotations_per_stage": [4, 0]}), "axes.cordic.rotations_per_stage[1]"),
             (dict(base, axes={"controller_schedule": ["sequential", "eager"]}), "axes.controller_schedule[1]"),
+            (dict(base, axes={"target_checkers": [0, -2]}), "axes.target_checkers[1]"),
             (dict(base, axes={"collision_unit.count": []}), "axes.collision_unit.count: expected a non-empty list"),
             (dict(base, axes={"policy": ["rvo", "rvo"]}), "axes.policy: a value is listed twice"),
             (dict(base, workload={"generate": "spiral"}), "workload.generate"),

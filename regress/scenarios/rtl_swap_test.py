@@ -424,6 +424,11 @@ class RtlSwapTest(mrca_unittest.SceneCase):
         with open(path, "w") as f:
             json.dump(arch, f)
         self.assert_bad(["--arch", path, "--rtl", "all"], "--rtl controller,scheduler:", "controller_cycles 2")
+        # The bridge's schedulers have a target checker per robot.
+        shared = os.path.join(self.tmp, "shared_checkers.json")
+        with open(shared, "w") as f:
+            json.dump({"name": "shared-checkers", "target_checkers": 2}, f)
+        self.assert_bad(["--arch", shared, "--rtl", CONTROL], "--rtl controller,scheduler:", "target_checkers 2")
         cfg = os.path.join(self.tmp, "iters.json")
         with open(cfg, "w") as f:
             json.dump({"max_iterations": 40}, f)

@@ -89,7 +89,7 @@ class SimulatorTest(ControlCase):
         pkg = self.spec()
         mutations = [
             # the target checker not inclusive: a robot exactly on the tolerance is not at its target
-            ("scheduler.v", "assign reached[j] = (sum <= TolSq);", "assign reached[j] = (sum < TolSq);",
+            ("scheduler_target_check.v", "assign reached = (sum <= TolSq);", "assign reached = (sum < TolSq);",
              ["accelerator", "scheduler"]),
             # the collision-free step counter counts two
             ("robot_controller.v", "me_fs + 16'd1;", "me_fs + 16'd2;", ["accelerator", "scheduler", "robot_controller"]),
@@ -210,7 +210,12 @@ class DatasheetTest(ControlCase):
                                 "%s: %s" % (page, link))
 
     def test_bad_steps_and_robots_are_one_line_and_exit_2(self):
-        for args, field in [(["--steps", "0"], "--steps"), (["--robots", "300"], "--robots")]:
+        # The package's top has a target checker per robot: shared ones are refused.
+        shared = os.path.join(self.tmp, "shared_checkers.json")
+        with open(shared, "w") as f:
+            json.dump({"name": "shared-checkers", "target_checkers": 2}, f)
+        for args, field in [(["--steps", "0"], "--steps"), (["--robots", "300"], "--robots"),
+                            (["--arch", shared], "target_checkers")]:
             p = subprocess.run([MRCA, "spec", "--out", os.path.join(self.tmp, "x")] + args, capture_output=True,
                                text=True, timeout=60)
             self.assertEqual(p.returncode, 2, (args, p.stderr))

@@ -396,6 +396,54 @@ TEST(StepLatency, HeadOnStepTakesTheRtlCyclesInEveryShippedArchitecture) {
     }
 }
 
+// Shared target checkers (target_checkers K): the controllers start
+// ceil(n / K) cycles later, as rtl/src/scheduler.v's (its equivalence
+// model rvo_tc3 checks the RTL against the same formula); the rest of the
+// step, commands included, is unchanged.
+TEST(StepLatency, SharedTargetCheckersStartTheControllersCeilNOverKCyclesLater) {
+    std::vector<RobotState> s(7);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const double y = -1.5 + 0.5 * static_cast<double>(i);
+        s[i].x = m(i % 2 ? 1.5 : -1.5);
+        s[i].y = m(y);
+        s[i].tx = m(i % 2 ? -1.5 : 1.5);
+        s[i].ty = m(-y);
+    }
+    s[6].tx = s[6].x;  // one robot at its target: its flag comes from a shared checker too
+    s[6].ty = s[6].y;
+    const golden::ControllerParams p = golden::default_params(Policy::rvo);
+    const unsigned ks[] = {0, 1, 3, 7, 20};
+    std::vector<std::unique_ptr<TimedSession>> sessions;
+    for (unsigned k : ks) {
+        ArchitectureConfig a = arch_file("all_shared");
+        a.target_checkers = k;
+        sessions.push_back(std::make_unique<TimedSession>(s.size(), p, a, nullptr, "tc" + std::to_string(k)));
+    }
+    const golden::StepResult want = golden::accelerator_step(s, p);
+    std::vector<uint64_t> cycles;
+    for (std::size_t k = 0; k < sessions.size(); ++k) {
+        const system::StepOutcome o = sessions[k]->step(s);
+        expect_same(want, o, "target_checkers " + std::to_string(ks[k]));
+        cycles.push_back(o.latency_cycles);
+    }
+    EXPECT_EQ(cycles[1], cycles[0] + 7);  // one checker: a robot a cycle
+    EXPECT_EQ(cycles[2], cycles[0] + 3);  // groups of 3, 3 and 1
+    EXPECT_EQ(cycles[3], cycles[0] + 1);  // one group
+    EXPECT_EQ(cycles[4], cycles[0] + 1);  // more checkers than robots: one group
+    const golden::CordicParams d;
+    auto read = [&d](const char* text) { return system::architecture_from_json(nlohmann::json::parse(text), d); };
+    EXPECT_FALSE(system::to_json(read("{}")).contains("target_checkers"));
+    EXPECT_EQ(system::to_json(read(R"({"target_checkers": 4})"))["target_checkers"], 4);
+    for (const char* bad : {R"({"target_checkers": -1})", R"({"target_checkers": "n"})", R"({"target_checkers": 1025})"}) {
+        try {
+            read(bad);
+            ADD_FAILURE() << bad << " was accepted";
+        } catch (const config::ConfigError& e) {
+            EXPECT_NE(std::string(e.what()).find("target_checkers"), std::string::npos) << e.what();
+        }
+    }
+}
+
 // More units never make a run slower, and a step at most by a hair: greedy
 // round-robin arbitration with data-dependent controller chains is list
 // scheduling, which has Graham's anomalies; this suite found one (seed 77

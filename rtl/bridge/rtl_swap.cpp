@@ -135,6 +135,10 @@ void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureCon
             throw std::invalid_argument(std::string(opt) + "scheduler_cycles " + std::to_string(arch.scheduler_cycles) +
                                         " / controller_cycles " + std::to_string(arch.controller_cycles) +
                                         " (the RTL FSMs take 2 / 1)");
+        if (arch.target_checkers != 0)
+            throw std::invalid_argument(std::string(opt) + "target_checkers " + std::to_string(arch.target_checkers) +
+                                        " (the Verilated schedulers have one target checker per robot; the shared "
+                                        "ones are checked in regress/equiv/scheduler_equiv_test.cpp)");
         if (arch.overlapped_controller)
             throw std::invalid_argument(std::string(opt) +
                                         "controller_schedule overlapped (the Verilated schedulers run the sequential "

@@ -71,6 +71,7 @@ module accelerator #(
   parameter integer RvoTable        = 65,
   parameter integer Tolerance       = 102,
   parameter integer SchedulerCycles = 2,
+  parameter integer TargetCheckers  = 0,   // 0: one per robot; K: K shared (scheduler.v)
   // Neighbour selection in the scheduler (rtl/src/scheduler.v; 0: every robot).
   parameter integer NbrSelect        = 0,
   parameter integer NbrMaxNeighbours = 8,
@@ -191,7 +192,7 @@ module accelerator #(
   scheduler #(
     .NMax(NMax), .Policy(Policy), .T(T), .R2(R2), .R2Reached(R2Reached), .NearR2(NearR2), .FreeStepsK(FreeStepsK),
     .MaxIterations(MaxIterations), .RightHandRule(RightHandRule), .VMax(VMax), .GainQ8_8(GainQ8_8),
-    .Bias(Bias), .RvoTable(RvoTable), .Tolerance(Tolerance), .SchedulerCycles(SchedulerCycles),
+    .Bias(Bias), .RvoTable(RvoTable), .Tolerance(Tolerance), .SchedulerCycles(SchedulerCycles), .TargetCheckers(TargetCheckers),
     .NbrSelect(NbrSelect), .NbrMaxNeighbours(NbrMaxNeighbours), .NbrRadius(NbrRadius),
     .NbrRadiusNone(NbrRadiusNone), .NbrLanes(NbrLanes), .NbrGridBits(NbrGridBits), .CtrlOverlap(CtrlOverlap)
   ) u_scheduler (

@@ -82,6 +82,10 @@ module scheduler #(
   // The scheduler's own.
   parameter integer Tolerance       = 102,      // Q5.11 m, target checker (5 cm)
   parameter integer SchedulerCycles = 2,        // accept -> controllers' start; only 2
+  // Target checkers: 0, one per robot (the start at A + 2); K in 1..NMax,
+  // K shared checkers taking robots g K .. g K + K - 1 in cycle g (the
+  // start at A + 2 + ceil(n_robots / K), 2 K multipliers instead of 2 NMax).
+  parameter integer TargetCheckers  = 0,
   // Neighbour selection (golden NeighbourSelectParams; off: every robot).
   parameter integer NbrSelect        = 0,       // 1: candidates against the k nearest only
   parameter integer NbrMaxNeighbours = 8,       // k, 1..8 (the block's slots)
@@ -181,6 +185,12 @@ module scheduler #(
         $finish;
       end
     end
+    if (TargetCheckers < 0 || TargetCheckers > NMax) begin : g_bad_checkers
+      initial begin
+        $display("%%Error: scheduler: TargetCheckers must lie in 0..NMax (0: one per robot)");
+        $finish;
+      end
+    end
     if (NbrSelect != 0 && NbrSelect != 1) begin : g_bad_nbr
       initial begin
         $display("%%Error: scheduler: NbrSelect must be 0 or 1");
@@ -203,19 +213,17 @@ module scheduler #(
     end
   endgenerate
 
-  // Tolerance^2 <= 2^30: 34 bits hold it and any dx^2 + dy^2 (< 2^33).
-  localparam integer TolSqInt = Tolerance * Tolerance;
-  localparam [33:0]  TolSq    = {2'b00, TolSqInt[31:0]};
   localparam [31:0]  NMax32   = NMax;
   localparam [15:0]  NMax16   = NMax32[15:0];
 
   // --- FSM ------------------------------------------------------------------
   localparam [2:0] S_IDLE   = 3'd0,  // s_axis_step_tready
-                   S_CHECK  = 3'd1,  // A .. A+1: differences and squares
+                   S_CHECK  = 3'd1,  // A .. A+1: differences and squares (shared checkers: G cycles)
                    S_START  = 3'd2,  // A+1 .. A+2: compare; start high
                    S_RUN    = 3'd3,  // controllers running / commands beat
                    S_REFUSE = 3'd4,  // refused step: zero commands beat
-                   S_NBR    = 3'd5;  // NbrSelect: waiting for the last list
+                   S_NBR    = 3'd5,  // NbrSelect: waiting for the last list
+                   S_FLAGS  = 3'd6;  // shared checkers: the last group's flags are registered
 
   reg  [2:0]      state_q, state_d;
   reg  [7:0]      n_q;      // n_robots (valid steps only)
@@ -230,6 +238,8 @@ module scheduler #(
   wire refuse  = (s_axis_step_tuser == 16'd0) || (s_axis_step_tuser > NMax16);
   wire load    = (state_q == S_IDLE) & step_hs;  // take the step's states
   wire check   = (state_q == S_CHECK);           // target checker, first half
+  wire check_last;                               // the check's last cycle (one per robot: its only one)
+  wire start_edge;                               // start_q is registered at the end of this cycle
 
   wire [NMax-1:0]     exist_d;  // the slots a step of s_axis_step_tuser robots uses
   wire [NMax*144-1:0] states;   // the step's states, for every controller
@@ -244,23 +254,10 @@ module scheduler #(
       assign exist_d[j] = !refuse && (s_axis_step_tuser > Slot);
 
       reg [143:0] robot_q;  // the robot's 18 state bytes
-      reg [31:0]  sqx_q;  // dx^2
-      reg [31:0]  sqy_q;  // dy^2
       assign states[j*144 +: 144] = robot_q;
 
-      // First half: 17-bit differences, squared (65535^2 < 2^32).
-      wire signed [15:0] x  = robot_q[0   +: 16];
-      wire signed [15:0] y  = robot_q[16  +: 16];
-      wire signed [15:0] tx = robot_q[96  +: 16];
-      wire signed [15:0] ty = robot_q[112 +: 16];
-      wire signed [16:0] dx = {tx[15], tx} - {x[15], x};
-      wire signed [16:0] dy = {ty[15], ty} - {y[15], y};
-      wire signed [33:0] px = dx * dx;  // >= 0, < 2^32
-      wire signed [33:0] py = dy * dy;
-      wire unused_p = ^{px[33:32], py[33:32]};
-
       // robot_q keeps its reset: the controllers' request TDATA shows it
-      // while idle. The squares are read only after the step's check.
+      // while idle.
       always @(posedge aclk) begin
         if (!aresetn) begin
           robot_q <= 144'd0;
@@ -268,18 +265,79 @@ module scheduler #(
           robot_q <= s_axis_step_tdata[j*144 +: 144];
         end
       end
+    end
+
+    if (TargetCheckers == 0) begin : g_per_robot
+      // One checker per robot, its only cycle at A .. A+1.
+      assign check_last = check;
+      assign start_edge = check;
+      for (j = 0; j < NMax; j = j + 1) begin : g_robot
+        // Its compare is combinational from the squares registered at
+        // A + 1, so the controllers see `reached` with `start` at A + 2;
+        // stable until the next step's A + 1, when the controllers are idle.
+        scheduler_target_check #(.Tolerance(Tolerance)) u_check (
+          .aclk(aclk), .en(check), .state(states[j*144 +: 144]), .reached(reached[j]));
+      end
+    end else begin : g_shared
+      // K checkers. In check cycle g (edge A + 1 + g), checker c squares
+      // robot g K + c; at the next edge its compare is registered into
+      // reached_q. The last group's squares come at A + G (G = ceil(n /
+      // K)), its flags at A + 1 + G (the end of S_FLAGS), and the start
+      // (registered there too; S_START keeps the stale commands from
+      // counting while the controllers have not seen it) is sampled at
+      // A + 2 + G.
+      localparam integer K      = TargetCheckers;
+      localparam integer Groups = (NMax + K - 1) / K;
+      localparam integer GBits  = (Groups > 1) ? $clog2(Groups) : 1;
+      reg  [GBits-1:0] grp_q;     // the group squared this cycle
+      reg  [GBits-1:0] sq_grp_q;  // the group whose squares are registered
+      wire [31:0]      sq_grp32 = {{(32-GBits){1'b0}}, sq_grp_q};
+      reg              sq_v_q;    // ... and they are this step's
+      reg  [NMax-1:0]  reached_q;
+      wire [K-1:0]     hit;       // checker c: robot sq_grp_q K + c has reached
+      // The group after which every robot of the step is squared.
+      wire [8:0]       n_ext  = {1'b0, n_q};
+      wire [8:0]       g_end  = {{(9-GBits){1'b0}}, grp_q} + 9'd1;
+      assign check_last = check && (g_end * K >= n_ext);
       always @(posedge aclk) begin
-        if (check) begin
-          sqx_q <= px[31:0];
-          sqy_q <= py[31:0];
+        if (!aresetn) begin
+          grp_q  <= {GBits{1'b0}};
+          sq_v_q <= 1'b0;
+        end else begin
+          sq_v_q <= check;
+          if (check && !check_last) grp_q <= grp_q + 1'b1;
+          else if (!check) grp_q <= {GBits{1'b0}};
         end
       end
-
-      // Second half: sum and compare, combinational, so that the controllers
-      // see `reached` with `start` at A + 2; stable until the next step's
-      // A + 1, when the controllers are idle.
-      wire [33:0] sum = {2'b00, sqx_q} + {2'b00, sqy_q};
-      assign reached[j] = (sum <= TolSq);
+      always @(posedge aclk) begin
+        if (check) sq_grp_q <= grp_q;
+      end
+      genvar c;
+      for (c = 0; c < K; c = c + 1) begin : g_checker
+        // Robot g K + c's state: a Groups-way choice.
+        reg [143:0] st;
+        integer g;
+        always @(*) begin
+          st = 144'd0;
+          for (g = 0; g < Groups; g = g + 1)
+            if (g * K + c < NMax && grp_q == g[GBits-1:0]) st = states[(g * K + c) * 144 +: 144];
+        end
+        scheduler_target_check #(.Tolerance(Tolerance)) u_check (
+          .aclk(aclk), .en(check), .state(st), .reached(hit[c]));
+      end
+      // Flags of robots past n_robots in the last group are written too:
+      // those robots do not exist and their controllers get no start.
+      integer r;
+      always @(posedge aclk) begin
+        if (!aresetn) begin
+          reached_q <= {NMax{1'b0}};
+        end else if (sq_v_q) begin
+          for (r = 0; r < NMax; r = r + 1)
+            if (sq_grp32 == r / K) reached_q[r] <= hit[r % K];
+        end
+      end
+      assign reached = reached_q;
+      assign start_edge = (state_q == S_FLAGS);
     end
   endgenerate
 
@@ -288,7 +346,8 @@ module scheduler #(
     state_d = state_q;
     case (state_q)
       S_IDLE:           if (step_hs) state_d = refuse ? S_REFUSE : S_CHECK;
-      S_CHECK:          state_d = S_START;
+      S_CHECK:          if (check_last) state_d = (TargetCheckers != 0) ? S_FLAGS : S_START;
+      S_FLAGS:          state_d = S_START;
       S_START:          state_d = (NbrSelect != 0) ? S_NBR : S_RUN;
       S_NBR:            if (nbr_done) state_d = S_RUN;
       S_RUN, S_REFUSE:  if (cmd_hs) state_d = S_IDLE;
@@ -304,7 +363,7 @@ module scheduler #(
       start_q <= {NMax{1'b0}};
     end else begin
       state_q <= state_d;
-      start_q <= (state_q == S_CHECK && NbrSelect == 0) ? exist_q : {NMax{1'b0}};
+      start_q <= (start_edge && NbrSelect == 0) ? exist_q : {NMax{1'b0}};
       if (state_q == S_IDLE && step_hs) begin
         n_q     <= s_axis_step_tuser[7:0];
         exist_q <= exist_d;

@@ -128,7 +128,8 @@ ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden:
     ArchitectureConfig a = default_architecture(cordic);
     const Fields f(j, "");
     f.only({"name", "clock_ns", "update_unit", "collision_unit", "velocity_selector", "cordic",
-            "scheduler_cycles", "controller_cycles", "watchdog_cycles", "neighbour_select", "controller_schedule"});
+            "scheduler_cycles", "controller_cycles", "watchdog_cycles", "neighbour_select", "controller_schedule",
+            "target_checkers"});
     if (f.has("name")) a.name = f.string("name");
     if (f.has("clock_ns")) {
         const nlohmann::json& c = f.member("clock_ns");
@@ -141,6 +142,7 @@ ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden:
     read_unit(f, "velocity_selector", a.velocity_selector, cordic);
     read_unit(f, "cordic", a.cordic, cordic);
     if (f.has("scheduler_cycles")) a.scheduler_cycles = static_cast<unsigned>(f.integer("scheduler_cycles", 0, 1000));
+    if (f.has("target_checkers")) a.target_checkers = static_cast<unsigned>(f.integer("target_checkers", 0, 1024));
     if (f.has("controller_cycles")) a.controller_cycles = static_cast<unsigned>(f.integer("controller_cycles", 0, 1000));
     if (f.has("watchdog_cycles"))
         a.watchdog_cycles = static_cast<uint64_t>(f.integer("watchdog_cycles", 1, INT64_MAX / 1000));
@@ -195,6 +197,7 @@ nlohmann::ordered_json to_json(const ArchitectureConfig& a) {
     else if (a.neighbour_lanes != 1)
         j["neighbour_select"] = {{"lanes", a.neighbour_lanes}};
     if (a.overlapped_controller) j["controller_schedule"] = "overlapped";
+    if (a.target_checkers != 0) j["target_checkers"] = a.target_checkers;
     return j;
 }
 

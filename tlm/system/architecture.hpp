@@ -11,6 +11,7 @@
 //   "velocity_selector": {"mapping": "per_robot", "count": 1},
 //   "cordic":            {"mapping": "per_robot", "count": 1,     "micro_architecture": "parallel"},
 //   "scheduler_cycles": 2, "controller_cycles": 1, "watchdog_cycles": 10000000,
+//   "target_checkers": 0,
 //   "neighbour_select":  {"micro_architecture": "all_pairs", "lanes": 1}
 // }
 // "neighbour_select" (optional) is the scheduler's neighbour-selection block,
@@ -18,6 +19,9 @@
 // walks every pair through "lanes" distance lanes (the rows, robots, whose
 // pairs it walks at once); "grid" bins the robots into 2^"grid_bits" cells
 // a side (1..6, default 4) and walks each robot's 3 x 3 cells only, one lane.
+// "target_checkers" (optional): 0, one target checker per robot; K >= 1, K
+// checkers shared by the robots, K a cycle, which adds ceil(n / K) cycles
+// before the controllers start (2 K multipliers instead of 2 per robot).
 // Every unit accepts optional "latency" and "ii" (cycles) that override the
 // micro-architecture's; the RTL must then be given the same.
 #pragma once
@@ -58,6 +62,14 @@ struct ArchitectureConfig {
     UnitConfig velocity_selector;
     UnitConfig cordic;
     unsigned scheduler_cycles = 2;     // target checker: subtract, square-sum and compare
+    unsigned target_checkers = 0;      // 0: one per robot; K: K shared, robots g K .. g K + K - 1 in cycle g
+
+    // Cycles from the step's acceptance to the controllers' start without
+    // neighbour selection: scheduler_cycles, plus ceil(n / K) with K shared
+    // target checkers (each group's compare is registered).
+    unsigned start_cycles(unsigned n_robots) const {
+        return scheduler_cycles + (target_checkers == 0 ? 0 : (n_robots + target_checkers - 1) / target_checkers);
+    }
     unsigned controller_cycles = 1;    // registered decision: from the edge a controller learns an input to its request's handshake
     uint64_t watchdog_cycles = 10'000'000;  // a step longer than this reports itself
     unsigned neighbour_lanes = 1;      // neighbour_select.lanes, 1..64

@@ -55,7 +55,8 @@ void Scheduler::serve(tlm::tlm_generic_payload& gp) {
         nbr_port_->transport(packet, n * axis::response_bytes(axis::Unit::neighbour_select), 0);
         wait(clock_);
     }
-    const sc_time checked = start + clock_ * arch_.scheduler_cycles;  // target checker, all robots in parallel
+    // The target checker: every robot at once, or K a cycle (start_cycles).
+    const sc_time checked = start + clock_ * static_cast<double>(arch_.start_cycles(static_cast<unsigned>(n)));
     if (sc_core::sc_time_stamp() < checked) wait(checked - sc_core::sc_time_stamp());
     s.reached = golden::check_targets(s.robots, params_);
     s.prediction_in = golden::prediction_inputs(s.robots, s.reached, params_);
