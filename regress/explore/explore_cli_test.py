@@ -438,8 +438,13 @@ class ExploreTest(unittest.TestCase):
             _, cerr = coord.communicate(timeout=600)
             self.assertEqual(worker.returncode, 0, werr)
             self.assertEqual(coord.returncode, 0, cerr)
-        measured_by_worker = int(werr.split("mrca explore: ")[-1].split(" points measured")[0])
-        self.assertGreaterEqual(measured_by_worker, 1, "the worker took a share: " + werr)
+        # The worker's share: the trials it claimed from the shared study,
+        # measured or refused by the model (which of them it gets is a race
+        # with the coordinator; on a fast machine it may get only a refusal).
+        summary = werr.split("mrca explore: ")[-1]
+        measured_by_worker = int(summary.split(" points measured")[0])
+        refused_by_worker = int(summary.split(" reused, ")[1].split(" refused")[0])
+        self.assertGreaterEqual(measured_by_worker + refused_by_worker, 1, "the worker took a share: " + werr)
         self.assertEqual(open(os.path.join(self.tmp, "coord", "points.csv")).read(),
                          open(os.path.join(ref, "points.csv")).read())
 
