@@ -276,13 +276,16 @@ uint64_t start_edges(const std::vector<RobotState>& robots, const golden::Contro
     return golden::selects_all(p.nbr) ? checked : std::max(checked, nbr_packet_edges(robots, p, lanes, grid_bits));
 }
 
+// Each model's parameters and its selection block's and target checkers'
+// shape (below, after the models).
+template <class M>
+struct ModelParams;
+
 // --- the bench ----------------------------------------------------------------------
 template <class M>
 class Bench {
   public:
-    Bench(const char* name, const golden::ControllerParams& p, uint64_t seed, unsigned nbr_lanes = 1,
-          unsigned nbr_grid_bits = 0, unsigned target_checkers = 0)
-        : name_(name), p_(p), nbr_lanes_(nbr_lanes), nbr_grid_bits_(nbr_grid_bits), checkers_(target_checkers) {
+    Bench(const char* name, const golden::ControllerParams& p, uint64_t seed) : name_(name), p_(p) {
         p_.normalise();
         up_.um = p_.um;
         up_.cd = p_.cd;
@@ -507,7 +510,8 @@ class Bench {
             // T2 + scheduler: start at A + 2 (shared target checkers: A + 2
             // + ceil(n / K); with neighbour selection at the last list's
             // edge, A + n^2 + n + 4), prediction valid from just after it.
-            const uint64_t to_start = start_edges(robots, p_, nbr_lanes_, nbr_grid_bits_, checkers_);
+            const uint64_t to_start = start_edges(robots, p_, ModelParams<M>::kLanes, ModelParams<M>::kGridBits,
+                                                  ModelParams<M>::kTargetCheckers);
             if (beats[j][0]->valid_edge != accept + to_start + 1)
                 fail(rj + "prediction request first sampled valid at edge " +
                      std::to_string(beats[j][0]->valid_edge) + ", want " + std::to_string(accept + to_start + 1) +
@@ -683,9 +687,6 @@ class Bench {
 
     const char* name_;
     golden::ControllerParams p_;
-    unsigned nbr_lanes_;
-    unsigned checkers_;  // shared target checkers (0: one per robot)
-    unsigned nbr_grid_bits_;
     eq::UnitParams up_;
     std::unique_ptr<VerilatedContext> ctx_;
     std::unique_ptr<M> m_;
@@ -787,7 +788,7 @@ struct ModelParams<Vscheduler_rvo_tc3> : ModelParams<Vscheduler_rvo> {
 // before the controllers start: A + n^2 + n + 4 instead of A + 2 with one
 // lane, A + 2 + ceil(n / K) with K checkers (docs/rtl_scheduler.md).
 template <class M>
-uint64_t selection_edges(const std::vector<RobotState>& robots, Policy policy) {
+uint64_t extra_start_edges(const std::vector<RobotState>& robots, Policy policy) {
     return start_edges(robots, ModelParams<M>::get(policy), ModelParams<M>::kLanes, ModelParams<M>::kGridBits,
                        ModelParams<M>::kTargetCheckers) - 2;
 }
@@ -811,8 +812,7 @@ template <class M>
 void run_random(Policy policy, std::size_t n, uint64_t count, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " N=" + std::to_string(n) + " seed " + hex(seed);
-    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes,
-              ModelParams<M>::kGridBits, ModelParams<M>::kTargetCheckers);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed);
     const Traffic* profiles[] = {&kFixed, &kRandomLatency, &kBackPressure};
     for (uint64_t k = 0; k < count && b.ok(); ++k) {
         const Traffic& t = *profiles[k % 3];
@@ -840,8 +840,7 @@ template <class M>
 void mixed_n(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " mixed N seed " + hex(seed);
-    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes,
-              ModelParams<M>::kGridBits, ModelParams<M>::kTargetCheckers);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed);
     std::mt19937_64 r(seed);
     const Traffic* profiles[] = {&kFixed, &kRandomLatency, &kBackPressure};
     for (uint64_t k = 0; k < 300 && b.ok(); ++k) {
@@ -860,8 +859,7 @@ void fixed_timing(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const unsigned L = 5;
     const Traffic t{"fixed L = 5", {{L, L, 1.0}, {L, L, 1.0}, {L, L, 1.0}, {L, L, 1.0}, {L, L, 1.0}}, 1.0, 0, false};
-    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes,
-              ModelParams<M>::kGridBits, ModelParams<M>::kTargetCheckers);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed);
     b.set_traffic(t, seed);
     using mrca::fixed::Q5_11;
     auto at_target = [](std::size_t n) {
@@ -880,7 +878,7 @@ void fixed_timing(Policy policy, uint64_t seed) {
         // taken A + 4 + L = P), barrier sampled at P + 1, cmd_valid from just
         // after it: commands first sampled valid at A + 6 + L.
         b.step(at_target(n), p + " all at target N=" + std::to_string(n));
-        EXPECT_EQ(b.last_first_cmd_valid(), b.last_accept() + 6 + L + selection_edges<M>(at_target(n), policy))
+        EXPECT_EQ(b.last_first_cmd_valid(), b.last_accept() + 6 + L + extra_start_edges<M>(at_target(n), policy))
             << p << " all at target N=" << n;
         const uint64_t prev = b.last_cmd_edge();
         b.step(at_target(n), p + " all at target again N=" + std::to_string(n));
@@ -897,7 +895,7 @@ void fixed_timing(Policy policy, uint64_t seed) {
     one[0].vx = Q5_11::from_raw(100);
     b.step(one, p + " one robot");
     const uint64_t want =
-        b.last_accept() + 6 + L + (policy == Policy::rvo ? 3 : 1) * (L + 2) + selection_edges<M>(one, policy);
+        b.last_accept() + 6 + L + (policy == Policy::rvo ? 3 : 1) * (L + 2) + extra_start_edges<M>(one, policy);
     EXPECT_EQ(b.last_first_cmd_valid(), want) << p << " one robot";
     // Random steps at fixed latency, back to back.
     for (uint64_t k = 0; k < 100 && b.ok(); ++k) {
@@ -914,8 +912,7 @@ template <class M>
 void reset_mid_step(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " reset seed " + hex(seed);
-    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes,
-              ModelParams<M>::kGridBits, ModelParams<M>::kTargetCheckers);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed);
     std::mt19937_64 r(seed);
     const Traffic* profiles[] = {&kFixed, &kRandomLatency, &kBackPressure};
     for (uint64_t k = 0; k < 120 && b.ok(); ++k) {
@@ -940,8 +937,7 @@ template <class M>
 void refused_steps(Policy policy, uint64_t seed) {
     seed = seed_or(seed);
     const std::string name = std::string(policy_name(policy)) + " refused seed " + hex(seed);
-    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed, ModelParams<M>::kLanes,
-              ModelParams<M>::kGridBits, ModelParams<M>::kTargetCheckers);
+    Bench<M> b(policy_name(policy), ModelParams<M>::get(policy), seed);
     const Traffic* profiles[] = {&kFixed, &kBackPressure};
     const long bad[] = {0, static_cast<long>(kNmax) + 1, 255, 256, 0x8000, 0xFFFF};
     for (uint64_t k = 0; k < 24 && b.ok(); ++k) {
