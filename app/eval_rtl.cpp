@@ -130,7 +130,7 @@ RtlBlockRunner::RtlBlockRunner(const std::string& block, const golden::Controlle
             m == axis::Unit::velocity_selector ? arch.cordic.micro_architecture : u.micro_architecture;
         std::unique_ptr<rtl::AxisPins> pins;
         try {
-            pins = rtl::make_pins(m, micro, params_, arch.cordic.rotations_per_stage);
+            pins = rtl::make_pins(m, micro, params_, arch.cordic.rotations_per_stage, arch.collision_unit.cd_stages());
         } catch (const std::invalid_argument& e) {
             throw UsageError(std::string("--impl rtl: ") + e.what());
         }

@@ -180,6 +180,7 @@ struct Variant {
     unsigned area_lanes = 1;  // neighbour_select: Lanes (the architecture's neighbour_select.lanes)
     unsigned area_grid_bits = 0;  // neighbour_select: GridBits (0: all pairs; the architecture's grid_bits)
     unsigned area_per_stage = 1;  // CORDIC, selector: RotationsPerStage (cordic.rotations_per_stage)
+    unsigned area_cd_stages = 0;  // collision unit: Stages (collision_unit.stages; 0: the default 6)
     ordered_json area;  // lut, ff, dsp, bram (synth_area)
 };
 
@@ -543,6 +544,27 @@ Variant per_stage_variant(const std::string& function, unsigned r, const golden:
     return v;
 }
 
+// A pipelined collision unit of `stages` register stages (the architecture's
+// collision_unit.stages), the architecture's variant.
+Variant stages_variant(unsigned stages, const golden::CordicParams& cordic) {
+    system::UnitConfig u;
+    u.micro_architecture = "pipelined";
+    u.stages = stages;
+    system::apply_micro_architecture("collision_unit", u, cordic);
+    Variant v;
+    v.name = "pipelined_stages" + std::to_string(stages);
+    v.micro = "pipelined, " + std::to_string(stages) + " register stages";
+    v.params = {{"Pipelined", 1}, {"Stages", stages}};
+    v.latency = u.latency;
+    v.ii = u.ii;
+    v.chosen = true;
+    v.area_block = "collision_unit";
+    v.area_unit = "collision_unit";
+    v.area_micro = "pipelined";
+    v.area_cd_stages = stages;
+    return v;
+}
+
 std::vector<std::pair<std::string, long>> cordic_params(const golden::CordicParams& c) {
     return {{"Iterations", c.iterations}, {"GuardBits", c.guard_bits}, {"CoarseRotation", c.coarse_rotation ? 1 : 0},
             {"GainCompensation", c.gain_compensation ? 1 : 0}};
@@ -561,11 +583,17 @@ std::vector<BlockSpec> blocks(const golden::ControllerParams& p, const system::A
         out.push_back(b);
     }
     {
+        // The architecture's own pipeline depth, when not the default 6 (the
+        // testbench parameter only then: the other packages stay as they were).
+        const system::UnitConfig& cd = arch.collision_unit;
+        const unsigned stages = cd.micro_architecture == "pipelined" ? cd.cd_stages() : 6;
         BlockSpec b{"collision_unit", "collision_unit", "cd",
                     {{"Pipelined", 0}, {"Policy", policy}, {"TauQ8_8", p.cd.tau.raw()}}, {}, {}};
+        if (stages != 6) b.params.emplace_back("Stages", 6);
         for (const char* m : {"iterative", "pipelined"})
             b.variants.push_back(variant("collision_unit", m, m, {{"Pipelined", std::string(m) == "pipelined"}}, c,
-                                         arch.collision_unit.micro_architecture));
+                                         stages == 6 ? cd.micro_architecture : ""));
+        if (stages != 6) b.variants.push_back(stages_variant(stages, c));
         b.sets.push_back({"", axis::Unit::collision_unit, {}, {}, {}, {}, {}, 0});
         out.push_back(b);
     }
@@ -706,6 +734,7 @@ void synthesise_variants(std::vector<BlockSpec>& bs, const golden::ControllerPar
             a.neighbour_lanes = all[k]->area_lanes;
             a.neighbour_grid_bits = all[k]->area_grid_bits;
             a.cordic.rotations_per_stage = all[k]->area_per_stage;
+            a.collision_unit.stages = all[k]->area_cd_stages;
             AreaRequest rk = r;
             rk.slots = all[k]->area_slots;
             running.push_back(std::async(std::launch::async,
@@ -1259,6 +1288,10 @@ std::string timing_diagrams(const fs::path& out, const BlockSpec& b, const golde
             if (k == "Function") w.set = static_cast<std::size_t>(val);
             if (k == "Serial") w.micro = val ? "word_serial" : "parallel";  // the selector's: its CORDIC's
             if (k == "RotationsPerStage") w.per_stage = static_cast<unsigned>(val);
+            if (k == "Stages") {
+                w.cd_stages = static_cast<unsigned>(val);
+                w.micro = "pipelined";  // the name make_pins takes
+            }
         }
         vs.push_back(w);
     }

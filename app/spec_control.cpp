@@ -65,6 +65,8 @@ std::vector<std::pair<std::string, long>> accelerator_params(const ControlOption
     v.insert(v.end(), rest.begin(), rest.end());
     // Only when not the defaults, so that the other architectures' packages stay as they were.
     if (a.cordic.rotations_per_stage != 1) v.emplace_back("CordicRotationsPerStage", a.cordic.rotations_per_stage);
+    if (a.collision_unit.micro_architecture == "pipelined" && a.collision_unit.cd_stages() != 6)
+        v.emplace_back("CdStages", a.collision_unit.cd_stages());
     if (a.overlapped_controller) v.emplace_back("CtrlOverlap", 1);
     return v;
 }

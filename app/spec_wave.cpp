@@ -289,11 +289,12 @@ std::string timing_diagrams(const fs::path& out, const std::string& block, const
         const WaveSet& set = sets.at(v.set);
         std::unique_ptr<rtl::AxisPins> pins;
         try {
-            pins = rtl::make_pins(set.unit, v.micro, params, v.per_stage);
+            pins = rtl::make_pins(set.unit, v.micro, params, v.per_stage, v.cd_stages);
         } catch (const std::invalid_argument& e) {
-            if (v.per_stage != 1) {
-                // The build Verilates 1 and 4 micro-rotations per stage; the
-                // testbench still checks this variant, only its drawing is missing.
+            if (v.per_stage != 1 || v.cd_stages != 6) {
+                // The build Verilates 1 and 4 micro-rotations per stage and
+                // 6 and 3 collision-unit stages; the testbench still checks
+                // this variant, only its drawing is missing.
                 md << "| " << v.name << " | - | - | - | - | no Verilated model in this build, no diagram |\n";
                 continue;
             }

@@ -36,6 +36,7 @@ struct WaveVariant {
     long latency = 0, ii = 0;  // selector: own cycles, CORDIC latency per call
     std::size_t set = 0;     // index into the block's sets (cordic: translate 0, rotate 1)
     unsigned per_stage = 1;  // the CORDIC's (selector: its cores') micro-rotations per stage
+    unsigned cd_stages = 6;  // the pipelined collision unit's register stages
 };
 
 // The Verilated run disagrees with the datasheet (or the golden vectors):

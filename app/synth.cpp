@@ -132,6 +132,9 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
                    {{"Pipelined", a.collision_unit.micro_architecture == "pipelined"},
                     {"Policy", p.policy == golden::Policy::rvo},
                     {"TauQ8_8", p.cd.tau.raw()}}});
+    // The pipelined unit's stages, set only when not the default 6 (as below).
+    if (a.collision_unit.micro_architecture == "pipelined" && a.collision_unit.cd_stages() != 6)
+        all.back().params.emplace_back("Stages", a.collision_unit.cd_stages());
     // Set only when not 1, so that the one-per-stage jobs (and their cached
     // results) stay what they were.
     auto per_stage = [&a](std::vector<std::pair<std::string, long>> params) {

@@ -15,7 +15,7 @@
 # directory's variables do not reach the others).
 
 set(MRCA_RTL_VARIANT_KEYS_update_unit Pipelined TFracBits)
-set(MRCA_RTL_VARIANT_KEYS_collision_unit Pipelined Policy TauQ8_8)
+set(MRCA_RTL_VARIANT_KEYS_collision_unit Pipelined Policy TauQ8_8 Stages)
 set(MRCA_RTL_VARIANT_KEYS_cordic Function Serial RotationsPerStage)
 set(MRCA_RTL_VARIANT_KEYS_velocity_selector Policy Serial RotationsPerStage)
 set(MRCA_RTL_VARIANT_KEYS_scheduler Policy NbrSelect NbrMaxNeighbours NbrRadius NbrRadiusNone)
@@ -29,13 +29,18 @@ set(MRCA_RTL_VARIANTS
   "update_unit        pipe_f8       both    Pipelined=1 TFracBits=8"
   # The bridge's at the default horizon; the equivalence test also takes
   # the thesis policy at extreme horizons (its decision ignores tau, but
-  # within_horizon is still compared).
-  "collision_unit     iter_thesis   bridge  Pipelined=0 Policy=0 TauQ8_8=1024"
-  "collision_unit     iter_rvo      both    Pipelined=0 Policy=1 TauQ8_8=1024"
-  "collision_unit     pipe_thesis   bridge  Pipelined=1 Policy=0 TauQ8_8=1024"
-  "collision_unit     pipe_rvo      both    Pipelined=1 Policy=1 TauQ8_8=1024"
-  "collision_unit     iter_thesis_tau0      equiv  Pipelined=0 Policy=0 TauQ8_8=0"
-  "collision_unit     pipe_thesis_tau65535  equiv  Pipelined=1 Policy=0 TauQ8_8=65535"
+  # within_horizon is still compared). Stages: the pipelined unit's register
+  # stages (collision_unit.stages; 3 is arch/fast_3.json's).
+  "collision_unit     iter_thesis   bridge  Pipelined=0 Policy=0 TauQ8_8=1024 Stages=6"
+  "collision_unit     iter_rvo      both    Pipelined=0 Policy=1 TauQ8_8=1024 Stages=6"
+  "collision_unit     pipe_thesis   bridge  Pipelined=1 Policy=0 TauQ8_8=1024 Stages=6"
+  "collision_unit     pipe_rvo      both    Pipelined=1 Policy=1 TauQ8_8=1024 Stages=6"
+  "collision_unit     pipe_thesis_s3 bridge Pipelined=1 Policy=0 TauQ8_8=1024 Stages=3"
+  "collision_unit     pipe_rvo_s3   both    Pipelined=1 Policy=1 TauQ8_8=1024 Stages=3"
+  "collision_unit     pipe_rvo_s4   equiv   Pipelined=1 Policy=1 TauQ8_8=1024 Stages=4"
+  "collision_unit     iter_thesis_tau0      equiv  Pipelined=0 Policy=0 TauQ8_8=0 Stages=6"
+  "collision_unit     pipe_thesis_tau65535  equiv  Pipelined=1 Policy=0 TauQ8_8=65535 Stages=6"
+  "collision_unit     pipe_thesis_tau65535_s5 equiv Pipelined=1 Policy=0 TauQ8_8=65535 Stages=5"
   # CORDIC and selector at the default CordicParams (16 iterations, 13 guard
   # bits, coarse rotation, gain compensation), both micro-architectures, and
   # the parallel one with 4 micro-rotations per register stage

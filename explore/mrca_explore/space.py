@@ -20,13 +20,15 @@ ARCH_TOP = ("clock_ns", "scheduler_cycles", "controller_cycles", "watchdog_cycle
 MAX_TARGET_CHECKERS = 1024  # 0: one per robot; the RTL takes at most one per robot
 # The neighbour selection's micro-architecture ("all_pairs" or "grid"), its
 # distance lanes, 1..64, and its grid's cells a side, 2^(1..6), and the
-# parallel CORDIC's micro-rotations per register stage (docs/timing.md).
+# parallel CORDIC's micro-rotations per register stage, and the pipelined
+# collision unit's register stages (docs/timing.md).
 ARCH_NESTED = ("neighbour_select.micro_architecture", "neighbour_select.lanes", "neighbour_select.grid_bits",
-               "cordic.rotations_per_stage")
+               "cordic.rotations_per_stage", "collision_unit.stages")
 NEIGHBOUR_MICRO = ("all_pairs", "grid")
 MAX_LANES = 64
 MAX_GRID_BITS = 6
 MAX_ROTATIONS_PER_STAGE = 48  # the CORDIC's iteration cap; the model refuses more than its iterations
+MAX_CD_STAGES = 6  # the model refuses fewer than 3, and any with the iterative unit
 SCHEDULES = ("sequential", "overlapped")
 POLICIES = ("thesis", "rvo")
 MAPPINGS = ("per_robot", "shared")
@@ -174,6 +176,8 @@ def _check_value(axis_kind, path, v, field):
             raise SpaceError(field, "expected \"all_pairs\" or \"grid\", got %s" % json.dumps(v))
     elif path == "cordic.rotations_per_stage":
         _positive_int(v, field, MAX_ROTATIONS_PER_STAGE)
+    elif path == "collision_unit.stages":
+        _positive_int(v, field, MAX_CD_STAGES)
     elif path == "controller_schedule":
         if v not in SCHEDULES:
             raise SpaceError(field, "expected \"sequential\" or \"overlapped\", got %s" % json.dumps(v))

@@ -29,11 +29,13 @@ import peer_orca  # noqa: E402  (recorded_command)
 
 
 # The README's fast_3 table: the shipped architectures and what each of
-# fast_3's two changes buys on its own, and more rotations per stage.
+# fast_3's three changes buys on its own, and more rotations per stage.
 DEFAULT_ARCHS = [
     "thesis_parallel", "serial_cordic",
     "fast_3@cordic.rotations_per_stage=1@name=fast-3-r1",
     "fast_3@controller_schedule=sequential@name=fast-3-sequential",
+    "fast_3@collision_unit.stages=6@name=fast-3-cd6",
+    "fast_3@collision_unit.stages=4@name=fast-3-cd4",
     "fast_3",
     "fast_3@cordic.rotations_per_stage=8@name=fast-3-r8",
     "fast_3@cordic.rotations_per_stage=16@name=fast-3-r16",

@@ -29,11 +29,11 @@ set(_serial_cordic "-GUmPipelined=1 -GCdPipelined=1 -GCdUnits=2 -GCordicSerial=1
 # with one pool of 2 iterative CDs instead of the private ones.
 set(_all_shared "-GUmShared=1 -GUmPipelined=0 -GCdShared=1 -GCdUnits=1 -GCdPipelined=0 -GVsShared=1 -GCordicShared=1 -GCordicSerial=0")
 set(_pipelined_shared "-GUmShared=1 -GUmPipelined=1 -GCdShared=1 -GCdUnits=2 -GCdPipelined=1 -GVsShared=0 -GCordicShared=1 -GCordicSerial=0")
-# arch/fast_3.json: per robot a pipelined UM and CD, parallel CORDICs of 4
+# arch/fast_3.json: per robot a pipelined UM and a 3-stage CD, parallel CORDICs of 4
 # micro-rotations per stage, the overlapped controller schedule; and
 # all_shared's pools with the overlapped schedule (predictions queue behind
 # the planners' work, so the controllers wait at S_PWAIT and S_BWAIT).
-set(_fast_3 "-GUmPipelined=1 -GCdPipelined=1 -GCdUnits=1 -GCordicSerial=0 -GCordicRotationsPerStage=4 -GCtrlOverlap=1")
+set(_fast_3 "-GUmPipelined=1 -GCdPipelined=1 -GCdStages=3 -GCdUnits=1 -GCordicSerial=0 -GCordicRotationsPerStage=4 -GCtrlOverlap=1")
 foreach(_v IN ITEMS "rvo ${_rvo} ${_thesis_parallel}"
                     "thesis ${_thesis} ${_thesis_parallel}"
                     "rvo_cd2 ${_rvo} -GUmPipelined=0 -GCdPipelined=0 -GCdUnits=2 -GCordicSerial=0"

@@ -14,8 +14,8 @@ must be equal. Architectures: thesis_parallel (the default; both policies),
 arch/serial_cordic.json (both policies), the shared pools of
 arch/all_shared.json and arch/pipelined_shared.json (both policies) and one
 pool of 2 iterative collision units shared by all robots (rvo),
-arch/fast_3.json (both policies: four micro-rotations per CORDIC stage, the
-overlapped controller schedule) and all_shared with the overlapped schedule
+arch/fast_3.json (both policies: 3-stage collision units, four
+micro-rotations per CORDIC stage, the overlapped controller schedule) and all_shared with the overlapped schedule
 (rvo). The TLM's
 commands are the golden model's (regress/tlm checks that), and so is its
 overflow counter, which the top reports as the commands beat's TUSER.
@@ -163,10 +163,10 @@ class AcceleratorTop(unittest.TestCase):
     def test_rvo_shared_pool_of_two_collision_units(self):
         self.random("rvo_cd_pool2")
 
-    def test_rvo_fast_3_overlapped_schedule_and_four_rotations_per_stage(self):
+    def test_rvo_fast_3_overlapped_schedule_three_stage_cd_and_four_rotations_per_stage(self):
         self.random("rvo_fast_3")
 
-    def test_thesis_fast_3_overlapped_schedule_and_four_rotations_per_stage(self):
+    def test_thesis_fast_3_overlapped_schedule_three_stage_cd_and_four_rotations_per_stage(self):
         self.random("thesis_fast_3")
 
     def test_rvo_overlapped_schedule_behind_shared_pools(self):

@@ -1,5 +1,6 @@
 // rtl/src/collision_unit.v against tlm/golden/collision_unit: bit for bit and
-// cycle for cycle, in both micro-architectures and both policies.
+// cycle for cycle, in both micro-architectures and both policies, the
+// pipelined one at 6 (its default), 5, 4 and 3 register stages.
 //
 // Every failure names the block, the micro-architecture, the policy, the
 // traffic, the seed and the sample index; vector i of a run is a pure
@@ -16,7 +17,10 @@
 #include "Vcollision_unit_iter_rvo.h"
 #include "Vcollision_unit_iter_thesis_tau0.h"
 #include "Vcollision_unit_pipe_rvo.h"
+#include "Vcollision_unit_pipe_rvo_s3.h"
+#include "Vcollision_unit_pipe_rvo_s4.h"
 #include "Vcollision_unit_pipe_thesis_tau65535.h"
+#include "Vcollision_unit_pipe_thesis_tau65535_s5.h"
 #include "tlm/golden/collision_unit.hpp"
 #include "tlm/protocol/axis_fields.hpp"
 #include "uc_axis_bench.hpp"
@@ -36,18 +40,22 @@ namespace axis = mrca::axis;
 UC_AXIS_PORTS(CdPorts, s_axis_pair, m_axis_result);
 
 // One Verilated configuration: the -G parameters it was built with are in
-// rtl/variants.cmake (the equiv entries).
-template <class M, bool Pipe, Policy P, uint16_t Tau>
+// rtl/variants.cmake (the equiv entries); Stages is the pipelined unit's
+// register stages, its latency.
+template <class M, bool Pipe, Policy P, uint16_t Tau, unsigned Stages = 6>
 struct Config {
     using Model = M;
     static constexpr bool pipelined = Pipe;
     static constexpr Policy policy = P;
     static constexpr uint16_t tau = Tau;
+    // Other vectors for the shorter pipelines (the 6-stage seeds as before).
+    static constexpr unsigned seed_offset = Stages == 6 ? 0 : 64 * Stages;
     static std::string name() {
-        return std::string("collision_unit/") + (Pipe ? "pipelined" : "iterative") + "/" +
+        return std::string("collision_unit/") + (Pipe ? "pipelined" : "iterative") +
+               (Pipe && Stages != 6 ? "_stages" + std::to_string(Stages) : std::string()) + "/" +
                mrca::golden::to_string(P) + "/tau_q8_8=" + std::to_string(Tau);
     }
-    static uc::Timing timing() { return Pipe ? uc::Timing{6, 1, true} : uc::Timing{10, 10, false}; }
+    static uc::Timing timing() { return Pipe ? uc::Timing{Stages, 1, true} : uc::Timing{10, 10, false}; }
     static CollisionUnitParams params() {
         CollisionUnitParams p;
         p.policy = P;
@@ -59,6 +67,9 @@ using IterThesis = Config<Vcollision_unit_iter_thesis_tau0, false, Policy::thesi
 using IterRvo = Config<Vcollision_unit_iter_rvo, false, Policy::rvo, 1024>;
 using PipeThesis = Config<Vcollision_unit_pipe_thesis_tau65535, true, Policy::thesis, 65535>;
 using PipeRvo = Config<Vcollision_unit_pipe_rvo, true, Policy::rvo, 1024>;
+using PipeThesisS5 = Config<Vcollision_unit_pipe_thesis_tau65535_s5, true, Policy::thesis, 65535, 5>;
+using PipeRvoS4 = Config<Vcollision_unit_pipe_rvo_s4, true, Policy::rvo, 1024, 4>;
+using PipeRvoS3 = Config<Vcollision_unit_pipe_rvo_s3, true, Policy::rvo, 1024, 3>;
 
 constexpr std::size_t kRandomVectors = 100000;
 const Q10_22 kThesisR2 = Q10_22::from_raw(0x318FC);
@@ -285,7 +296,7 @@ void check_edge_cases() {
 // ready. Every transaction must show exactly latency L and II.
 template <class C>
 void check_random_continuous() {
-    const uint64_t seed = uc::seed_or(0xCD000000u + static_cast<unsigned>(C::policy) * 2 + C::pipelined);
+    const uint64_t seed = uc::seed_or(0xCD000000u + static_cast<unsigned>(C::policy) * 2 + C::pipelined + C::seed_offset);
     const Run run = random_run(seed, kRandomVectors, C::params());
     expect_flag_coverage(C::name(), run.golden, kRandomVectors / 50, C::tau == 65535);
     auto bench = make_bench<C>(seed);
@@ -308,7 +319,7 @@ void check_random_gaps_and_back_pressure() {
     uint64_t mode = 0;
     for (const uc::Traffic* t : {&uc::kGaps, &uc::kBackPressure, &uc::kHeavyBackPressure}) {
         const uint64_t seed =
-            uc::seed_or(0xCD001000u + static_cast<unsigned>(C::policy) * 2 + C::pipelined + 16 * mode++);
+            uc::seed_or(0xCD001000u + static_cast<unsigned>(C::policy) * 2 + C::pipelined + 16 * mode++ + C::seed_offset);
         const std::size_t n = t == &uc::kHeavyBackPressure ? kRandomVectors / 4 : kRandomVectors / 2;
         const Run run = random_run(seed, n, C::params());
         auto bench = make_bench<C>(seed);
@@ -326,7 +337,7 @@ void check_random_gaps_and_back_pressure() {
 // then works from a clean state.
 template <class C>
 void check_reset_mid_stream() {
-    const uint64_t seed = uc::seed_or(0xCD002000u + C::pipelined);
+    const uint64_t seed = uc::seed_or(0xCD002000u + C::pipelined + C::seed_offset);
     const Run run = random_run(seed, 2000, C::params());
     auto bench = make_bench<C>(seed);
     for (uint64_t stop : {3u, 13u, 41u, 97u}) {
@@ -352,6 +363,9 @@ UC_TESTS(IterativeThesisTau0, IterThesis)
 UC_TESTS(IterativeRvoTau1024, IterRvo)
 UC_TESTS(PipelinedThesisTau65535, PipeThesis)
 UC_TESTS(PipelinedRvoTau1024, PipeRvo)
+UC_TESTS(PipelinedFiveStagesThesisTau65535, PipeThesisS5)
+UC_TESTS(PipelinedFourStagesRvoTau1024, PipeRvoS4)
+UC_TESTS(PipelinedThreeStagesRvoTau1024, PipeRvoS3)
 
 // The RTL is written against these places of the fields
 // (tlm/protocol/axis_fields.cpp); if the table moves a field, this fails

@@ -124,6 +124,7 @@ class ExploreTest(unittest.TestCase):
             (dict(base, axes={"neighbour_select.lanes": [1, 65]}), "axes.neighbour_select.lanes[1]"),
             (dict(base, axes={"neighbour_select.colour": [1]}), "axes.neighbour_select.colour: unknown key"),
             (dict(base, axes={"cordic.rotations_per_stage": [4, 0]}), "axes.cordic.rotations_per_stage[1]"),
+            (dict(base, axes={"collision_unit.stages": [3, 7]}), "axes.collision_unit.stages[1]"),
             (dict(base, axes={"controller_schedule": ["sequential", "eager"]}), "axes.controller_schedule[1]"),
             (dict(base, axes={"target_checkers": [0, -2]}), "axes.target_checkers[1]"),
             (dict(base, axes={"collision_unit.count": []}), "axes.collision_unit.count: expected a non-empty list"),
@@ -274,6 +275,30 @@ class ExploreTest(unittest.TestCase):
         p = explore(write_space(bad, self.tmp), os.path.join(self.tmp, "bad-out"))
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertIn("axes.neighbour_select.micro_architecture[1]", p.stderr)
+
+    def test_collision_unit_stages_axis_shortens_the_step_and_lands_in_each_points_arch(self):
+        # fast_3 with its pipelined collision units at 6, 4 and 3 register
+        # stages: each stage fewer is a cycle less on every pair check.
+        base = dict(json.load(open(os.path.join(ARCH, "fast_3.json"))), name="cd-stages")
+        doc = {"name": "cd-stages", "base": base, "robots": 3, "axes": {"collision_unit.stages": [6, 4, 3]},
+               "workload": {"generate": "random", "steps": 20, "seed": 5}}
+        _, out, _ = self.sweep(doc)
+        rows = {int(r["collision_unit.stages"]): r for r in read_csv(os.path.join(out, "points.csv"))}
+        self.assertEqual(sorted(rows), [3, 4, 6])
+        p50 = {k: int(r["latency_p50_cycles"]) for k, r in rows.items()}
+        self.assertLess(p50[4], p50[6])
+        self.assertLess(p50[3], p50[4])
+        for stages, row in rows.items():
+            cfg = json.load(open(os.path.join(out, "points", row["point"], "arch.json")))
+            self.assertEqual(cfg["collision_unit"].get("stages", 6), stages)
+        # the model refuses what the file lets through: a refused point that
+        # names the key, the sweep goes on
+        bad = dict(doc, name="cd-stages-bad", axes={"collision_unit.stages": [2, 3]})
+        _, out, _ = self.sweep(bad, "bad-out")
+        rows = {int(r["collision_unit.stages"]): r for r in read_csv(os.path.join(out, "points.csv"))}
+        self.assertEqual(rows[2]["feasible"], "false")
+        self.assertIn("refused: collision_unit.stages", rows[2]["reason"])
+        self.assertEqual(int(rows[3]["latency_p50_cycles"]), p50[3])
 
     def test_cordic_stages_and_overlapped_schedule_axes_shorten_the_step_as_mrca_accel_says(self):
         # 3 robots on serial_cordic's units with a parallel CORDIC: four

@@ -201,10 +201,10 @@ class RtlSwapTest(mrca_unittest.SceneCase):
                                    ["--arch", os.path.join(ARCH, "serial_cordic.json")],
                                    mixes=("um,cd", "cordic,vs", "um,cd,cordic,vs", CONTROL, "all"))
 
-    def test_rtl_swap_fast_3_four_rotations_per_stage_identical_trajectories(self):
-        # arch/fast_3.json: the CORDIC cores (the selectors' too) with four
-        # micro-rotations per register stage under the overlapped controller
-        # schedule; the Verilated schedulers are sequential, so the control
+    def test_rtl_swap_fast_3_three_stage_cd_four_rotations_per_stage_identical_trajectories(self):
+        # arch/fast_3.json: 3-stage collision units, the CORDIC cores (the
+        # selectors' too) with four micro-rotations per register stage under
+        # the overlapped controller schedule; the Verilated schedulers are sequential, so the control
         # plane stays TLM here (the accelerator top checks it in RTL).
         self.assert_swap_invisible(self.scene("circle", "--robots", "4"),
                                    ["--arch", os.path.join(ARCH, "fast_3.json")],
@@ -451,6 +451,11 @@ class RtlSwapTest(mrca_unittest.SceneCase):
         with open(path, "w") as f:
             json.dump(arch, f)
         self.assert_bad(["--arch", path, "--rtl", "um"], "--rtl um:", "latency 12", "overrides")
+        # collision-unit stages this build has no Verilated model of (6 and 3 only).
+        arch = {"name": "cd-4", "collision_unit": {"micro_architecture": "pipelined", "stages": 4}}
+        with open(path, "w") as f:
+            json.dump(arch, f)
+        self.assert_bad(["--arch", path, "--rtl", "cd"], "--rtl cd:", "stages 4", "Stages=3")
         # tau not 1024, t_frac_bits not 0/8: no Verilated variant for them.
         for doc, opt, needle in (({"tau_q8_8": 512}, "cd", "tau 512"), ({"t_frac_bits": 4}, "um", "t_frac_bits 4"),
                                  ({"cordic": {"iterations": 12}}, "cordic", "iterations 12"),

@@ -299,8 +299,8 @@ class SimulatorTest(SpecCase):
             # the update unit's saturation bound off by one
             ("update_unit", "update_unit.v", "sat16 = {1'b1, 16'h7fff};", "sat16 = {1'b1, 16'h7ffe};", {}),
             # the pipelined collision unit's cone test not strict (lhs == rhs: two identical robots)
-            ("collision_unit", "collision_unit.v", "wire in_cone = s5_lhs_q < {2'd0, s5_rhs_q};",
-             "wire in_cone = s5_lhs_q <= {2'd0, s5_rhs_q};", {"Pipelined": 1, "Latency": 6, "II": 1}),
+            ("collision_unit", "collision_unit.v", "wire in_cone = e_lhs < {2'd0, e_rhs};",
+             "wire in_cone = e_lhs <= {2'd0, e_rhs};", {"Pipelined": 1, "Latency": 6, "II": 1}),
         ]
         for block, f, old, new, params in mutations:
             path = os.path.join(pkg, "rtl", f)
@@ -580,11 +580,25 @@ class DatasheetTest(SpecCase):
         self.assertEqual(chosen, ["nmax16_grid4"])
         self.assertIn("3 x 3 cells", [v for v in variants if v["name"] == "nmax16_grid4"][0]["latency"])
 
-    def test_an_architectures_cordic_stages_are_variants_marked_as_its(self):
+    def test_an_architectures_cordic_and_collision_unit_stages_are_variants_marked_as_its(self):
         # arch/fast_3.json: parallel CORDICs of four micro-rotations per
         # stage, 16 / 4 + 2 = 6 cycles; its translate, rotate and selector
-        # variants join the package and pass (values as one per stage).
+        # variants join the package and pass (values as one per stage). And
+        # its collision units of 3 register stages: latency 3, II 1.
         pkg = self.spec("--arch", os.path.join(REPO, "arch", "fast_3.json"), out="pkg_fast3")
+        text = open(os.path.join(pkg, "blocks", "collision_unit.md")).read()
+        self.assertRegex(text, r"(?m)^\| pipelined_stages3 \| pipelined, 3 register stages \| 3 \| 1 \| "
+                               r"`Pipelined=1` `Stages=3` `Latency=3` `II=1` \| yes \|$")
+        self.assertRegex(text, r"(?m)^\| pipelined \| pipelined \| 6 \| 1 \| .* \|  \|$")
+        self.assertRegex(text, r"(?m)^\| pipelined_stages3 \| one transfer \| 1 \| 3 \| - \| \[single\]")
+        manifest = json.load(open(os.path.join(pkg, "manifest.json")))
+        self.assertEqual([v["name"] for v in manifest["blocks"]["collision_unit"]["variants"]],
+                         ["iterative", "pipelined", "pipelined_stages3"])
+        ok, log = self.icarus(pkg, "collision_unit", {"Pipelined": 1, "Stages": 3, "Latency": 3, "II": 1})
+        self.assertTrue(ok, log[-2000:])
+        # The testbench checks the latency: six stages' timing fails on three.
+        ok, _ = self.icarus(pkg, "collision_unit", {"Pipelined": 1, "Stages": 3, "Latency": 6, "II": 1})
+        self.assertFalse(ok)
         text = open(os.path.join(pkg, "blocks", "cordic.md")).read()
         for f, fn in (("translate", 0), ("rotate", 1)):
             self.assertRegex(text, r"(?m)^\| %s_parallel_r4 \| CORDIC parallel, 4 micro-rotations per stage \| 6 \| 1 \| "

@@ -344,11 +344,14 @@ TEST(Architecture, DefaultAndArchFilesGiveTheDocumentedCyclesPerUnit) {
     expect_unit(w.velocity_selector, Mapping::per_robot, "fsm", 2, 2, "serial-cordic velocity_selector");
     expect_unit(w.cordic, Mapping::per_robot, "word_serial", 18, 16, "serial-cordic cordic");
     EXPECT_FALSE(w.overlapped_controller);
-    // fast_3: four micro-rotations per CORDIC stage (16 / 4 + 2), the
-    // overlapped controller schedule.
+    // fast_3: a 3-stage collision unit, four micro-rotations per CORDIC
+    // stage (16 / 4 + 2), the overlapped controller schedule.
     const ArchitectureConfig f = arch_file("fast_3");
     expect_unit(f.update_unit, Mapping::per_robot, "pipelined", 4, 1, "fast-3 update_unit");
-    expect_unit(f.collision_unit, Mapping::per_robot, "pipelined", 6, 1, "fast-3 collision_unit");
+    expect_unit(f.collision_unit, Mapping::per_robot, "pipelined", 3, 1, "fast-3 collision_unit");
+    EXPECT_EQ(f.collision_unit.stages, 3u);
+    EXPECT_EQ(system::to_json(f)["collision_unit"]["stages"], 3);
+    EXPECT_FALSE(system::to_json(w)["collision_unit"].contains("stages"));
     expect_unit(f.cordic, Mapping::per_robot, "parallel", 6, 1, "fast-3 cordic");
     EXPECT_EQ(f.cordic.rotations_per_stage, 4u);
     EXPECT_TRUE(f.overlapped_controller);
@@ -381,7 +384,7 @@ TEST(StepLatency, HeadOnStepTakesTheRtlCyclesInEveryShippedArchitecture) {
         {"pipelined_shared", Policy::rvo, 145},   {"serial_cordic", Policy::rvo, 143},
         // The Verilated top of regress/equiv/accelerator_top_test.py (fast_3 is
         // not among the bridge's control planes: its schedule is overlapped).
-        {"fast_3", Policy::thesis, 53},          {"fast_3", Policy::rvo, 80},
+        {"fast_3", Policy::thesis, 47},          {"fast_3", Policy::rvo, 71},
     };
     std::vector<std::unique_ptr<TimedSession>> sessions;  // all built before the first step
     for (const Case& c : cases)

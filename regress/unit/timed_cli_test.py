@@ -146,7 +146,14 @@ class TimedCli(unittest.TestCase):
                             ('{"cordic": {"rotations_per_stage": 17}}', "cordic.rotations_per_stage"),
                             ('{"cordic": {"micro_architecture": "word_serial", "rotations_per_stage": 2}}',
                              "cordic.rotations_per_stage"),
-                            ('{"collision_unit": {"rotations_per_stage": 2}}', "rotations_per_stage")):
+                            ('{"collision_unit": {"rotations_per_stage": 2}}', "rotations_per_stage"),
+                            ('{"collision_unit": {"micro_architecture": "pipelined", "stages": 2}}',
+                             "collision_unit.stages"),
+                            ('{"collision_unit": {"micro_architecture": "pipelined", "stages": 7}}',
+                             "collision_unit.stages"),
+                            ('{"collision_unit": {"micro_architecture": "iterative", "stages": 4}}',
+                             "collision_unit.stages"),
+                            ('{"cordic": {"stages": 4}}', "stages")):
             bad = write_temp(text, ".json")
             p = run(["eval", "step", "--impl", "tlm", "--arch", bad], "")
             self.assertEqual(p.returncode, 2, text)

@@ -77,8 +77,9 @@ class AxisPins {
 //   micro_architecture: "iterative" or "pipelined" (tlm/system/architecture.hpp)
 std::unique_ptr<AxisPins> make_update_unit_pins(const std::string& micro_architecture, unsigned t_frac_bits);
 // policy: "thesis" or "rvo"; tau_q8_8: the horizon, raw Q8.8 seconds.
+// stages: the pipelined unit's register stages (collision_unit.stages).
 std::unique_ptr<AxisPins> make_collision_unit_pins(const std::string& micro_architecture, const std::string& policy,
-                                                   unsigned tau_q8_8);
+                                                   unsigned tau_q8_8, unsigned stages = 6);
 
 }  // namespace mrca::rtl
 
@@ -105,8 +106,9 @@ std::unique_ptr<AxisPins> make_velocity_selector_pins(const std::string& cordic_
 // The pins of a block for a micro-architecture name (for the selector: its
 // CORDIC's) and the parameters the RTL is built with (t_frac_bits; policy
 // and tau; CORDIC and selector parameters; the CORDIC's, also the
-// selector's, rotations per stage). Throws std::invalid_argument for an
-// unbuilt variant.
+// selector's, rotations per stage; the pipelined collision unit's stages).
+// Throws std::invalid_argument for an unbuilt variant.
 std::unique_ptr<AxisPins> make_pins(axis::Unit block, const std::string& micro_architecture,
-                                    const golden::ControllerParams& params, unsigned cordic_rotations_per_stage = 1);
+                                    const golden::ControllerParams& params, unsigned cordic_rotations_per_stage = 1,
+                                    unsigned cd_stages = 6);
 }  // namespace mrca::rtl

@@ -8,13 +8,14 @@
 namespace mrca::rtl {
 
 std::unique_ptr<AxisPins> make_pins(axis::Unit block, const std::string& micro_architecture,
-                                    const golden::ControllerParams& params, unsigned cordic_rotations_per_stage) {
+                                    const golden::ControllerParams& params, unsigned cordic_rotations_per_stage,
+                                    unsigned cd_stages) {
     switch (block) {
         case axis::Unit::update_unit:
             return make_update_unit_pins(micro_architecture, params.um.t_frac_bits);
         case axis::Unit::collision_unit:
             return make_collision_unit_pins(micro_architecture, golden::to_string(params.cd.policy),
-                                            params.cd.tau.raw());
+                                            params.cd.tau.raw(), cd_stages);
         case axis::Unit::cordic_translate:
             return make_cordic_pins(false, micro_architecture, params.cordic, cordic_rotations_per_stage);
         case axis::Unit::cordic_rotate:

@@ -20,17 +20,22 @@ std::unique_ptr<AxisPins> make(const std::string& variant) {
 }  // namespace
 
 std::unique_ptr<AxisPins> make_collision_unit_pins(const std::string& micro_architecture, const std::string& policy,
-                                                   unsigned tau_q8_8) {
+                                                   unsigned tau_q8_8, unsigned stages) {
     const int pipelined = micro_architecture == "pipelined" ? 1 : micro_architecture == "iterative" ? 0 : -1;
     const int rvo = policy == "rvo" ? 1 : policy == "thesis" ? 0 : -1;
-#define MRCA_PICK(Model, Root, params, Pipelined, Policy, TauQ8_8)                                     \
-    if (pipelined == (Pipelined) && rvo == (Policy) && tau_q8_8 == static_cast<unsigned>(TauQ8_8)) \
-        return make<Model, Root>(micro_architecture + " " + policy + " TauQ8_8=" + std::to_string(TauQ8_8));
+    // The iterative unit has no stages (its variants are built with the default).
+    const unsigned want_stages = pipelined == 1 ? stages : 6;
+#define MRCA_PICK(Model, Root, params, Pipelined, Policy, TauQ8_8, Stages)                              \
+    if (pipelined == (Pipelined) && rvo == (Policy) && tau_q8_8 == static_cast<unsigned>(TauQ8_8) &&   \
+        want_stages == static_cast<unsigned>(Stages))                                                 \
+        return make<Model, Root>(micro_architecture + " " + policy + " TauQ8_8=" + std::to_string(TauQ8_8) + \
+                                 (pipelined == 1 ? " Stages=" + std::to_string(Stages) : std::string()));
     MRCA_RTL_VARIANTS_collision_unit(MRCA_PICK)
 #undef MRCA_PICK
     throw std::invalid_argument("collision_unit RTL: no Verilated model for micro-architecture '" +
                                 micro_architecture + "', policy '" + policy + "', tau " + std::to_string(tau_q8_8) +
-                                " (raw Q8.8; built: " MRCA_RTL_VARIANTS_collision_unit_BUILT ")");
+                                " (raw Q8.8)" + (pipelined == 1 ? ", stages " + std::to_string(stages) : std::string()) +
+                                " (built: " MRCA_RTL_VARIANTS_collision_unit_BUILT ")");
 }
 
 }  // namespace mrca::rtl

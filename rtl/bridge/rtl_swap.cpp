@@ -87,7 +87,7 @@ void check_unit(const char* opt, const char* block, axis::Unit rtl_block, const 
     golden::ControllerParams p = params;
     p.normalise();
     try {
-        (void)make_pins(rtl_block, u.micro_architecture, p, u.rotations_per_stage);
+        (void)make_pins(rtl_block, u.micro_architecture, p, u.rotations_per_stage, u.cd_stages());
     } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(std::string("--rtl ") + opt + ": " + e.what());
     }
@@ -193,7 +193,7 @@ system::UnitFactories rtl_unit_factories(const ImplChoice& choice, std::shared_p
         const system::UnitConfig& u =
             unit == axis::Unit::velocity_selector ? arch.cordic : system::unit_config(arch, unit);
         auto rtl = std::make_unique<RtlUnit>(name, clock,
-                                             make_pins(unit, u.micro_architecture, params, u.rotations_per_stage));
+                                             make_pins(unit, u.micro_architecture, params, u.rotations_per_stage, u.cd_stages()));
         trace(*rtl);
         return rtl;
     };

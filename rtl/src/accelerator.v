@@ -6,7 +6,8 @@
 //   - update unit (UmPipelined: 0 iterative 8/8, 1 pipelined 4/1):
 //     UmShared 0: one per robot, wired to its controller;
 //     UmShared 1: one pool of UmUnits units behind pool_arbiter;
-//   - collision unit (CdPipelined: 0 iterative 10/10, 1 pipelined 6/1):
+//   - collision unit (CdPipelined: 0 iterative 10/10, 1 pipelined
+//     CdStages/1, CdStages 3..6 the TLM's collision_unit.stages):
 //     CdShared 0: CdUnits per robot behind unit_dispatch, which grants each
 //     of the controller's CD beats to the unit the TLM arbiter would pick at
 //     that edge (fewest in flight, lowest index) and returns the results in
@@ -86,6 +87,7 @@ module accelerator #(
   parameter integer UmUnits         = 1,        // per robot 1; pool size
   parameter integer TFracBits       = 8,        // UM t fraction bits: rvo 8 [0]
   parameter integer CdPipelined     = 0,
+  parameter integer CdStages        = 6,        // pipelined: register stages = latency, 3..6
   parameter integer CdShared        = 0,
   parameter integer CdUnits         = (NMax > 1) ? NMax - 1 : 1,  // per robot or pool size, >= 1
   parameter integer TauQ8_8         = 1024,     // CD rvo horizon
@@ -157,7 +159,7 @@ module accelerator #(
   // is taken.
   localparam integer CdOut   = (NMax > 1) ? NMax * (NMax - 1) : 1;
   localparam integer UmLat   = (UmPipelined != 0) ? UpdateUnitPipelinedLatency : UpdateUnitIterativeLatency;
-  localparam integer CdLat   = (CdPipelined != 0) ? CollisionUnitPipelinedLatency : CollisionUnitIterativeLatency;
+  localparam integer CdLat   = (CdPipelined != 0) ? CdStages : CollisionUnitIterativeLatency;
   localparam integer VsLat   = VelocitySelectorFsmLatency;
   // The CORDICs run at the default CordicParams (16 iterations).
   localparam integer CoLat   = (CordicSerial != 0) ? CordicWordSerialLatency
@@ -304,7 +306,7 @@ module accelerator #(
       end
     end
     for (k = 0; k < NCd; k = k + 1) begin : g_cd
-      collision_unit #(.Pipelined(CdPipelined), .Policy(Policy), .TauQ8_8(TauQ8_8)) u_cd (
+      collision_unit #(.Pipelined(CdPipelined), .Stages(CdStages), .Policy(Policy), .TauQ8_8(TauQ8_8)) u_cd (
         .aclk(aclk), .aresetn(aresetn),
         .s_axis_pair_tvalid(cdu_rq_v[k]), .s_axis_pair_tready(cdu_rq_r[k]),
         .s_axis_pair_tdata(cdu_rq_d[k*CdRqW +: CdRqW]), .s_axis_pair_tuser(cdu_rq_u[k*16 +: 16]),

@@ -16,7 +16,9 @@
 // Two micro-architectures (docs/rtl_collision_unit.md has the cycle tables):
 //   Pipelined = 0: iterative, two shared 34x34 signed multipliers,
 //                  latency 10, II 10 (the thesis' unit);
-//   Pipelined = 1: a 6-stage pipeline, latency 6, II 1.
+//   Pipelined = 1: a pipeline of Stages (3..6, default 6) registers,
+//                  latency Stages, II 1; fewer stages chain more work
+//                  between two registers (the same values).
 // Latency L: an input beat accepted at rising edge k gives an output beat
 // whose TVALID is high from edge k+L on, unless the output is stalled.
 //
@@ -47,7 +49,8 @@
 `include "mrca_axis_widths.vh"
 
 module collision_unit #(
-  parameter integer Pipelined = 0,     // 0: iterative (10/10), 1: pipelined (6/1)
+  parameter integer Pipelined = 0,     // 0: iterative (10/10), 1: pipelined (Stages/1)
+  parameter integer Stages    = 6,     // pipelined: register stages = latency, 3..6
   parameter integer Policy    = 1,     // 0: thesis, 1: rvo (the default, as in golden)
   parameter integer TauQ8_8   = 1024,  // rvo horizon, unsigned Q8.8 s (4 s)
   parameter integer OutSlice  = 0      // 1: register slice, cuts m_tready -> s_tready (axis_unit_pipe.v)
@@ -125,7 +128,7 @@ module collision_unit #(
   endfunction
 
   // Handshake, schedule / stage valids, TUSER/TLAST and the output register.
-  localparam integer Latency = (Pipelined == 0) ? CollisionUnitIterativeLatency : CollisionUnitPipelinedLatency;
+  localparam integer Latency = (Pipelined == 0) ? CollisionUnitIterativeLatency : Stages;
   wire [Latency-1:0] load;  // pipelined: a beat enters stage s (0: accepted)
   wire [3:0]         cnt;   // iterative: cycle of the schedule, 0 idle
   wire [CollisionUnitResultW-1:0] out_data_d;
@@ -286,118 +289,172 @@ module collision_unit #(
 
   end else begin : g_pipelined
     // ---------------------------------------------------------------------
-    // Pipelined: an input register (s0) and five stages in front of the
-    // output register; a stage loads when it is empty or is being emptied
-    // (bubbles collapse; the unit stalls only when every stage is full).
-    //   s0 -> s1: a, b, c, d
-    //   s1 -> s2: a^2, b^2, c^2, d^2, a c, b d    (six 17x17)
-    //   s2 -> s3: r_sq, vab_sq, dot
-    //   s3 -> s4: r_sq vab_sq, dot^2, vab_sq r2, tau vab_sq; overlap, approaching
-    //   s4 -> s5: lhs, within_horizon
-    //   s5 -> out: in_cone, collision
+    // Pipelined: Stages registers in front of the output register; a stage
+    // loads when it is empty or is being emptied (bubbles collapse; the unit
+    // stalls only when every stage is full). The work, in order:
+    //   A  a, b, c, d                                  (four 17-bit subtracts)
+    //   B  a^2, b^2, c^2, d^2, a c, b d                (six 17x17)
+    //   C  r_sq, vab_sq, dot                           (three adds)
+    //   D  r_sq vab_sq, dot^2, vab_sq r2, tau vab_sq;  overlap, approaching
+    //   E  lhs = r_sq vab_sq - dot^2, within_horizon
+    //   out: in_cone = lhs < rhs, collision
+    // Stages 6: the raw beat, then A..E each registered. Fewer stages chain
+    // work between two registers (a longer combinational path, one cycle
+    // less each): 5 computes A as the beat is accepted, 4 also adds C to B's
+    // products, 3 also does E in front of the output register.
     // ---------------------------------------------------------------------
-    // s0: the input register (load[s]: a beat enters stage s).
-    reg [CollisionUnitPairW-1:0] s0_data_q;
-    always @(posedge aclk) begin
-      if (load[0]) begin
-        s0_data_q <= s_axis_pair_tdata;
+    localparam integer HasRaw = (Stages >= 6) ? 1 : 0;
+    localparam integer HasB   = (Stages >= 5) ? 1 : 0;
+    localparam integer HasE   = (Stages >= 4) ? 1 : 0;
+    // load[] index of each register (0: the beat is accepted into it).
+    localparam integer LoadA = HasRaw;
+    localparam integer LoadB = LoadA + 1;
+    localparam integer LoadC = LoadA + 1 + HasB;
+    localparam integer LoadD = LoadC + 1;
+    localparam integer LoadE = LoadD + 1;
+
+    if (Stages < 3 || Stages > 6) begin : g_bad_stages
+      initial begin
+        $display("%%Error: collision_unit: Stages must lie in 3..6");
+        $finish;
       end
     end
 
-    // s1: differences.
-    reg signed [16:0] s1_a_q, s1_b_q, s1_c_q, s1_d_q;
-    reg        [31:0] s1_r2_q;
-    // s2: products of the differences (each fits 34 bits signed).
-    reg signed [33:0] s2_aa_q, s2_bb_q, s2_cc_q, s2_dd_q, s2_ac_q, s2_bd_q;
-    reg        [31:0] s2_r2_q;
-    // s3: sums.
-    reg        [33:0] s3_r_sq_q, s3_vab_sq_q;
-    reg signed [34:0] s3_dot_q;
-    reg        [31:0] s3_r2_q;
-    // s4: wide products and two flags.
-    reg        [33:0] s4_r_sq_q, s4_vab_sq_q;
-    reg signed [34:0] s4_dot_q;
-    reg        [67:0] s4_rsv_q, s4_dot_sq_q;
-    reg        [65:0] s4_rhs_q;
-    reg        [49:0] s4_tv_q;
-    reg               s4_overlap_q, s4_approaching_q;
-    // s5: lhs and within_horizon.
-    reg        [33:0] s5_r_sq_q, s5_vab_sq_q;
-    reg signed [34:0] s5_dot_q;
-    reg        [67:0] s5_dot_sq_q, s5_lhs_q;
-    reg        [65:0] s5_rhs_q;
-    reg               s5_overlap_q, s5_approaching_q, s5_within_q;
+    // The raw beat: registered (Stages 6) or the input itself.
+    wire [CollisionUnitPairW-1:0] raw;
+    if (HasRaw != 0) begin : g_raw
+      reg [CollisionUnitPairW-1:0] raw_q;
+      always @(posedge aclk) begin
+        if (load[0]) begin
+          raw_q <= s_axis_pair_tdata;
+        end
+      end
+      assign raw = raw_q;
+    end else begin : g_raw_in
+      assign raw = s_axis_pair_tdata;
+    end
 
-    // s2 -> s3 sums (exact: squares < 2^32, |a c| < 2^32).
-    wire [33:0] r_sq_sum   = s2_aa_q + s2_bb_q;
-    wire [33:0] vab_sq_sum = s2_cc_q + s2_dd_q;
-    wire signed [34:0] dot_sum = {s2_ac_q[33], s2_ac_q} + {s2_bd_q[33], s2_bd_q};
-    // s3 -> s4 products, on 34-bit signed operands (all values fit).
-    wire signed [33:0] s3_rs  = $signed(s3_r_sq_q);
-    wire signed [33:0] s3_vs  = $signed(s3_vab_sq_q);
-    wire signed [33:0] s3_dt  = s3_dot_q[33:0];
-    wire signed [67:0] rsv_p    = s3_rs * s3_vs;
-    wire signed [67:0] dot_sq_p = s3_dt * s3_dt;
-    wire        [65:0] rhs_p    = s3_vab_sq_q * s3_r2_q;
-    wire        [49:0] tv_p     = s3_vab_sq_q * Tau;
-    // s4 -> s5: -dot * 256 <= tau * vab_sq.
-    wire signed [34:0] neg_dot = -s4_dot_q;
+    // A: differences (always registered).
+    reg signed [16:0] a_q, b_q, c_q, d_q;
+    reg        [31:0] a_r2_q;
+    always @(posedge aclk) begin
+      if (load[LoadA]) begin
+        a_q    <= diff17(raw[CollisionUnitPairX1Lsb +: 16], raw[CollisionUnitPairX2Lsb +: 16]);
+        b_q    <= diff17(raw[CollisionUnitPairY1Lsb +: 16], raw[CollisionUnitPairY2Lsb +: 16]);
+        c_q    <= diff17(raw[CollisionUnitPairVx1Lsb +: 16], raw[CollisionUnitPairVx2Lsb +: 16]);
+        d_q    <= diff17(raw[CollisionUnitPairVy1Lsb +: 16], raw[CollisionUnitPairVy2Lsb +: 16]);
+        a_r2_q <= raw[CollisionUnitPairR2Lsb +: 32];
+      end
+    end
+
+    // B: products of the differences (each fits 34 bits signed), registered
+    // when Stages >= 5.
+    wire signed [33:0] aa_d = a_q * a_q;
+    wire signed [33:0] bb_d = b_q * b_q;
+    wire signed [33:0] cc_d = c_q * c_q;
+    wire signed [33:0] dd_d = d_q * d_q;
+    wire signed [33:0] ac_d = a_q * c_q;
+    wire signed [33:0] bd_d = b_q * d_q;
+    wire signed [33:0] aa, bb, cc, dd, ac, bd;
+    wire        [31:0] b_r2;
+    if (HasB != 0) begin : g_b
+      reg signed [33:0] aa_q, bb_q, cc_q, dd_q, ac_q, bd_q;
+      reg        [31:0] r2_q;
+      always @(posedge aclk) begin
+        if (load[LoadB]) begin
+          aa_q <= aa_d;
+          bb_q <= bb_d;
+          cc_q <= cc_d;
+          dd_q <= dd_d;
+          ac_q <= ac_d;
+          bd_q <= bd_d;
+          r2_q <= a_r2_q;
+        end
+      end
+      assign {aa, bb, cc, dd, ac, bd, b_r2} = {aa_q, bb_q, cc_q, dd_q, ac_q, bd_q, r2_q};
+    end else begin : g_b_comb
+      assign {aa, bb, cc, dd, ac, bd, b_r2} = {aa_d, bb_d, cc_d, dd_d, ac_d, bd_d, a_r2_q};
+    end
+
+    // C: sums (exact: squares < 2^32, |a c| < 2^32), always registered.
+    reg        [33:0] c_r_sq_q, c_vab_sq_q;
+    reg signed [34:0] c_dot_q;
+    reg        [31:0] c_r2_q;
+    always @(posedge aclk) begin
+      if (load[LoadC]) begin
+        c_r_sq_q   <= aa + bb;
+        c_vab_sq_q <= cc + dd;
+        c_dot_q    <= {ac[33], ac} + {bd[33], bd};
+        c_r2_q     <= b_r2;
+      end
+    end
+
+    // D: wide products on 34-bit signed operands (all values fit) and two
+    // flags, always registered.
+    wire signed [33:0] c_rs = $signed(c_r_sq_q);
+    wire signed [33:0] c_vs = $signed(c_vab_sq_q);
+    wire signed [33:0] c_dt = c_dot_q[33:0];
+    reg        [33:0] d_r_sq_q, d_vab_sq_q;
+    reg signed [34:0] d_dot_q;
+    reg        [67:0] d_rsv_q, d_dot_sq_q;
+    reg        [65:0] d_rhs_q;
+    reg        [49:0] d_tv_q;
+    reg               d_overlap_q, d_approaching_q;
+    always @(posedge aclk) begin
+      if (load[LoadD]) begin
+        d_r_sq_q        <= c_r_sq_q;
+        d_vab_sq_q      <= c_vab_sq_q;
+        d_dot_q         <= c_dot_q;
+        d_rsv_q         <= c_rs * c_vs;
+        d_dot_sq_q      <= c_dt * c_dt;
+        d_rhs_q         <= c_vab_sq_q * c_r2_q;
+        d_tv_q          <= c_vab_sq_q * Tau;
+        d_overlap_q     <= c_r_sq_q < {2'd0, c_r2_q};
+        d_approaching_q <= c_dot_q[34];
+      end
+    end
+
+    // E: lhs and -dot * 256 <= tau * vab_sq, registered when Stages >= 4.
+    wire signed [34:0] neg_dot = -d_dot_q;
     wire signed [50:0] neg_dot_256 = {{8{neg_dot[34]}}, neg_dot, 8'd0};
-    wire in_horizon = neg_dot_256 <= $signed({1'b0, s4_tv_q});
-    // s5 -> out.
-    wire in_cone = s5_lhs_q < {2'd0, s5_rhs_q};
-
-    always @(posedge aclk) begin
-      if (load[1]) begin
-        s1_a_q  <= diff17(s0_data_q[CollisionUnitPairX1Lsb +: 16], s0_data_q[CollisionUnitPairX2Lsb +: 16]);
-        s1_b_q  <= diff17(s0_data_q[CollisionUnitPairY1Lsb +: 16], s0_data_q[CollisionUnitPairY2Lsb +: 16]);
-        s1_c_q  <= diff17(s0_data_q[CollisionUnitPairVx1Lsb +: 16], s0_data_q[CollisionUnitPairVx2Lsb +: 16]);
-        s1_d_q  <= diff17(s0_data_q[CollisionUnitPairVy1Lsb +: 16], s0_data_q[CollisionUnitPairVy2Lsb +: 16]);
-        s1_r2_q <= s0_data_q[CollisionUnitPairR2Lsb +: 32];
+    wire        [67:0] lhs_d = d_rsv_q - d_dot_sq_q;
+    wire               within_d = neg_dot_256 <= $signed({1'b0, d_tv_q});
+    wire        [33:0] e_r_sq, e_vab_sq;
+    wire signed [34:0] e_dot;
+    wire        [67:0] e_dot_sq, e_lhs;
+    wire        [65:0] e_rhs;
+    wire               e_overlap, e_approaching, e_within;
+    if (HasE != 0) begin : g_e
+      reg        [33:0] r_sq_q, vab_sq_q;
+      reg signed [34:0] dot_q;
+      reg        [67:0] dot_sq_q, lhs_q;
+      reg        [65:0] rhs_q;
+      reg               overlap_q, approaching_q, within_q;
+      always @(posedge aclk) begin
+        if (load[LoadE]) begin
+          r_sq_q        <= d_r_sq_q;
+          vab_sq_q      <= d_vab_sq_q;
+          dot_q         <= d_dot_q;
+          dot_sq_q      <= d_dot_sq_q;
+          lhs_q         <= lhs_d;
+          rhs_q         <= d_rhs_q;
+          overlap_q     <= d_overlap_q;
+          approaching_q <= d_approaching_q;
+          within_q      <= within_d;
+        end
       end
-      if (load[2]) begin
-        s2_aa_q <= s1_a_q * s1_a_q;
-        s2_bb_q <= s1_b_q * s1_b_q;
-        s2_cc_q <= s1_c_q * s1_c_q;
-        s2_dd_q <= s1_d_q * s1_d_q;
-        s2_ac_q <= s1_a_q * s1_c_q;
-        s2_bd_q <= s1_b_q * s1_d_q;
-        s2_r2_q <= s1_r2_q;
-      end
-      if (load[3]) begin
-        s3_r_sq_q   <= r_sq_sum;
-        s3_vab_sq_q <= vab_sq_sum;
-        s3_dot_q    <= dot_sum;
-        s3_r2_q     <= s2_r2_q;
-      end
-      if (load[4]) begin
-        s4_r_sq_q        <= s3_r_sq_q;
-        s4_vab_sq_q      <= s3_vab_sq_q;
-        s4_dot_q         <= s3_dot_q;
-        s4_rsv_q         <= rsv_p;
-        s4_dot_sq_q      <= dot_sq_p;
-        s4_rhs_q         <= rhs_p;
-        s4_tv_q          <= tv_p;
-        s4_overlap_q     <= s3_r_sq_q < {2'd0, s3_r2_q};
-        s4_approaching_q <= s3_dot_q[34];
-      end
-      if (load[5]) begin
-        s5_r_sq_q        <= s4_r_sq_q;
-        s5_vab_sq_q      <= s4_vab_sq_q;
-        s5_dot_q         <= s4_dot_q;
-        s5_dot_sq_q      <= s4_dot_sq_q;
-        s5_lhs_q         <= s4_rsv_q - s4_dot_sq_q;
-        s5_rhs_q         <= s4_rhs_q;
-        s5_overlap_q     <= s4_overlap_q;
-        s5_approaching_q <= s4_approaching_q;
-        s5_within_q      <= in_horizon;
-      end
+      assign {e_r_sq, e_vab_sq, e_dot, e_dot_sq, e_lhs, e_rhs, e_overlap, e_approaching, e_within} =
+             {r_sq_q, vab_sq_q, dot_q, dot_sq_q, lhs_q, rhs_q, overlap_q, approaching_q, within_q};
+    end else begin : g_e_comb
+      assign {e_r_sq, e_vab_sq, e_dot, e_dot_sq, e_lhs, e_rhs, e_overlap, e_approaching, e_within} =
+             {d_r_sq_q, d_vab_sq_q, d_dot_q, d_dot_sq_q, lhs_d, d_rhs_q, d_overlap_q, d_approaching_q, within_d};
     end
 
-    assign out_data_d = pack_result(s5_r_sq_q, s5_vab_sq_q, s5_dot_q, s5_dot_sq_q, s5_lhs_q,
-                                    s5_rhs_q,
-                                    {decide(in_cone, s5_overlap_q, s5_approaching_q, s5_within_q),
-                                     s5_within_q, s5_approaching_q, s5_overlap_q, in_cone});
+    // -> out.
+    wire in_cone = e_lhs < {2'd0, e_rhs};
+    assign out_data_d = pack_result(e_r_sq, e_vab_sq, e_dot, e_dot_sq, e_lhs, e_rhs,
+                                    {decide(in_cone, e_overlap, e_approaching, e_within),
+                                     e_within, e_approaching, e_overlap, in_cone});
   end
 
 endmodule

@@ -22,7 +22,7 @@ void apply_micro_architecture(const char* block, UnitConfig& u, const golden::Co
         if (m == "pipelined") { u.latency = 4; u.ii = 1; return; }
     } else if (b == "collision_unit") {
         if (m == "iterative") { u.latency = 10; u.ii = 10; return; }
-        if (m == "pipelined") { u.latency = 6; u.ii = 1; return; }
+        if (m == "pipelined") { u.latency = u.cd_stages(); u.ii = 1; return; }
     } else if (b == "cordic") {
         if (m == "parallel") {
             const unsigned r = u.rotations_per_stage == 0 ? 1 : u.rotations_per_stage;
@@ -54,6 +54,8 @@ void read_unit(const Fields& top, const char* block, UnitConfig& u, const golden
     const Fields f(top.member(block), top.path(block));
     if (std::strcmp(block, "cordic") == 0)
         f.only({"mapping", "count", "micro_architecture", "rotations_per_stage", "latency", "ii"});
+    else if (std::strcmp(block, "collision_unit") == 0)
+        f.only({"mapping", "count", "micro_architecture", "stages", "latency", "ii"});
     else
         f.only({"mapping", "count", "micro_architecture", "latency", "ii"});
     if (f.has("mapping")) {
@@ -92,6 +94,14 @@ void read_unit(const Fields& top, const char* block, UnitConfig& u, const golden
                                   " takes 1, got " + std::to_string(u.rotations_per_stage));
         apply_micro_architecture(block, u, cordic);
     }
+    if (f.has("stages")) {
+        // Fewer registers, more work between two of them (docs/rtl_collision_unit.md).
+        u.stages = static_cast<unsigned>(f.integer("stages", 3, 6));
+        if (u.micro_architecture != "pipelined")
+            throw ConfigError(f.path("stages"), "only the pipelined collision unit has register stages; " +
+                                                    u.micro_architecture + " has none, got " + std::to_string(u.stages));
+        apply_micro_architecture(block, u, cordic);
+    }
     if (f.has("latency")) u.latency = static_cast<unsigned>(f.integer("latency", 1, 100000));
     if (f.has("ii")) u.ii = static_cast<unsigned>(f.integer("ii", 1, 100000));
     if (u.mapping == Mapping::shared && u.count_n_minus_1)
@@ -106,6 +116,7 @@ nlohmann::ordered_json unit_json(const UnitConfig& u) {
     j["micro_architecture"] = u.micro_architecture;
     // Written only when not 1: earlier files and config.json stay as they were.
     if (u.rotations_per_stage != 1) j["rotations_per_stage"] = u.rotations_per_stage;
+    if (u.stages != 0) j["stages"] = u.stages;
     j["latency"] = u.latency;
     j["ii"] = u.ii;
     return j;

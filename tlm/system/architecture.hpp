@@ -22,6 +22,9 @@
 // "target_checkers" (optional): 0, one target checker per robot; K >= 1, K
 // checkers shared by the robots, K a cycle, which adds ceil(n / K) cycles
 // before the controllers start (2 K multipliers instead of 2 per robot).
+// "stages" (collision_unit, pipelined only; optional): its register stages,
+// 3..6 (default 6), which is its latency; fewer chain more of the datapath
+// between two registers, the same values.
 // Every unit accepts optional "latency" and "ii" (cycles) that override the
 // micro-architecture's; the RTL must then be given the same.
 #pragma once
@@ -46,6 +49,10 @@ struct UnitConfig {
     unsigned latency = 1;         // cycles from acceptance to result
     unsigned ii = 1;              // initiation interval, cycles
     unsigned rotations_per_stage = 1;  // cordic parallel: micro-rotations per register stage
+    unsigned stages = 0;          // collision_unit pipelined: register stages = latency, 3..6 (0: 6)
+
+    // The pipelined collision unit's register stages (its latency).
+    unsigned cd_stages() const { return stages == 0 ? 6 : stages; }
 
     // Units per pool for n robots.
     unsigned units(unsigned n_robots) const {
@@ -85,7 +92,8 @@ struct ArchitectureConfig {
 //   update_unit    iterative: latency 8,  II 8 (two shared multipliers, thesis)
 //                  pipelined: latency 4,  II 1
 //   collision_unit iterative: latency 10, II 10 (thesis)
-//                  pipelined: latency 6,  II 1
+//                  pipelined: latency S, II 1, S = stages (3..6, default
+//                               6; fewer chain more work per stage)
 //   cordic         parallel:    latency ceil(iterations / R) + 2, II 1, with
 //                               R = rotations_per_stage (1: iterations + 2)
 //                  word_serial: latency iterations + 2, II iterations
