@@ -54,9 +54,10 @@ struct Job {
     std::vector<std::pair<std::string, long>> params;
 };
 
-// The headers every RTL source may include (generated from the field tables):
+// The headers every RTL source may include (two generated from the field
+// tables, one of shared functions):
 // part of each result's cache key, as the sources are.
-std::vector<std::string> rtl_headers() { return {"mrca_axis_fields.vh", "mrca_axis_widths.vh"}; }
+std::vector<std::string> rtl_headers() { return {"mrca_axis_fields.vh", "mrca_axis_widths.vh", "mrca_fixed_functions.vh"}; }
 
 // The block, its two micro-architectures and their lane (rtl/src/neighbour_select.v).
 std::vector<std::string> neighbour_select_files() {

@@ -87,14 +87,8 @@ module collision_unit #(
     end
   endfunction
 
-  // Differences of two int16 fields of the input beat (17 bits, exact).
-  function automatic [16:0] diff17;
-    input [15:0] p;
-    input [15:0] q;
-    begin
-      diff17 = {p[15], p} - {q[15], q};
-    end
-  endfunction
+  // diff17: differences of two int16 fields of the input beat (17 bits, exact).
+`include "mrca_fixed_functions.vh"
 
   // The result beat: fields at their places, pads extended.
   function automatic [CollisionUnitResultW-1:0] pack_result;

@@ -65,13 +65,7 @@ module neighbour_select_lane #(
   localparam integer Slots    = (OutWidth - SlotLsb) / SlotStep;  // 8: MaxNeighbours <= Slots
   localparam integer CountW   = NeighbourSelectNeighboursCountW;  // 16
 
-  function automatic [16:0] diff17;
-    input [15:0] p;
-    input [15:0] q;
-    begin
-      diff17 = {p[15], p} - {q[15], q};
-    end
-  endfunction
+`include "mrca_fixed_functions.vh"  // diff17
 
   // ---------------------------------------------------------------- stages
   reg signed [16:0] s1_dx_q, s1_dy_q;

@@ -227,7 +227,6 @@ module neighbour_select_pairs #(
     end
   end
 
-
   // Each lane's result beat after the row's last j, and whether it has a robot.
   wire [OutWidth*Lanes-1:0] lane_result;
   wire [Lanes-1:0]          lane_active;   // in s3: robot s3_i + l exists
