@@ -8,11 +8,15 @@ architecture (or --arch, and --config for parameters such as the neighbour
 selection), and writes one JSON document with the medians, the options and
 the machine it ran on; prints a table. The real-time factor is robot seconds per wall second
 (summary.json's real_time_factor); cpu_rtf is robot seconds per CPU second of
-the mrca process, which a machine shared with other jobs disturbs less.
+the mrca process, which a machine shared with other jobs disturbs less;
+process_wall_s the whole process (writing the outputs included) and
+max_rss_mb its peak memory. --trace-steps N records the transaction trace of
+the first N control steps, as `mrca run` does by default (100); the default
+here is 0, the loop alone.
 
 Usage: run_closed_loop_bench.py --mrca PATH [--robots 3,16,64] [--reps 3]
                                 [--duration S] [--arch A.json] [--config C.json]
-                                [--out FILE.json]
+                                [--trace-steps N] [--out FILE.json]
 """
 
 import argparse
@@ -30,8 +34,9 @@ from bench_host import children_cpu_s, machine_info  # noqa: E402
 from peer_orca import recorded_command  # noqa: E402
 
 
-def run_once(mrca, scene, out_dir, duration, arch, config):
-    args = [mrca, "run", scene, "--out", out_dir, "--no-plot", "--trace-steps", "0", "--log-level", "error"]
+def run_once(mrca, scene, out_dir, duration, arch, config, trace_steps=0):
+    args = [mrca, "run", scene, "--out", out_dir, "--no-plot", "--trace-steps", str(trace_steps),
+            "--log-level", "error"]
     if duration:
         args += ["--duration", str(duration)]
     if arch:
@@ -40,11 +45,16 @@ def run_once(mrca, scene, out_dir, duration, arch, config):
         args += ["--config", config]
     cpu0 = children_cpu_s()
     t0 = time.monotonic()
-    p = subprocess.run(args, capture_output=True, text=True)
-    wall = time.monotonic() - t0
-    cpu = children_cpu_s() - cpu0
-    if p.returncode != 0:
-        sys.exit("mrca run failed (%d): %s" % (p.returncode, p.stderr.strip()))
+    with tempfile.TemporaryFile("w+") as err:
+        # wait4: this process's own peak memory (ru_maxrss, KiB on Linux).
+        p = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=err, text=True)
+        _, status, usage = os.wait4(p.pid, 0)
+        p.returncode = os.waitstatus_to_exitcode(status)
+        wall = time.monotonic() - t0
+        cpu = children_cpu_s() - cpu0
+        if p.returncode != 0:
+            err.seek(0)
+            sys.exit("mrca run failed (%d): %s" % (p.returncode, err.read().strip()))
     with open(os.path.join(out_dir, "summary.json")) as f:
         s = json.load(f)
     return {
@@ -53,6 +63,7 @@ def run_once(mrca, scene, out_dir, duration, arch, config):
         "robot_s": s["end_s"],
         "wall_s": s["wall_s"],
         "process_wall_s": wall,
+        "max_rss_mb": usage.ru_maxrss / 1024.0,
         "cpu_s": cpu,
         "all_reached": s["all_reached"],
         "reached": s["reached_count"],
@@ -74,8 +85,12 @@ def main():
     ap.add_argument("--duration", type=float, default=0, help="robot-time limit (default: the scene's)")
     ap.add_argument("--arch", default="", help="architecture file (default: mrca's, thesis-parallel)")
     ap.add_argument("--config", default="", help="parameters file, e.g. a neighbour selection (docs/config.md)")
+    ap.add_argument("--trace-steps", type=int, default=0,
+                    help="transaction trace of the first N steps (mrca run's default is 100; here 0)")
     ap.add_argument("--out", default="", help="write the JSON here (default: stdout only)")
     o = ap.parse_args()
+    if o.trace_steps < 0:
+        sys.exit("run_closed_loop_bench.py: --trace-steps: expected 0 or more, got %d" % o.trace_steps)
     if not o.mrca or not os.path.isfile(o.mrca):
         sys.exit("run_closed_loop_bench.py: --mrca PATH to the mrca binary is required")
     for field in ("arch", "config"):
@@ -102,7 +117,7 @@ def main():
             runs = []
             for k in range(o.reps):
                 runs.append(run_once(o.mrca, scene, os.path.join(tmp, "run%d_%d" % (n, k)), o.duration,
-                                     o.arch, o.config))
+                                     o.arch, o.config, o.trace_steps))
                 print("  circle %d, run %d: RTF %.3f (cpu %.3f), %.1f s robot time in %.1f s"
                       % (n, k + 1, runs[-1]["real_time_factor"], runs[-1]["cpu_rtf"], runs[-1]["robot_s"],
                          runs[-1]["wall_s"]), file=sys.stderr)
@@ -113,6 +128,8 @@ def main():
                 "median_real_time_factor": statistics.median(r["real_time_factor"] for r in runs),
                 "median_cpu_rtf": statistics.median(r["cpu_rtf"] for r in runs),
                 "median_wall_s": statistics.median(r["wall_s"] for r in runs),
+                "median_process_wall_s": statistics.median(r["process_wall_s"] for r in runs),
+                "median_max_rss_mb": statistics.median(r["max_rss_mb"] for r in runs),
                 "robot_s": runs[0]["robot_s"],
                 "deadline_misses": runs[0]["deadline_misses"],
                 "all_reached": runs[0]["all_reached"],
@@ -128,6 +145,7 @@ def main():
             "command": recorded_command("run_closed_loop_bench.py", sys.argv[1:]),
             "architecture": arch,
             "config": config,
+            "trace_steps": o.trace_steps,
             "machine": machine,
             "results": results,
         }
@@ -137,12 +155,14 @@ def main():
                 f.write(text)
         else:
             sys.stdout.write(text)
-        print("\n%7s %10s %10s %10s %9s %8s %9s %10s" % ("robots", "RTF", "cpu RTF", "robot s", "wall s",
-                                                       "reached", "contacts", "p99 cyc"), file=sys.stderr)
+        print("\n%7s %10s %10s %10s %9s %10s %8s %8s %9s %10s"
+              % ("robots", "RTF", "cpu RTF", "robot s", "wall s", "process s", "RSS MB", "reached", "contacts",
+                 "p99 cyc"), file=sys.stderr)
         for r in results:
-            print("%7d %10.3f %10.3f %10.1f %9.1f %8s %9d %10d"
+            print("%7d %10.3f %10.3f %10.1f %9.1f %10.1f %8.0f %8s %9d %10d"
                   % (r["robots"], r["median_real_time_factor"], r["median_cpu_rtf"], r["robot_s"],
-                     r["median_wall_s"], "%d/%d" % (r["runs"][0]["reached"], r["robots"]), r["contacts"],
+                     r["median_wall_s"], r["median_process_wall_s"], r["median_max_rss_mb"],
+                     "%d/%d" % (r["runs"][0]["reached"], r["robots"]), r["contacts"],
                      r["latency_p99_cycles"]), file=sys.stderr)
         print("(medians of %d runs; %d CPUs, %s)" % (o.reps, machine["nproc"], machine["cpu_model"]),
               file=sys.stderr)

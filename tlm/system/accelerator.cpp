@@ -87,9 +87,9 @@ UnitPool& Accelerator::add_pool(const char* kind, const std::string& base, std::
     auto observe = [this, kind](protocol::UnitTarget& t) {
         if (trace_ == nullptr) return;
         TraceRecorder* tr = trace_;
-        const std::string instance = t.name(), process = kind;
-        t.set_observer([tr, instance, process](const protocol::TransactionTiming& x) {
-            tr->record(process, instance, process, x.accept.value(), (x.ready - x.accept).value(), x.tuser);
+        TraceRecorder::Track* track = tr->track(kind, t.name());
+        t.set_observer([tr, track](const protocol::TransactionTiming& x) {
+            tr->record(*track, x.accept.value(), (x.ready - x.accept).value(), x.tuser);
         });
     };
     for (std::size_t j = 0; j < k; ++j) {
@@ -111,9 +111,9 @@ void Accelerator::build_pools() {
     ControlPlane& control = *control_;
     if (trace_ != nullptr) {
         TraceRecorder* tr = trace_;
-        const std::string instance = control.target().name();
-        control.target().set_observer([tr, instance](const protocol::TransactionTiming& x) {
-            tr->record("scheduler", instance, "scheduler", x.accept.value(), (x.ready - x.accept).value(), x.tuser);
+        TraceRecorder::Track* track = tr->track("scheduler", control.target().name());
+        control.target().set_observer([tr, track](const protocol::TransactionTiming& x) {
+            tr->record(*track, x.accept.value(), (x.ready - x.accept).value(), x.tuser);
         });
     }
     // The pools of a unit kind whose clients are the controllers: one shared

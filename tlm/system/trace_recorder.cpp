@@ -2,17 +2,33 @@
 
 #include <algorithm>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 namespace mrca::system {
 
+namespace {
+
+// nlohmann's own formatting of a number or a string (the trace's bytes stay
+// those of a dumped document), without building one.
+std::string num(double x) { return nlohmann::json(x).dump(); }
+std::string str(const std::string& s) { return nlohmann::json(s).dump(); }
+
+}  // namespace
+
+TraceRecorder::Track* TraceRecorder::track(const std::string& kind, const std::string& instance) {
+    tracks_.push_back(Track{kind, instance, 0, 0});
+    return &tracks_.back();
+}
+
 int TraceRecorder::pid_of(const std::string& kind) {
     auto it = pids_.find(kind);
     if (it != pids_.end()) return it->second;
     const int pid = static_cast<int>(pids_.size()) + 1;
     pids_.emplace(kind, pid);
+    kinds_.push_back(kind);
     return pid;
 }
 
@@ -25,15 +41,24 @@ int TraceRecorder::tid_of(int pid, const std::string& instance) {
     return tid;
 }
 
-void TraceRecorder::record(const std::string& kind, const std::string& instance, const std::string& name,
-                           uint64_t start_ps, uint64_t duration_ps, int robot) {
+void TraceRecorder::record(Track& t, uint64_t start_ps, uint64_t duration_ps, int robot) {
     if (!enabled_) return;
-    const int pid = pid_of(kind);
-    events_.push_back({pid, tid_of(pid, instance), name, start_ps, duration_ps, robot});
+    if (t.pid == 0) {
+        t.pid = pid_of(t.kind);
+        t.tid = tid_of(t.pid, t.instance);
+    }
+    events_.push_back({t.pid, t.tid, start_ps, duration_ps, robot});
 }
 
 std::string TraceRecorder::to_json() const {
-    using nlohmann::json;
+    std::ostringstream s;
+    write_json(s);
+    return s.str();
+}
+
+// The document nlohmann would dump: objects with their keys in sorted order,
+// no spaces.
+void TraceRecorder::write_json(std::ostream& out) const {
     // Slots per track: events in start order (longer first on ties, so a
     // span that starts with another holds it), each into the lowest slot
     // whose last event has ended by its start.
@@ -46,10 +71,10 @@ std::string TraceRecorder::to_json() const {
         return x.duration_ps > y.duration_ps;
     });
     std::vector<int> slot_of(events_.size(), 0);
-    std::map<int, std::vector<uint64_t>> slot_ends;  // tid -> end of each slot's last event
+    std::vector<std::vector<uint64_t>> slot_ends(tids_.size() + 1);  // tid -> end of each slot's last event
     for (const std::size_t i : order) {
         const Event& e = events_[i];
-        std::vector<uint64_t>& ends = slot_ends[e.tid];
+        std::vector<uint64_t>& ends = slot_ends[static_cast<std::size_t>(e.tid)];
         std::size_t s = 0;
         while (s < ends.size() && ends[s] > e.start_ps) ++s;
         if (s == ends.size()) ends.push_back(0);
@@ -58,38 +83,55 @@ std::string TraceRecorder::to_json() const {
     }
     // Slot 0 keeps the instance's tid; further slots get tids after all of them.
     int next_tid = static_cast<int>(tids_.size()) + 1;
-    std::map<std::pair<int, int>, int> slot_tid;  // (tid, slot) -> tid
-    json events = json::array();
-    for (const auto& [kind, pid] : pids_)
-        events.push_back({{"ph", "M"}, {"name", "process_name"}, {"pid", pid}, {"tid", 0}, {"args", {{"name", kind}}}});
+    std::vector<std::vector<int>> slot_tid(tids_.size() + 1);  // tid -> its slots' tids
+    bool first = true;
+    auto open = [&] {
+        if (!first) out << ',';
+        first = false;
+    };
+    out << "{\"displayTimeUnit\":\"ns\",\"traceEvents\":[";
+    for (const auto& [kind, pid] : pids_) {
+        open();
+        out << "{\"args\":{\"name\":" << str(kind) << "},\"name\":\"process_name\",\"ph\":\"M\",\"pid\":" << pid
+            << ",\"tid\":0}";
+    }
     for (const auto& [key, tid] : tids_) {
-        const std::size_t slots = slot_ends.count(tid) > 0 ? slot_ends.at(tid).size() : 1;
+        const std::vector<uint64_t>& ends = slot_ends[static_cast<std::size_t>(tid)];
+        const std::size_t slots = ends.empty() ? 1 : ends.size();
         for (std::size_t s = 0; s < slots; ++s) {
             const int t = s == 0 ? tid : next_tid++;
-            slot_tid[{tid, static_cast<int>(s)}] = t;
+            slot_tid[static_cast<std::size_t>(tid)].push_back(t);
             const std::string name = s == 0 ? key.second : key.second + " #" + std::to_string(s);
-            events.push_back({{"ph", "M"}, {"name", "thread_name"}, {"pid", key.first}, {"tid", t},
-                              {"args", {{"name", name}}}});
+            open();
+            out << "{\"args\":{\"name\":" << str(name) << "},\"name\":\"thread_name\",\"ph\":\"M\",\"pid\":"
+                << key.first << ",\"tid\":" << t << '}';
             // Keeps an instance's slots together, in slot order, in the viewer.
-            events.push_back({{"ph", "M"}, {"name", "thread_sort_index"}, {"pid", key.first}, {"tid", t},
-                              {"args", {{"sort_index", tid * 1024 + static_cast<int>(s)}}}});
+            open();
+            out << "{\"args\":{\"sort_index\":" << tid * 1024 + static_cast<int>(s)
+                << "},\"name\":\"thread_sort_index\",\"ph\":\"M\",\"pid\":" << key.first << ",\"tid\":" << t << '}';
         }
     }
+    std::vector<std::string> names;  // pid - 1 -> the kind, escaped
+    for (const std::string& k : kinds_) names.push_back(str(k));
     for (std::size_t i = 0; i < events_.size(); ++i) {
         const Event& e = events_[i];
+        open();
+        out << '{';
+        if (e.robot >= 0) out << "\"args\":{\"robot\":" << e.robot << "},";
         // Trace-event timestamps are microseconds; keep picosecond precision as fractions.
-        json ev = {{"ph", "X"}, {"name", e.name}, {"pid", e.pid}, {"tid", slot_tid.at({e.tid, slot_of[i]})},
-                   {"ts", static_cast<double>(e.start_ps) / 1e6}, {"dur", static_cast<double>(e.duration_ps) / 1e6}};
-        if (e.robot >= 0) ev["args"] = {{"robot", e.robot}};
-        events.push_back(std::move(ev));
+        out << "\"dur\":" << num(static_cast<double>(e.duration_ps) / 1e6)
+            << ",\"name\":" << names[static_cast<std::size_t>(e.pid - 1)] << ",\"ph\":\"X\",\"pid\":" << e.pid
+            << ",\"tid\":" << slot_tid[static_cast<std::size_t>(e.tid)][static_cast<std::size_t>(slot_of[i])]
+            << ",\"ts\":" << num(static_cast<double>(e.start_ps) / 1e6) << '}';
     }
-    return json{{"traceEvents", events}, {"displayTimeUnit", "ns"}}.dump();
+    out << "]}";
 }
 
 void TraceRecorder::write(const std::string& path) const {
     std::ofstream out(path);
     if (!out) throw std::runtime_error(path + ": cannot write the trace");
-    out << to_json() << '\n';
+    write_json(out);
+    out << '\n';
     if (!out) throw std::runtime_error(path + ": write error");
 }
 

@@ -6,10 +6,16 @@
 // complete events on one track must nest, which overlapping ones do not, so
 // each instance gets one track per in-flight slot ("cd3", "cd3 #1", ...):
 // a transaction takes the lowest slot free at its start.
+// Recording is per transaction, so it is cheap: a unit's observer holds its
+// Track (ids resolved at its first transaction, in the order transactions
+// come, which numbers pids and tids), an event is 32 bytes, and the JSON is
+// streamed out at the end rather than built as a document.
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <map>
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,10 +24,17 @@ namespace mrca::system {
 
 class TraceRecorder {
   public:
-    // One transaction on unit `instance` of block `kind`: start and duration
-    // in picoseconds of simulated time; `robot` is the TUSER id (-1: none).
-    void record(const std::string& kind, const std::string& instance, const std::string& name,
-                uint64_t start_ps, uint64_t duration_ps, int robot);
+    // One unit instance of a block kind; the recorder owns it (the pointer
+    // stays valid for the recorder's life).
+    struct Track {
+        std::string kind, instance;
+        int pid = 0, tid = 0;  // 0: not seen yet
+    };
+    Track* track(const std::string& kind, const std::string& instance);
+
+    // One transaction on `t`, named by its kind: start and duration in
+    // picoseconds of simulated time; `robot` is the TUSER id (-1: none).
+    void record(Track& t, uint64_t start_ps, uint64_t duration_ps, int robot);
 
     std::size_t size() const { return events_.size(); }
     bool enabled() const { return enabled_; }
@@ -30,11 +43,11 @@ class TraceRecorder {
     // Writes the whole trace; throws std::runtime_error naming the path on failure.
     void write(const std::string& path) const;
     std::string to_json() const;
+    void write_json(std::ostream& out) const;
 
   private:
     struct Event {
         int pid, tid;
-        std::string name;
         uint64_t start_ps, duration_ps;
         int robot;
     };
@@ -42,8 +55,10 @@ class TraceRecorder {
     int tid_of(int pid, const std::string& instance);
 
     bool enabled_ = true;
+    std::deque<Track> tracks_;
     std::map<std::string, int> pids_;
     std::map<std::pair<int, std::string>, int> tids_;
+    std::vector<std::string> kinds_;  // pid - 1 -> kind: an event's name
     std::vector<Event> events_;
 };
 
