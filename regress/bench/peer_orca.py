@@ -29,6 +29,11 @@ accelerator"); --timed runs the timed model instead (minutes per run at 32
 robots). ODE costs about 8 us per robot and 1 ms step, so ODE scenes stop at
 --ode-max-robots.
 
+--config FILE gives every run a parameter file (docs/config.md): the
+accelerator's policies take all of it, ORCA the parameters it shares with
+them (v_max, the preferred speed's gain path_planner.gain_q8_8, the target
+tolerance), so both sides see the same change.
+
   python3 regress/bench/peer_orca.py --mrca build/app/mrca --out out/peer_orca
 """
 import argparse
@@ -378,6 +383,9 @@ def main():
                          "join the tables (e.g. --policies rvo after a change of the rvo policy)")
     ap.add_argument("--resume", action="store_true",
                     help="reuse the runs that a previous, interrupted call completed in --out")
+    ap.add_argument("--config", metavar="FILE",
+                    help="parameter file for every run (docs/config.md; ORCA takes v_max, the planner gain and the "
+                         "tolerance from it)")
     a = ap.parse_args()
 
     def bad(field, problem):
@@ -388,6 +396,21 @@ def main():
     for p in policies:
         if p not in POLICIES:
             bad("--policies", f"unknown policy '{p}' ({', '.join(POLICIES)})")
+
+    config, extra = None, []
+    if a.config:
+        try:
+            with open(a.config) as f:
+                config = json.load(f)
+        except (OSError, ValueError) as e:
+            bad("--config", f"{a.config}: {e}")
+        if not isinstance(config, dict):
+            bad("--config", f"{a.config}: expected a JSON object of parameters")
+        # mrca's own check, before any run: one line naming the field.
+        p = subprocess.run([a.mrca, "eval", "--dump-config", "--config", a.config], capture_output=True, text=True)
+        if p.returncode != 0:
+            bad("--config", (p.stderr.strip().splitlines() or ["refused by mrca"])[-1])
+        extra = ["--config", os.path.abspath(a.config)]
 
     specs = scene_specs(a.max_robots, a.quick)
     kept = []
@@ -406,7 +429,7 @@ def main():
     rows, t0 = [], time.monotonic()
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
         model = "timed" if a.timed else "golden"
-        futures = {pool.submit(run_one, a.mrca, a.out, *j, a.resume, model): j for j in jobs}
+        futures = {pool.submit(run_one, a.mrca, a.out, *j, a.resume, model, extra): j for j in jobs}
         failed = 0
         for k, fut in enumerate(concurrent.futures.as_completed(futures), 1):
             s, w, p = futures[fut]
@@ -439,7 +462,7 @@ def main():
     commit = source_commit()
     with open(os.path.join(a.out, "config.json"), "w") as f:
         json.dump({"commit": commit, "command": recorded_command("peer_orca.py", sys.argv[1:]),
-                   "accelerator_model": model,
+                   "accelerator_model": model, "config": config,
                    "worlds": worlds, "policies": {p: POLICIES[p][0] for p in policies},
                    "max_robots": a.max_robots, "mrca_max_robots": a.mrca_max_robots,
                    "ode_max_robots": a.ode_max_robots,

@@ -177,6 +177,40 @@ class PeerOrcaTest(mrca_unittest.SceneCase):
                 self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
                 self.assertIn(option, p.stderr)
 
+    def test_config_reaches_every_run_accelerator_and_orca_alike(self):
+        # A faster approach to the target (the preferred speed's gain, which
+        # the path planner and ORCA share) shortens both policies' head-on.
+        self.orca_or_skip()
+        cfg = os.path.join(self.tmp, "gain.json")
+        with open(cfg, "w") as f:
+            json.dump({"path_planner": {"gain_q8_8": 1024}}, f)
+        common = ("--quick", "--worlds", "kinematic", "--policies", "rvo,orca-turn", "--jobs", "2")
+        makespan = {}
+        for name, extra in (("default", ()), ("gain", ("--config", cfg))):
+            out = os.path.join(self.tmp, name)
+            p = bench(*common, "--out", out, *extra)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(os.path.join(out, "peer_orca.csv")) as f:
+                rows = list(csv.DictReader(f))
+            makespan[name] = {r["policy"]: float(r["makespan_s"]) for r in rows if r["scene"] == "head_on"}
+            for r in rows:
+                with open(os.path.join(out, "runs", r["scene"], "kinematic-%s" % r["policy"], "config.json")) as f:
+                    run = json.load(f)
+                self.assertEqual(run["accelerator"]["path_planner"]["gain_q8_8"], 1024 if extra else 256, r)
+            with open(os.path.join(out, "config.json")) as f:
+                self.assertEqual(json.load(f)["config"], {"path_planner": {"gain_q8_8": 1024}} if extra else None)
+        for policy in ("rvo", "orca-turn"):
+            self.assertLess(makespan["gain"][policy], makespan["default"][policy] - 0.5, policy)
+        # A parameter mrca refuses stops the comparison before any run.
+        with open(cfg, "w") as f:
+            json.dump({"path_planner": {"gian": 1}}, f)
+        p = bench("--quick", "--out", os.path.join(self.tmp, "bad"), "--config", cfg)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+        self.assertIn("--config", p.stderr)
+        self.assertIn("path_planner.gian", p.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp, "bad", "runs")))
+
     def test_unknown_policy_rejected_in_one_line_naming_the_option(self):
         p = bench("--policies", "rvo,orca-magic", "--out", os.path.join(self.tmp, "bad"))
         self.assertEqual(p.returncode, 2, p.stderr)
