@@ -57,6 +57,7 @@ struct RunOptions {
     double duration_s = 0;
     uint64_t seed = 0;
     std::size_t trace_steps = 100;
+    std::size_t trace_events = 1'000'000;  // the trace stops after the step that reaches it (0: no cap)
     bool no_plot = false;
     CLI::Option* policy_opt = nullptr;
     CLI::Option* arch_opt = nullptr;
@@ -362,6 +363,7 @@ int run(const RunOptions& o) {
     cosim::LoopConfig cfg = cfg_of(o, s, params);
     cfg.arch = arch;
     cfg.trace_steps = o.trace_steps;
+    cfg.trace_max_events = o.trace_events;
     cfg.units = swap.factories();
     cfg.world = world::parse_world_kind(o.world);
     if (cosim::is_software_policy(o.policy)) cfg.software_policy = o.policy;
@@ -431,6 +433,8 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
                      {"arrival_stopped_tolerance_m", r.stopped_tolerance_m},
                      {"trace_steps", o.trace_steps},
                      {"physics_step_s", scenario::kPhysicsStep_s}};
+    // Only when not the default, so that earlier runs keep their bytes.
+    if (o.trace_events != RunOptions{}.trace_events) config["run"]["trace_events"] = o.trace_events;
     // Only when they differ from the defaults, so ODE runs under the
     // accelerator keep their bytes.
     if (o.world != "ode") config["run"]["world"] = o.world;
@@ -468,8 +472,10 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
     }
     files.push_back((dir / "trajectories.csv").string());
     if (traced) {
+        const bool capped = r.trace_steps_recorded < std::min<std::size_t>(r.steps_answered, o.trace_steps);
         std::string t = (dir / "trace.json").string() + " (" + std::to_string(r.trace_steps_recorded) + " of " +
-                        std::to_string(r.steps_answered) + " steps; --trace-steps)";
+                        std::to_string(r.steps_answered) + " steps; " +
+                        (capped ? std::to_string(trace.size()) + " transactions, --trace-events)" : "--trace-steps)");
         files.push_back(t);
     }
     files.push_back((dir / "config.json").string());
@@ -527,6 +533,12 @@ Command add_run_command(CLI::App& app) {
     o->controller_opt = sub->add_option("--controller", o->controller, "Wheel controller (overrides the scenario's)")
                             ->check(CLI::IsMember(control::wheel_controller_names()));
     sub->add_option("--trace-steps", o->trace_steps, "Transaction trace of the first N control steps (0: no trace)")
+        ->type_name("N")
+        ->check(CLI::Range(0, 1000000000))
+        ->capture_default_str();
+    sub->add_option("--trace-events", o->trace_events,
+                    "The trace stops after the step in which it holds N transactions (about 100 bytes each in "
+                    "trace.json; 0: no cap)")
         ->type_name("N")
         ->check(CLI::Range(0, 1000000000))
         ->capture_default_str();

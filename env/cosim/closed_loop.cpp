@@ -328,7 +328,12 @@ void RobotWorld::port_thread() {
         inbox_rows_ = rows;
         inbox_time_ = answered;
         inbox_full_ = true;
-        if (trace_ != nullptr && result_.steps_answered >= cfg_.trace_steps) trace_->set_enabled(false);
+        if (trace_ != nullptr && trace_->enabled() &&
+            (result_.steps_answered >= cfg_.trace_steps ||
+             (cfg_.trace_max_events != 0 && trace_->size() >= cfg_.trace_max_events))) {
+            trace_->set_enabled(false);
+            traced_steps_ = result_.steps_answered;
+        }
     }
 }
 
@@ -440,9 +445,12 @@ void RobotWorld::finish() {
     }
     if (accelerator_ != nullptr) {
         result_.watchdog_trips = accelerator_->control().watchdog_trips();
-        result_.trace_steps_recorded = trace_ == nullptr ? 0
-                                                         : static_cast<std::size_t>(std::min<uint64_t>(
-                                                               result_.steps_answered, cfg_.trace_steps));
+        // Still recording at the end: every step answered so far.
+        result_.trace_steps_recorded =
+            trace_ == nullptr ? 0
+            : trace_->enabled()
+                ? static_cast<std::size_t>(std::min<uint64_t>(result_.steps_answered, cfg_.trace_steps))
+                : static_cast<std::size_t>(std::min<uint64_t>(traced_steps_, cfg_.trace_steps));
         result_.accelerator_report = system::latency_report(*accelerator_);
     }
     finished_ = true;

@@ -64,8 +64,12 @@ struct LoopConfig {
     // accelerator's latest command for the robot is "reached" (stop).
     std::optional<double> tolerance_m;
     double stopped_factor = 2.0;
-    // The transaction trace records the first trace_steps steps only (0: none).
+    // The transaction trace records the first trace_steps steps only (0: none),
+    // and stops after the step in which it reaches trace_max_events
+    // transactions (0: no cap), so that a large scene's default trace stays
+    // about 100 MB.
     std::size_t trace_steps = 100;
+    std::size_t trace_max_events = 1'000'000;
     // Called at every control-period boundary (for a progress line).
     std::function<void(const LoopProgress&)> progress;
     // The update_unit / collision_unit pools' units (empty: TLM; the RTL
@@ -199,6 +203,7 @@ class RobotWorld : public sc_core::sc_module {
     LoopConfig cfg_;
     const system::Accelerator* accelerator_;  // null with a software policy
     system::TraceRecorder* trace_;
+    uint64_t traced_steps_ = 0;  // steps answered when the trace stopped recording
     std::unique_ptr<protocol::TimedInitiator> port_;
     std::unique_ptr<SoftwarePolicy> policy_;
     std::unique_ptr<world::Physics> world_;

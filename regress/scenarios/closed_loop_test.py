@@ -446,6 +446,38 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
 
     # ------------------------------------------------------------ files
 
+    def test_trace_stops_after_the_step_that_reaches_its_transaction_cap(self):
+        # A large scene's default trace would be gigabytes: --trace-events
+        # caps it (default 1,000,000), at a step boundary.
+        out = os.path.join(self.tmp, "capped")
+        p = mrca(["run", "--out", out, "--duration", "20", "--no-plot", "--trace-events", "500"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("transactions, --trace-events)", p.stdout)
+        with open(os.path.join(out, "summary.json")) as f:
+            t = json.load(f)["trace"]
+        self.assertFalse(t["complete"])
+        self.assertEqual(t["step_cap"], 100)
+        self.assertGreater(t["steps_recorded"], 1)
+        self.assertLess(t["steps_recorded"], 100)
+        self.assertGreaterEqual(t["events"], 500)
+        with open(os.path.join(out, "trace.json")) as f:
+            events = [e for e in json.load(f)["traceEvents"] if e["ph"] == "X"]
+        self.assertEqual(len(events), t["events"])
+        steps = sorted(e["ts"] for e in events if e["name"] == "scheduler")
+        self.assertEqual(len(steps), t["steps_recorded"], "whole steps only")
+        self.assertLess(len([e for e in events if e["ts"] < steps[-1]]), 500, "it stops at the step that reached the cap")
+        with open(os.path.join(out, "config.json")) as f:
+            self.assertEqual(json.load(f)["run"]["trace_events"], 500)
+        # 0: no cap, the first --trace-steps steps.
+        out = os.path.join(self.tmp, "uncapped")
+        p = mrca(["run", "--out", out, "--duration", "20", "--no-plot", "--trace-events", "0", "--trace-steps", "30"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(os.path.join(out, "summary.json")) as f:
+            self.assertEqual(json.load(f)["trace"]["steps_recorded"], 30)
+        p = mrca(["run", "--out", out, "--trace-events", "-1"])
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("--trace-events", p.stderr)
+
     def test_default_scene_writes_summary_config_trajectories_trace_and_plot(self):
         out = os.path.join(self.tmp, "default")
         p = mrca(["run", "--out", out, "--duration", "20", "--trace-steps", "5"])
