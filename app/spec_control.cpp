@@ -68,6 +68,9 @@ std::vector<std::pair<std::string, long>> accelerator_params(const ControlOption
     if (a.collision_unit.micro_architecture == "pipelined" && a.collision_unit.cd_stages() != 6)
         v.emplace_back("CdStages", a.collision_unit.cd_stages());
     if (a.overlapped_controller) v.emplace_back("CtrlOverlap", 1);
+    // Shared target checkers, at most one per robot (as mrca synth sets them).
+    if (a.target_checkers != 0)
+        v.emplace_back("TargetCheckers", std::min<long>(a.target_checkers, static_cast<long>(o.robots)));
     return v;
 }
 
@@ -532,10 +535,15 @@ std::string datasheet(const ControlOptions& o, const std::vector<RtlPort>& ports
       << map_table(command_map(), 80) << "\n";
     std::map<std::size_t, std::vector<long>> by_n;
     for (const Step& s : steps) by_n[s.robots.size()].push_back(static_cast<long>(s.cycles));
+    const std::string checkers =
+        o.arch.target_checkers == 0
+            ? std::string()
+            : " plus ceil(n / " + std::to_string(std::min<std::size_t>(o.arch.target_checkers, o.robots)) +
+                  ") with the shared target checkers (`TargetCheckers`: that many robots a cycle)";
     d << "## Timing\n\n"
       << "Latency as AMD PG085 defines it: from the rising edge that accepts the step beat to the first edge after "
          "which the commands TVALID is high. It depends on the data: " << o.arch.scheduler_cycles
-      << " target-checker cycles, one prediction (update-unit latency + 1 to take the result), the barrier "
+      << " target-checker cycles" << checkers << ", one prediction (update-unit latency + 1 to take the result), the barrier "
          "(1 cycle), then per controller the sum over its candidates of one update-unit prediction, one batch of "
          "n-1 collision-unit beats (n-1 beats and the unit's latency, fewer with several units or a pipelined unit) "
          "and a velocity selection, each followed by one decision cycle; the slowest controller (and, with shared "
@@ -543,7 +551,7 @@ std::string datasheet(const ControlOptions& o, const std::vector<RtlPort>& ports
          "at its target takes the fixed part only, SchedulerCycles + 1 (the prediction request) + the update "
          "unit's latency + 1 (the result taken) + 1 (the barrier) = "
       << o.arch.scheduler_cycles + o.arch.update_unit.latency + 3
-      << " cycles with per-robot update units. The timed model's step latency over this package's "
+      << " cycles with per-robot update units" << (checkers.empty() ? "" : ", plus the shared checkers' cycles") << ". The timed model's step latency over this package's "
       << steps.size() << " steps (its `cycles`, what the testbench checks per step):\n\n"
       << "| robots | steps | min | median | max |\n|---|---|---|---|---|\n";
     for (const auto& [n, v] : by_n)
@@ -1211,9 +1219,6 @@ void check_control(const ControlOptions& o) {
         throw UsageError("--arch: scheduler_cycles: the RTL scheduler takes 2 and the controller 1 (the architecture "
                          "sets " + std::to_string(o.arch.scheduler_cycles) + " / " +
                          std::to_string(o.arch.controller_cycles) + ")");
-    if (o.arch.target_checkers != 0)
-        throw UsageError("--arch: target_checkers: the package's top is generated with one target checker per robot "
-                         "(the architecture sets " + std::to_string(o.arch.target_checkers) + ")");
     if (o.robots > 255)
         throw UsageError("--robots: the RTL top holds at most 255 robots (NMax), and " + std::to_string(o.robots) +
                          " are asked for");

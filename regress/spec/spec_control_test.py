@@ -73,14 +73,27 @@ class SimulatorTest(ControlCase):
         self.assertEqual(len(out.splitlines()), 8, out)
 
     def test_other_architectures_and_the_thesis_policy_pass_on_icarus(self):
+        shared = os.path.join(self.tmp, "shared_checkers.json")
+        with open(shared, "w") as f:
+            json.dump({"name": "shared-checkers", "target_checkers": 2}, f)
         for name, options in [("serial_cordic", ["--arch", os.path.join(REPO, "arch", "serial_cordic.json")]),
                               ("all_shared", ["--arch", os.path.join(REPO, "arch", "all_shared.json")]),
-                              # four micro-rotations per CORDIC stage, the overlapped controller schedule
+                              # 3-stage collision units, four micro-rotations per CORDIC stage, the
+                              # overlapped controller schedule
                               ("fast_3", ["--arch", os.path.join(REPO, "arch", "fast_3.json")]),
+                              # two target checkers for the three robots: the controllers start 2 cycles later
+                              ("shared_checkers", ["--arch", shared]),
                               ("thesis", ["--policy", "thesis"])]:
             pkg = self.spec(*options, out="pkg_" + name)
             ok, log = self.icarus(pkg)
             self.assertTrue(ok, name + ":\n" + log)
+        pkg = os.path.join(self.tmp, "pkg_shared_checkers")
+        ok, log = self.icarus(pkg, "scheduler")
+        self.assertTrue(ok, log)
+        self.assertIn("ceil(n / 2) with the shared target checkers", open(os.path.join(pkg, "blocks", "accelerator.md")).read())
+        # The testbench checks each step's cycles: the one-checker-per-robot top fails them.
+        ok, _ = self.icarus(pkg, params={"TargetCheckers": 0})
+        self.assertFalse(ok)
         # the shared pools' steps come grouped by N, the top reset before each group
         resets = open(os.path.join(self.tmp, "pkg_all_shared", "vectors", "accelerator", "reset.hex")).read().split()
         self.assertEqual(resets.count("1"), ROBOTS - 1)
@@ -210,12 +223,7 @@ class DatasheetTest(ControlCase):
                                 "%s: %s" % (page, link))
 
     def test_bad_steps_and_robots_are_one_line_and_exit_2(self):
-        # The package's top has a target checker per robot: shared ones are refused.
-        shared = os.path.join(self.tmp, "shared_checkers.json")
-        with open(shared, "w") as f:
-            json.dump({"name": "shared-checkers", "target_checkers": 2}, f)
-        for args, field in [(["--steps", "0"], "--steps"), (["--robots", "300"], "--robots"),
-                            (["--arch", shared], "target_checkers")]:
+        for args, field in [(["--steps", "0"], "--steps"), (["--robots", "300"], "--robots")]:
             p = subprocess.run([MRCA, "spec", "--out", os.path.join(self.tmp, "x")] + args, capture_output=True,
                                text=True, timeout=60)
             self.assertEqual(p.returncode, 2, (args, p.stderr))
