@@ -583,17 +583,17 @@ std::vector<BlockSpec> blocks(const golden::ControllerParams& p, const system::A
         out.push_back(b);
     }
     {
-        // The architecture's own pipeline depth, when not the default 6 (the
+        // The architecture's own pipeline depth, when not the default (the
         // testbench parameter only then: the other packages stay as they were).
         const system::UnitConfig& cd = arch.collision_unit;
-        const unsigned stages = cd.micro_architecture == "pipelined" ? cd.cd_stages() : 6;
+        const unsigned stages = cd.cd_stages_param();
         BlockSpec b{"collision_unit", "collision_unit", "cd",
                     {{"Pipelined", 0}, {"Policy", policy}, {"TauQ8_8", p.cd.tau.raw()}}, {}, {}};
-        if (stages != 6) b.params.emplace_back("Stages", 6);
+        if (stages != 0) b.params.emplace_back("Stages", system::UnitConfig::kDefaultCdStages);
         for (const char* m : {"iterative", "pipelined"})
             b.variants.push_back(variant("collision_unit", m, m, {{"Pipelined", std::string(m) == "pipelined"}}, c,
-                                         stages == 6 ? cd.micro_architecture : ""));
-        if (stages != 6) b.variants.push_back(stages_variant(stages, c));
+                                         stages == 0 ? cd.micro_architecture : ""));
+        if (stages != 0) b.variants.push_back(stages_variant(stages, c));
         b.sets.push_back({"", axis::Unit::collision_unit, {}, {}, {}, {}, {}, 0});
         out.push_back(b);
     }

@@ -65,12 +65,10 @@ std::vector<std::pair<std::string, long>> accelerator_params(const ControlOption
     v.insert(v.end(), rest.begin(), rest.end());
     // Only when not the defaults, so that the other architectures' packages stay as they were.
     if (a.cordic.rotations_per_stage != 1) v.emplace_back("CordicRotationsPerStage", a.cordic.rotations_per_stage);
-    if (a.collision_unit.micro_architecture == "pipelined" && a.collision_unit.cd_stages() != 6)
-        v.emplace_back("CdStages", a.collision_unit.cd_stages());
+    if (const unsigned s = a.collision_unit.cd_stages_param()) v.emplace_back("CdStages", s);
     if (a.overlapped_controller) v.emplace_back("CtrlOverlap", 1);
     // Shared target checkers, at most one per robot (as mrca synth sets them).
-    if (a.target_checkers != 0)
-        v.emplace_back("TargetCheckers", std::min<long>(a.target_checkers, static_cast<long>(o.robots)));
+    if (a.target_checkers != 0) v.emplace_back("TargetCheckers", a.rtl_target_checkers(o.robots));
     return v;
 }
 
@@ -538,7 +536,7 @@ std::string datasheet(const ControlOptions& o, const std::vector<RtlPort>& ports
     const std::string checkers =
         o.arch.target_checkers == 0
             ? std::string()
-            : " plus ceil(n / " + std::to_string(std::min<std::size_t>(o.arch.target_checkers, o.robots)) +
+            : " plus ceil(n / " + std::to_string(o.arch.rtl_target_checkers(o.robots)) +
                   ") with the shared target checkers (`TargetCheckers`: that many robots a cycle)";
     d << "## Timing\n\n"
       << "Latency as AMD PG085 defines it: from the rising edge that accepts the step beat to the first edge after "

@@ -133,9 +133,8 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
                    {{"Pipelined", a.collision_unit.micro_architecture == "pipelined"},
                     {"Policy", p.policy == golden::Policy::rvo},
                     {"TauQ8_8", p.cd.tau.raw()}}});
-    // The pipelined unit's stages, set only when not the default 6 (as below).
-    if (a.collision_unit.micro_architecture == "pipelined" && a.collision_unit.cd_stages() != 6)
-        all.back().params.emplace_back("Stages", a.collision_unit.cd_stages());
+    // The pipelined unit's stages, set only when not the default (as below).
+    if (const unsigned s = a.collision_unit.cd_stages_param()) all.back().params.emplace_back("Stages", s);
     // Set only when not 1, so that the one-per-stage jobs (and their cached
     // results) stay what they were.
     auto per_stage = [&a](std::vector<std::pair<std::string, long>> params) {
@@ -173,8 +172,7 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
     sched.emplace_back("Tolerance", p.target_tolerance.raw());
     sched.emplace_back("SchedulerCycles", a.scheduler_cycles);
     // Shared target checkers (set only then, as Overlap), at most one per robot.
-    if (a.target_checkers != 0)
-        sched.emplace_back("TargetCheckers", std::min<long>(a.target_checkers, static_cast<long>(slots)));
+    if (a.target_checkers != 0) sched.emplace_back("TargetCheckers", a.rtl_target_checkers(slots));
     // With neighbour selection the scheduler holds the block (rtl/src/scheduler.v).
     const bool select = !golden::selects_all(p.nbr) && slots >= 2;
     if (select) {

@@ -445,12 +445,13 @@ void RobotWorld::finish() {
     }
     if (accelerator_ != nullptr) {
         result_.watchdog_trips = accelerator_->control().watchdog_trips();
-        // Still recording at the end: every step answered so far.
+        // Still recording at the end: every step answered so far; stopped:
+        // the steps answered then (at most trace_steps).
         result_.trace_steps_recorded =
             trace_ == nullptr ? 0
             : trace_->enabled()
                 ? static_cast<std::size_t>(std::min<uint64_t>(result_.steps_answered, cfg_.trace_steps))
-                : static_cast<std::size_t>(std::min<uint64_t>(traced_steps_, cfg_.trace_steps));
+                : static_cast<std::size_t>(traced_steps_);
         result_.accelerator_report = system::latency_report(*accelerator_);
     }
     finished_ = true;

@@ -52,7 +52,14 @@ struct UnitConfig {
     unsigned stages = 0;          // collision_unit pipelined: register stages = latency, 3..6 (0: 6)
 
     // The pipelined collision unit's register stages (its latency).
-    unsigned cd_stages() const { return stages == 0 ? 6 : stages; }
+    static constexpr unsigned kDefaultCdStages = 6;  // rtl/src/collision_unit.v's Stages
+    unsigned cd_stages() const { return stages == 0 ? kDefaultCdStages : stages; }
+    // What the RTL is given as Stages (CdStages in the top): the pipelined
+    // unit's stages when not the default, else 0 (nothing to set, so the
+    // default architectures' syntheses and packages stay as they were).
+    unsigned cd_stages_param() const {
+        return micro_architecture == "pipelined" && cd_stages() != kDefaultCdStages ? cd_stages() : 0;
+    }
 
     // Units per pool for n robots.
     unsigned units(unsigned n_robots) const {
@@ -76,6 +83,11 @@ struct ArchitectureConfig {
     // target checkers (each group's compare is registered).
     unsigned start_cycles(unsigned n_robots) const {
         return scheduler_cycles + (target_checkers == 0 ? 0 : (n_robots + target_checkers - 1) / target_checkers);
+    }
+    // The RTL scheduler's TargetCheckers for `slots` robots: at most one per
+    // robot (more start no sooner), 0 with a checker per robot.
+    unsigned rtl_target_checkers(unsigned slots) const {
+        return target_checkers < slots ? target_checkers : slots;
     }
     unsigned controller_cycles = 1;    // registered decision: from the edge a controller learns an input to its request's handshake
     uint64_t watchdog_cycles = 10'000'000;  // a step longer than this reports itself
