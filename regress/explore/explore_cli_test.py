@@ -450,22 +450,28 @@ class ExploreTest(unittest.TestCase):
 
     # -- beyond one machine --------------------------------------------------------
     def test_two_workers_sharing_a_postgresql_server_equal_one_process(self):
-        doc = dict(MAPPINGS, workload={"generate": "random", "steps": 150, "seed": 5})
+        # The worker starts first and waits for the queue (polling each
+        # second), and the points are slower (600 steps each, not 150), so
+        # the coordinator, alone at -j 1, does not finish the 16 before the
+        # worker has joined (here the worker took 5 or 6 of them). With 150
+        # steps and the coordinator started first it once measured every
+        # point while the worker was still starting.
+        doc = dict(MAPPINGS, workload={"generate": "random", "steps": 600, "seed": 5})
         _, ref, _ = self.sweep(doc, "single")
         with PostgreSQL(self.tmp) as pg:
             space = write_space(doc, self.tmp)
             common = ["--synth-cache", CACHE, "--no-progress", "-j", "1", "--storage", pg.url]
-            coord = subprocess.Popen([MRCA, "explore", space, "--out", os.path.join(self.tmp, "coord")] + common,
-                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
             worker = subprocess.Popen([MRCA, "explore", space, "--out", os.path.join(self.tmp, "worker"), "--worker"]
                                       + common, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            coord = subprocess.Popen([MRCA, "explore", space, "--out", os.path.join(self.tmp, "coord")] + common,
+                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
             _, werr = worker.communicate(timeout=600)
             _, cerr = coord.communicate(timeout=600)
             self.assertEqual(worker.returncode, 0, werr)
             self.assertEqual(coord.returncode, 0, cerr)
         # The worker's share: the trials it claimed from the shared study,
         # measured or refused by the model (which of them it gets is a race
-        # with the coordinator; on a fast machine it may get only a refusal).
+        # with the coordinator).
         summary = werr.split("mrca explore: ")[-1]
         measured_by_worker = int(summary.split(" points measured")[0])
         refused_by_worker = int(summary.split(" reused, ")[1].split(" refused")[0])
