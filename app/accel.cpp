@@ -33,6 +33,7 @@ struct AccelOptions {
     std::string rtl;  // --rtl LIST
     std::string trace_rtl;  // --trace-rtl FILE.fst
     bool check = false;     // --check: validate and print the effective configuration only
+    bool beat_level = false;  // --beat-level: private pools beat by beat too
     CLI::Option* policy_opt = nullptr;
     CLI::Option* config_opt = nullptr;
     CLI::Option* arch_opt = nullptr;
@@ -85,8 +86,10 @@ int run_accel(const AccelOptions& o) {
         }
 
         system::TraceRecorder trace;
+        system::UnitFactories units = swap.factories();
+        units.beat_level = o.beat_level;
         system::TimedSession session(steps.front().size(), params, arch, o.out_dir.empty() ? nullptr : &trace,
-                                     "accelerator", swap.factories());
+                                     "accelerator", units);
         const sc_core::sc_time period(o.period_s, sc_core::SC_SEC);
         uint64_t deadline_misses = 0, failed = 0;
         for (std::size_t k = 0; k < steps.size(); ++k) {
@@ -155,6 +158,7 @@ Command add_accel_command(CLI::App& app) {
         ->check(CLI::IsMember(log_levels()))
         ->capture_default_str();
     sub->add_option("--out", o->out_dir, "Also write report.json, config.json and trace.json here")->type_name("DIR");
+    sub->add_flag("--beat-level", o->beat_level, beat_level_help());
     sub->add_flag("--check", o->check,
                   "Only validate the inputs and print the effective configuration (robots, steps, parameters, "
                   "architecture) as one JSON line");

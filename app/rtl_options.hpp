@@ -28,6 +28,13 @@ std::shared_ptr<rtl::RtlWaveforms> load_waveforms(const std::string& trace_rtl);
 // texts: "um, cd, ..., scheduler", the last joined by `last_separator`.
 std::string rtl_names_text(const std::string& last_separator = ", ");
 
+// The help of --beat-level (mrca run, mrca accel): the simulation's fidelity
+// switch, not the design's.
+inline std::string beat_level_help() {
+    return "Put every beat of the private pools through the 4-phase protocol too (by default they are timed in "
+           "closed form: the same cycles, commands, report and trace, faster; docs/timing.md)";
+}
+
 // list "" : all TLM. Throws UsageError with one line naming the option.
 RtlSwap load_rtl_swap(const std::string& list, const std::string& trace_rtl, const system::ArchitectureConfig& arch,
                       const golden::ControllerParams& params);

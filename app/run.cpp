@@ -59,6 +59,7 @@ struct RunOptions {
     std::size_t trace_steps = 100;
     std::size_t trace_events = 1'000'000;  // the trace stops after the step that reaches it (0: no cap)
     bool no_plot = false;
+    bool beat_level = false;  // --beat-level: private pools beat by beat too
     CLI::Option* policy_opt = nullptr;
     CLI::Option* arch_opt = nullptr;
     CLI::Option* config_opt = nullptr;
@@ -365,6 +366,7 @@ int run(const RunOptions& o) {
     cfg.trace_steps = o.trace_steps;
     cfg.trace_max_events = o.trace_events;
     cfg.units = swap.factories();
+    cfg.units.beat_level = o.beat_level;
     cfg.world = world::parse_world_kind(o.world);
     if (cosim::is_software_policy(o.policy)) cfg.software_policy = o.policy;
     const auto wall0 = std::chrono::steady_clock::now();
@@ -435,6 +437,7 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
                      {"physics_step_s", scenario::kPhysicsStep_s}};
     // Only when not the default, so that earlier runs keep their bytes.
     if (o.trace_events != RunOptions{}.trace_events) config["run"]["trace_events"] = o.trace_events;
+    if (o.beat_level) config["run"]["beat_level"] = true;
     // Only when they differ from the defaults, so ODE runs under the
     // accelerator keep their bytes.
     if (o.world != "ode") config["run"]["world"] = o.world;
@@ -547,6 +550,7 @@ Command add_run_command(CLI::App& app) {
                     "Waveforms of the --rtl blocks: one FST per Verilated unit, FILE's stem + '.' + instance + '.fst'")
         ->type_name("FILE.fst");
     sub->add_flag("--no-plot", o->no_plot, "Do not draw trajectories.png");
+    sub->add_flag("--beat-level", o->beat_level, beat_level_help());
     sub->add_option("--log-level", o->log_level, "stderr: error, warning, info (progress lines), debug")
         ->check(CLI::IsMember({"error", "warning", "info", "debug"}))
         ->capture_default_str();

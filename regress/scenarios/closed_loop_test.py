@@ -412,6 +412,31 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
                 bb = f.read()
             self.assertEqual(ba, bb, name + " differs between two identical runs")
 
+    def test_beat_level_run_gives_the_closed_form_runs_bytes_and_says_so_in_config(self):
+        # Private pools are timed in closed form by default; --beat-level puts
+        # every beat through the 4-phase protocol: the same steps, commands,
+        # trajectories and transaction trace (serial_cordic: private pools of
+        # two pipelined collision units and a word-serial CORDIC).
+        scene = self.scene("circle", "--robots", "5")
+        arch = ["--arch", os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "arch",
+                                       "serial_cordic.json")]
+        a = self.run_ok(scene, *arch, trace_steps=30)
+        b = self.run_ok(scene, *arch, "--beat-level", trace_steps=30)
+        sa = {k: v for k, v in a.summary.items() if k not in WALL_FIELDS}
+        sb = {k: v for k, v in b.summary.items() if k not in WALL_FIELDS}
+        self.assertEqual(sa, sb)
+        self.assertGreater(sa["accelerator"]["steps"], 100)
+        for name in ("trajectories.csv", "trace.json"):
+            with open(os.path.join(a.dir, name), "rb") as f:
+                ba = f.read()
+            with open(os.path.join(b.dir, name), "rb") as f:
+                bb = f.read()
+            self.assertEqual(ba, bb, name + " differs between the closed form and the beat-level run")
+        with open(os.path.join(b.dir, "config.json")) as f:
+            self.assertIs(json.load(f)["run"]["beat_level"], True)
+        with open(os.path.join(a.dir, "config.json")) as f:
+            self.assertNotIn("beat_level", json.load(f)["run"])
+
     # ------------------------------------------------------------ quantisation
 
     def test_quantised_states_seen_by_accelerator_equal_ode_states_within_one_lsb(self):

@@ -193,6 +193,23 @@ class TimedCli(unittest.TestCase):
         events = [e for e in trace["traceEvents"] if e["ph"] == "X"]
         self.assertEqual(len(events), report["steps"] + sum(u["transactions"] for u in report["units"]))
 
+    def test_accel_beat_level_gives_the_closed_form_lines_report_and_trace(self):
+        # thesis_parallel: every pool private, so the default run times them
+        # all in closed form; --beat-level must not change one output byte.
+        rng = random.Random(11)
+        states = write_temp(lines_of([random_step(rng, 7) for _ in range(30)]))
+        outs = []
+        for extra in ([], ["--beat-level"]):
+            out = tempfile.mkdtemp()
+            p = run(["accel", "--states", states, "--arch", os.path.join(ARCH, "thesis_parallel.json"), "--out", out]
+                    + extra)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(os.path.join(out, "trace.json"), "rb") as f:
+                outs.append((p.stdout, f.read()))
+        self.assertEqual(outs[0][0], outs[1][0], "step lines or report differ")
+        self.assertEqual(outs[0][1], outs[1][1], "trace.json differs")
+        self.assertGreater(json.loads(outs[0][0].splitlines()[-1])["report"]["latency_cycles"]["max"], 0)
+
     def test_accel_counts_a_deadline_miss_when_the_period_is_too_short(self):
         rng = random.Random(9)
         states = write_temp(lines_of([random_step(rng, 6) for _ in range(10)]))

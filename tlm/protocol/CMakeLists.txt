@@ -18,6 +18,7 @@ add_library(mrca_protocol STATIC
   memory_manager.cpp
   unit_target.cpp
   timed_target.cpp
+  direct_pool.cpp
   response_channel.cpp
   timed_initiator.cpp
   round_robin_arbiter.cpp

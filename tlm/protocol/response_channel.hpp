@@ -49,6 +49,11 @@ class ResponseChannel : public sc_core::sc_module {
     // The observer for a transaction that bypasses the channel (b_transport):
     // fills tuser and ok from the payload.
     void observe(TransactionTiming& t, const tlm::tlm_generic_payload& gp) const;
+    // The observer for a transaction timed without payloads (a private
+    // pool's closed form): t complete, tuser and ok included.
+    void observe_direct(const TransactionTiming& t) const {
+        if (observer_) observer_(t);
+    }
     // Responses ended through the channel.
     uint64_t completed() const { return completed_; }
 

@@ -286,6 +286,14 @@ void RoundRobinArbiter::send_responses() {
     if (next_wake != SC_ZERO_TIME) wake_.notify(next_wake);
 }
 
+void RoundRobinArbiter::account_direct_grant(std::size_t client, std::size_t unit, const sc_time& request_wait) {
+    ClientStats& s = client_stats_.at(client);
+    ++s.requests;
+    s.total_request_wait += request_wait;
+    s.max_request_wait = std::max(s.max_request_wait, request_wait);
+    ++unit_grants_.at(unit);
+}
+
 void RoundRobinArbiter::client_b_transport(int id, Payload& gp, sc_time& delay) {
     const std::size_t k = next_b_unit_;
     next_b_unit_ = (next_b_unit_ + 1) % units_.size();

@@ -77,6 +77,11 @@ class RoundRobinArbiter : public sc_core::sc_module {
     const ClientStats& client_stats(std::size_t i) const { return client_stats_.at(i); }
     uint64_t unit_grants(std::size_t k) const { return unit_grants_.at(k); }
 
+    // A grant made by a private pool's closed form (direct_pool.hpp) instead
+    // of by this arbiter: counted as an uncontested grant() counts it (no
+    // arbitration wait), with its request wait (arrival to END_REQ).
+    void account_direct_grant(std::size_t client, std::size_t unit, const sc_core::sc_time& request_wait);
+
   private:
     static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
     struct Route {

@@ -62,7 +62,17 @@ std::vector<axis::Bytes> TimedInitiator::transport_batch(const std::vector<AxisR
     return results;
 }
 
+bool TimedInitiator::set_direct_pool(DirectPool* pool) {
+    if (pool != nullptr && (beat_spacing_ < pool->clock() || end_resp_delay_ > pool->clock())) return false;
+    direct_ = pool;
+    return true;
+}
+
 void TimedInitiator::run_batch(std::size_t n, std::size_t response_bytes, BatchIo& io) {
+    if (direct_ != nullptr) {
+        run_direct(n, response_bytes, io);
+        return;
+    }
     // Slots are sized once (the payloads point at them); a single call, the
     // most common, keeps its slot on the stack.
     if (n == 1) {
@@ -92,6 +102,51 @@ void TimedInitiator::run_slots(Slot* slots, std::size_t n, std::size_t response_
     }
     for (std::size_t i = 0; i < n; ++i) {
         while (!slots[i].response_done) sc_core::wait(changed_);
+    }
+}
+
+// The beats of a batch through the pool's closed form: each arrives a beat
+// spacing after the previous one's END_REQ, as run_slots issues them; the
+// thread then waits once, until the last result is shown.
+void TimedInitiator::run_direct(std::size_t n, std::size_t response_bytes, BatchIo& io) {
+    if (direct_busy_)
+        SC_REPORT_FATAL("mrca/protocol/timed_initiator",
+                        (std::string(name()) + ": two threads at once on a directly timed initiator").c_str());
+    if (response_bytes != direct_->response_bytes())
+        SC_REPORT_FATAL("mrca/protocol/timed_initiator",
+                        (std::string(name()) + ": the response size differs from the pool's units").c_str());
+    if (n == 0) return;
+    direct_busy_ = true;
+    const sc_time start = sc_core::sc_time_stamp();
+    sc_time arrival = start, done = start;
+    uint64_t failed = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t request_bytes = io.request_bytes(i);
+        if (request_bytes != direct_->request_bytes())
+            SC_REPORT_FATAL("mrca/protocol/timed_initiator",
+                            (std::string(name()) + ": the request size differs from the pool's units").c_str());
+        scratch_.resize(request_bytes + response_bytes);
+        io.write_request(i, scratch_.data());
+        const DirectPool::Beat b =
+            direct_->issue(arrival, scratch_.data(), scratch_.data() + request_bytes, io.tuser(i));
+        io.read_response(i, scratch_.data() + request_bytes, response_bytes);
+        const sc_time latency = b.ready - arrival;
+        ++stats_.transactions;
+        stats_.total_latency += latency;
+        stats_.max_latency = std::max(stats_.max_latency, latency);
+        if (!b.ok) ++failed;
+        done = b.ready;
+        last_end_request_ = b.accept;
+        arrival = b.accept + beat_spacing_;
+    }
+    sc_core::wait(done - start);
+    direct_busy_ = false;
+    if (failed > 0) {
+        stats_.errors += failed;
+        last_error_ = "TLM_GENERIC_ERROR_RESPONSE";
+        if (errors_are_fatal_)
+            SC_REPORT_ERROR("mrca/protocol/timed_initiator",
+                            (std::string(name()) + ": transaction failed: " + last_error_).c_str());
     }
 }
 

@@ -27,6 +27,7 @@
 #include <tlm_utils/simple_initiator_socket.h>
 
 #include "tlm/protocol/axis_fields.hpp"
+#include "tlm/protocol/direct_pool.hpp"
 #include "tlm/protocol/memory_manager.hpp"
 
 namespace mrca::protocol {
@@ -83,6 +84,14 @@ class TimedInitiator : public sc_core::sc_module {
     const InitiatorStats& stats() const { return stats_; }
     MemoryManager& memory_manager() { return *mm_; }
 
+    // Time this initiator's calls by the closed form of the private pool it
+    // is the only client of (direct_pool.hpp) instead of beat by beat; the
+    // same times, values and statistics. Refused (false, the beat-level path
+    // stays) unless the beat spacing is at least the pool's clock and the
+    // END_RESP delay at most it. Call during elaboration.
+    bool set_direct_pool(DirectPool* pool);
+    bool direct() const { return direct_ != nullptr; }
+
   private:
     // How one batch's requests are written into their payloads and its
     // responses read out of them: the typed calls pack and unpack in place,
@@ -117,6 +126,7 @@ class TimedInitiator : public sc_core::sc_module {
                                        sc_core::sc_time& delay);
     void peq_callback(tlm::tlm_generic_payload& gp, const tlm::tlm_phase& phase);
     void run_batch(std::size_t n, std::size_t response_bytes, BatchIo& io);
+    void run_direct(std::size_t n, std::size_t response_bytes, BatchIo& io);
     void run_slots(Slot* slots, std::size_t n, std::size_t response_bytes, BatchIo& io);
     void issue(Slot& slot, std::size_t response_bytes);
     void end_request(Slot& slot);
@@ -135,6 +145,9 @@ class TimedInitiator : public sc_core::sc_module {
     bool errors_are_fatal_ = true;
     std::string last_error_;
     InitiatorStats stats_;
+    DirectPool* direct_ = nullptr;
+    bool direct_busy_ = false;        // a thread is in a direct call
+    std::vector<uint8_t> scratch_;    // a direct beat's request and response
 };
 
 template <class In>

@@ -39,12 +39,11 @@ TimedTarget::TimedTarget(const sc_core::sc_module_name& name, const UnitTiming& 
 
 UnitStats TimedTarget::stats() const {
     UnitStats s = base_stats();
-    s.completed = blocking_completed_ + response_.completed();
+    s.completed = blocking_completed_ + direct_completed_ + response_.completed();
     return s;
 }
 
 sc_time TimedTarget::reserve_slot(const sc_time& arrival, tlm::tlm_generic_payload& gp, unsigned& latency) {
-    const sc_time& T = timing_.clock_period;
     latency = timing_.latency;
     unsigned ii = timing_.ii;
     if (timing_of_ && gp.get_data_length() >= request_bytes_) {
@@ -52,6 +51,11 @@ sc_time TimedTarget::reserve_slot(const sc_time& arrival, tlm::tlm_generic_paylo
         if (ii == 0) report("the request's timing has an initiation interval of 0 cycles");
         ii = std::max(ii, 1u);
     }
+    return take_slot(arrival, latency, ii);
+}
+
+sc_time TimedTarget::take_slot(const sc_time& arrival, unsigned latency, unsigned ii) {
+    const sc_time& T = timing_.clock_period;
     const sc_time accept = std::max(next_edge(arrival, T), next_accept_);
     next_accept_ = accept + periods(T, ii);
     const sc_time ready = accept + periods(T, latency);
@@ -62,25 +66,45 @@ sc_time TimedTarget::reserve_slot(const sc_time& arrival, tlm::tlm_generic_paylo
     return accept;
 }
 
+bool TimedTarget::compute_into(const uint8_t* request, uint8_t* response) {
+    out_.clear();
+    try {
+        compute_(request, request_bytes_, out_);
+        if (out_.size() != response_bytes_) {
+            report("compute returned " + std::to_string(out_.size()) + " bytes, the block's response has " +
+                   std::to_string(response_bytes_));
+            return false;
+        }
+        std::memcpy(response, out_.data(), response_bytes_);
+        return true;
+    } catch (const std::exception& e) {
+        SC_REPORT_WARNING("mrca/protocol/timed_target", (std::string(name()) + ": " + e.what()).c_str());
+        return false;
+    }
+}
+
 void TimedTarget::execute(tlm::tlm_generic_payload& gp) {
     if (check_payload(gp)) {
-        out_.clear();
-        try {
-            compute_(gp.get_data_ptr(), request_bytes_, out_);
-            if (out_.size() != response_bytes_) {
-                report("compute returned " + std::to_string(out_.size()) + " bytes, the block's response has " +
-                       std::to_string(response_bytes_));
-                gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
-            } else {
-                std::memcpy(gp.get_data_ptr() + request_bytes_, out_.data(), response_bytes_);
-                gp.set_response_status(tlm::TLM_OK_RESPONSE);
-            }
-        } catch (const std::exception& e) {
-            SC_REPORT_WARNING("mrca/protocol/timed_target", (std::string(name()) + ": " + e.what()).c_str());
-            gp.set_response_status(tlm::TLM_GENERIC_ERROR_RESPONSE);
-        }
+        const bool ok = compute_into(gp.get_data_ptr(), gp.get_data_ptr() + request_bytes_);
+        gp.set_response_status(ok ? tlm::TLM_OK_RESPONSE : tlm::TLM_GENERIC_ERROR_RESPONSE);
     }
     if (!gp.is_response_ok()) ++stats_.errors;
+}
+
+bool TimedTarget::direct_transaction(const sc_time& arrival, const uint8_t* request, uint8_t* response,
+                                     uint16_t tuser, TransactionTiming& t) {
+    if (timing_of_) report("direct_transaction needs the fixed timing (this unit's timing depends on its data)");
+    t.arrival = arrival;
+    t.accept = take_slot(arrival, timing_.latency, timing_.ii);
+    t.ready = t.accept + periods(timing_.clock_period, timing_.latency);
+    ++stats_.accepted;
+    t.ok = compute_into(request, response);
+    if (!t.ok) ++stats_.errors;
+    ++direct_completed_;
+    t.begin_resp = t.ready;
+    t.tuser = tuser;
+    response_.observe_direct(t);
+    return t.ok;
 }
 
 void TimedTarget::begin_request(tlm::tlm_generic_payload& gp, const sc_time& arrival) {

@@ -68,6 +68,19 @@ class TimedTarget : public UnitTarget {
     const UnitTiming& timing() const { return timing_; }
     UnitStats stats() const override;
 
+    // The closed form of a private pool (direct_pool.hpp): one request
+    // arriving at `arrival` (request_bytes() in, response_bytes() out) takes
+    // its accept slot, is computed at once and is accounted as the 4-phase
+    // path accounts it (accepted, completed, waits, busy time; the observer
+    // with BEGIN_RESP = ready, which is when a private pool shows it).
+    // Fixed timing only (no TimingOf). Returns false for an error response
+    // (counted). t: the transaction's times.
+    bool direct_transaction(const sc_core::sc_time& arrival, const uint8_t* request, uint8_t* response,
+                            uint16_t tuser, TransactionTiming& t);
+    bool fixed_timing() const { return !timing_of_; }
+    std::size_t request_bytes() const { return request_bytes_; }
+    std::size_t response_bytes() const { return response_bytes_; }
+
   private:
     void begin_request(tlm::tlm_generic_payload& gp, const sc_core::sc_time& arrival) override;
     void end_response(tlm::tlm_generic_payload& gp, const sc_core::sc_time& delay) override {
@@ -78,7 +91,9 @@ class TimedTarget : public UnitTarget {
 
     // Returns the accept time; latency: the request's own (cycles).
     sc_core::sc_time reserve_slot(const sc_core::sc_time& arrival, tlm::tlm_generic_payload& gp, unsigned& latency);
+    sc_core::sc_time take_slot(const sc_core::sc_time& arrival, unsigned latency, unsigned ii);  // accounted
     void execute(tlm::tlm_generic_payload& gp);
+    bool compute_into(const uint8_t* request, uint8_t* response);  // false: an error response
     void end_request_method();
     void begin_response_method();
 
@@ -95,6 +110,7 @@ class TimedTarget : public UnitTarget {
     std::deque<std::pair<sc_core::sc_time, unsigned>> arrivals_;  // not yet END_REQ'd: arrival, latency
     std::deque<TransactionTiming> computing_;    // END_REQ'd, result not ready yet
     uint64_t blocking_completed_ = 0;            // b_transport calls
+    uint64_t direct_completed_ = 0;              // direct_transaction calls
 
     sc_core::sc_time next_accept_ = sc_core::SC_ZERO_TIME;  // earliest time of the next acceptance
     sc_core::sc_time last_ready_ = sc_core::SC_ZERO_TIME;   // the previous request's ready time

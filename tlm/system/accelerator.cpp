@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "tlm/protocol/timed_initiator.hpp"
+
 
 namespace mrca::system {
 
@@ -78,7 +80,7 @@ UnitPool& Accelerator::add_pool(const char* kind, const std::string& base, std::
     pools_.push_back(UnitPool{kind, {}});
     UnitPool& pool = pools_.back();
     for (const ChannelSpec& c : channels) {
-        pool.channels.push_back(PoolChannel{c.unit, nullptr, {}});
+        pool.channels.push_back(PoolChannel{c.unit, nullptr, {}, nullptr});
         PoolChannel& ch = pool.channels.back();
         ch.arbiter = std::make_unique<RoundRobinArbiter>((base + c.suffix + "_arbiter").c_str(), c.clients.size(), k);
         ch.arbiter->set_contested(contested);
@@ -100,10 +102,34 @@ UnitPool& Accelerator::add_pool(const char* kind, const std::string& base, std::
         }
         for (PoolChannel& ch : pool.channels) observe(*ch.units.back());
     }
-    for (std::size_t c = 0; c < channels.size(); ++c)
+    for (std::size_t c = 0; c < channels.size(); ++c) {
         for (std::size_t i = 0; i < channels[c].clients.size(); ++i)
             channels[c].clients[i]->bind(pool.channels[c].arbiter->client_socket(i));
+        if (!factories_.beat_level && channels[c].clients.size() == 1)
+            try_direct(pool.channels[c], channels[c].clients.front());
+    }
     return pool;
+}
+
+// A channel whose only client is a TLM initiator that presents a beat per
+// clock, and whose units are TLM targets of fixed timing, is timed in closed
+// form; anything else (RTL units or controllers, a selector's own CORDIC
+// initiators, data-dependent timing) stays beat by beat.
+void Accelerator::try_direct(PoolChannel& channel, tlm::tlm_initiator_socket<>* client) {
+    auto* initiator = dynamic_cast<protocol::TimedInitiator*>(client->get_parent_object());
+    if (initiator == nullptr) return;
+    std::vector<protocol::TimedTarget*> units;
+    for (const auto& u : channel.units) units.push_back(dynamic_cast<protocol::TimedTarget*>(u.get()));
+    if (!protocol::DirectPool::eligible(*channel.arbiter, units)) return;
+    auto direct = std::make_unique<protocol::DirectPool>(*channel.arbiter, std::move(units));
+    if (initiator->set_direct_pool(direct.get())) channel.direct = std::move(direct);
+}
+
+std::size_t Accelerator::direct_channels() const {
+    std::size_t n = 0;
+    for (const UnitPool& p : pools_)
+        for (const PoolChannel& c : p.channels) n += c.direct != nullptr;
+    return n;
 }
 
 void Accelerator::build_pools() {

@@ -23,6 +23,7 @@
 #include "tlm/blocks/velocity_selector.hpp"
 #include "tlm/golden/robot_controller.hpp"
 #include "tlm/protocol/axis_fields.hpp"
+#include "tlm/protocol/direct_pool.hpp"
 #include "tlm/protocol/memory_manager.hpp"
 #include "tlm/protocol/round_robin_arbiter.hpp"
 #include "tlm/protocol/unit_target.hpp"
@@ -39,6 +40,9 @@ struct PoolChannel {
     axis::Unit unit;
     std::unique_ptr<protocol::RoundRobinArbiter> arbiter;
     std::vector<std::unique_ptr<protocol::UnitTarget>> units;
+    // The closed form of a private pool (its one client times its beats
+    // through it), or nullptr: beat by beat.
+    std::unique_ptr<protocol::DirectPool> direct;
 };
 struct UnitPool {
     const char* kind;  // "update_unit", "collision_unit", "velocity_selector", "cordic" (trace process names)
@@ -57,6 +61,8 @@ class Accelerator : public sc_core::sc_module {
     tlm_utils::simple_target_socket<protocol::UnitTarget>& socket() { return control_->target().socket; }
 
     std::size_t robots() const { return robots_; }
+    // Channels timed in closed form (PoolChannel::direct), of all channels.
+    std::size_t direct_channels() const;
     // The scheduler and the controllers: step records, watchdog.
     const ControlPlane& control() const { return *control_; }
     const ArchitectureConfig& architecture() const { return arch_; }
@@ -83,6 +89,7 @@ class Accelerator : public sc_core::sc_module {
                        bool contested);
     std::unique_ptr<protocol::UnitTarget> make_unit(axis::Unit unit, const char* name);
     void build_pools();
+    void try_direct(PoolChannel& channel, tlm::tlm_initiator_socket<>* client);
 
     golden::ControllerParams params_;
     ArchitectureConfig arch_;

@@ -30,6 +30,11 @@ using UnitFactory = std::function<std::unique_ptr<protocol::UnitTarget>(
 struct UnitFactories {
     UnitFactory update_unit, collision_unit, cordic, velocity_selector;
     ControlFactory control;  // the scheduler and the controllers
+    // true: every beat of every pool goes through the 4-phase protocol. By
+    // default a pool with one client, a TLM controller's initiator, and TLM
+    // units of fixed timing is timed in closed form (protocol/direct_pool.hpp):
+    // the same cycles, values and statistics, without an event per phase.
+    bool beat_level = false;
 };
 
 }  // namespace mrca::system

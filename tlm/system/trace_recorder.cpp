@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -19,7 +20,12 @@ std::string str(const std::string& s) { return nlohmann::json(s).dump(); }
 }  // namespace
 
 TraceRecorder::Track* TraceRecorder::track(const std::string& kind, const std::string& instance) {
-    tracks_.push_back(Track{kind, instance, 0, 0});
+    const int pid = pid_of(kind);
+    auto key = std::make_pair(pid, instance);
+    auto it = tids_.find(key);
+    const int tid = it != tids_.end() ? it->second : static_cast<int>(tids_.size()) + 1;
+    if (it == tids_.end()) tids_.emplace(key, tid);
+    tracks_.push_back(Track{kind, instance, pid, tid});
     return &tracks_.back();
 }
 
@@ -32,21 +38,8 @@ int TraceRecorder::pid_of(const std::string& kind) {
     return pid;
 }
 
-int TraceRecorder::tid_of(int pid, const std::string& instance) {
-    auto key = std::make_pair(pid, instance);
-    auto it = tids_.find(key);
-    if (it != tids_.end()) return it->second;
-    const int tid = static_cast<int>(tids_.size()) + 1;
-    tids_.emplace(key, tid);
-    return tid;
-}
-
 void TraceRecorder::record(Track& t, uint64_t start_ps, uint64_t duration_ps, int robot) {
     if (!enabled_) return;
-    if (t.pid == 0) {
-        t.pid = pid_of(t.kind);
-        t.tid = tid_of(t.pid, t.instance);
-    }
     events_.push_back({t.pid, t.tid, start_ps, duration_ps, robot});
 }
 
@@ -59,11 +52,24 @@ std::string TraceRecorder::to_json() const {
 // The document nlohmann would dump: objects with their keys in sorted order,
 // no spaces.
 void TraceRecorder::write_json(std::ostream& out) const {
+    // Events in the file's order: start, pid, tid, duration, robot.
+    std::vector<std::size_t> by_start(events_.size());
+    for (std::size_t i = 0; i < by_start.size(); ++i) by_start[i] = i;
+    std::sort(by_start.begin(), by_start.end(), [&](std::size_t a, std::size_t b) {
+        const Event &x = events_[a], &y = events_[b];
+        return std::tie(x.start_ps, x.pid, x.tid, x.duration_ps, x.robot) <
+               std::tie(y.start_ps, y.pid, y.tid, y.duration_ps, y.robot);
+    });
+    // Only the kinds and instances that have events are named.
+    std::vector<bool> pid_seen(pids_.size() + 1, false), tid_seen(tids_.size() + 1, false);
+    for (const Event& e : events_) {
+        pid_seen[static_cast<std::size_t>(e.pid)] = true;
+        tid_seen[static_cast<std::size_t>(e.tid)] = true;
+    }
     // Slots per track: events in start order (longer first on ties, so a
     // span that starts with another holds it), each into the lowest slot
     // whose last event has ended by its start.
-    std::vector<std::size_t> order(events_.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::vector<std::size_t> order = by_start;
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
         const Event &x = events_[a], &y = events_[b];
         if (x.tid != y.tid) return x.tid < y.tid;
@@ -91,11 +97,13 @@ void TraceRecorder::write_json(std::ostream& out) const {
     };
     out << "{\"displayTimeUnit\":\"ns\",\"traceEvents\":[";
     for (const auto& [kind, pid] : pids_) {
+        if (!pid_seen[static_cast<std::size_t>(pid)]) continue;
         open();
         out << "{\"args\":{\"name\":" << str(kind) << "},\"name\":\"process_name\",\"ph\":\"M\",\"pid\":" << pid
             << ",\"tid\":0}";
     }
     for (const auto& [key, tid] : tids_) {
+        if (!tid_seen[static_cast<std::size_t>(tid)]) continue;
         const std::vector<uint64_t>& ends = slot_ends[static_cast<std::size_t>(tid)];
         const std::size_t slots = ends.empty() ? 1 : ends.size();
         for (std::size_t s = 0; s < slots; ++s) {
@@ -113,7 +121,7 @@ void TraceRecorder::write_json(std::ostream& out) const {
     }
     std::vector<std::string> names;  // pid - 1 -> the kind, escaped
     for (const std::string& k : kinds_) names.push_back(str(k));
-    for (std::size_t i = 0; i < events_.size(); ++i) {
+    for (const std::size_t i : by_start) {
         const Event& e = events_[i];
         open();
         out << '{';

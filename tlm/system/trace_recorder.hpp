@@ -7,9 +7,13 @@
 // each instance gets one track per in-flight slot ("cd3", "cd3 #1", ...):
 // a transaction takes the lowest slot free at its start.
 // Recording is per transaction, so it is cheap: a unit's observer holds its
-// Track (ids resolved at its first transaction, in the order transactions
-// come, which numbers pids and tids), an event is 32 bytes, and the JSON is
-// streamed out at the end rather than built as a document.
+// Track, an event is 32 bytes, and the JSON is streamed out at the end
+// rather than built as a document.
+// The file does not depend on the order in which the simulation reports
+// transactions (a private pool's closed form reports a batch at its issue,
+// the beat-level path each at its response): pids number the block kinds and
+// tids the instances in the order their tracks were made (elaboration), and
+// events are written in order of start, then pid, tid, duration and robot.
 #pragma once
 
 #include <cstdint>
@@ -28,7 +32,7 @@ class TraceRecorder {
     // stays valid for the recorder's life).
     struct Track {
         std::string kind, instance;
-        int pid = 0, tid = 0;  // 0: not seen yet
+        int pid = 0, tid = 0;  // from 1, in the order tracks are made
     };
     Track* track(const std::string& kind, const std::string& instance);
 
@@ -52,12 +56,11 @@ class TraceRecorder {
         int robot;
     };
     int pid_of(const std::string& kind);
-    int tid_of(int pid, const std::string& instance);
 
     bool enabled_ = true;
     std::deque<Track> tracks_;
     std::map<std::string, int> pids_;
-    std::map<std::pair<int, std::string>, int> tids_;
+    std::map<std::pair<int, std::string>, int> tids_;  // (pid, instance) -> tid
     std::vector<std::string> kinds_;  // pid - 1 -> kind: an event's name
     std::vector<Event> events_;
 };
