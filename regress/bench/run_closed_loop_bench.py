@@ -12,11 +12,14 @@ the mrca process, which a machine shared with other jobs disturbs less;
 process_wall_s the whole process (writing the outputs included) and
 max_rss_mb its peak memory. --trace-steps N records the transaction trace of
 the first N control steps, as `mrca run` does by default (100); the default
-here is 0, the loop alone.
+here is 0, the loop alone. --with-beat-level runs each repetition a second
+time with `mrca run --beat-level` (every beat of the private pools through
+the 4-phase protocol) and reports it beside the default, which times those
+pools in closed form, with the speed-up; both must give the same steps.
 
 Usage: run_closed_loop_bench.py --mrca PATH [--robots 3,16,64] [--reps 3]
                                 [--duration S] [--arch A.json] [--config C.json]
-                                [--trace-steps N] [--out FILE.json]
+                                [--trace-steps N] [--with-beat-level] [--out FILE.json]
 """
 
 import argparse
@@ -34,9 +37,9 @@ from bench_host import children_cpu_s, machine_info  # noqa: E402
 from peer_orca import recorded_command  # noqa: E402
 
 
-def run_once(mrca, scene, out_dir, duration, arch, config, trace_steps=0):
+def run_once(mrca, scene, out_dir, duration, arch, config, trace_steps=0, beat_level=False):
     args = [mrca, "run", scene, "--out", out_dir, "--no-plot", "--trace-steps", str(trace_steps),
-            "--log-level", "error"]
+            "--log-level", "error"] + (["--beat-level"] if beat_level else [])
     if duration:
         args += ["--duration", str(duration)]
     if arch:
@@ -87,6 +90,8 @@ def main():
     ap.add_argument("--config", default="", help="parameters file, e.g. a neighbour selection (docs/config.md)")
     ap.add_argument("--trace-steps", type=int, default=0,
                     help="transaction trace of the first N steps (mrca run's default is 100; here 0)")
+    ap.add_argument("--with-beat-level", action="store_true",
+                    help="also run each repetition with --beat-level and show it beside the default")
     ap.add_argument("--out", default="", help="write the JSON here (default: stdout only)")
     o = ap.parse_args()
     if o.trace_steps < 0:
@@ -114,13 +119,19 @@ def main():
                                capture_output=True, text=True)
             if p.returncode != 0:
                 sys.exit("mrca scenario failed: " + p.stderr.strip())
-            runs = []
+            runs, beat_runs = [], []
             for k in range(o.reps):
-                runs.append(run_once(o.mrca, scene, os.path.join(tmp, "run%d_%d" % (n, k)), o.duration,
-                                     o.arch, o.config, o.trace_steps))
-                print("  circle %d, run %d: RTF %.3f (cpu %.3f), %.1f s robot time in %.1f s"
-                      % (n, k + 1, runs[-1]["real_time_factor"], runs[-1]["cpu_rtf"], runs[-1]["robot_s"],
-                         runs[-1]["wall_s"]), file=sys.stderr)
+                for beat, into in ((False, runs), (True, beat_runs)):
+                    if beat and not o.with_beat_level:
+                        continue
+                    into.append(run_once(o.mrca, scene, os.path.join(tmp, "run%d_%d_%d" % (n, k, beat)),
+                                         o.duration, o.arch, o.config, o.trace_steps, beat))
+                    print("  circle %d, run %d%s: RTF %.3f (cpu %.3f), %.1f s robot time in %.1f s"
+                          % (n, k + 1, " beat level" if beat else "", into[-1]["real_time_factor"],
+                             into[-1]["cpu_rtf"], into[-1]["robot_s"], into[-1]["wall_s"]), file=sys.stderr)
+                    if beat and (into[-1]["steps"], into[-1]["latency_p99_cycles"], into[-1]["contacts"]) != (
+                            runs[-1]["steps"], runs[-1]["latency_p99_cycles"], runs[-1]["contacts"]):
+                        sys.exit("run_closed_loop_bench.py: --beat-level changed the run (circle %d)" % n)
             results.append({
                 "scene": "circle",
                 "robots": n,
@@ -139,6 +150,14 @@ def main():
                 "latency_p99_cycles": runs[0]["latency_p99_cycles"],
                 "runs": runs,
             })
+            if beat_runs:
+                b = {"median_real_time_factor": statistics.median(r["real_time_factor"] for r in beat_runs),
+                     "median_cpu_rtf": statistics.median(r["cpu_rtf"] for r in beat_runs),
+                     "median_wall_s": statistics.median(r["wall_s"] for r in beat_runs),
+                     "runs": beat_runs}
+                results[-1]["beat_level"] = b
+                results[-1]["closed_form_speedup"] = (results[-1]["median_real_time_factor"] /
+                                                      b["median_real_time_factor"])
         doc = {
             "benchmark": "closed-loop real-time factor (mrca run, circle scene, rvo, %s, all TLM)"
                          % (arch["name"] if arch else "thesis-parallel"),
@@ -163,7 +182,10 @@ def main():
                   % (r["robots"], r["median_real_time_factor"], r["median_cpu_rtf"], r["robot_s"],
                      r["median_wall_s"], r["median_process_wall_s"], r["median_max_rss_mb"],
                      "%d/%d" % (r["runs"][0]["reached"], r["robots"]), r["contacts"],
-                     r["latency_p99_cycles"]), file=sys.stderr)
+                     r["latency_p99_cycles"])
+                  + ("   beat level RTF %.3f (closed form x%.2f)" % (r["beat_level"]["median_real_time_factor"],
+                                                                  r["closed_form_speedup"])
+                     if "beat_level" in r else ""), file=sys.stderr)
         print("(medians of %d runs; %d CPUs, %s)" % (o.reps, machine["nproc"], machine["cpu_model"]),
               file=sys.stderr)
         if o.out:

@@ -10,7 +10,7 @@ medians are reported. Writes JSON (with the machine noted) and prints a table.
 beside each configuration's, with the speed-up.
 
     python3 regress/bench/run_tlm_bench.py [--build build] [--out FILE] [--repeats 3]
-                                          [--robots 3 16 64] [--before FILE]
+                                          [--robots 3 16 64] [--before FILE] [--with-beat-level]
 """
 import argparse
 import json
@@ -47,6 +47,8 @@ def main():
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--robots", type=int, nargs="*", default=[3, 16, 64, 256])
     ap.add_argument("--before", default=None, help="an earlier result file to show side by side")
+    ap.add_argument("--with-beat-level", action="store_true",
+                    help="also run every repetition beat by beat and show it beside the closed form")
     args = ap.parse_args()
     before = {}
     if args.before:
@@ -59,13 +61,17 @@ def main():
     results = []
     for n in args.robots:
         for arch, f in ARCHS.items():
-            runs = []
+            runs, beat_runs = [], []
             for r in range(args.repeats):
                 cmd = [exe, "--robots", str(n), "--arch", os.path.join(ROOT, "arch", f),
                        "--steps", str(STEPS.get(n, 20)), "--seed", str(1 + r)]
-                out = subprocess.run(cmd, capture_output=True, text=True, check=True,
-                                     env=dict(os.environ, SYSTEMC_DISABLE_COPYRIGHT_MESSAGE="1"))
-                runs.append(json.loads(out.stdout.strip().splitlines()[-1]))
+                for beat, into in ((False, runs), (True, beat_runs)):
+                    if beat and not args.with_beat_level:
+                        continue
+                    out = subprocess.run(cmd + ["--beat-level", "1" if beat else "0"], capture_output=True,
+                                         text=True, check=True,
+                                         env=dict(os.environ, SYSTEMC_DISABLE_COPYRIGHT_MESSAGE="1"))
+                    into.append(json.loads(out.stdout.strip().splitlines()[-1]))
             rates = [x["steps_per_s"] for x in runs]
             lat = [x["mean_latency_cycles"] for x in runs]
             golden = [x["golden_steps_per_s"] for x in runs]
@@ -83,6 +89,21 @@ def main():
                     f"golden {r['median_golden_steps_per_s']:10.4g} steps/s   ratio {r['median_ratio']:8.1f}   "
                     f"(cpu: {r['median_cpu_steps_per_s']:10.4g}, ratio {r['median_cpu_ratio']:8.1f})   "
                     f"latency {statistics.median(lat):10.0f} cycles")
+            if beat_runs:
+                r["direct_channels"] = runs[0]["direct_channels"]
+                r["beat_level"] = {
+                    "median_steps_per_s": statistics.median(x["steps_per_s"] for x in beat_runs),
+                    "steps_per_s": [x["steps_per_s"] for x in beat_runs],
+                    "median_ratio": statistics.median(x["ratio"] for x in beat_runs),
+                    "median_cpu_steps_per_s": statistics.median(x["cpu_steps_per_s"] for x in beat_runs),
+                    "median_cpu_ratio": statistics.median(x["cpu_ratio"] for x in beat_runs),
+                    "median_mean_latency_cycles": statistics.median(x["mean_latency_cycles"] for x in beat_runs)}
+                r["closed_form_speedup"] = r["median_steps_per_s"] / r["beat_level"]["median_steps_per_s"]
+                r["closed_form_cpu_speedup"] = r["median_cpu_steps_per_s"] / r["beat_level"]["median_cpu_steps_per_s"]
+                line += (f"   beat level {r['beat_level']['median_steps_per_s']:10.4g} steps/s, ratio "
+                         f"{r['beat_level']['median_ratio']:8.1f} (closed form x{r['closed_form_speedup']:.1f})")
+                if [x["mean_latency_cycles"] for x in beat_runs] != lat:
+                    line += "   BEAT-LEVEL LATENCY DIFFERS"
             b = before.get((n, arch))
             if b is not None:
                 r["before"] = {k: b[k] for k in ("median_steps_per_s", "median_golden_steps_per_s", "median_ratio",

@@ -5,9 +5,10 @@
 // machine's mood between two runs. One configuration per process (SystemC
 // elaborates once); run_tlm_bench.py sweeps and takes medians.
 //   tlm_step_rate --robots N --arch FILE.json [--policy rvo|thesis] [--steps S] [--seed K] [--spacing M]
-//                 [--golden-min-s T]
+//                 [--golden-min-s T] [--beat-level 0|1]
 // (spacing: the random scene's box side is 1 m + M sqrt(N); default 1.2, crowded;
-// golden-min-s: the golden steps are repeated until they took T seconds, default 0.5)
+// golden-min-s: the golden steps are repeated until they took T seconds, default 0.5;
+// beat-level 1: every beat through the 4-phase protocol, private pools too, as mrca run --beat-level)
 // Exit 1 if a timed command differs from the golden one: a speed-up must not
 // change a value.
 #include <chrono>
@@ -38,6 +39,7 @@ int sc_main(int argc, char* argv[]) {
     uint64_t seed = 1;
     double spacing = 1.2;
     double golden_min_s = 0.5;
+    bool beat_level = false;
     for (int i = 1; i + 1 < argc; i += 2) {
         const std::string k = argv[i], v = argv[i + 1];
         if (k == "--robots") robots = std::stoul(v);
@@ -47,6 +49,7 @@ int sc_main(int argc, char* argv[]) {
         else if (k == "--seed") seed = std::stoull(v);
         else if (k == "--spacing") spacing = std::stod(v);
         else if (k == "--golden-min-s") golden_min_s = std::stod(v);
+        else if (k == "--beat-level") beat_level = v == "1";
         else {
             std::cerr << "tlm_step_rate: unknown option " << k << "\n";
             return 2;
@@ -63,7 +66,9 @@ int sc_main(int argc, char* argv[]) {
             text << in.rdbuf();
             a = system::architecture_from_json(config::parse_strict(text.str()), p.cordic);
         }
-        system::TimedSession session(robots, p, a);
+        system::UnitFactories units;
+        units.beat_level = beat_level;
+        system::TimedSession session(robots, p, a, nullptr, "accelerator", units);
         std::mt19937_64 rng(seed);
         std::vector<std::vector<golden::RobotState>> inputs;
         for (int k = 0; k < steps; ++k) inputs.push_back(test::random_states(rng, robots, spacing));
@@ -133,6 +138,8 @@ int sc_main(int argc, char* argv[]) {
         j["robots"] = robots;
         j["architecture"] = a.name;
         j["policy"] = policy_text;
+        j["beat_level"] = beat_level;
+        j["direct_channels"] = session.accelerator().direct_channels();
         j["steps"] = steps;
         j["wall_s"] = wall;
         j["steps_per_s"] = steps / wall;
