@@ -12,6 +12,9 @@ CollisionUnit::CollisionUnit(const sc_core::sc_module_name& name, const protocol
                                                                                      std::vector<uint8_t>& out) {
                       out.resize(bytes);  // the target's scratch keeps its capacity: no allocation
                       axis::pack_into(golden::collision_unit(axis::unpack_collision_unit_in(in, n), params), out.data());
-                  }) {}
+                  }) {
+    // Private pools' closed form computes the struct the controller holds.
+    set_typed_compute<golden::CollisionUnitIn, golden::CollisionUnitOut>([params](const golden::CollisionUnitIn& in) { return golden::collision_unit(in, params); });
+}
 
 }  // namespace mrca::blocks

@@ -12,6 +12,9 @@ UpdateUnit::UpdateUnit(const sc_core::sc_module_name& name, const protocol::Unit
                                                                                      std::vector<uint8_t>& out) {
                       out.resize(bytes);  // the target's scratch keeps its capacity: no allocation
                       axis::pack_into(golden::update_unit(axis::unpack_update_unit_in(in, n), params), out.data());
-                  }) {}
+                  }) {
+    // Private pools' closed form computes the struct the controller holds.
+    set_typed_compute<golden::UpdateUnitIn, golden::UpdateUnitOut>([params](const golden::UpdateUnitIn& in) { return golden::update_unit(in, params); });
+}
 
 }  // namespace mrca::blocks

@@ -27,7 +27,7 @@ DirectPool::DirectPool(RoundRobinArbiter& arbiter, std::vector<TimedTarget*> uni
     clock_ = units_.front()->timing().clock_period;
 }
 
-DirectPool::Beat DirectPool::issue(const sc_time& arrival, const uint8_t* request, uint8_t* response, uint16_t tuser) {
+std::size_t DirectPool::grant(const sc_time& arrival) {
     // The arbiter's choice: fewest in flight, lowest index on ties (its scan
     // stops at the first idle unit). Releases of results shown before the
     // grant count (RoundRobinArbiter::apply_releases: strictly before).
@@ -41,14 +41,33 @@ DirectPool::Beat DirectPool::issue(const sc_time& arrival, const uint8_t* reques
             if (least == 0) break;
         }
     }
-    TransactionTiming t;
-    Beat b;
-    b.ok = units_[unit]->direct_transaction(arrival, request, response, tuser, t);
-    b.accept = t.accept;
-    b.ready = t.ready;
+    return unit;
+}
+
+DirectPool::Beat DirectPool::granted(std::size_t unit, const sc_time& arrival, const TransactionTiming& t) {
     in_flight_[unit].push_back(t.ready);
     arbiter_.account_direct_grant(0, unit, t.accept - arrival);
-    return b;
+    return Beat{t.accept, t.ready, t.ok};
+}
+
+DirectPool::Beat DirectPool::issue(const sc_time& arrival, const uint8_t* request, uint8_t* response, uint16_t tuser) {
+    const std::size_t unit = grant(arrival);
+    TransactionTiming t;
+    units_[unit]->direct_transaction(arrival, request, response, tuser, t);
+    return granted(unit, arrival, t);
+}
+
+bool DirectPool::typed(std::type_index request) const {
+    for (const TimedTarget* u : units_)
+        if (!u->has_typed_compute(request)) return false;
+    return true;
+}
+
+DirectPool::Beat DirectPool::issue_typed(const sc_time& arrival, const void* request, void* response, uint16_t tuser) {
+    const std::size_t unit = grant(arrival);
+    TransactionTiming t;
+    units_[unit]->direct_typed_transaction(arrival, request, response, tuser, t);
+    return granted(unit, arrival, t);
 }
 
 }  // namespace mrca::protocol

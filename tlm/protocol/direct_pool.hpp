@@ -24,6 +24,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <typeindex>
 #include <vector>
 
 #include <systemc>
@@ -56,8 +57,15 @@ class DirectPool {
     // One beat arriving at `arrival` (not before the previous beat's accept):
     // grants it, computes its response into `response` and accounts it.
     Beat issue(const sc_core::sc_time& arrival, const uint8_t* request, uint8_t* response, uint16_t tuser);
+    // The same on the request's struct (TimedTarget::set_typed_compute),
+    // when every unit computes that type: no packing either way.
+    bool typed(std::type_index request) const;
+    Beat issue_typed(const sc_core::sc_time& arrival, const void* request, void* response, uint16_t tuser);
 
   private:
+    std::size_t grant(const sc_core::sc_time& arrival);  // the unit the arbiter would choose
+    Beat granted(std::size_t unit, const sc_core::sc_time& arrival, const TransactionTiming& t);
+
     RoundRobinArbiter& arbiter_;
     std::vector<TimedTarget*> units_;
     sc_core::sc_time clock_;

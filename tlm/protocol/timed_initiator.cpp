@@ -120,16 +120,22 @@ void TimedInitiator::run_direct(std::size_t n, std::size_t response_bytes, Batch
     const sc_time start = sc_core::sc_time_stamp();
     sc_time arrival = start, done = start;
     uint64_t failed = 0;
+    // Typed when the units compute the caller's struct (no pack, no unpack).
+    const bool typed = io.typed_request(0) != nullptr && direct_->typed(io.request_type());
     for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t request_bytes = io.request_bytes(i);
-        if (request_bytes != direct_->request_bytes())
-            SC_REPORT_FATAL("mrca/protocol/timed_initiator",
-                            (std::string(name()) + ": the request size differs from the pool's units").c_str());
-        scratch_.resize(request_bytes + response_bytes);
-        io.write_request(i, scratch_.data());
-        const DirectPool::Beat b =
-            direct_->issue(arrival, scratch_.data(), scratch_.data() + request_bytes, io.tuser(i));
-        io.read_response(i, scratch_.data() + request_bytes, response_bytes);
+        DirectPool::Beat b;
+        if (typed) {
+            b = direct_->issue_typed(arrival, io.typed_request(i), io.typed_response(i), io.tuser(i));
+        } else {
+            const std::size_t request_bytes = io.request_bytes(i);
+            if (request_bytes != direct_->request_bytes())
+                SC_REPORT_FATAL("mrca/protocol/timed_initiator",
+                                (std::string(name()) + ": the request size differs from the pool's units").c_str());
+            scratch_.resize(request_bytes + response_bytes);
+            io.write_request(i, scratch_.data());
+            b = direct_->issue(arrival, scratch_.data(), scratch_.data() + request_bytes, io.tuser(i));
+            io.read_response(i, scratch_.data() + request_bytes, response_bytes);
+        }
         const sc_time latency = b.ready - arrival;
         ++stats_.transactions;
         stats_.total_latency += latency;

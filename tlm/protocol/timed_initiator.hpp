@@ -19,6 +19,8 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <typeindex>
+#include <typeinfo>
 #include <vector>
 
 #include <systemc>
@@ -102,6 +104,10 @@ class TimedInitiator : public sc_core::sc_module {
         virtual void write_request(std::size_t i, uint8_t* out) const = 0;
         virtual uint16_t tuser(std::size_t i) const = 0;
         virtual void read_response(std::size_t i, const uint8_t* in, std::size_t n) = 0;
+        // The typed request and response of beat i (nullptr: bytes only).
+        virtual const void* typed_request(std::size_t) const { return nullptr; }
+        virtual void* typed_response(std::size_t) { return nullptr; }
+        virtual std::type_index request_type() const { return std::type_index(typeid(void)); }
 
       protected:
         ~BatchIo() = default;
@@ -168,6 +174,9 @@ class TimedInitiator::TypedIo final : public BatchIo {
     void write_request(std::size_t i, uint8_t* out) const override { axis::pack_into(in_[i], out); }
     uint16_t tuser(std::size_t) const override { return tuser_; }
     void read_response(std::size_t i, const uint8_t* in, std::size_t n) override { out_[i] = Traits::unpack_out(in, n); }
+    const void* typed_request(std::size_t i) const override { return &in_[i]; }
+    void* typed_response(std::size_t i) override { return &out_[i]; }
+    std::type_index request_type() const override { return std::type_index(typeid(In)); }
 
   private:
     const In* in_;

@@ -91,20 +91,38 @@ void TimedTarget::execute(tlm::tlm_generic_payload& gp) {
     if (!gp.is_response_ok()) ++stats_.errors;
 }
 
-bool TimedTarget::direct_transaction(const sc_time& arrival, const uint8_t* request, uint8_t* response,
-                                     uint16_t tuser, TransactionTiming& t) {
-    if (timing_of_) report("direct_transaction needs the fixed timing (this unit's timing depends on its data)");
+template <class Fn>
+bool TimedTarget::direct(const sc_time& arrival, uint16_t tuser, TransactionTiming& t, Fn compute) {
+    if (timing_of_) report("a direct transaction needs the fixed timing (this unit's timing depends on its data)");
     t.arrival = arrival;
     t.accept = take_slot(arrival, timing_.latency, timing_.ii);
     t.ready = t.accept + periods(timing_.clock_period, timing_.latency);
     ++stats_.accepted;
-    t.ok = compute_into(request, response);
+    t.ok = compute();
     if (!t.ok) ++stats_.errors;
     ++direct_completed_;
     t.begin_resp = t.ready;
     t.tuser = tuser;
     response_.observe_direct(t);
     return t.ok;
+}
+
+bool TimedTarget::direct_transaction(const sc_time& arrival, const uint8_t* request, uint8_t* response,
+                                     uint16_t tuser, TransactionTiming& t) {
+    return direct(arrival, tuser, t, [&] { return compute_into(request, response); });
+}
+
+bool TimedTarget::direct_typed_transaction(const sc_time& arrival, const void* request, void* response,
+                                           uint16_t tuser, TransactionTiming& t) {
+    return direct(arrival, tuser, t, [&] {
+        try {
+            typed_compute_(request, response);
+            return true;
+        } catch (const std::exception& e) {
+            SC_REPORT_WARNING("mrca/protocol/timed_target", (std::string(name()) + ": " + e.what()).c_str());
+            return false;
+        }
+    });
 }
 
 void TimedTarget::begin_request(tlm::tlm_generic_payload& gp, const sc_time& arrival) {

@@ -32,6 +32,8 @@
 #include <deque>
 #include <functional>
 #include <string>
+#include <typeindex>
+#include <typeinfo>
 #include <utility>
 #include <vector>
 
@@ -78,6 +80,19 @@ class TimedTarget : public UnitTarget {
     bool direct_transaction(const sc_core::sc_time& arrival, const uint8_t* request, uint8_t* response,
                             uint16_t tuser, TransactionTiming& t);
     bool fixed_timing() const { return !timing_of_; }
+
+    // The same, on the request's struct: the block's own function (the one
+    // its Compute wraps in unpack and pack) straight from the caller's In to
+    // its Out, for a closed form whose caller holds them typed. Blocks that
+    // give one: set_typed_compute<In, Out>(f) with f(const In&) -> Out.
+    template <class In, class Out, class F>
+    void set_typed_compute(F f) {
+        typed_request_ = std::type_index(typeid(In));
+        typed_compute_ = [f](const void* in, void* out) { *static_cast<Out*>(out) = f(*static_cast<const In*>(in)); };
+    }
+    bool has_typed_compute(std::type_index request) const { return typed_compute_ && typed_request_ == request; }
+    bool direct_typed_transaction(const sc_core::sc_time& arrival, const void* request, void* response,
+                                  uint16_t tuser, TransactionTiming& t);
     std::size_t request_bytes() const { return request_bytes_; }
     std::size_t response_bytes() const { return response_bytes_; }
 
@@ -94,12 +109,17 @@ class TimedTarget : public UnitTarget {
     sc_core::sc_time take_slot(const sc_core::sc_time& arrival, unsigned latency, unsigned ii);  // accounted
     void execute(tlm::tlm_generic_payload& gp);
     bool compute_into(const uint8_t* request, uint8_t* response);  // false: an error response
+    // A direct transaction's timing and accounting around `compute` (returns ok).
+    template <class Fn>
+    bool direct(const sc_core::sc_time& arrival, uint16_t tuser, TransactionTiming& t, Fn compute);
     void end_request_method();
     void begin_response_method();
 
     UnitTiming timing_;
     Compute compute_;
     TimingOf timing_of_;  // empty: the fixed timing_
+    std::function<void(const void*, void*)> typed_compute_;  // empty: none
+    std::type_index typed_request_ = std::type_index(typeid(void));
 
     PayloadEventQueue<tlm::tlm_generic_payload> end_request_peq_;
     PayloadEventQueue<tlm::tlm_generic_payload> response_peq_;
