@@ -21,31 +21,50 @@ bool DirectPool::eligible(const RoundRobinArbiter& arbiter, const std::vector<Ti
 }
 
 DirectPool::DirectPool(RoundRobinArbiter& arbiter, std::vector<TimedTarget*> units)
-    : arbiter_(arbiter), units_(std::move(units)), in_flight_(units_.size()) {
+    : arbiter_(arbiter),
+      units_(std::move(units)),
+      in_flight_(units_.size(), 0),
+      idle_((units_.size() + 63) / 64, 0) {
     if (!eligible(arbiter_, units_))
         throw std::invalid_argument(std::string(arbiter_.name()) + ": the pool has no closed form");
     clock_ = units_.front()->timing().clock_period;
+    for (std::size_t k = 0; k < units_.size(); ++k) set_idle(k, true);
+    // The typed form when every unit has the first one's.
+    const std::type_index first = units_.front()->typed_request();
+    bool all = true;
+    for (const TimedTarget* u : units_) all = all && u->has_typed_compute(first);
+    if (all) typed_ = first;
+}
+
+void DirectPool::set_idle(std::size_t unit, bool idle) {
+    const uint64_t bit = uint64_t{1} << (unit % 64);
+    if (idle) idle_[unit / 64] |= bit;
+    else idle_[unit / 64] &= ~bit;
 }
 
 std::size_t DirectPool::grant(const sc_time& arrival) {
-    // The arbiter's choice: fewest in flight, lowest index on ties (its scan
-    // stops at the first idle unit). Releases of results shown before the
-    // grant count (RoundRobinArbiter::apply_releases: strictly before).
-    std::size_t unit = 0, least = static_cast<std::size_t>(-1);
-    for (std::size_t k = 0; k < units_.size(); ++k) {
-        std::deque<sc_time>& f = in_flight_[k];
-        while (!f.empty() && f.front() < arrival) f.pop_front();
-        if (f.size() < least) {
-            least = f.size();
-            unit = k;
-            if (least == 0) break;
-        }
+    // Results shown before the grant are released (as
+    // RoundRobinArbiter::apply_releases: strictly before).
+    while (!flight_.empty() && flight_.front().first < arrival) {
+        const std::size_t u = flight_.front().second;
+        flight_.pop_front();
+        if (--in_flight_[u] == 0) set_idle(u, true);
     }
+    // The arbiter's choice: fewest in flight, the lowest index on ties; so
+    // the lowest idle unit when there is one.
+    for (std::size_t w = 0; w < idle_.size(); ++w)
+        if (idle_[w] != 0) return w * 64 + static_cast<std::size_t>(__builtin_ctzll(idle_[w]));
+    std::size_t unit = 0;
+    for (std::size_t k = 1; k < units_.size(); ++k)
+        if (in_flight_[k] < in_flight_[unit]) unit = k;
     return unit;
 }
 
 DirectPool::Beat DirectPool::granted(std::size_t unit, const sc_time& arrival, const TransactionTiming& t) {
-    in_flight_[unit].push_back(t.ready);
+    if (!flight_.empty() && t.ready < flight_.back().first)
+        throw std::logic_error(std::string(arbiter_.name()) + ": a closed-form result before an earlier one");
+    if (in_flight_[unit]++ == 0) set_idle(unit, false);
+    flight_.emplace_back(t.ready, unit);
     arbiter_.account_direct_grant(0, unit, t.accept - arrival);
     return Beat{t.accept, t.ready, t.ok};
 }
@@ -57,11 +76,7 @@ DirectPool::Beat DirectPool::issue(const sc_time& arrival, const uint8_t* reques
     return granted(unit, arrival, t);
 }
 
-bool DirectPool::typed(std::type_index request) const {
-    for (const TimedTarget* u : units_)
-        if (!u->has_typed_compute(request)) return false;
-    return true;
-}
+bool DirectPool::typed(std::type_index request) const { return request == typed_ && typed_ != typeid(void); }
 
 DirectPool::Beat DirectPool::issue_typed(const sc_time& arrival, const void* request, void* response, uint16_t tuser) {
     const std::size_t unit = grant(arrival);

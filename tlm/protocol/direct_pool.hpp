@@ -64,14 +64,20 @@ class DirectPool {
 
   private:
     std::size_t grant(const sc_core::sc_time& arrival);  // the unit the arbiter would choose
+    void set_idle(std::size_t unit, bool idle);
     Beat granted(std::size_t unit, const sc_core::sc_time& arrival, const TransactionTiming& t);
 
     RoundRobinArbiter& arbiter_;
     std::vector<TimedTarget*> units_;
     sc_core::sc_time clock_;
-    // Per unit: the ready times of its granted beats not yet released (a
-    // beat is in flight at a grant at t while its ready >= t).
-    std::vector<std::deque<sc_core::sc_time>> in_flight_;
+    std::type_index typed_ = std::type_index(typeid(void));  // what every unit computes typed (void: none)
+    // Beats in flight (granted, result not shown before the next arrival):
+    // per unit a count, and all of them as (ready, unit) in grant order,
+    // which is ready order (accepts are a spacing apart, one latency), so
+    // releasing is popping the front. idle_: bit k set while unit k has none.
+    std::vector<uint32_t> in_flight_;
+    std::deque<std::pair<sc_core::sc_time, std::size_t>> flight_;
+    std::vector<uint64_t> idle_;
 };
 
 }  // namespace mrca::protocol

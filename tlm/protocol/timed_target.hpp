@@ -91,6 +91,7 @@ class TimedTarget : public UnitTarget {
         typed_compute_ = [f](const void* in, void* out) { *static_cast<Out*>(out) = f(*static_cast<const In*>(in)); };
     }
     bool has_typed_compute(std::type_index request) const { return typed_compute_ && typed_request_ == request; }
+    std::type_index typed_request() const { return typed_request_; }  // void: none
     bool direct_typed_transaction(const sc_core::sc_time& arrival, const void* request, void* response,
                                   uint16_t tuser, TransactionTiming& t);
     std::size_t request_bytes() const { return request_bytes_; }
