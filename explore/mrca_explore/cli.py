@@ -31,7 +31,8 @@ def parse_args(argv):
     ap.add_argument("space", metavar="SPACE.json", help="the space file (docs/explore.md)")
     ap.add_argument("--out", metavar="DIR", help="output folder (required unless --dry-run); also the cache")
     ap.add_argument("--jobs", "-j", type=int, default=os.cpu_count() or 1,
-                    help="points measured at once, each in its own processes (default: every core, %(default)s)")
+                    help="points measured at once, each in its own processes (default: every core, %(default)s); "
+                         "0 with --storage: measure none here, only queue them and wait for the workers' results")
     ap.add_argument("--storage", metavar="URL",
                     help="Optuna storage shared by workers (e.g. postgresql://user@host/db); "
                          "default: sqlite in DIR/study.db")
@@ -129,8 +130,9 @@ def main(argv=None):
     a = parse_args(sys.argv[1:] if argv is None else argv)
     if not a.mrca or not os.access(a.mrca, os.X_OK):
         return _fail("--mrca: %r is not an executable (run through `mrca explore`, or set MRCA_BIN)" % a.mrca)
-    if a.jobs < 1:
-        return _fail("--jobs: expected at least 1, got %d" % a.jobs)
+    if a.jobs < 0 or (a.jobs == 0 and (a.worker or not a.storage or a.dry_run)):
+        return _fail("--jobs: expected at least 1, got %d (0 only for a coordinator with --storage, whose "
+                     "workers measure every point)" % a.jobs)
     if not a.dry_run and not a.out:
         return _fail("--out: required (the folder for the results and the cache)")
     if a.worker and not a.storage:

@@ -262,6 +262,21 @@ class Sweep:
                 self.study.optimize(self.objective, n_trials=left, n_jobs=jobs, catch=(measure.Failed,))
             return
 
+        if jobs == 0:
+            # A coordinator that measures nothing: the workers take every
+            # point; wait until none is waiting or running (failing stale
+            # ones, which Optuna re-enqueues), counting what they finish.
+            finished = 0
+            while True:
+                optuna.storages.fail_stale_trials(self.study)
+                done = self._count(TrialState.COMPLETE) + self._count(TrialState.PRUNED)
+                while self.progress and finished < done:
+                    finished += 1
+                    self.progress({"point": ""})
+                if self._count(TrialState.WAITING) == 0 and self._count(TrialState.RUNNING) == 0:
+                    return
+                time.sleep(poll_s)
+
         def one_worker():
             while True:
                 optuna.storages.fail_stale_trials(self.study)

@@ -450,34 +450,42 @@ class ExploreTest(unittest.TestCase):
 
     # -- beyond one machine --------------------------------------------------------
     def test_two_workers_sharing_a_postgresql_server_equal_one_process(self):
-        # The worker starts first and waits for the queue (polling each
-        # second), and the points are slower (600 steps each, not 150), so
-        # the coordinator, alone at -j 1, does not finish the 16 before the
-        # worker has joined (here the worker took 5 or 6 of them). With 150
-        # steps and the coordinator started first it once measured every
-        # point while the worker was still starting.
-        doc = dict(MAPPINGS, workload={"generate": "random", "steps": 600, "seed": 5})
+        # The coordinator only queues the points (-j 0) and two workers,
+        # started before it (they wait for the queue), share them: which
+        # worker gets which point is a race, but between them they take all
+        # 16, and the coordinator's table is the one process's.
+        doc = dict(MAPPINGS, workload={"generate": "random", "steps": 150, "seed": 5})
         _, ref, _ = self.sweep(doc, "single")
         with PostgreSQL(self.tmp) as pg:
             space = write_space(doc, self.tmp)
-            common = ["--synth-cache", CACHE, "--no-progress", "-j", "1", "--storage", pg.url]
-            worker = subprocess.Popen([MRCA, "explore", space, "--out", os.path.join(self.tmp, "worker"), "--worker"]
-                                      + common, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-            coord = subprocess.Popen([MRCA, "explore", space, "--out", os.path.join(self.tmp, "coord")] + common,
-                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-            _, werr = worker.communicate(timeout=600)
+            common = ["--synth-cache", CACHE, "--no-progress", "--storage", pg.url]
+            workers = [subprocess.Popen([MRCA, "explore", space, "--out", os.path.join(self.tmp, "worker%d" % k),
+                                         "--worker", "-j", "1"] + common,
+                                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                       for k in range(2)]
+            coord = subprocess.Popen([MRCA, "explore", space, "--out", os.path.join(self.tmp, "coord"), "-j", "0"]
+                                     + common, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            werrs = [w.communicate(timeout=600)[1] for w in workers]
             _, cerr = coord.communicate(timeout=600)
-            self.assertEqual(worker.returncode, 0, werr)
+            for w, werr in zip(workers, werrs):
+                self.assertEqual(w.returncode, 0, werr)
             self.assertEqual(coord.returncode, 0, cerr)
-        # The worker's share: the trials it claimed from the shared study,
-        # measured or refused by the model (which of them it gets is a race
-        # with the coordinator).
-        summary = werr.split("mrca explore: ")[-1]
-        measured_by_worker = int(summary.split(" points measured")[0])
-        refused_by_worker = int(summary.split(" reused, ")[1].split(" refused")[0])
-        self.assertGreaterEqual(measured_by_worker + refused_by_worker, 1, "the worker took a share: " + werr)
+        taken = 0
+        for werr in werrs:
+            summary = werr.split("mrca explore: ")[-1]
+            taken += int(summary.split(" points measured")[0]) + int(summary.split(" reused, ")[1].split(" refused")[0])
+        self.assertEqual(taken, 16, "the workers took every point between them: " + " | ".join(werrs))
         self.assertEqual(open(os.path.join(self.tmp, "coord", "points.csv")).read(),
                          open(os.path.join(ref, "points.csv")).read())
+
+    def test_jobs_0_is_for_a_coordinator_with_a_storage_only(self):
+        space = write_space(dict(MAPPINGS, workload={"generate": "random", "steps": 10, "seed": 5}), self.tmp)
+        for extra in (["-j", "0"], ["-j", "0", "--worker", "--storage", "sqlite:///x.db"], ["-j", "-1"]):
+            p = subprocess.run([MRCA, "explore", space, "--out", os.path.join(self.tmp, "o")] + extra,
+                               capture_output=True, text=True, timeout=60)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+            self.assertIn("--jobs", p.stderr)
 
     def test_a_process_that_loses_the_race_to_create_the_tables_retries(self):
         # Two processes on one new PostgreSQL database both CREATE TABLE; the
