@@ -121,7 +121,7 @@ void TimedInitiator::run_direct(std::size_t n, std::size_t response_bytes, Batch
     sc_time arrival = start, done = start;
     uint64_t failed = 0;
     // Typed when the units compute the caller's struct (no pack, no unpack).
-    const bool typed = io.typed_request(0) != nullptr && direct_->typed(io.request_type());
+    const bool typed = direct_->typed(io.request_type());
     for (std::size_t i = 0; i < n; ++i) {
         DirectPool::Beat b;
         if (typed) {
@@ -136,10 +136,7 @@ void TimedInitiator::run_direct(std::size_t n, std::size_t response_bytes, Batch
             b = direct_->issue(arrival, scratch_.data(), scratch_.data() + request_bytes, io.tuser(i));
             io.read_response(i, scratch_.data() + request_bytes, response_bytes);
         }
-        const sc_time latency = b.ready - arrival;
-        ++stats_.transactions;
-        stats_.total_latency += latency;
-        stats_.max_latency = std::max(stats_.max_latency, latency);
+        count_round_trip(b.ready - arrival);
         if (!b.ok) ++failed;
         done = b.ready;
         last_end_request_ = b.accept;
@@ -229,16 +226,19 @@ void TimedInitiator::end_request(Slot& slot) {
     changed_.notify();
 }
 
+void TimedInitiator::count_round_trip(const sc_time& latency) {
+    ++stats_.transactions;
+    stats_.total_latency += latency;
+    stats_.max_latency = std::max(stats_.max_latency, latency);
+}
+
 void TimedInitiator::begin_response(Slot& slot) {
     end_request(slot);  // BEGIN_RESP implies END_REQ
     tlm::tlm_generic_payload& gp = *slot.gp;
     const std::size_t n = gp.get_data_length() - slot.request_bytes;
     slot.io->read_response(slot.index, gp.get_data_ptr() + slot.request_bytes, n);
 
-    const sc_time latency = sc_core::sc_time_stamp() - slot.issued;
-    ++stats_.transactions;
-    stats_.total_latency += latency;
-    stats_.max_latency = std::max(stats_.max_latency, latency);
+    count_round_trip(sc_core::sc_time_stamp() - slot.issued);
     const bool ok = gp.is_response_ok();
     const std::string status = ok ? std::string() : gp.get_response_string();  // a string only when needed
     if (!ok) ++stats_.errors;

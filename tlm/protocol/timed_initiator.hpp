@@ -138,6 +138,7 @@ class TimedInitiator : public sc_core::sc_module {
     void end_request(Slot& slot);
     void begin_response(Slot& slot);
     Slot& slot_of(tlm::tlm_generic_payload& gp);
+    void count_round_trip(const sc_core::sc_time& latency);  // one response's statistics
 
     std::unique_ptr<MemoryManager> own_mm_;
     MemoryManager* mm_;

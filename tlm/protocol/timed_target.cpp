@@ -66,9 +66,19 @@ sc_time TimedTarget::take_slot(const sc_time& arrival, unsigned latency, unsigne
     return accept;
 }
 
+template <class Fn>
+bool TimedTarget::guarded(Fn compute) {
+    try {
+        return compute();
+    } catch (const std::exception& e) {
+        SC_REPORT_WARNING("mrca/protocol/timed_target", (std::string(name()) + ": " + e.what()).c_str());
+        return false;
+    }
+}
+
 bool TimedTarget::compute_into(const uint8_t* request, uint8_t* response) {
     out_.clear();
-    try {
+    return guarded([&] {
         compute_(request, request_bytes_, out_);
         if (out_.size() != response_bytes_) {
             report("compute returned " + std::to_string(out_.size()) + " bytes, the block's response has " +
@@ -77,10 +87,7 @@ bool TimedTarget::compute_into(const uint8_t* request, uint8_t* response) {
         }
         std::memcpy(response, out_.data(), response_bytes_);
         return true;
-    } catch (const std::exception& e) {
-        SC_REPORT_WARNING("mrca/protocol/timed_target", (std::string(name()) + ": " + e.what()).c_str());
-        return false;
-    }
+    });
 }
 
 void TimedTarget::execute(tlm::tlm_generic_payload& gp) {
@@ -115,13 +122,10 @@ bool TimedTarget::direct_transaction(const sc_time& arrival, const uint8_t* requ
 bool TimedTarget::direct_typed_transaction(const sc_time& arrival, const void* request, void* response,
                                            uint16_t tuser, TransactionTiming& t) {
     return direct(arrival, tuser, t, [&] {
-        try {
+        return guarded([&] {
             typed_compute_(request, response);
             return true;
-        } catch (const std::exception& e) {
-            SC_REPORT_WARNING("mrca/protocol/timed_target", (std::string(name()) + ": " + e.what()).c_str());
-            return false;
-        }
+        });
     });
 }
 

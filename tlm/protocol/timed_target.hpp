@@ -110,6 +110,9 @@ class TimedTarget : public UnitTarget {
     sc_core::sc_time take_slot(const sc_core::sc_time& arrival, unsigned latency, unsigned ii);  // accounted
     void execute(tlm::tlm_generic_payload& gp);
     bool compute_into(const uint8_t* request, uint8_t* response);  // false: an error response
+    // Runs a compute; an exception is a warning naming the unit and false.
+    template <class Fn>
+    bool guarded(Fn compute);
     // A direct transaction's timing and accounting around `compute` (returns ok).
     template <class Fn>
     bool direct(const sc_core::sc_time& arrival, uint16_t tuser, TransactionTiming& t, Fn compute);

@@ -25,7 +25,7 @@ TraceRecorder::Track* TraceRecorder::track(const std::string& kind, const std::s
     auto it = tids_.find(key);
     const int tid = it != tids_.end() ? it->second : static_cast<int>(tids_.size()) + 1;
     if (it == tids_.end()) tids_.emplace(key, tid);
-    tracks_.push_back(Track{kind, instance, pid, tid});
+    tracks_.push_back(Track{pid, tid});
     return &tracks_.back();
 }
 

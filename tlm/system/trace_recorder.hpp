@@ -31,7 +31,6 @@ class TraceRecorder {
     // One unit instance of a block kind; the recorder owns it (the pointer
     // stays valid for the recorder's life).
     struct Track {
-        std::string kind, instance;
         int pid = 0, tid = 0;  // from 1, in the order tracks are made
     };
     Track* track(const std::string& kind, const std::string& instance);
