@@ -1217,6 +1217,9 @@ void check_control(const ControlOptions& o) {
         throw UsageError("--arch: scheduler_cycles: the RTL scheduler takes 2 and the controller 1 (the architecture "
                          "sets " + std::to_string(o.arch.scheduler_cycles) + " / " +
                          std::to_string(o.arch.controller_cycles) + ")");
+    if (o.arch.controllers != 0)
+        throw UsageError("--arch: controllers: the RTL top has one controller per robot (shared controllers and "
+                         "their state memory are modelled in the TLM only)");
     if (o.robots > 255)
         throw UsageError("--robots: the RTL top holds at most 255 robots (NMax), and " + std::to_string(o.robots) +
                          " are asked for");

@@ -424,6 +424,10 @@ int run_synth(const SynthOptions& o) {
         if (slots > 255 && control)
             throw UsageError("--robots " + std::to_string(slots) + ": the RTL scheduler holds at most 255 (the units "
                              "and neighbour_select synthesise one by one for any N)");
+        if (control && a.controllers != 0)
+            throw UsageError("--arch: controllers " + std::to_string(a.controllers) + ": the RTL scheduler has one "
+                             "controller per robot (shared controllers and their state memory are modelled in the "
+                             "TLM only; the units and neighbour_select synthesise one by one)");
         out["scheduler_slots"] = slots;
         const std::string version = yosys_version(o.yosys);
         out["tool"] = version;

@@ -170,8 +170,9 @@ def _latency(lat_cycles, clock_ns):
 
 
 def _kind(instance):
-    """accelerator.r2_collision_unit0, accelerator.cordic_shared0_rotate -> the unit kind."""
-    name = re.sub(r"^r\d+_", "", instance.rsplit(".", 1)[-1])
+    """accelerator.r2_collision_unit0, accelerator.c1_update_unit0 (shared controller 1's),
+    accelerator.cordic_shared0_rotate -> the unit kind."""
+    name = re.sub(r"^[rc]\d+_", "", instance.rsplit(".", 1)[-1])
     for k in UNIT_KINDS:
         if name.startswith(k):
             return k

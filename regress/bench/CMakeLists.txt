@@ -92,6 +92,17 @@ add_custom_target(swarm_grid_bench
   USES_TERMINAL
   COMMENT "mrca accel: 256 crowded robots and a circle of 256 on arch/swarm_256_grid.json; mrca synth of its units")
 
+# The same workloads with selection on swarm_256's units, one controller per
+# robot against 128 ... 4 shared controllers reading a state memory (record
+# in regress/bench/results/shared_controllers_256.json):
+#   cmake --build build --target shared_controllers_bench
+add_custom_target(shared_controllers_bench
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_shared_controllers_bench.py
+          --mrca $<TARGET_FILE:mrca> --out ${CMAKE_CURRENT_BINARY_DIR}/shared_controllers_256.json
+  DEPENDS mrca
+  USES_TERMINAL
+  COMMENT "mrca accel: 256 robots on swarm_256's units with 256, 128, ..., 4 controllers")
+
 # Area (mrca synth, Yosys) against step latency (mrca accel), per architecture
 # (docs/synth.md):
 #   cmake --build build --target area_bench

@@ -437,6 +437,20 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
         with open(os.path.join(a.dir, "config.json")) as f:
             self.assertNotIn("beat_level", json.load(f)["run"])
 
+    def test_two_shared_controllers_bring_a_circle_of_six_home_and_config_records_them(self):
+        # Six robots on two controllers (three robots each, states from the
+        # state memory): a closed loop runs on it like any architecture,
+        # everyone arrives without contact, and config.json says how many
+        # controllers there were.
+        arch = os.path.join(self.tmp, "two_controllers.json")
+        with open(arch, "w") as f:
+            json.dump({"name": "two-controllers", "controllers": 2, "state_read_cycles": 2}, f)
+        run = self.run_ok(self.scene("circle", "--robots", "6"), "--arch", arch)
+        self.assert_success(run, "circle of 6 on two controllers")
+        with open(os.path.join(run.dir, "config.json")) as f:
+            a = json.load(f)["architecture"]
+        self.assertEqual((a["controllers"], a["state_read_cycles"]), (2, 2))
+
     # ------------------------------------------------------------ quantisation
 
     def test_quantised_states_seen_by_accelerator_equal_ode_states_within_one_lsb(self):

@@ -429,6 +429,11 @@ class RtlSwapTest(mrca_unittest.SceneCase):
         with open(shared, "w") as f:
             json.dump({"name": "shared-checkers", "target_checkers": 2}, f)
         self.assert_bad(["--arch", shared, "--rtl", CONTROL], "--rtl controller,scheduler:", "target_checkers 2")
+        # ... and a controller per robot: shared controllers are the TLM's only.
+        ctrl = os.path.join(self.tmp, "shared_controllers.json")
+        with open(ctrl, "w") as f:
+            json.dump({"name": "shared-controllers", "controllers": 2}, f)
+        self.assert_bad(["--arch", ctrl, "--rtl", CONTROL], "--rtl controller,scheduler:", "controllers 2")
         cfg = os.path.join(self.tmp, "iters.json")
         with open(cfg, "w") as f:
             json.dump({"max_iterations": 40}, f)

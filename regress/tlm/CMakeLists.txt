@@ -39,6 +39,10 @@ mrca_add_sc_gtest(accelerator_test accelerator_test.cpp)
 target_link_libraries(accelerator_test PRIVATE mrca_system)
 target_compile_definitions(accelerator_test PRIVATE MRCA_ARCH_DIR="${PROJECT_SOURCE_DIR}/arch")
 # The closed form of private pools against the beat-level path.
+mrca_add_sc_gtest(shared_controllers_test shared_controllers_test.cpp)
+target_link_libraries(shared_controllers_test PRIVATE mrca_system)
+target_compile_definitions(shared_controllers_test PRIVATE MRCA_ARCH_DIR="${PROJECT_SOURCE_DIR}/arch")
+
 mrca_add_sc_gtest(direct_pool_test direct_pool_test.cpp)
 target_link_libraries(direct_pool_test PRIVATE mrca_system)
 target_compile_definitions(direct_pool_test PRIVATE MRCA_ARCH_DIR="${PROJECT_SOURCE_DIR}/arch")

@@ -25,6 +25,7 @@
 #include "tlm/system/accelerator_report.hpp"
 #include "tlm/system/timed_session.hpp"
 #include "tlm/system/trace_recorder.hpp"
+#include "regress/common/expect_step.hpp"
 #include "regress/common/random_states.hpp"
 
 using namespace mrca;
@@ -36,6 +37,7 @@ using system::TimedSession;
 
 namespace {
 
+using test::expect_same;
 using test::random_states;
 
 fixed::Q5_11 m(double metres) { return test::metres(metres); }
@@ -65,31 +67,6 @@ ArchitectureConfig arch(const std::string& kind) {
         system::apply_micro_architecture("cordic", a.cordic, cp);
     }
     return a;
-}
-
-void expect_same(const golden::StepResult& want, const system::StepOutcome& got, const std::string& where) {
-    ASSERT_TRUE(got.ok) << where;
-    ASSERT_EQ(got.result.commands.size(), want.commands.size()) << where;
-    for (std::size_t i = 0; i < want.commands.size(); ++i) {
-        const golden::RobotCommand &a = want.commands[i], &b = got.result.commands[i];
-        ASSERT_EQ(a.vx.raw(), b.vx.raw()) << where << " robot " << i;
-        ASSERT_EQ(a.vy.raw(), b.vy.raw()) << where << " robot " << i;
-        ASSERT_EQ(a.iterations, b.iterations) << where << " robot " << i;
-        ASSERT_EQ(a.free_steps, b.free_steps) << where << " robot " << i;
-        ASSERT_EQ(a.reached, b.reached) << where << " robot " << i;
-        ASSERT_EQ(a.fallback, b.fallback) << where << " robot " << i;
-        ASSERT_EQ(a.avoided, b.avoided) << where << " robot " << i;
-        ASSERT_EQ(a.biased, b.biased) << where << " robot " << i;
-        ASSERT_EQ(a.overflow, b.overflow) << where << " robot " << i;
-    }
-    const golden::StepCounters &x = want.counters, &y = got.result.counters;
-    ASSERT_EQ(x.um_ops, y.um_ops) << where;
-    ASSERT_EQ(x.cd_ops, y.cd_ops) << where;
-    ASSERT_EQ(x.vs_ops, y.vs_ops) << where;
-    ASSERT_EQ(x.cordic_ops, y.cordic_ops) << where;
-    ASSERT_EQ(x.iterations, y.iterations) << where;
-    ASSERT_EQ(x.fallbacks, y.fallbacks) << where;
-    ASSERT_EQ(x.overflows, y.overflows) << where;
 }
 
 class TimedEqualsGolden : public ::testing::TestWithParam<std::tuple<int, Policy, int>> {};

@@ -358,6 +358,36 @@ class TimedCli(unittest.TestCase):
             os.remove(cfg)
         self.assertLess(cycles[("swarm_256_grid.json", "random")], cycles[("swarm_256.json", "random")])
 
+    def test_sixteen_shared_controllers_answer_256_robots_within_a_millisecond(self):
+        # arch/swarm_256_16_controllers.json: swarm_256's units, but 16
+        # controllers reading the robots' states from the state memory
+        # instead of one per robot. The golden commands, under 200,000 cycles
+        # on the crowded random step and the circle's crowded moment.
+        sys.path.insert(0, os.path.join(HERE, "..", "..", "explore"))
+        from mrca_explore.workload import circle_steps, random_steps
+        steps = random_steps(1, 256, 1) + circle_steps(1, 256, 10).splitlines(keepends=True)[-1]
+        cfg = write_temp(json.dumps({"max_neighbours": 8, "neighbour_radius": 4096}), ".json")
+        try:
+            gold = run(["eval", "step", "--config", cfg], steps, timeout=600)
+            self.assertEqual(gold.returncode, 0, gold.stderr)
+            timed = run(["eval", "step", "--impl", "tlm", "--arch", os.path.join(ARCH, "swarm_256_16_controllers.json"),
+                         "--config", cfg], steps, timeout=600)
+            self.assertEqual(timed.returncode, 0, timed.stderr)
+            for t, g, what in zip(timed.stdout.splitlines(), gold.stdout.splitlines(), ("random", "circle")):
+                t, g = json.loads(t), json.loads(g)
+                self.assertEqual(t["commands"], g["commands"], what)
+                self.assertLess(t["cycles"], 200000, what)
+        finally:
+            os.remove(cfg)
+
+    def test_shared_controllers_have_no_rtl_so_synth_refuses_the_control_plane_in_one_line(self):
+        arch = os.path.join(ARCH, "swarm_256_16_controllers.json")
+        for block in ("all", "scheduler", "robot_controller"):
+            p = run(["synth", block, "--arch", arch, "--robots", "16"])
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+            self.assertIn("controllers 16", p.stderr)
+
     def test_synth_unknown_block_is_one_error_line(self):
         p = run(["synth", "warp_drive"])
         self.assertEqual(p.returncode, 2)

@@ -48,6 +48,7 @@ class RtlControlPlane final : public protocol::ThreadedTarget, public system::Co
     uint64_t watchdog_trips() const override { return watchdog_trips_; }
     void set_selector_cordic_calls(std::function<uint64_t()> f) override { selector_cordic_calls_ = std::move(f); }
     std::string impl() const override { return "rtl " + pins_->variant(); }
+    std::size_t controllers() const override { return robots_; }  // one per robot
 
     uint64_t model_cycles() const { return pins_->cycles(); }
     // AXI4-Stream rules broken on any request or result channel (AxisMonitor,

@@ -139,6 +139,10 @@ void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureCon
             throw std::invalid_argument(std::string(opt) + "target_checkers " + std::to_string(arch.target_checkers) +
                                         " (the Verilated schedulers have one target checker per robot; the shared "
                                         "ones are checked in regress/equiv/scheduler_equiv_test.cpp)");
+        if (arch.controllers != 0)
+            throw std::invalid_argument(std::string(opt) + "controllers " + std::to_string(arch.controllers) +
+                                        " (the RTL scheduler has one controller per robot; shared controllers "
+                                        "and the state memory are modelled in the TLM only)");
         if (arch.overlapped_controller)
             throw std::invalid_argument(std::string(opt) +
                                         "controller_schedule overlapped (the Verilated schedulers run the sequential "

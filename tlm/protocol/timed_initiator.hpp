@@ -65,6 +65,10 @@ class TimedInitiator : public sc_core::sc_module {
     typename axis::UnitTraits<In>::Out call(const In& in, uint16_t tuser);
     template <class In>
     void call_batch(const In* in, typename axis::UnitTraits<In>::Out* out, std::size_t n, uint16_t tuser);
+    // The same with beat i's TUSER tusers[i] (a controller serving several robots).
+    template <class In>
+    void call_batch_tagged(const In* in, typename axis::UnitTraits<In>::Out* out, std::size_t n,
+                           const uint16_t* tusers);
 
     // How long this initiator takes to accept a response (END_RESP is
     // annotated with it). Models a slow consumer; default 0.
@@ -162,7 +166,8 @@ class TimedInitiator::TypedIo final : public BatchIo {
   public:
     using Traits = axis::UnitTraits<In>;
     using Out = typename Traits::Out;
-    TypedIo(const In* in, Out* out, uint16_t tuser) : in_(in), out_(out), tuser_(tuser), bytes_(bytes()) {}
+    TypedIo(const In* in, Out* out, uint16_t tuser, const uint16_t* tusers = nullptr)
+        : in_(in), out_(out), tuser_(tuser), tusers_(tusers), bytes_(bytes()) {}
     static std::size_t bytes() {
         static const std::size_t n = axis::request_bytes(Traits::unit);  // a table search: once
         return n;
@@ -173,7 +178,7 @@ class TimedInitiator::TypedIo final : public BatchIo {
     }
     std::size_t request_bytes(std::size_t) const override { return bytes_; }
     void write_request(std::size_t i, uint8_t* out) const override { axis::pack_into(in_[i], out); }
-    uint16_t tuser(std::size_t) const override { return tuser_; }
+    uint16_t tuser(std::size_t i) const override { return tusers_ != nullptr ? tusers_[i] : tuser_; }
     void read_response(std::size_t i, const uint8_t* in, std::size_t n) override { out_[i] = Traits::unpack_out(in, n); }
     const void* typed_request(std::size_t i) const override { return &in_[i]; }
     void* typed_response(std::size_t i) override { return &out_[i]; }
@@ -183,6 +188,7 @@ class TimedInitiator::TypedIo final : public BatchIo {
     const In* in_;
     Out* out_;
     uint16_t tuser_;
+    const uint16_t* tusers_;  // per beat, or nullptr: tuser_ for all
     std::size_t bytes_;
 };
 
@@ -197,6 +203,13 @@ template <class In>
 void TimedInitiator::call_batch(const In* in, typename axis::UnitTraits<In>::Out* out, std::size_t n,
                                 uint16_t tuser) {
     TypedIo<In> io(in, out, tuser);
+    run_batch(n, TypedIo<In>::response_bytes(), io);
+}
+
+template <class In>
+void TimedInitiator::call_batch_tagged(const In* in, typename axis::UnitTraits<In>::Out* out, std::size_t n,
+                                       const uint16_t* tusers) {
+    TypedIo<In> io(in, out, 0, tusers);
     run_batch(n, TypedIo<In>::response_bytes(), io);
 }
 

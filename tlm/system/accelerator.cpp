@@ -16,8 +16,10 @@ namespace {
 
 UnitTiming timing_of(const UnitConfig& u, const sc_time& clock) { return UnitTiming{clock, u.latency, u.ii}; }
 
-std::string pool_name(const char* kind, Mapping m, std::size_t pool) {
-    return m == Mapping::shared ? std::string(kind) + "_shared" : "r" + std::to_string(pool) + "_" + kind;
+// A private pool is robot p's ("r"), or shared controller p's ("c").
+std::string pool_name(const char* kind, Mapping m, std::size_t pool, bool shared_controllers) {
+    if (m == Mapping::shared) return std::string(kind) + "_shared";
+    return (shared_controllers ? "c" : "r") + std::to_string(pool) + "_" + kind;
 }
 
 }  // namespace
@@ -135,6 +137,8 @@ std::size_t Accelerator::direct_channels() const {
 void Accelerator::build_pools() {
     const std::size_t n = robots_;
     ControlPlane& control = *control_;
+    const std::size_t nc = control.controllers();  // the pools' clients, one per robot or the shared controllers
+    const bool shared_ctrl = arch_.controllers != 0;
     if (trace_ != nullptr) {
         TraceRecorder* tr = trace_;
         TraceRecorder::Track* track = tr->track("scheduler", control.target().name());
@@ -143,18 +147,19 @@ void Accelerator::build_pools() {
         });
     }
     // The pools of a unit kind whose clients are the controllers: one shared
-    // pool with every robot as a client, or one private pool per robot.
+    // pool with every controller as a client, or one private pool per
+    // controller ("per_robot": a shared controller's units serve its robots).
     // Returns the index of the first.
     auto controller_pools = [&](const char* kind, axis::Unit unit, ControlChannel channel) {
         const UnitConfig& u = unit_config(arch_, unit);
         const bool shared = u.mapping == Mapping::shared;
         const std::size_t first = pools_.size();
-        for (std::size_t p = 0; p < (shared ? 1 : n); ++p) {
+        for (std::size_t p = 0; p < (shared ? 1 : nc); ++p) {
             std::vector<tlm::tlm_initiator_socket<>*> clients;
-            for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t i = 0; i < nc; ++i)
                 if (shared || i == p) clients.push_back(&control.port(i, channel));
-            add_pool(kind, pool_name(kind, u.mapping, p), {{unit, "", clients}}, u.units(static_cast<unsigned>(n)),
-                     shared);
+            add_pool(kind, pool_name(kind, u.mapping, p, shared_ctrl), {{unit, "", clients}},
+                     u.units(static_cast<unsigned>(n)), shared);
         }
         return first;
     };
@@ -178,10 +183,10 @@ void Accelerator::build_pools() {
     };
     const UnitConfig& u = arch_.cordic;
     const bool shared = u.mapping == Mapping::shared;
-    for (std::size_t p = 0; p < (shared ? 1 : n); ++p) {
-        // The controller(s) first, then (per_robot) the selectors of this robot.
+    for (std::size_t p = 0; p < (shared ? 1 : nc); ++p) {
+        // The controller(s) first, then (per_robot) the selectors of this controller.
         std::vector<tlm::tlm_initiator_socket<>*> tr, rot;
-        for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t i = 0; i < nc; ++i) {
             if (!shared && i != p) continue;
             tr.push_back(&control.port(i, ControlChannel::translate));
             rot.push_back(&control.port(i, ControlChannel::rotate));
@@ -194,7 +199,7 @@ void Accelerator::build_pools() {
                 }
             }
         }
-        add_pool("cordic", pool_name("cordic", u.mapping, p),
+        add_pool("cordic", pool_name("cordic", u.mapping, p, shared_ctrl),
                  {{axis::Unit::cordic_translate, "_translate", tr}, {axis::Unit::cordic_rotate, "_rotate", rot}},
                  u.units(static_cast<unsigned>(n)), shared);
     }
@@ -204,7 +209,8 @@ void Accelerator::build_pools() {
                 blocks::VelocitySelector* sel = tlm_selector(vs_first + q, j);
                 if (sel == nullptr) continue;
                 add_pool("cordic",
-                         pool_name("velocity_selector", arch_.velocity_selector.mapping, q) + std::to_string(j) +
+                         pool_name("velocity_selector", arch_.velocity_selector.mapping, q, shared_ctrl) +
+                             std::to_string(j) +
                              "_cordic",
                          {{axis::Unit::cordic_translate, "_translate", {&sel->translate.socket}},
                           {axis::Unit::cordic_rotate, "_rotate", {&sel->rotate.socket}}},

@@ -140,7 +140,7 @@ ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden:
     const Fields f(j, "");
     f.only({"name", "clock_ns", "update_unit", "collision_unit", "velocity_selector", "cordic",
             "scheduler_cycles", "controller_cycles", "watchdog_cycles", "neighbour_select", "controller_schedule",
-            "target_checkers"});
+            "target_checkers", "controllers", "state_read_cycles"});
     if (f.has("name")) a.name = f.string("name");
     if (f.has("clock_ns")) {
         const nlohmann::json& c = f.member("clock_ns");
@@ -154,6 +154,14 @@ ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden:
     read_unit(f, "cordic", a.cordic, cordic);
     if (f.has("scheduler_cycles")) a.scheduler_cycles = static_cast<unsigned>(f.integer("scheduler_cycles", 0, 1000));
     if (f.has("target_checkers")) a.target_checkers = static_cast<unsigned>(f.integer("target_checkers", 0, 1024));
+    if (f.has("controllers")) a.controllers = static_cast<unsigned>(f.integer("controllers", 0, 1024));
+    if (f.has("state_read_cycles")) {
+        if (a.controllers == 0)
+            throw ConfigError(f.path("state_read_cycles"),
+                              "applies to shared controllers only (set \"controllers\"; with one controller per "
+                              "robot the states are wires)");
+        a.state_read_cycles = static_cast<unsigned>(f.integer("state_read_cycles", 0, 64));
+    }
     if (f.has("controller_cycles")) a.controller_cycles = static_cast<unsigned>(f.integer("controller_cycles", 0, 1000));
     if (f.has("watchdog_cycles"))
         a.watchdog_cycles = static_cast<uint64_t>(f.integer("watchdog_cycles", 1, INT64_MAX / 1000));
@@ -185,6 +193,10 @@ ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden:
 }
 
 void check_architecture(const ArchitectureConfig& a) {
+    if (a.controllers != 0 && a.overlapped_controller)
+        throw ConfigError("controller_schedule",
+                          "\"overlapped\" needs one controller per robot (a shared controller predicts all its "
+                          "robots before it plans any; drop \"controllers\" or use \"sequential\")");
     if (a.cordic.mapping == Mapping::per_robot && a.velocity_selector.mapping == Mapping::shared)
         throw ConfigError("cordic.mapping",
                           "per_robot CORDIC needs per_robot velocity selectors (a shared selector has no robot)");
@@ -209,6 +221,10 @@ nlohmann::ordered_json to_json(const ArchitectureConfig& a) {
         j["neighbour_select"] = {{"lanes", a.neighbour_lanes}};
     if (a.overlapped_controller) j["controller_schedule"] = "overlapped";
     if (a.target_checkers != 0) j["target_checkers"] = a.target_checkers;
+    if (a.controllers != 0) {
+        j["controllers"] = a.controllers;
+        j["state_read_cycles"] = a.state_read_cycles;
+    }
     return j;
 }
 

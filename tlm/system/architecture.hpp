@@ -22,6 +22,16 @@
 // "target_checkers" (optional): 0, one target checker per robot; K >= 1, K
 // checkers shared by the robots, K a cycle, which adds ceil(n / K) cycles
 // before the controllers start (2 K multipliers instead of 2 per robot).
+// "controllers" (optional): 0, the default, one controller per robot, which
+// sees every robot's state on wires; C >= 1, C controllers shared by the
+// robots (robot r on controller r mod C; at most one per robot), which read
+// the states, predictions and neighbour lists from the scheduler's state
+// memory: "state_read_cycles" (default 1, a registered block RAM) before a
+// controller's prediction batch, before each of its robots, and before each
+// of its pair-check batches (the beats then follow one a clock). A shared
+// controller predicts all its robots in one batch, waits for the barrier,
+// then runs its robots' control steps one after another, in robot order.
+// Timed model only so far: the RTL scheduler has one controller per robot.
 // "stages" (collision_unit, pipelined only; optional): its register stages,
 // 3..6 (default 6), which is its latency; fewer chain more of the datapath
 // between two registers, the same values.
@@ -88,6 +98,12 @@ struct ArchitectureConfig {
     // robot (more start no sooner), 0 with a checker per robot.
     unsigned rtl_target_checkers(unsigned slots) const {
         return target_checkers < slots ? target_checkers : slots;
+    }
+    unsigned controllers = 0;          // 0: one per robot; C: C shared controllers, states in memory
+    unsigned state_read_cycles = 1;    // shared controllers: the state memory's read latency, cycles
+    // The controllers built for n robots: one per robot, or C (at most n).
+    unsigned controller_count(unsigned n_robots) const {
+        return controllers == 0 || controllers > n_robots ? n_robots : controllers;
     }
     unsigned controller_cycles = 1;    // registered decision: from the edge a controller learns an input to its request's handshake
     uint64_t watchdog_cycles = 10'000'000;  // a step longer than this reports itself

@@ -61,17 +61,19 @@ class TlmControlPlane final : public ControlPlane {
     TlmControlPlane(std::size_t robots, const golden::ControllerParams& params, const ArchitectureConfig& arch,
                     protocol::MemoryManager* mm) {
         std::vector<RobotController*> raw;
-        for (std::size_t i = 0; i < robots; ++i) {
-            controllers_.push_back(
-                std::make_unique<RobotController>(("robot" + std::to_string(i)).c_str(), i, params, arch, mm));
+        const std::size_t c = arch.controller_count(static_cast<unsigned>(robots));
+        const char* prefix = arch.controllers != 0 ? "controller" : "robot";
+        for (std::size_t i = 0; i < c; ++i) {
+            controllers_.push_back(std::make_unique<RobotController>((prefix + std::to_string(i)).c_str(), i, c,
+                                                                     params, arch, mm));
             raw.push_back(controllers_.back().get());
         }
-        scheduler_ = std::make_unique<Scheduler>("scheduler", params, arch, raw);
+        scheduler_ = std::make_unique<Scheduler>("scheduler", robots, params, arch, raw);
     }
 
     protocol::ThreadedTarget& target() override { return *scheduler_; }
-    tlm::tlm_initiator_socket<>& port(std::size_t robot, ControlChannel c) override {
-        RobotController& r = *controllers_.at(robot);
+    tlm::tlm_initiator_socket<>& port(std::size_t controller, ControlChannel c) override {
+        RobotController& r = *controllers_.at(controller);
         switch (c) {
             case ControlChannel::um: return r.um.socket;
             case ControlChannel::cd: return r.cd.socket;
@@ -87,6 +89,7 @@ class TlmControlPlane final : public ControlPlane {
         scheduler_->set_selector_cordic_calls(std::move(f));
     }
     std::string impl() const override { return "tlm"; }
+    std::size_t controllers() const override { return controllers_.size(); }
 
   private:
     std::vector<std::unique_ptr<RobotController>> controllers_;

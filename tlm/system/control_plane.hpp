@@ -1,9 +1,10 @@
 // The accelerator's control plane: the scheduler (port towards the world)
-// and the N robot controllers, as one replaceable piece. The TLM one is
+// and the robot controllers (one per robot, or C shared ones), as one
+// replaceable piece. The TLM one is
 // tlm/system/scheduler + robot_controller; the RTL one is the Verilated
 // rtl/src/scheduler.v (which contains the controllers) behind
-// rtl/bridge/rtl_control_plane. Either way each robot has five initiator
-// ports towards the unit pools, which the accelerator binds.
+// rtl/bridge/rtl_control_plane. Either way each controller has five
+// initiator ports towards the unit pools, which the accelerator binds.
 #pragma once
 
 #include <cstddef>
@@ -45,8 +46,11 @@ class ControlPlane {
     virtual ~ControlPlane() = default;
     // The world port: one step per transaction (step_payload.hpp).
     virtual protocol::ThreadedTarget& target() = 0;
-    // Robot i's initiator towards the pool of channel c.
-    virtual tlm::tlm_initiator_socket<>& port(std::size_t robot, ControlChannel c) = 0;
+    // Controller i's initiator towards the pool of channel c (controller i
+    // is robot i's unless the architecture shares controllers).
+    virtual tlm::tlm_initiator_socket<>& port(std::size_t controller, ControlChannel c) = 0;
+    // The controllers: one per robot, or the architecture's shared ones.
+    virtual std::size_t controllers() const = 0;
     virtual const std::vector<StepRecord>& steps() const = 0;
     virtual uint64_t watchdog_trips() const = 0;
     // The CORDIC calls made inside the velocity selectors (the top module

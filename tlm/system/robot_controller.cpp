@@ -19,7 +19,9 @@ using sc_core::sc_time;
 // there, which is when the controller knows it.
 class RobotController::TimedDatapath final : public golden::Datapath {
   public:
-    TimedDatapath(RobotController& c, StepContext& ctx) : c_(c), ctx_(ctx), id_(static_cast<uint16_t>(c.index_)) {}
+    // robot: the robot whose step this is (its id is the requests' TUSER).
+    TimedDatapath(RobotController& c, StepContext& ctx, std::size_t robot)
+        : c_(c), ctx_(ctx), id_(static_cast<uint16_t>(robot)) {}
 
     // Overlapped schedule (the controller's own datapath): the prefetched
     // translate and right-hand-rule batch, already timed and counted, answer
@@ -51,6 +53,7 @@ class RobotController::TimedDatapath final : public golden::Datapath {
             std::copy(sensed_->begin(), sensed_->end(), out);
             return;
         }
+        if (c_.shared_) c_.read_wait();  // the other robots' words, one a clock after the first
         c_.issue_wait();
         c_.cd.call_batch(in, out, n, id_);
         c_.result_wait();  // the OR of the flags and the next state are decided at this edge
@@ -98,7 +101,7 @@ class RobotController::TimedDatapath final : public golden::Datapath {
     bool translate_left_ = false, sense_left_ = false;
 };
 
-RobotController::RobotController(const sc_core::sc_module_name& name, std::size_t index,
+RobotController::RobotController(const sc_core::sc_module_name& name, std::size_t index, std::size_t controllers,
                                  const golden::ControllerParams& params, const ArchitectureConfig& arch,
                                  protocol::MemoryManager* mm)
     : sc_module(name),
@@ -108,10 +111,16 @@ RobotController::RobotController(const sc_core::sc_module_name& name, std::size_
       translate("translate", mm),
       rotate("rotate", mm),
       index_(index),
+      stride_(controllers),
       params_(params),
       clock_(arch.clock_ns, sc_core::SC_NS),
       issue_time_(clock_ * arch.controller_cycles),
-      overlapped_(arch.overlapped_controller) {
+      overlapped_(arch.overlapped_controller),
+      shared_(arch.controllers != 0),
+      read_time_(clock_ * arch.state_read_cycles) {
+    if (stride_ == 0 || index_ >= stride_) throw std::invalid_argument("robot controller index out of range");
+    if (shared_ && overlapped_)
+        throw std::invalid_argument("shared controllers run the sequential schedule only");
     params_.normalise();
     for (protocol::TimedInitiator* port : {&um, &cd, &vs, &translate, &rotate}) {
         port->set_beat_spacing(clock_);
@@ -142,10 +151,12 @@ void RobotController::run() {
         wait(start_);
         StepContext& s = *ctx_;
         const std::size_t i = index_;
-        if (overlapped_) {
+        if (shared_) {
+            run_shared(s);
+        } else if (overlapped_) {
             run_overlapped(s);
         } else {
-            TimedDatapath dp(*this, s);
+            TimedDatapath dp(*this, s, i);
             dp.update_units(&s.prediction_in[i], &s.predicted[i], 1);
             predicted(s);
             await_barrier();
@@ -166,7 +177,7 @@ void RobotController::run_overlapped(StepContext& s) {
     predict_go_.notify();
     if (s.reached[i]) {
         await_barrier();
-        TimedDatapath dp(*this, s);
+        TimedDatapath dp(*this, s, i);
         s.commands[i] = golden::robot_controller(i, s.robots, s.predicted, s.reached, params_, dp);
         return;
     }
@@ -178,21 +189,52 @@ void RobotController::run_overlapped(StepContext& s) {
     }
     golden::CordicTranslateOut translated;
     if (f.translate) {
-        TimedDatapath plain(*this, s);
+        TimedDatapath plain(*this, s, i);
         translated = plain.translate(f.translate_x, f.translate_y);
     }
     while (!f.right_hand.empty() && !sensed_done_) wait(sensed_);
-    TimedDatapath dp(*this, s);
+    TimedDatapath dp(*this, s, i);
     dp.run_ahead(f, translated, right_hand_out_);
     s.commands[i] = golden::robot_controller(i, s.robots, s.predicted, s.reached, params_, dp);
     prefetch_ = nullptr;
+}
+
+// A shared controller: its robots' states are read as one burst and
+// predicted as one batch (a beat per robot, TUSER the robot); after the
+// barrier each robot's step starts with the read of its state and its
+// neighbours' words.
+void RobotController::run_shared(StepContext& s) {
+    std::vector<std::size_t> mine;
+    for (std::size_t r = index_; r < s.robots.size(); r += stride_) mine.push_back(r);
+    if (mine.empty()) return;
+    std::vector<golden::UpdateUnitIn> in;
+    std::vector<uint16_t> ids;
+    for (std::size_t r : mine) {
+        in.push_back(s.prediction_in[r]);
+        ids.push_back(static_cast<uint16_t>(r));
+    }
+    std::vector<golden::UpdateUnitOut> out(mine.size());
+    read_wait();
+    issue_wait();
+    um.call_batch_tagged(in.data(), out.data(), in.size(), ids.data());
+    result_wait();
+    s.counters.um_ops += in.size();
+    for (std::size_t k = 0; k < mine.size(); ++k) s.predicted[mine[k]] = out[k];
+    s.predictions_pending -= mine.size() - 1;
+    predicted(s);
+    await_barrier();
+    for (std::size_t r : mine) {
+        read_wait();
+        TimedDatapath dp(*this, s, r);
+        s.commands[r] = golden::robot_controller(r, s.robots, s.predicted, s.reached, params_, dp);
+    }
 }
 
 void RobotController::predictor() {
     for (;;) {
         wait(predict_go_);
         StepContext& s = *ctx_;
-        TimedDatapath dp(*this, s);
+        TimedDatapath dp(*this, s, index_);
         dp.update_units(&s.prediction_in[index_], &s.predicted[index_], 1);
         own_predicted_at_ = sc_core::sc_time_stamp();
         own_predicted_done_ = true;
@@ -206,7 +248,7 @@ void RobotController::sensor() {
         wait(sense_go_);
         const std::vector<golden::CollisionUnitIn>& in = prefetch_->right_hand;
         right_hand_out_.assign(in.size(), golden::CollisionUnitOut{});
-        TimedDatapath dp(*this, *ctx_);
+        TimedDatapath dp(*this, *ctx_, index_);
         dp.collision_units(in.data(), right_hand_out_.data(), in.size());
         sensed_done_ = true;
         sensed_.notify();
@@ -229,6 +271,9 @@ void RobotController::await_barrier() {
 }
 
 void RobotController::issue_wait() { wait(issue_time_); }
+void RobotController::read_wait() {
+    if (read_time_ != sc_core::SC_ZERO_TIME) wait(read_time_);
+}
 void RobotController::result_wait() { wait(clock_); }
 
 }  // namespace mrca::system

@@ -13,6 +13,12 @@
 // planner_prefetch) go out beside the prediction, the candidate's UM waits
 // only for the robot's own prediction and the pair checks for the barrier.
 // Its cycles are those of rtl/src/robot_controller.v (docs/rtl_robot_controller.md).
+//
+// Shared controllers (the architecture's "controllers" C): controller c
+// serves robots c, c + C, c + 2C, ... It reads their states from the
+// scheduler's state memory (state_read_cycles before each read burst),
+// predicts them all in one update-unit batch, waits for the barrier and then
+// runs their control steps one after another. No RTL twin yet.
 #pragma once
 
 #include <cstddef>
@@ -50,8 +56,11 @@ class RobotController : public sc_core::sc_module {
     protocol::TimedInitiator translate;  // to CORDIC translate channels (path planner)
     protocol::TimedInitiator rotate;     // to CORDIC rotate channels (path planner)
 
-    RobotController(const sc_core::sc_module_name& name, std::size_t index, const golden::ControllerParams& params,
-                    const ArchitectureConfig& arch, protocol::MemoryManager* mm);
+    // index: this controller; controllers: how many there are (robots
+    // index, index + controllers, ...). One per robot: controllers = n.
+    RobotController(const sc_core::sc_module_name& name, std::size_t index, std::size_t controllers,
+                    const golden::ControllerParams& params, const ArchitectureConfig& arch,
+                    protocol::MemoryManager* mm);
 
     // Starts this controller on the step in ctx (the scheduler calls it).
     void start(StepContext& ctx);
@@ -60,6 +69,7 @@ class RobotController : public sc_core::sc_module {
     class TimedDatapath;
     void run();
     void run_overlapped(StepContext& s);
+    void run_shared(StepContext& s);
     void predictor();    // overlapped: the robot's prediction
     void sensor();       // overlapped: the right-hand rule's batch
     void predicted(StepContext& s);  // counts this robot's prediction in
@@ -67,12 +77,16 @@ class RobotController : public sc_core::sc_module {
     void result_wait();  // from BEGIN_RESP to the edge that takes and registers the result
     void await_own_prediction();  // overlapped: before the candidate's UM
     void await_barrier();         // before the controller (overlapped: before the candidate pair checks)
+    void read_wait();             // shared controllers: a read burst's first word from the state memory
 
     std::size_t index_;
+    std::size_t stride_;  // the controllers: this one serves index_, index_ + stride_, ...
     golden::ControllerParams params_;
     sc_core::sc_time clock_;
     sc_core::sc_time issue_time_;  // controller_cycles
     bool overlapped_;
+    bool shared_;              // states from the state memory (architecture "controllers")
+    sc_core::sc_time read_time_;  // state_read_cycles
     StepContext* ctx_ = nullptr;
     sc_core::sc_event start_;
     // Overlapped schedule: the helpers' hand-offs.

@@ -11,26 +11,27 @@ namespace mrca::system {
 
 using sc_core::sc_time;
 
-Scheduler::Scheduler(const sc_core::sc_module_name& name, const golden::ControllerParams& params,
+Scheduler::Scheduler(const sc_core::sc_module_name& name, std::size_t robots, const golden::ControllerParams& params,
                      const ArchitectureConfig& arch, std::vector<RobotController*> controllers)
     : ThreadedTarget(name),
       params_(params),
       arch_(arch),
       clock_(arch.clock_ns, sc_core::SC_NS),
+      robots_(robots),
       controllers_(std::move(controllers)) {
     params_.normalise();
     if (!golden::selects_all(params_.nbr)) {
         const std::string problem = axis::neighbour_slots_problem(params_.nbr);
         if (!problem.empty()) throw config::ConfigError("max_neighbours", problem);
         nbr_port_ = std::make_unique<protocol::TimedInitiator>("nbr_port");
-        nbr_ = std::make_unique<blocks::NeighbourSelect>("neighbour_select", clock_, controllers_.size(),
+        nbr_ = std::make_unique<blocks::NeighbourSelect>("neighbour_select", clock_, robots_,
                                                          arch.neighbour_lanes, arch.neighbour_grid_bits);
         nbr_port_->socket.bind(nbr_->socket);
     }
 }
 
 void Scheduler::serve(tlm::tlm_generic_payload& gp) {
-    const std::size_t n = controllers_.size();
+    const std::size_t n = robots_;
     const std::size_t req = n * kStateBytes;
     if (refuse_step(name(), gp, n, watchdog_trips_)) return;
     const sc_time start = sc_core::sc_time_stamp();
@@ -61,7 +62,7 @@ void Scheduler::serve(tlm::tlm_generic_payload& gp) {
     s.reached = golden::check_targets(s.robots, params_);
     s.prediction_in = golden::prediction_inputs(s.robots, s.reached, params_);
     s.predictions_pending = n;
-    s.controllers_pending = n;
+    s.controllers_pending = controllers_.size();
     for (RobotController* c : controllers_) c->start(s);
 
     const sc_time watchdog = clock_ * static_cast<double>(arch_.watchdog_cycles);

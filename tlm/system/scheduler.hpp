@@ -28,7 +28,8 @@ class Scheduler : public protocol::ThreadedTarget {
   public:
     // Throws config::ConfigError when the parameters select neighbours the
     // block cannot hold (max_neighbours "all" or above its 8 slots).
-    Scheduler(const sc_core::sc_module_name& name, const golden::ControllerParams& params,
+    // controllers: one per robot, or the architecture's shared ones.
+    Scheduler(const sc_core::sc_module_name& name, std::size_t robots, const golden::ControllerParams& params,
               const ArchitectureConfig& arch, std::vector<RobotController*> controllers);
 
     const std::vector<StepRecord>& steps() const { return steps_; }
@@ -44,6 +45,7 @@ class Scheduler : public protocol::ThreadedTarget {
     golden::ControllerParams params_;
     ArchitectureConfig arch_;
     sc_core::sc_time clock_;
+    std::size_t robots_;
     std::vector<RobotController*> controllers_;
     StepContext ctx_;
     std::vector<StepRecord> steps_;
