@@ -4,9 +4,11 @@ accel`, 200 MHz) replays the swarm workloads (3 random seeds and the circle of
 256, explore/mrca_explore/workload.py) with each robot's 8 nearest within 2 m
 on arch/swarm_256.json's units, once with a controller per robot (the states
 on wires) and once per count of shared controllers (the states in the
-scheduler's state memory, read in --read-cycles), and tabulates step latency
-per count: p50 / p99 / max cycles, the p99 in microseconds, deadline misses
-at a 1 ms period, and simulation wall time.
+scheduler's state memory, read in --read-cycles) under each --dispatch
+("interleaved": robot r on controller r mod C; "next_free": the next robot to
+the first free controller), and tabulates step latency per count: p50 / p99 /
+max cycles, the p99 in microseconds, deadline misses at a 1 ms period, and
+simulation wall time.
 
     python3 regress/bench/run_shared_controllers_bench.py --mrca build/app/mrca [--steps 10] [--out FILE]
 
@@ -48,10 +50,16 @@ def main():
     ap.add_argument("--controllers", type=counts, default=counts("0,128,64,32,16,8,4"),
                     help="comma-separated counts; 0 is one controller per robot")
     ap.add_argument("--read-cycles", type=int, default=1, help="state_read_cycles of the shared controllers")
+    ap.add_argument("--dispatch", default="interleaved,next_free",
+                    help="comma-separated controller_dispatch values for the shared controllers")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     if args.robots < 2 or args.steps < 1 or args.read_cycles < 0:
         sys.exit("run_shared_controllers_bench: --robots >= 2, --steps >= 1 and --read-cycles >= 0")
+    dispatches = args.dispatch.split(",")
+    if not dispatches or any(d not in ("interleaved", "next_free") for d in dispatches):
+        sys.exit("run_shared_controllers_bench: --dispatch: expected interleaved and/or next_free, got %r"
+                 % args.dispatch)
     with open(args.arch) as f:
         base = json.load(f)
     base.pop("controllers", None)
@@ -64,22 +72,26 @@ def main():
             json.dump(SELECT, f)
         workloads = [("random seed %d" % s, random_steps(s, n, args.steps)) for s in (1, 2, 3)]
         workloads.append(("circle", circle_steps(1, n, args.steps)))
-        for c in args.controllers:
+        runs = [(c, d) for c in args.controllers for d in (dispatches if c else ["-"])]
+        for c, dispatch in runs:
             arch = dict(base)
             if c:
                 arch["controllers"] = c
                 arch["state_read_cycles"] = args.read_cycles
-            arch_file = os.path.join(tmp, "arch%d.json" % c)
+                arch["controller_dispatch"] = dispatch
+            arch_file = os.path.join(tmp, "arch.json")
             with open(arch_file, "w") as f:
                 json.dump(arch, f)
             for name, text in workloads:
                 states = os.path.join(tmp, "states.jsonl")
                 with open(states, "w") as f:
                     f.writelines(text.splitlines(keepends=True)[: args.steps])
-                progress("%s controllers, %s: %d steps of %d robots" % (c or "one per robot", name, args.steps, n))
+                progress("%s controllers (%s), %s: %d steps of %d robots"
+                         % (c or "one per robot", dispatch, name, args.steps, n))
                 report, wall = accel(args.mrca, arch_file, states, config, tmp, "r%d" % len(results))
                 lat, ns = report["latency_cycles"], report["latency_ns"]
-                results.append({"controllers": c, "workload": name, "steps": args.steps, "latency_cycles": lat,
+                results.append({"controllers": c, "dispatch": dispatch, "workload": name, "steps": args.steps,
+                                "latency_cycles": lat,
                                 "latency_us": {k: ns[k] / 1000.0 for k in ("min", "p50", "p99", "max")},
                                 "deadline_misses": report["deadline_misses"], "wall_s": wall})
     record = {
@@ -95,12 +107,13 @@ def main():
     with open(out, "w") as f:
         json.dump(record, f, indent=2)
         f.write("\n")
-    print("| controllers | workload | p50 / p99 / max cycles | p99 us | misses at 1 ms | wall s |")
-    print("|---|---|---|---|---|---|")
+    print("| controllers | dispatch | workload | p50 / p99 / max cycles | p99 us | misses at 1 ms | wall s |")
+    print("|---|---|---|---|---|---|---|")
     for r in results:
         lat = r["latency_cycles"]
-        print("| %s | %s | %s / %s / %s | %.1f | %d | %.1f |" % (
-            r["controllers"] or "one per robot", r["workload"], format(lat["p50"], ","), format(lat["p99"], ","),
+        print("| %s | %s | %s | %s / %s / %s | %.1f | %d | %.1f |" % (
+            r["controllers"] or "one per robot", r["dispatch"], r["workload"], format(lat["p50"], ","),
+            format(lat["p99"], ","),
             format(lat["max"], ","), r["latency_us"]["p99"], r["deadline_misses"], r["wall_s"]))
     print("wrote " + out)
 

@@ -438,18 +438,20 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
             self.assertNotIn("beat_level", json.load(f)["run"])
 
     def test_two_shared_controllers_bring_a_circle_of_six_home_and_config_records_them(self):
-        # Six robots on two controllers (three robots each, states from the
-        # state memory): a closed loop runs on it like any architecture,
+        # Six robots on two controllers (states from the state memory, each
+        # free controller takes the next robot): a closed loop runs on it like
+        # any architecture,
         # everyone arrives without contact, and config.json says how many
         # controllers there were.
         arch = os.path.join(self.tmp, "two_controllers.json")
         with open(arch, "w") as f:
-            json.dump({"name": "two-controllers", "controllers": 2, "state_read_cycles": 2}, f)
+            json.dump({"name": "two-controllers", "controllers": 2, "state_read_cycles": 2,
+                       "controller_dispatch": "next_free"}, f)
         run = self.run_ok(self.scene("circle", "--robots", "6"), "--arch", arch)
         self.assert_success(run, "circle of 6 on two controllers")
         with open(os.path.join(run.dir, "config.json")) as f:
             a = json.load(f)["architecture"]
-        self.assertEqual((a["controllers"], a["state_read_cycles"]), (2, 2))
+        self.assertEqual((a["controllers"], a["state_read_cycles"], a["controller_dispatch"]), (2, 2, "next_free"))
 
     # ------------------------------------------------------------ quantisation
 

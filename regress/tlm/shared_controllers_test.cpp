@@ -3,7 +3,8 @@
 // N robots give the golden commands and unit operations for every C; one per
 // robot with an instant memory times exactly as the wired states (same
 // cycles, same trace events); each read burst costs exactly
-// state_read_cycles; the architecture file refuses what cannot be built.
+// state_read_cycles, each next_free grant an edge; the architecture file
+// refuses what cannot be built.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -38,9 +39,10 @@ ArchitectureConfig arch_file(const std::string& name) {
     return system::architecture_from_json(nlohmann::json::parse(f), golden::CordicParams{});
 }
 
-ArchitectureConfig with_controllers(ArchitectureConfig a, unsigned c, unsigned read_cycles) {
+ArchitectureConfig with_controllers(ArchitectureConfig a, unsigned c, unsigned read_cycles, bool next_free = false) {
     a.controllers = c;
     a.state_read_cycles = read_cycles;
+    a.dispatch_next_free = next_free;
     return a;
 }
 
@@ -106,20 +108,25 @@ TEST_P(SharedControllers, EveryControllerCountGivesTheGoldenCommandsAndUnitOpera
     const std::size_t n = 9;
     struct Variant {
         unsigned c, l;
+        bool next_free;
     };
-    // One controller for all, uneven shares (9 = 4 + 4 + 1 ... ), more than robots.
-    const std::vector<Variant> variants = {{1, 1}, {2, 0}, {4, 3}, {9, 1}, {20, 2}};
+    // One controller for all, uneven shares (9 = 3 + 2 + 2 + 2), more than
+    // robots; both dispatches.
+    const std::vector<Variant> variants = {{1, 1, false}, {2, 0, false}, {4, 3, false}, {9, 1, false},
+                                           {20, 2, false}, {1, 0, true},  {4, 1, true}};
     std::vector<std::unique_ptr<TimedSession>> sessions;
     for (const Variant& v : variants)
-        sessions.push_back(std::make_unique<TimedSession>(n, p, with_controllers(arch_file(name), v.c, v.l), nullptr,
-                                                          "c" + std::to_string(v.c) + "l" + std::to_string(v.l)));
+        sessions.push_back(std::make_unique<TimedSession>(
+            n, p, with_controllers(arch_file(name), v.c, v.l, v.next_free), nullptr,
+            "c" + std::to_string(v.c) + "l" + std::to_string(v.l) + (v.next_free ? "f" : "")));
     std::mt19937_64 rng(31 + (policy == Policy::rvo));
     for (int k = 0; k < 12; ++k) {
         const std::vector<golden::RobotState> s = test::random_states(rng, n);
         const golden::StepResult want = golden::accelerator_step(s, p);
         for (std::size_t v = 0; v < variants.size(); ++v)
             test::expect_same(want, sessions[v]->step(s),
-                          name + " controllers " + std::to_string(variants[v].c) + " step " + std::to_string(k));
+                          name + " controllers " + std::to_string(variants[v].c) +
+                              (variants[v].next_free ? " next_free" : "") + " step " + std::to_string(k));
     }
     // Private pools are the controllers' own: as many as controllers (at most one per robot).
     if (arch_file(name).update_unit.mapping == system::Mapping::per_robot) {
@@ -178,6 +185,24 @@ TEST_P(SharedControllers, EachReadBurstCostsStateReadCyclesOnOneController) {
     }
 }
 
+// next_free dispatch on one controller: each robot, and the final "none
+// left", is granted an edge after the controller asks, so the step takes
+// n + 1 cycles more than the interleaved one (the same robots, in order).
+TEST_P(SharedControllers, NextFreeGrantsCostAnEdgeEachOnOneController) {
+    const auto& [name, policy] = GetParam();
+    const golden::ControllerParams p = params_for(name, policy);
+    const std::size_t n = 6;
+    TimedSession interleaved(n, p, with_controllers(arch_file(name), 1, 1), nullptr, "interleaved");
+    TimedSession next_free(n, p, with_controllers(arch_file(name), 1, 1, true), nullptr, "next_free");
+    std::mt19937_64 rng(13 + (policy == Policy::rvo));
+    for (int k = 0; k < 10; ++k) {
+        const std::vector<golden::RobotState> s = test::random_states(rng, n);
+        const system::StepOutcome a = interleaved.step(s), b = next_free.step(s);
+        ASSERT_TRUE(a.ok && b.ok);
+        EXPECT_EQ(b.latency_cycles, a.latency_cycles + n + 1) << name << " step " << k;
+    }
+}
+
 namespace {
 std::string param_name(const ::testing::TestParamInfo<std::tuple<std::string, Policy>>& info) {
     return std::get<0>(info.param) + "_" + golden::to_string(std::get<1>(info.param));
@@ -204,6 +229,10 @@ TEST(SharedControllersFile, ReadsWritesAndRefusesWhatCannotBeBuilt) {
     EXPECT_EQ(system::to_json(b)["controllers"], 4);
     EXPECT_EQ(system::to_json(b)["state_read_cycles"], 2);
     EXPECT_EQ(system::architecture_from_json(nlohmann::json::parse(system::to_json(b).dump()), d).state_read_cycles, 2u);
+    EXPECT_FALSE(system::to_json(b).contains("controller_dispatch"));
+    const ArchitectureConfig f = read(R"({"controllers": 4, "controller_dispatch": "next_free"})");
+    EXPECT_TRUE(f.dispatch_next_free);
+    EXPECT_EQ(system::to_json(f)["controller_dispatch"], "next_free");
     const std::pair<const char*, const char*> bad[] = {
         {R"({"controllers": -1})", "controllers"},
         {R"({"controllers": 1025})", "controllers"},
@@ -211,6 +240,8 @@ TEST(SharedControllersFile, ReadsWritesAndRefusesWhatCannotBeBuilt) {
         {R"({"state_read_cycles": 1})", "state_read_cycles"},  // no memory without shared controllers
         {R"({"controllers": 2, "state_read_cycles": 65})", "state_read_cycles"},
         {R"({"controllers": 2, "controller_schedule": "overlapped"})", "controller_schedule"},
+        {R"({"controller_dispatch": "next_free"})", "controller_dispatch"},
+        {R"({"controllers": 2, "controller_dispatch": "greedy"})", "controller_dispatch"},
     };
     for (const auto& [text, field] : bad) {
         try {

@@ -140,7 +140,7 @@ ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden:
     const Fields f(j, "");
     f.only({"name", "clock_ns", "update_unit", "collision_unit", "velocity_selector", "cordic",
             "scheduler_cycles", "controller_cycles", "watchdog_cycles", "neighbour_select", "controller_schedule",
-            "target_checkers", "controllers", "state_read_cycles"});
+            "target_checkers", "controllers", "state_read_cycles", "controller_dispatch"});
     if (f.has("name")) a.name = f.string("name");
     if (f.has("clock_ns")) {
         const nlohmann::json& c = f.member("clock_ns");
@@ -161,6 +161,15 @@ ArchitectureConfig architecture_from_json(const nlohmann::json& j, const golden:
                               "applies to shared controllers only (set \"controllers\"; with one controller per "
                               "robot the states are wires)");
         a.state_read_cycles = static_cast<unsigned>(f.integer("state_read_cycles", 0, 64));
+    }
+    if (f.has("controller_dispatch")) {
+        const std::string d = f.string("controller_dispatch");
+        if (d != "interleaved" && d != "next_free")
+            throw ConfigError(f.path("controller_dispatch"), "expected \"interleaved\" or \"next_free\", got \"" + d + "\"");
+        if (a.controllers == 0)
+            throw ConfigError(f.path("controller_dispatch"),
+                              "applies to shared controllers only (set \"controllers\"; one per robot has no choice)");
+        a.dispatch_next_free = d == "next_free";
     }
     if (f.has("controller_cycles")) a.controller_cycles = static_cast<unsigned>(f.integer("controller_cycles", 0, 1000));
     if (f.has("watchdog_cycles"))
@@ -224,6 +233,7 @@ nlohmann::ordered_json to_json(const ArchitectureConfig& a) {
     if (a.controllers != 0) {
         j["controllers"] = a.controllers;
         j["state_read_cycles"] = a.state_read_cycles;
+        if (a.dispatch_next_free) j["controller_dispatch"] = "next_free";
     }
     return j;
 }

@@ -31,6 +31,11 @@
 // of its pair-check batches (the beats then follow one a clock). A shared
 // controller predicts all its robots in one batch, waits for the barrier,
 // then runs its robots' control steps one after another, in robot order.
+// "controller_dispatch" (optional, shared controllers only): "interleaved"
+// (the default, the r mod C above) or "next_free": after the barrier each
+// free controller is granted the next robot not yet taken at the following
+// edge (lowest controller first when several are free at once; a controller
+// told that none is left is done), which evens out robots of unequal work.
 // Timed model only so far: the RTL scheduler has one controller per robot.
 // "stages" (collision_unit, pipelined only; optional): its register stages,
 // 3..6 (default 6), which is its latency; fewer chain more of the datapath
@@ -101,6 +106,7 @@ struct ArchitectureConfig {
     }
     unsigned controllers = 0;          // 0: one per robot; C: C shared controllers, states in memory
     unsigned state_read_cycles = 1;    // shared controllers: the state memory's read latency, cycles
+    bool dispatch_next_free = false;   // shared controllers: "next_free" dispatch (else "interleaved")
     // The controllers built for n robots: one per robot, or C (at most n).
     unsigned controller_count(unsigned n_robots) const {
         return controllers == 0 || controllers > n_robots ? n_robots : controllers;

@@ -117,6 +117,7 @@ RobotController::RobotController(const sc_core::sc_module_name& name, std::size_
       issue_time_(clock_ * arch.controller_cycles),
       overlapped_(arch.overlapped_controller),
       shared_(arch.controllers != 0),
+      next_free_(arch.dispatch_next_free),
       read_time_(clock_ * arch.state_read_cycles) {
     if (stride_ == 0 || index_ >= stride_) throw std::invalid_argument("robot controller index out of range");
     if (shared_ && overlapped_)
@@ -223,11 +224,33 @@ void RobotController::run_shared(StepContext& s) {
     s.predictions_pending -= mine.size() - 1;
     predicted(s);
     await_barrier();
-    for (std::size_t r : mine) {
+    auto step_robot = [&](std::size_t r) {
         read_wait();
         TimedDatapath dp(*this, s, r);
         s.commands[r] = golden::robot_controller(r, s.robots, s.predicted, s.reached, params_, dp);
+    };
+    if (!next_free_) {
+        for (std::size_t r : mine) step_robot(r);
+        return;
     }
+    for (std::size_t r = claim_robot(s); r != StepContext::kNoRobot; r = claim_robot(s)) step_robot(r);
+}
+
+// The dispatcher registers its grants: a claim made at edge E is answered at
+// E + 1, in the order of the claims' edges, then of the controllers. The
+// first controller to wake at E + 1 settles every claim made before it, so
+// the order in which the simulator runs the claimants does not matter.
+std::size_t RobotController::claim_robot(StepContext& s) {
+    s.claims.emplace_back(sc_core::sc_time_stamp(), index_);
+    wait(clock_);
+    const sc_time now = sc_core::sc_time_stamp();
+    auto settled = std::stable_partition(s.claims.begin(), s.claims.end(),
+                                         [&now](const auto& c) { return c.first < now; });
+    std::sort(s.claims.begin(), settled);
+    for (auto c = s.claims.begin(); c != settled; ++c)
+        s.grant[c->second] = s.next_robot < s.robots.size() ? s.next_robot++ : StepContext::kNoRobot;
+    s.claims.erase(s.claims.begin(), settled);
+    return s.grant[index_];
 }
 
 void RobotController::predictor() {

@@ -18,11 +18,14 @@
 // serves robots c, c + C, c + 2C, ... It reads their states from the
 // scheduler's state memory (state_read_cycles before each read burst),
 // predicts them all in one update-unit batch, waits for the barrier and then
-// runs their control steps one after another. No RTL twin yet.
+// runs their control steps one after another (with controller_dispatch
+// "next_free", each free controller is granted the next robot not yet taken,
+// an edge after it asks). No RTL twin yet.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <systemc>
@@ -46,6 +49,13 @@ struct StepContext {
     sc_core::sc_time all_predicted_at;  // the edge that took the last prediction
     sc_core::sc_event predicted_all;
     sc_core::sc_event all_done;
+    // Shared controllers, "next_free" dispatch: the next robot to hand out,
+    // the claims not yet granted (when, controller) and each controller's
+    // grant (a robot, or kNoRobot).
+    static constexpr std::size_t kNoRobot = static_cast<std::size_t>(-1);
+    std::size_t next_robot = 0;
+    std::vector<std::pair<sc_core::sc_time, std::size_t>> claims;
+    std::vector<std::size_t> grant;
 };
 
 class RobotController : public sc_core::sc_module {
@@ -78,6 +88,7 @@ class RobotController : public sc_core::sc_module {
     void await_own_prediction();  // overlapped: before the candidate's UM
     void await_barrier();         // before the controller (overlapped: before the candidate pair checks)
     void read_wait();             // shared controllers: a read burst's first word from the state memory
+    std::size_t claim_robot(StepContext& s);  // next_free: this controller's next robot, or kNoRobot
 
     std::size_t index_;
     std::size_t stride_;  // the controllers: this one serves index_, index_ + stride_, ...
@@ -86,6 +97,7 @@ class RobotController : public sc_core::sc_module {
     sc_core::sc_time issue_time_;  // controller_cycles
     bool overlapped_;
     bool shared_;              // states from the state memory (architecture "controllers")
+    bool next_free_;           // controller_dispatch "next_free"
     sc_core::sc_time read_time_;  // state_read_cycles
     StepContext* ctx_ = nullptr;
     sc_core::sc_event start_;

@@ -63,6 +63,9 @@ void Scheduler::serve(tlm::tlm_generic_payload& gp) {
     s.prediction_in = golden::prediction_inputs(s.robots, s.reached, params_);
     s.predictions_pending = n;
     s.controllers_pending = controllers_.size();
+    s.next_robot = 0;
+    s.claims.clear();
+    s.grant.assign(controllers_.size(), StepContext::kNoRobot);
     for (RobotController* c : controllers_) c->start(s);
 
     const sc_time watchdog = clock_ * static_cast<double>(arch_.watchdog_cycles);
