@@ -22,6 +22,7 @@
 #include "regress/common/random_states.hpp"
 #include "tlm/config/json_fields.hpp"
 #include "tlm/golden/robot_controller.hpp"
+#include "tlm/system/accelerator_report.hpp"
 #include "tlm/system/architecture.hpp"
 #include "tlm/system/timed_session.hpp"
 #include "tlm/system/trace_recorder.hpp"
@@ -215,6 +216,42 @@ INSTANTIATE_TEST_SUITE_P(Architectures, SharedControllers,
                          ::testing::Combine(::testing::Values("thesis_parallel", "all_shared", "swarm_256"),
                                             ::testing::Values(Policy::thesis, Policy::rvo)),
                          param_name);
+
+// The latency report's "controllers" (shared controllers only): every
+// robot-step is run by one controller, interleaved shares are the r mod C
+// counts, and a controller is busy for at most the steps' cycles.
+TEST(SharedControllersReport, CountsEachControllersRobotsAndBusyCycles) {
+    const golden::ControllerParams p = golden::default_params(Policy::rvo);
+    const std::size_t n = 8;
+    const int steps = 6;
+    TimedSession wired(n, p, arch_file("all_shared"), nullptr, "wired");
+    TimedSession interleaved(n, p, with_controllers(arch_file("all_shared"), 3, 1), nullptr, "interleaved");
+    TimedSession next_free(n, p, with_controllers(arch_file("all_shared"), 3, 1, true), nullptr, "next_free");
+    std::mt19937_64 rng(17);
+    uint64_t cycles[2] = {0, 0};
+    for (int k = 0; k < steps; ++k) {
+        const std::vector<golden::RobotState> s = test::random_states(rng, n);
+        ASSERT_TRUE(wired.step(s).ok);
+        cycles[0] += interleaved.step(s).latency_cycles;
+        cycles[1] += next_free.step(s).latency_cycles;
+    }
+    EXPECT_FALSE(system::latency_report(wired.accelerator()).contains("controllers"));
+    const nlohmann::ordered_json a = system::latency_report(interleaved.accelerator())["controllers"];
+    ASSERT_EQ(a.size(), 3u);
+    const uint64_t shares[] = {3, 3, 2};  // robots 0 3 6 / 1 4 7 / 2 5
+    for (std::size_t c = 0; c < 3; ++c) {
+        EXPECT_EQ(a[c]["robots"], shares[c] * steps) << c;
+        EXPECT_GT(a[c]["busy_cycles"].get<uint64_t>(), 0u) << c;
+        EXPECT_LE(a[c]["busy_cycles"].get<uint64_t>(), cycles[0]) << c;
+    }
+    uint64_t total = 0;
+    const nlohmann::ordered_json report = system::latency_report(next_free.accelerator());
+    for (const auto& c : report["controllers"]) {
+        total += c["robots"].get<uint64_t>();
+        EXPECT_LE(c["busy_cycles"].get<uint64_t>(), cycles[1]);
+    }
+    EXPECT_EQ(total, n * steps);
+}
 
 TEST(SharedControllersFile, ReadsWritesAndRefusesWhatCannotBeBuilt) {
     const golden::CordicParams d;

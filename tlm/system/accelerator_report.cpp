@@ -81,6 +81,19 @@ nlohmann::ordered_json latency_report(const Accelerator& a) {
     j["latency_ns"] = {{"min", l.min * ns}, {"p50", l.p50 * ns}, {"p99", l.p99 * ns}, {"max", l.max * ns}};
     j["units"] = units;
     j["arbiters"] = arbiters;
+    // Shared controllers only (every other report stays as it was).
+    const std::vector<ControllerStats> cs = control.controller_stats();
+    if (!cs.empty()) {
+        ordered_json controllers = ordered_json::array();
+        for (const ControllerStats& c : cs) {
+            const uint64_t busy = static_cast<uint64_t>(c.busy / clock);
+            controllers.push_back({{"instance", c.instance},
+                                   {"robots", c.robots},
+                                   {"busy_cycles", busy},
+                                   {"utilisation_in_steps", in_steps(busy)}});
+        }
+        j["controllers"] = controllers;
+    }
     return j;
 }
 

@@ -69,6 +69,7 @@ class TlmControlPlane final : public ControlPlane {
             raw.push_back(controllers_.back().get());
         }
         scheduler_ = std::make_unique<Scheduler>("scheduler", robots, params, arch, raw);
+        shared_ = arch.controllers != 0;
     }
 
     protocol::ThreadedTarget& target() override { return *scheduler_; }
@@ -90,10 +91,17 @@ class TlmControlPlane final : public ControlPlane {
     }
     std::string impl() const override { return "tlm"; }
     std::size_t controllers() const override { return controllers_.size(); }
+    std::vector<ControllerStats> controller_stats() const override {
+        std::vector<ControllerStats> out;
+        if (!shared_) return out;
+        for (const auto& c : controllers_) out.push_back(c->stats());
+        return out;
+    }
 
   private:
     std::vector<std::unique_ptr<RobotController>> controllers_;
     std::unique_ptr<Scheduler> scheduler_;
+    bool shared_ = false;
 };
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include <systemc>
 #include <tlm>
 
 #include "tlm/golden/robot_controller.hpp"
@@ -41,6 +42,13 @@ void watchdog_trip(const char* who, tlm::tlm_generic_payload& gp, std::vector<St
                    uint64_t latency_cycles, uint64_t watchdog_cycles);
 void count_commands(const std::vector<golden::RobotCommand>& commands, golden::StepCounters& k);
 
+// A shared controller's share of the work (the architecture's "controllers").
+struct ControllerStats {
+    std::string instance;
+    uint64_t robots = 0;          // robot control steps it ran, over all steps
+    sc_core::sc_time busy;        // from its first robot after the barrier to its last command, summed
+};
+
 class ControlPlane {
   public:
     virtual ~ControlPlane() = default;
@@ -58,6 +66,8 @@ class ControlPlane {
     virtual void set_selector_cordic_calls(std::function<uint64_t()> f) = 0;
     // "tlm", or "rtl" and the Verilated variant.
     virtual std::string impl() const = 0;
+    // Per controller, when the architecture shares them; else empty.
+    virtual std::vector<ControllerStats> controller_stats() const { return {}; }
 };
 
 using ControlFactory = std::function<std::unique_ptr<ControlPlane>(

@@ -224,16 +224,21 @@ void RobotController::run_shared(StepContext& s) {
     s.predictions_pending -= mine.size() - 1;
     predicted(s);
     await_barrier();
+    const sc_time from = sc_core::sc_time_stamp();
+    sc_time last = from;  // its last command
     auto step_robot = [&](std::size_t r) {
         read_wait();
         TimedDatapath dp(*this, s, r);
         s.commands[r] = golden::robot_controller(r, s.robots, s.predicted, s.reached, params_, dp);
+        ++robots_run_;
+        last = sc_core::sc_time_stamp();
     };
     if (!next_free_) {
         for (std::size_t r : mine) step_robot(r);
-        return;
+    } else {
+        for (std::size_t r = claim_robot(s); r != StepContext::kNoRobot; r = claim_robot(s)) step_robot(r);
     }
-    for (std::size_t r = claim_robot(s); r != StepContext::kNoRobot; r = claim_robot(s)) step_robot(r);
+    busy_ += last - from;
 }
 
 // The dispatcher registers its grants: a claim made at edge E is answered at

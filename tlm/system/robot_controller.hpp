@@ -33,6 +33,7 @@
 #include "tlm/golden/robot_controller.hpp"
 #include "tlm/protocol/timed_initiator.hpp"
 #include "tlm/system/architecture.hpp"
+#include "tlm/system/control_plane.hpp"
 
 namespace mrca::system {
 
@@ -74,6 +75,8 @@ class RobotController : public sc_core::sc_module {
 
     // Starts this controller on the step in ctx (the scheduler calls it).
     void start(StepContext& ctx);
+    // Shared controllers: the robots it ran and its busy time (else zero).
+    ControllerStats stats() const { return {name(), robots_run_, busy_}; }
 
   private:
     class TimedDatapath;
@@ -107,6 +110,8 @@ class RobotController : public sc_core::sc_module {
     sc_core::sc_time own_predicted_at_;
     const golden::PlannerPrefetch* prefetch_ = nullptr;
     std::vector<golden::CollisionUnitOut> right_hand_out_;
+    uint64_t robots_run_ = 0;
+    sc_core::sc_time busy_;
 };
 
 }  // namespace mrca::system
