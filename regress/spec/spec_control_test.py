@@ -223,7 +223,10 @@ class DatasheetTest(ControlCase):
                                 "%s: %s" % (page, link))
 
     def test_bad_steps_and_robots_are_one_line_and_exit_2(self):
-        for args, field in [(["--steps", "0"], "--steps"), (["--robots", "300"], "--robots")]:
+        # Shared controllers have no RTL top yet: the package refuses them too.
+        ctrl = ["--arch", os.path.join(REPO, "arch", "swarm_256_16_controllers.json"), "--robots", "16"]
+        for args, field in [(["--steps", "0"], "--steps"), (["--robots", "300"], "--robots"),
+                            (ctrl, "controllers")]:
             p = subprocess.run([MRCA, "spec", "--out", os.path.join(self.tmp, "x")] + args, capture_output=True,
                                text=True, timeout=60)
             self.assertEqual(p.returncode, 2, (args, p.stderr))
