@@ -1,7 +1,8 @@
-// The whole accelerator (docs/design.md, docs/timing.md): N robot controllers,
+// The whole accelerator (docs/design.md, docs/timing.md): the robot
+// controllers (one per robot, or the architecture's shared "controllers"),
 // the scheduler with the port towards the world, and the unit pools the
 // architecture asks for, each pool behind a round-robin arbiter:
-//   per_robot: robot i's controller (and its selectors) own `count` units;
+//   per_robot: each controller (and its selectors) owns `count` units;
 //   shared:    one pool of `count` units serves every controller.
 // CORDIC channels serve the controllers' path planners and the velocity
 // selectors; per_robot CORDIC needs per_robot selectors (each robot's
