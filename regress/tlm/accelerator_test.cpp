@@ -25,6 +25,7 @@
 #include "tlm/system/accelerator_report.hpp"
 #include "tlm/system/timed_session.hpp"
 #include "tlm/system/trace_recorder.hpp"
+#include "regress/common/expect_refused.hpp"
 #include "regress/common/expect_step.hpp"
 #include "regress/common/random_states.hpp"
 
@@ -217,14 +218,8 @@ TEST(Architecture, RotationsPerStageShortensTheParallelCordicToCeilOfIterationsO
                   .cordic.latency,
               9u);
     for (const char* bad : {R"({"cordic": {"rotations_per_stage": 0}})", R"({"cordic": {"rotations_per_stage": 17}})",
-                            R"({"cordic": {"micro_architecture": "word_serial", "rotations_per_stage": 2}})"}) {
-        try {
-            system::architecture_from_json(nlohmann::json::parse(bad), d);
-            ADD_FAILURE() << bad << " was accepted";
-        } catch (const config::ConfigError& e) {
-            EXPECT_NE(std::string(e.what()).find("cordic.rotations_per_stage"), std::string::npos) << e.what();
-        }
-    }
+                            R"({"cordic": {"micro_architecture": "word_serial", "rotations_per_stage": 2}})"})
+        test::expect_architecture_refused(bad, "cordic.rotations_per_stage");
     EXPECT_THROW(system::architecture_from_json(nlohmann::json::parse(R"({"update_unit": {"rotations_per_stage": 2}})"), d),
                  config::ConfigError);
 }
@@ -249,14 +244,7 @@ TEST(Architecture, NeighbourGridTakesGridBitsOneToSixAndOneLane) {
         {R"({"neighbour_select": {"micro_architecture": "grid", "grid_bits": 7}})", "neighbour_select.grid_bits"},
         {R"({"neighbour_select": {"grid_bits": 4}})", "neighbour_select.grid_bits"},
         {R"({"neighbour_select": {"micro_architecture": "grid", "lanes": 2}})", "neighbour_select.lanes"}};
-    for (const auto& [text, field] : bad) {
-        try {
-            read(text);
-            ADD_FAILURE() << text << " was accepted";
-        } catch (const config::ConfigError& e) {
-            EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-        }
-    }
+    for (const auto& [text, field] : bad) test::expect_architecture_refused(text, field);
 }
 
 namespace {
@@ -414,14 +402,8 @@ TEST(StepLatency, SharedTargetCheckersStartTheControllersCeilNOverKCyclesLater) 
     auto read = [&d](const char* text) { return system::architecture_from_json(nlohmann::json::parse(text), d); };
     EXPECT_FALSE(system::to_json(read("{}")).contains("target_checkers"));
     EXPECT_EQ(system::to_json(read(R"({"target_checkers": 4})"))["target_checkers"], 4);
-    for (const char* bad : {R"({"target_checkers": -1})", R"({"target_checkers": "n"})", R"({"target_checkers": 1025})"}) {
-        try {
-            read(bad);
-            ADD_FAILURE() << bad << " was accepted";
-        } catch (const config::ConfigError& e) {
-            EXPECT_NE(std::string(e.what()).find("target_checkers"), std::string::npos) << e.what();
-        }
-    }
+    for (const char* bad : {R"({"target_checkers": -1})", R"({"target_checkers": "n"})", R"({"target_checkers": 1025})"})
+        test::expect_architecture_refused(bad, "target_checkers");
 }
 
 // More units never make a run slower, and a step at most by a hair: greedy

@@ -18,9 +18,9 @@
 #include <nlohmann/json.hpp>
 #include <systemc>
 
+#include "regress/common/expect_refused.hpp"
 #include "regress/common/expect_step.hpp"
 #include "regress/common/random_states.hpp"
-#include "tlm/config/json_fields.hpp"
 #include "tlm/golden/robot_controller.hpp"
 #include "tlm/system/accelerator_report.hpp"
 #include "tlm/system/architecture.hpp"
@@ -280,12 +280,5 @@ TEST(SharedControllersFile, ReadsWritesAndRefusesWhatCannotBeBuilt) {
         {R"({"controller_dispatch": "next_free"})", "controller_dispatch"},
         {R"({"controllers": 2, "controller_dispatch": "greedy"})", "controller_dispatch"},
     };
-    for (const auto& [text, field] : bad) {
-        try {
-            read(text);
-            ADD_FAILURE() << text << " was accepted";
-        } catch (const config::ConfigError& e) {
-            EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-        }
-    }
+    for (const auto& [text, field] : bad) test::expect_architecture_refused(text, field);
 }

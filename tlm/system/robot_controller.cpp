@@ -39,8 +39,14 @@ class RobotController::TimedDatapath final : public golden::Datapath {
 
     void update_units(const golden::UpdateUnitIn* in, golden::UpdateUnitOut* out, std::size_t n) override {
         if (ahead_) c_.await_own_prediction();
+        predict(in, out, n, nullptr);
+    }
+    // One update-unit batch; beat i's TUSER is ids[i] (a shared controller's
+    // prediction of its robots), or this robot's with ids nullptr.
+    void predict(const golden::UpdateUnitIn* in, golden::UpdateUnitOut* out, std::size_t n, const uint16_t* ids) {
         c_.issue_wait();
-        c_.um.call_batch(in, out, n, id_);
+        if (ids != nullptr) c_.um.call_batch_tagged(in, out, n, ids);
+        else c_.um.call_batch(in, out, n, id_);
         c_.result_wait();
         ctx_.counters.um_ops += n;
     }
@@ -53,7 +59,7 @@ class RobotController::TimedDatapath final : public golden::Datapath {
             std::copy(sensed_->begin(), sensed_->end(), out);
             return;
         }
-        if (c_.shared_) c_.read_wait();  // the other robots' words, one a clock after the first
+        c_.read_wait();  // shared controllers: the other robots' words, one a clock after the first
         c_.issue_wait();
         c_.cd.call_batch(in, out, n, id_);
         c_.result_wait();  // the OR of the flags and the next state are decided at this edge
@@ -118,10 +124,8 @@ RobotController::RobotController(const sc_core::sc_module_name& name, std::size_
       overlapped_(arch.overlapped_controller),
       shared_(arch.controllers != 0),
       next_free_(arch.dispatch_next_free),
-      read_time_(clock_ * arch.state_read_cycles) {
+      read_time_(shared_ ? clock_ * arch.state_read_cycles : sc_core::SC_ZERO_TIME) {
     if (stride_ == 0 || index_ >= stride_) throw std::invalid_argument("robot controller index out of range");
-    if (shared_ && overlapped_)
-        throw std::invalid_argument("shared controllers run the sequential schedule only");
     params_.normalise();
     for (protocol::TimedInitiator* port : {&um, &cd, &vs, &translate, &rotate}) {
         port->set_beat_spacing(clock_);
@@ -216,10 +220,7 @@ void RobotController::run_shared(StepContext& s) {
     }
     std::vector<golden::UpdateUnitOut> out(mine.size());
     read_wait();
-    issue_wait();
-    um.call_batch_tagged(in.data(), out.data(), in.size(), ids.data());
-    result_wait();
-    s.counters.um_ops += in.size();
+    TimedDatapath(*this, s, mine.front()).predict(in.data(), out.data(), in.size(), ids.data());
     for (std::size_t k = 0; k < mine.size(); ++k) s.predicted[mine[k]] = out[k];
     s.predictions_pending -= mine.size() - 1;
     predicted(s);

@@ -101,7 +101,7 @@ class RobotController : public sc_core::sc_module {
     bool overlapped_;
     bool shared_;              // states from the state memory (architecture "controllers")
     bool next_free_;           // controller_dispatch "next_free"
-    sc_core::sc_time read_time_;  // state_read_cycles
+    sc_core::sc_time read_time_;  // state_read_cycles with shared controllers; zero: the states are wires
     StepContext* ctx_ = nullptr;
     sc_core::sc_event start_;
     // Overlapped schedule: the helpers' hand-offs.
