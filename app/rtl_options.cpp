@@ -27,6 +27,8 @@ std::shared_ptr<rtl::RtlWaveforms> load_waveforms(const std::string& trace_rtl) 
 RtlSwap load_rtl_swap(const std::string& list, const std::string& trace_rtl, const system::ArchitectureConfig& arch,
                       const golden::ControllerParams& params) {
     RtlSwap s;
+    s.arch = arch;
+    s.params = params;
     if (list.empty()) {
         if (!trace_rtl.empty()) throw UsageError("--trace-rtl needs --rtl LIST (only Verilated blocks have signals)");
         return s;
@@ -43,7 +45,7 @@ RtlSwap load_rtl_swap(const std::string& list, const std::string& trace_rtl, con
 
 void RtlSwap::check_robots(std::size_t n) const {
     try {
-        rtl::check_rtl_robots(choice, n);
+        rtl::check_rtl_robots(choice, arch, params, n);
     } catch (const std::invalid_argument& e) {
         throw UsageError(e.what());
     }

@@ -14,6 +14,8 @@ namespace mrca::app {
 struct RtlSwap {
     rtl::ImplChoice choice;
     std::shared_ptr<rtl::RtlWaveforms> waves;  // null: no --trace-rtl
+    system::ArchitectureConfig arch;           // the run's (the control plane's shape)
+    golden::ControllerParams params;
     system::UnitFactories factories() const { return rtl::rtl_unit_factories(choice, waves); }
     // "N RTL waveforms: FIRST ..." for the command's closing lines ("" without --trace-rtl).
     std::string waves_written() const;

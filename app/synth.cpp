@@ -105,7 +105,8 @@ std::vector<Job> pool_jobs(const system::ArchitectureConfig& a, unsigned n) {
         const long in_w = static_cast<long>(axis::request_bytes(pl.channel) * 8);
         const long out_w = static_cast<long>(axis::response_bytes(pl.channel) * 8);
         const bool shared = pl.u.mapping == system::Mapping::shared;
-        const long clients = shared ? static_cast<long>(n) : 1;
+        // The pools' clients are the controllers: one per robot, or the shared ones.
+        const long clients = shared ? static_cast<long>(a.controller_count(n)) : 1;
         if (clients == 1 && units == 1) continue;  // straight wiring
         if (shared) {
             long depth = clients * pl.per_client;
@@ -166,6 +167,17 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
     // The overlapped schedule's extra states (set only then: the other jobs
     // and their cached results stay what they were).
     if (a.overlapped_controller) all.back().params.emplace_back("Overlap", 1);
+    // Shared controllers: the controller's shared mode, and the scheduler
+    // with the state memory (rtl/src/scheduler_shared.v) instead.
+    const bool shared = a.controllers != 0;
+    const long controllers = static_cast<long>(a.controller_count(slots));
+    if (shared) {
+        std::vector<std::pair<std::string, long>>& rc = all.back().params;
+        rc.emplace_back("Shared", 1);
+        rc.emplace_back("Controllers", controllers);
+        rc.emplace_back("ReadCycles", a.state_read_cycles);
+        if (a.dispatch_next_free) rc.emplace_back("NextFree", 1);
+    }
     // The scheduler holds `slots` controllers: its area is the control plane's.
     std::vector<std::pair<std::string, long>> sched = controller_params(p, slots);
     if (a.overlapped_controller) sched.emplace_back("CtrlOverlap", 1);
@@ -188,9 +200,22 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
             sched.emplace_back("NbrLanes", std::min<long>(a.neighbour_lanes, static_cast<long>(slots)));
         if (a.neighbour_grid_bits != 0) sched.emplace_back("NbrGridBits", a.neighbour_grid_bits);
     }
-    std::vector<std::string> sched_files = {"scheduler.v", "scheduler_target_check.v", "robot_controller.v"};
+    if (select && shared) all[all.size() - 1].params.emplace_back("Select", 1);
+    std::vector<std::string> sched_files = {shared ? "scheduler_shared.v" : "scheduler.v", "scheduler_target_check.v",
+                                            "robot_controller.v"};
     for (const std::string& f : neighbour_select_files()) sched_files.push_back(f);
-    all.push_back({"scheduler", "scheduler", sched_files, sched});
+    if (shared) {
+        // One target checker on the beat stream, the sequential schedule (both checked).
+        std::vector<std::pair<std::string, long>> keep;
+        for (const auto& kv : sched)
+            if (kv.first != "SchedulerCycles" && kv.first != "TargetCheckers" && kv.first != "CtrlOverlap")
+                keep.push_back(kv);
+        sched = keep;
+        sched.emplace_back("Controllers", controllers);
+        sched.emplace_back("ReadCycles", a.state_read_cycles);
+        if (a.dispatch_next_free) sched.emplace_back("NextFree", 1);
+    }
+    all.push_back({"scheduler", shared ? "scheduler_shared" : "scheduler", sched_files, sched});
     for (Job& j : pool_jobs(a, slots)) all.push_back(std::move(j));
     // The block on its own: NMax = the robots, the field tables' 8 neighbour
     // slots. In `all` only when the parameters select (inside the scheduler,
@@ -368,6 +393,8 @@ nlohmann::ordered_json accelerator_total(const nlohmann::ordered_json& blocks, c
                                          unsigned n) {
     nlohmann::ordered_json units = nlohmann::ordered_json::object();
     long lut = 0, ff = 0, dsp = 0, bram = 0, lutram = 0;
+    // Private pools belong to the controllers: one per robot, or the shared ones.
+    const long owners = static_cast<long>(a.controller_count(n));
     for (const auto& b : blocks) {
         const std::string name = b["block"].get<std::string>();
         long k = 1;  // the scheduler, holding the robots' controllers
@@ -376,10 +403,10 @@ nlohmann::ordered_json accelerator_total(const nlohmann::ordered_json& blocks, c
         } else if (name.rfind("arbiter_", 0) == 0) {
             k = 1;  // one per shared pool (pool_jobs)
         } else if (name.rfind("dispatch_", 0) == 0) {
-            k = n;  // one per robot's private pool
+            k = owners;  // one per controller's private pool
         } else if (name != "scheduler") {
             const system::UnitConfig& u = unit_of(name, a);
-            k = static_cast<long>(u.units(n)) * (u.mapping == system::Mapping::per_robot ? n : 1);
+            k = static_cast<long>(u.units(n)) * (u.mapping == system::Mapping::per_robot ? owners : 1);
         }
         units[name] = k;
         lut += k * b["lut"].get<long>();
@@ -418,16 +445,17 @@ int run_synth(const SynthOptions& o) {
         // The controllers the scheduler holds: the robots asked for, else
         // the simulated models' 8 (rtl/variants.cmake).
         const unsigned slots = o.robots > 0 ? o.robots : 8;
-        // The control plane's RTL has 8-bit robot ids; the units and the
-        // neighbour-selection block take any N.
+        // The wired control plane's RTL has 8-bit robot ids (the shared one
+        // 1,024 robots); the units and the neighbour-selection block take any N.
         const bool control = o.block == "all" || o.block == "scheduler" || o.block == "robot_controller";
-        if (slots > 255 && control)
-            throw UsageError("--robots " + std::to_string(slots) + ": the RTL scheduler holds at most 255 (the units "
-                             "and neighbour_select synthesise one by one for any N)");
-        if (control && a.controllers != 0)
-            throw UsageError("--arch: controllers " + std::to_string(a.controllers) + ": the RTL scheduler has one "
-                             "controller per robot (shared controllers and their state memory are modelled in the "
-                             "TLM only; the units and neighbour_select synthesise one by one)");
+        if (slots > 255 && control && a.controllers == 0)
+            throw UsageError("--robots " + std::to_string(slots) + ": the RTL scheduler holds at most 255 (shared "
+                             "controllers, \"controllers\": C, hold 1,024; the units and neighbour_select synthesise "
+                             "one by one for any N)");
+        if (control && a.controllers != 0 && a.target_checkers != 0)
+            throw UsageError("--arch: target_checkers " + std::to_string(a.target_checkers) +
+                             " with controllers: the shared scheduler (rtl/src/scheduler_shared.v) has one target "
+                             "checker on the step's beat stream");
         out["scheduler_slots"] = slots;
         const std::string version = yosys_version(o.yosys);
         out["tool"] = version;

@@ -13,6 +13,7 @@ set(MRCA_RTL_BRIDGE_SOURCES
   bridge/velocity_selector_pins.cpp
   bridge/rtl_swap.cpp
   bridge/scheduler_pins.cpp
+  bridge/scheduler_shared_pins.cpp
   bridge/neighbour_select_pins.cpp
   bridge/rtl_control_plane.cpp
 )
@@ -42,7 +43,7 @@ endfunction()
 # The variants: rtl/variants.cmake's `bridge` entries; each adapter includes
 # its block's generated mrca_rtl_variants_<block>.hpp.
 include(${CMAKE_CURRENT_SOURCE_DIR}/variants.cmake)
-foreach(_block update_unit collision_unit cordic velocity_selector scheduler neighbour_select)
+foreach(_block update_unit collision_unit cordic velocity_selector scheduler scheduler_shared neighbour_select)
   mrca_rtl_variant_list(${_block} bridge _variants)
   foreach(_v IN LISTS _variants)
     separate_arguments(_f UNIX_COMMAND "${_v}")

@@ -20,6 +20,14 @@ set(MRCA_RTL_VARIANT_KEYS_cordic Function Serial RotationsPerStage)
 set(MRCA_RTL_VARIANT_KEYS_velocity_selector Policy Serial RotationsPerStage)
 set(MRCA_RTL_VARIANT_KEYS_scheduler Policy NbrSelect NbrMaxNeighbours NbrRadius NbrRadiusNone)
 set(MRCA_RTL_VARIANT_KEYS_neighbour_select NMax MaxNeighbours Lanes GridBits)
+set(MRCA_RTL_VARIANT_KEYS_scheduler_shared Policy NMax Controllers ReadCycles NbrSelect NbrMaxNeighbours NbrRadius
+    NbrRadiusNone NbrLanes NbrGridBits NextFree)
+
+# The shared schedulers' selection keys: none, or the k nearest within 2 m.
+set(_shs_all "NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1 NbrLanes=1 NbrGridBits=0")
+set(_shs_k4 "NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0")
+set(_shs_k8 "NbrSelect=1 NbrMaxNeighbours=8 NbrRadius=4096 NbrRadiusNone=0")
+set(_shs_thesis "T=1 R2=203004 R2Reached=203004 RightHandRule=0")
 
 set(MRCA_RTL_VARIANTS
   # t_frac_bits 8: the rvo defaults (t = 26 is one 0.1 s control period).
@@ -57,6 +65,27 @@ set(MRCA_RTL_VARIANTS
   "velocity_selector  rvo_ser       both    Policy=1 Serial=1 RotationsPerStage=1"
   "velocity_selector  thesis_par_r4 both    Policy=0 Serial=0 RotationsPerStage=4"
   "velocity_selector  rvo_par_r4    both    Policy=1 Serial=0 RotationsPerStage=4"
+  # The scheduler with shared controllers and a state memory
+  # (docs/rtl_scheduler_shared.md): C controllers of NMax robots, ReadCycles
+  # per read burst; C = NMax, C = 1 with a two-cycle read, a C that does not
+  # divide NMax, 256 robots on 16 controllers, and neighbour selection: the
+  # 4 nearest within 2 m (all pairs, and the spatial grid), and
+  # arch/swarm_256's 8 nearest within 2 m through 8 distance lanes;
+  # interleaved dispatch unless NextFree=1. The bridge builds the small
+  # ones and arch/swarm_256_16_controllers.json's (each 256-robot model
+  # with tracing takes minutes to compile).
+  "scheduler_shared   n16c4         both    Policy=1 NMax=16 Controllers=4 ReadCycles=1 ${_shs_all} NextFree=0"
+  "scheduler_shared   thesis_n16c4  bridge  Policy=0 NMax=16 Controllers=4 ReadCycles=1 ${_shs_all} ${_shs_thesis} NextFree=0"
+  "scheduler_shared   n16c16        equiv   Policy=1 NMax=16 Controllers=16 ReadCycles=1 ${_shs_all} NextFree=0"
+  "scheduler_shared   n16c1r2       equiv   Policy=1 NMax=16 Controllers=1 ReadCycles=2 ${_shs_all} NextFree=0"
+  "scheduler_shared   thesis_n9c3   equiv   Policy=0 NMax=9 Controllers=3 ReadCycles=1 ${_shs_all} ${_shs_thesis} NextFree=0"
+  "scheduler_shared   n256c16       equiv   Policy=1 NMax=256 Controllers=16 ReadCycles=1 ${_shs_all} NextFree=0"
+  "scheduler_shared   n16c4_nbr     both    Policy=1 NMax=16 Controllers=4 ReadCycles=1 ${_shs_k4} NbrLanes=1 NbrGridBits=0 NextFree=0"
+  "scheduler_shared   n9c3_nbr_g2   equiv   Policy=1 NMax=9 Controllers=3 ReadCycles=1 ${_shs_k4} NbrLanes=1 NbrGridBits=2 NextFree=0"
+  "scheduler_shared   n256c16_nbr_l8 equiv  Policy=1 NMax=256 Controllers=16 ReadCycles=1 ${_shs_k8} NbrLanes=8 NbrGridBits=0 NextFree=0"
+  # next_free dispatch: 4 controllers of 16, and arch/swarm_256_16_controllers.json's shape.
+  "scheduler_shared   n16c4_nf      both    Policy=1 NMax=16 Controllers=4 ReadCycles=1 ${_shs_all} NextFree=1"
+  "scheduler_shared   n256c16_nbr_l8_nf both Policy=1 NMax=256 Controllers=16 ReadCycles=1 ${_shs_k8} NbrLanes=8 NbrGridBits=0 NextFree=1"
   # The scheduler with its robot controllers (docs/rtl_scheduler.md), NMax 8,
   # the parameters of golden::default_params(policy) that differ between the
   # policies (rtl/bridge/scheduler_pins.cpp checks the rest are defaults);

@@ -16,8 +16,14 @@ import random
 UNITS = ("update_unit", "collision_unit", "velocity_selector", "cordic")
 UNIT_FIELDS = ("mapping", "count", "micro_architecture", "latency", "ii")
 ARCH_TOP = ("clock_ns", "scheduler_cycles", "controller_cycles", "watchdog_cycles", "controller_schedule",
-            "target_checkers")
+            "target_checkers", "controllers", "state_read_cycles", "controller_dispatch")
 MAX_TARGET_CHECKERS = 1024  # 0: one per robot; the RTL takes at most one per robot
+# Shared controllers (docs/timing.md "Shared controllers and the state
+# memory"): 0 one per robot, else C; the state memory's read latency; the
+# dispatch after the barrier.
+MAX_CONTROLLERS = 1024
+MAX_STATE_READ_CYCLES = 64
+DISPATCHES = ("interleaved", "next_free")
 # The neighbour selection's micro-architecture ("all_pairs" or "grid"), its
 # distance lanes, 1..64, and its grid's cells a side, 2^(1..6), and the
 # parallel CORDIC's micro-rotations per register stage, and the pipelined
@@ -167,6 +173,16 @@ def _check_value(axis_kind, path, v, field):
         if not (_is_int(v) and 0 <= v <= MAX_TARGET_CHECKERS):
             raise SpaceError(field, "expected 0 (one per robot) or a number of shared checkers up to %d, got %s"
                              % (MAX_TARGET_CHECKERS, json.dumps(v)))
+    elif path == "controllers":
+        if not (_is_int(v) and 0 <= v <= MAX_CONTROLLERS):
+            raise SpaceError(field, "expected 0 (one per robot) or a number of shared controllers up to %d, got %s"
+                             % (MAX_CONTROLLERS, json.dumps(v)))
+    elif path == "state_read_cycles":
+        if not (_is_int(v) and 0 <= v <= MAX_STATE_READ_CYCLES):
+            raise SpaceError(field, "expected 0..%d, got %s" % (MAX_STATE_READ_CYCLES, json.dumps(v)))
+    elif path == "controller_dispatch":
+        if v not in DISPATCHES:
+            raise SpaceError(field, "expected \"interleaved\" or \"next_free\", got %s" % json.dumps(v))
     elif path == "neighbour_select.lanes":
         _positive_int(v, field, MAX_LANES)
     elif path == "neighbour_select.grid_bits":

@@ -216,6 +216,78 @@ class RtlSwapTest(mrca_unittest.SceneCase):
         self.assert_swap_invisible(self.scene("circle", "--robots", "8"),
                                    ["--arch", os.path.join(ARCH, "all_shared.json")], mixes=SHARED_MIXES)
 
+    # Shared controllers (rtl/src/scheduler_shared.v): 4 controllers read 12
+    # robots' states from the state memory; contended shared pools.
+    SHARED_CONTROLLERS = {"name": "shared-controllers-4", "clock_ns": 5, "controllers": 4, "state_read_cycles": 1,
+                          "update_unit": {"mapping": "shared", "count": 2, "micro_architecture": "pipelined"},
+                          "collision_unit": {"mapping": "shared", "count": 4, "micro_architecture": "pipelined"},
+                          "velocity_selector": {"mapping": "shared", "count": 2, "micro_architecture": "fsm"},
+                          "cordic": {"mapping": "shared", "count": 2, "micro_architecture": "parallel"}}
+
+    def write_arch(self, arch):
+        path = os.path.join(self.tmp, arch["name"] + ".json")
+        with open(path, "w") as f:
+            json.dump(arch, f)
+        return path
+
+    def test_rtl_swap_shared_controllers_circle_12_identical_trajectories(self):
+        self.assert_swap_invisible(self.scene("circle", "--robots", "12"),
+                                   ["--arch", self.write_arch(self.SHARED_CONTROLLERS)],
+                                   mixes=[CONTROL, "um,cd," + CONTROL])
+
+    def eval_lines(self, lines, args):
+        p = subprocess.run([MRCA, "eval", "step", "--impl", "tlm"] + args, input=lines, capture_output=True,
+                           text=True, timeout=600)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        return p.stdout.splitlines()
+
+    def test_rtl_swap_eval_step_contended_shared_pools_identical_cycles(self):
+        # Two selectors for 8 robots (a controller each) or for 4 shared
+        # controllers of 16: a unit freed by a result taken at an edge must be
+        # free for that edge's grant with the RTL controllers too (the bridge
+        # annotates END_RESP as the TLM controller does; sent after the edge's
+        # other activity, some steps took 19 cycles more or less).
+        wired = dict(self.SHARED_CONTROLLERS, name="contended-pools")
+        del wired["controllers"], wired["state_read_cycles"]
+        for arch, n in ((wired, 8), (self.SHARED_CONTROLLERS, 16)):
+            lines = self.random_steps(7100 + n, n, 60)
+            args = ["--arch", self.write_arch(arch)]
+            ref, got = self.eval_lines(lines, args), self.eval_lines(lines, args + ["--rtl", CONTROL])
+            self.assertEqual(len(ref), 60)
+            for k, (x, y) in enumerate(zip(ref, got)):
+                self.assertEqual(x, y, "%s n=%d: step line %d differs" % (arch["name"], n, k + 1))
+
+    def test_rtl_swap_shared_controllers_next_free_and_neighbours_circle_12_identical_trajectories(self):
+        # next_free dispatch; and each robot's 4 nearest within 2 m (interleaved).
+        self.assert_swap_invisible(self.scene("circle", "--robots", "12"),
+                                   ["--arch", self.write_arch(dict(self.SHARED_CONTROLLERS, name="next-free",
+                                                                   controller_dispatch="next_free"))],
+                                   mixes=[CONTROL])
+        self.assert_swap_invisible(self.scene("circle", "--robots", "12"),
+                                   ["--arch", self.write_arch(self.SHARED_CONTROLLERS), "--config",
+                                    self.neighbour_config()], mixes=[CONTROL])
+
+    def test_rtl_swap_swarm_256_16_controllers_equal_tlm_cycles_and_golden_commands(self):
+        # arch/swarm_256_16_controllers.json as shipped (next_free, 8 lanes),
+        # each robot's 8 nearest within 2 m: a crowded random step and the
+        # circle's crowded moment, through the Verilated 256-robot scheduler.
+        sys.path.insert(0, os.path.join(HERE, "..", "..", "explore"))
+        from mrca_explore.workload import circle_steps, random_steps as crowd
+        lines = crowd(1, 256, 1) + circle_steps(1, 256, 10).splitlines(keepends=True)[-1]
+        cfg = os.path.join(self.tmp, "k8.json")
+        with open(cfg, "w") as f:
+            json.dump({"max_neighbours": 8, "neighbour_radius": 4096}, f)
+        args = ["--arch", os.path.join(ARCH, "swarm_256_16_controllers.json"), "--config", cfg]
+        gold = subprocess.run([MRCA, "eval", "step", "--config", cfg], input=lines, capture_output=True, text=True,
+                              timeout=600)
+        self.assertEqual(gold.returncode, 0, gold.stderr)
+        ref, got = self.eval_lines(lines, args), self.eval_lines(lines, args + ["--rtl", CONTROL])
+        self.assertEqual(len(got), 2)
+        for x, y, g in zip(ref, got, gold.stdout.splitlines()):
+            self.assertEqual(x, y)
+            self.assertEqual(json.loads(y)["commands"], json.loads(g)["commands"])
+            self.assertLess(json.loads(y)["cycles"], 200000)
+
     # ------------------------------------------------------------ eval step, accel
 
     random_steps = staticmethod(random_steps.random_steps)
@@ -429,11 +501,19 @@ class RtlSwapTest(mrca_unittest.SceneCase):
         with open(shared, "w") as f:
             json.dump({"name": "shared-checkers", "target_checkers": 2}, f)
         self.assert_bad(["--arch", shared, "--rtl", CONTROL], "--rtl controller,scheduler:", "target_checkers 2")
-        # ... and a controller per robot: shared controllers are the TLM's only.
-        ctrl = os.path.join(self.tmp, "shared_controllers.json")
-        with open(ctrl, "w") as f:
-            json.dump({"name": "shared-controllers", "controllers": 2}, f)
-        self.assert_bad(["--arch", ctrl, "--rtl", CONTROL], "--rtl controller,scheduler:", "controllers 2")
+        # Shared controllers: a Verilated shape (C, state_read_cycles, policy,
+        # neighbour selection, dispatch), at most its NMax robots.
+        ctrl = self.write_arch({"name": "shared-controllers", "controllers": 2})
+        self.assert_bad(["--arch", ctrl, "--rtl", CONTROL], "--rtl controller,scheduler:", "controllers 2",
+                        "no Verilated shared scheduler")
+        four = dict(self.SHARED_CONTROLLERS)
+        self.assert_bad(["--arch", self.write_arch(dict(four, name="read-2", state_read_cycles=2)),
+                         "--rtl", CONTROL], "--rtl controller,scheduler:", "state_read_cycles 2")
+        self.assert_bad(["--arch", self.write_arch(dict(four, neighbour_select={"lanes": 2})), "--config",
+                         self.neighbour_config(), "--rtl", CONTROL], "--rtl controller,scheduler:",
+                        "neighbour selection max_neighbours 4, neighbour_radius 4096, lanes 2")
+        self.assert_bad([self.scene("circle", "--robots", "17"), "--arch", self.write_arch(four), "--rtl", CONTROL],
+                        "17 robots", "at most 16")
         cfg = os.path.join(self.tmp, "iters.json")
         with open(cfg, "w") as f:
             json.dump({"max_iterations": 40}, f)

@@ -380,13 +380,27 @@ class TimedCli(unittest.TestCase):
         finally:
             os.remove(cfg)
 
-    def test_shared_controllers_have_no_rtl_so_synth_refuses_the_control_plane_in_one_line(self):
-        arch = os.path.join(ARCH, "swarm_256_16_controllers.json")
-        for block in ("all", "scheduler", "robot_controller"):
-            p = run(["synth", block, "--arch", arch, "--robots", "16"])
-            self.assertEqual(p.returncode, 2, p.stderr)
-            self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
-            self.assertIn("controllers 16", p.stderr)
+    def test_synth_scheduler_with_shared_controllers_is_the_state_memory_scheduler(self):
+        # 16 robots on 4 shared controllers: rtl/src/scheduler_shared.v, whose
+        # one target checker takes 2 DSPs (a controller per robot: 2 each).
+        arch = write_temp(json.dumps({"name": "four-controllers", "controllers": 4}), ".json")
+        try:
+            p = run(["synth", "scheduler", "--arch", arch, "--robots", "16"], timeout=900)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            blocks = {b["block"]: b for b in json.loads(p.stdout)["blocks"]}
+            self.assertEqual(blocks["scheduler"]["dsp"], 2, blocks["scheduler"])
+            self.assertGreater(blocks["scheduler"]["lut"], 1000)
+            self.assertGreater(blocks["scheduler"]["lutram"], 0, "the prediction and command banks")
+            bad = write_temp(json.dumps({"name": "four-checkers", "controllers": 4, "target_checkers": 4}), ".json")
+            try:
+                q = run(["synth", "scheduler", "--arch", bad, "--robots", "16"])
+                self.assertEqual(q.returncode, 2, q.stderr)
+                self.assertEqual(len(q.stderr.splitlines()), 1, q.stderr)
+                self.assertIn("target_checkers 4", q.stderr)
+            finally:
+                os.remove(bad)
+        finally:
+            os.remove(arch)
 
     def test_synth_unknown_block_is_one_error_line(self):
         p = run(["synth", "warp_drive"])

@@ -4,7 +4,9 @@
 // our blocks rely on:
 //   - TVALID, once high, stays high until the beat transfers (TREADY);
 //   - TDATA, TUSER and TLAST stay stable while a beat is stalled;
-//   - every transferred beat has TLAST (each transaction is one beat).
+//   - every transferred beat has TLAST (each transaction is one beat), unless
+//     the channel carries packets (the shared scheduler's step and commands,
+//     one beat per robot: TLAST marks the last).
 // No SystemC, no Verilator: rtl::RtlUnit runs one per channel of every
 // Verilated unit, in every run.
 #pragma once
@@ -18,7 +20,8 @@ namespace mrca::rtl {
 
 class AxisMonitor {
   public:
-    explicit AxisMonitor(std::string channel) : channel_(std::move(channel)) {}
+    explicit AxisMonitor(std::string channel, bool packets = false)
+        : channel_(std::move(channel)), packets_(packets) {}
 
     // The channel before edge `edge` (a count, for messages): tdata has n bytes.
     void sample(uint64_t edge, bool tvalid, bool tready, const uint8_t* tdata, std::size_t n, uint16_t tuser,
@@ -30,7 +33,7 @@ class AxisMonitor {
         }
         if (tvalid && tready) {
             ++beats_;
-            if (!tlast) fail(edge, "beat without TLAST");
+            if (!tlast && !packets_) fail(edge, "beat without TLAST");
         }
         stalled_ = tvalid && !tready;
         if (stalled_) {
@@ -55,6 +58,7 @@ class AxisMonitor {
     }
 
     std::string channel_;
+    bool packets_ = false;
     bool stalled_ = false;
     std::vector<uint8_t> data_;
     uint16_t user_ = 0;

@@ -22,14 +22,16 @@ RtlControlPlane::RtlControlPlane(const sc_core::sc_module_name& name, std::size_
       clock_(arch.clock_ns, sc_core::SC_NS),
       mm_(mm),
       pins_(std::move(pins)),
-      channels_(robots * kControlChannelCount) {
-    if (robots_ == 0 || robots_ > pins_->slots())
+      slots_(robots_ == 0 || robots_ > pins_->slots() ? 0 : pins_->channel_slots(robots_)),
+      channels_(slots_ * kControlChannelCount) {
+    if (slots_ == 0)
         throw std::invalid_argument(std::to_string(robots_) + " robots: the RTL scheduler holds 1.." +
                                     std::to_string(pins_->slots()));
-    for (std::size_t r = 0; r < robots_; ++r) {
+    const bool shared = arch.controllers != 0;
+    for (std::size_t r = 0; r < slots_; ++r) {
         for (system::ControlChannel c : system::kControlChannels) {
             const std::size_t p = static_cast<std::size_t>(c);
-            const std::string nm = "robot" + std::to_string(r) + "_" + system::to_string(c);
+            const std::string nm = (shared ? "controller" : "robot") + std::to_string(r) + "_" + system::to_string(c);
             sockets_.push_back(std::make_unique<Socket>(nm.c_str()));
             sockets_.back()->register_nb_transport_bw(this, &RtlControlPlane::nb_transport_bw,
                                                       static_cast<int>(r * kControlChannelCount + p));
@@ -68,10 +70,20 @@ tlm::tlm_sync_enum RtlControlPlane::nb_transport_bw(int id, tlm::tlm_generic_pay
         }
     }
     if (phase == tlm::BEGIN_RESP) {
-        ch.response = &gp;
-        ch.response_at = at;
-        ch.needs_end_resp = true;
-    } else if (phase != tlm::END_REQ) {
+        // The RTL controllers keep result TREADY high, so the model takes the
+        // result at the first edge after it arrives: END_RESP goes out now,
+        // annotated to that edge, as the TLM controller's does (its delay is
+        // one clock). Sent at the edge instead, after that edge's other
+        // activity, it freed the unit a delta after a contested pool's grant
+        // had seen it busy (docs/bridge.md "The control plane").
+        const sc_time::value_type p = clock_.value();
+        const sc_time take = sc_time::from_value((at.value() / p + 1) * p);
+        ch.responses.push_back({&gp, at, take});
+        phase = tlm::END_RESP;
+        delay = take - sc_core::sc_time_stamp();
+        return tlm::TLM_UPDATED;
+    }
+    if (phase != tlm::END_REQ) {
         SC_REPORT_ERROR(name(), (std::string("illegal phase on the backward path: ") + phase.get_name()).c_str());
         return tlm::TLM_COMPLETED;
     }
@@ -80,7 +92,7 @@ tlm::tlm_sync_enum RtlControlPlane::nb_transport_bw(int id, tlm::tlm_generic_pay
 
 void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlChannelCount]) {
     // 1. The beats the model showed after the previous edge go out now.
-    for (std::size_t r = 0; r < robots_; ++r) {
+    for (std::size_t r = 0; r < slots_; ++r) {
         for (std::size_t p = 0; p < kControlChannelCount; ++p) {
             Channel& ch = channel(r, p);
             if (ch.request == nullptr || ch.issued) continue;
@@ -90,11 +102,13 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlChannelCou
             tlm::tlm_generic_payload& gp = *ch.request;
             const tlm::tlm_sync_enum s = (*sockets_[r * kControlChannelCount + p])->nb_transport_fw(gp, phase, delay);
             if (s == tlm::TLM_UPDATED) {
-                nb_transport_bw(static_cast<int>(r * kControlChannelCount + p), gp, phase, delay);
+                // A response on the return path: its END_RESP is a call of its own.
+                if (nb_transport_bw(static_cast<int>(r * kControlChannelCount + p), gp, phase, delay) ==
+                    tlm::TLM_UPDATED)
+                    (*sockets_[r * kControlChannelCount + p])->nb_transport_fw(gp, phase, delay);
             } else if (s == tlm::TLM_COMPLETED) {
                 phase = tlm::BEGIN_RESP;
                 nb_transport_bw(static_cast<int>(r * kControlChannelCount + p), gp, phase, delay);
-                ch.needs_end_resp = false;
             }
         }
     }
@@ -104,7 +118,7 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlChannelCou
 
     // 3. The pins for edge e.
     const uint64_t edge = pins_->cycles();
-    for (std::size_t r = 0; r < robots_; ++r) {
+    for (std::size_t r = 0; r < slots_; ++r) {
         for (std::size_t p = 0; p < kControlChannelCount; ++p) {
             Channel& ch = channel(r, p);
             const ControlChannel port = static_cast<ControlChannel>(p);
@@ -112,8 +126,10 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlChannelCou
             pins_->set_request_ready(r, port, ready);
             const bool valid = pins_->request_valid(r, port);
             ch.request_taken = ready && valid;
-            const bool show = ch.response != nullptr && ch.response_at < e;
-            const uint8_t* result = show ? ch.response->get_data_ptr() + ch.request_bytes : nullptr;
+            // The oldest response that came before e (a unit freed at e by
+            // its END_RESP may already have sent the next one, for e + 1).
+            const bool show = !ch.responses.empty() && ch.responses.front().at < e;
+            const uint8_t* result = show ? ch.responses.front().gp->get_data_ptr() + ch.request_bytes : nullptr;
             pins_->set_result(r, port, show, result);
             // The protocol at the pins, every edge: the model's requests and
             // the results this transactor drives.
@@ -130,12 +146,17 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlChannelCou
             check(ch.request_monitor, before);
             before = ch.result_monitor.violation_count();
             ch.result_taken = show && pins_->result_ready(r, port);
+            if (show && !ch.result_taken && e >= ch.responses.front().take)
+                SC_REPORT_ERROR(name(), ("slot " + std::to_string(r) + " " + system::to_string(port) +
+                                         ": result TREADY low (the RTL controllers keep it high; END_RESP went out "
+                                         "for this edge)")
+                                            .c_str());
             ch.result_monitor.sample(edge, show, ch.result_taken, result,
                                      show ? pins_->result_bytes(port) : 0, static_cast<uint16_t>(r), true);
             check(ch.result_monitor, before);
         }
     }
-    for (std::size_t r = 0; r < robots_; ++r) {
+    for (std::size_t r = 0; r < slots_; ++r) {
         for (std::size_t p = 0; p < kControlChannelCount; ++p) {
             Channel& ch = channel(r, p);
             if (ch.request_taken) {
@@ -144,19 +165,14 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlChannelCou
                 ch.issued = ch.accepted = false;
             }
             if (!ch.result_taken) continue;
-            // Taken at e: the unit's response channel frees now.
-            tlm::tlm_generic_payload& gp = *ch.response;
-            ch.response = nullptr;
+            // Taken at e (its END_RESP, annotated to e, went out with BEGIN_RESP).
+            tlm::tlm_generic_payload& gp = *ch.responses.front().gp;
+            ch.responses.pop_front();
             if (!gp.is_response_ok())
-                SC_REPORT_ERROR(name(), (std::string("robot ") + std::to_string(r) + " " +
+                SC_REPORT_ERROR(name(), (std::string("slot ") + std::to_string(r) + " " +
                                          system::to_string(static_cast<system::ControlChannel>(p)) +
                                          ": transaction failed: " + gp.get_response_string())
                                             .c_str());
-            if (ch.needs_end_resp) {
-                tlm::tlm_phase phase = tlm::END_RESP;
-                sc_time delay = SC_ZERO_TIME;
-                (*sockets_[r * kControlChannelCount + p])->nb_transport_fw(gp, phase, delay);
-            }
             gp.release();
         }
     }
@@ -164,7 +180,7 @@ void RtlControlPlane::run_edge(const sc_time& e, uint64_t ops[kControlChannelCou
     pins_->tick(static_cast<uint64_t>(e.value()));
 
     // New beats, to go out at the next edge.
-    for (std::size_t r = 0; r < robots_; ++r) {
+    for (std::size_t r = 0; r < slots_; ++r) {
         for (std::size_t p = 0; p < kControlChannelCount; ++p) {
             Channel& ch = channel(r, p);
             const ControlChannel port = static_cast<ControlChannel>(p);
@@ -195,7 +211,7 @@ void RtlControlPlane::serve(tlm::tlm_generic_payload& gp) {
         if (edge > start) wait(edge - start);
     }
     const uint64_t selector_cordic_before = selector_cordic_calls_ ? selector_cordic_calls_() : 0;
-    pins_->set_step(true, gp.get_data_ptr(), n);
+    pins_->set_step(true, gp.get_data_ptr(), n, static_cast<uint64_t>(sc_core::sc_time_stamp().value()));
     if (!pins_->step_ready()) SC_REPORT_ERROR(name(), "the RTL scheduler is not idle at a step");
 
     uint64_t ops[kControlChannelCount] = {};
@@ -203,7 +219,7 @@ void RtlControlPlane::serve(tlm::tlm_generic_payload& gp) {
     sc_time e = sc_core::sc_time_stamp();
     for (bool first = true;; first = false) {
         run_edge(e, ops);
-        if (first) pins_->set_step(false, nullptr, n);
+        if (first) pins_->set_step(false, nullptr, n, 0);
         if (pins_->commands_valid()) break;
         if (e - start >= watchdog) {
             ++watchdog_trips_;
@@ -215,12 +231,10 @@ void RtlControlPlane::serve(tlm::tlm_generic_payload& gp) {
         e = sc_core::sc_time_stamp();
     }
 
+    // The commands handshake(s): the scheduler is idle after them.
     uint16_t prediction_overflows = 0;
-    pins_->read_commands(gp.get_data_ptr() + req, n, prediction_overflows);
-    // The commands handshake: the scheduler is idle after this edge.
-    pins_->set_commands_ready(true);
-    pins_->tick(static_cast<uint64_t>((e + clock_).value()));
-    pins_->set_commands_ready(false);
+    pins_->take_commands(gp.get_data_ptr() + req, n, prediction_overflows, static_cast<uint64_t>((e + clock_).value()),
+                         static_cast<uint64_t>(clock_.value()));
 
     system::StepRecord rec;
     rec.latency_cycles = static_cast<uint64_t>((e - start) / clock_);

@@ -1,6 +1,7 @@
-// The RTL control plane: the Verilated rtl/src/scheduler.v (the scheduler
-// and the robot controllers, ControlPins) behind the accelerator's step
-// socket (a ThreadedTarget, as the TLM Scheduler) and, per robot, five AT
+// The RTL control plane: a Verilated scheduler (rtl/src/scheduler.v with a
+// controller per robot, or rtl/src/scheduler_shared.v with C shared ones;
+// ControlPins) behind the accelerator's step socket (a ThreadedTarget, as
+// the TLM Scheduler) and, per robot or per shared controller, five AT
 // initiator sockets towards the unit pools: the initiator-side transactor.
 // docs/bridge.md "The control plane" has the edge rules; in short, at each
 // edge e of a step:
@@ -8,15 +9,19 @@
 //      at e (the TLM controller issues them at the same time);
 //   2. everything else happening at time e settles (END_REQs, BEGIN_RESPs);
 //   3. a request's TREADY is high at e iff its END_REQ came at e; a result
-//      whose BEGIN_RESP came before e is on its channel's pins, and END_RESP
-//      goes out at e when the model takes it (TREADY high);
+//      whose BEGIN_RESP came before e is on its channel's pins, and the
+//      model takes it at e (its TREADY is always high: END_RESP went out
+//      with the BEGIN_RESP, annotated to e, as the TLM controller's);
 //   4. the edge is evaluated.
 // The model is clocked only during a step: from the step's edge until its
-// commands show (BEGIN_RESP), then one edge for the commands handshake.
+// commands show (BEGIN_RESP), then the commands handshake edge(s); the
+// shared scheduler's step load edges come before the step's edge
+// (ControlPins::set_step).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,7 +53,7 @@ class RtlControlPlane final : public protocol::ThreadedTarget, public system::Co
     uint64_t watchdog_trips() const override { return watchdog_trips_; }
     void set_selector_cordic_calls(std::function<uint64_t()> f) override { selector_cordic_calls_ = std::move(f); }
     std::string impl() const override { return "rtl " + pins_->variant(); }
-    std::size_t controllers() const override { return robots_; }  // one per robot
+    std::size_t controllers() const override { return slots_; }  // one per robot, or the shared ones
 
     uint64_t model_cycles() const { return pins_->cycles(); }
     // AXI4-Stream rules broken on any request or result channel (AxisMonitor,
@@ -58,17 +63,22 @@ class RtlControlPlane final : public protocol::ThreadedTarget, public system::Co
     void open_trace(const std::string& path) { pins_->open_trace(path, static_cast<uint64_t>(clock_.value())); }
 
   private:
-    // One robot's channel towards a pool: at most one request and one
-    // response in flight (the pins hold one beat each).
+    // One slot's channel towards a pool: at most one request in flight and
+    // two responses (the pins hold one beat each).
     struct Channel {
         tlm::tlm_generic_payload* request = nullptr;  // shown by the model, not yet taken at the pins
         bool issued = false;                         // BEGIN_REQ sent
         bool accepted = false;                       // END_REQ came
         sc_core::sc_time accepted_at;
         std::size_t request_bytes = 0;
-        tlm::tlm_generic_payload* response = nullptr;  // BEGIN_RESP came, not yet taken at the pins
-        sc_core::sc_time response_at;
-        bool needs_end_resp = true;
+        // BEGIN_RESPs that came, not yet taken at the pins (at most two: one
+        // for this edge, the next one its unit sent at it), oldest first.
+        struct Response {
+            tlm::tlm_generic_payload* gp;
+            sc_core::sc_time at;    // BEGIN_RESP
+            sc_core::sc_time take;  // the edge the model takes it at (its END_RESP's time)
+        };
+        std::deque<Response> responses;
         bool request_taken = false, result_taken = false;  // at the edge being evaluated
         AxisMonitor request_monitor{""}, result_monitor{""};
     };
@@ -86,7 +96,8 @@ class RtlControlPlane final : public protocol::ThreadedTarget, public system::Co
     sc_core::sc_time clock_;
     protocol::MemoryManager* mm_;
     std::unique_ptr<ControlPins> pins_;
-    std::vector<std::unique_ptr<Socket>> sockets_;  // robot r, port p at r * 5 + p
+    std::size_t slots_;  // channel slots: robots, or shared controllers
+    std::vector<std::unique_ptr<Socket>> sockets_;  // slot r, port p at r * 5 + p
     std::vector<Channel> channels_;
     std::vector<system::StepRecord> steps_;
     uint64_t watchdog_trips_ = 0;

@@ -129,7 +129,7 @@ void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureCon
     }
     if (choice.control_rtl) {
         const char* opt = "--rtl controller,scheduler: ";
-        const std::string why = control_params_difference(params);
+        const std::string why = control_params_difference(params, arch);
         if (!why.empty()) throw std::invalid_argument(opt + why);
         if (arch.scheduler_cycles != 2 || arch.controller_cycles != 1)
             throw std::invalid_argument(std::string(opt) + "scheduler_cycles " + std::to_string(arch.scheduler_cycles) +
@@ -139,10 +139,12 @@ void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureCon
             throw std::invalid_argument(std::string(opt) + "target_checkers " + std::to_string(arch.target_checkers) +
                                         " (the Verilated schedulers have one target checker per robot; the shared "
                                         "ones are checked in regress/equiv/scheduler_equiv_test.cpp)");
-        if (arch.controllers != 0)
-            throw std::invalid_argument(std::string(opt) + "controllers " + std::to_string(arch.controllers) +
-                                        " (the RTL scheduler has one controller per robot; shared controllers "
-                                        "and the state memory are modelled in the TLM only)");
+        if (arch.controllers != 0) {
+            // The shared scheduler (rtl/src/scheduler_shared.v): its own shape checks.
+            const std::string shared = shared_control_difference(params, arch, 0);
+            if (!shared.empty()) throw std::invalid_argument(opt + shared);
+            return;
+        }
         if (arch.overlapped_controller)
             throw std::invalid_argument(std::string(opt) +
                                         "controller_schedule overlapped (the Verilated schedulers run the sequential "
@@ -160,8 +162,15 @@ void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureCon
     }
 }
 
-void check_rtl_robots(const ImplChoice& choice, std::size_t n) {
-    if (choice.control_rtl && n > kControlSlots)
+void check_rtl_robots(const ImplChoice& choice, const system::ArchitectureConfig& arch,
+                      const golden::ControllerParams& params, std::size_t n) {
+    if (!choice.control_rtl) return;
+    if (arch.controllers != 0) {
+        const std::string why = shared_control_difference(params, arch, n);
+        if (!why.empty()) throw std::invalid_argument("--rtl controller,scheduler: " + why);
+        return;
+    }
+    if (n > kControlSlots)
         throw std::invalid_argument("--rtl controller,scheduler: " + std::to_string(n) +
                                     " robots; the RTL scheduler holds at most " + std::to_string(kControlSlots) +
                                     " (rtl/variants.cmake NMax)");
@@ -211,9 +220,9 @@ system::UnitFactories rtl_unit_factories(const ImplChoice& choice, std::shared_p
                             protocol::MemoryManager* mm) -> std::unique_ptr<system::ControlPlane> {
             ImplChoice control;
             control.control_rtl = true;
-            check_rtl_robots(control, robots);
+            check_rtl_robots(control, arch, params, robots);
             auto plane = std::make_unique<RtlControlPlane>("scheduler", robots, params, arch, mm,
-                                                           make_control_pins(params));
+                                                           make_control_pins(params, arch, robots));
             if (waves) plane->open_trace(waves->file_for(plane->name()));
             return plane;
         };

@@ -43,14 +43,18 @@ ImplChoice parse_rtl_list(const std::string& list);
 // to itself: per_robot cordic with at least as many units as selectors);
 // for controller,scheduler other controller parameters than each policy's
 // defaults, scheduler_cycles other than 2 or controller_cycles other than 1.
-// The robot count (at most kControlSlots) is checked when the accelerator is
-// built.
+// With shared controllers ("controllers": C) also the shape: a Verilated
+// scheduler_shared of this policy, C, state_read_cycles, neighbour selection
+// and dispatch. The robot count is checked when the
+// accelerator is built.
 void check_rtl_supported(const ImplChoice& choice, const system::ArchitectureConfig& arch,
                          const golden::ControllerParams& params);
 
 // Throws std::invalid_argument ("--rtl controller,scheduler: 9 robots; ...")
-// when the chosen RTL control plane cannot hold n robots (kControlSlots).
-void check_rtl_robots(const ImplChoice& choice, std::size_t n);
+// when the chosen RTL control plane cannot hold n robots (kControlSlots, or
+// the shared scheduler's NMax; control_slots).
+void check_rtl_robots(const ImplChoice& choice, const system::ArchitectureConfig& arch,
+                      const golden::ControllerParams& params, std::size_t n);
 
 // --trace-rtl FILE.fst: every Verilated unit of the run writes its own FST
 // file (each model has its own context and is clocked on its own), named

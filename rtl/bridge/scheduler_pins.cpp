@@ -3,85 +3,38 @@
 // selection; rtl/variants.cmake lists them) behind ControlPins.
 // Robot r's channels are byte-aligned slices of flattened ports: its TDATA
 // at byte r * W/8, its TVALID/TREADY/TLAST at bit r, its TUSER at bits
-// [16r +: 16]. No SystemC here.
+// [16r +: 16] (control_port_bits.hpp). No SystemC here. With shared
+// controllers the pins are scheduler_shared_pins.cpp's.
 #include <cstring>
 #include <stdexcept>
 #include <type_traits>
 
 #include "mrca_rtl_variants_scheduler.hpp"
 #include "rtl/bridge/control_pins.hpp"
-#include "rtl/bridge/verilated_pins.hpp"
+#include "rtl/bridge/control_port_bits.hpp"
 #include "tlm/golden/velocity_selector.hpp"
 
 namespace mrca::rtl {
 
 namespace {
 
-// Byte k of a port of any Verilator type.
-template <std::size_t N>
-uint8_t byte_of(const VlWide<N>& w, std::size_t k) {
-    return static_cast<uint8_t>(w[k / 4] >> (8 * (k % 4)));
-}
-template <class T, class = std::enable_if_t<std::is_integral_v<T>>>
-uint8_t byte_of(const T& p, std::size_t k) {
-    return k < sizeof(T) ? static_cast<uint8_t>(static_cast<uint64_t>(p) >> (8 * k)) : 0;
-}
-template <std::size_t N>
-void set_byte(VlWide<N>& w, std::size_t k, uint8_t b) {
-    const unsigned s = 8 * (k % 4);
-    w[k / 4] = (w[k / 4] & ~(0xFFu << s)) | (static_cast<uint32_t>(b) << s);
-}
-template <class T, class = std::enable_if_t<std::is_integral_v<T>>>
-void set_byte(T& p, std::size_t k, uint8_t b) {
-    const unsigned s = static_cast<unsigned>(8 * k);
-    const uint64_t v = (static_cast<uint64_t>(p) & ~(uint64_t{0xFF} << s)) | (uint64_t{b} << s);
-    p = static_cast<T>(v);
-}
-template <class T>
-bool bit_of(const T& p, std::size_t r) {
-    return (static_cast<uint64_t>(p) >> r) & 1u;
-}
-template <class T>
-void set_bit(T& p, std::size_t r, bool v) {
-    const uint64_t m = uint64_t{1} << r;
-    p = static_cast<T>(v ? (static_cast<uint64_t>(p) | m) : (static_cast<uint64_t>(p) & ~m));
-}
-
-// One channel pair of every robot: request (m_axis_P_*) and result (s_axis_P_*).
-#define MRCA_CONTROL_PORT(P, req_bits, res_bits)                                                       \
-    case ControlChannel::P:                                                                               \
-        return f(m.m_axis_##P##_tvalid, m.m_axis_##P##_tready, m.m_axis_##P##_tdata, m.m_axis_##P##_tuser, \
-                 m.m_axis_##P##_tlast, m.s_axis_##P##_tvalid, m.s_axis_##P##_tready, m.s_axis_##P##_tdata, \
-                 std::size_t{req_bits / 8}, std::size_t{res_bits / 8});
-
-template <class Model, class F>
-auto with_port(Model& m, ControlChannel p, F&& f) {
-    switch (p) {
-        MRCA_CONTROL_PORT(um, 112, 72)
-        MRCA_CONTROL_PORT(cd, 160, 344)
-        MRCA_CONTROL_PORT(vs, 80, 40)
-        MRCA_CONTROL_PORT(translate, 32, 40)
-        MRCA_CONTROL_PORT(rotate, 48, 40)
-    }
-    throw std::logic_error("unknown control port");
-}
+using detail::bit_of;
+using detail::byte_of;
+using detail::set_byte;
 
 constexpr std::size_t kStateBytes = 18, kCommandBytes = 10;
 
 template <class Model>
-class SchedulerPins final : public ControlPins {
+class SchedulerPins final : public detail::ControlPinsOver<Model> {
   public:
-    explicit SchedulerPins(std::string variant) : variant_(std::move(variant)), m_(&v_.model()) {
-        for (int i = 0; i < 2; ++i) v_.edge();  // reset
-        m_->aresetn = 1;
-        m_->eval();
-    }
+    using detail::ControlPinsOver<Model>::ControlPinsOver;
+    using detail::ControlPinsOver<Model>::model;
 
-    const std::string& variant() const override { return variant_; }
     std::size_t slots() const override { return kControlSlots; }
+    std::size_t channel_slots(std::size_t n) const override { return n; }
 
-    void set_step(bool tvalid, const uint8_t* states, std::size_t n) override {
-        Model& m = *m_;
+    void set_step(bool tvalid, const uint8_t* states, std::size_t n, uint64_t) override {
+        Model& m = model();
         m.s_axis_step_tvalid = tvalid ? 1 : 0;
         m.s_axis_step_tlast = 1;
         m.s_axis_step_tuser = static_cast<uint16_t>(n);
@@ -89,70 +42,19 @@ class SchedulerPins final : public ControlPins {
             set_byte(m.s_axis_step_tdata, k, tvalid && k < n * kStateBytes ? states[k] : 0);
     }
     bool step_ready() override {
-        m_->eval();
-        return m_->s_axis_step_tready != 0;
+        model().eval();
+        return model().s_axis_step_tready != 0;
     }
-    bool commands_valid() const override { return m_->m_axis_commands_tvalid != 0; }
-    void read_commands(uint8_t* commands, std::size_t n, uint16_t& overflows) const override {
-        for (std::size_t k = 0; k < n * kCommandBytes; ++k) commands[k] = byte_of(m_->m_axis_commands_tdata, k);
-        overflows = static_cast<uint16_t>(m_->m_axis_commands_tuser);
+    bool commands_valid() const override { return model().m_axis_commands_tvalid != 0; }
+    // One beat with every robot's command; its handshake at edge_ps.
+    void take_commands(uint8_t* commands, std::size_t n, uint16_t& overflows, uint64_t edge_ps, uint64_t) override {
+        Model& m = model();
+        for (std::size_t k = 0; k < n * kCommandBytes; ++k) commands[k] = byte_of(m.m_axis_commands_tdata, k);
+        overflows = static_cast<uint16_t>(m.m_axis_commands_tuser);
+        m.m_axis_commands_tready = 1;
+        this->tick(edge_ps);
+        m.m_axis_commands_tready = 0;
     }
-    void set_commands_ready(bool tready) override { m_->m_axis_commands_tready = tready ? 1 : 0; }
-
-    std::size_t request_bytes(ControlChannel p) const override {
-        return with_port(*m_, p, [](auto&, auto&, auto&, auto&, auto&, auto&, auto&, auto&, std::size_t q,
-                                    std::size_t) { return q; });
-    }
-    std::size_t result_bytes(ControlChannel p) const override {
-        return with_port(*m_, p, [](auto&, auto&, auto&, auto&, auto&, auto&, auto&, auto&, std::size_t,
-                                    std::size_t s) { return s; });
-    }
-    bool request_valid(std::size_t r, ControlChannel p) const override {
-        return with_port(*m_, p, [r](auto& v, auto&, auto&, auto&, auto&, auto&, auto&, auto&, std::size_t,
-                                     std::size_t) { return bit_of(v, r); });
-    }
-    void read_request(std::size_t r, ControlChannel p, uint8_t* tdata, uint16_t& tuser, bool& tlast) const override {
-        with_port(*m_, p, [&](auto&, auto&, auto& d, auto& u, auto& l, auto&, auto&, auto&, std::size_t q,
-                              std::size_t) {
-            for (std::size_t k = 0; k < q; ++k) tdata[k] = byte_of(d, r * q + k);
-            tuser = static_cast<uint16_t>(byte_of(u, 2 * r) | (byte_of(u, 2 * r + 1) << 8));
-            tlast = bit_of(l, r);
-            return 0;
-        });
-    }
-    void set_request_ready(std::size_t r, ControlChannel p, bool tready) override {
-        with_port(*m_, p, [&](auto&, auto& rd, auto&, auto&, auto&, auto&, auto&, auto&, std::size_t, std::size_t) {
-            set_bit(rd, r, tready);
-            return 0;
-        });
-    }
-    void set_result(std::size_t r, ControlChannel p, bool tvalid, const uint8_t* tdata) override {
-        with_port(*m_, p, [&](auto&, auto&, auto&, auto&, auto&, auto& v, auto&, auto& d, std::size_t,
-                              std::size_t s) {
-            set_bit(v, r, tvalid);
-            if (tvalid)
-                for (std::size_t k = 0; k < s; ++k) set_byte(d, r * s + k, tdata[k]);
-            return 0;
-        });
-    }
-    bool result_ready(std::size_t r, ControlChannel p) override {
-        m_->eval();
-        return with_port(*m_, p, [r](auto&, auto&, auto&, auto&, auto&, auto&, auto& rd, auto&, std::size_t,
-                                     std::size_t) { return bit_of(rd, r); });
-    }
-
-    void tick(uint64_t edge_ps) override {
-        v_.tick(edge_ps);
-        ++cycles_;
-    }
-    void open_trace(const std::string& path, uint64_t period_ps) override { v_.open_trace(path, period_ps); }
-    uint64_t cycles() const override { return cycles_; }
-
-  private:
-    std::string variant_;
-    detail::VerilatedModel<Model> v_;
-    Model* m_;  // v_'s model
-    uint64_t cycles_ = 0;
 };
 
 // A run's choice among the Verilated schedulers: the policy and the neighbour
@@ -180,7 +82,7 @@ bool built(const SchedulerKey& key) {
 
 }  // namespace
 
-std::string control_params_difference(const golden::ControllerParams& given) {
+std::string control_params_difference(const golden::ControllerParams& given, const system::ArchitectureConfig& arch) {
     golden::ControllerParams p = given;
     p.normalise();
     const golden::ControllerParams d = golden::default_params(p.policy);
@@ -205,7 +107,7 @@ std::string control_params_difference(const golden::ControllerParams& given) {
     if (golden::rvo_candidate_rom(p.vs.rvo).size() != golden::rvo_candidate_rom(d.vs.rvo).size())
         return "the rvo candidate table (the RTL scheduler is verilated with the default one)";
     const SchedulerKey key(p);
-    if (key.select && !built(key))
+    if (arch.controllers == 0 && key.select && !built(key))
         return "neighbour selection max_neighbours " + std::to_string(key.k) + ", neighbour_radius " +
                (key.none ? std::string("none") : std::to_string(key.radius)) + " with policy " +
                (key.rvo ? "rvo" : "thesis") + ": no Verilated scheduler has it (built: " +
@@ -213,9 +115,11 @@ std::string control_params_difference(const golden::ControllerParams& given) {
     return {};
 }
 
-std::unique_ptr<ControlPins> make_control_pins(const golden::ControllerParams& p) {
-    const std::string why = control_params_difference(p);
+std::unique_ptr<ControlPins> make_control_pins(const golden::ControllerParams& p,
+                                               const system::ArchitectureConfig& arch, std::size_t n) {
+    const std::string why = control_params_difference(p, arch);
     if (!why.empty()) throw std::invalid_argument(why);
+    if (arch.controllers != 0) return make_shared_control_pins(p, arch, n);
     const SchedulerKey key(p);
 #define MRCA_PICK(Model, Root, params, Policy, NbrSelect, NbrK, NbrRadius, NbrNone) \
     if (key.is(Policy, NbrSelect, NbrK, NbrRadius, NbrNone))                        \

@@ -49,6 +49,25 @@
 // Index >= n_robots leaves the controller idle (no such robot this step).
 // n_robots is registered at start; states, reached and (once all_predicted
 // is high) predicted must stay stable until the step's cmd_valid.
+//
+// Shared = 1 (the TLM's "controllers": C; docs/rtl_scheduler_shared.md):
+// controller Index serves robots Index, Index + Controllers, ... below
+// n_robots, whose words it reads from the scheduler's memories instead of
+// the buses (states, reached, predicted, neighbours are then unused): rd_addr
+// names the robot whose rd_state / rd_reached / rd_pred show after the next
+// edge (a registered read, the address one cycle ahead). Each read burst
+// waits ReadCycles (1..64) edges for its first word, as the TLM's
+// state_read_cycles: the prediction batch (one UM beat per robot, TUSER the
+// robot, results in order, each written through pred_we), each robot's step
+// (its state, flag and prediction) and each CD batch. Commands go out through
+// cmd_we / cmd_robot / cmd_wdata at the edge that decides them; pred_done
+// rises with the last prediction, cmd_valid with the last command (cmd stays
+// 0). With Select the robot's neighbours come with its words as rd_nbrs, a
+// neighbour_select list (count, then ids) with the ids in increasing order.
+// NextFree = 1 (controller_dispatch "next_free"): after the barrier and
+// after each command the controller raises claim; the edge after, it takes
+// grant_robot (its robot, or n_robots or more: none left, and it is done).
+// Overlap must be 0.
 // Reset: synchronous, active low, clears every register: the data registers
 // too, since the request TDATA, pred and cmd show them while idle.
 `default_nettype none
@@ -70,12 +89,16 @@ module robot_controller #(
   parameter integer Bias          = 2860,     // Fix16_13 rad (20 degrees)
   parameter integer RvoTable      = 65,       // rvo_candidate_rom(default).size()
   parameter integer Select        = 0,        // 1: candidates checked against `neighbours` only
-  parameter integer Overlap       = 0         // 1: planner beside the prediction (controller_schedule "overlapped")
+  parameter integer Overlap       = 0,        // 1: planner beside the prediction (controller_schedule "overlapped")
+  parameter integer Shared        = 0,        // 1: robots Index + k Controllers, words from memory ports
+  parameter integer Controllers   = 1,        // Shared: the controllers sharing the robots, 1..NMax
+  parameter integer ReadCycles    = 1,        // Shared: edges from a burst's first address to its first word, 1..64
+  parameter integer NextFree      = 0         // Shared: 1 the next free controller takes the next robot (claim / grant)
 ) (
   input  wire                aclk,
   input  wire                aresetn,  // synchronous, active low
 
-  input  wire [7:0]          n_robots,
+  input  wire [15:0]         n_robots,
   input  wire                start,
   input  wire [NMax*144-1:0] states,
   input  wire [NMax-1:0]     reached,
@@ -90,6 +113,22 @@ module robot_controller #(
   output wire                pred_overflow,
   output wire                cmd_valid,
   output wire [79:0]         cmd,
+
+  // Shared = 1: the memory ports (inputs unused otherwise; outputs 0).
+  output wire [15:0]         rd_addr,
+  input  wire [143:0]        rd_state,
+  input  wire                rd_reached,
+  input  wire [63:0]         rd_pred,
+  input  wire [143:0]        rd_nbrs,     // Select: count [15:0], ids [16+16k +: 16] increasing
+  output wire                pred_we,     // pred_wdata / pred_wovf are robot pred_robot's prediction
+  output wire [15:0]         pred_robot,
+  output wire [63:0]         pred_wdata,
+  output wire                pred_wovf,
+  output wire                cmd_we,      // cmd_wdata is robot cmd_robot's command
+  output wire [15:0]         cmd_robot,
+  output wire [79:0]         cmd_wdata,
+  output wire                claim,       // NextFree: this controller wants a robot
+  input  wire [15:0]         grant_robot, // ... its robot, the edge after claim (>= n_robots: none)
 
   output wire                m_axis_um_tvalid,
   input  wire                m_axis_um_tready,
@@ -228,9 +267,28 @@ module robot_controller #(
         $finish;
       end
     end
-    if (NMax < 1 || NMax > 255 || Index < 0 || Index >= NMax) begin : g_bad_index
+    if (NMax < 1 || NMax > (Shared != 0 ? 1024 : 255) || Index < 0 || Index >= NMax) begin : g_bad_index
       initial begin
-        $display("%%Error: robot_controller: need 1 <= NMax <= 255 and 0 <= Index < NMax");
+        $display("%%Error: robot_controller: need 1 <= NMax <= 255 (1024 shared) and 0 <= Index < NMax");
+        $finish;
+      end
+    end
+    if (Shared != 0 && (Overlap != 0 || Controllers < 1 || Controllers > NMax || Index >= Controllers ||
+                        ReadCycles < 1 || ReadCycles > 64)) begin : g_bad_shared
+      initial begin
+        $display("%%Error: robot_controller: Shared needs Overlap = 0, 1 <= Controllers <= NMax, Index < Controllers, 1 <= ReadCycles <= 64");
+        $finish;
+      end
+    end
+    if (NextFree != 0 && (Shared == 0 || NextFree != 1)) begin : g_bad_next_free
+      initial begin
+        $display("%%Error: robot_controller: NextFree must be 0, or 1 with Shared");
+        $finish;
+      end
+    end
+    if (Shared != 0 && Shared != 1) begin : g_bad_shared_flag
+      initial begin
+        $display("%%Error: robot_controller: Shared must be 0 or 1");
         $finish;
       end
     end
@@ -263,7 +321,9 @@ module robot_controller #(
   localparam [31:0]  Gain32  = GainQ8_8;
   localparam [31:0]  Bias32  = Bias;
   localparam [31:0]  Index32 = Index;
-  localparam [7:0]   Index8  = Index32[7:0];
+  localparam [31:0]  Ctrl32  = Controllers;
+  localparam [15:0]  Stride  = Ctrl32[15:0];   // Shared: the next robot of this controller
+  localparam [31:0]  Read32  = ReadCycles;
   // v_max * 8 clamped to [0, 16384] (Fix16_14); clipping raises overflow in
   // every planner call, as golden path_planner_velocity does.
   localparam integer VMax8   = VMax * 8;
@@ -286,14 +346,40 @@ module robot_controller #(
                    // Overlap = 1 only:
                    S_PLAN    = 4'd9,  // translate and right-hand-rule batch beside the prediction
                    S_PWAIT   = 4'd10, // candidate ready, own prediction not yet
-                   S_BWAIT   = 4'd11; // candidate's UM done, all_predicted not yet
+                   S_BWAIT   = 4'd11, // candidate's UM done, all_predicted not yet
+                   // Shared = 1 only:
+                   S_RDP     = 4'd12, // the prediction batch's first word is being read
+                   S_RDR     = 4'd13, // a robot's own words are being read (its step starts when they show)
+                   S_CLAIM   = 4'd14; // NextFree: claim raised, the grant comes at the next edge
 
   reg [3:0]  state_q, state_d;
-  reg [7:0]  m_q;          // others in this step: n_robots - 1
-  reg [7:0]  bsz_q;        // requests of the current CD batch
-  reg [7:0]  j_q;          // robot of the current CD request
-  reg [7:0]  req_cnt_q;    // CD requests issued in this batch
-  reg [7:0]  res_cnt_q;    // CD results taken in this batch
+  // Robot ids and counts: IW bits in the registers (8 with a controller per
+  // robot, NMax <= 255, as the wired scheduler's ids; 16 shared), 16 in the
+  // expressions (the upper bits of the wired ones are constant 0).
+  localparam integer IW = (Shared != 0) ? 16 : 8;
+  // (The bits above IW are 0 by construction: counts and ids below NMax.)
+  /* verilator lint_off UNUSEDSIGNAL */
+  function automatic [IW-1:0] idw(input [15:0] v);
+    idw = v[IW-1:0];
+  endfunction
+  /* verilator lint_on UNUSEDSIGNAL */
+  reg [IW-1:0] m_r, bsz_r, j_r, req_cnt_r, res_cnt_r;
+  wire [15:0] m_q       = {{(16-IW){1'b0}}, m_r};        // others in this step: n_robots - 1
+  wire [15:0] bsz_q     = {{(16-IW){1'b0}}, bsz_r};      // requests of the current CD batch
+  wire [15:0] j_q       = {{(16-IW){1'b0}}, j_r};        // robot of the current CD request
+  wire [15:0] req_cnt_q = {{(16-IW){1'b0}}, req_cnt_r};  // CD requests issued in this batch
+  wire [15:0] res_cnt_q = {{(16-IW){1'b0}}, res_cnt_r};  // CD results taken in this batch
+  // Shared = 1: the robot whose step runs (and whose prediction beat is
+  // shown), the robot of the next prediction result, the words of the robot
+  // whose step runs (state, reached), the read wait.
+  reg [15:0]  me_id_q;
+  reg [15:0]  pres_id_q;
+  reg [144:0] me_q;
+  reg [6:0]   rw_q;        // edges left of a read wait (0: none)
+  reg         cd_arm_q;    // a CD batch waits for its first word
+  reg [143:0] nb_q;        // Select: this robot's neighbour list (rd_nbrs)
+  reg [2:0]   nb_idx_q;    // ... the slot of the current CD request
+  reg         claim_q;     // NextFree: a robot is claimed
   reg        hit_q;        // a CD result of this batch flagged
   reg        um_v_q, cd_v_q, vs_v_q, tr_v_q, rot_v_q;  // request TVALIDs
   reg [63:0] pred_q;       // own prediction (v_i of the reciprocal rule)
@@ -313,17 +399,25 @@ module robot_controller #(
   reg [79:0] cmd_q;
 
   // --- own state (stable for the step) and the path planner's direction -------
+  // Shared: the read port's words while the prediction batch or a robot's
+  // read is on (the port then shows that robot), the registered copy after.
   localparam integer Me = Index * 144;
-  wire signed [15:0] me_x  = states[Me +: 16];
-  wire signed [15:0] me_y  = states[Me + 16 +: 16];
-  wire        [15:0] me_vx = states[Me + 32 +: 16];
-  wire        [15:0] me_vy = states[Me + 48 +: 16];
-  wire        [15:0] me_ax = states[Me + 64 +: 16];
-  wire        [15:0] me_ay = states[Me + 80 +: 16];
-  wire signed [15:0] me_tx = states[Me + 96 +: 16];
-  wire signed [15:0] me_ty = states[Me + 112 +: 16];
-  wire        [15:0] me_fs = states[Me + 128 +: 16];
-  wire               me_reached = reached[Index];
+  wire        rd_me  = (state_q == S_RDP) | (state_q == S_PRED) | (state_q == S_RDR);
+  wire [144:0] me_w  = (Shared == 0) ? {reached[Index], states[Me +: 144]} :
+                       rd_me ? {rd_reached, rd_state} : me_q;
+  wire signed [15:0] me_x  = me_w[15:0];
+  wire signed [15:0] me_y  = me_w[31:16];
+  wire        [15:0] me_vx = me_w[47:32];
+  wire        [15:0] me_vy = me_w[63:48];
+  wire        [15:0] me_ax = me_w[79:64];
+  wire        [15:0] me_ay = me_w[95:80];
+  wire signed [15:0] me_tx = me_w[111:96];
+  wire signed [15:0] me_ty = me_w[127:112];
+  wire        [15:0] me_fs = me_w[143:128];
+  wire               me_reached = me_w[144];
+  // The robot of this step (the requests' TUSER) and whether it exists.
+  wire        [15:0] me_id = (Shared == 0) ? Index32[15:0] : me_id_q;
+  wire               here  = n_robots > Index32[15:0];
 
   // target - position (17 bits), shifted right by the smallest s (0..5) that
   // brings both components into [-2048, 2048] (the CORDIC's [-1, 1]).
@@ -349,6 +443,7 @@ module robot_controller #(
   end
 
   // --- the other robot of the current CD request -------------------------------
+  // Shared: the read port (rd_addr follows j_q, a handshake ahead).
   reg [143:0] st_j;
   reg [63:0]  pr_j;
   reg         re_j;
@@ -357,11 +452,17 @@ module robot_controller #(
     st_j = 144'd0;
     pr_j = 64'd0;
     re_j = 1'b0;
-    for (k = 0; k < NMax; k = k + 1) begin
-      if (j_q == k[7:0]) begin
-        st_j = states[k * 144 +: 144];
-        pr_j = predicted[k * 64 +: 64];
-        re_j = reached[k];
+    if (Shared != 0) begin
+      st_j = rd_state;
+      pr_j = rd_pred;
+      re_j = rd_reached;
+    end else begin
+      for (k = 0; k < NMax; k = k + 1) begin
+        if (j_q == k[15:0]) begin
+          st_j = states[k * 144 +: 144];
+          pr_j = predicted[k * 64 +: 64];
+          re_j = reached[k];
+        end
       end
     end
   end
@@ -369,38 +470,41 @@ module robot_controller #(
   // Next robot after j (skipping this one) and the first one: every other
   // robot for the right-hand rule and without Select; with Select, the
   // candidate batches walk the set bits of `neighbours`.
-  wire [7:0] j_first_all = (Index8 == 8'd0) ? 8'd1 : 8'd0;
-  wire [7:0] j_inc       = j_q + 8'd1;
-  wire [7:0] j_next_all  = (j_inc == Index8) ? j_q + 8'd2 : j_inc;
+  wire [15:0] j_first_all = (me_id == 16'd0) ? 16'd1 : 16'd0;
+  wire [15:0] j_inc       = j_q + 16'd1;
+  wire [15:0] j_next_all  = (j_inc == me_id) ? j_q + 16'd2 : j_inc;
 
   // The lowest set bit of v at or above `from` (NMax if none), and the
   // number of set bits.
   localparam [31:0] NMax32 = NMax;
-  function automatic [8:0] next_neighbour(input [NMax-1:0] v, input [8:0] from);
+  function automatic [16:0] next_neighbour(input [NMax-1:0] v, input [16:0] from);
     integer b;
     begin
-      next_neighbour = NMax32[8:0];
+      next_neighbour = NMax32[16:0];
       for (b = NMax - 1; b >= 0; b = b - 1) begin
-        if (v[b] && b >= {23'd0, from}) next_neighbour = b[8:0];
+        if (v[b] && b >= {15'd0, from}) next_neighbour = b[16:0];
       end
     end
   endfunction
-  function automatic [7:0] neighbour_count(input [NMax-1:0] v);
+  function automatic [15:0] neighbour_count(input [NMax-1:0] v);
     integer b;
     begin
-      neighbour_count = 8'd0;
+      neighbour_count = 16'd0;
       for (b = 0; b < NMax; b = b + 1) begin
-        neighbour_count = neighbour_count + {7'd0, v[b]};
+        neighbour_count = neighbour_count + {15'd0, v[b]};
       end
     end
   endfunction
-  wire [8:0] nb_first = next_neighbour(neighbours, 9'd0);
-  wire [8:0] nb_next  = next_neighbour(neighbours, {1'b0, j_q} + 9'd1);
+  wire [16:0] nb_first = next_neighbour(neighbours, 17'd0);
+  wire [16:0] nb_next  = next_neighbour(neighbours, {1'b0, j_q} + 17'd1);
+  // Shared: the list's slots instead of the mask's bits.
+  wire [3:0]  nb_idx_inc = {1'b0, nb_idx_q} + 4'd1;
+  wire [15:0] list_next  = nb_q[16 + 16 * nb_idx_inc[2:0] +: 16];
   // Robots a candidate is checked against (0: alone, every candidate free).
-  wire [7:0] mc       = (Select != 0) ? neighbour_count(neighbours) : m_q;
-  wire [7:0] j_first  = (Select != 0) ? nb_first[7:0] : j_first_all;
-  wire       walk_nb  = (Select != 0) && (state_q == S_CD);
-  wire [7:0] j_next   = walk_nb ? nb_next[7:0] : j_next_all;
+  wire [15:0] mc       = (Select == 0) ? m_q : (Shared != 0) ? nb_q[15:0] : neighbour_count(neighbours);
+  wire [15:0] j_first  = (Select == 0) ? j_first_all : (Shared != 0) ? nb_q[31:16] : nb_first[15:0];
+  wire        walk_nb  = (Select != 0) && (state_q == S_CD);
+  wire [15:0] j_next   = !walk_nb ? j_next_all : (Shared != 0) ? list_next : nb_next[15:0];
 
   // --- request TDATA (from registers and the step's stable inputs) ------------
   // UM: the prediction (current v, a; zero if reached) or the candidate.
@@ -475,11 +579,11 @@ module robot_controller #(
   assign m_axis_vs_tvalid        = vs_v_q;
   assign m_axis_translate_tvalid = tr_v_q;
   assign m_axis_rotate_tvalid    = rot_v_q;
-  assign m_axis_um_tuser         = Index32[15:0];
-  assign m_axis_cd_tuser         = Index32[15:0];
-  assign m_axis_vs_tuser         = Index32[15:0];
-  assign m_axis_translate_tuser  = Index32[15:0];
-  assign m_axis_rotate_tuser     = Index32[15:0];
+  assign m_axis_um_tuser         = me_id;
+  assign m_axis_cd_tuser         = me_id;
+  assign m_axis_vs_tuser         = me_id;
+  assign m_axis_translate_tuser  = me_id;
+  assign m_axis_rotate_tuser     = me_id;
   assign m_axis_um_tlast         = 1'b1;
   assign m_axis_cd_tlast         = 1'b1;
   assign m_axis_vs_tlast         = 1'b1;
@@ -492,6 +596,7 @@ module robot_controller #(
   assign s_axis_rotate_tready    = 1'b1;
 
   wire cd_hs  = cd_v_q & m_axis_cd_tready;
+  wire um_hs  = um_v_q & m_axis_um_tready;
   // Results count only in the state that waits for them (none else is
   // outstanding: a batch ends when its last result is in).
   wire um_res  = s_axis_um_tvalid & ((state_q == S_PRED) | (state_q == S_UM));
@@ -506,7 +611,7 @@ module robot_controller #(
   // The robot's own prediction, in S_PRED or (Overlap) ahead of it.
   wire pred_res = (um_res & (state_q == S_PRED)) | pred_res_ahead;
   wire rot_res = s_axis_rotate_tvalid & (state_q == S_ROT);
-  wire cd_last = cd_res & (res_cnt_q + 8'd1 == bsz_q);
+  wire cd_last = cd_res & (res_cnt_q + 16'd1 == bsz_q);
   wire cd_flag = sensing ? (s_axis_cd_tdata[CollisionUnitResultOverlapLsb] &
                                       s_axis_cd_tdata[CollisionUnitResultApproachingLsb])
                                      : s_axis_cd_tdata[CollisionUnitResultCollisionLsb];
@@ -529,6 +634,34 @@ module robot_controller #(
   wire [79:0] cmd_fallback = {11'd0, ovf_now, biased_q, 1'b1, 1'b0, 1'b0, 16'd0, iter_q, 32'd0};
   wire [79:0] cmd_idle = {15'd0, 1'b1, me_fs, 16'd0, 32'd0};
 
+  // --- Shared: read waits, the robot loop, the memory ports ------------------
+  wire        rw_fire   = (Shared != 0) && (rw_q == 7'd1);   // a burst's first word shows
+  wire [15:0] next_id   = me_id_q + Stride;                 // this controller's next robot
+  wire        next_here = {1'b0, next_id} < {1'b0, n_robots};
+  wire        granted   = {1'b0, grant_robot} < {1'b0, n_robots};  // NextFree, in S_CLAIM
+  wire        pres_last = !({1'b0, pres_id_q} + {1'b0, Stride} < {1'b0, n_robots});
+  wire        beat_last = !({1'b0, me_id_q} + {1'b0, Stride} < {1'b0, n_robots});
+  wire        cd_limit  = (Policy == 0 && iter_q >= MaxIt32[15:0]) ||
+                          (Policy == 1 && {16'd0, iter_q} + 32'd1 >= Limit32);
+  // The edges that decide this robot's command, and the command.
+  wire        cmd_idle_go = (Shared == 0) ? (state_q == S_BARRIER && all_predicted && me_reached)
+                                          : (state_q == S_RDR && rw_fire && me_reached);
+  wire        cmd_load = cmd_idle_go || (state_q == S_UM && um_res && mc == 16'd0) ||
+                         (state_q == S_CD && cd_last && (!cd_hit || cd_limit));
+  wire [79:0] cmd_next = cmd_idle_go ? cmd_idle :
+                         (state_q == S_CD && cd_hit) ? cmd_fallback : cmd_commit;
+  // The read port names the robot whose words the next edge must bring: a CD
+  // batch's (j, the next one with each handshake), the prediction batch's,
+  // else this controller's next robot (read ahead, so that a robot's words
+  // are there after ReadCycles edges whatever ended the step before).
+  wire        cd_batch = cd_arm_q | (cd_v_q & ~(cd_hs & (req_cnt_q + 16'd1 == bsz_q)));
+  wire [15:0] rd_addr_w =
+      cd_batch                                   ? ((cd_v_q & cd_hs) ? j_next : j_q) :
+      (state_q == S_RDP || state_q == S_PRED)    ? (um_hs ? next_id : me_id_q) :
+      (state_q == S_CLAIM)                       ? grant_robot :
+      (state_q == S_BARRIER || state_q == S_IDLE) ? Index32[15:0] :
+      (state_q == S_RDR && (rw_q != 7'd1 || NextFree != 0)) ? me_id_q : next_id;
+
   // Unused: result TUSER/TLAST, reserved and pad bits, the parts of wide
   // constants and intermediates that cannot matter.
   wire unused = ^{s_axis_um_tuser, s_axis_um_tlast, s_axis_cd_tuser, s_axis_cd_tlast,
@@ -544,22 +677,23 @@ module robot_controller #(
                   st_j[143:32], dir_x[16:13], dir_y[16:13], spd_g[38:16], rot_x4[2:0], rot_y4[2:0],
                   spd_p[7:0], dist_sh[20], ph_w[17:16], T32[31:16], Gain32[31:16], Bias32[31:16],
                   VMaxC32[31:16], Index32[31:16], MaxIt32[31:16], Limit32[31:16],
-                  K32[31:16], NMax32[31:9], nb_first[8], nb_next[8]};
+                  K32[31:16], NMax32[31:17], nb_first[16], nb_next[16],
+                  Ctrl32[31:16], Read32[31:7], nb_idx_inc[3]};
 
   // Overlap: at the start, does the planner (and the right-hand rule) run
   // beside the prediction? The same conditions as S_BARRIER's and S_TRANS's.
   wire plan_ahead = (Overlap != 0) && !me_reached && (Policy == 1 || me_fs >= K32[15:0]);
-  wire near_ahead = plan_ahead && Policy == 1 && RightHandRule != 0 && n_robots != 8'd1;
+  wire near_ahead = plan_ahead && Policy == 1 && RightHandRule != 0 && n_robots != 16'd1;
   // S_PLAN ends at the edge that takes the later of the two results.
   wire plan_done  = (tr_done_q | tr_res) & (near_done_q | cd_last);
 
   // The CD batches' starts: the right-hand rule's at the start (Overlap) or
   // after the translate; a candidate's after its UM, once all_predicted.
-  wire near_after_tr = Policy == 1 && RightHandRule != 0 && m_q != 8'd0;
-  wire near_go = (state_q == S_IDLE && start && n_robots > Index8 && near_ahead) ||
+  wire near_after_tr = Policy == 1 && RightHandRule != 0 && m_q != 16'd0;
+  wire near_go = (state_q == S_IDLE && start && here && near_ahead) ||
                  (state_q == S_TRANS && tr_res && near_after_tr);
-  wire [7:0] near_n = (state_q == S_IDLE) ? n_robots - 8'd1 : m_q;
-  wire pair_go = (state_q == S_UM && um_res && mc != 8'd0 && (all_predicted || Overlap == 0)) ||
+  wire [15:0] near_n = (state_q == S_IDLE) ? n_robots - 16'd1 : m_q;
+  wire pair_go = (state_q == S_UM && um_res && mc != 16'd0 && (all_predicted || Overlap == 0)) ||
                  (state_q == S_BWAIT && all_predicted);
 
   // Next state (two-process FSM: state_d here, state_q registered below,
@@ -567,15 +701,18 @@ module robot_controller #(
   always @(*) begin
     state_d = state_q;
     case (state_q)
-      S_IDLE:    if (start && n_robots > Index8) state_d = plan_ahead ? S_PLAN : S_PRED;
+      S_IDLE:    if (start && here) state_d = (Shared != 0) ? S_RDP : plan_ahead ? S_PLAN : S_PRED;
+      S_RDP:     if (rw_fire) state_d = S_PRED;
       // Overlap: only a reached robot waits for the barrier here; a thesis
       // robot before K takes its current velocity as the candidate.
-      S_PRED:    if (um_res) state_d = (Overlap != 0 && !me_reached) ? S_PWAIT : S_BARRIER;
+      S_PRED:    if (um_res && (Shared == 0 || pres_last)) state_d = (Overlap != 0 && !me_reached) ? S_PWAIT : S_BARRIER;
       S_PLAN:    if (plan_done) state_d = S_ROT;
       S_PWAIT:   if (pred_done_q) state_d = S_UM;
       S_BWAIT:   if (all_predicted) state_d = S_CD;
       S_BARRIER: begin
-        if (all_predicted) begin
+        if (all_predicted && Shared != 0) begin
+          state_d = (NextFree != 0) ? S_CLAIM : S_RDR;
+        end else if (all_predicted) begin
           if (me_reached) begin
             state_d = S_IDLE;
           end else if (Policy == 1 || me_fs >= K32[15:0]) begin
@@ -591,7 +728,7 @@ module robot_controller #(
       S_NEAR:    if (cd_last) state_d = S_ROT;
       S_ROT:     if (rot_res) state_d = pred_done_q ? S_UM : S_PWAIT;
       S_UM: begin
-        if (um_res) state_d = (mc == 8'd0) ? S_IDLE : (all_predicted || Overlap == 0) ? S_CD : S_BWAIT;
+        if (um_res) state_d = (mc == 16'd0) ? S_IDLE : (all_predicted || Overlap == 0) ? S_CD : S_BWAIT;
       end
       S_CD: begin
         if (cd_last) begin
@@ -606,18 +743,38 @@ module robot_controller #(
         end
       end
       S_VS:      if (vs_res) state_d = S_UM;
+      S_CLAIM:   state_d = granted ? S_RDR : S_IDLE;
+      // Shared: the decisions of S_BARRIER, once this robot's words show.
+      S_RDR: begin
+        if (rw_fire) begin
+          if (me_reached) state_d = S_RDR;  // its command now; the next robot's read (below)
+          else if (Policy == 1 || me_fs >= K32[15:0]) state_d = S_TRANS;
+          else state_d = S_UM;
+        end
+      end
       default:   state_d = S_IDLE;
     endcase
+    // Shared: a robot's command starts the next robot's read (NextFree: its
+    // claim), or ends the step.
+    if (Shared != 0 && cmd_load) state_d = (NextFree != 0) ? S_CLAIM : next_here ? S_RDR : S_IDLE;
   end
 
   always @(posedge aclk) begin
     if (!aresetn) begin
       state_q     <= S_IDLE;
-      m_q         <= 8'd0;
-      bsz_q       <= 8'd0;
-      j_q         <= 8'd0;
-      req_cnt_q   <= 8'd0;
-      res_cnt_q   <= 8'd0;
+      m_r         <= {IW{1'b0}};
+      bsz_r       <= {IW{1'b0}};
+      j_r         <= {IW{1'b0}};
+      req_cnt_r   <= {IW{1'b0}};
+      res_cnt_r   <= {IW{1'b0}};
+      me_id_q     <= 16'd0;
+      pres_id_q   <= 16'd0;
+      me_q        <= 145'd0;
+      rw_q        <= 7'd0;
+      cd_arm_q    <= 1'b0;
+      nb_q        <= 144'd0;
+      nb_idx_q    <= 3'd0;
+      claim_q     <= 1'b0;
       hit_q       <= 1'b0;
       um_v_q      <= 1'b0;
       cd_v_q      <= 1'b0;
@@ -652,13 +809,14 @@ module robot_controller #(
       if (tr_v_q && m_axis_translate_tready) tr_v_q <= 1'b0;
       if (rot_v_q && m_axis_rotate_tready) rot_v_q <= 1'b0;
       if (cd_hs) begin
-        req_cnt_q <= req_cnt_q + 8'd1;
-        j_q       <= j_next;
+        req_cnt_r <= idw(req_cnt_q + 16'd1);
+        j_r       <= idw(j_next);
+        nb_idx_q  <= nb_idx_inc[2:0];
         if (recip_ovf && state_q == S_CD) ovf_q <= 1'b1;
-        if (req_cnt_q + 8'd1 == bsz_q) cd_v_q <= 1'b0;
+        if (req_cnt_q + 16'd1 == bsz_q) cd_v_q <= 1'b0;
       end
       if (cd_res) begin
-        res_cnt_q <= res_cnt_q + 8'd1;
+        res_cnt_r <= idw(res_cnt_q + 16'd1);
         hit_q     <= hit_q | cd_flag;
       end
       // Results taken in more than one state, each in one place: the
@@ -684,15 +842,20 @@ module robot_controller #(
             pred_done_q <= 1'b0;
             cmd_valid_q <= 1'b0;
             cmd_q       <= 80'd0;  // a robot beyond n_robots reports zeros
-            m_q         <= n_robots - 8'd1;
+            m_r         <= idw(n_robots - 16'd1);
             ovf_q       <= 1'b0;
             biased_q    <= 1'b0;
             iter_q      <= 16'd0;
             pred_sent_q <= 1'b0;
-            if (n_robots > Index8) begin
+            if (here && Shared == 0) begin
               um_v_q  <= 1'b1;  // T2
             end
-            if (n_robots > Index8 && plan_ahead) begin
+            if (here && Shared != 0) begin
+              me_id_q   <= Index32[15:0];  // the prediction batch's first robot
+              pres_id_q <= Index32[15:0];
+              rw_q      <= Read32[6:0];
+            end
+            if (here && plan_ahead) begin
               tr_v_q      <= 1'b1;  // T2, beside the prediction (and near_go's batch)
               tr_done_q   <= 1'b0;
               near_done_q <= !near_ahead;
@@ -720,7 +883,7 @@ module robot_controller #(
         end
 
         S_BARRIER: begin
-          if (all_predicted) begin
+          if (all_predicted && Shared == 0) begin  // Shared: S_RDR decides
             if (me_reached) begin
               cmd_q       <= cmd_idle;
               cmd_valid_q <= 1'b1;
@@ -755,7 +918,7 @@ module robot_controller #(
         S_UM: begin
           if (um_res) begin
             mine_q <= um_pred;
-            if (mc == 8'd0) begin
+            if (mc == 16'd0) begin
               // Alone: every candidate is free, and golden first_free returns
               // before it looks at the UM overflow.
               cmd_q       <= cmd_commit;
@@ -801,11 +964,81 @@ module robot_controller #(
       // candidate's against its others.
       if (near_go || pair_go) begin
         cd_v_q    <= 1'b1;
-        j_q       <= near_go ? j_first_all : j_first;
-        bsz_q     <= near_go ? near_n : mc;
-        req_cnt_q <= 8'd0;
-        res_cnt_q <= 8'd0;
+        j_r       <= idw(near_go ? j_first_all : j_first);
+        bsz_r     <= idw(near_go ? near_n : mc);
+        req_cnt_r <= {IW{1'b0}};
+        res_cnt_r <= {IW{1'b0}};
         hit_q     <= 1'b0;
+        nb_idx_q  <= 3'd0;
+        if (Shared != 0) begin
+          cd_v_q   <= 1'b0;  // its first word comes ReadCycles edges later
+          cd_arm_q <= 1'b1;
+          rw_q     <= Read32[6:0];
+        end
+      end
+
+      // Shared: the read waits, the prediction batch, the robot loop.
+      if (Shared != 0) begin
+        if (rw_q != 7'd0) rw_q <= rw_q - 7'd1;
+        if (rw_fire && cd_arm_q) begin
+          cd_v_q   <= 1'b1;
+          cd_arm_q <= 1'b0;
+        end
+        if (rw_fire && state_q == S_RDP) um_v_q <= 1'b1;
+        if (state_q == S_PRED && um_hs && !beat_last) begin
+          um_v_q  <= 1'b1;  // the next robot's beat at once
+          me_id_q <= next_id;
+        end
+        if (pred_res) begin
+          pres_id_q   <= pres_id_q + Stride;
+          pred_done_q <= pres_last;
+        end
+        if (state_q == S_BARRIER && all_predicted) begin
+          me_id_q <= Index32[15:0];
+          rw_q    <= (NextFree != 0) ? 7'd0 : Read32[6:0];
+          claim_q <= (NextFree != 0);
+        end
+        if (state_q == S_CLAIM) begin
+          // The grant: read the robot's words, or (none left) the step is done.
+          claim_q <= 1'b0;
+          if (granted) begin
+            me_id_q <= grant_robot;
+            rw_q    <= Read32[6:0];
+          end else begin
+            cmd_valid_q <= 1'b1;
+          end
+        end
+        if (state_q == S_RDR && rw_fire) begin
+          // This robot's step starts (S_IDLE's clears, per robot).
+          me_q     <= {rd_reached, rd_state};
+          pred_q   <= rd_pred;
+          nb_q     <= rd_nbrs;
+          ovf_q    <= 1'b0;
+          biased_q <= 1'b0;
+          iter_q   <= 16'd0;
+          if (!rd_reached) begin
+            if (Policy == 1 || rd_state[143:128] >= K32[15:0]) begin
+              tr_v_q <= 1'b1;
+            end else begin
+              cand_vx_q <= rd_state[47:32];
+              cand_vy_q <= rd_state[63:48];
+              um_v_q    <= 1'b1;
+            end
+          end
+        end
+        if (cmd_load) begin
+          cmd_q <= 80'd0;
+          if (NextFree != 0) begin
+            claim_q     <= 1'b1;
+            cmd_valid_q <= 1'b0;
+          end else begin
+            cmd_valid_q <= !next_here;  // the last robot's command: the step is done
+            if (next_here) begin
+              me_id_q <= next_id;
+              rw_q    <= Read32[6:0];
+            end
+          end
+        end
       end
     end
   end
@@ -834,6 +1067,15 @@ module robot_controller #(
   assign pred_overflow = pred_ovf_q;
   assign cmd_valid     = cmd_valid_q;
   assign cmd           = cmd_q;
+  assign rd_addr       = (Shared != 0) ? rd_addr_w : 16'd0;
+  assign pred_we       = (Shared != 0) & pred_res;
+  assign pred_robot    = pres_id_q;
+  assign pred_wdata    = um_pred;
+  assign pred_wovf     = s_axis_um_tdata[UpdateUnitPredictionOverflowLsb];
+  assign cmd_we        = (Shared != 0) & cmd_load;
+  assign cmd_robot     = me_id_q;
+  assign cmd_wdata     = cmd_next;
+  assign claim         = claim_q;
 
 endmodule
 

@@ -482,6 +482,10 @@ module scheduler #(
 
   // Slots that do not exist count as done. The controllers clear their flags
   // at start (A + 2); before that the state masks the previous step's.
+  // The controllers' memory ports (Shared = 1 only; rtl/src/scheduler_shared.v).
+  wire [NMax*195-1:0] mem_unused;
+  wire [NMax-1:0]     claim_unused;
+  wire unused_mem = ^{mem_unused, claim_unused};
   wire all_predicted = (state_q == S_RUN) & (&(pred_done | ~exist_q));
   wire all_commanded = (state_q == S_RUN) & (&(cmd_valid | ~exist_q));
 
@@ -507,7 +511,7 @@ module scheduler #(
       ) u_ctrl (
         .aclk         (aclk),
         .aresetn      (aresetn),
-        .n_robots     (n_q),
+        .n_robots     ({8'd0, n_q}),
         .start        (start[j]),
         .states       (states),
         .reached      (reached),
@@ -519,6 +523,21 @@ module scheduler #(
         .pred_overflow(pred_overflow[j]),
         .cmd_valid    (cmd_valid[j]),
         .cmd          (cmd[j*80 +: 80]),
+        // The memory ports (Shared = 0: none).
+        .rd_addr      (mem_unused[j*195 +: 16]),
+        .rd_state     (144'd0),
+        .rd_reached   (1'b0),
+        .rd_pred      (64'd0),
+        .rd_nbrs      (144'd0),
+        .pred_we      (mem_unused[j*195 + 16]),
+        .pred_robot   (mem_unused[j*195 + 17 +: 16]),
+        .pred_wdata   (mem_unused[j*195 + 33 +: 64]),
+        .pred_wovf    (mem_unused[j*195 + 97]),
+        .cmd_we       (mem_unused[j*195 + 98]),
+        .cmd_robot    (mem_unused[j*195 + 99 +: 16]),
+        .cmd_wdata    (mem_unused[j*195 + 115 +: 80]),
+        .claim        (claim_unused[j]),
+        .grant_robot  (16'd0),
 
         .m_axis_um_tvalid(m_axis_um_tvalid[j]),
         .m_axis_um_tready(m_axis_um_tready[j]),
