@@ -103,6 +103,21 @@ add_custom_target(shared_controllers_bench
   USES_TERMINAL
   COMMENT "mrca accel: 256 robots on swarm_256's units with 256, 128, ..., 4 controllers")
 
+# The RTL shared control plane's simulation speed against the TLM's: the
+# closed loop on a circle of 64 on arch/swarm_256_16_controllers.json, all-TLM
+# and --rtl controller,scheduler (record in
+# regress/bench/results/rtl_bench_shared_controllers.json):
+#   cmake --build build --target rtl_shared_controllers_bench
+add_custom_target(rtl_shared_controllers_bench
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_rtl_bench.py
+          --mrca $<TARGET_FILE:mrca> --no-block-rate --reps 3 --circle 64 --only controller,scheduler
+          --arch ${PROJECT_SOURCE_DIR}/arch/swarm_256_16_controllers.json
+          --param-config ${CMAKE_CURRENT_SOURCE_DIR}/select_8_within_2m.json
+          --out ${CMAKE_CURRENT_BINARY_DIR}/rtl_bench_shared_controllers.json
+  DEPENDS mrca
+  USES_TERMINAL
+  COMMENT "mrca run: circle of 64 on 16 shared controllers, TLM against the RTL control plane")
+
 # Area (mrca synth, Yosys) against step latency (mrca accel), per architecture
 # (docs/synth.md):
 #   cmake --build build --target area_bench

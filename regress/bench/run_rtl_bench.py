@@ -22,8 +22,13 @@ table. wall_s is summary.json's (the simulation, not the file writing);
 cpu_s is the mrca process's user+system time.
 
 Usage: run_rtl_bench.py [--mrca PATH] [--block-rate PATH] [--reps 3] [--duration S]
-                        [--circle N] [--configs 'cordic,vs;all'] [--vectors M] [--block-reps R]
+                        [--circle N] [--configs 'cordic,vs;all'] [--only 'controller,scheduler']
+                        [--arch A.json] [--param-config P.json] [--vectors M] [--block-reps R]
                         [--no-block-rate] [--out FILE.json]
+
+--arch / --param-config go to every run (another architecture, e.g. shared
+controllers, and its parameters); --only replaces BASE_CONFIGS by all-TLM
+and the given mixes.
 """
 
 import argparse
@@ -67,10 +72,10 @@ def sha256(path):
     return h.hexdigest()
 
 
-def run_once(mrca, scene, rtl, out_dir, duration):
+def run_once(mrca, scene, rtl, out_dir, duration, extra=()):
     """One mrca run; returns (result dict, None) or (None, error line)."""
     args = [mrca, "run"] + ([scene] if scene else []) + [
-        "--out", out_dir, "--no-plot", "--trace-steps", "0", "--log-level", "error"]
+        "--out", out_dir, "--no-plot", "--trace-steps", "0", "--log-level", "error"] + list(extra)
     if duration:
         args += ["--duration", str(duration)]
     if rtl:
@@ -132,6 +137,9 @@ def main():
     ap.add_argument("--block-reps", type=int, default=5, help="rtl_block_rate --reps")
     ap.add_argument("--seed", type=int, default=1, help="rtl_block_rate --seed")
     ap.add_argument("--no-block-rate", action="store_true", help="skip rtl_block_rate")
+    ap.add_argument("--only", default="", help="';'-separated --rtl mixes instead of BASE_CONFIGS (all-TLM stays)")
+    ap.add_argument("--arch", default="", help="architecture file for every run (default: mrca's)")
+    ap.add_argument("--param-config", default="", help="parameter file (--config) for every run")
     o = ap.parse_args()
     if not os.path.isfile(o.mrca):
         sys.exit("run_rtl_bench.py: %s not found: build first, or give --mrca PATH" % o.mrca)
@@ -140,7 +148,8 @@ def main():
     if not o.no_block_rate and not os.path.isfile(block_rate):
         sys.exit("run_rtl_bench.py: %s not found: build the rtl_block_rate target, or give --block-rate PATH"
                  % block_rate)
-    configs = list(BASE_CONFIGS)
+    configs = [""] + [c.strip() for c in o.only.split(";") if c.strip()] if o.only else list(BASE_CONFIGS)
+    extra = (["--arch", o.arch] if o.arch else []) + (["--config", o.param_config] if o.param_config else [])
     for c in o.configs.split(";"):
         c = c.strip()
         if c and c not in configs:
@@ -165,7 +174,7 @@ def main():
                     if (scene, cfg) in errors:
                         continue
                     out_dir = os.path.join(tmp, "%s_%s_%d" % (scene, config_name(cfg).replace(",", "+"), rep))
-                    r, err = run_once(o.mrca, path, cfg, out_dir, o.duration)
+                    r, err = run_once(o.mrca, path, cfg, out_dir, o.duration, extra)
                     shutil.rmtree(out_dir, ignore_errors=True)
                     if err:
                         if not cfg:
@@ -214,8 +223,10 @@ def main():
                 results.append(entry)
 
         doc = {
-            "benchmark": "simulation speed TLM vs RTL (mrca run all-TLM / --rtl ..., rvo, thesis-parallel; "
-                         "rtl_block_rate per block)",
+            "benchmark": "simulation speed TLM vs RTL (mrca run all-TLM / --rtl ..., rvo, %s; "
+                         "rtl_block_rate per block)" % (os.path.basename(o.arch) if o.arch else "thesis-parallel"),
+            "arch": o.arch or None,
+            "param_config": o.param_config or None,
             "machine": machine,
             "source": source_state(),
             "repetitions": o.reps,
