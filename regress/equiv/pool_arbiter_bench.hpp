@@ -12,7 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "regress/common/test_seed.hpp"
+
 namespace pool_bench {
+
+using mrca::test::seed_or;
 
 // --- the stimulus ------------------------------------------------------------
 struct Request {
@@ -37,11 +41,6 @@ struct Traffic {
     unsigned max_bp = 5;
     unsigned max_outstanding = 4;  // per client, at most (randomised 1..this)
 };
-
-inline uint64_t seed_or(uint64_t fallback) {
-    const char* s = std::getenv("MRCA_EQUIV_SEED");
-    return s != nullptr ? std::strtoull(s, nullptr, 0) : fallback;
-}
 
 inline Script make_script(std::size_t clients, unsigned latency, unsigned ii, const Traffic& tr, uint64_t seed) {
     std::mt19937_64 rng(seed);

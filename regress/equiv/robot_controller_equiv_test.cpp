@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "regress/common/test_seed.hpp"
 #include "Vrobot_controller_rvo_i0.h"
 #include "Vrobot_controller_rvo_i2.h"
 #include "Vrobot_controller_rvo_i7.h"
@@ -46,6 +47,9 @@
 
 namespace {
 
+using mrca::test::mix;
+using mrca::test::hex;
+
 namespace golden = mrca::golden;
 namespace fixed = mrca::fixed;
 namespace axis = mrca::axis;
@@ -57,19 +61,6 @@ using mrca::equiv::UnitParams;
 using namespace mrca::equiv;  // channel ids
 
 constexpr std::size_t kNmax = 8;
-
-uint64_t mix(uint64_t x) {
-    x += 0x9E3779B97F4A7C15ull;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-    return x ^ (x >> 31);
-}
-
-std::string hex(uint64_t v) {
-    char b[24];
-    std::snprintf(b, sizeof b, "0x%llx", static_cast<unsigned long long>(v));
-    return b;
-}
 
 const char* policy_name(golden::Policy p) { return p == golden::Policy::thesis ? "thesis" : "rvo"; }
 

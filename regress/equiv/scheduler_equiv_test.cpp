@@ -81,52 +81,20 @@ struct ModelParams;
 
 // --- the bench ----------------------------------------------------------------------
 template <class M>
-class Bench {
+class Bench : public SlotBench<M, Bench<M>> {
+    using Base = SlotBench<M, Bench<M>>;
+    friend Base;  // drive_idle_inputs
+    using Base::cmd_monitor_, Base::edge_, Base::in_flight_, Base::m_, Base::p_, Base::rng_, Base::traffic_,
+        Base::units_, Base::fail, Base::u01, Base::drive_units, Base::sample_units;
+
   public:
-    Bench(const char* name, const golden::ControllerParams& p, uint64_t seed) : name_(name), p_(p) {
-        p_.normalise();
-        up_.um = p_.um;
-        up_.cd = p_.cd;
-        up_.vs = p_.vs;
-        up_.cordic = p_.cordic;
-        ctx_ = std::make_unique<VerilatedContext>();
-        ctx_->randReset(2);  // registers start random: the reset must clear them
-        ctx_->randSeed(static_cast<int>(seed & 0x7fffffff));
-        m_ = std::make_unique<M>(ctx_.get(), name);
-        rng_.seed(mix(seed ^ 0xbe7c));
-        new_units();
+    using Base::ok, Base::reset;
+    Bench(const char* name, const golden::ControllerParams& p, uint64_t seed)
+        : Base(name, p, seed, 0xbe7c, kNmax, "robot", false, nullptr) {
         reset(4);
     }
 
-    const std::vector<std::string>& failures() const { return failures_; }
-    bool ok() const { return failures_.empty(); }
     const StepStats& stats() const { return stats_; }
-
-    void set_traffic(const Traffic& t, uint64_t seed) {
-        traffic_ = &t;
-        traffic_seed_ = seed;
-        for (std::size_t j = 0; j < kNmax; ++j)
-            for (std::size_t c = 0; c < eq::kChannels; ++c)
-                (*units_[j])[c].configure(t.unit[c], mix(seed ^ mix(j * eq::kChannels + c)));
-    }
-
-    // Reset (aresetn low) for `cycles` edges; the units forget what they held.
-    void reset(unsigned cycles) {
-        m_->aresetn = 0;
-        for (unsigned i = 0; i < cycles; ++i) {
-            drive_idle_inputs();
-            m_->aclk = 0;
-            m_->eval();
-            m_->aclk = 1;
-            m_->eval();
-            ++edge_;
-        }
-        m_->aresetn = 1;
-        new_units();
-        if (traffic_ != nullptr) set_traffic(*traffic_, mix(traffic_seed_ + edge_));
-        in_flight_ = false;
-        cmd_monitor_ = std::make_unique<mrca::rtl::AxisMonitor>("m_axis_commands");
-    }
 
     // One step: offer it (after a gap), run it to its commands handshake,
     // check everything. tuser = n_robots as sent (robots.size() unless a
@@ -349,17 +317,6 @@ class Bench {
     const std::vector<eq::BeatRecord>& log(std::size_t j, std::size_t c) const { return (*units_[j])[c].log(); }
 
   private:
-    void fail(const std::string& s) {
-        if (failures_.size() < 12) failures_.push_back(s);
-    }
-    double u01() { return static_cast<double>(rng_() >> 11) / 9007199254740992.0; }
-
-    void new_units() {
-        units_.clear();
-        for (std::size_t j = 0; j < kNmax; ++j)
-            units_.push_back(std::make_unique<eq::ControllerUnits>(up_, "robot " + std::to_string(j) + " "));
-    }
-
     void junk_step() {
         for (std::size_t i = 0; i < kNmax * kStateBytes; i += 8) {
             const uint64_t r = rng_();
@@ -384,11 +341,6 @@ class Bench {
         m_->s_axis_translate_tvalid = 0;
         m_->m_axis_rotate_tready = 0;
         m_->s_axis_rotate_tvalid = 0;
-    }
-
-    void drive_units() { drive_slots(*m_, units_, traffic_->junk, rng_); }
-    void sample_units(uint64_t edge) {
-        sample_slots(*m_, units_, edge, [this](const std::string& what) { fail(what); });
     }
 
     // No request TVALID from a robot that does not exist in this step (slots
@@ -424,21 +376,8 @@ class Bench {
         return s;
     }
 
-    const char* name_;
-    golden::ControllerParams p_;
-    eq::UnitParams up_;
-    std::unique_ptr<VerilatedContext> ctx_;
-    std::unique_ptr<M> m_;
-    std::mt19937_64 rng_;
-    std::vector<std::unique_ptr<eq::ControllerUnits>> units_;
-    std::unique_ptr<mrca::rtl::AxisMonitor> cmd_monitor_;
-    const Traffic* traffic_ = nullptr;
-    uint64_t traffic_seed_ = 0;
-    uint64_t edge_ = 0;
-    bool in_flight_ = false;
     uint64_t last_accept_ = 0, last_cmd_edge_ = 0, last_first_cmd_valid_ = 0;
     StepStats stats_;
-    std::vector<std::string> failures_;
 };
 
 // Each model's parameters: the policy's defaults; rvo_nbr also selects the

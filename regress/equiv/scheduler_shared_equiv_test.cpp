@@ -95,58 +95,27 @@ golden::ControllerParams shape_params() {
 
 
 template <class M>
-class Bench {
+class Bench : public SlotBench<M, Bench<M>> {
+    using Base = SlotBench<M, Bench<M>>;
+    friend Base;  // drive_idle_inputs
+    using Base::cmd_monitor_, Base::edge_, Base::in_flight_, Base::m_, Base::p_, Base::rng_, Base::traffic_,
+        Base::units_, Base::fail, Base::u01, Base::drive_units, Base::sample_units;
+
   public:
     static constexpr std::size_t kC = Shape<M>::kControllers;
     static constexpr std::size_t kNmax = Shape<M>::kNmax;
     static constexpr unsigned kR = Shape<M>::kRead;
+    using Base::ok, Base::reset;
 
-    Bench(const char* name, uint64_t seed) : name_(name), p_(shape_params<M>()) {
-        p_.normalise();
-        up_.um = p_.um;
-        up_.cd = p_.cd;
-        up_.vs = p_.vs;
-        up_.cordic = p_.cordic;
-        ctx_ = std::make_unique<VerilatedContext>();
-        ctx_->randReset(2);  // registers and memories start random: nothing may read them unwritten
-        ctx_->randSeed(static_cast<int>(seed & 0x7fffffff));
-        m_ = std::make_unique<M>(ctx_.get(), name);
-        rng_.seed(mix(seed ^ 0x5a4ed));
-        new_units();
+    Bench(const char* name, uint64_t seed)
+        : Base(name, shape_params<M>(), seed, 0x5a4ed, kC, "controller", true, &kFixed) {
         reset(4);
     }
 
-    const std::vector<std::string>& failures() const { return failures_; }
-    bool ok() const { return failures_.empty(); }
     uint64_t steps() const { return steps_; }
     uint64_t cycles() const { return cycles_; }
     uint64_t beats() const { return beats_; }
     uint64_t last_latency() const { return last_latency_; }
-
-    void set_traffic(const Traffic& t, uint64_t seed) {
-        traffic_ = &t;
-        traffic_seed_ = seed;
-        for (std::size_t c = 0; c < kC; ++c)
-            for (std::size_t ch = 0; ch < eq::kChannels; ++ch)
-                (*units_[c])[ch].configure(t.unit[ch], mix(seed ^ mix(c * eq::kChannels + ch)));
-    }
-
-    void reset(unsigned cycles) {
-        m_->aresetn = 0;
-        for (unsigned i = 0; i < cycles; ++i) {
-            drive_idle_inputs();
-            m_->aclk = 0;
-            m_->eval();
-            m_->aclk = 1;
-            m_->eval();
-            ++edge_;
-        }
-        m_->aresetn = 1;
-        new_units();
-        if (traffic_ != nullptr) set_traffic(*traffic_, mix(traffic_seed_ + edge_));
-        in_flight_ = false;
-        cmd_monitor_ = std::make_unique<mrca::rtl::AxisMonitor>("m_axis_commands", true);
-    }
 
     // One step: stream its beats (tuser = n_robots on every beat; beats =
     // how many to send, robots.size() unless a refused step is wanted), run
@@ -406,17 +375,8 @@ class Bench {
     }
 
   private:
-    void fail(const std::string& s) {
-        if (failures_.size() < 12) failures_.push_back(s);
-    }
-    double u01() { return static_cast<double>(rng_() >> 11) / 9007199254740992.0; }
     unsigned next_gap() {
         return traffic_->max_gap == 0 ? 0 : static_cast<unsigned>(rng_() % (traffic_->max_gap + 1));
-    }
-    void new_units() {
-        units_.clear();
-        for (std::size_t c = 0; c < kC; ++c)
-            units_.push_back(std::make_unique<eq::ControllerUnits>(up_, "controller " + std::to_string(c) + " "));
     }
     void junk_step() {
         Bytes b(kStateBytes);
@@ -439,10 +399,6 @@ class Bench {
         for (std::size_t c = 0; c < kC; ++c) set_sig_bit(s, c, v);
     }
 
-    void drive_units() { drive_slots(*m_, units_, traffic_->junk, rng_); }
-    void sample_units(uint64_t edge) {
-        sample_slots(*m_, units_, edge, [this](const std::string& what) { fail(what); });
-    }
     // Requests only from controllers that have robots (c < n_exist), only in a step.
     template <class Here>
     void check_request_valids(const Here& here, std::size_t n_exist) {
@@ -456,20 +412,7 @@ class Bench {
         }
     }
 
-    const char* name_;
-    golden::ControllerParams p_;
-    eq::UnitParams up_;
-    std::unique_ptr<VerilatedContext> ctx_;
-    std::unique_ptr<M> m_;
-    std::mt19937_64 rng_;
-    std::vector<std::unique_ptr<eq::ControllerUnits>> units_;
-    std::unique_ptr<mrca::rtl::AxisMonitor> cmd_monitor_;
-    const Traffic* traffic_ = &kFixed;
-    uint64_t traffic_seed_ = 0;
-    uint64_t edge_ = 0;
-    bool in_flight_ = false;
     uint64_t steps_ = 0, cycles_ = 0, beats_ = 0, last_latency_ = 0, last_cmd_edge_ = 0;
-    std::vector<std::string> failures_;
 };
 
 template <class M>

@@ -13,7 +13,11 @@
 #include <type_traits>
 #include <vector>
 
+#include "verilated.h"
+
 #include "regress/common/random_states.hpp"
+#include "regress/common/test_seed.hpp"
+#include "rtl/bridge/axis_monitor.hpp"
 #include "tlm/golden/neighbour_select.hpp"
 #include "tlm/golden/robot_controller.hpp"
 #include "tlm/protocol/axis_fields.hpp"
@@ -22,6 +26,10 @@
 
 namespace mrca::equiv::step_bench {
 
+using mrca::test::mix;
+using mrca::test::seed_or;
+using mrca::test::hex;
+
 namespace golden = mrca::golden;
 namespace axis = mrca::axis;
 namespace eq = mrca::equiv;
@@ -29,22 +37,6 @@ using axis::Bytes;
 using golden::Policy;
 using golden::RobotState;
 
-// splitmix64.
-inline uint64_t mix(uint64_t x) {
-    x += 0x9E3779B97F4A7C15ull;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-    return x ^ (x >> 31);
-}
-inline uint64_t seed_or(uint64_t fallback) {
-    const char* s = std::getenv("MRCA_EQUIV_SEED");
-    return s != nullptr ? std::strtoull(s, nullptr, 0) : fallback;
-}
-inline std::string hex(uint64_t v) {
-    char buf[24];
-    std::snprintf(buf, sizeof buf, "0x%llx", static_cast<unsigned long long>(v));
-    return buf;
-}
 inline std::string hex_bytes(const Bytes& b) { return axis::tdata_hex(b.data(), b.size()); }
 
 // --- bytes and bits of (flattened) Verilated ports -------------------------------
@@ -350,5 +342,97 @@ void sample_slots(M& m, std::vector<std::unique_ptr<eq::ControllerUnits>>& units
 #undef MRCA_STEP_BENCH_SAMPLE
     }
 }
+
+// --- what both benches hold and do alike ------------------------------------------
+// The Verilated model in a context whose registers (and memories) start
+// random, so the reset must clear them; the generator; one set of unit
+// responders per request slot (a robot of scheduler.v, a controller of
+// scheduler_shared.v); the traffic; the edge count; the failures. D drives
+// its step input while idle (drive_idle_inputs), so D's constructor resets.
+template <class M, class D>
+class SlotBench {
+  public:
+    const std::vector<std::string>& failures() const { return failures_; }
+    bool ok() const { return failures_.empty(); }
+
+    void set_traffic(const Traffic& t, uint64_t seed) {
+        traffic_ = &t;
+        traffic_seed_ = seed;
+        for (std::size_t s = 0; s < units_.size(); ++s)
+            for (std::size_t c = 0; c < eq::kChannels; ++c)
+                (*units_[s])[c].configure(t.unit[c], mix(seed ^ mix(s * eq::kChannels + c)));
+    }
+
+    // Reset (aresetn low) for `cycles` edges; the units forget what they held.
+    void reset(unsigned cycles) {
+        m_->aresetn = 0;
+        for (unsigned i = 0; i < cycles; ++i) {
+            static_cast<D*>(this)->drive_idle_inputs();
+            m_->aclk = 0;
+            m_->eval();
+            m_->aclk = 1;
+            m_->eval();
+            ++edge_;
+        }
+        m_->aresetn = 1;
+        new_units();
+        if (traffic_ != nullptr) set_traffic(*traffic_, mix(traffic_seed_ + edge_));
+        in_flight_ = false;
+        cmd_monitor_ = std::make_unique<mrca::rtl::AxisMonitor>("m_axis_commands", packets_);
+    }
+
+  protected:
+    // slots: responder sets, named "<slot_name> <index> "; packets: the
+    // commands come as a packet of beats (the monitor checks TLAST).
+    SlotBench(const char* name, const golden::ControllerParams& p, uint64_t seed, uint64_t salt, std::size_t slots,
+              const char* slot_name, bool packets, const Traffic* traffic)
+        : name_(name), p_(p), slots_(slots), slot_name_(slot_name), packets_(packets), traffic_(traffic) {
+        p_.normalise();
+        up_.um = p_.um;
+        up_.cd = p_.cd;
+        up_.vs = p_.vs;
+        up_.cordic = p_.cordic;
+        ctx_ = std::make_unique<VerilatedContext>();
+        ctx_->randReset(2);
+        ctx_->randSeed(static_cast<int>(seed & 0x7fffffff));
+        m_ = std::make_unique<M>(ctx_.get(), name);
+        rng_.seed(mix(seed ^ salt));
+        new_units();
+    }
+
+    void fail(const std::string& s) {
+        if (failures_.size() < 12) failures_.push_back(s);
+    }
+    double u01() { return static_cast<double>(rng_() >> 11) / 9007199254740992.0; }
+    void drive_units() { drive_slots(*m_, units_, traffic_->junk, rng_); }
+    void sample_units(uint64_t edge) {
+        sample_slots(*m_, units_, edge, [this](const std::string& what) { fail(what); });
+    }
+
+    const char* name_;
+    golden::ControllerParams p_;
+    eq::UnitParams up_;
+    std::unique_ptr<VerilatedContext> ctx_;
+    std::unique_ptr<M> m_;
+    std::mt19937_64 rng_;
+    std::vector<std::unique_ptr<eq::ControllerUnits>> units_;
+    std::unique_ptr<mrca::rtl::AxisMonitor> cmd_monitor_;
+    std::size_t slots_;
+    const char* slot_name_;
+    bool packets_;
+    const Traffic* traffic_;
+    uint64_t traffic_seed_ = 0;
+    uint64_t edge_ = 0;
+    bool in_flight_ = false;
+    std::vector<std::string> failures_;
+
+  private:
+    void new_units() {
+        units_.clear();
+        for (std::size_t s = 0; s < slots_; ++s)
+            units_.push_back(std::make_unique<eq::ControllerUnits>(up_, std::string(slot_name_) + " " +
+                                                                            std::to_string(s) + " "));
+    }
+};
 
 }  // namespace mrca::equiv::step_bench

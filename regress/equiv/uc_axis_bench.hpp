@@ -31,30 +31,17 @@
 #include <string>
 #include <vector>
 
+#include "regress/common/test_seed.hpp"
+
 namespace uc {
+
+using mrca::test::mix;
+using mrca::test::seed_or;
+using mrca::test::hex;
 
 using Bytes = std::vector<uint8_t>;
 
-// splitmix64: the per-sample seed of random vector `index` of a run.
-inline uint64_t mix(uint64_t x) {
-    x += 0x9E3779B97F4A7C15ull;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-    return x ^ (x >> 31);
-}
 inline uint64_t sample_seed(uint64_t seed, uint64_t index) { return mix(seed ^ mix(index)); }
-
-// The seed of a test: MRCA_EQUIV_SEED (decimal or 0x-hex) replays another.
-inline uint64_t seed_or(uint64_t fallback) {
-    const char* s = std::getenv("MRCA_EQUIV_SEED");
-    return s != nullptr ? std::strtoull(s, nullptr, 0) : fallback;
-}
-
-inline std::string hex(uint64_t v) {
-    char buf[24];
-    std::snprintf(buf, sizeof buf, "0x%llx", static_cast<unsigned long long>(v));
-    return buf;
-}
 
 // TDATA bytes (little end first, as axis::pack gives them) <-> Verilator words.
 template <std::size_t N>
