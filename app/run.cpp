@@ -53,6 +53,7 @@ struct RunOptions {
     std::string scenario_file, out_dir = "out/run", policy = "rvo", arch_file, config_file;
     std::string controller, log_level = "info", world = "ode", orca_symmetry = "turn", model = "timed";
     std::string rtl;  // --rtl LIST ("" : all TLM)
+    std::string acceleration = "auto";  // --sampled-acceleration auto|finite|zero
     std::string trace_rtl;  // --trace-rtl FILE.fst
     double duration_s = 0;
     uint64_t seed = 0;
@@ -305,12 +306,22 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
                    const ordered_json& params_json, const cosim::LoopResult& r, const system::TraceRecorder& trace,
                    double wall_s, const RtlSwap& swap);
 
+// --sampled-acceleration auto: 0 under rvo, whose commands are velocities
+// held for a period, so the last period's change does not go on (its update
+// unit would extrapolate it: docs/closed_loop.md "Sampling"); the velocity
+// change under thesis, whose update unit predicts 1 s ahead with it.
+bool zero_acceleration(const RunOptions& o, const golden::ControllerParams& params) {
+    if (o.acceleration == "auto") return !cosim::is_software_policy(o.policy) && params.policy == golden::Policy::rvo;
+    return o.acceleration == "zero";
+}
+
 cosim::LoopConfig cfg_of(const RunOptions& o, const scenario::Scenario& s, const golden::ControllerParams& params) {
     cosim::LoopConfig c;
     c.scenario = s;
     c.params = params;
     c.orca_symmetry = cosim::parse_orca_symmetry(o.orca_symmetry);
     c.golden_accelerator = o.model == "golden" && !cosim::is_software_policy(o.policy);
+    c.zero_acceleration = zero_acceleration(o, params);
     return c;
 }
 
@@ -441,6 +452,8 @@ void write_outputs(const RunOptions& o, const fs::path& dir, const scenario::Sce
     // Only when they differ from the defaults, so ODE runs under the
     // accelerator keep their bytes.
     if (o.world != "ode") config["run"]["world"] = o.world;
+    // The acceleration sent (ODE; discs always send 0).
+    if (o.world == "ode") config["run"]["sampled_acceleration"] = zero_acceleration(o, params) ? "zero" : "finite";
     if (r.golden_accelerator) config["run"]["accelerator_model"] = "golden";
     if (r.software_policy) {
         const cosim::SoftwarePolicyParams sp = cosim::software_params(cfg_of(o, s, params));
@@ -533,6 +546,11 @@ Command add_run_command(CLI::App& app) {
                         "clockwise),\nnoise (RVO2's examples' random perturbation, seeded by --seed) or none (pure ORCA)")
             ->check(CLI::IsMember(cosim::orca_symmetry_names()))
             ->capture_default_str();
+    sub->add_option("--sampled-acceleration", o->acceleration,
+                    "The acceleration the accelerator sees in ODE: finite (the velocity change over the last period), "
+                    "zero,\nor auto (zero under rvo, finite under thesis; docs/closed_loop.md \"Sampling\")")
+        ->check(CLI::IsMember({"auto", "finite", "zero"}))
+        ->capture_default_str();
     o->controller_opt = sub->add_option("--controller", o->controller, "Wheel controller (overrides the scenario's)")
                             ->check(CLI::IsMember(control::wheel_controller_names()));
     sub->add_option("--trace-steps", o->trace_steps, "Transaction trace of the first N control steps (0: no trace)")

@@ -163,7 +163,9 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
                     {"Serial", a.cordic.micro_architecture == "word_serial"},
                     {"CoarseRotation", p.cordic.coarse_rotation}, {"GainCompensation", p.cordic.gain_compensation}}});
     all.back().params = per_stage(all.back().params);
-    all.push_back({"robot_controller", "robot_controller", {"robot_controller.v"}, controller_params(p, slots)});
+    // The controller holds a copy of the selector's ROM (its candidates' speed levels).
+    all.push_back({"robot_controller", "robot_controller", {"robot_controller.v", "velocity_selector_rom.v"},
+                   controller_params(p, slots)});
     // The overlapped schedule's extra states (set only then: the other jobs
     // and their cached results stay what they were).
     if (a.overlapped_controller) all.back().params.emplace_back("Overlap", 1);
@@ -202,7 +204,7 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
     }
     if (select && shared) all[all.size() - 1].params.emplace_back("Select", 1);
     std::vector<std::string> sched_files = {shared ? "scheduler_shared.v" : "scheduler.v", "scheduler_target_check.v",
-                                            "robot_controller.v"};
+                                            "robot_controller.v", "velocity_selector_rom.v"};
     for (const std::string& f : neighbour_select_files()) sched_files.push_back(f);
     if (shared) {
         // One target checker on the beat stream, the sequential schedule (both checked).
@@ -477,7 +479,7 @@ int run_synth(const SynthOptions& o) {
 }  // namespace
 
 std::vector<std::pair<std::string, long>> controller_params(const golden::ControllerParams& p, unsigned slots) {
-    return {{"NMax", static_cast<long>(slots)},
+    std::vector<std::pair<std::string, long>> v = {{"NMax", static_cast<long>(slots)},
             {"Policy", p.policy == golden::Policy::rvo},
             {"T", p.t},
             {"R2", static_cast<long>(p.r2.raw())},
@@ -490,6 +492,14 @@ std::vector<std::pair<std::string, long>> controller_params(const golden::Contro
             {"GainQ8_8", p.planner.gain_q8_8},
             {"Bias", p.planner.bias.raw()},
             {"RvoTable", static_cast<long>(golden::rvo_candidate_rom(p.vs.rvo).size())}};
+    // rvo's radii by speed level, only when not the RTL's defaults (so the
+    // default packages and cached results stay as they were); none: no limit.
+    if (p.policy == golden::Policy::rvo && p.r2_levels != golden::rvo_r2_levels()) {
+        for (std::size_t k = 0; k < 4; ++k)
+            v.emplace_back("R2Level" + std::to_string(k),
+                           k < p.r2_levels.size() ? static_cast<long>(p.r2_levels[k].raw()) : 0xFFFFFFFFL);
+    }
+    return v;
 }
 
 nlohmann::ordered_json synth_area(const std::string& block, const golden::ControllerParams& p,

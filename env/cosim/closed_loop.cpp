@@ -58,7 +58,7 @@ RobotWorld::RobotWorld(const sc_core::sc_module_name& name, const LoopConfig& co
 
     world_ = world::make_physics(cfg_.world, scenario::kPhysicsStep_s, s.wheel_controller);
     top_speed_ = world_->robot().top_speed_m_s();
-    holds_velocity_ = world_->holds_velocity_between_commands();
+    holds_velocity_ = world_->holds_velocity_between_commands() || cfg_.zero_acceleration;
     period_s_ = s.control_period_s;
     steps_per_period_ = scenario::physics_steps_per_period(s);
     periods_ = scenario::control_steps(s);

@@ -87,6 +87,11 @@ struct LoopConfig {
     bool golden_accelerator = false;
     // orca's symmetry breaking; `noise` draws from the scenario's seed (0 if none).
     OrcaSymmetry orca_symmetry = OrcaSymmetry::turn;
+    // The acceleration sent without a scenario `accel`: the velocity change
+    // over the last period (false) or 0 (true). A world whose robots hold
+    // their velocity between commands always sends 0 (docs/closed_loop.md
+    // "Sampling").
+    bool zero_acceleration = false;
 };
 
 // The software policy's settings for a run: ORCA's time step is the control
@@ -243,7 +248,7 @@ class RobotWorld : public sc_core::sc_module {
     std::size_t inbox_rows_ = 0;
     std::size_t accelerator_steps_before_ = 0;
 
-    bool holds_velocity_ = false;  // the world's robots keep their velocity between commands: acceleration 0
+    bool holds_velocity_ = false;  // acceleration 0: the robots hold their velocity between commands, or zero_acceleration
     bool finished_ = false;
     LoopResult result_;
 };

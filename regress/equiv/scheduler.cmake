@@ -4,7 +4,7 @@
 # Verilator lint (label lint) and a Yosys synth_xilinx check (label synth).
 # docs/rtl_scheduler.md is the contract.
 set(SCH_RTL_DIR ${PROJECT_SOURCE_DIR}/rtl/src)
-set(SCH_RTL ${SCH_RTL_DIR}/scheduler.v ${SCH_RTL_DIR}/scheduler_target_check.v ${SCH_RTL_DIR}/robot_controller.v ${SCH_RTL_DIR}/neighbour_select.v
+set(SCH_RTL ${SCH_RTL_DIR}/scheduler.v ${SCH_RTL_DIR}/scheduler_target_check.v ${SCH_RTL_DIR}/robot_controller.v ${SCH_RTL_DIR}/velocity_selector_rom.v ${SCH_RTL_DIR}/neighbour_select.v
   ${SCH_RTL_DIR}/neighbour_select_pairs.v ${SCH_RTL_DIR}/neighbour_select_grid.v ${SCH_RTL_DIR}/neighbour_select_lane.v)
 find_program(SCH_VERILATOR verilator HINTS ${VERILATOR_ROOT}/bin /usr/bin REQUIRED)
 find_program(SCH_YOSYS yosys)

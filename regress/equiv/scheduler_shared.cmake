@@ -5,7 +5,8 @@
 # and a Yosys synth_xilinx check (label synth). docs/rtl_scheduler_shared.md
 # is the contract.
 set(SHS_RTL_DIR ${PROJECT_SOURCE_DIR}/rtl/src)
-set(SHS_RTL ${SHS_RTL_DIR}/scheduler_shared.v ${SHS_RTL_DIR}/scheduler_target_check.v ${SHS_RTL_DIR}/robot_controller.v)
+set(SHS_RTL ${SHS_RTL_DIR}/scheduler_shared.v ${SHS_RTL_DIR}/scheduler_target_check.v ${SHS_RTL_DIR}/robot_controller.v
+    ${SHS_RTL_DIR}/velocity_selector_rom.v)
 find_program(SHS_VERILATOR verilator HINTS ${VERILATOR_ROOT}/bin /usr/bin REQUIRED)
 find_program(SHS_YOSYS yosys)
 

@@ -261,12 +261,14 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
     # A wall of 17 parked robots (start = target) 0.62 m apart, one robot
     # driving through the middle gap: 0.31 m from the two parked beside it.
     # rvo keeps (0.32 m)^2 from moving robots, which would not fit, but only
-    # (0.29 m)^2 (r2_reached) from parked ones, which do not move. Measured:
-    # discs straight through in 11.1 s (3.97 m; the straight line is 10 s);
-    # ODE through the next gap down in 16.5 s (4.29 m: the right-hand rule
-    # turned it there), 0.31 and 0.30 m from the parked robots. Round the
-    # 10 m wall would be over 10.8 m (27 s). With r2_reached = r2 every gap
-    # is closed and the robot is still on its way round at 18 s.
+    # (0.29 m)^2 (r2_reached) from parked ones, which do not move, and less
+    # at a slow candidate (r2_levels: 0.245 m at a quarter speed). Measured:
+    # discs straight through in 11.1 s (3.97 m; the straight line is 10 s),
+    # 0.31 m from the parked robots; ODE through the next gap down in 16.0 s
+    # (4.27 m: the right-hand rule turned it there), 0.248 m at the closest,
+    # slowly. Round the 10 m wall would be over 10.8 m (27 s). With one
+    # radius (r2_reached = r2, no r2_levels) every gap is closed and the
+    # robot is still on its way round at 18 s.
     def gap_scene(self):
         robots = [{"id": k + 8, "start": [0.0, 0.62 * k], "target": [0.0, 0.62 * k]} for k in range(-8, 9)]
         robots.append({"id": 17, "start": [-2.0, 0.31], "target": [2.0, 0.31]})
@@ -280,10 +282,12 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
                 self.assert_outcome(run, 18, 0)
                 me = run.summary["robots"][-1]
                 self.assertLess(me["path_length_m"], 5.0)  # through a gap, not round the wall
-                self.assertGreater(me["min_separation_m"], SUM_OF_RADII_M + 0.06)
+                self.assertGreater(me["min_separation_m"], SUM_OF_RADII_M + 0.02)  # the slowest level's 0.245 m
 
     def test_rvo_with_r2_reached_equal_to_r2_cannot_use_the_gap_and_misses_the_time_limit(self):
-        config = self.write_scene({"r2_reached": R2_Q10_22_032}, "r2_reached_032.json")
+        # One radius against every robot at every speed (no r2_levels either:
+        # a slow candidate's 0.27 m would fit the 0.31 m).
+        config = self.write_scene({"r2_reached": R2_Q10_22_032, "r2_levels": []}, "r2_reached_032.json")
         run = self.run_ok(self.gap_scene(), "--world", "kinematic", "--config", config)
         self.assert_outcome(run, 17, 0)
         self.assertFalse(run.summary["robots"][-1]["reached"])
@@ -385,12 +389,14 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
         self.assertGreater(e["start_s"], 5.0)
         self.assertLess(e["start_s"], 6.5)
 
-    # rvo without its margin (R = 0.22 m, the thesis' radius): measured 16/16
-    # home, but robots 8 and 11 touch three times from 6.2 s (3 events:
-    # they part for longer than the debounce between them).
+    # rvo without its margin (R = 0.22 m, the thesis' radius) and with the
+    # finite-difference acceleration: measured 16/16 home, but robots 8 and
+    # 11 touch three times from 6.2 s (3 events: they part for longer than
+    # the debounce between them).
     def test_random_16_rvo_without_margin_collides_and_summary_counts_every_contact(self):
         config = self.write_scene({"r2": R2_Q10_22_022, "r2_reached": R2_Q10_22_022}, "r2_022.json")
-        run = self.run_ok(self.scene("random", "--robots", "16", "--seed", "2"), "--policy", "rvo", "--config", config)
+        run = self.run_ok(self.scene("random", "--robots", "16", "--seed", "2"), "--policy", "rvo", "--config", config,
+                          "--sampled-acceleration", "finite")
         self.assert_contacts_counted(run, "random 16 seed 2 rvo R = 0.22 m")
         self.assert_outcome(run, 16, 3)
         self.assertEqual({tuple(sorted(e["pair"])) for e in run.summary["safety"]["contact_events"]}, {(8, 11)})
@@ -456,7 +462,9 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
     # ------------------------------------------------------------ quantisation
 
     def test_quantised_states_seen_by_accelerator_equal_ode_states_within_one_lsb(self):
-        run = self.run_ok(self.scene("crossing"))
+        # The finite-difference acceleration too (rvo's default sends 0).
+        run = self.run_ok(self.scene("crossing"), "--sampled-acceleration", "finite")
+        self.assertTrue(any(x["sent"] == "1" and int(x["q_ax"]) != 0 for x in run.rows))
         worst = 0.0
         checked = 0
         for x in run.rows:
@@ -471,6 +479,25 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
         self.assertGreater(checked, 1000)
         self.assertEqual(run.summary["quantisation_saturations"], 0)
         print("[measured] %d quantised values, worst error %.3f LSB" % (checked, worst))
+
+    def sent_accelerations(self, run):
+        return [(int(x["q_ax"]), int(x["q_ay"])) for x in run.rows if x["sent"] == "1"]
+
+    def test_rvo_sends_zero_acceleration_in_ode_thesis_the_velocity_change_and_config_says_which(self):
+        # rvo's commands are velocities held for a period: the last change does not go on.
+        rvo = self.run_ok(self.scene("crossing"))
+        self.assertTrue(all(a == (0, 0) for a in self.sent_accelerations(rvo)))
+        with open(os.path.join(rvo.dir, "config.json")) as f:
+            self.assertEqual(json.load(f)["run"]["sampled_acceleration"], "zero")
+        thesis = self.run_ok(self.scene("head_on"), "--policy", "thesis")
+        self.assertTrue(any(a != (0, 0) for a in self.sent_accelerations(thesis)))
+        with open(os.path.join(thesis.dir, "config.json")) as f:
+            self.assertEqual(json.load(f)["run"]["sampled_acceleration"], "finite")
+        zero = self.run_ok(self.scene("head_on"), "--policy", "thesis", "--sampled-acceleration", "zero")
+        self.assertTrue(all(a == (0, 0) for a in self.sent_accelerations(zero)))
+        p = mrca(["run", self.scene("head_on"), "--out", os.path.join(self.tmp, "bad"), "--sampled-acceleration", "x"])
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("--sampled-acceleration", p.stderr)
 
     # ------------------------------------------------------------ timing in the loop
 

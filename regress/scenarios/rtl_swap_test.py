@@ -518,6 +518,11 @@ class RtlSwapTest(mrca_unittest.SceneCase):
         with open(cfg, "w") as f:
             json.dump({"max_iterations": 40}, f)
         self.assert_bad(["--config", cfg, "--rtl", CONTROL], "--rtl controller,scheduler:", "max_iterations 40")
+        # Radii by speed level other than the ones the models are verilated with.
+        levels = os.path.join(self.tmp, "levels.json")
+        with open(levels, "w") as f:
+            json.dump({"r2_levels": []}, f)
+        self.assert_bad(["--config", levels, "--rtl", CONTROL], "--rtl controller,scheduler:", "r2_levels")
 
     def test_rtl_swap_error_selector_with_shared_cordic(self):
         # The RTL selector's CORDIC cores are its own; where TLM selectors share

@@ -169,15 +169,18 @@ class WorldPolicyTest(closed_loop_test.ClosedLoopTestCase):
         # A disc moves at exactly its command: at a sample its acceleration is
         # 0. The velocity change over the last period is a command step, which
         # the update unit would extrapolate as if it went on. ODE robots
-        # accelerate for real: there the finite difference stays.
+        # accelerate for real: there the finite difference is sent when asked
+        # for (rvo's default sends 0 there too: docs/closed_loop.md "Sampling").
         scene = self.scene("head_on")
         discs = self.trajectories(self.run_ok(scene, "--world", "kinematic"))
         moved = [r for r in discs if float(r["vx_m_s"]) != 0.0]
         self.assertGreater(len(moved), 20)
         self.assertTrue(all(float(r["ax_m_s2"]) == 0.0 and float(r["ay_m_s2"]) == 0.0 for r in discs))
         self.assertTrue(all(r["q_ax"] in ("", "0") and r["q_ay"] in ("", "0") for r in discs))
-        ode = self.trajectories(self.run_ok(scene))
+        ode = self.trajectories(self.run_ok(scene, "--sampled-acceleration", "finite"))
         self.assertGreater(sum(1 for r in ode if float(r["ax_m_s2"]) != 0.0), 20)
+        discs_asked = self.trajectories(self.run_ok(scene, "--world", "kinematic", "--sampled-acceleration", "finite"))
+        self.assertTrue(all(float(r["ax_m_s2"]) == 0.0 for r in discs_asked))  # discs hold their velocity
 
     # ------------------------------------------------------------ the golden accelerator model
 

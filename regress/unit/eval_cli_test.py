@@ -585,12 +585,13 @@ class StepNeighbours(EvalTestCase):
     def test_step_with_every_robot_selected_reproduces_the_recorded_commands(self):
         # steps_random.*expected.jsonl were recorded before neighbour selection
         # existed, and before rvo had its own radius against parked robots
-        # (r2_reached: the rvo file holds r2_reached = r2); the default
+        # (r2_reached: the rvo file holds r2_reached = r2) and its radii by
+        # speed level (r2_levels: the file holds one radius); the default
         # neighbour parameters and parameters that select every robot through
         # the selection path must both reproduce them.
         with open(os.path.join(VECTORS, "steps_random.jsonl")) as f:
             inp = f.read()
-        for policy, name, radius in (("rvo", "steps_random.expected.jsonl", {"r2_reached": 429496}),
+        for policy, name, radius in (("rvo", "steps_random.expected.jsonl", {"r2_reached": 429496, "r2_levels": []}),
                                      ("thesis", "steps_random.thesis.expected.jsonl", {})):
             with open(os.path.join(VECTORS, name)) as f:
                 expected = f.read()
@@ -632,7 +633,8 @@ class Config(EvalTestCase):
 
     def test_dump_config_lists_every_documented_key(self):
         cfg = json.loads(self.dump())
-        self.assertEqual(list(cfg), ["policy", "t", "t_frac_bits", "r2", "r2_reached", "tau_q8_8", "target_tolerance",
+        self.assertEqual(list(cfg), ["policy", "t", "t_frac_bits", "r2", "r2_reached", "r2_levels", "tau_q8_8",
+                                     "target_tolerance",
                                      "free_steps_k", "max_iterations", "candidates_per_batch",
                                      "right_hand_rule", "near_r2", "cordic", "velocity_selector",
                                      "path_planner"])
@@ -640,6 +642,27 @@ class Config(EvalTestCase):
         self.assertEqual(list(cfg["velocity_selector"]), ["magnitude_step", "magnitude_min", "magnitude_reset",
                                                           "phase_step", "speeds", "headings"])
         self.assertEqual(list(cfg["path_planner"]), ["v_max", "gain_q8_8", "bias"])
+
+    def test_r2_levels_of_another_length_than_the_speed_levels_is_refused_naming_both(self):
+        for doc, needles in (('{"r2_levels": [1, 2]}', ["r2_levels", "2 entries", "velocity_selector.speeds 4"]),
+                             ('{"velocity_selector": {"speeds": 8}}', ["r2_levels", "4 entries", "speeds 8"]),
+                             ('{"r2_levels": [1, 2, -3, 4]}', ["r2_levels[2]"]),
+                             ('{"r2_levels": 5}', ["r2_levels", "array"])):
+            path = write_temp(doc)
+            try:
+                p = run(["eval", "um", "--config", path], [UM_4_1])
+                self.assertEqual(p.returncode, 2, doc)
+                for n in needles:
+                    self.assertIn(n, p.stderr, doc)
+            finally:
+                os.unlink(path)
+        # [] is one radius at every speed; with 8 speed levels, 8 entries.
+        for doc in ('{"r2_levels": []}', '{"velocity_selector": {"speeds": 8}, "r2_levels": [1,2,3,4,5,6,7,8]}'):
+            path = write_temp(doc)
+            try:
+                self.assertEqual(json.loads(self.dump("--config", path))["r2_levels"], json.loads(doc)["r2_levels"])
+            finally:
+                os.unlink(path)
 
     def test_config_file_policy_sets_defaults_unless_policy_is_given(self):
         path = write_temp('{"policy": "thesis", "tau_q8_8": 512}')

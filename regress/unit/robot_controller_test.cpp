@@ -4,8 +4,10 @@
 // the commands really keep robots apart and bring them home.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <set>
 
 #include "tlm/golden/robot_controller.hpp"
 
@@ -365,4 +367,90 @@ TEST(RobotController, PlannerPrefetchIsTheControllersFirstCallsAndPairChecksWait
     EXPECT_GT(with_rh, 100);
     EXPECT_GT(thesis_planner, 20);
     EXPECT_GT(thesis_plain, 20);
+}
+
+// Two robots standing 0.58 m apart (not at their targets), 1.5 m ahead of
+// robot 0, which heads for the middle of the gap. Straight on, its line
+// passes 0.29 m from each; 22.5 degrees to the right it passes 0.307 m from
+// the right one. At full speed (r2, 0.32 m) nothing near the preferred
+// velocity fits; at three quarters (r2_levels[3], 0.295 m) the turn to the
+// right does, and it is the nearest free candidate. With one radius for
+// every speed robot 0 has to go further down the table.
+TEST(RobotController, RvoSlowerCandidateFitsAGapThatTheFullSpeedRadiusDoesNot) {
+    const ControllerParams p = default_params(Policy::rvo);
+    const std::vector<RobotState> gap = {at(-1.0, 0, 0, 0, 3, 0), at(0.5, 0.29, 0, 0, 0.5, 5),
+                                         at(0.5, -0.29, 0, 0, 0.5, -5)};
+    const RobotCommand c = accelerator_step(gap, p).commands[0];
+    EXPECT_TRUE(c.avoided);
+    EXPECT_FALSE(c.biased);
+    // Three quarters of the top speed, 22.5 degrees to the right.
+    EXPECT_NEAR(std::hypot(c.vx.raw(), c.vy.raw()), 0.75 * p.planner.v_max.raw(), 2.0);
+    EXPECT_NEAR(std::atan2(c.vy.raw(), c.vx.raw()), -M_PI / 8, 0.005);
+
+    ControllerParams one_radius = p;
+    one_radius.r2_levels.clear();
+    const RobotCommand turned = accelerator_step(gap, one_radius).commands[0];
+    EXPECT_GT(turned.iterations, c.iterations);
+    EXPECT_GT(std::abs(std::atan2(turned.vy.raw(), turned.vx.raw())), M_PI / 8 + 0.1);  // turned further
+}
+
+// Every candidate pair check takes min(r2 or r2_reached, r2_levels[k]), k the
+// candidate's speed level in the selector's table (the preferred velocity:
+// no limit), as rtl/src/robot_controller.v does from its ROM.
+TEST(RobotController, RvoPairRadiusIsTheSmallerOfTheRobotsAndTheCandidatesSpeedLevel) {
+    const ControllerParams p = default_params(Policy::rvo);
+    // A crowd around robot 0 (two of them parked) so that it tries many candidates.
+    const std::vector<RobotState> crowd = {at(0, 0, 0, 0, 3, 0),        at(0.34, 0.05, 0, 0, -3, 0),
+                                           at(-0.1, 0.33, 0, 0, -0.1, 0.33), at(-0.1, -0.33, 0, 0, 0, -3),
+                                           at(-0.36, 0, 0, 0, -0.36, 0)};
+    struct Logging final : Datapath {
+        explicit Logging(const ControllerParams& p) : golden(p) {}
+        GoldenDatapath golden;
+        std::vector<int> level_of_batch;  // speed level of each CD batch's candidate, -1: preferred / sensing
+        std::vector<std::vector<uint32_t>> r2_of_batch;
+        int next_level = -1;
+        void update_units(const UpdateUnitIn* in, UpdateUnitOut* out, std::size_t n) override {
+            golden.update_units(in, out, n);
+        }
+        void velocity_selectors(const VelocitySelectorIn* in, VelocitySelectorOut* out, std::size_t n) override {
+            next_level = rvo_candidate_rom(RvoCandidateParams{})[in[n - 1].index].speed_num;
+            golden.velocity_selectors(in, out, n);
+        }
+        void collision_units(const CollisionUnitIn* in, CollisionUnitOut* out, std::size_t n) override {
+            level_of_batch.push_back(next_level);
+            r2_of_batch.emplace_back();
+            for (std::size_t k = 0; k < n; ++k) r2_of_batch.back().push_back(in[k].r2.raw());
+            golden.collision_units(in, out, n);
+        }
+        CordicTranslateOut translate(mrca::fixed::Fix16_14 x, mrca::fixed::Fix16_14 y) override {
+            return golden.translate(x, y);
+        }
+        CordicRotateOut rotate(mrca::fixed::Fix16_14 x, mrca::fixed::Fix16_14 y, mrca::fixed::Fix16_13 ph) override {
+            return golden.rotate(x, y, ph);
+        }
+    };
+    ControllerParams q = p;
+    q.normalise();
+    Logging dp(q);
+    const std::vector<bool> reached = check_targets(crowd, q);
+    ASSERT_TRUE(reached[2] && reached[4] && !reached[1] && !reached[3]);
+    std::vector<UpdateUnitIn> pin = prediction_inputs(crowd, reached, q);
+    std::vector<UpdateUnitOut> predicted(crowd.size());
+    dp.update_units(pin.data(), predicted.data(), pin.size());
+    dp.level_of_batch.clear();
+    dp.r2_of_batch.clear();
+    const RobotCommand c = robot_controller(0, crowd, predicted, reached, q, dp);
+    ASSERT_GT(c.iterations, 8);
+    std::set<int> levels_seen;
+    // Batch 0 is the right-hand rule's sensing (near_r2); then one batch per candidate.
+    for (std::size_t b = 1; b < dp.r2_of_batch.size(); ++b) {
+        const int level = dp.level_of_batch[b];
+        levels_seen.insert(level);
+        for (std::size_t o = 0; o < 4; ++o) {
+            const uint32_t base = reached[o + 1] ? q.r2_reached.raw() : q.r2.raw();
+            const uint32_t want = level >= 0 && level < 4 ? std::min(base, q.r2_levels[level].raw()) : base;
+            EXPECT_EQ(dp.r2_of_batch[b][o], want) << "batch " << b << " robot " << o + 1 << " level " << level;
+        }
+    }
+    EXPECT_GE(levels_seen.size(), 4u);  // the preferred (-1) and several levels below it
 }

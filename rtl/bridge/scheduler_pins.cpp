@@ -95,6 +95,8 @@ std::string control_params_difference(const golden::ControllerParams& given, con
     if (p.r2_reached.raw() != d.r2_reached.raw())
         return differs("r2_reached", p.r2_reached.raw(), d.r2_reached.raw());
     if (p.near_r2.raw() != d.near_r2.raw()) return differs("near_r2", p.near_r2.raw(), d.near_r2.raw());
+    if (p.policy == golden::Policy::rvo && p.r2_levels != d.r2_levels)
+        return "r2_levels (the RTL scheduler is verilated with the default ones)";
     if (p.free_steps_k != d.free_steps_k) return differs("free_steps_k", p.free_steps_k, d.free_steps_k);
     if (p.max_iterations != d.max_iterations) return differs("max_iterations", p.max_iterations, d.max_iterations);
     if (p.candidates_per_batch != 1) return differs("candidates_per_batch", p.candidates_per_batch, 1);

@@ -62,6 +62,10 @@ module accelerator #(
   parameter integer T               = 26,       // [1]
   parameter [31:0]  R2              = 32'd429496,   // [0x318FC]
   parameter [31:0]  R2Reached       = 32'd352741,   // [0x318FC]
+  parameter [31:0]  R2Level0        = 32'd241592,   // rvo: at most these against a slower candidate (robot_controller.v)
+  parameter [31:0]  R2Level1        = 32'd251761,
+  parameter [31:0]  R2Level2        = 32'd305765,
+  parameter [31:0]  R2Level3        = 32'd365009,
   parameter [31:0]  NearR2          = 32'd4194304,
   parameter integer FreeStepsK      = 8,
   parameter integer MaxIterations   = 80,
@@ -192,7 +196,8 @@ module accelerator #(
   wire [NMax*RoRsW-1:0] rotate_rs_d;
 
   scheduler #(
-    .NMax(NMax), .Policy(Policy), .T(T), .R2(R2), .R2Reached(R2Reached), .NearR2(NearR2), .FreeStepsK(FreeStepsK),
+    .NMax(NMax), .Policy(Policy), .T(T), .R2(R2), .R2Reached(R2Reached), .R2Level0(R2Level0), .R2Level1(R2Level1),
+    .R2Level2(R2Level2), .R2Level3(R2Level3), .NearR2(NearR2), .FreeStepsK(FreeStepsK),
     .MaxIterations(MaxIterations), .RightHandRule(RightHandRule), .VMax(VMax), .GainQ8_8(GainQ8_8),
     .Bias(Bias), .RvoTable(RvoTable), .Tolerance(Tolerance), .SchedulerCycles(SchedulerCycles), .TargetCheckers(TargetCheckers),
     .NbrSelect(NbrSelect), .NbrMaxNeighbours(NbrMaxNeighbours), .NbrRadius(NbrRadius),

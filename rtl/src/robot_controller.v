@@ -80,6 +80,12 @@ module robot_controller #(
   parameter integer T             = 26,       // UM prediction time (raw)
   parameter [31:0]  R2            = 32'd429496,   // Q10.22 m^2
   parameter [31:0]  R2Reached     = 32'd352741,   // Q10.22 m^2, against a robot at its target
+  // rvo: at most these against a candidate at speed level 0 (the stop), 1, 2
+  // and 3 of 4 (r2_levels; 32'hFFFFFFFF: no limit).
+  parameter [31:0]  R2Level0      = 32'd241592,   // Q10.22 m^2, (0.24 m)^2
+  parameter [31:0]  R2Level1      = 32'd251761,   // (0.245 m)^2
+  parameter [31:0]  R2Level2      = 32'd305765,   // (0.27 m)^2
+  parameter [31:0]  R2Level3      = 32'd365009,   // (0.295 m)^2
   parameter [31:0]  NearR2        = 32'd4194304,  // Q10.22 m^2, right-hand rule
   parameter integer FreeStepsK    = 8,        // thesis: planner after K free steps
   parameter integer MaxIterations = 80,       // selector calls per step
@@ -540,7 +546,26 @@ module robot_controller #(
   wire [15:0] cd_vy1 = recip ? ry[15:0] : mine_q[63:48];
   wire        recip_ovf = recip && (rx[16] || ry[16]);
   // A robot at its target stands still: its own, usually smaller, radius.
-  wire [31:0] cd_r2 = re_j ? R2Reached : R2;
+  // rvo: a candidate slower than the preferred speed needs less margin; its
+  // speed level is the selector ROM's entry for its index (entry 0, the
+  // preferred velocity itself, is the full speed: no limit).
+  wire [15:0] lvl_num;
+  wire signed [15:0] lvl_heading;
+  wire        lvl_hit;
+  velocity_selector_rom u_level (.index(iter_q), .speed_num(lvl_num), .heading_offset(lvl_heading), .hit(lvl_hit));
+  wire        unused_lvl = ^{lvl_heading, lvl_hit};
+  reg  [31:0] lvl_r2;
+  always @* begin
+    case (lvl_num)
+      16'd0:   lvl_r2 = R2Level0;
+      16'd1:   lvl_r2 = R2Level1;
+      16'd2:   lvl_r2 = R2Level2;
+      16'd3:   lvl_r2 = R2Level3;
+      default: lvl_r2 = 32'hFFFF_FFFF;
+    endcase
+  end
+  wire [31:0] base_r2 = re_j ? R2Reached : R2;
+  wire [31:0] cd_r2 = (Policy == 1 && lvl_r2 < base_r2) ? lvl_r2 : base_r2;
   wire [CollisionUnitPairW-1:0] cd_pair = pack_pair(mine_q[15:0], mine_q[31:16], cd_vx1, cd_vy1,
                                                      pr_j[15:0], pr_j[31:16], pr_j[47:32], pr_j[63:48], cd_r2);
   // CD, right-hand rule: robot j (sampled state) moving at -direction

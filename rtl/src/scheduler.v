@@ -71,6 +71,10 @@ module scheduler #(
   parameter integer T               = 26,       // UM prediction time, raw [1]
   parameter [31:0]  R2              = 32'd429496,   // Q10.22 m^2, combined radius^2 [0x318FC]
   parameter [31:0]  R2Reached       = 32'd352741,   // Q10.22 m^2, the same against a robot at its target [0x318FC]
+  parameter [31:0]  R2Level0        = 32'd241592,   // rvo: at most these against a slower candidate (robot_controller.v)
+  parameter [31:0]  R2Level1        = 32'd251761,
+  parameter [31:0]  R2Level2        = 32'd305765,
+  parameter [31:0]  R2Level3        = 32'd365009,
   parameter [31:0]  NearR2          = 32'd4194304,  // Q10.22 m^2, right-hand rule range^2
   parameter integer FreeStepsK      = 8,        // thesis: planner after K free steps
   parameter integer MaxIterations   = 80,       // selector calls per robot per step
@@ -498,6 +502,10 @@ module scheduler #(
         .T            (T),
         .R2           (R2),
         .R2Reached    (R2Reached),
+        .R2Level0     (R2Level0),
+        .R2Level1     (R2Level1),
+        .R2Level2     (R2Level2),
+        .R2Level3     (R2Level3),
         .NearR2       (NearR2),
         .FreeStepsK   (FreeStepsK),
         .MaxIterations(MaxIterations),

@@ -106,6 +106,26 @@ fx::Q10_22 q10_22_or(const Fields& f, const char* key, fx::Q10_22 current) {
     return f.has(key) ? fx::Q10_22::from_raw(f.uint32(key)) : current;
 }
 
+// "r2_levels": [] or one Q10.22 m^2 per speed level below the full one
+// (velocity_selector.speeds entries: the stop first), read after the selector.
+std::vector<fx::Q10_22> read_r2_levels(const Fields& f, const std::vector<fx::Q10_22>& current, unsigned speeds) {
+    std::vector<fx::Q10_22> levels = current;
+    const std::string path = f.path("r2_levels");
+    if (f.has("r2_levels")) {
+        const json& v = f.member("r2_levels");
+        if (!v.is_array()) throw ConfigError(path, "expected an array of integers in [0, 4294967295], got " + describe(v));
+        levels.clear();
+        for (std::size_t k = 0; k < v.size(); ++k)
+            levels.push_back(fx::Q10_22::from_raw(
+                static_cast<uint32_t>(integer_value(v[k], path + "[" + std::to_string(k) + "]", 0, UINT32_MAX))));
+    }
+    if (!levels.empty() && levels.size() != speeds)
+        throw ConfigError(path, std::to_string(levels.size()) + " entries for velocity_selector.speeds " +
+                                    std::to_string(speeds) + ": give " + std::to_string(speeds) +
+                                    " (the stop, then each speed level below the full one) or []");
+    return levels;
+}
+
 }  // namespace
 
 // "neighbour_radius": "none" (every robot in range) or Q5.11 m in [0, 32767];
@@ -151,6 +171,8 @@ ordered_json to_json(const ControllerParams& p) {
     j["t_frac_bits"] = p.um.t_frac_bits;
     j["r2"] = p.r2.raw();
     j["r2_reached"] = p.r2_reached.raw();
+    j["r2_levels"] = ordered_json::array();
+    for (const fx::Q10_22& r : p.r2_levels) j["r2_levels"].push_back(r.raw());
     j["tau_q8_8"] = p.cd.tau.raw();
     j["target_tolerance"] = p.target_tolerance.raw();
     j["free_steps_k"] = p.free_steps_k;
@@ -174,7 +196,7 @@ ordered_json to_json(const ControllerParams& p) {
 
 ControllerParams params_from_json(const json& j, Policy default_policy, const std::string& path) {
     Fields f(j, path);
-    f.only({"policy", "t", "t_frac_bits", "r2", "r2_reached", "tau_q8_8", "target_tolerance", "free_steps_k",
+    f.only({"policy", "t", "t_frac_bits", "r2", "r2_reached", "r2_levels", "tau_q8_8", "target_tolerance", "free_steps_k",
             "max_iterations", "candidates_per_batch", "right_hand_rule", "near_r2", "neighbour_radius",
             "max_neighbours", "cordic", "velocity_selector", "path_planner"});
     ControllerParams p = golden::default_params(policy_of(f, default_policy));
@@ -196,6 +218,7 @@ ControllerParams params_from_json(const json& j, Policy default_policy, const st
     if (f.has("velocity_selector"))
         read_selector(f.member("velocity_selector"), f.path("velocity_selector"), p.vs);
     if (f.has("path_planner")) read_planner(f.member("path_planner"), f.path("path_planner"), p.planner);
+    p.r2_levels = read_r2_levels(f, p.r2_levels, p.vs.rvo.speeds);
 
     p.normalise();
     return p;

@@ -18,6 +18,7 @@ ControllerParams default_params(Policy policy) {
         p.um.t_frac_bits = 0;
         p.r2 = Q10_22::from_raw(0x318FC);  // R = 0.22 m
         p.r2_reached = p.r2;               // the thesis has one radius
+        p.r2_levels.clear();
         p.right_hand_rule = false;
     }
     p.normalise();
@@ -155,7 +156,8 @@ class Controller {
   private:
     // Checks candidates together (one batch of UM, then one batch of CD);
     // returns the index of the first that collides with nobody, or n.
-    std::size_t first_free(const Velocity* cand, std::size_t n) {
+    // level[k]: candidate k's speed level (rvo; nullptr: r2 unchanged).
+    std::size_t first_free(const Velocity* cand, std::size_t n, const uint16_t* level = nullptr) {
         std::vector<UpdateUnitIn> um_in(n);
         std::vector<UpdateUnitOut> um_out(n);
         for (std::size_t k = 0; k < n; ++k) um_in[k] = {me_.x, me_.y, cand[k].vx, cand[k].vy, me_.ax, me_.ay, p_.t};
@@ -168,7 +170,12 @@ class Controller {
         std::vector<CollisionUnitOut> cd_out(n * m);
         for (std::size_t k = 0; k < n; ++k) {
             if (um_out[k].overflow) ovf_.raise();
-            for (std::size_t o = 0; o < m; ++o) cd_in[k * m + o] = pair_input(um_out[k], others_[o]);
+            for (std::size_t o = 0; o < m; ++o) {
+                CollisionUnitIn& in = cd_in[k * m + o];
+                in = pair_input(um_out[k], others_[o]);
+                if (level != nullptr && level[k] < p_.r2_levels.size())
+                    in.r2 = Q10_22::from_raw(std::min(in.r2.raw(), p_.r2_levels[level[k]].raw()));
+            }
         }
         dp_.collision_units(cd_in.data(), cd_out.data(), n * m);
         for (std::size_t k = 0; k < n; ++k) {
@@ -264,7 +271,8 @@ class Controller {
         const PlannerVelocity pref = plan(cmd_.biased);
         // Candidate 0 is the preferred velocity itself; the selector's table
         // gives the rest, nearest first. Up to max_iterations selector calls.
-        const std::size_t table = rvo_candidate_rom(p_.vs.rvo).size();
+        const std::vector<RvoCandidate>& rom = rvo_candidate_rom(p_.vs.rvo);
+        const std::size_t table = rom.size();
         const std::size_t limit = std::min<std::size_t>(table, std::size_t{p_.max_iterations} + 1);
         const std::size_t batch = std::max<std::size_t>(1, p_.candidates_per_batch);
         for (std::size_t first = 0; first < limit; first += batch) {
@@ -287,7 +295,10 @@ class Controller {
                 cand[k] = {vs_out[v].vx, vs_out[v].vy};
                 ++v;
             }
-            const std::size_t hit = first_free(cand.data(), n);
+            std::vector<uint16_t> level(n);
+            for (std::size_t k = 0; k < n; ++k)
+                level[k] = first + k == 0 ? static_cast<uint16_t>(p_.vs.rvo.speeds) : rom[first + k].speed_num;
+            const std::size_t hit = first_free(cand.data(), n, level.data());
             if (hit < n) {
                 cmd_.iterations = static_cast<uint16_t>(first + hit);
                 return commit(cand[hit], first + hit > 0);

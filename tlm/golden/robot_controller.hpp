@@ -18,7 +18,8 @@
 //             predictions with current velocities); against a robot that has
 //             reached its target (it will not move) the plain v' - v_j.
 //     the CD's r2 is r2, or r2_reached against a robot that has reached its
-//     target (rvo: a smaller margin, so robots pass between parked ones).
+//     target (rvo: a smaller margin, so robots pass between parked ones);
+//     rvo: at most r2_levels[k] for a candidate at speed level k < speeds.
 //   no candidate free within the bound: safe fallback, stop (counted).
 //   neighbours: the CD checks candidates against robot i's neighbours only
 //     (neighbour_select.hpp: the k nearest within a radius, from the sampled
@@ -42,6 +43,12 @@
 
 namespace mrca::golden {
 
+// The rvo default of ControllerParams::r2_levels (4 speed levels).
+inline std::vector<fixed::Q10_22> rvo_r2_levels() {
+    return {fixed::Q10_22::from_raw(241592), fixed::Q10_22::from_raw(251761), fixed::Q10_22::from_raw(305765),
+            fixed::Q10_22::from_raw(365009)};
+}
+
 struct ControllerParams {
     Policy policy = Policy::rvo;
     uint16_t t = 26;                   // UM prediction time (raw)
@@ -50,6 +57,15 @@ struct ControllerParams {
     // Against a robot that has reached its target: it stands still, so only
     // my own latency and tracking error need a margin. (0.29 m)^2.
     fixed::Q10_22 r2_reached = fixed::Q10_22::from_raw(352741);
+    // rvo: the radius^2 against a candidate slower than the preferred speed.
+    // Entry k is speed level k of vs.rvo.speeds (0: the stop; k: k/speeds of
+    // the preferred speed), k < speeds; the preferred speed has r2. A slow
+    // candidate needs less of the margin, which covers the distance the
+    // wheels lag behind a command and grows with speed. Each pair takes the
+    // smaller of its level's and r2 (r2_reached against a parked robot).
+    // Empty: r2 at every speed. Defaults: 0.24 m stopping, then 0.245,
+    // 0.27 and 0.295 m at a quarter, a half and three quarters.
+    std::vector<fixed::Q10_22> r2_levels = rvo_r2_levels();
     CollisionUnitParams cd;            // policy copied from `policy` by normalise()
     CordicParams cordic;
     VelocitySelectorParams vs;         // policy copied from `policy` by normalise()
