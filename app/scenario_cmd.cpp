@@ -57,9 +57,10 @@ Closest closest_pair(const scenario::Scenario& s, bool targets) {
 
 // A scene whose robots start closer than the rvo policy's collision radius
 // (r2), or whose targets are closer than its radius against a parked robot
-// (r2_reached), is legal but gives the policy no collision-free command
-// there: say so on stderr, one line each (the circle's ring stops growing
-// at the floor, so a circle of more than ~235 robots starts that way).
+// (r2_reached), is legal but leaves the policy only its slower candidates
+// there (r2_levels): say so on stderr, one line each (the circle's ring
+// stops growing at the floor, so a circle of more than ~235 robots starts
+// that way).
 void warn_if_crowded(const scenario::Scenario& s) {
     const golden::ControllerParams p = golden::default_params(golden::Policy::rvo);
     for (bool targets : {false, true}) {
@@ -69,7 +70,8 @@ void warn_if_crowded(const scenario::Scenario& s) {
         char line[320];
         std::snprintf(line, sizeof line,
                       "mrca scenario: warning: robots %d and %d %s %.4f m apart, inside the rvo policy's %s of "
-                      "%.4f m (%s): there it finds no collision-free command; fewer robots or more room avoid that",
+                      "%.4f m (%s): there only its slower candidates can be free (r2_levels); fewer robots or more "
+                      "room avoid that",
                       s.robots[c.a].id, s.robots[c.b].id, targets ? "have targets" : "start", c.d,
                       targets ? "radius against a parked robot" : "collision radius", r,
                       targets ? "r2_reached" : "r2");
