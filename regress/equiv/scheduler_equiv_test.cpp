@@ -49,13 +49,7 @@
 
 namespace {
 
-namespace golden = mrca::golden;
-namespace axis = mrca::axis;
-namespace eq = mrca::equiv;
-using axis::Bytes;
-using golden::Policy;
-using golden::RobotState;
-using namespace mrca::equiv::step_bench;
+using namespace mrca::equiv::step_bench;  // its aliases: golden, axis, eq, Bytes, Policy, RobotState
 
 constexpr std::size_t kNmax = 8;  // the models' NMax
 constexpr std::size_t kStateBytes = mrca::system::kStateBytes;

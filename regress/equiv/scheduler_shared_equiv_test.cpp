@@ -50,8 +50,7 @@
 
 namespace {
 
-namespace eq = mrca::equiv;
-using namespace mrca::equiv::step_bench;
+using namespace mrca::equiv::step_bench;  // its aliases: golden, axis, eq, Bytes, Policy, RobotState
 
 constexpr std::size_t kStateBytes = mrca::system::kStateBytes;
 constexpr std::size_t kCommandBytes = mrca::system::kCommandBytes;
