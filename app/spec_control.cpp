@@ -247,7 +247,10 @@ std::vector<BitField> state_map() {
             *f[k] = fixed::Q5_11::from_raw(-1);
             return system::pack_states({r});
         }));
-    m.push_back(probe("free_steps", "uint16, collision-free steps so far (thesis path planner)", [] {
+    m.push_back(probe("free_steps",
+                      "uint16, thesis: collision-free steps so far (path planner after K); "
+                      "rvo: steps waited, then the detour's count",
+                      [] {
         golden::RobotState r;
         r.free_steps = 0xFFFF;
         return system::pack_states({r});
@@ -267,7 +270,7 @@ std::vector<BitField> command_map() {
     m.push_back(probe("vx", "Q5.11 m/s, commanded", one([](golden::RobotCommand& c) { c.vx = fixed::Q5_11::from_raw(-1); })));
     m.push_back(probe("vy", "Q5.11 m/s, commanded", one([](golden::RobotCommand& c) { c.vy = fixed::Q5_11::from_raw(-1); })));
     m.push_back(probe("iterations", "uint16, selector calls", one([](golden::RobotCommand& c) { c.iterations = 0xFFFF; })));
-    m.push_back(probe("free_steps", "uint16, updated collision-free step count",
+    m.push_back(probe("free_steps", "uint16, the updated count (thesis: collision-free steps; rvo: steps waited or on the detour)",
                       one([](golden::RobotCommand& c) { c.free_steps = 0xFFFF; })));
     m.push_back(probe("reached", "flag: stopped at its target", one([](golden::RobotCommand& c) { c.reached = true; })));
     m.push_back(probe("avoided", "flag: the preferred velocity collided", one([](golden::RobotCommand& c) { c.avoided = true; })));

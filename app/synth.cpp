@@ -499,6 +499,14 @@ std::vector<std::pair<std::string, long>> controller_params(const golden::Contro
             v.emplace_back("R2Level" + std::to_string(k),
                            k < p.r2_levels.size() ? static_cast<long>(p.r2_levels[k].raw()) : 0xFFFFFFFFL);
     }
+    // The detour's constants, likewise only when not the defaults.
+    const golden::ControllerParams d = golden::default_params(golden::Policy::rvo);
+    if (p.policy == golden::Policy::rvo && (p.wait_steps != d.wait_steps || p.detour_steps != d.detour_steps ||
+                                            p.planner.detour_bias.raw() != d.planner.detour_bias.raw())) {
+        v.emplace_back("WaitSteps", p.wait_steps);
+        v.emplace_back("DetourSteps", p.detour_steps);
+        v.emplace_back("DetourBias", p.planner.detour_bias.raw());
+    }
     return v;
 }
 

@@ -46,7 +46,7 @@ inline std::vector<golden::RobotState> random_states(std::mt19937_64& rng, std::
         r.ay = metres(uniform(rng, -0.1, 0.1));
         r.tx = metres(uniform(rng, -side / 2, side / 2));
         r.ty = metres(uniform(rng, -side / 2, side / 2));
-        r.free_steps = static_cast<uint16_t>(rng() % 12);
+        r.free_steps = static_cast<uint16_t>(rng() % 16);  // thesis K = 8; rvo detour 5..14
     }
     return s;
 }

@@ -174,9 +174,10 @@ class AcceleratorTop(unittest.TestCase):
 
     def test_known_step_cycles(self):
         # Three robots, seed 1 of random_steps: the TLM's cycles for its
-        # first three steps (checked by hand against `mrca eval step --impl tlm`).
+        # first three steps (checked by hand against `mrca eval step --impl tlm`;
+        # the third was 179 before rvo's detour, which its random free_steps start).
         got = top("rvo", random_steps(1, 3, 3))
-        self.assertEqual([g["cycles"] for g in got], [2951, 89, 179])
+        self.assertEqual([g["cycles"] for g in got], [2951, 89, 134])
 
     def test_all_at_targets(self):
         # Every robot at its target: prediction, barrier, command; the cycle

@@ -270,10 +270,16 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
     # radius (r2_reached = r2, no r2_levels) every gap is closed and the
     # robot is still on its way round at 18 s.
     def gap_scene(self):
-        robots = [{"id": k + 8, "start": [0.0, 0.62 * k], "target": [0.0, 0.62 * k]} for k in range(-8, 9)]
-        robots.append({"id": 17, "start": [-2.0, 0.31], "target": [2.0, 0.31]})
-        return self.write_scene({"name": "gap", "duration_s": 18, "control_period_s": 0.1, "robots": robots},
-                                "gap.json")
+        return self.parked_wall_scene("gap", 8, 0.62, 0.31, 18)
+
+    # 2 * half + 1 robots parked on x = 0, `spacing` apart, and one more
+    # (the last id) driving 4 m along y = lane across them.
+    def parked_wall_scene(self, name, half, spacing, lane, duration_s):
+        robots = [{"id": k + half, "start": [0.0, spacing * k], "target": [0.0, spacing * k]}
+                  for k in range(-half, half + 1)]
+        robots.append({"id": 2 * half + 1, "start": [-2.0, lane], "target": [2.0, lane]})
+        return self.write_scene({"name": name, "duration_s": duration_s, "control_period_s": 0.1, "robots": robots},
+                                name + ".json")
 
     def test_rvo_drives_through_a_gap_between_parked_robots_its_moving_margin_would_not_fit(self):
         for world in ("kinematic", "ode"):
@@ -291,6 +297,27 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
         run = self.run_ok(self.gap_scene(), "--world", "kinematic", "--config", config)
         self.assert_outcome(run, 17, 0)
         self.assertFalse(run.summary["robots"][-1]["reached"])
+
+    # Seven robots parked 0.40 m apart across the way: the 0.18 m gaps are
+    # too narrow for a 0.22 m robot, so robot 7 must go round the wall.
+    # Without the detour it stops at the wall and waits there for good.
+    def wall_scene(self):
+        return self.parked_wall_scene("wall", 3, 0.4, 0.0, 30)
+
+    def test_rvo_detour_leads_a_robot_round_a_wall_of_parked_robots_it_would_wait_at_for_good(self):
+        for world in ("kinematic", "ode"):
+            with self.subTest(world=world):
+                run = self.run_ok(self.wall_scene(), "--world", world)
+                self.assert_outcome(run, 8, 0)
+                me = run.summary["robots"][-1]
+                self.assertLess(me["arrival_s"], 26.0)  # measured 23.5 s (discs), 22.9 s (ODE)
+                self.assertGreater(me["path_length_m"], 5.0)  # round the wall's end, 1.4 m off the line
+        off = self.write_scene({"wait_steps": 0}, "no_detour.json")
+        run = self.run_ok(self.wall_scene(), "--world", "kinematic", "--config", off)
+        self.assert_outcome(run, 7, 0)
+        me = run.summary["robots"][-1]
+        self.assertFalse(me["reached"])
+        self.assertLess(me["path_length_m"], 2.0)  # it got to the wall and stayed
 
     def test_head_on_rvo_turn_then_drive_wheels_no_contact(self):
         # The thesis' wheel controller stops to turn at every command change:

@@ -523,6 +523,13 @@ class RtlSwapTest(mrca_unittest.SceneCase):
         with open(levels, "w") as f:
             json.dump({"r2_levels": []}, f)
         self.assert_bad(["--config", levels, "--rtl", CONTROL], "--rtl controller,scheduler:", "r2_levels")
+        # A detour other than the one the models are verilated with.
+        for key, doc in (("wait_steps", {"wait_steps": 3}), ("detour_steps", {"detour_steps": 20}),
+                         ("detour_bias", {"path_planner": {"detour_bias": 6434}})):
+            path = os.path.join(self.tmp, key + ".json")
+            with open(path, "w") as f:
+                json.dump(doc, f)
+            self.assert_bad(["--config", path, "--rtl", CONTROL], "--rtl controller,scheduler:", key)
 
     def test_rtl_swap_error_selector_with_shared_cordic(self):
         # The RTL selector's CORDIC cores are its own; where TLM selectors share

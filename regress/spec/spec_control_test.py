@@ -104,8 +104,9 @@ class SimulatorTest(ControlCase):
             # the target checker not inclusive: a robot exactly on the tolerance is not at its target
             ("scheduler_target_check.v", "assign reached = (sum <= TolSq);", "assign reached = (sum < TolSq);",
              ["accelerator", "scheduler"]),
-            # the collision-free step counter counts two
-            ("robot_controller.v", "me_fs + 16'd1;", "me_fs + 16'd2;", ["accelerator", "scheduler", "robot_controller"]),
+            # rvo's detour counter counts two
+            ("robot_controller.v", "{1'b0, me_fs} + 17'd1;", "{1'b0, me_fs} + 17'd2;",
+             ["accelerator", "scheduler", "robot_controller"]),
         ]
         for f, old, new, blocks in mutations:
             path = os.path.join(pkg, "rtl", f)

@@ -585,13 +585,15 @@ class StepNeighbours(EvalTestCase):
     def test_step_with_every_robot_selected_reproduces_the_recorded_commands(self):
         # steps_random.*expected.jsonl were recorded before neighbour selection
         # existed, and before rvo had its own radius against parked robots
-        # (r2_reached: the rvo file holds r2_reached = r2) and its radii by
-        # speed level (r2_levels: the file holds one radius); the default
+        # (r2_reached: the rvo file holds r2_reached = r2), its radii by
+        # speed level (r2_levels: the file holds one radius) and its detour
+        # (wait_steps 0: none, and free_steps the collision-free count); the default
         # neighbour parameters and parameters that select every robot through
         # the selection path must both reproduce them.
         with open(os.path.join(VECTORS, "steps_random.jsonl")) as f:
             inp = f.read()
-        for policy, name, radius in (("rvo", "steps_random.expected.jsonl", {"r2_reached": 429496, "r2_levels": []}),
+        for policy, name, radius in (("rvo", "steps_random.expected.jsonl",
+                                      {"r2_reached": 429496, "r2_levels": [], "wait_steps": 0}),
                                      ("thesis", "steps_random.thesis.expected.jsonl", {})):
             with open(os.path.join(VECTORS, name)) as f:
                 expected = f.read()
@@ -636,12 +638,28 @@ class Config(EvalTestCase):
         self.assertEqual(list(cfg), ["policy", "t", "t_frac_bits", "r2", "r2_reached", "r2_levels", "tau_q8_8",
                                      "target_tolerance",
                                      "free_steps_k", "max_iterations", "candidates_per_batch",
+                                     "wait_steps", "detour_steps",
                                      "right_hand_rule", "near_r2", "cordic", "velocity_selector",
                                      "path_planner"])
         self.assertEqual(list(cfg["cordic"]), ["iterations", "guard_bits", "coarse_rotation", "gain_compensation"])
         self.assertEqual(list(cfg["velocity_selector"]), ["magnitude_step", "magnitude_min", "magnitude_reset",
                                                           "phase_step", "speeds", "headings"])
-        self.assertEqual(list(cfg["path_planner"]), ["v_max", "gain_q8_8", "bias"])
+        self.assertEqual(list(cfg["path_planner"]), ["v_max", "gain_q8_8", "bias", "detour_bias"])
+
+    def test_detour_keys_out_of_range_are_refused_naming_the_key(self):
+        for doc, needle in (('{"detour_steps": 0}', "detour_steps"), ('{"wait_steps": 65536}', "wait_steps"),
+                            ('{"wait_steps": -1}', "wait_steps"),
+                            ('{"path_planner": {"detour_bias": 30000}}', "path_planner.detour_bias")):
+            path = write_temp(doc)
+            try:
+                p = run(["eval", "um", "--config", path], [UM_4_1])
+                self.assertEqual(p.returncode, 2, doc)
+                self.assertIn(needle, p.stderr, doc)
+                self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+            finally:
+                os.unlink(path)
+        cfg = json.loads(self.dump())
+        self.assertEqual((cfg["wait_steps"], cfg["detour_steps"], cfg["path_planner"]["detour_bias"]), (5, 10, 12868))
 
     def test_r2_levels_of_another_length_than_the_speed_levels_is_refused_naming_both(self):
         for doc, needles in (('{"r2_levels": [1, 2]}', ["r2_levels", "2 entries", "velocity_selector.speeds 4"]),

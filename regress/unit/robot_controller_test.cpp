@@ -112,7 +112,9 @@ TEST(RobotController, FarApartRobotsAreCommandedStraightAtTheirTargets) {
     for (Policy policy : {Policy::rvo, Policy::thesis}) {
         ControllerParams p = default_params(policy);
         std::vector<RobotState> s = policy == Policy::rvo ? crossing : parallel;
-        for (RobotState& r : s) r.free_steps = p.free_steps_k;  // thesis: planner active
+        // thesis: planner active (rvo's free_steps count waits: 0, no detour)
+        if (policy == Policy::thesis)
+            for (RobotState& r : s) r.free_steps = p.free_steps_k;
         const StepResult out = accelerator_step(s, p);
         for (std::size_t i = 0; i < s.size(); ++i) {
             const RobotCommand& c = out.commands[i];
@@ -453,4 +455,69 @@ TEST(RobotController, RvoPairRadiusIsTheSmallerOfTheRobotsAndTheCandidatesSpeedL
         }
     }
     EXPECT_GE(levels_seen.size(), 4u);  // the preferred (-1) and several levels below it
+}
+
+// rvo detour: after wait_steps steps stopped short of its target a robot
+// heads detour_bias (90 degrees) right of it for detour_steps steps; the
+// count travels in free_steps and wraps to 0 when the detour ends.
+TEST(RobotController, RvoRobotThatWaitedWaitStepsHeadsRightOfItsTargetUntilTheDetourEnds) {
+    const ControllerParams p = default_params(Policy::rvo);
+    ASSERT_EQ(p.wait_steps, 5);
+    ASSERT_EQ(p.detour_steps, 10);
+    auto alone = [&](uint16_t count, const ControllerParams& q) {
+        RobotState r = at(0, 0, 0, 0, 3, 0);
+        r.free_steps = count;
+        return accelerator_step({r}, q).commands[0];
+    };
+    const double v = p.planner.v_max.raw();
+    const RobotCommand before = alone(4, p);  // not yet: straight at the target, and moving clears the count
+    EXPECT_NEAR(before.vx.raw(), v, 2.0);
+    EXPECT_NEAR(before.vy.raw(), 0, 2.0);
+    EXPECT_EQ(before.free_steps, 0);
+    for (uint16_t count : {5, 9, 13}) {
+        const RobotCommand d = alone(count, p);
+        EXPECT_NEAR(d.vx.raw(), 0, 2.0) << count;
+        EXPECT_NEAR(d.vy.raw(), -v, 2.0) << count;  // 90 degrees to the right
+        EXPECT_FALSE(d.avoided) << count;            // the detour heading is the preferred velocity
+        EXPECT_EQ(d.free_steps, count + 1) << count;
+    }
+    const RobotCommand last = alone(14, p);  // the detour's tenth step
+    EXPECT_NEAR(last.vy.raw(), -v, 2.0);
+    EXPECT_EQ(last.free_steps, 0);
+    ControllerParams never = p;
+    never.wait_steps = 0;
+    const RobotCommand off = alone(9, never);
+    EXPECT_NEAR(off.vx.raw(), v, 2.0);
+    EXPECT_EQ(off.free_steps, 10);  // no detour: the collision-free count, as before it existed
+}
+
+// A robot whose every candidate ahead runs into a robot standing 0.26 m in
+// front of it stops (the stop comes before the sideways candidates), and
+// the stop counts; the detour then leads it sideways past. (Without the
+// right-hand rule: its 20 degrees would already let the robot slide by.)
+TEST(RobotController, RvoBlockedRobotCountsItsStopsAndDetoursAfterWaitSteps) {
+    ControllerParams p = default_params(Policy::rvo);
+    p.right_hand_rule = false;
+    auto blocked = [&](uint16_t count) {
+        std::vector<RobotState> s = {at(0, 0, 0, 0, 3, 0), at(0.26, 0, 0, 0, 0.26, 4)};
+        s[0].free_steps = count;
+        return accelerator_step(s, p).commands[0];
+    };
+    for (uint16_t count : {0, 3, 4}) {
+        const RobotCommand c = blocked(count);
+        EXPECT_TRUE(c.avoided) << count;
+        EXPECT_FALSE(c.fallback) << count;
+        EXPECT_EQ(c.vx.raw(), 0) << count;
+        EXPECT_EQ(c.vy.raw(), 0) << count;
+        EXPECT_EQ(c.free_steps, count + 1) << count;
+    }
+    const RobotCommand d = blocked(5);
+    EXPECT_LT(d.vy.raw(), -100);  // on its way round, to the right
+    EXPECT_LE(d.vx.raw(), 0);     // not into robot 1
+    EXPECT_EQ(d.free_steps, 6);
+
+    ControllerParams thesis = default_params(Policy::thesis);  // thesis: free_steps still counts free steps
+    std::vector<RobotState> s = {at(0, 0, 0, 0, 3, 0)};
+    s[0].free_steps = 5;
+    EXPECT_EQ(accelerator_step(s, thesis).commands[0].free_steps, 6);
 }

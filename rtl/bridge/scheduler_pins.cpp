@@ -106,6 +106,12 @@ std::string control_params_difference(const golden::ControllerParams& given, con
     if (p.planner.v_max.raw() != d.planner.v_max.raw()) return differs("v_max", p.planner.v_max.raw(), d.planner.v_max.raw());
     if (p.planner.gain_q8_8 != d.planner.gain_q8_8) return differs("gain_q8_8", p.planner.gain_q8_8, d.planner.gain_q8_8);
     if (p.planner.bias.raw() != d.planner.bias.raw()) return differs("bias", p.planner.bias.raw(), d.planner.bias.raw());
+    if (p.policy == golden::Policy::rvo) {  // the detour (thesis has none)
+        if (p.wait_steps != d.wait_steps) return differs("wait_steps", p.wait_steps, d.wait_steps);
+        if (p.detour_steps != d.detour_steps) return differs("detour_steps", p.detour_steps, d.detour_steps);
+        if (p.planner.detour_bias.raw() != d.planner.detour_bias.raw())
+            return differs("detour_bias", p.planner.detour_bias.raw(), d.planner.detour_bias.raw());
+    }
     if (golden::rvo_candidate_rom(p.vs.rvo).size() != golden::rvo_candidate_rom(d.vs.rvo).size())
         return "the rvo candidate table (the RTL scheduler is verilated with the default one)";
     const SchedulerKey key(p);

@@ -73,6 +73,9 @@ module accelerator #(
   parameter integer VMax            = 819,
   parameter integer GainQ8_8        = 256,
   parameter integer Bias            = 2860,
+  parameter integer WaitSteps       = 5,        // rvo detour (robot_controller.v)
+  parameter integer DetourSteps     = 10,
+  parameter integer DetourBias      = 12868,
   parameter integer RvoTable        = 65,
   parameter integer Tolerance       = 102,
   parameter integer SchedulerCycles = 2,
@@ -199,7 +202,8 @@ module accelerator #(
     .NMax(NMax), .Policy(Policy), .T(T), .R2(R2), .R2Reached(R2Reached), .R2Level0(R2Level0), .R2Level1(R2Level1),
     .R2Level2(R2Level2), .R2Level3(R2Level3), .NearR2(NearR2), .FreeStepsK(FreeStepsK),
     .MaxIterations(MaxIterations), .RightHandRule(RightHandRule), .VMax(VMax), .GainQ8_8(GainQ8_8),
-    .Bias(Bias), .RvoTable(RvoTable), .Tolerance(Tolerance), .SchedulerCycles(SchedulerCycles), .TargetCheckers(TargetCheckers),
+    .Bias(Bias), .WaitSteps(WaitSteps), .DetourSteps(DetourSteps), .DetourBias(DetourBias),
+    .RvoTable(RvoTable), .Tolerance(Tolerance), .SchedulerCycles(SchedulerCycles), .TargetCheckers(TargetCheckers),
     .NbrSelect(NbrSelect), .NbrMaxNeighbours(NbrMaxNeighbours), .NbrRadius(NbrRadius),
     .NbrRadiusNone(NbrRadiusNone), .NbrLanes(NbrLanes), .NbrGridBits(NbrGridBits), .CtrlOverlap(CtrlOverlap)
   ) u_scheduler (

@@ -93,6 +93,12 @@ module robot_controller #(
   parameter integer VMax          = 819,      // Q5.11 m/s
   parameter integer GainQ8_8      = 256,      // 1/s, unsigned Q8.8
   parameter integer Bias          = 2860,     // Fix16_13 rad (20 degrees)
+  // rvo detour: after WaitSteps steps stopped short of the target (0: never),
+  // head DetourBias right of the target for DetourSteps steps; the count
+  // travels in free_steps (WaitSteps 0: the collision-free count, as thesis).
+  parameter integer WaitSteps     = 5,        // steps
+  parameter integer DetourSteps   = 10,       // steps
+  parameter integer DetourBias    = 12868,    // Fix16_13 rad (90 degrees)
   parameter integer RvoTable      = 65,       // rvo_candidate_rom(default).size()
   parameter integer Select        = 0,        // 1: candidates checked against `neighbours` only
   parameter integer Overlap       = 0,        // 1: planner beside the prediction (controller_schedule "overlapped")
@@ -326,6 +332,9 @@ module robot_controller #(
   localparam [31:0]  Limit32 = Limit;
   localparam [31:0]  Gain32  = GainQ8_8;
   localparam [31:0]  Bias32  = Bias;
+  localparam [31:0]  DBias32 = DetourBias;
+  localparam [31:0]  Wait32  = WaitSteps;
+  localparam [31:0]  WaitEnd = WaitSteps + DetourSteps;   // 17 bits suffice
   localparam [31:0]  Index32 = Index;
   localparam [31:0]  Ctrl32  = Controllers;
   localparam [15:0]  Stride  = Ctrl32[15:0];   // Shared: the next robot of this controller
@@ -420,6 +429,8 @@ module robot_controller #(
   wire signed [15:0] me_tx = me_w[111:96];
   wire signed [15:0] me_ty = me_w[127:112];
   wire        [15:0] me_fs = me_w[143:128];
+  // rvo detour: this robot waited WaitSteps steps (golden detouring()).
+  wire               detour = (Policy == 1) && (WaitSteps != 0) && (me_fs >= Wait32[15:0]);
   wire               me_reached = me_w[144];
   // The robot of this step (the requests' TUSER) and whether it exists.
   wire        [15:0] me_id = (Shared == 0) ? Index32[15:0] : me_id_q;
@@ -587,7 +598,8 @@ module robot_controller #(
   wire signed [38:0] vmax_w  = $signed({23'd0, VMaxC32[15:0]});
   wire        [15:0] speed   = (spd_g < vmax_w) ? spd_g[15:0] : VMaxC32[15:0];
   wire signed [17:0] ph_raw  = $signed({{2{bearing_q[15]}}, bearing_q}) -
-                               (biased_q ? $signed({{2{Bias32[15]}}, Bias32[15:0]}) : 18'sd0);
+                               (detour   ? $signed({{2{DBias32[15]}}, DBias32[15:0]}) :
+                                biased_q ? $signed({{2{Bias32[15]}}, Bias32[15:0]}) : 18'sd0);
   wire signed [17:0] ph_w    = (ph_raw > Pi) ? ph_raw - TwoPi :
                                (ph_raw < -Pi) ? ph_raw + TwoPi : ph_raw;
   wire        [15:0] phase   = ph_w[15:0];
@@ -651,12 +663,22 @@ module robot_controller #(
   // Commands.
   wire [15:0] fs_inc = (me_fs == 16'hffff) ? 16'hffff : me_fs + 16'd1;
   wire        avoided = (iter_q != 16'd0);
+  // rvo: the count a command carries (golden waited()): on a detour it
+  // counts on and wraps to 0 at WaitSteps + DetourSteps; otherwise a stop
+  // (the table's speed level 0, or the fallback) counts and moving clears it.
+  wire [16:0] fs_next = {1'b0, me_fs} + 17'd1;
+  wire [15:0] fs_detour = (fs_next >= WaitEnd[16:0]) ? 16'd0 : fs_next[15:0];
+  // (Thesis, and rvo with WaitSteps 0: the collision-free count.)
+  wire        waits = (Policy == 1) && (WaitSteps != 0);
+  wire [15:0] fs_commit = !waits ? (avoided ? 16'd1 : fs_inc) :
+                          detour ? fs_detour : (avoided && lvl_num == 16'd0) ? fs_inc : 16'd0;
+  wire [15:0] fs_fallback = !waits ? 16'd0 : detour ? fs_detour : fs_inc;
   // The last CD request may transfer at the edge that takes the batch's last
   // result (a unit with a combinational path): its saturation still counts.
   wire        ovf_now = ovf_q | (cd_hs & recip_ovf & (state_q == S_CD));
   wire [79:0] cmd_commit = {11'd0, ovf_now, biased_q, 1'b0, avoided, 1'b0,
-                            avoided ? 16'd1 : fs_inc, iter_q, cand_vy_q, cand_vx_q};
-  wire [79:0] cmd_fallback = {11'd0, ovf_now, biased_q, 1'b1, 1'b0, 1'b0, 16'd0, iter_q, 32'd0};
+                            fs_commit, iter_q, cand_vy_q, cand_vx_q};
+  wire [79:0] cmd_fallback = {11'd0, ovf_now, biased_q, 1'b1, 1'b0, 1'b0, fs_fallback, iter_q, 32'd0};
   wire [79:0] cmd_idle = {15'd0, 1'b1, me_fs, 16'd0, 32'd0};
 
   // --- Shared: read waits, the robot loop, the memory ports ------------------
@@ -700,7 +722,8 @@ module robot_controller #(
                   s_axis_translate_tdata[CordicTranslateDoutW-1:CordicTranslateDoutOverflowLsb+1],
                   s_axis_rotate_tdata[CordicRotateDoutW-1:CordicRotateDoutOverflowLsb+1],
                   st_j[143:32], dir_x[16:13], dir_y[16:13], spd_g[38:16], rot_x4[2:0], rot_y4[2:0],
-                  spd_p[7:0], dist_sh[20], ph_w[17:16], T32[31:16], Gain32[31:16], Bias32[31:16],
+                  spd_p[7:0], dist_sh[20], ph_w[17:16], T32[31:16], Gain32[31:16], Bias32[31:16], DBias32[31:16], Wait32[31:16],
+                  WaitEnd[31:17],
                   VMaxC32[31:16], Index32[31:16], MaxIt32[31:16], Limit32[31:16],
                   K32[31:16], NMax32[31:17], nb_first[16], nb_next[16],
                   Ctrl32[31:16], Read32[31:7], nb_idx_inc[3]};

@@ -82,6 +82,9 @@ module scheduler #(
   parameter integer VMax            = 819,      // Q5.11 m/s, planner speed limit
   parameter integer GainQ8_8        = 256,      // 1/s, planner gain
   parameter integer Bias            = 2860,     // Fix16_13 rad, right-hand rule bias
+  parameter integer WaitSteps       = 5,        // rvo detour (robot_controller.v)
+  parameter integer DetourSteps     = 10,
+  parameter integer DetourBias      = 12868,
   parameter integer RvoTable        = 65,       // rvo candidate ROM entries
   // The scheduler's own.
   parameter integer Tolerance       = 102,      // Q5.11 m, target checker (5 cm)
@@ -513,6 +516,9 @@ module scheduler #(
         .VMax         (VMax),
         .GainQ8_8     (GainQ8_8),
         .Bias         (Bias),
+        .WaitSteps    (WaitSteps),
+        .DetourSteps  (DetourSteps),
+        .DetourBias   (DetourBias),
         .RvoTable     (RvoTable),
         .Select       (NbrSelect),
         .Overlap      (CtrlOverlap)

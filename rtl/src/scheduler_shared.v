@@ -73,6 +73,9 @@ module scheduler_shared #(
   parameter integer VMax            = 819,
   parameter integer GainQ8_8        = 256,
   parameter integer Bias            = 2860,
+  parameter integer WaitSteps       = 5,        // rvo detour (robot_controller.v)
+  parameter integer DetourSteps     = 10,
+  parameter integer DetourBias      = 12868,
   parameter integer RvoTable        = 65,
   parameter integer Tolerance       = 102,      // Q5.11 m, target checker (5 cm)
   // Neighbour selection, as scheduler.v's (golden NeighbourSelectParams; off: every robot).
@@ -337,6 +340,9 @@ module scheduler_shared #(
         .VMax         (VMax),
         .GainQ8_8     (GainQ8_8),
         .Bias         (Bias),
+        .WaitSteps    (WaitSteps),
+        .DetourSteps  (DetourSteps),
+        .DetourBias   (DetourBias),
         .RvoTable     (RvoTable),
         .Select       (NbrSelect),
         .Overlap      (0),

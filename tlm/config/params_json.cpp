@@ -46,6 +46,7 @@ ordered_json planner_json(const golden::PathPlannerParams& pp) {
     j["v_max"] = pp.v_max.raw();
     j["gain_q8_8"] = pp.gain_q8_8;
     j["bias"] = pp.bias.raw();
+    j["detour_bias"] = pp.detour_bias.raw();
     return j;
 }
 
@@ -88,10 +89,11 @@ void read_selector(const json& j, const std::string& path, golden::VelocitySelec
 
 void read_planner(const json& j, const std::string& path, golden::PathPlannerParams& pp) {
     Fields f(j, path);
-    f.only({"v_max", "gain_q8_8", "bias"});
+    f.only({"v_max", "gain_q8_8", "bias", "detour_bias"});
     if (f.has("v_max")) pp.v_max = fx::Q5_11::from_raw(static_cast<int16_t>(f.integer("v_max", 0, kOneQ5_11)));
     pp.gain_q8_8 = static_cast<uint16_t>(f.integer_or("gain_q8_8", 0, UINT16_MAX, pp.gain_q8_8));
     pp.bias = phase(f, "bias", pp.bias);
+    pp.detour_bias = phase(f, "detour_bias", pp.detour_bias);
 }
 
 Policy policy_of(const Fields& f, Policy default_policy) {
@@ -178,6 +180,8 @@ ordered_json to_json(const ControllerParams& p) {
     j["free_steps_k"] = p.free_steps_k;
     j["max_iterations"] = p.max_iterations;
     j["candidates_per_batch"] = p.candidates_per_batch;
+    j["wait_steps"] = p.wait_steps;
+    j["detour_steps"] = p.detour_steps;
     j["right_hand_rule"] = p.right_hand_rule;
     j["near_r2"] = p.near_r2.raw();
     // Written only when they select: at the defaults every file (and every
@@ -197,7 +201,8 @@ ordered_json to_json(const ControllerParams& p) {
 ControllerParams params_from_json(const json& j, Policy default_policy, const std::string& path) {
     Fields f(j, path);
     f.only({"policy", "t", "t_frac_bits", "r2", "r2_reached", "r2_levels", "tau_q8_8", "target_tolerance", "free_steps_k",
-            "max_iterations", "candidates_per_batch", "right_hand_rule", "near_r2", "neighbour_radius",
+            "max_iterations", "candidates_per_batch", "right_hand_rule", "near_r2", "wait_steps", "detour_steps",
+            "neighbour_radius",
             "max_neighbours", "cordic", "velocity_selector", "path_planner"});
     ControllerParams p = golden::default_params(policy_of(f, default_policy));
 
@@ -213,6 +218,8 @@ ControllerParams params_from_json(const json& j, Policy default_policy, const st
     p.candidates_per_batch = u16_or(f, "candidates_per_batch", 1, p.candidates_per_batch);
     p.right_hand_rule = boolean_or(f, "right_hand_rule", p.right_hand_rule);
     p.near_r2 = q10_22_or(f, "near_r2", p.near_r2);
+    p.wait_steps = u16_or(f, "wait_steps", 0, p.wait_steps);
+    p.detour_steps = u16_or(f, "detour_steps", 1, p.detour_steps);
     read_neighbours(f, p.nbr);
     if (f.has("cordic")) read_cordic(f.member("cordic"), f.path("cordic"), p.cordic);
     if (f.has("velocity_selector"))

@@ -44,14 +44,14 @@ PlannerDirection path_planner_direction(Q5_11 x, Q5_11 y, Q5_11 tx, Q5_11 ty, Co
     return d;
 }
 
-PlannerVelocity path_planner_velocity(const PlannerDirection& d, bool bias_right,
+PlannerVelocity path_planner_velocity(const PlannerDirection& d, Fix16_13 bias,
                                       const PathPlannerParams& p, CordicPort& cordic) {
     Overflow ovf;
     // speed = min(v_max, gain * distance), in Fix16_14 m/s.
     const int64_t distance = int64_t{d.distance.raw()} << d.shift;
     const int64_t v_max = fixed::clamp_raise(int64_t{p.v_max.raw()} * 8, 0, 16384, ovf);
     const int64_t speed = std::min(v_max, (distance * p.gain_q8_8) >> 8);
-    const int32_t phase = d.bearing.raw() - (bias_right ? p.bias.raw() : 0);
+    const int32_t phase = d.bearing.raw() - bias.raw();
 
     PlannerVelocity v;
     v.speed = Fix16_14::from_raw(static_cast<int16_t>(speed));

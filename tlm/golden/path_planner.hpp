@@ -25,6 +25,7 @@ struct PathPlannerParams {
     fixed::Q5_11 v_max = fixed::Q5_11::from_raw(819);     // 0.40 m/s; wheels top out at 0.42
     uint16_t gain_q8_8 = 256;                              // 1/s: speed = gain * distance near the target
     fixed::Fix16_13 bias = fixed::Fix16_13::from_raw(2860);  // 20 degrees, right-hand rule
+    fixed::Fix16_13 detour_bias = fixed::Fix16_13::from_raw(12868);  // 90 degrees: rvo detour (robot_controller.hpp)
 };
 
 struct PlannerDirection {
@@ -51,7 +52,8 @@ struct PlannerVelocity {
     bool overflow = false;
 };
 
-PlannerVelocity path_planner_velocity(const PlannerDirection& d, bool bias_right,
+// bias: subtracted from the bearing (to the right): 0, `bias` or `detour_bias`.
+PlannerVelocity path_planner_velocity(const PlannerDirection& d, fixed::Fix16_13 bias,
                                       const PathPlannerParams& p, CordicPort& cordic);
 
 }  // namespace mrca::golden

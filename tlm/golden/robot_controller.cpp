@@ -99,6 +99,11 @@ bool planner_runs(const RobotState& me, const ControllerParams& p) {
     return p.policy == Policy::rvo || me.free_steps >= p.free_steps_k;
 }
 
+// rvo detour: has robot `me` waited wait_steps steps (or is it on its way round)?
+bool detouring(const RobotState& me, const ControllerParams& p) {
+    return p.policy == Policy::rvo && p.wait_steps != 0 && me.free_steps >= p.wait_steps;
+}
+
 bool right_hand_rule_runs(const ControllerParams& p, std::size_t robots) {
     return p.policy == Policy::rvo && p.right_hand_rule && robots > 1;
 }
@@ -218,8 +223,8 @@ class Controller {
         cmd_.free_steps = 0;
     }
 
-    PlannerVelocity plan(bool bias_right) {
-        const PlannerVelocity v = path_planner_velocity(direction(), bias_right, p_.planner, dp_);
+    PlannerVelocity plan(Fix16_13 bias) {
+        const PlannerVelocity v = path_planner_velocity(direction(), bias, p_.planner, dp_);
         if (v.overflow) ovf_.raise();
         return v;
     }
@@ -247,7 +252,7 @@ class Controller {
     void run_thesis() {
         Velocity cand{me_.vx, me_.vy};
         if (planner_runs(me_, p_)) {
-            const PlannerVelocity v = plan(false);
+            const PlannerVelocity v = plan(Fix16_13{});
             cand = {v.vx, v.vy};
         }
         bool collided = false;
@@ -266,9 +271,24 @@ class Controller {
         }
     }
 
+    // rvo with a detour: the count this command carries (RobotState::
+    // free_steps). A detour counts on and ends after detour_steps; otherwise
+    // stopping counts (saturating) and moving clears it. (wait_steps 0: the
+    // collision-free count of commit() and fall_back(), as thesis keeps it.)
+    uint16_t waited(bool stopped) const {
+        const uint32_t next = uint32_t{me_.free_steps} + 1;
+        if (detouring(me_, p_))
+            return next >= uint32_t{p_.wait_steps} + p_.detour_steps ? 0 : static_cast<uint16_t>(next);
+        return stopped ? static_cast<uint16_t>(std::min<uint32_t>(next, UINT16_MAX)) : 0;
+    }
+
     void run_rvo() {
+        // The right-hand rule senses on a detour too (same calls, same order).
         cmd_.biased = someone_close_ahead();
-        const PlannerVelocity pref = plan(cmd_.biased);
+        const Fix16_13 bias = detouring(me_, p_) ? p_.planner.detour_bias
+                              : cmd_.biased      ? p_.planner.bias
+                                                 : Fix16_13{};
+        const PlannerVelocity pref = plan(bias);
         // Candidate 0 is the preferred velocity itself; the selector's table
         // gives the rest, nearest first. Up to max_iterations selector calls.
         const std::vector<RvoCandidate>& rom = rvo_candidate_rom(p_.vs.rvo);
@@ -301,11 +321,14 @@ class Controller {
             const std::size_t hit = first_free(cand.data(), n, level.data());
             if (hit < n) {
                 cmd_.iterations = static_cast<uint16_t>(first + hit);
-                return commit(cand[hit], first + hit > 0);
+                commit(cand[hit], first + hit > 0);
+                if (p_.wait_steps != 0) cmd_.free_steps = waited(first + hit > 0 && rom[first + hit].speed_num == 0);
+                return;
             }
         }
         cmd_.iterations = static_cast<uint16_t>(limit - 1);
         fall_back();
+        if (p_.wait_steps != 0) cmd_.free_steps = waited(true);
     }
 
     std::size_t i_;

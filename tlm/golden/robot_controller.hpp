@@ -21,6 +21,12 @@
 //     target (rvo: a smaller margin, so robots pass between parked ones);
 //     rvo: at most r2_levels[k] for a candidate at speed level k < speeds.
 //   no candidate free within the bound: safe fallback, stop (counted).
+//   rvo detour: a robot that has stopped short of its target (the stop
+//     candidate or the fallback) for wait_steps steps in a row heads
+//     detour_bias right of its target (instead of the right-hand rule's
+//     bias) for the next detour_steps steps, then aims at its target again.
+//     A crowd in which every robot waits for the others turns into a
+//     roundabout. The count travels in free_steps (rvo: steps waited).
 //   neighbours: the CD checks candidates against robot i's neighbours only
 //     (neighbour_select.hpp: the k nearest within a radius, from the sampled
 //     positions), in id order; the defaults select every other robot.
@@ -75,6 +81,8 @@ struct ControllerParams {
     uint16_t max_iterations = 80;      // selector calls per robot per step
     uint16_t candidates_per_batch = 1; // rvo candidates checked together (timing only)
     bool right_hand_rule = true;       // rvo only
+    uint16_t wait_steps = 5;           // rvo: steps stopped before a detour (0: never, free_steps as thesis)
+    uint16_t detour_steps = 10;        // rvo: steps of a detour (heading planner.detour_bias)
     fixed::Q10_22 near_r2 = fixed::Q10_22::from_raw(1u << 22);  // (1 m)^2, right-hand rule range
     NeighbourSelectParams nbr;         // candidates checked against these robots (default: all)
 
@@ -92,7 +100,11 @@ ControllerParams default_params(Policy policy);
 struct RobotState {
     fixed::Q5_11 x, y, vx, vy, ax, ay;  // sampled state
     fixed::Q5_11 tx, ty;                // target
-    uint16_t free_steps = 0;            // collision-free steps so far (thesis path planner)
+    // thesis: collision-free steps so far (path planner after K);
+    // rvo: steps waited (stopped short of the target) in a row, then
+    // wait_steps .. wait_steps + detour_steps - 1 during a detour
+    // (wait_steps 0: no detour, and the collision-free count as thesis).
+    uint16_t free_steps = 0;
 };
 
 struct RobotCommand {
@@ -103,7 +115,7 @@ struct RobotCommand {
     bool biased = false;     // rvo right-hand rule applied
     bool overflow = false;   // some result saturated while computing this command
     uint16_t iterations = 0; // selector calls
-    uint16_t free_steps = 0; // updated collision-free step count
+    uint16_t free_steps = 0; // the updated count (RobotState::free_steps)
 };
 
 struct StepCounters {
