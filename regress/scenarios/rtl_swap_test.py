@@ -139,11 +139,15 @@ class RtlSwapTest(mrca_unittest.SceneCase):
     # each robot's 4 nearest within 2 m.
     NEIGHBOURS = {"max_neighbours": 4, "neighbour_radius": 4096}
 
-    def neighbour_config(self):
-        path = os.path.join(self.tmp, "neighbours.json")
+    # A JSON file `name` in the test's directory holding `doc`.
+    def write_json(self, name, doc):
+        path = os.path.join(self.tmp, name)
         with open(path, "w") as f:
-            json.dump(self.NEIGHBOURS, f)
+            json.dump(doc, f)
         return path
+
+    def neighbour_config(self):
+        return self.write_json("neighbours.json", self.NEIGHBOURS)
 
     def test_rtl_swap_circle_8_neighbour_selection_identical_trajectories(self):
         self.assert_swap_invisible(self.scene("circle", "--robots", "8"), ["--config", self.neighbour_config()],
@@ -182,9 +186,7 @@ class RtlSwapTest(mrca_unittest.SceneCase):
                 self.assertGreater(fewer, 0, "selection never saved a collision-unit check at n=8")
 
     def test_rtl_swap_error_neighbour_selection_not_built(self):
-        cfg = os.path.join(self.tmp, "k3.json")
-        with open(cfg, "w") as f:
-            json.dump({"max_neighbours": 3, "neighbour_radius": 4096}, f)
+        cfg = self.write_json("k3.json", {"max_neighbours": 3, "neighbour_radius": 4096})
         self.assert_bad(["--config", cfg, "--rtl", CONTROL], "--rtl controller,scheduler:",
                         "max_neighbours 3, neighbour_radius 4096", "Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4")
 
@@ -225,10 +227,7 @@ class RtlSwapTest(mrca_unittest.SceneCase):
                           "cordic": {"mapping": "shared", "count": 2, "micro_architecture": "parallel"}}
 
     def write_arch(self, arch):
-        path = os.path.join(self.tmp, arch["name"] + ".json")
-        with open(path, "w") as f:
-            json.dump(arch, f)
-        return path
+        return self.write_json(arch["name"] + ".json", arch)
 
     def test_rtl_swap_shared_controllers_circle_12_identical_trajectories(self):
         self.assert_swap_invisible(self.scene("circle", "--robots", "12"),
@@ -274,9 +273,7 @@ class RtlSwapTest(mrca_unittest.SceneCase):
         sys.path.insert(0, os.path.join(HERE, "..", "..", "explore"))
         from mrca_explore.workload import circle_steps, random_steps as crowd
         lines = crowd(1, 256, 1) + circle_steps(1, 256, 10).splitlines(keepends=True)[-1]
-        cfg = os.path.join(self.tmp, "k8.json")
-        with open(cfg, "w") as f:
-            json.dump({"max_neighbours": 8, "neighbour_radius": 4096}, f)
+        cfg = self.write_json("k8.json", {"max_neighbours": 8, "neighbour_radius": 4096})
         args = ["--arch", os.path.join(ARCH, "swarm_256_16_controllers.json"), "--config", cfg]
         gold = subprocess.run([MRCA, "eval", "step", "--config", cfg], input=lines, capture_output=True, text=True,
                               timeout=600)
@@ -492,14 +489,10 @@ class RtlSwapTest(mrca_unittest.SceneCase):
         scene9 = self.scene("circle", "--robots", "9")
         self.assert_bad([scene9, "--rtl", CONTROL], "9 robots", "at most 8")
         arch = {"name": "slow-decisions", "controller_cycles": 2}
-        path = os.path.join(self.tmp, "slow_decisions.json")
-        with open(path, "w") as f:
-            json.dump(arch, f)
+        path = self.write_json("slow_decisions.json", arch)
         self.assert_bad(["--arch", path, "--rtl", "all"], "--rtl controller,scheduler:", "controller_cycles 2")
         # The bridge's schedulers have a target checker per robot.
-        shared = os.path.join(self.tmp, "shared_checkers.json")
-        with open(shared, "w") as f:
-            json.dump({"name": "shared-checkers", "target_checkers": 2}, f)
+        shared = self.write_json("shared_checkers.json", {"name": "shared-checkers", "target_checkers": 2})
         self.assert_bad(["--arch", shared, "--rtl", CONTROL], "--rtl controller,scheduler:", "target_checkers 2")
         # Shared controllers: a Verilated shape (C, state_read_cycles, policy,
         # neighbour selection, dispatch), at most its NMax robots.
@@ -514,21 +507,15 @@ class RtlSwapTest(mrca_unittest.SceneCase):
                         "neighbour selection max_neighbours 4, neighbour_radius 4096, lanes 2")
         self.assert_bad([self.scene("circle", "--robots", "17"), "--arch", self.write_arch(four), "--rtl", CONTROL],
                         "17 robots", "at most 16")
-        cfg = os.path.join(self.tmp, "iters.json")
-        with open(cfg, "w") as f:
-            json.dump({"max_iterations": 40}, f)
+        cfg = self.write_json("iters.json", {"max_iterations": 40})
         self.assert_bad(["--config", cfg, "--rtl", CONTROL], "--rtl controller,scheduler:", "max_iterations 40")
         # Radii by speed level other than the ones the models are verilated with.
-        levels = os.path.join(self.tmp, "levels.json")
-        with open(levels, "w") as f:
-            json.dump({"r2_levels": []}, f)
+        levels = self.write_json("levels.json", {"r2_levels": []})
         self.assert_bad(["--config", levels, "--rtl", CONTROL], "--rtl controller,scheduler:", "r2_levels")
         # A detour other than the one the models are verilated with.
         for key, doc in (("wait_steps", {"wait_steps": 3}), ("detour_steps", {"detour_steps": 20}),
                          ("detour_bias", {"path_planner": {"detour_bias": 6434}})):
-            path = os.path.join(self.tmp, key + ".json")
-            with open(path, "w") as f:
-                json.dump(doc, f)
+            path = self.write_json(key + ".json", doc)
             self.assert_bad(["--config", path, "--rtl", CONTROL], "--rtl controller,scheduler:", key)
 
     def test_rtl_swap_error_selector_with_shared_cordic(self):
@@ -544,22 +531,17 @@ class RtlSwapTest(mrca_unittest.SceneCase):
     def test_rtl_swap_error_unsupported_parameters(self):
         # latency/ii overrides: the RTL has the micro-architecture's own timing.
         arch = {"name": "slow-um", "update_unit": {"micro_architecture": "iterative", "latency": 12, "ii": 12}}
-        path = os.path.join(self.tmp, "slow.json")
-        with open(path, "w") as f:
-            json.dump(arch, f)
+        path = self.write_json("slow.json", arch)
         self.assert_bad(["--arch", path, "--rtl", "um"], "--rtl um:", "latency 12", "overrides")
         # collision-unit stages this build has no Verilated model of (6 and 3 only).
         arch = {"name": "cd-4", "collision_unit": {"micro_architecture": "pipelined", "stages": 4}}
-        with open(path, "w") as f:
-            json.dump(arch, f)
+        path = self.write_json("slow.json", arch)
         self.assert_bad(["--arch", path, "--rtl", "cd"], "--rtl cd:", "stages 4", "Stages=3")
         # tau not 1024, t_frac_bits not 0/8: no Verilated variant for them.
         for doc, opt, needle in (({"tau_q8_8": 512}, "cd", "tau 512"), ({"t_frac_bits": 4}, "um", "t_frac_bits 4"),
                                  ({"cordic": {"iterations": 12}}, "cordic", "iterations 12"),
                                  ({"cordic": {"guard_bits": 4}}, "vs", "velocity_selector RTL")):
-            cfg = os.path.join(self.tmp, "params.json")
-            with open(cfg, "w") as f:
-                json.dump(doc, f)
+            cfg = self.write_json("params.json", doc)
             self.assert_bad(["--config", cfg, "--rtl", opt], "--rtl %s:" % opt, needle)
             # the same parameters run all-TLM
             p = mrca(["run", "--out", os.path.join(self.tmp, "ok"), "--no-plot", "--log-level", "error",

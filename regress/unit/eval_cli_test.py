@@ -55,6 +55,12 @@ write_temp = mrca_unittest.write_temp
 
 
 class EvalTestCase(unittest.TestCase):
+    # A parameter file holding `text`, removed after the test.
+    def config(self, text):
+        path = write_temp(text)
+        self.addCleanup(os.unlink, path)
+        return path
+
     def eval_ok(self, block, lines, *args):
         p = run(["eval", block] + list(args), lines)
         self.assertEqual(p.returncode, 0, p.stderr)
@@ -447,11 +453,6 @@ def nbr_robots(*xy):
 
 
 class NeighbourSelect(EvalTestCase):
-    def config(self, text):
-        path = write_temp(text)
-        self.addCleanup(os.unlink, path)
-        return path
-
     def test_nbr_defaults_list_every_other_robot_nearest_first(self):
         (o,) = self.eval_ok("nbr", [nbr_robots((0, 0), (3000, 4000), (100, 0), (-4000, 3000))])
         self.assertEqual(list(o), ["neighbours"])
@@ -577,11 +578,6 @@ class NeighbourSelect(EvalTestCase):
 # ----------------------------------------------- neighbour defaults ----
 
 class StepNeighbours(EvalTestCase):
-    def config(self, text):
-        path = write_temp(text)
-        self.addCleanup(os.unlink, path)
-        return path
-
     def test_step_with_every_robot_selected_reproduces_the_recorded_commands(self):
         # steps_random.*expected.jsonl were recorded before neighbour selection
         # existed, and before rvo had its own radius against parked robots
@@ -650,14 +646,9 @@ class Config(EvalTestCase):
         for doc, needle in (('{"detour_steps": 0}', "detour_steps"), ('{"wait_steps": 65536}', "wait_steps"),
                             ('{"wait_steps": -1}', "wait_steps"),
                             ('{"path_planner": {"detour_bias": 30000}}', "path_planner.detour_bias")):
-            path = write_temp(doc)
-            try:
-                p = run(["eval", "um", "--config", path], [UM_4_1])
-                self.assertEqual(p.returncode, 2, doc)
-                self.assertIn(needle, p.stderr, doc)
-                self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
-            finally:
-                os.unlink(path)
+            p = run(["eval", "um", "--config", self.config(doc)], [UM_4_1])
+            self.assertEqual(p.returncode, 2, doc)
+            self.assert_one_error_line(p, needle)
         cfg = json.loads(self.dump())
         self.assertEqual((cfg["wait_steps"], cfg["detour_steps"], cfg["path_planner"]["detour_bias"]), (5, 10, 12868))
 
@@ -666,21 +657,13 @@ class Config(EvalTestCase):
                              ('{"velocity_selector": {"speeds": 8}}', ["r2_levels", "4 entries", "speeds 8"]),
                              ('{"r2_levels": [1, 2, -3, 4]}', ["r2_levels[2]"]),
                              ('{"r2_levels": 5}', ["r2_levels", "array"])):
-            path = write_temp(doc)
-            try:
-                p = run(["eval", "um", "--config", path], [UM_4_1])
-                self.assertEqual(p.returncode, 2, doc)
-                for n in needles:
-                    self.assertIn(n, p.stderr, doc)
-            finally:
-                os.unlink(path)
+            p = run(["eval", "um", "--config", self.config(doc)], [UM_4_1])
+            self.assertEqual(p.returncode, 2, doc)
+            self.assert_one_error_line(p, *needles)
         # [] is one radius at every speed; with 8 speed levels, 8 entries.
         for doc in ('{"r2_levels": []}', '{"velocity_selector": {"speeds": 8}, "r2_levels": [1,2,3,4,5,6,7,8]}'):
-            path = write_temp(doc)
-            try:
-                self.assertEqual(json.loads(self.dump("--config", path))["r2_levels"], json.loads(doc)["r2_levels"])
-            finally:
-                os.unlink(path)
+            self.assertEqual(json.loads(self.dump("--config", self.config(doc)))["r2_levels"],
+                             json.loads(doc)["r2_levels"])
 
     def test_config_file_policy_sets_defaults_unless_policy_is_given(self):
         path = write_temp('{"policy": "thesis", "tau_q8_8": 512}')
