@@ -429,8 +429,10 @@ module robot_controller #(
   wire signed [15:0] me_tx = me_w[111:96];
   wire signed [15:0] me_ty = me_w[127:112];
   wire        [15:0] me_fs = me_w[143:128];
-  // rvo detour: this robot waited WaitSteps steps (golden detouring()).
-  wire               detour = (Policy == 1) && (WaitSteps != 0) && (me_fs >= Wait32[15:0]);
+  // rvo with a detour (WaitSteps 0: none); this robot waited WaitSteps
+  // steps (golden detouring()).
+  wire               waits  = (Policy == 1) && (WaitSteps != 0);
+  wire               detour = waits && (me_fs >= Wait32[15:0]);
   wire               me_reached = me_w[144];
   // The robot of this step (the requests' TUSER) and whether it exists.
   wire        [15:0] me_id = (Shared == 0) ? Index32[15:0] : me_id_q;
@@ -669,7 +671,6 @@ module robot_controller #(
   wire [16:0] fs_next = {1'b0, me_fs} + 17'd1;
   wire [15:0] fs_detour = (fs_next >= WaitEnd[16:0]) ? 16'd0 : fs_next[15:0];
   // (Thesis, and rvo with WaitSteps 0: the collision-free count.)
-  wire        waits = (Policy == 1) && (WaitSteps != 0);
   wire [15:0] fs_commit = !waits ? (avoided ? 16'd1 : fs_inc) :
                           detour ? fs_detour : (avoided && lvl_num == 16'd0) ? fs_inc : 16'd0;
   wire [15:0] fs_fallback = !waits ? 16'd0 : detour ? fs_detour : fs_inc;
