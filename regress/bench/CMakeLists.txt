@@ -57,6 +57,19 @@ add_custom_target(peer_orca_bench
   USES_TERMINAL
   COMMENT "mrca run: rvo, thesis and ORCA on circles, random scenes, thesis scenes, head-on and crossing")
 
+# The closed loop at scale, given time: the circles of 64, 128 and 256 and
+# random dense scenes of 128 and 256 run up to 400 s of robot time, robots
+# home by the scene's duration and by then, makespan against the ideal
+# (docs/closed_loop.md "At scale, given time"; record in
+# regress/bench/results/scale_arrival/):
+#   cmake --build build --target scale_arrival_bench
+add_custom_target(scale_arrival_bench
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scale_arrival.py
+          --mrca $<TARGET_FILE:mrca> --out ${CMAKE_CURRENT_BINARY_DIR}/scale_arrival --ode-seeds 1
+  DEPENDS mrca
+  USES_TERMINAL
+  COMMENT "mrca run: rvo on circles of 64 to 256 and random dense scenes of 128 and 256, up to 400 s each")
+
 # The rvo policy in closed loop against one parameter, here the radius
 # against parked robots (docs/closed_loop.md "The margin against parked
 # robots"; record in regress/bench/results/policy_sweep_r2_reached/):

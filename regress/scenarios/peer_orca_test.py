@@ -3,7 +3,8 @@
 --quick scenes produce every row, and every number in the table is what the
 run's own summary.json says; --keep-rows joins an earlier run's rows. The
 policy sweep (regress/bench/policy_sweep.py) scores each value from its own
-runs.
+runs. The bench at scale (regress/bench/scale_arrival.py) counts robots home
+by the scene's own duration and by its longer limit from the runs.
 
 Usage: peer_orca_test.py MRCA_BINARY [TEST_NAME ...]
 """
@@ -18,11 +19,13 @@ sys.path.insert(0, os.path.join(HERE, "..", "common"))
 sys.path.insert(0, os.path.join(HERE, "..", "bench"))
 import mrca_unittest  # noqa: E402
 import peer_orca  # noqa: E402
+import scale_arrival  # noqa: E402
 
 MRCA = os.environ.get("MRCA_BIN", "")
 SCRIPT = os.path.join(HERE, "..", "bench", "peer_orca.py")
 SWEEP = os.path.join(HERE, "..", "bench", "policy_sweep.py")
 CLOSED_LOOP = os.path.join(HERE, "..", "bench", "run_closed_loop_bench.py")
+SCALE = os.path.join(HERE, "..", "bench", "scale_arrival.py")
 REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
 
 
@@ -85,6 +88,62 @@ class PeerOrcaTest(mrca_unittest.SceneCase):
         self.assertIsNone(m["makespan_s"])
         self.assertEqual(m["arrival_pct"], 50.0)
         self.assertAlmostEqual(m["ideal_s"], 10.0)
+
+    def test_scale_arrival_quick_runs_each_scene_to_its_limit_and_counts_home_by_the_scenes_duration(self):
+        out = os.path.join(self.tmp, "scale")
+        p = bench("--quick", "--out", out, "--jobs", "2", script=SCALE)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(os.path.join(out, "scale_arrival.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual({(r["scene"], r["world"]) for r in rows},
+                         {(s, w) for s in ("circle-8", "random-dense-16-s1") for w in peer_orca.WORLDS})
+        for r in rows:
+            with open(os.path.join(out, "scenes", r["scene"] + ".json")) as f:
+                scene_duration = json.load(f)["duration_s"]
+            with open(os.path.join(out, "runs", r["scene"], r["world"], "summary.json")) as f:
+                s = json.load(f)
+            self.assertEqual(s["duration_s"], 60.0, "the run was given the limit, not the scene's duration")
+            self.assertEqual(float(r["duration_s"]), scene_duration)
+            self.assertEqual(int(r["home"]), s["reached_count"], r)
+            self.assertEqual(int(r["home_by_duration"]),
+                             sum(1 for x in s["robots"] if x["reached"] and x["arrival_s"] <= scene_duration), r)
+            self.assertEqual(int(r["contacts"]), s["safety"]["physical_contacts"], r)
+            self.assertEqual(r["not_home"], " ".join(str(x["id"]) for x in s["robots"] if not x["reached"]))
+            # What users read it for: small scenes are all home, without contacts.
+            self.assertEqual(int(r["home"]), int(r["robots"]), r)
+            self.assertEqual(int(r["contacts"]), 0, r)
+            self.assertAlmostEqual(float(r["makespan_s"]), max(x["arrival_s"] for x in s["robots"]), places=3)
+        with open(os.path.join(out, "scale_arrival.md")) as f:
+            self.assertIn("| circle-8 | 8 | kinematic | 8/8 (", f.read())
+
+    def test_scale_arrival_row_counts_a_late_arrival_only_by_the_limit(self):
+        robots = [{"id": 0, "reached": True, "arrival_s": 10.0, "straight_line_m": 4.0, "path_ratio": 1.0},
+                  {"id": 1, "reached": True, "arrival_s": 50.0, "straight_line_m": 4.0, "path_ratio": 1.2},
+                  {"id": 2, "reached": False, "arrival_s": None, "straight_line_m": 4.0, "path_ratio": 2.0}]
+        summary = {"robots": robots, "safety": {"min_separation_m": 0.3, "physical_contacts": 0},
+                   "end_s": 100.0, "wall_s": 1.0, "real_time_factor": 100.0}
+        config = {"run": {"software_policy": {"max_speed_m_s": 0.4}}}
+        r = scale_arrival.row_of("s", "kinematic", summary, config, 30.0, 100.0)
+        self.assertEqual((r["home_by_duration"], r["home"], r["not_home"]), (1, 2, "2"))
+        self.assertIsNone(r["makespan_s"])
+        # Percentiles over every robot (nearest rank): the median is the
+        # second arrival, the 90th the robot that never came.
+        self.assertAlmostEqual(r["p50_ratio"], 50.0 / 10.0)
+        self.assertIsNone(r["p90_ratio"])
+        robots[2].update(reached=True, arrival_s=80.0)
+        r = scale_arrival.row_of("s", "kinematic", summary, config, 30.0, 100.0)
+        self.assertEqual((r["home"], r["not_home"]), (3, ""))
+        self.assertAlmostEqual(r["makespan_ratio"], 80.0 / 10.0)
+        self.assertAlmostEqual(r["p90_ratio"], 80.0 / 10.0)
+
+    def test_scale_arrival_bad_options_rejected_naming_the_option(self):
+        for args, option in ((["--seeds", "1,x"], "--seeds"), (["--ode-seeds", ""], "--ode-seeds"),
+                             (["--limit", "0"], "--limit"), (["--worlds", "moon"], "--worlds")):
+            with self.subTest(args=args):
+                p = bench("--out", os.path.join(self.tmp, "bad"), *args, script=SCALE)
+                self.assertEqual(p.returncode, 2, p.stderr)
+                self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+                self.assertIn(option, p.stderr)
 
     def test_keep_rows_joins_an_earlier_runs_rows_of_what_is_not_run_again(self):
         out = os.path.join(self.tmp, "kept")
