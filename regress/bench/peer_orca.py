@@ -142,6 +142,27 @@ def run_one(mrca, out, spec, world, policy, resume, model, extra=(), tag=None):
     return row
 
 
+def run_parallel(tool, jobs, run, progress, workers, t0):
+    """run(job) for every job, `workers` at a time, as the benches share it:
+    a line per finished run (progress(job, row), after "[k/n t s] "), a
+    failed run (RuntimeError) reported and the others go on. Returns the
+    rows in the order the runs finished and the number that failed."""
+    rows, failed = [], 0
+    with concurrent.futures.ThreadPoolExecutor(max_workers=workers) as pool:
+        futures = {pool.submit(run, j): j for j in jobs}
+        for k, fut in enumerate(concurrent.futures.as_completed(futures), 1):
+            try:
+                r = fut.result()
+            except RuntimeError as e:  # exit status 1 at the end
+                print(f"{tool}: run failed: {e}", file=sys.stderr, flush=True)
+                failed += 1
+                continue
+            rows.append(r)
+            print(f"[{k}/{len(jobs)} {time.monotonic() - t0:.0f} s] {progress(futures[fut], r)}",
+                  file=sys.stderr, flush=True)
+    return rows, failed
+
+
 def bad_option(tool, field, problem):
     """A bad command-line value: one line naming the option, exit 2."""
     print(f"{tool}: {field}: {problem}", file=sys.stderr)
@@ -426,23 +447,12 @@ def main():
     jobs.sort(key=lambda j: -j[0][2] * (1 + 5 * (j[1] == "ode")))
     print(f"peer_orca: {len(jobs)} runs ({len(specs)} scenes x {worlds} x {policies}), {a.jobs} at a time",
           file=sys.stderr)
-    rows, t0 = [], time.monotonic()
-    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
-        model = "timed" if a.timed else "golden"
-        futures = {pool.submit(run_one, a.mrca, a.out, *j, a.resume, model, extra): j for j in jobs}
-        failed = 0
-        for k, fut in enumerate(concurrent.futures.as_completed(futures), 1):
-            s, w, p = futures[fut]
-            try:
-                r = fut.result()
-            except RuntimeError as e:  # reported, the others go on; exit status 1 at the end
-                print(f"peer_orca: run failed: {e}", file=sys.stderr, flush=True)
-                failed += 1
-                continue
-            rows.append(r)
-            print(f"[{k}/{len(jobs)} {time.monotonic() - t0:.0f} s] {s[0]} {w} {p}: {r['arrived']}/{r['robots']} "
-                  f"arrived, makespan {fmt(r['makespan_s'], 1)} s, {r['contacts']} contacts ({r['wall_s']:.1f} s)",
-                  file=sys.stderr, flush=True)
+    t0 = time.monotonic()
+    model = "timed" if a.timed else "golden"
+    rows, failed = run_parallel(
+        "peer_orca", jobs, lambda j: run_one(a.mrca, a.out, *j, a.resume, model, extra),
+        lambda j, r: f"{j[0][0]} {j[1]} {j[2]}: {r['arrived']}/{r['robots']} arrived, makespan "
+                     f"{fmt(r['makespan_s'], 1)} s, {r['contacts']} contacts ({r['wall_s']:.1f} s)", a.jobs, t0)
     ran = {(s[0], w, p) for s, w, p in jobs}
     names = {s[0] for s in specs}
     kept = [r for r in kept if r["scene"] in names and (r["scene"], r["world"], r["policy"]) not in ran]

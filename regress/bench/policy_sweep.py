@@ -17,7 +17,6 @@ kinematic world and up to a minute in ODE at 64 robots.
   python3 regress/bench/policy_sweep.py --key r2_reached --values 429496,283535 --out out/sweep
 """
 import argparse
-import concurrent.futures
 import json
 import os
 import subprocess
@@ -129,22 +128,17 @@ def main():
     jobs.sort(key=lambda j: -j[0][2] * (1 + 5 * (j[1] == "ode")))  # long runs first
     print(f"policy_sweep: {len(jobs)} runs ({len(specs)} scenes x {worlds} x {len(values)} values of {a.key}), "
           f"{a.jobs} at a time", file=sys.stderr)
-    rows, failed, t0 = [], 0, time.monotonic()
-    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
-        futures = {pool.submit(peer_orca.run_one, a.mrca, a.out, s, w, "rvo", False, "golden",
-                               ["--config", configs[v]], f"{w}-{a.key}-{v}"): (s, w, v) for s, w, v in jobs}
-        for k, fut in enumerate(concurrent.futures.as_completed(futures), 1):
-            s, w, v = futures[fut]
-            try:
-                r = fut.result()
-            except RuntimeError as e:
-                print(f"policy_sweep: run failed: {e}", file=sys.stderr, flush=True)
-                failed += 1
-                continue
-            r["value"] = v
-            rows.append(r)
-            print(f"[{k}/{len(jobs)} {time.monotonic() - t0:.0f} s] {s[0]} {w} {a.key}={v}: "
-                  f"{r['arrived']}/{r['robots']} arrived, {r['contacts']} contacts", file=sys.stderr, flush=True)
+    def run(job):
+        s, w, v = job
+        r = peer_orca.run_one(a.mrca, a.out, s, w, "rvo", False, "golden", ["--config", configs[v]], f"{w}-{a.key}-{v}")
+        r["value"] = v
+        return r
+
+    t0 = time.monotonic()
+    rows, failed = peer_orca.run_parallel(
+        "policy_sweep", jobs, run,
+        lambda j, r: f"{j[0][0]} {j[1]} {a.key}={j[2]}: {r['arrived']}/{r['robots']} arrived, {r['contacts']} contacts",
+        a.jobs, t0)
     order = {s[0]: i for i, s in enumerate(specs)}
     rows.sort(key=lambda r: (values.index(r["value"]), peer_orca.WORLDS.index(r["world"]), order[r["scene"]]))
     peer_orca.write_rows(os.path.join(a.out, "policy_sweep.csv"), rows, ["value"] + peer_orca.COLUMNS)

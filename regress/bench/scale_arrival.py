@@ -25,7 +25,6 @@ commands as the timed one). Writes under --out:
   python3 regress/bench/scale_arrival.py --mrca build/app/mrca --out out/sa --quick   # seconds
 """
 import argparse
-import concurrent.futures
 import json
 import math
 import os
@@ -171,21 +170,12 @@ def main():
     jobs.sort(key=lambda j: -j[0][2] * (1 + 10 * (j[1] == "ode")))  # the longest first
     print(f"scale_arrival: {len(jobs)} runs, up to {limit:g} s of robot time each, {a.jobs} at a time",
           file=sys.stderr, flush=True)
-    rows, failed, t0 = [], 0, time.monotonic()
-    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
-        futures = {pool.submit(run_one, a.mrca, a.out, s, w, limit, extra): (s, w) for s, w in jobs}
-        for k, fut in enumerate(concurrent.futures.as_completed(futures), 1):
-            s, w = futures[fut]
-            try:
-                r = fut.result()
-            except RuntimeError as e:  # reported, the others go on; exit status 1 at the end
-                print(f"scale_arrival: run failed: {e}", file=sys.stderr, flush=True)
-                failed += 1
-                continue
-            rows.append(r)
-            print(f"[{k}/{len(jobs)} {time.monotonic() - t0:.0f} s] {s[0]} {w}: {r['home_by_duration']} home by "
-                  f"{r['duration_s']:g} s, {r['home']}/{r['robots']} by {r['end_s']:.1f} s, {r['contacts']} contacts "
-                  f"({r['wall_s']:.0f} s)", file=sys.stderr, flush=True)
+    t0 = time.monotonic()
+    rows, failed = peer_orca.run_parallel(
+        "scale_arrival", jobs, lambda j: run_one(a.mrca, a.out, *j, limit, extra),
+        lambda j, r: f"{j[0][0]} {j[1]}: {r['home_by_duration']} home by {r['duration_s']:g} s, "
+                     f"{r['home']}/{r['robots']} by {r['end_s']:.1f} s, {r['contacts']} contacts ({r['wall_s']:.0f} s)",
+        a.jobs, t0)
     order = {s[0]: i for i, s in enumerate(specs)}
     rows.sort(key=lambda r: (order[r["scene"]], peer_orca.WORLDS.index(r["world"])))
     peer_orca.write_rows(os.path.join(a.out, "scale_arrival.csv"), rows, COLUMNS)
@@ -201,6 +191,8 @@ def main():
                    "wall_s": round(time.monotonic() - t0, 1)}, f, indent=1)
         f.write("\n")
     print(f"scale_arrival: wrote {a.out}/scale_arrival.md, scale_arrival.csv, config.json", file=sys.stderr)
+    if failed:
+        print(f"scale_arrival: {failed} of {len(jobs)} runs failed (above); the tables leave them out", file=sys.stderr)
     return 1 if failed else 0
 
 
