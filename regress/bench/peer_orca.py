@@ -74,12 +74,16 @@ def scene_specs(max_robots, quick):
     for n in (8, 16, 32, 64, 128, 256):
         if n > max_robots:
             continue
-        for density, extra in (("sparse", []),
-                               ("dense", ["--spacing", "0.35", "--box", f"{max(1.0, 0.35 * math.sqrt(n)):.3f}"])):
-            for seed in (1, 2, 3):
-                specs.append((f"random-{density}-{n}-s{seed}", f"random-{density}", n,
-                              ["random", "--robots", str(n), "--seed", str(seed)] + extra))
+        specs += [random_spec(density, n, seed) for density in ("sparse", "dense") for seed in (1, 2, 3)]
     return specs
+
+
+def random_spec(density, n, seed):
+    """The comparison's random scene: sparse (mrca scenario's defaults) or
+    dense (starts and targets 0.35 m apart in a square of half side 0.35 sqrt(n))."""
+    extra = ["--spacing", "0.35", "--box", f"{max(1.0, 0.35 * math.sqrt(n)):.3f}"] if density == "dense" else []
+    return (f"random-{density}-{n}-s{seed}", f"random-{density}", n,
+            ["random", "--robots", str(n), "--seed", str(seed)] + extra)
 
 
 def v_max_of(config):
@@ -114,9 +118,18 @@ def metrics(summary, config):
 
 
 def run_one(mrca, out, spec, world, policy, resume, model, extra=(), tag=None):
-    """One `mrca run`; extra: more run arguments (e.g. --config), tag: the
-    run directory's name when it is not world-policy."""
+    """One `mrca run`, as a table row; extra: more run arguments (e.g.
+    --config), tag: the run directory's name when it is not world-policy."""
     name, family, _, _ = spec
+    summary, config = run_mrca(mrca, out, spec, world, policy, resume, model, extra, tag)
+    row = {"scene": name, "family": family, "world": world, "policy": policy}
+    row.update(metrics(summary, config))
+    return row
+
+
+def run_mrca(mrca, out, spec, world, policy, resume, model, extra=(), tag=None):
+    """One `mrca run` (run_one's arguments); returns its summary.json and config.json."""
+    name = spec[0]
     scene_file = os.path.join(out, "scenes", name + ".json")
     rundir = os.path.join(out, "runs", name, tag or f"{world}-{policy}")
     done = os.path.join(rundir, "done")
@@ -137,9 +150,7 @@ def run_one(mrca, out, spec, world, policy, resume, model, extra=(), tag=None):
         summary = json.load(f)
     with open(os.path.join(rundir, "config.json")) as f:
         config = json.load(f)
-    row = {"scene": name, "family": family, "world": world, "policy": policy}
-    row.update(metrics(summary, config))
-    return row
+    return summary, config
 
 
 def run_parallel(tool, jobs, run, progress, workers, t0):

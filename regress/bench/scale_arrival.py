@@ -43,15 +43,9 @@ COLUMNS = ["scene", "world", "robots", "duration_s", "limit_s", "home_by_duratio
 def scene_specs(seeds, quick):
     """(name, family, robots, mrca scenario arguments) of the bench."""
     if quick:
-        return [("circle-8", "circle", 8, ["circle", "--robots", "8"]),
-                ("random-dense-16-s1", "random-dense", 16,
-                 ["random", "--robots", "16", "--seed", "1", "--spacing", "0.35", "--box", "1.400"])]
+        return [("circle-8", "circle", 8, ["circle", "--robots", "8"]), peer_orca.random_spec("dense", 16, 1)]
     specs = [(f"circle-{n}", "circle", n, ["circle", "--robots", str(n)]) for n in (64, 128, 256)]
-    for n in (128, 256):
-        for seed in seeds:
-            specs.append((f"random-dense-{n}-s{seed}", "random-dense", n,
-                          ["random", "--robots", str(n), "--seed", str(seed), "--spacing", "0.35",
-                           "--box", f"{0.35 * math.sqrt(n):.3f}"]))
+    specs += [peer_orca.random_spec("dense", n, seed) for n in (128, 256) for seed in seeds]
     return specs
 
 
@@ -85,23 +79,13 @@ def row_of(name, world, summary, config, scene_duration, limit):
 
 
 def run_one(mrca, out, spec, world, limit, extra):
-    name = spec[0]
-    scene_file = os.path.join(out, "scenes", name + ".json")
-    with open(scene_file) as f:
+    """One run of spec for the limit (at least the scene's duration), as a table row."""
+    with open(os.path.join(out, "scenes", spec[0] + ".json")) as f:
         scene_duration = json.load(f)["duration_s"]
-    rundir = os.path.join(out, "runs", name, world)
-    cmd = [mrca, "run", scene_file, "--world", world, "--policy", "rvo", "--accelerator-model", "golden",
-           "--duration", f"{max(limit, scene_duration):g}", "--out", rundir, "--no-plot", "--trace-steps", "0",
-           "--log-level", "warning"] + list(extra)
-    p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if p.returncode != 0:
-        raise RuntimeError(f"{' '.join(cmd)}: exit {p.returncode}: {p.stderr.strip()}")
-    os.remove(os.path.join(rundir, "trajectories.csv"))  # megabytes at 256 robots; the summary is kept
-    with open(os.path.join(rundir, "summary.json")) as f:
-        summary = json.load(f)
-    with open(os.path.join(rundir, "config.json")) as f:
-        config = json.load(f)
-    return row_of(name, world, summary, config, scene_duration, max(limit, scene_duration))
+    limit = max(limit, scene_duration)
+    summary, config = peer_orca.run_mrca(mrca, out, spec, world, "rvo", False, "golden",
+                                         ["--duration", f"{limit:g}"] + list(extra), tag=world)
+    return row_of(spec[0], world, summary, config, scene_duration, limit)
 
 
 def markdown(rows):
