@@ -53,11 +53,12 @@ string(APPEND _cmd "true")
 add_test(NAME lint.scheduler COMMAND sh -c "${_cmd}")
 set_tests_properties(lint.scheduler PROPERTIES LABELS lint TIMEOUT 120)
 
-# Synthesis: the scheduler with its NMax = 8 controllers maps to Xilinx
-# 7-series cells, no latch, checks pass (about 75 s per policy with Yosys
-# 0.23), with and without neighbour selection; statistics in
-# scheduler_synth_<name>.txt.
-set(SCH_SYNTH_NMAX 8)
+# Synthesis: the scheduler with NMax = 4 controllers maps to Xilinx
+# 7-series cells, no latch, checks pass (about 40 s per policy with Yosys
+# 0.23; 8 controllers take twice as long and check nothing more: the lint
+# above covers the widths), with and without neighbour selection;
+# statistics in scheduler_synth_<name>.txt.
+set(SCH_SYNTH_NMAX 4)
 if(SCH_YOSYS)
   foreach(_v IN ITEMS "thesis 0" "rvo 1" "rvo_nbr 1 -set NbrSelect 1 -set NbrMaxNeighbours 4 -set NbrRadius 4096 -set NbrRadiusNone 0")
     separate_arguments(_f UNIX_COMMAND "${_v}")

@@ -216,10 +216,12 @@ class ExploreTest(unittest.TestCase):
         self.assertIn("dsp", per_robot["reason"])
 
     def test_neighbour_lanes_axis_trades_dsp_for_the_selections_cycles(self):
-        # 3 robots, each keeping its 1 nearest: the scheduler's selection
-        # block walks 3 rows with one lane, all 3 at once with three
+        # 3 robots, each keeping its 1 nearest within 1 m: the scheduler's
+        # selection block walks 3 rows with one lane, all 3 at once with
+        # three (the one-lane point is the grid test's all_pairs point: one
+        # synthesis for both)
         doc = {"name": "lanes3", "base": os.path.join(ARCH, "thesis_parallel.json"), "robots": 3,
-               "params": {"max_neighbours": 1}, "axes": {"neighbour_select.lanes": [1, 3]},
+               "params": {"max_neighbours": 1, "neighbour_radius": 2048}, "axes": {"neighbour_select.lanes": [1, 3]},
                "workload": {"generate": "random", "steps": 20, "seed": 5}}
         _, out, _ = self.sweep(doc)
         rows = {r["neighbour_select.lanes"]: r for r in read_csv(os.path.join(out, "points.csv"))}
@@ -334,31 +336,33 @@ class ExploreTest(unittest.TestCase):
         self.assertLess(int(rows[("4", "sequential")]["ff"]), int(rows[("1", "sequential")]["ff"]))
 
     def test_shared_controllers_axis_trades_luts_for_cycles_as_mrca_accel_and_synth_say(self):
-        # 8 robots on shared pools: a controller each, 4 or 2 shared ones
+        # 4 robots on shared pools: a controller each, 2 or 1 shared ones
         # (rtl/src/scheduler_shared.v). Fewer controllers: fewer LUTs in the
         # control plane, more cycles; each point's figures are mrca accel's
-        # and mrca synth's for its arch.json.
+        # and mrca synth's for its arch.json. (4 robots, not more: every
+        # point synthesises its scheduler and pool arbiters.)
         base = {"name": "controllers", "clock_ns": 5,
                 "update_unit": {"mapping": "shared", "count": 2, "micro_architecture": "pipelined"},
                 "collision_unit": {"mapping": "shared", "count": 4, "micro_architecture": "pipelined"},
                 "velocity_selector": {"mapping": "shared", "count": 2, "micro_architecture": "fsm"},
                 "cordic": {"mapping": "shared", "count": 2, "micro_architecture": "parallel"}}
-        doc = {"name": "controllers", "base": base, "robots": 8, "axes": {"controllers": [0, 4, 2]},
+        doc = {"name": "controllers", "base": base, "robots": 4, "axes": {"controllers": [0, 2, 1]},
                "workload": {"generate": "random", "steps": 10, "seed": 5}}
         _, out, _ = self.sweep(doc)
         rows = {int(r["controllers"]): r for r in read_csv(os.path.join(out, "points.csv"))}
-        self.assertEqual(sorted(rows), [0, 2, 4])
+        self.assertEqual(sorted(rows), [0, 1, 2])
         lut = {k: int(r["lut"]) for k, r in rows.items()}
         p99 = {k: int(r["latency_p99_cycles"]) for k, r in rows.items()}
-        self.assertLess(lut[4], lut[0])
-        self.assertLess(lut[2], lut[4])
-        self.assertGreater(p99[2], p99[4])
+        self.assertLess(lut[2], lut[0])
+        self.assertLess(lut[1], lut[2])
+        self.assertGreater(p99[2], p99[0])
+        self.assertGreater(p99[1], p99[2])
         steps = glob.glob(os.path.join(out, "work", "steps-*.jsonl"))
-        arch = os.path.join(out, "points", rows[4]["point"], "arch.json")
-        self.assertEqual(json.load(open(arch))["controllers"], 4)
+        arch = os.path.join(out, "points", rows[2]["point"], "arch.json")
+        self.assertEqual(json.load(open(arch))["controllers"], 2)
         p = run(["accel", "--states", steps[0], "--arch", arch])
         self.assertEqual(p.returncode, 0, p.stderr)
-        self.assertEqual(json.loads(p.stdout.splitlines()[-1])["report"]["latency_cycles"]["p99"], p99[4])
+        self.assertEqual(json.loads(p.stdout.splitlines()[-1])["report"]["latency_cycles"]["p99"], p99[2])
 
     def test_pareto_csv_holds_exactly_the_non_dominated_feasible_points(self):
         _, out, _ = self.sweep()

@@ -146,7 +146,8 @@ class GenerationTest(SpecCase):
 
     def test_jsonl_vectors_are_what_mrca_eval_prints_for_them(self):
         for policy in ["rvo", "thesis"]:
-            pkg = self.spec("--policy", policy, out="pkg_" + policy)
+            # rvo is the default: the suite's shared package
+            pkg = self.spec(*(["--policy", policy] if policy != "rvo" else []), out="pkg_" + policy)
             for block in BLOCKS:
                 for sub in (["translate", "rotate"] if block == "cordic" else [""]):
                     d = os.path.join(pkg, "vectors", block, sub)

@@ -22,8 +22,18 @@ ARCH = os.path.join(HERE, "..", "..", "arch")
 MRCA = os.environ.get("MRCA_BIN", "")
 
 
+# The regression's synth cache (regress/unit/cli.cmake): the synth tests'
+# variants are the explore fixture's, which fills it with what Yosys gives
+# (and checks that a cached result equals a fresh one). Unset: Yosys runs.
+SYNTH_CACHE = os.environ.get("MRCA_TEST_SYNTH_CACHE", "")
+
+
 def run(args, stdin_text="", timeout=120):
     return subprocess.run([MRCA] + args, input=stdin_text, capture_output=True, text=True, timeout=timeout)
+
+
+def synth(args, timeout=900):
+    return run(["synth"] + args + (["--cache", SYNTH_CACHE] if SYNTH_CACHE else []), timeout=timeout)
 
 
 def random_step(rng, n):
@@ -269,7 +279,7 @@ class TimedCli(unittest.TestCase):
         self.assertEqual(b["dsp"], 2, "the iterative update unit reuses two multipliers")
 
     def test_synth_all_every_block_synthesises_and_totals_for_n_robots(self):
-        p = run(["synth", "all", "--robots", "3"], timeout=900)
+        p = synth(["all", "--robots", "3"])
         self.assertEqual(p.returncode, 0, p.stderr)
         r = json.loads(p.stdout)
         blocks = {b["block"]: b for b in r["blocks"]}
@@ -301,11 +311,12 @@ class TimedCli(unittest.TestCase):
 
     def test_synth_scheduler_with_neighbour_selection_holds_the_block(self):
         # --config selecting neighbours: the scheduler is synthesised with
-        # NbrSelect and the block inside it (docs/rtl_scheduler.md).
-        cfg = write_temp(json.dumps({"max_neighbours": 2, "neighbour_radius": 4096}), ".json")
+        # NbrSelect and the block inside it (docs/rtl_scheduler.md). The
+        # nearest within 1 m: the explore suite's one-lane variant.
+        cfg = write_temp(json.dumps({"max_neighbours": 1, "neighbour_radius": 2048}), ".json")
         try:
-            p = run(["synth", "scheduler", "--robots", "3", "--config", cfg], timeout=900)
-            q = run(["synth", "neighbour_select", "--robots", "3"], timeout=900)
+            p = synth(["scheduler", "--robots", "3", "--config", cfg])
+            q = synth(["neighbour_select", "--robots", "3"])
         finally:
             os.remove(cfg)
         self.assertEqual(p.returncode, 0, p.stderr)
@@ -314,7 +325,7 @@ class TimedCli(unittest.TestCase):
         (nbr,) = json.loads(q.stdout)["blocks"]
         params = sched["parameters"]
         self.assertEqual((params["NMax"], params["NbrSelect"], params["NbrMaxNeighbours"], params["NbrRadius"],
-                          params["NbrRadiusNone"]), (3, 1, 2, 4096, 0))
+                          params["NbrRadiusNone"]), (3, 1, 1, 2048, 0))
         self.assertEqual(nbr["parameters"], {"NMax": 3, "MaxNeighbours": 8})
         for k in ("lut", "ff", "dsp"):
             self.assertGreaterEqual(sched[k], nbr[k], k)
