@@ -55,14 +55,9 @@ foreach(_v IN ITEMS "rvo ${_rvo} ${_thesis_parallel}"
     OPT_FAST -O2)
 endforeach()
 
-mrca_add_python_tests(${CMAKE_CURRENT_SOURCE_DIR}/accelerator_top_test.py accelerator_top equiv 900)
 # The suite finds the top's executable through ACCELERATOR_TOP.
-file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/accelerator_top_test.py _defs REGEX "^    def test_[A-Za-z0-9_]+\\(self")
-foreach(_def IN LISTS _defs)
-  string(REGEX REPLACE "^    def (test_[A-Za-z0-9_]+)\\(.*" "\\1" _tname "${_def}")
-  set_tests_properties(accelerator_top.${_tname} PROPERTIES
-    ENVIRONMENT "ACCELERATOR_TOP=$<TARGET_FILE:accelerator_top>")
-endforeach()
+mrca_add_python_tests(${CMAKE_CURRENT_SOURCE_DIR}/accelerator_top_test.py accelerator_top equiv 900
+  ENVIRONMENT "ACCELERATOR_TOP=$<TARGET_FILE:accelerator_top>")
 
 # Lint: both policies, NMax 1, 2, 8, both micro-architectures of every unit,
 # fewer collision units than robots; the shared variants (all_shared and
