@@ -173,6 +173,7 @@ ordered_json command_json(const golden::RobotCommand& c) {
     j["fallback"] = c.fallback;
     j["biased"] = c.biased;
     j["overflow"] = c.overflow;
+    if (c.made_way) j["made_way"] = true;  // only with make_way on: other outputs stay as they were
     j["iterations"] = c.iterations;
     j["free_steps"] = c.free_steps;
     return j;

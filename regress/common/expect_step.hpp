@@ -25,6 +25,7 @@ inline void expect_same(const golden::StepResult& want, const system::StepOutcom
         ASSERT_EQ(a.avoided, b.avoided) << where << " robot " << i;
         ASSERT_EQ(a.biased, b.biased) << where << " robot " << i;
         ASSERT_EQ(a.overflow, b.overflow) << where << " robot " << i;
+        ASSERT_EQ(a.made_way, b.made_way) << where << " robot " << i;
     }
     const golden::StepCounters &x = want.counters, &y = got.result.counters;
     ASSERT_EQ(x.um_ops, y.um_ops) << where;

@@ -521,3 +521,95 @@ TEST(RobotController, RvoBlockedRobotCountsItsStopsAndDetoursAfterWaitSteps) {
     s[0].free_steps = 5;
     EXPECT_EQ(accelerator_step(s, thesis).commands[0].free_steps, 6);
 }
+
+namespace {
+
+// Robot 0 on a detour (free_steps = wait_steps) towards (3, 0); robot 1
+// parked where it stands.
+StepResult detour_past_parked(double px, double py, uint16_t count, const ControllerParams& p) {
+    std::vector<RobotState> s = {at(0, 0, 0, 0, 3, 0), at(px, py, 0, 0, px, py)};
+    s[0].free_steps = count;
+    s[1].free_steps = 7;
+    return accelerator_step(s, p);
+}
+
+ControllerParams make_way_on() {
+    ControllerParams p = default_params(Policy::rvo);
+    p.make_way.enabled = true;
+    return p;
+}
+
+}  // namespace
+
+TEST(RobotController, MakeWayParkedRobotStepsAsideSquareToTheDetouringRobotsLineOnItsOwnSide) {
+    const ControllerParams p = make_way_on();
+    for (double side : {1.0, -1.0}) {
+        const RobotCommand c = detour_past_parked(0.4, 0.1 * side, p.wait_steps, p).commands[1];
+        EXPECT_TRUE(c.made_way) << side;
+        EXPECT_FALSE(c.reached) << side;  // it is moving, not stopped at its target
+        EXPECT_EQ(c.free_steps, 7) << side;  // never starts a detour of its own
+        // 0.2 m aside at gain 1/s: 0.2 m/s square to robot 0's line (+x), away from it.
+        EXPECT_NEAR(c.vy.raw() * side, 410, 8) << side;
+        EXPECT_NEAR(c.vx.raw(), 0, 8) << side;
+    }
+}
+
+TEST(RobotController, MakeWayParkedRobotStaysPutUnlessItStandsCloseAheadOnTheLineOfADetouringRobot) {
+    const ControllerParams p = make_way_on();
+    struct Case {
+        const char* why;
+        double x, y;
+        uint16_t count;
+    };
+    for (const Case& k : {Case{"robot 0 is not on a detour", 0.4, 0.1, 0},
+                          Case{"behind robot 0", -0.4, 0.1, 5},
+                          Case{"beyond reach (0.6 m)", 0.65, 0.1, 5},
+                          Case{"off its line (0.35 m)", 0.3, 0.4, 5}}) {
+        const StepResult r = detour_past_parked(k.x, k.y, k.count, p);
+        const RobotCommand& c = r.commands[1];
+        EXPECT_FALSE(c.made_way) << k.why;
+        EXPECT_TRUE(c.reached) << k.why;
+        EXPECT_EQ(c.vx.raw(), 0) << k.why;
+        EXPECT_EQ(c.vy.raw(), 0) << k.why;
+        EXPECT_EQ(c.free_steps, 7) << k.why;
+    }
+}
+
+TEST(RobotController, MakeWayOffLeavesEveryCommandAndUnitCallAsBefore) {
+    ControllerParams off = default_params(Policy::rvo);
+    const StepResult a = detour_past_parked(0.4, 0.1, off.wait_steps, off);
+    EXPECT_TRUE(a.commands[1].reached);
+    EXPECT_FALSE(a.commands[1].made_way);
+    // On, the parked robot's calls come on top: the sensing batch (one
+    // robot here), the side, the translate, the rotate, then its candidates.
+    const StepResult b = detour_past_parked(0.4, 0.1, off.wait_steps, make_way_on());
+    EXPECT_EQ(b.commands[0].vx.raw(), a.commands[0].vx.raw());
+    EXPECT_EQ(b.commands[0].vy.raw(), a.commands[0].vy.raw());
+    EXPECT_EQ(b.counters.cd_ops, a.counters.cd_ops + 2 + (b.commands[1].iterations + 1));
+    EXPECT_EQ(b.counters.cordic_ops, a.counters.cordic_ops + 2 + b.commands[1].iterations);
+    // Nobody on a detour: only the sensing batch.
+    const StepResult c = detour_past_parked(0.4, 0.1, 0, make_way_on());
+    const StepResult d = detour_past_parked(0.4, 0.1, 0, off);
+    EXPECT_EQ(c.counters.cd_ops, d.counters.cd_ops + 1);
+    EXPECT_EQ(c.counters.cordic_ops, d.counters.cordic_ops);
+}
+
+// A target inside a ring of five parked robots 0.45 m from it: the gaps
+// are wider than a robot (0.31 m against 0.22 m) but narrower than the
+// policy's margin against parked robots (r2_reached: 0.29 m from each
+// centre). Without make way the robot never gets in; with it the ring
+// opens and everyone is home again, without contact.
+TEST(RobotController, MakeWayOpensARingOfParkedRobotsSoTheRobotOutsideArrivesWithoutContact) {
+    std::vector<Body> bodies = {{-1.5, 0.02, 0, 0}};
+    for (int k = 0; k < 5; ++k) {
+        const double a = k * 2 * M_PI / 5;
+        bodies.push_back({0.45 * std::cos(a), 0.45 * std::sin(a), 0.45 * std::cos(a), 0.45 * std::sin(a)});
+    }
+    const LoopResult off = run_loop(bodies, default_params(Policy::rvo), 1500);
+    EXPECT_FALSE(off.all_reached);
+    const LoopResult on = run_loop(bodies, make_way_on(), 1500);
+    EXPECT_TRUE(on.all_reached);
+    EXPECT_LE(on.steps, 200);  // 14.3 s
+    EXPECT_GE(on.min_separation, 0.22);
+    EXPECT_EQ(on.fallbacks, 0u);
+}

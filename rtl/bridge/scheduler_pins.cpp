@@ -111,6 +111,7 @@ std::string control_params_difference(const golden::ControllerParams& given, con
         if (p.detour_steps != d.detour_steps) return differs("detour_steps", p.detour_steps, d.detour_steps);
         if (p.planner.detour_bias.raw() != d.planner.detour_bias.raw())
             return differs("detour_bias", p.planner.detour_bias.raw(), d.planner.detour_bias.raw());
+        if (p.make_way.enabled) return "make_way (the RTL robot controller has no make-way phase)";
     }
     if (golden::rvo_candidate_rom(p.vs.rvo).size() != golden::rvo_candidate_rom(d.vs.rvo).size())
         return "the rvo candidate table (the RTL scheduler is verilated with the default one)";

@@ -96,6 +96,27 @@ void read_planner(const json& j, const std::string& path, golden::PathPlannerPar
     pp.detour_bias = phase(f, "detour_bias", pp.detour_bias);
 }
 
+ordered_json make_way_json(const golden::MakeWayParams& m) {
+    ordered_json j;
+    j["enabled"] = m.enabled;
+    j["reach_r2"] = m.reach_r2.raw();
+    j["line_r2"] = m.line_r2.raw();
+    j["offset"] = m.offset.raw();
+    return j;
+}
+
+// "make_way": {"enabled", "reach_r2", "line_r2", "offset"}, each optional.
+// offset is Q5.11 m in [1, 4095]: the planner sees it as a distance in
+// Fix16_14, whose range is [-2, 2) m.
+void read_make_way(const json& j, const std::string& path, golden::MakeWayParams& m) {
+    Fields f(j, path);
+    f.only({"enabled", "reach_r2", "line_r2", "offset"});
+    if (f.has("enabled")) m.enabled = f.boolean("enabled");
+    if (f.has("reach_r2")) m.reach_r2 = fx::Q10_22::from_raw(f.uint32("reach_r2"));
+    if (f.has("line_r2")) m.line_r2 = fx::Q10_22::from_raw(f.uint32("line_r2"));
+    if (f.has("offset")) m.offset = fx::Q5_11::from_raw(static_cast<int16_t>(f.integer("offset", 1, 4095)));
+}
+
 Policy policy_of(const Fields& f, Policy default_policy) {
     return f.has("policy") ? policy_from_text(f.string("policy"), f.path("policy")) : default_policy;
 }
@@ -192,6 +213,7 @@ ordered_json to_json(const ControllerParams& p) {
         if (p.nbr.max_neighbours == 0) j["max_neighbours"] = "all";
         else j["max_neighbours"] = p.nbr.max_neighbours;
     }
+    if (p.make_way.enabled) j["make_way"] = make_way_json(p.make_way);  // like the selection: only when on
     j["cordic"] = cordic_json(p.cordic);
     j["velocity_selector"] = selector_json(p.vs);
     j["path_planner"] = planner_json(p.planner);
@@ -203,7 +225,7 @@ ControllerParams params_from_json(const json& j, Policy default_policy, const st
     f.only({"policy", "t", "t_frac_bits", "r2", "r2_reached", "r2_levels", "tau_q8_8", "target_tolerance", "free_steps_k",
             "max_iterations", "candidates_per_batch", "right_hand_rule", "near_r2", "wait_steps", "detour_steps",
             "neighbour_radius",
-            "max_neighbours", "cordic", "velocity_selector", "path_planner"});
+            "max_neighbours", "make_way", "cordic", "velocity_selector", "path_planner"});
     ControllerParams p = golden::default_params(policy_of(f, default_policy));
 
     p.t = u16_or(f, "t", 0, p.t);
@@ -221,6 +243,7 @@ ControllerParams params_from_json(const json& j, Policy default_policy, const st
     p.wait_steps = u16_or(f, "wait_steps", 0, p.wait_steps);
     p.detour_steps = u16_or(f, "detour_steps", 1, p.detour_steps);
     read_neighbours(f, p.nbr);
+    if (f.has("make_way")) read_make_way(f.member("make_way"), f.path("make_way"), p.make_way);
     if (f.has("cordic")) read_cordic(f.member("cordic"), f.path("cordic"), p.cordic);
     if (f.has("velocity_selector"))
         read_selector(f.member("velocity_selector"), f.path("velocity_selector"), p.vs);

@@ -104,6 +104,10 @@ bool detouring(const RobotState& me, const ControllerParams& p) {
     return p.policy == Policy::rvo && p.wait_steps != 0 && me.free_steps >= p.wait_steps;
 }
 
+bool make_way_runs(const ControllerParams& p, std::size_t robots) {
+    return p.policy == Policy::rvo && p.make_way.enabled && robots > 1;
+}
+
 bool right_hand_rule_runs(const ControllerParams& p, std::size_t robots) {
     return p.policy == Policy::rvo && p.right_hand_rule && robots > 1;
 }
@@ -153,6 +157,7 @@ class Controller {
 
     RobotCommand run() {
         if (p_.policy == Policy::thesis) run_thesis();
+        else if (reached_[i_]) run_make_way();
         else run_rvo();
         cmd_.overflow = ovf_.raised();
         return cmd_;
@@ -288,9 +293,72 @@ class Controller {
         const Fix16_13 bias = detouring(me_, p_) ? p_.planner.detour_bias
                               : cmd_.biased      ? p_.planner.bias
                                                  : Fix16_13{};
-        const PlannerVelocity pref = plan(bias);
-        // Candidate 0 is the preferred velocity itself; the selector's table
-        // gives the rest, nearest first. Up to max_iterations selector calls.
+        const std::size_t hit = search(plan(bias));
+        if (p_.wait_steps != 0) cmd_.free_steps = waited(hit == kNone || stop_candidate(hit));
+    }
+
+    // rvo make way (robot_controller.hpp): I have reached my target.
+    void run_make_way() {
+        cmd_.reached = true;
+        cmd_.free_steps = me_.free_steps;
+        const std::size_t j = in_whose_way();
+        if (j == kNone) return;  // the idle command
+        const RobotState& r = robots_[j];
+        const PlannerDirection line = path_planner_offset(r.x, r.y, r.tx, r.ty);
+        // j moving at its offset turned 90 degrees left: approaching = I am on its left.
+        const CollisionUnitIn side_in{r.x, r.y, Q5_11::from_raw(static_cast<int16_t>(-line.dir_y)),
+                                      Q5_11::from_raw(line.dir_x), me_.x, me_.y, Q5_11{}, Q5_11{},
+                                      p_.make_way.line_r2};
+        CollisionUnitOut side;
+        dp_.collision_units(&side_in, &side, 1);
+        const CordicTranslateOut polar =
+            dp_.translate(planner_translate_input(line.dir_x), planner_translate_input(line.dir_y));
+        if (polar.overflow) ovf_.raise();
+        // A point `offset` aside, square to j's line on my side: the planner
+        // sees it at that distance, bearing j's heading turned 90 degrees
+        // (the bias is subtracted, to the right).
+        PlannerDirection aside;
+        aside.distance = Fix16_14::from_raw(static_cast<int16_t>(p_.make_way.offset.raw() * 8));
+        aside.bearing = polar.phase;
+        const Fix16_13 quarter = Fix16_13::from_raw(side.approaching ? -kQuarterTurn : kQuarterTurn);
+        const PlannerVelocity v = path_planner_velocity(aside, quarter, p_.planner, dp_);
+        if (v.overflow) ovf_.raise();
+        cmd_.reached = false;
+        cmd_.made_way = true;
+        search(v);
+        cmd_.free_steps = me_.free_steps;  // a robot making way never starts a detour of its own
+    }
+
+    // The first robot (increasing id) on a detour whose way I stand in, or kNone.
+    std::size_t in_whose_way() {
+        std::vector<CollisionUnitIn> in;
+        in.reserve(robots_.size());
+        for (std::size_t j : all_others_) {  // every robot: the batch senses, as the right-hand rule's
+            const RobotState& r = robots_[j];
+            const PlannerDirection line = path_planner_offset(r.x, r.y, r.tx, r.ty);
+            in.push_back({r.x, r.y, Q5_11::from_raw(line.dir_x), Q5_11::from_raw(line.dir_y), me_.x, me_.y,
+                          Q5_11{}, Q5_11{}, p_.make_way.line_r2});
+        }
+        std::vector<CollisionUnitOut> out(in.size());
+        if (!in.empty()) dp_.collision_units(in.data(), out.data(), in.size());
+        for (std::size_t k = 0; k < all_others_.size(); ++k) {
+            const std::size_t j = all_others_[k];
+            const CollisionUnitOut& o = out[k];
+            if (!reached_[j] && detouring(robots_[j], p_) && o.approaching && o.in_cone &&
+                o.r_sq < int64_t{p_.make_way.reach_r2.raw()})
+                return j;
+        }
+        return kNone;
+    }
+
+    bool stop_candidate(std::size_t k) const { return k > 0 && rvo_candidate_rom(p_.vs.rvo)[k].speed_num == 0; }
+
+    // The rvo candidate search from the preferred velocity: commits the
+    // first free candidate and returns its index, or falls back and
+    // returns kNone. Candidate 0 is the preferred velocity itself; the
+    // selector's table gives the rest, nearest first. Up to max_iterations
+    // selector calls.
+    std::size_t search(const PlannerVelocity& pref) {
         const std::vector<RvoCandidate>& rom = rvo_candidate_rom(p_.vs.rvo);
         const std::size_t table = rom.size();
         const std::size_t limit = std::min<std::size_t>(table, std::size_t{p_.max_iterations} + 1);
@@ -322,14 +390,16 @@ class Controller {
             if (hit < n) {
                 cmd_.iterations = static_cast<uint16_t>(first + hit);
                 commit(cand[hit], first + hit > 0);
-                if (p_.wait_steps != 0) cmd_.free_steps = waited(first + hit > 0 && rom[first + hit].speed_num == 0);
-                return;
+                return first + hit;
             }
         }
         cmd_.iterations = static_cast<uint16_t>(limit - 1);
         fall_back();
-        if (p_.wait_steps != 0) cmd_.free_steps = waited(true);
+        return kNone;
     }
+
+    static constexpr std::size_t kNone = SIZE_MAX;
+    static constexpr int16_t kQuarterTurn = 12868;  // pi/2 in Fix16_13
 
     std::size_t i_;
     const RobotState& me_;
@@ -351,7 +421,7 @@ class Controller {
 RobotCommand robot_controller(std::size_t i, const std::vector<RobotState>& robots,
                               const std::vector<UpdateUnitOut>& predicted,
                               const std::vector<bool>& reached, const ControllerParams& p, Datapath& dp) {
-    if (reached[i]) {
+    if (reached[i] && !make_way_runs(p, robots.size())) {
         RobotCommand idle;  // target checker: zero velocity, controller idles
         idle.reached = true;
         idle.free_steps = robots[i].free_steps;

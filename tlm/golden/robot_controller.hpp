@@ -27,6 +27,22 @@
 //     bias) for the next detour_steps steps, then aims at its target again.
 //     A crowd in which every robot waits for the others turns into a
 //     roundabout. The count travels in free_steps (rvo: steps waited).
+//   rvo make way (make_way.enabled; off by default): a robot at its target
+//     steps aside for a robot on a detour whose way it stands in, instead of
+//     idling. One CD batch senses every other robot j: j as robot 1 at its
+//     sampled position moving along its planner offset (its line to its
+//     target), me as robot 2 standing still, r2 = make_way.line_r2; j is in
+//     my way when j has not reached and is detouring, and the unit answers
+//     approaching (I am ahead of j), in_cone (j's line passes within
+//     line_r2 of me) and r_sq < make_way.reach_r2 (within reach). For the
+//     first such j (increasing j): one CD call with j moving at its offset
+//     turned 90 degrees left (approaching: I am left of its line); the
+//     translate of j's offset (its bearing); then the ordinary rvo step
+//     towards a point make_way.offset metres aside, square to j's line on
+//     my side: the planner's rotate with distance `offset` and the bearing
+//     turned 90 degrees, and the candidate search. Its command has
+//     made_way set, reached clear, free_steps unchanged; the scheduler still
+//     predicts it as standing still. No j in the way: the idle command.
 //   neighbours: the CD checks candidates against robot i's neighbours only
 //     (neighbour_select.hpp: the k nearest within a radius, from the sampled
 //     positions), in id order; the defaults select every other robot.
@@ -54,6 +70,16 @@ inline std::vector<fixed::Q10_22> rvo_r2_levels() {
     return {fixed::Q10_22::from_raw(241592), fixed::Q10_22::from_raw(251761), fixed::Q10_22::from_raw(305765),
             fixed::Q10_22::from_raw(365009)};
 }
+
+// rvo make way (see above). Defaults: within 0.6 m ahead of a detouring
+// robot and within 0.35 m of its line; step 0.2 m aside (at the planner's
+// gain of 1/s, 0.2 m/s).
+struct MakeWayParams {
+    bool enabled = false;
+    fixed::Q10_22 reach_r2 = fixed::Q10_22::from_raw(1509949);  // (0.6 m)^2
+    fixed::Q10_22 line_r2 = fixed::Q10_22::from_raw(513802);    // (0.35 m)^2
+    fixed::Q5_11 offset = fixed::Q5_11::from_raw(410);          // 0.2 m; raw [1, 4095] (times 8 fits Fix16_14)
+};
 
 struct ControllerParams {
     Policy policy = Policy::rvo;
@@ -85,6 +111,7 @@ struct ControllerParams {
     uint16_t detour_steps = 10;        // rvo: steps of a detour (heading planner.detour_bias)
     fixed::Q10_22 near_r2 = fixed::Q10_22::from_raw(1u << 22);  // (1 m)^2, right-hand rule range
     NeighbourSelectParams nbr;         // candidates checked against these robots (default: all)
+    MakeWayParams make_way;            // rvo: a robot at its target steps aside (default off)
 
     // Copies `policy` into the sub-blocks' parameters.
     void normalise() {
@@ -114,6 +141,7 @@ struct RobotCommand {
     bool fallback = false;   // no free candidate within the bound: stop
     bool biased = false;     // rvo right-hand rule applied
     bool overflow = false;   // some result saturated while computing this command
+    bool made_way = false;   // rvo make way: a robot at its target stepping aside
     uint16_t iterations = 0; // selector calls
     uint16_t free_steps = 0; // the updated count (RobotState::free_steps)
 };
@@ -149,7 +177,8 @@ class Datapath : public CordicPort {
 // The calls robot i's controller makes before it reads any prediction, in
 // its order: the path planner's translate (when the planner runs) and the
 // rvo right-hand rule's batch (every other robot's sampled state against
-// mine). An overlapped controller schedule (docs/timing.md) issues them
+// mine). A robot at its target prefetches nothing (make way runs after the
+// barrier). An overlapped controller schedule (docs/timing.md) issues them
 // beside the prediction; robot_controller() makes exactly these calls.
 struct PlannerPrefetch {
     bool translate = false;

@@ -57,7 +57,7 @@ std::vector<uint8_t> pack_commands(const std::vector<golden::RobotCommand>& comm
         put16(b, c.iterations);
         put16(b, c.free_steps);
         b.push_back(static_cast<uint8_t>(c.reached | (c.avoided << 1) | (c.fallback << 2) | (c.biased << 3) |
-                                         (c.overflow << 4)));
+                                         (c.overflow << 4) | (c.made_way << 5)));
         b.push_back(0);
     }
     return b;
@@ -79,6 +79,7 @@ std::vector<golden::RobotCommand> unpack_commands(const uint8_t* data, std::size
         c.fallback = f & 4;
         c.biased = f & 8;
         c.overflow = f & 16;
+        c.made_way = f & 32;
     }
     return commands;
 }

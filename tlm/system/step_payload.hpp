@@ -3,8 +3,8 @@
 // are packed little-endian, like the units' TDATA (docs/interfaces.md):
 //   state   (18 bytes): x y vx vy ax ay tx ty (int16, Q5.11) free_steps (uint16)
 //   command (10 bytes): vx vy (int16, Q5.11) iterations free_steps (uint16)
-//                       flags (uint8: reached, avoided, fallback, biased, overflow
-//                       in bits 0..4), one reserved byte (0)
+//                       flags (uint8: reached, avoided, fallback, biased, overflow,
+//                       made_way in bits 0..5), one reserved byte (0)
 // free_steps is the robot's collision-free step counter (thesis path
 // planner); it travels with the state so that a step is a pure function of
 // its request, which is what lets the timed model, the golden model and the
