@@ -51,4 +51,23 @@ inline std::vector<golden::RobotState> random_states(std::mt19937_64& rng, std::
     return s;
 }
 
+// States where rvo make way has work: every other robot parked (its target
+// where it stands), the rest heading across the box, most of them on a
+// detour (free_steps 5..14 at the default wait_steps 5), in a box crowded
+// enough that parked robots often stand in their way.
+inline std::vector<golden::RobotState> make_way_states(std::mt19937_64& rng, std::size_t n) {
+    std::vector<golden::RobotState> s = random_states(rng, n, 0.5);
+    for (std::size_t i = 0; i < n; ++i) {
+        golden::RobotState& r = s[i];
+        if (i % 2 == 1) {
+            r.tx = r.x;
+            r.ty = r.y;
+            r.vx = r.vy = r.ax = r.ay = fixed::Q5_11{};
+        } else {
+            r.free_steps = static_cast<uint16_t>(rng() % 4 == 0 ? rng() % 5 : 5 + rng() % 10);
+        }
+    }
+    return s;
+}
+
 }  // namespace mrca::test

@@ -319,6 +319,37 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
         self.assertFalse(me["reached"])
         self.assertLess(me["path_length_m"], 2.0)  # it got to the wall and stayed
 
+    # Five robots parked on a 0.45 m ring round robot 5's target: the 0.31 m
+    # gaps would fit a 0.22 m robot, but not the policy's margin against
+    # parked robots (0.29 m from each centre), so robot 5 waits and detours
+    # round the ring for good. With make way the parked robot in its way
+    # steps aside and back. (Started level with the target instead, 0.02 m
+    # off its line, ODE grazes once, 0.03 mm: a displaced ring robot and
+    # robot 5 meet head-on at the slowest speed levels, whose 0.245 m margin
+    # the wheels' lag can overrun; discs do not touch.)
+    def ring_scene(self):
+        robots = [{"id": k, "start": [0.45 * math.cos(k * 2 * math.pi / 5), 0.45 * math.sin(k * 2 * math.pi / 5)]}
+                  for k in range(5)]
+        for r in robots:
+            r["target"] = r["start"]
+        robots.append({"id": 5, "start": [-1.5, -0.2], "target": [0.0, 0.0]})
+        return self.write_scene({"name": "ring", "duration_s": 30, "control_period_s": 0.1, "robots": robots},
+                                "ring.json")
+
+    def test_rvo_make_way_opens_a_ring_of_parked_robots_the_robot_could_not_enter(self):
+        on = self.write_scene({"make_way": {"enabled": True}}, "make_way.json")
+        for world in ("kinematic", "ode"):
+            with self.subTest(world=world):
+                run = self.run_ok(self.ring_scene(), "--world", world, "--config", on)
+                self.assert_outcome(run, 6, 0)
+                me = run.summary["robots"][-1]
+                print("[measured] ring %s make way: robot 5 home at %.1f s, closest %.3f m" %
+                      (world, me["arrival_s"], run.summary["safety"]["min_separation_m"]))
+                self.assertLess(me["arrival_s"], 20.0)  # measured 14.0 s (discs), 14.4 s (ODE)
+        run = self.run_ok(self.ring_scene(), "--world", "kinematic")
+        self.assert_outcome(run, 5, 0)
+        self.assertFalse(run.summary["robots"][-1]["reached"])
+
     def test_head_on_rvo_turn_then_drive_wheels_no_contact(self):
         # The thesis' wheel controller stops to turn at every command change:
         # measured 23.3 s against 11.7 s with the smooth one, so a longer limit.

@@ -118,6 +118,53 @@ INSTANTIATE_TEST_SUITE_P(ManyRobots, TimedEqualsGolden,
                                             ::testing::Values(0, 1, 2, 3)),
                          param_name);
 
+// rvo make way: a parked robot's sensing batch, side call, translate,
+// rotate and candidate search run through the same timed datapath in every
+// controller schedule (wired, overlapped, shared interleaved, shared
+// next-free), with the golden commands; enough of them step aside that the
+// check is not vacuous.
+TEST(TimedEqualsGolden, MakeWayCommandsEqualTheGoldenStepInEveryControllerSchedule) {
+    golden::ControllerParams p = golden::default_params(Policy::rvo);
+    p.make_way.enabled = true;
+    std::vector<ArchitectureConfig> archs;
+    for (const char* kind : {"parallel", "shared", "mixed"}) archs.push_back(arch(kind));
+    ArchitectureConfig a = arch("parallel");
+    a.overlapped_controller = true;
+    a.name = "overlapped";
+    archs.push_back(a);
+    a = arch("shared");
+    a.controllers = 3;
+    a.state_read_cycles = 2;
+    a.name = "controllers_3";
+    archs.push_back(a);
+    a.dispatch_next_free = true;
+    a.name = "controllers_3_next_free";
+    archs.push_back(a);
+    const std::size_t ns[] = {3, 8};
+    std::vector<std::unique_ptr<TimedSession>> by_n[2];  // every module before the simulation starts
+    for (int k = 0; k < 2; ++k)
+        for (const ArchitectureConfig& c : archs)
+            by_n[k].push_back(std::make_unique<TimedSession>(ns[k], p, c, nullptr, c.name + "_n" + std::to_string(ns[k])));
+    for (int nk = 0; nk < 2; ++nk) {
+        const std::size_t n = ns[nk];
+        std::vector<std::unique_ptr<TimedSession>>& sessions = by_n[nk];
+        std::mt19937_64 rng(4242 + n);
+        uint64_t made_way = 0, parked = 0;
+        for (int k = 0; k < 400; ++k) {
+            const std::vector<RobotState> s = test::make_way_states(rng, n);
+            const golden::StepResult want = golden::accelerator_step(s, p);
+            for (const golden::RobotCommand& c : want.commands) made_way += c.made_way;
+            parked += n / 2;
+            for (auto& session : sessions) {
+                expect_same(want, session->step(s), session->accelerator().architecture().name + " N=" +
+                                                         std::to_string(n) + " step " + std::to_string(k));
+                if (HasFatalFailure()) return;
+            }
+        }
+        EXPECT_GT(made_way * 10, parked) << "N=" << n;  // over a tenth of the parked robots step aside
+    }
+}
+
 namespace {
 
 // Robots far apart, all moving the same way: no pair can collide, so every

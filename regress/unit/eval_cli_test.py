@@ -685,6 +685,62 @@ class Config(EvalTestCase):
             os.unlink(path)
 
 
+# --------------------------------------------------------------- make way ----
+
+MAKE_WAY = '{"make_way": {"enabled": true}}'
+# Robot 0 on a detour (free_steps = wait_steps 5) towards 3 m east; robot 1
+# parked 0.4 m ahead of it, 0.1 m left of its line.
+DETOUR_PAST_PARKED = {"robots": [dict(ROBOT, tx=6144, free_steps=5), dict(ROBOT, x=819, y=205, tx=819, ty=205)]}
+
+
+class MakeWay(EvalTestCase):
+    def test_make_way_parked_robot_steps_left_for_the_detouring_robot_in_golden_and_every_timed_schedule(self):
+        cfg = self.config(MAKE_WAY)
+        (g,) = self.eval_ok("step", [DETOUR_PAST_PARKED], "--config", cfg)
+        c = g["commands"][1]
+        self.assertIs(c.get("made_way"), True)
+        self.assertFalse(c["reached"])
+        self.assertEqual(c["free_steps"], 0)  # unchanged
+        self.assertAlmostEqual(c["vy"], 410, delta=8)  # 0.2 m/s, square to robot 0's line, to its left
+        self.assertAlmostEqual(c["vx"], 0, delta=8)
+        # The timed model runs the same calls: the same commands and counters
+        # in the parallel, the shared (next-free) and the overlapped schedules.
+        for arch in ("thesis_parallel", "all_shared", "swarm_256_16_controllers", "fast_3"):
+            with self.subTest(arch=arch):
+                (t,) = self.eval_ok("step", [DETOUR_PAST_PARKED], "--config", cfg, "--impl", "tlm", "--arch",
+                                    os.path.join(HERE, "..", "..", "arch", arch + ".json"))
+                self.assertEqual(t["commands"], g["commands"])
+                self.assertEqual(t["counters"], g["counters"])
+        # Off (the default) the parked robot idles, and no made_way key appears.
+        (o,) = self.eval_ok("step", [DETOUR_PAST_PARKED])
+        self.assertTrue(o["commands"][1]["reached"])
+        self.assertNotIn("made_way", json.dumps(o))
+        # On, the sensing batch, the side call and one pair check per candidate tried.
+        self.assertEqual(o["counters"]["cd_ops"] + 2 + c["iterations"] + 1, g["counters"]["cd_ops"])
+
+    def test_make_way_parameters_are_dumped_when_enabled_and_round_trip(self):
+        p = run(["eval", "--dump-config", "--config", self.config(MAKE_WAY)])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        cfg = json.loads(p.stdout)
+        self.assertEqual(cfg["make_way"], {"enabled": True, "reach_r2": 1509949, "line_r2": 513802, "offset": 410})
+        again = run(["eval", "--dump-config", "--config", self.config(p.stdout)])
+        self.assertEqual(again.stdout, p.stdout)
+        off = run(["eval", "--dump-config", "--config", self.config('{"make_way": {"enabled": false, "offset": 300}}')])
+        self.assertNotIn("make_way", off.stdout)  # off: files stay as they were
+
+    def test_make_way_bad_values_are_refused_naming_the_key(self):
+        for doc, needle in (('{"make_way": {"enabled": 1}}', "make_way.enabled"),
+                            ('{"make_way": {"offset": 0}}', "make_way.offset"),
+                            ('{"make_way": {"offset": 4096}}', "make_way.offset"),
+                            ('{"make_way": {"reach_r2": -1}}', "make_way.reach_r2"),
+                            ('{"make_way": {"line": 5}}', "make_way"),
+                            ('{"make_way": true}', "make_way")):
+            with self.subTest(doc=doc):
+                p = run(["eval", "um", "--config", self.config(doc)], [UM_4_1])
+                self.assertEqual(p.returncode, 2, doc)
+                self.assert_one_error_line(p, needle)
+
+
 class Help(EvalTestCase):
     def test_version_prints_project_version(self):
         p = run(["--version"])
