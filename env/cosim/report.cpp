@@ -146,6 +146,11 @@ ordered_json summary_json(const LoopResult& r, const RunInfo& info) {
         acc["overflows"] = r.counters.overflows;
         acc["fallbacks"] = r.counters.fallbacks;
         acc["avoided"] = r.counters.avoided;
+        // Commands that stepped aside (rvo make way): only when there were
+        // any, so that runs without make way keep their bytes.
+        uint64_t made_way = 0;
+        for (const TrajectoryRow& w : r.rows) made_way += w.answered && w.command.made_way;
+        if (made_way > 0) acc["made_way"] = made_way;
         acc["selector_iterations"] = r.counters.iterations;
         acc["unit_ops"] = {{"update_unit", r.counters.um_ops},
                            {"collision_unit", r.counters.cd_ops},
@@ -177,7 +182,7 @@ ordered_json summary_json(const LoopResult& r, const RunInfo& info) {
 
 void write_trajectories_csv(const LoopResult& r, std::ostream& out) {
     out << "t_s,robot,index,x_m,y_m,heading_rad,vx_m_s,vy_m_s,cmd_vx_m_s,cmd_vy_m_s,ax_m_s2,ay_m_s2,"
-           "sent,q_x,q_y,q_vx,q_vy,q_ax,q_ay,q_free_steps,answered_s,reached,avoided,fallback,biased,overflow\n";
+           "sent,q_x,q_y,q_vx,q_vy,q_ax,q_ay,q_free_steps,answered_s,reached,avoided,fallback,biased,overflow,made_way\n";
     std::string line;
     for (const TrajectoryRow& w : r.rows) {
         line.clear();
@@ -223,9 +228,10 @@ void write_trajectories_csv(const LoopResult& r, std::ostream& out) {
             raw(w.command.avoided);
             raw(w.command.fallback);
             raw(w.command.biased);
-            line += std::to_string(static_cast<int>(w.command.overflow));
+            raw(w.command.overflow);
+            line += std::to_string(static_cast<int>(w.command.made_way));
         } else {
-            line += ",,,,,";
+            line += ",,,,,,";
         }
         line += '\n';
         out << line;

@@ -346,9 +346,13 @@ class ClosedLoopTestCase(mrca_unittest.SceneCase):
                 print("[measured] ring %s make way: robot 5 home at %.1f s, closest %.3f m" %
                       (world, me["arrival_s"], run.summary["safety"]["min_separation_m"]))
                 self.assertLess(me["arrival_s"], 20.0)  # measured 14.0 s (discs), 14.4 s (ODE)
+                self.assertGreater(run.summary["accelerator"]["made_way"], 0)
+                made_way = [r for r in run.rows if r["made_way"] == "1"]
+                self.assertTrue(made_way and all(int(r["robot"]) < 5 for r in made_way))  # only the parked ones
         run = self.run_ok(self.ring_scene(), "--world", "kinematic")
         self.assert_outcome(run, 5, 0)
         self.assertFalse(run.summary["robots"][-1]["reached"])
+        self.assertNotIn("made_way", run.summary["accelerator"])
 
     def test_head_on_rvo_turn_then_drive_wheels_no_contact(self):
         # The thesis' wheel controller stops to turn at every command change:
