@@ -70,6 +70,17 @@ add_custom_target(scale_arrival_bench
   USES_TERMINAL
   COMMENT "mrca run: rvo on circles of 64 to 256 and random dense scenes of 128 and 256, up to 400 s each")
 
+# The same with rvo make way on (regress/bench/make_way.json; seeds 1-3 in
+# both worlds; record in regress/bench/results/scale_arrival_make_way/):
+#   cmake --build build --target scale_arrival_make_way_bench
+add_custom_target(scale_arrival_make_way_bench
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scale_arrival.py
+          --mrca $<TARGET_FILE:mrca> --out ${CMAKE_CURRENT_BINARY_DIR}/scale_arrival_make_way
+          --config ${CMAKE_CURRENT_SOURCE_DIR}/make_way.json
+  DEPENDS mrca
+  USES_TERMINAL
+  COMMENT "mrca run: rvo with make way on circles of 64 to 256 and random dense scenes of 128 and 256, up to 400 s each")
+
 # The rvo policy in closed loop against one parameter, here the radius
 # against parked robots (docs/closed_loop.md "The margin against parked
 # robots"; record in regress/bench/results/policy_sweep_r2_reached/):
