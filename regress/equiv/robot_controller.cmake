@@ -20,13 +20,17 @@ target_link_libraries(robot_controller_equiv_test PRIVATE mrca_axis mrca_golden 
 # Models (NMax 8): name policy index extra; rvo with the RTL defaults (the
 # test checks they are golden's), thesis with the thesis' T, R2, no
 # right-hand rule (golden::default_params(thesis)).
-foreach(_v IN ITEMS "rvo_i0 1 0" "rvo_i2 1 2" "rvo_i7 1 7" "thesis_i0 0 0" "thesis_i2 0 2")
+# rvo_mw: make way on (golden make_way.enabled), the rest the rvo defaults.
+foreach(_v IN ITEMS "rvo_i0 1 0" "rvo_i2 1 2" "rvo_i7 1 7" "thesis_i0 0 0" "thesis_i2 0 2" "rvo_mw_i0 1 0"
+    "rvo_mw_i2 1 2")
   separate_arguments(_f UNIX_COMMAND "${_v}")
   list(GET _f 0 _name)
   list(GET _f 1 _policy)
   list(GET _f 2 _index)
   if(_policy EQUAL 0)
     set(_extra -GT=1 -GR2=203004 -GR2Reached=203004 -GRightHandRule=0)
+  elseif(_name MATCHES "_mw_")
+    set(_extra -GMakeWay=1)
   else()
     set(_extra "")
   endif()
@@ -45,7 +49,10 @@ set(_cmd "")
 foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GR2Reached=203004 -GRightHandRule=0" "-GPolicy=1 -GIndex=7"
     "-GPolicy=0 -GIndex=3" "-GNMax=1 -GIndex=0" "-GPolicy=1 -GNMax=16 -GIndex=15 -GRightHandRule=0"
     "-GPolicy=1 -GNMax=3 -GIndex=1 -GRvoTable=1 -GMaxIterations=0" "-GSelect=1 -GIndex=2"
-    "-GSelect=1 -GPolicy=0 -GNMax=255 -GIndex=254")
+    "-GSelect=1 -GPolicy=0 -GNMax=255 -GIndex=254" "-GMakeWay=1" "-GMakeWay=1 -GIndex=7 -GSelect=1"
+    "-GMakeWay=1 -GNMax=1 -GIndex=0" "-GMakeWay=1 -GOverlap=1 -GIndex=3" "-GMakeWay=1 -GPolicy=0"
+    "-GMakeWay=1 -GShared=1 -GNMax=16 -GControllers=3 -GIndex=2 -GReadCycles=3"
+    "-GMakeWay=1 -GShared=1 -GNMax=1024 -GControllers=4 -GIndex=0 -GNextFree=1 -GSelect=1")
   string(APPEND _cmd "${RC_VERILATOR} --lint-only -Wall --assert -y ${RC_RTL_DIR} ${_p} ${RC_RTL} && ")
 endforeach()
 string(APPEND _cmd "true")

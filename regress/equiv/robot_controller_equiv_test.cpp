@@ -38,6 +38,8 @@
 #include "Vrobot_controller_rvo_i0.h"
 #include "Vrobot_controller_rvo_i2.h"
 #include "Vrobot_controller_rvo_i7.h"
+#include "Vrobot_controller_rvo_mw_i0.h"
+#include "Vrobot_controller_rvo_mw_i2.h"
 #include "Vrobot_controller_thesis_i0.h"
 #include "Vrobot_controller_thesis_i2.h"
 #include "regress/common/random_states.hpp"
@@ -65,6 +67,13 @@ constexpr std::size_t kNmax = 8;
 const char* policy_name(golden::Policy p) { return p == golden::Policy::thesis ? "thesis" : "rvo"; }
 
 golden::ControllerParams params(golden::Policy policy) { return golden::default_params(policy); }
+
+// The make-way models (-GMakeWay=1, the rest the rvo defaults).
+golden::ControllerParams make_way_params() {
+    golden::ControllerParams p = golden::default_params(golden::Policy::rvo);
+    p.make_way.enabled = true;
+    return p;
+}
 
 UnitParams unit_params(const golden::ControllerParams& p) {
     UnitParams u;
@@ -361,7 +370,7 @@ class Bench {
 };
 
 // --------------------------------------------------------------- step kinds
-enum class Kind { crowded, extremes, on_top, surrounded, all_reached, single };
+enum class Kind { crowded, extremes, on_top, surrounded, all_reached, single, make_way };
 
 std::vector<golden::RobotState> make_states(std::mt19937_64& rng, std::size_t n, Kind kind,
                                             std::size_t centre_index = 0) {
@@ -421,6 +430,37 @@ std::vector<golden::RobotState> make_states(std::mt19937_64& rng, std::size_t n,
             }
             break;
         }
+        case Kind::make_way: {
+            // Robot `centre` (the one under test) is at its target; most
+            // others are close by (0.15..0.7 m), heading past it (their
+            // target beyond it, up to 0.4 m off its line), half of them on a
+            // detour (free_steps 5..14), now and then one at its target:
+            // make way triggers often, on either side, and sometimes not.
+            s = mrca::test::random_states(rng, n, 0.4);
+            const std::size_t centre = centre_index < n ? centre_index : 0;
+            golden::RobotState& me = s[centre];
+            me.tx = fixed::Q5_11::from_raw(static_cast<int16_t>(me.x.raw() + int(rng() % 101) - 50));
+            me.ty = fixed::Q5_11::from_raw(static_cast<int16_t>(me.y.raw() + int(rng() % 101) - 50));
+            me.free_steps = static_cast<uint16_t>(rng() % 16);
+            if (rng() % 2) me.vx = me.vy = me.ax = me.ay = fixed::Q5_11{};
+            const double cx = me.x.to_real(), cy = me.y.to_real();
+            for (std::size_t j = 0; j < n; ++j) {
+                if (j == centre || rng() % 5 == 0) continue;  // some stay random
+                golden::RobotState& r = s[j];
+                const double a = mrca::test::uniform(rng, -3.14159, 3.14159);
+                const double d = mrca::test::uniform(rng, 0.15, 0.7);
+                const double ux = -std::cos(a), uy = -std::sin(a);  // towards me
+                const double beyond = mrca::test::uniform(rng, 0.1, 1.5);
+                const double off = mrca::test::uniform(rng, -0.4, 0.4);
+                r.x = mrca::test::metres(cx + d * std::cos(a));
+                r.y = mrca::test::metres(cy + d * std::sin(a));
+                r.tx = mrca::test::metres(cx + beyond * ux - off * uy);
+                r.ty = mrca::test::metres(cy + beyond * uy + off * ux);
+                r.free_steps = static_cast<uint16_t>(rng() % 2 ? 5 + rng() % 10 : rng() % 5);
+                if (rng() % 8 == 0) { r.tx = r.x; r.ty = r.y; }  // at its target: never in whose way
+            }
+            break;
+        }
         case Kind::all_reached: {
             s = mrca::test::random_states(rng, n, 1.0);
             for (auto& r : s) {
@@ -450,7 +490,7 @@ StepOptions random_options(std::mt19937_64& rng) {
 }
 
 struct Coverage {
-    std::size_t steps = 0, avoided = 0, fallback = 0, biased = 0, overflow = 0, reached = 0;
+    std::size_t steps = 0, avoided = 0, fallback = 0, biased = 0, overflow = 0, reached = 0, made_way = 0;
     uint64_t cycles = 0;
     std::size_t ops[kChannels] = {};
     void add(const StepStats& s) {
@@ -460,13 +500,15 @@ struct Coverage {
         biased += s.cmd.biased;
         overflow += s.cmd.overflow;
         reached += s.cmd.reached;
+        made_way += s.cmd.made_way;
         cycles += s.cycles;
         for (std::size_t c = 0; c < kChannels; ++c) ops[c] += s.ops[c];
     }
     std::string str() const {
         std::ostringstream o;
         o << steps << " steps, " << cycles << " cycles; avoided " << avoided << ", fallback " << fallback
-          << ", biased " << biased << ", overflow " << overflow << ", reached " << reached << "; ops um " << ops[kUm]
+          << ", biased " << biased << ", overflow " << overflow << ", reached " << reached << ", made_way "
+          << made_way << "; ops um " << ops[kUm]
           << " cd " << ops[kCd] << " vs " << ops[kVs] << " translate " << ops[kTranslate] << " rotate "
           << ops[kRotate];
         return o.str();
@@ -476,9 +518,9 @@ struct Coverage {
 // Runs `steps` steps of `kind` with N robots on one model (back to back, no
 // reset in between). MRCA_EQUIV_SEED=<step seed> runs only that step.
 template <class V>
-Coverage run_steps(golden::Policy policy, std::size_t index, std::size_t n, Kind kind, std::size_t steps,
-                   uint64_t base_seed, bool random_timing = true) {
-    const golden::ControllerParams p = params(policy);
+Coverage run_steps_with(const golden::ControllerParams& p, std::size_t index, std::size_t n, Kind kind,
+                        std::size_t steps, uint64_t base_seed, bool random_timing = true) {
+    const golden::Policy policy = p.policy;
     Bench<V> bench(p, index);
     Coverage cov;
     const char* replay = std::getenv("MRCA_EQUIV_SEED");
@@ -498,8 +540,14 @@ Coverage run_steps(golden::Policy policy, std::size_t index, std::size_t n, Kind
         }
         cov.add(st);
     }
-    std::printf("[ %s N=%zu Index=%zu ] %s\n", policy_name(policy), n, index, cov.str().c_str());
+    std::printf("[ %s%s N=%zu Index=%zu ] %s\n", policy_name(policy), p.make_way.enabled ? " make_way" : "", n,
+                index, cov.str().c_str());
     return cov;
+}
+template <class V>
+Coverage run_steps(golden::Policy policy, std::size_t index, std::size_t n, Kind kind, std::size_t steps,
+                   uint64_t base_seed, bool random_timing = true) {
+    return run_steps_with<V>(params(policy), index, n, kind, steps, base_seed, random_timing);
 }
 
 // ------------------------------------------------------------------ defaults
@@ -666,13 +714,14 @@ TEST(Thesis, RobotsOnTopOfEachOtherFallBackAfterMaxIterations) {
 
 // Fixed latencies, TREADY always high: the exact cycle count of T2..T6.
 template <class V>
-void exact_timing(Policy policy, std::size_t index, uint64_t base) {
-    const golden::ControllerParams p = params(policy);
+void exact_timing_with(const golden::ControllerParams& p, std::size_t index, uint64_t base,
+                       std::initializer_list<Kind> kinds, Coverage* cov = nullptr) {
+    const golden::Policy policy = p.policy;
     Bench<V> bench(p, index);
     for (unsigned L : {0u, 1u, 7u, 18u}) {
         for (std::size_t n : {1, 2, 3, 8}) {
             if (index >= n) continue;
-            for (Kind kind : {Kind::crowded, Kind::all_reached, Kind::surrounded}) {
+            for (Kind kind : kinds) {
                 for (std::size_t k = 0; k < 10; ++k) {
                     const uint64_t seed = mix(base + L * 1000 + n * 100 + static_cast<uint64_t>(kind) * 10 + k);
                     std::mt19937_64 rng(seed);
@@ -682,13 +731,19 @@ void exact_timing(Policy policy, std::size_t index, uint64_t base) {
                     o.max_pred_delay = static_cast<unsigned>(rng() % 5);
                     o.idle_before = static_cast<unsigned>(rng() % 2);
                     o.check_exact_length = true;
-                    const std::string err = bench.step(robots, o, seed);
+                    StepStats st;
+                    const std::string err = bench.step(robots, o, seed, &st);
                     ASSERT_EQ(err, "") << "policy " << policy_name(policy) << ", N " << n << ", robot index "
                                        << index << ", latency " << L << ", seed " << hex(seed);
+                    if (cov != nullptr) cov->add(st);
                 }
             }
         }
     }
+}
+template <class V>
+void exact_timing(Policy policy, std::size_t index, uint64_t base) {
+    exact_timing_with<V>(params(policy), index, base, {Kind::crowded, Kind::all_reached, Kind::surrounded});
 }
 TEST(Rvo, TimingContractT2ToT6ExactWithFixedLatencies) {
     exact_timing<Vrobot_controller_rvo_i0>(Policy::rvo, 0, 0xD000);
@@ -713,6 +768,70 @@ TEST(Rvo, RobotBeyondNRobotsStaysIdle) {
         ASSERT_EQ(bench.step(make_states(rng, 3, Kind::crowded), random_options(rng), seed), "")
             << "N 3 after N " << n << ", seed " << hex(seed);
     }
+}
+
+// ------------------------------------------------------------------ make way
+TEST(MakeWay, ParameterDefaultsEqualGoldenMakeWayDefaults) {
+    const std::string text = rtl_text();
+    const golden::MakeWayParams mw;
+    EXPECT_EQ(rtl_default(text, "MakeWay"), mw.enabled ? 1 : 0);
+    EXPECT_EQ(rtl_default(text, "MakeWayReachR2"), mw.reach_r2.raw());
+    EXPECT_EQ(rtl_default(text, "MakeWayLineR2"), mw.line_r2.raw());
+    EXPECT_EQ(rtl_default(text, "MakeWayOffset"), mw.offset.raw());
+}
+
+// The robot under test at its target among detouring robots heading past
+// it: the sensing batch, the side call, the translate of the other's line,
+// the rotate and the candidate search, bit for bit; a good share of the
+// steps must make way (else the test proves nothing), some must not.
+TEST(MakeWay, ReachedRobotStepsAsideForDetouringRobotsAsGoldenOver1000RandomSteps) {
+    const golden::ControllerParams p = make_way_params();
+    Coverage c;
+    const Coverage a = run_steps_with<Vrobot_controller_rvo_mw_i0>(p, 0, 2, Kind::make_way, 300, 0x11000);
+    const Coverage b = run_steps_with<Vrobot_controller_rvo_mw_i2>(p, 2, 3, Kind::make_way, 300, 0x12000);
+    const Coverage d = run_steps_with<Vrobot_controller_rvo_mw_i2>(p, 2, 8, Kind::make_way, 400, 0x13000);
+    for (const Coverage* k : {&a, &b, &d}) {
+        EXPECT_GT(k->made_way, k->steps / 5) << "too few make-way commands: " << k->str();
+        EXPECT_GT(k->reached, k->steps / 20) << "too few idle commands: " << k->str();
+        c.avoided += k->avoided;
+    }
+    EXPECT_GT(c.avoided, 0u);
+}
+
+// The ordinary random steps with make way on: a robot that has not reached
+// is unchanged, a reached one idles or makes way.
+TEST(MakeWay, CommandsEqualGoldenOver1000RandomCrowdedStepsN8) {
+    run_steps_with<Vrobot_controller_rvo_mw_i2>(make_way_params(), 2, 8, Kind::crowded, 1000, 0x14000);
+}
+TEST(MakeWay, CommandsEqualGoldenWithInt16ExtremeStates) {
+    for (std::size_t n : {1, 2, 8})
+        run_steps_with<Vrobot_controller_rvo_mw_i0>(make_way_params(), 0, n, Kind::extremes, 200, 0x15000 + n * 0x100);
+}
+TEST(MakeWay, AllReachedSenseThenIdleWithoutMakingWay) {
+    const Coverage c =
+        run_steps_with<Vrobot_controller_rvo_mw_i0>(make_way_params(), 0, 8, Kind::all_reached, 100, 0x16000);
+    EXPECT_EQ(c.reached, c.steps);
+    EXPECT_EQ(c.made_way, 0u);
+    EXPECT_EQ(c.ops[kCd], c.steps * 7);  // the sensing batch only
+}
+// n_robots = 1: no one to make way for, the idle command at once.
+TEST(MakeWay, SingleReachedRobotIdlesWithoutSensing) {
+    const Coverage c =
+        run_steps_with<Vrobot_controller_rvo_mw_i0>(make_way_params(), 0, 1, Kind::all_reached, 50, 0x17000);
+    EXPECT_EQ(c.reached, c.steps);
+    EXPECT_EQ(c.ops[kCd], 0u);
+}
+
+// Fixed latencies, TREADY always high: make way's batches follow T4/T6 to
+// the cycle (sensing after the barrier, the side call, translate, rotate,
+// the candidates).
+TEST(MakeWay, TimingContractExactWithFixedLatencies) {
+    Coverage c;
+    exact_timing_with<Vrobot_controller_rvo_mw_i0>(make_way_params(), 0, 0x18000,
+                                                   {Kind::make_way, Kind::all_reached, Kind::crowded}, &c);
+    exact_timing_with<Vrobot_controller_rvo_mw_i2>(make_way_params(), 2, 0x18100, {Kind::make_way}, &c);
+    EXPECT_GT(c.made_way, c.steps / 8) << c.str();
+    std::printf("[ make_way exact timing ] %s\n", c.str().c_str());
 }
 
 }  // namespace

@@ -16,6 +16,16 @@
 //     c = 0 (preferred), 1.. (VS index c), at most min(RvoTable,
 //     MaxIterations + 1): UM -> CD batch (reciprocal 2v' - v_i against
 //     robots that have not reached) -> free: commit; none: fallback.
+//   MakeWay = 1 (rvo, n_robots > 1: golden run_make_way), a reached robot
+//     does not idle: CD batch against every other robot j (j at its sampled
+//     position moving along its planner offset, me standing still, r2 =
+//     MakeWayLineR2) -> the first j that has not reached, is on a detour
+//     (free_steps >= WaitSteps) and is approaching, in_cone and r_sq <
+//     MakeWayReachR2: one CD call (j's offset turned 90 degrees left:
+//     approaching = I am on its left) -> translate (j's offset) -> rotate
+//     (speed MakeWayOffset * 8 * gain, heading the bearing -/+ 90 degrees)
+//     -> the rvo candidates as above; command made_way, free_steps
+//     unchanged. No such j: the idle command.
 // Overlap = 1 (the TLM's controller_schedule "overlapped"): the planner's
 // translate and the right-hand rule's batch need only the sampled states,
 // so they go out with the prediction at T2 (S_PLAN); the rotate follows the
@@ -36,7 +46,7 @@
 //   predicted[j*64 +: 64], pred: xnew ynew vxnew vynew (Q5.11).
 //   cmd [79:0]: [15:0] vx, [31:16] vy (Q5.11), [47:32] iterations,
 //     [63:48] free_steps, [64] reached, [65] avoided, [66] fallback,
-//     [67] biased, [68] overflow, [79:69] 0.
+//     [67] biased, [68] overflow, [69] made_way, [79:70] 0.
 // TDATA of the channels: docs/interfaces.md (byte 0 = TDATA[7:0]); the
 // rotate request is x, y, phase in one 48-bit beat. Request TUSER = Index,
 // TLAST = 1; result TUSER/TLAST are ignored, result TREADY is always high.
@@ -59,7 +69,8 @@
 // waits ReadCycles (1..64) edges for its first word, as the TLM's
 // state_read_cycles: the prediction batch (one UM beat per robot, TUSER the
 // robot, results in order, each written through pred_we), each robot's step
-// (its state, flag and prediction) and each CD batch. Commands go out through
+// (its state, flag and prediction) and each CD batch (make way's two
+// too: the side call reads robot j's words again). Commands go out through
 // cmd_we / cmd_robot / cmd_wdata at the edge that decides them; pred_done
 // rises with the last prediction, cmd_valid with the last command (cmd stays
 // 0). With Select the robot's neighbours come with its words as rd_nbrs, a
@@ -99,6 +110,13 @@ module robot_controller #(
   parameter integer WaitSteps     = 5,        // steps
   parameter integer DetourSteps   = 10,       // steps
   parameter integer DetourBias    = 12868,    // Fix16_13 rad (90 degrees)
+  // rvo make way (golden MakeWayParams): a robot at its target steps
+  // MakeWayOffset aside for a detouring robot within reach whose line
+  // passes within the line radius (0: it idles).
+  parameter integer MakeWay        = 0,
+  parameter [31:0]  MakeWayReachR2 = 32'd1509949,  // Q10.22 m^2, (0.6 m)^2
+  parameter [31:0]  MakeWayLineR2  = 32'd513802,   // Q10.22 m^2, (0.35 m)^2
+  parameter integer MakeWayOffset  = 410,          // Q5.11 m, 1..4095 (0.2 m)
   parameter integer RvoTable      = 65,       // rvo_candidate_rom(default).size()
   parameter integer Select        = 0,        // 1: candidates checked against `neighbours` only
   parameter integer Overlap       = 0,        // 1: planner beside the prediction (controller_schedule "overlapped")
@@ -316,6 +334,12 @@ module robot_controller #(
         $finish;
       end
     end
+    if ((MakeWay != 0 && MakeWay != 1) || MakeWayOffset < 1 || MakeWayOffset > 4095) begin : g_bad_make_way
+      initial begin
+        $display("%%Error: robot_controller: MakeWay must be 0 or 1, MakeWayOffset 1..4095");
+        $finish;
+      end
+    end
     if (MaxIterations < 0 || MaxIterations > 65535 || RvoTable < 1 || RvoTable > 65535) begin : g_bad_iter
       initial begin
         $display("%%Error: robot_controller: MaxIterations must fit 16 bits, RvoTable 1..65535");
@@ -347,27 +371,37 @@ module robot_controller #(
   localparam [31:0]  VMaxC32 = VMaxC;
   localparam signed [17:0] Pi    = 18'sd25736;  // Fix16_13
   localparam signed [17:0] TwoPi = 18'sd51472;
+  // Make way: the planner's speed for the point MakeWayOffset aside
+  // (distance offset * 8 Fix16_14, shift 0: a constant), the quarter turn.
+  localparam integer MwDist    = MakeWayOffset * 8;
+  localparam integer MwSpd     = (MwDist * GainQ8_8) / 256;   // both >= 0: the golden >> 8
+  localparam integer MwSpeedI  = (MwSpd < VMaxC) ? MwSpd : VMaxC;
+  localparam [31:0]  MwSpeed32 = MwSpeedI;
+  localparam signed [17:0] Quarter = 18'sd12868;  // pi/2, Fix16_13
 
   // --- FSM ----------------------------------------------------------------------
-  localparam [3:0] S_IDLE    = 4'd0,  // between steps (cmd_valid holds the command)
-                   S_PRED    = 4'd1,  // prediction UM request / result
-                   S_BARRIER = 4'd2,  // waiting for all_predicted
-                   S_TRANS   = 4'd3,  // planner direction: translate
-                   S_NEAR    = 4'd4,  // rvo right-hand rule: CD batch, r2 = NearR2
-                   S_ROT     = 4'd5,  // planner velocity: rotate
-                   S_UM      = 4'd6,  // candidate UM
-                   S_CD      = 4'd7,  // candidate CD batch
-                   S_VS      = 4'd8,  // next candidate from the selector
+  localparam [4:0] S_IDLE    = 5'd0,  // between steps (cmd_valid holds the command)
+                   S_PRED    = 5'd1,  // prediction UM request / result
+                   S_BARRIER = 5'd2,  // waiting for all_predicted
+                   S_TRANS   = 5'd3,  // planner direction: translate (make way: of robot j's offset)
+                   S_NEAR    = 5'd4,  // rvo right-hand rule: CD batch, r2 = NearR2
+                   S_ROT     = 5'd5,  // planner velocity: rotate
+                   S_UM      = 5'd6,  // candidate UM
+                   S_CD      = 5'd7,  // candidate CD batch
+                   S_VS      = 5'd8,  // next candidate from the selector
                    // Overlap = 1 only:
-                   S_PLAN    = 4'd9,  // translate and right-hand-rule batch beside the prediction
-                   S_PWAIT   = 4'd10, // candidate ready, own prediction not yet
-                   S_BWAIT   = 4'd11, // candidate's UM done, all_predicted not yet
+                   S_PLAN    = 5'd9,  // translate and right-hand-rule batch beside the prediction
+                   S_PWAIT   = 5'd10, // candidate ready, own prediction not yet
+                   S_BWAIT   = 5'd11, // candidate's UM done, all_predicted not yet
                    // Shared = 1 only:
-                   S_RDP     = 4'd12, // the prediction batch's first word is being read
-                   S_RDR     = 4'd13, // a robot's own words are being read (its step starts when they show)
-                   S_CLAIM   = 4'd14; // NextFree: claim raised, the grant comes at the next edge
+                   S_RDP     = 5'd12, // the prediction batch's first word is being read
+                   S_RDR     = 5'd13, // a robot's own words are being read (its step starts when they show)
+                   S_CLAIM   = 5'd14, // NextFree: claim raised, the grant comes at the next edge
+                   // MakeWay = 1 only (a reached robot):
+                   S_MWSENSE = 5'd15, // CD batch: whose way do I stand in? r2 = MakeWayLineR2
+                   S_MWSIDE  = 5'd16; // CD call: which side of robot j's line am I on?
 
-  reg [3:0]  state_q, state_d;
+  reg [4:0]  state_q, state_d;
   // Robot ids and counts: IW bits in the registers (8 with a controller per
   // robot, NMax <= 255, as the wired scheduler's ids; 16 shared), 16 in the
   // expressions (the upper bits of the wired ones are constant 0).
@@ -412,6 +446,19 @@ module robot_controller #(
   reg [15:0] iter_q;       // thesis: selector calls; rvo: candidate index
   reg        cmd_valid_q;
   reg [79:0] cmd_q;
+  // Make way: this command steps aside (made_way; the planner's rotate and
+  // the candidates follow robot j's line), the sensing batch's first robot
+  // in whose way I stand (found, its id), the side call's answer (I am on
+  // j's left), j's offset (the translate's input), and per robot whether it
+  // is detouring towards its target (taken with its request: the shared
+  // read port shows the robot of the request, not of the result).
+  reg          mw_q;
+  reg          mw_found_q;
+  reg [IW-1:0] mw_j_r;
+  reg          mw_left_q;
+  reg [12:0]   mw_dx_q, mw_dy_q;
+  reg [NMax-1:0] mw_elig_q;
+  integer      w;
 
   // --- own state (stable for the step) and the path planner's direction -------
   // Shared: the read port's words while the prediction batch or a robot's
@@ -461,6 +508,24 @@ module robot_controller #(
     dir_y = dy >>> shift;
   end
 
+  // The planner's offset of robot (x, y) towards (tx, ty), as above:
+  // {shift, dir_y, dir_x} (golden path_planner_offset).
+  function automatic [36:0] offset_dir(input signed [15:0] x, input signed [15:0] y,
+                                       input signed [15:0] tx, input signed [15:0] ty);
+    reg signed [16:0] ddx, ddy;
+    reg [2:0] sh;
+    integer b;
+    begin
+      ddx = {tx[15], tx} - {x[15], x};
+      ddy = {ty[15], ty} - {y[15], y};
+      sh = 3'd5;
+      for (b = 5; b >= 0; b = b - 1) begin
+        if (fits2048(ddx >>> b) && fits2048(ddy >>> b)) sh = b[2:0];
+      end
+      offset_dir = {sh, ddy >>> sh, ddx >>> sh};
+    end
+  endfunction
+
   // --- the other robot of the current CD request -------------------------------
   // Shared: the read port (rd_addr follows j_q, a handshake ahead).
   reg [143:0] st_j;
@@ -489,6 +554,13 @@ module robot_controller #(
   // Next robot after j (skipping this one) and the first one: every other
   // robot for the right-hand rule and without Select; with Select, the
   // candidate batches walk the set bits of `neighbours`.
+  // Make way: robot j's line (its planner offset, from its sampled state)
+  // and whether it is on a detour towards its target (golden in_whose_way).
+  wire [36:0] j_off = offset_dir(st_j[15:0], st_j[31:16], st_j[111:96], st_j[127:112]);
+  wire [15:0] j_dx  = j_off[15:0];    // |dir| <= 2048: 16 bits hold it
+  wire [15:0] j_dy  = j_off[32:17];
+  wire        j_elig = (MakeWay != 0) && !re_j && waits && (st_j[143:128] >= Wait32[15:0]);
+
   wire [15:0] j_first_all = (me_id == 16'd0) ? 16'd1 : 16'd0;
   wire [15:0] j_inc       = j_q + 16'd1;
   wire [15:0] j_next_all  = (j_inc == me_id) ? j_q + 16'd2 : j_inc;
@@ -588,7 +660,15 @@ module robot_controller #(
   wire [CollisionUnitPairW-1:0] cd_near = pack_pair(st_j[15:0], st_j[31:16], ux, uy, me_x, me_y, 16'd0, 16'd0,
                                                      NearR2);
   wire sensing = (state_q == S_NEAR) | (state_q == S_PLAN);  // the right-hand rule's batch
-  assign m_axis_cd_tdata = sensing ? cd_near : cd_pair;
+  // CD, make way: j moving along its line against me standing still (r2 =
+  // MakeWayLineR2); then j moving along its line turned 90 degrees left.
+  wire [CollisionUnitPairW-1:0] cd_mw_sense = pack_pair(st_j[15:0], st_j[31:16], j_dx, j_dy, me_x, me_y,
+                                                         16'd0, 16'd0, MakeWayLineR2);
+  wire [CollisionUnitPairW-1:0] cd_mw_side = pack_pair(st_j[15:0], st_j[31:16], 16'd0 - j_dy, j_dx, me_x, me_y,
+                                                        16'd0, 16'd0, MakeWayLineR2);
+  assign m_axis_cd_tdata = sensing ? cd_near :
+                           (state_q == S_MWSENSE) ? cd_mw_sense :
+                           (state_q == S_MWSIDE) ? cd_mw_side : cd_pair;
 
   // VS: thesis the collided candidate; rvo the preferred velocity in polar
   // form and the candidate index.
@@ -598,9 +678,12 @@ module robot_controller #(
   wire signed [38:0] spd_p   = dist_sh * $signed({1'b0, Gain32[15:0]});
   wire signed [38:0] spd_g   = spd_p >>> 8;
   wire signed [38:0] vmax_w  = $signed({23'd0, VMaxC32[15:0]});
-  wire        [15:0] speed   = (spd_g < vmax_w) ? spd_g[15:0] : VMaxC32[15:0];
+  // Make way: the point MakeWayOffset aside (a constant speed), bearing j's
+  // heading turned 90 degrees towards my side (left: -90 subtracted).
+  wire        [15:0] speed   = mw_q ? MwSpeed32[15:0] : (spd_g < vmax_w) ? spd_g[15:0] : VMaxC32[15:0];
   wire signed [17:0] ph_raw  = $signed({{2{bearing_q[15]}}, bearing_q}) -
-                               (detour   ? $signed({{2{DBias32[15]}}, DBias32[15:0]}) :
+                               (mw_q     ? (mw_left_q ? -Quarter : Quarter) :
+                                detour   ? $signed({{2{DBias32[15]}}, DBias32[15:0]}) :
                                 biased_q ? $signed({{2{Bias32[15]}}, Bias32[15:0]}) : 18'sd0);
   wire signed [17:0] ph_w    = (ph_raw > Pi) ? ph_raw - TwoPi :
                                (ph_raw < -Pi) ? ph_raw + TwoPi : ph_raw;
@@ -608,8 +691,9 @@ module robot_controller #(
 
   assign m_axis_vs_tdata = (Policy == 0) ? pack_candidate(cand_vx_q, cand_vy_q, 16'd0, 16'd0, 16'd0)
                                          : pack_candidate(16'd0, 16'd0, speed, phase, iter_q);
-  // dir * 8: Q5.11 in [-1, 1] m -> Fix16_14, exact.
-  assign m_axis_translate_tdata = pack_translate({dir_x[12:0], 3'b000}, {dir_y[12:0], 3'b000});
+  // dir * 8: Q5.11 in [-1, 1] m -> Fix16_14, exact (make way: robot j's).
+  assign m_axis_translate_tdata = mw_q ? pack_translate({mw_dx_q, 3'b000}, {mw_dy_q, 3'b000})
+                                       : pack_translate({dir_x[12:0], 3'b000}, {dir_y[12:0], 3'b000});
   assign m_axis_rotate_tdata = pack_rotate(speed, 16'd0, phase);
 
   // --- handshakes and results ----------------------------------------------------
@@ -639,7 +723,9 @@ module robot_controller #(
   // Results count only in the state that waits for them (none else is
   // outstanding: a batch ends when its last result is in).
   wire um_res  = s_axis_um_tvalid & ((state_q == S_PRED) | (state_q == S_UM));
-  wire cd_res  = s_axis_cd_tvalid & (sensing | (state_q == S_CD));
+  wire mw_sense = (state_q == S_MWSENSE);
+  wire mw_side  = (state_q == S_MWSIDE);
+  wire cd_res  = s_axis_cd_tvalid & (sensing | (state_q == S_CD) | mw_sense | mw_side);
   wire vs_res  = s_axis_vs_tvalid & (state_q == S_VS);
   wire tr_res  = s_axis_translate_tvalid & ((state_q == S_TRANS) | (state_q == S_PLAN));
   // Overlap: a UM result while the prediction is outstanding and the
@@ -655,6 +741,26 @@ module robot_controller #(
                                       s_axis_cd_tdata[CollisionUnitResultApproachingLsb])
                                      : s_axis_cd_tdata[CollisionUnitResultCollisionLsb];
   wire cd_hit  = hit_q | cd_flag;  // with the batch's last result
+
+  // Make way: the sensing batch's result k is robot k (k < me) or k + 1;
+  // its detour flag was taken with its request (bypassed when both are at
+  // this edge, a unit with a combinational path).
+  wire [16:0] mw_res_d = {1'b0, res_cnt_q} - {1'b0, me_id};   // [16]: k < me
+  wire [15:0] mw_res_j = res_cnt_q + {15'd0, !mw_res_d[16]};
+  reg         mw_elig_res;
+  integer     e;
+  always @(*) begin
+    mw_elig_res = 1'b0;
+    for (e = 0; e < NMax; e = e + 1) begin
+      if (mw_res_j == e[15:0]) mw_elig_res = mw_elig_q[e];
+    end
+    if (cd_hs && j_q == mw_res_j) mw_elig_res = j_elig;
+  end
+  wire [33:0] cd_r_sq  = s_axis_cd_tdata[CollisionUnitResultRSqLsb +: 34];
+  wire        mw_cond  = mw_elig_res & s_axis_cd_tdata[CollisionUnitResultApproachingLsb] &
+                         s_axis_cd_tdata[CollisionUnitResultInConeLsb] & (cd_r_sq < {2'b00, MakeWayReachR2});
+  wire        mw_any   = mw_found_q | mw_cond;            // with the batch's last result
+  wire [15:0] mw_jsel  = mw_found_q ? {{(16-IW){1'b0}}, mw_j_r} : mw_res_j;
 
   // Rotate result -> Q5.11: (x + 4) >>> 3.
   wire [15:0]        rot_x  = s_axis_rotate_tdata[CordicRotateDoutXLsb +: 16];
@@ -677,9 +783,11 @@ module robot_controller #(
   // The last CD request may transfer at the edge that takes the batch's last
   // result (a unit with a combinational path): its saturation still counts.
   wire        ovf_now = ovf_q | (cd_hs & recip_ovf & (state_q == S_CD));
-  wire [79:0] cmd_commit = {11'd0, ovf_now, biased_q, 1'b0, avoided, 1'b0,
-                            fs_commit, iter_q, cand_vy_q, cand_vx_q};
-  wire [79:0] cmd_fallback = {11'd0, ovf_now, biased_q, 1'b1, 1'b0, 1'b0, fs_fallback, iter_q, 32'd0};
+  // Make way: the incoming count, unchanged (no detour of its own).
+  wire [79:0] cmd_commit = {10'd0, mw_q, ovf_now, biased_q, 1'b0, avoided, 1'b0,
+                            mw_q ? me_fs : fs_commit, iter_q, cand_vy_q, cand_vx_q};
+  wire [79:0] cmd_fallback = {10'd0, mw_q, ovf_now, biased_q, 1'b1, 1'b0, 1'b0,
+                              mw_q ? me_fs : fs_fallback, iter_q, 32'd0};
   wire [79:0] cmd_idle = {15'd0, 1'b1, me_fs, 16'd0, 32'd0};
 
   // --- Shared: read waits, the robot loop, the memory ports ------------------
@@ -691,9 +799,16 @@ module robot_controller #(
   wire        beat_last = !({1'b0, me_id_q} + {1'b0, Stride} < {1'b0, n_robots});
   wire        cd_limit  = (Policy == 0 && iter_q >= MaxIt32[15:0]) ||
                           (Policy == 1 && {16'd0, iter_q} + 32'd1 >= Limit32);
-  // The edges that decide this robot's command, and the command.
-  wire        cmd_idle_go = (Shared == 0) ? (state_q == S_BARRIER && all_predicted && me_reached)
-                                          : (state_q == S_RDR && rw_fire && me_reached);
+  // A reached robot makes way (its words show: S_BARRIER's edge, shared S_RDR's).
+  wire        mw_runs  = (MakeWay != 0) && (Policy == 1) && (m_q != 16'd0);
+  wire        reached_go = (Shared == 0) ? (state_q == S_BARRIER && all_predicted && me_reached)
+                                         : (state_q == S_RDR && rw_fire && me_reached);
+  wire        mw_go      = reached_go && mw_runs;
+  wire        mw_side_go = mw_sense && cd_last && mw_any;
+  wire        mw_idle    = mw_sense && cd_last && !mw_any;
+  // The edges that decide this robot's command, and the command (make way:
+  // the idle command once the sensing batch found nobody).
+  wire        cmd_idle_go = (reached_go && !mw_runs) || mw_idle;
   wire        cmd_load = cmd_idle_go || (state_q == S_UM && um_res && mc == 16'd0) ||
                          (state_q == S_CD && cd_last && (!cd_hit || cd_limit));
   wire [79:0] cmd_next = cmd_idle_go ? cmd_idle :
@@ -727,7 +842,8 @@ module robot_controller #(
                   WaitEnd[31:17],
                   VMaxC32[31:16], Index32[31:16], MaxIt32[31:16], Limit32[31:16],
                   K32[31:16], NMax32[31:17], nb_first[16], nb_next[16],
-                  Ctrl32[31:16], Read32[31:7], nb_idx_inc[3]};
+                  Ctrl32[31:16], Read32[31:7], nb_idx_inc[3], MwSpeed32[31:16], j_off[36:33], j_off[16],
+                  mw_res_d[15:0]};
 
   // Overlap: at the start, does the planner (and the right-hand rule) run
   // beside the prediction? The same conditions as S_BARRIER's and S_TRANS's.
@@ -740,7 +856,7 @@ module robot_controller #(
   // after the translate; a candidate's after its UM, once all_predicted.
   wire near_after_tr = Policy == 1 && RightHandRule != 0 && m_q != 16'd0;
   wire near_go = (state_q == S_IDLE && start && here && near_ahead) ||
-                 (state_q == S_TRANS && tr_res && near_after_tr);
+                 (state_q == S_TRANS && tr_res && near_after_tr && !mw_q);
   wire [15:0] near_n = (state_q == S_IDLE) ? n_robots - 16'd1 : m_q;
   wire pair_go = (state_q == S_UM && um_res && mc != 16'd0 && (all_predicted || Overlap == 0)) ||
                  (state_q == S_BWAIT && all_predicted);
@@ -763,7 +879,7 @@ module robot_controller #(
           state_d = (NextFree != 0) ? S_CLAIM : S_RDR;
         end else if (all_predicted) begin
           if (me_reached) begin
-            state_d = S_IDLE;
+            state_d = mw_runs ? S_MWSENSE : S_IDLE;
           end else if (Policy == 1 || me_fs >= K32[15:0]) begin
             state_d = S_TRANS;
           end else begin
@@ -772,7 +888,7 @@ module robot_controller #(
         end
       end
       S_TRANS: begin
-        if (tr_res) state_d = near_after_tr ? S_NEAR : S_ROT;
+        if (tr_res) state_d = (near_after_tr && !mw_q) ? S_NEAR : S_ROT;
       end
       S_NEAR:    if (cd_last) state_d = S_ROT;
       S_ROT:     if (rot_res) state_d = pred_done_q ? S_UM : S_PWAIT;
@@ -793,10 +909,12 @@ module robot_controller #(
       end
       S_VS:      if (vs_res) state_d = S_UM;
       S_CLAIM:   state_d = granted ? S_RDR : S_IDLE;
+      S_MWSENSE: if (cd_last) state_d = mw_any ? S_MWSIDE : S_IDLE;
+      S_MWSIDE:  if (cd_last) state_d = S_TRANS;
       // Shared: the decisions of S_BARRIER, once this robot's words show.
       S_RDR: begin
         if (rw_fire) begin
-          if (me_reached) state_d = S_RDR;  // its command now; the next robot's read (below)
+          if (me_reached) state_d = mw_runs ? S_MWSENSE : S_RDR;  // idle: its command now; the next robot's read (below)
           else if (Policy == 1 || me_fs >= K32[15:0]) state_d = S_TRANS;
           else state_d = S_UM;
         end
@@ -846,6 +964,13 @@ module robot_controller #(
       iter_q      <= 16'd0;
       cmd_valid_q <= 1'b0;
       cmd_q       <= 80'd0;
+      mw_q        <= 1'b0;
+      mw_found_q  <= 1'b0;
+      mw_j_r      <= {IW{1'b0}};
+      mw_left_q   <= 1'b0;
+      mw_dx_q     <= 13'd0;
+      mw_dy_q     <= 13'd0;
+      mw_elig_q   <= {NMax{1'b0}};
     end else begin
       state_q <= state_d;
       // Request handshakes: single-beat batches drop TVALID; a CD batch
@@ -896,6 +1021,7 @@ module robot_controller #(
             biased_q    <= 1'b0;
             iter_q      <= 16'd0;
             pred_sent_q <= 1'b0;
+            mw_q        <= 1'b0;
             if (here && Shared == 0) begin
               um_v_q  <= 1'b1;  // T2
             end
@@ -933,9 +1059,11 @@ module robot_controller #(
 
         S_BARRIER: begin
           if (all_predicted && Shared == 0) begin  // Shared: S_RDR decides
-            if (me_reached) begin
+            if (me_reached && !mw_runs) begin
               cmd_q       <= cmd_idle;
               cmd_valid_q <= 1'b1;
+            end else if (me_reached) begin
+              // make way: mw_go starts the sensing batch
             end else if (Policy == 1 || me_fs >= K32[15:0]) begin
               tr_v_q  <= 1'b1;
             end else begin
@@ -948,7 +1076,36 @@ module robot_controller #(
 
         S_TRANS: begin
           // else near_go starts the right-hand rule's batch
-          if (tr_res && !near_after_tr) rot_v_q <= 1'b1;
+          if (tr_res && (!near_after_tr || mw_q)) rot_v_q <= 1'b1;
+        end
+
+        S_MWSENSE: begin
+          if (cd_hs) begin
+            for (w = 0; w < NMax; w = w + 1) begin
+              if (j_q == w[15:0]) mw_elig_q[w] <= j_elig;
+            end
+          end
+          if (cd_res && !mw_found_q && mw_cond) begin
+            mw_found_q <= 1'b1;
+            mw_j_r     <= idw(mw_res_j);
+          end
+          if (mw_idle) begin
+            cmd_q       <= cmd_idle;
+            cmd_valid_q <= 1'b1;
+          end
+          // else mw_side_go starts the side call
+        end
+
+        S_MWSIDE: begin
+          if (cd_hs) begin
+            mw_dx_q <= j_dx[12:0];
+            mw_dy_q <= j_dy[12:0];
+          end
+          if (cd_last) begin
+            mw_left_q <= s_axis_cd_tdata[CollisionUnitResultApproachingLsb];
+            mw_q      <= 1'b1;
+            tr_v_q    <= 1'b1;  // the translate of j's offset
+          end
         end
 
         S_NEAR: begin
@@ -1011,10 +1168,11 @@ module robot_controller #(
       // A CD batch starts (after the case: no beat of another batch is in
       // flight then): the right-hand rule's against every other robot, or a
       // candidate's against its others.
-      if (near_go || pair_go) begin
+      if (near_go || pair_go || mw_go || mw_side_go) begin
         cd_v_q    <= 1'b1;
-        j_r       <= idw(near_go ? j_first_all : j_first);
-        bsz_r     <= idw(near_go ? near_n : mc);
+        j_r       <= idw((near_go || mw_go) ? j_first_all : mw_side_go ? mw_jsel : j_first);
+        bsz_r     <= idw(near_go ? near_n : mw_go ? m_q : mw_side_go ? 16'd1 : mc);
+        mw_found_q <= 1'b0;
         req_cnt_r <= {IW{1'b0}};
         res_cnt_r <= {IW{1'b0}};
         hit_q     <= 1'b0;
@@ -1029,6 +1187,7 @@ module robot_controller #(
       // Shared: the read waits, the prediction batch, the robot loop.
       if (Shared != 0) begin
         if (rw_q != 7'd0) rw_q <= rw_q - 7'd1;
+        if (mw_go) rw_q <= Read32[6:0];  // its first word: ReadCycles after this robot's own
         if (rw_fire && cd_arm_q) begin
           cd_v_q   <= 1'b1;
           cd_arm_q <= 1'b0;
@@ -1065,6 +1224,7 @@ module robot_controller #(
           ovf_q    <= 1'b0;
           biased_q <= 1'b0;
           iter_q   <= 16'd0;
+          mw_q     <= 1'b0;
           if (!rd_reached) begin
             if (Policy == 1 || rd_state[143:128] >= K32[15:0]) begin
               tr_v_q <= 1'b1;
