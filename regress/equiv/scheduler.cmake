@@ -45,7 +45,8 @@ foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GR2Reached=20300
     "-GPolicy=0 -GNMax=2" "-GPolicy=1 -GNMax=255" "-GNbrSelect=1 -GNbrMaxNeighbours=4 -GNbrRadius=4096 -GNbrRadiusNone=0"
     "-GNbrSelect=1 -GNMax=2" "-GNbrSelect=1 -GNMax=9" "-GTargetCheckers=1 -GNMax=1" "-GTargetCheckers=3"
     "-GTargetCheckers=8" "-GTargetCheckers=4 -GNMax=255"
-    "-GTargetCheckers=3 -GNbrSelect=1 -GNbrMaxNeighbours=4 -GNbrRadius=4096 -GNbrRadiusNone=0")
+    "-GTargetCheckers=3 -GNbrSelect=1 -GNbrMaxNeighbours=4 -GNbrRadius=4096 -GNbrRadiusNone=0"
+    "-GMakeWay=1" "-GMakeWay=1 -GNMax=1" "-GMakeWay=1 -GCtrlOverlap=1 -GNbrSelect=1 -GNMax=9")
   string(APPEND _cmd "${SCH_VERILATOR} --lint-only -Wall --assert -y ${SCH_RTL_DIR} --top-module scheduler ${_p} "
                      "${SCH_RTL_DIR}/scheduler.v && ")
 endforeach()

@@ -36,7 +36,8 @@ gtest_discover_tests(scheduler_shared_equiv_test TEST_PREFIX scheduler_shared. D
 set(_cmd "")
 foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GR2Reached=203004 -GRightHandRule=0"
     "-GNMax=1 -GControllers=1" "-GNMax=16 -GControllers=16" "-GNMax=9 -GControllers=3 -GReadCycles=64"
-    "-GNMax=256 -GControllers=16" "-GNMax=1024 -GControllers=32")
+    "-GNMax=256 -GControllers=16" "-GNMax=1024 -GControllers=32" "-GMakeWay=1 -GNMax=9 -GControllers=3 -GReadCycles=2"
+    "-GMakeWay=1 -GNMax=64 -GControllers=4 -GNextFree=1 -GNbrSelect=1")
   string(APPEND _cmd "${SHS_VERILATOR} --lint-only -Wall --assert -y ${SHS_RTL_DIR} --top-module scheduler_shared ${_p} "
                      "${SHS_RTL_DIR}/scheduler_shared.v && ")
 endforeach()

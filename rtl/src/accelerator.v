@@ -76,6 +76,10 @@ module accelerator #(
   parameter integer WaitSteps       = 5,        // rvo detour (robot_controller.v)
   parameter integer DetourSteps     = 10,
   parameter integer DetourBias      = 12868,
+  parameter integer MakeWay         = 0,        // rvo make way (robot_controller.v; 0: off)
+  parameter [31:0]  MakeWayReachR2  = 32'd1509949,
+  parameter [31:0]  MakeWayLineR2   = 32'd513802,
+  parameter integer MakeWayOffset   = 410,
   parameter integer RvoTable        = 65,
   parameter integer Tolerance       = 102,
   parameter integer SchedulerCycles = 2,
@@ -203,6 +207,8 @@ module accelerator #(
     .R2Level2(R2Level2), .R2Level3(R2Level3), .NearR2(NearR2), .FreeStepsK(FreeStepsK),
     .MaxIterations(MaxIterations), .RightHandRule(RightHandRule), .VMax(VMax), .GainQ8_8(GainQ8_8),
     .Bias(Bias), .WaitSteps(WaitSteps), .DetourSteps(DetourSteps), .DetourBias(DetourBias),
+    .MakeWay(MakeWay), .MakeWayReachR2(MakeWayReachR2), .MakeWayLineR2(MakeWayLineR2),
+    .MakeWayOffset(MakeWayOffset),
     .RvoTable(RvoTable), .Tolerance(Tolerance), .SchedulerCycles(SchedulerCycles), .TargetCheckers(TargetCheckers),
     .NbrSelect(NbrSelect), .NbrMaxNeighbours(NbrMaxNeighbours), .NbrRadius(NbrRadius),
     .NbrRadiusNone(NbrRadiusNone), .NbrLanes(NbrLanes), .NbrGridBits(NbrGridBits), .CtrlOverlap(CtrlOverlap)

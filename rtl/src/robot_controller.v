@@ -457,8 +457,6 @@ module robot_controller #(
   reg [IW-1:0] mw_j_r;
   reg          mw_left_q;
   reg [12:0]   mw_dx_q, mw_dy_q;
-  reg [NMax-1:0] mw_elig_q;
-  integer      w;
 
   // --- own state (stable for the step) and the path planner's direction -------
   // Shared: the read port's words while the prediction batch or a robot's
@@ -556,7 +554,8 @@ module robot_controller #(
   // candidate batches walk the set bits of `neighbours`.
   // Make way: robot j's line (its planner offset, from its sampled state)
   // and whether it is on a detour towards its target (golden in_whose_way).
-  wire [36:0] j_off = offset_dir(st_j[15:0], st_j[31:16], st_j[111:96], st_j[127:112]);
+  // (Without MakeWay none of it exists.)
+  wire [36:0] j_off = (MakeWay != 0) ? offset_dir(st_j[15:0], st_j[31:16], st_j[111:96], st_j[127:112]) : 37'd0;
   wire [15:0] j_dx  = j_off[15:0];    // |dir| <= 2048: 16 bits hold it
   wire [15:0] j_dy  = j_off[32:17];
   wire        j_elig = (MakeWay != 0) && !re_j && waits && (st_j[143:128] >= Wait32[15:0]);
@@ -748,14 +747,31 @@ module robot_controller #(
   wire [16:0] mw_res_d = {1'b0, res_cnt_q} - {1'b0, me_id};   // [16]: k < me
   wire [15:0] mw_res_j = res_cnt_q + {15'd0, !mw_res_d[16]};
   reg         mw_elig_res;
-  integer     e;
-  always @(*) begin
-    mw_elig_res = 1'b0;
-    for (e = 0; e < NMax; e = e + 1) begin
-      if (mw_res_j == e[15:0]) mw_elig_res = mw_elig_q[e];
+  generate
+    if (MakeWay != 0) begin : g_mw_elig
+      reg [NMax-1:0] mw_elig_q;
+      integer e, w;
+      always @(*) begin
+        mw_elig_res = 1'b0;
+        for (e = 0; e < NMax; e = e + 1) begin
+          if (mw_res_j == e[15:0]) mw_elig_res = mw_elig_q[e];
+        end
+        if (cd_hs && j_q == mw_res_j) mw_elig_res = j_elig;
+      end
+      always @(posedge aclk) begin
+        if (!aresetn) begin
+          mw_elig_q <= {NMax{1'b0}};
+        end else if (state_q == S_MWSENSE && cd_hs) begin
+          for (w = 0; w < NMax; w = w + 1) begin
+            if (j_q == w[15:0]) mw_elig_q[w] <= j_elig;
+          end
+        end
+      end
+    end else begin : g_no_mw_elig
+      wire unused_mw = j_elig;
+      always @(*) mw_elig_res = 1'b0;
     end
-    if (cd_hs && j_q == mw_res_j) mw_elig_res = j_elig;
-  end
+  endgenerate
   wire [33:0] cd_r_sq  = s_axis_cd_tdata[CollisionUnitResultRSqLsb +: 34];
   wire        mw_cond  = mw_elig_res & s_axis_cd_tdata[CollisionUnitResultApproachingLsb] &
                          s_axis_cd_tdata[CollisionUnitResultInConeLsb] & (cd_r_sq < {2'b00, MakeWayReachR2});
@@ -970,7 +986,6 @@ module robot_controller #(
       mw_left_q   <= 1'b0;
       mw_dx_q     <= 13'd0;
       mw_dy_q     <= 13'd0;
-      mw_elig_q   <= {NMax{1'b0}};
     end else begin
       state_q <= state_d;
       // Request handshakes: single-beat batches drop TVALID; a CD batch
@@ -1080,11 +1095,6 @@ module robot_controller #(
         end
 
         S_MWSENSE: begin
-          if (cd_hs) begin
-            for (w = 0; w < NMax; w = w + 1) begin
-              if (j_q == w[15:0]) mw_elig_q[w] <= j_elig;
-            end
-          end
           if (cd_res && !mw_found_q && mw_cond) begin
             mw_found_q <= 1'b1;
             mw_j_r     <= idw(mw_res_j);

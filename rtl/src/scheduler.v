@@ -85,6 +85,10 @@ module scheduler #(
   parameter integer WaitSteps       = 5,        // rvo detour (robot_controller.v)
   parameter integer DetourSteps     = 10,
   parameter integer DetourBias      = 12868,
+  parameter integer MakeWay         = 0,        // rvo make way (robot_controller.v; 0: off)
+  parameter [31:0]  MakeWayReachR2  = 32'd1509949,
+  parameter [31:0]  MakeWayLineR2   = 32'd513802,
+  parameter integer MakeWayOffset   = 410,
   parameter integer RvoTable        = 65,       // rvo candidate ROM entries
   // The scheduler's own.
   parameter integer Tolerance       = 102,      // Q5.11 m, target checker (5 cm)
@@ -519,6 +523,10 @@ module scheduler #(
         .WaitSteps    (WaitSteps),
         .DetourSteps  (DetourSteps),
         .DetourBias   (DetourBias),
+        .MakeWay      (MakeWay),
+        .MakeWayReachR2(MakeWayReachR2),
+        .MakeWayLineR2(MakeWayLineR2),
+        .MakeWayOffset(MakeWayOffset),
         .RvoTable     (RvoTable),
         .Select       (NbrSelect),
         .Overlap      (CtrlOverlap)
