@@ -18,10 +18,10 @@ set(MRCA_RTL_VARIANT_KEYS_update_unit Pipelined TFracBits)
 set(MRCA_RTL_VARIANT_KEYS_collision_unit Pipelined Policy TauQ8_8 Stages)
 set(MRCA_RTL_VARIANT_KEYS_cordic Function Serial RotationsPerStage)
 set(MRCA_RTL_VARIANT_KEYS_velocity_selector Policy Serial RotationsPerStage)
-set(MRCA_RTL_VARIANT_KEYS_scheduler Policy NbrSelect NbrMaxNeighbours NbrRadius NbrRadiusNone)
+set(MRCA_RTL_VARIANT_KEYS_scheduler Policy NbrSelect NbrMaxNeighbours NbrRadius NbrRadiusNone MakeWay)
 set(MRCA_RTL_VARIANT_KEYS_neighbour_select NMax MaxNeighbours Lanes GridBits)
 set(MRCA_RTL_VARIANT_KEYS_scheduler_shared Policy NMax Controllers ReadCycles NbrSelect NbrMaxNeighbours NbrRadius
-    NbrRadiusNone NbrLanes NbrGridBits NextFree)
+    NbrRadiusNone NbrLanes NbrGridBits NextFree MakeWay)
 
 # The shared schedulers' selection keys: none, or the k nearest within 2 m.
 set(_shs_all "NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1 NbrLanes=1 NbrGridBits=0")
@@ -74,32 +74,37 @@ set(MRCA_RTL_VARIANTS
   # interleaved dispatch unless NextFree=1. The bridge builds the small
   # ones and arch/swarm_256_16_controllers.json's (each 256-robot model
   # with tracing takes minutes to compile).
-  "scheduler_shared   n16c4         both    Policy=1 NMax=16 Controllers=4 ReadCycles=1 ${_shs_all} NextFree=0"
-  "scheduler_shared   thesis_n16c4  bridge  Policy=0 NMax=16 Controllers=4 ReadCycles=1 ${_shs_all} ${_shs_thesis} NextFree=0"
-  "scheduler_shared   n16c16        equiv   Policy=1 NMax=16 Controllers=16 ReadCycles=1 ${_shs_all} NextFree=0"
-  "scheduler_shared   n16c1r2       equiv   Policy=1 NMax=16 Controllers=1 ReadCycles=2 ${_shs_all} NextFree=0"
-  "scheduler_shared   thesis_n9c3   equiv   Policy=0 NMax=9 Controllers=3 ReadCycles=1 ${_shs_all} ${_shs_thesis} NextFree=0"
-  "scheduler_shared   n256c16       equiv   Policy=1 NMax=256 Controllers=16 ReadCycles=1 ${_shs_all} NextFree=0"
-  "scheduler_shared   n16c4_nbr     both    Policy=1 NMax=16 Controllers=4 ReadCycles=1 ${_shs_k4} NbrLanes=1 NbrGridBits=0 NextFree=0"
-  "scheduler_shared   n9c3_nbr_g2   equiv   Policy=1 NMax=9 Controllers=3 ReadCycles=1 ${_shs_k4} NbrLanes=1 NbrGridBits=2 NextFree=0"
-  "scheduler_shared   n256c16_nbr_l8 equiv  Policy=1 NMax=256 Controllers=16 ReadCycles=1 ${_shs_k8} NbrLanes=8 NbrGridBits=0 NextFree=0"
+  "scheduler_shared   n16c4         both    Policy=1 NMax=16 Controllers=4 ReadCycles=1 ${_shs_all} NextFree=0 MakeWay=0"
+  "scheduler_shared   thesis_n16c4  bridge  Policy=0 NMax=16 Controllers=4 ReadCycles=1 ${_shs_all} ${_shs_thesis} NextFree=0 MakeWay=0"
+  "scheduler_shared   n16c16        equiv   Policy=1 NMax=16 Controllers=16 ReadCycles=1 ${_shs_all} NextFree=0 MakeWay=0"
+  "scheduler_shared   n16c1r2       equiv   Policy=1 NMax=16 Controllers=1 ReadCycles=2 ${_shs_all} NextFree=0 MakeWay=0"
+  "scheduler_shared   thesis_n9c3   equiv   Policy=0 NMax=9 Controllers=3 ReadCycles=1 ${_shs_all} ${_shs_thesis} NextFree=0 MakeWay=0"
+  "scheduler_shared   n256c16       equiv   Policy=1 NMax=256 Controllers=16 ReadCycles=1 ${_shs_all} NextFree=0 MakeWay=0"
+  "scheduler_shared   n16c4_nbr     both    Policy=1 NMax=16 Controllers=4 ReadCycles=1 ${_shs_k4} NbrLanes=1 NbrGridBits=0 NextFree=0 MakeWay=0"
+  "scheduler_shared   n9c3_nbr_g2   equiv   Policy=1 NMax=9 Controllers=3 ReadCycles=1 ${_shs_k4} NbrLanes=1 NbrGridBits=2 NextFree=0 MakeWay=0"
+  "scheduler_shared   n256c16_nbr_l8 equiv  Policy=1 NMax=256 Controllers=16 ReadCycles=1 ${_shs_k8} NbrLanes=8 NbrGridBits=0 NextFree=0 MakeWay=0"
   # next_free dispatch: 4 controllers of 16, and arch/swarm_256_16_controllers.json's shape.
-  "scheduler_shared   n16c4_nf      both    Policy=1 NMax=16 Controllers=4 ReadCycles=1 ${_shs_all} NextFree=1"
-  "scheduler_shared   n256c16_nbr_l8_nf both Policy=1 NMax=256 Controllers=16 ReadCycles=1 ${_shs_k8} NbrLanes=8 NbrGridBits=0 NextFree=1"
+  "scheduler_shared   n16c4_nf      both    Policy=1 NMax=16 Controllers=4 ReadCycles=1 ${_shs_all} NextFree=1 MakeWay=0"
+  # rvo make way (make_way.enabled, its defaults): 4 controllers of 16.
+  "scheduler_shared   n16c4_mw      both    Policy=1 NMax=16 Controllers=4 ReadCycles=1 ${_shs_all} NextFree=0 MakeWay=1"
+  "scheduler_shared   n256c16_nbr_l8_nf both Policy=1 NMax=256 Controllers=16 ReadCycles=1 ${_shs_k8} NbrLanes=8 NbrGridBits=0 NextFree=1 MakeWay=0"
   # The scheduler with its robot controllers (docs/rtl_scheduler.md), NMax 8,
   # the parameters of golden::default_params(policy) that differ between the
   # policies (rtl/bridge/scheduler_pins.cpp checks the rest are defaults);
   # rvo_nbr selects each robot's 4 nearest within 2 m (4096 in Q5.11), the
   # configuration of regress/cosim's mixed runs with neighbour selection.
-  "scheduler          rvo           both    Policy=1 NMax=8 NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1"
-  "scheduler          thesis        both    Policy=0 NMax=8 T=1 R2=203004 R2Reached=203004 RightHandRule=0 NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1"
-  "scheduler          rvo_nbr       both    Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0"
+  "scheduler          rvo           both    Policy=1 NMax=8 NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1 MakeWay=0"
+  "scheduler          thesis        both    Policy=0 NMax=8 T=1 R2=203004 R2Reached=203004 RightHandRule=0 NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1 MakeWay=0"
+  "scheduler          rvo_nbr       both    Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0 MakeWay=0"
+  # rvo make way (make_way.enabled at its defaults; the accelerator top
+  # tests it in regress/equiv, this one is the bridge's).
+  "scheduler          rvo_mw        bridge  Policy=1 NMax=8 NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1 MakeWay=1"
   # The same through a neighbour-selection block of 3 distance lanes.
-  "scheduler          rvo_nbr_l3    equiv   Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0 NbrLanes=3"
+  "scheduler          rvo_nbr_l3    equiv   Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0 NbrLanes=3 MakeWay=0"
   # ... and through the spatial grid of 16 x 16 cells.
-  "scheduler          rvo_nbr_g4    equiv   Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0 NbrGridBits=4"
+  "scheduler          rvo_nbr_g4    equiv   Policy=1 NMax=8 NbrSelect=1 NbrMaxNeighbours=4 NbrRadius=4096 NbrRadiusNone=0 NbrGridBits=4 MakeWay=0"
   # Three target checkers shared by the 8 robots (groups of 3, 3 and 2).
-  "scheduler          rvo_tc3       equiv   Policy=1 NMax=8 NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1 TargetCheckers=3"
+  "scheduler          rvo_tc3       equiv   Policy=1 NMax=8 NbrSelect=0 NbrMaxNeighbours=8 NbrRadius=0 NbrRadiusNone=1 TargetCheckers=3 MakeWay=0"
   # Neighbour selection (docs/rtl_neighbour_select.md), the field tables' 8
   # neighbour slots; NMax 9 is not a power of two (ids and counters of
   # unequal widths). n64 and n64l8 are `mrca eval nbr --impl rtl`'s

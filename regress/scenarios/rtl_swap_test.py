@@ -17,7 +17,10 @@ the same transaction trace (every unit transaction's start and duration).
 Python standard library only.
 """
 
+import csv
+import io
 import json
+import math
 import os
 import re
 import shutil
@@ -284,6 +287,63 @@ class RtlSwapTest(mrca_unittest.SceneCase):
             self.assertEqual(x, y)
             self.assertEqual(json.loads(y)["commands"], json.loads(g)["commands"])
             self.assertLess(json.loads(y)["cycles"], 200000)
+
+    # Make way (the rvo_mw scheduler, n16c4_mw with shared controllers;
+    # make_way's defaults): regress/unit's ring scene, a robot outside a
+    # ring of five parked robots at 0.45 m round its target. After its wait
+    # it detours (6.9 s) and the parked robot in its way steps aside; 8 s of
+    # robot time hold the first steps aside.
+    MAKE_WAY = {"make_way": {"enabled": True}}
+
+    def ring_scene(self):
+        robots = [{"id": 0, "start": [-1.5, 0.02], "target": [0, 0]}]
+        for k in range(5):
+            a = 2 * math.pi * k / 5
+            p = [0.45 * math.cos(a), 0.45 * math.sin(a)]
+            robots.append({"id": k + 1, "start": p, "target": p})
+        return self.write_json("ring.json", {"name": "make-way-ring", "duration_s": 8, "control_period_s": 0.1,
+                                             "robots": robots})
+
+    def parked_moved(self, trajectories):
+        # Whether some parked robot (ids 1..5) left its start by over 1 cm.
+        rows = list(csv.DictReader(io.StringIO(trajectories.decode())))
+        start = {}
+        moved = False
+        for r in rows:
+            rid = r["robot"]
+            if rid == "0":
+                continue
+            pos = (float(r["x_m"]), float(r["y_m"]))
+            start.setdefault(rid, pos)
+            moved |= math.hypot(pos[0] - start[rid][0], pos[1] - start[rid][1]) > 0.01
+        return moved
+
+    def test_rtl_swap_make_way_ring_identical_trajectories_and_parked_robots_step_aside(self):
+        scene, cfg = self.ring_scene(), self.write_json("make_way.json", self.MAKE_WAY)
+        self.assert_swap_invisible(scene, ["--config", cfg], mixes=(CONTROL, "all"))
+        # Not vacuous: with make way the parked robots move, without it they do not.
+        _, on, _ = self.run_one("mw_on", scene, ["--config", cfg])
+        _, off, _ = self.run_one("mw_off", scene, [])
+        self.assertTrue(self.parked_moved(on), "no parked robot made way")
+        self.assertFalse(self.parked_moved(off), "a parked robot moved without make way")
+
+    def test_rtl_swap_make_way_shared_controllers_ring_identical_trajectories(self):
+        extra = ["--arch", self.write_arch(self.SHARED_CONTROLLERS), "--config",
+                 self.write_json("make_way.json", self.MAKE_WAY)]
+        self.assert_swap_invisible(self.ring_scene(), extra, mixes=(CONTROL,))
+        _, on, _ = self.run_one("mw_shared", self.ring_scene(), extra + ["--rtl", CONTROL])
+        self.assertTrue(self.parked_moved(on), "no parked robot made way")
+
+    def test_rtl_swap_error_make_way_not_built(self):
+        # Make way at other parameters, or with neighbour selection: no built scheduler has it.
+        for doc, needle in (({"make_way": {"enabled": True, "offset": 300}}, "make_way.offset 300"),
+                            ({"make_way": {"enabled": True, "reach_r2": 1000000}}, "make_way.reach_r2 1000000"),
+                            (dict(self.MAKE_WAY, **self.NEIGHBOURS), "with make_way")):
+            cfg = self.write_json("mw_bad.json", doc)
+            self.assert_bad(["--config", cfg, "--rtl", CONTROL], "--rtl controller,scheduler:", needle)
+        nf = self.write_arch(dict(self.SHARED_CONTROLLERS, name="next-free-mw", controller_dispatch="next_free"))
+        self.assert_bad(["--arch", nf, "--config", self.write_json("mw.json", self.MAKE_WAY), "--rtl", CONTROL],
+                        "--rtl controller,scheduler:", "make_way", "no Verilated shared scheduler")
 
     # ------------------------------------------------------------ eval step, accel
 

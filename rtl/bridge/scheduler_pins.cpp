@@ -1,6 +1,6 @@
 // scheduler adapter: the Verilated rtl/src/scheduler.v variants (one per
-// policy, NMax 8, each policy's default parameters, and rvo with neighbour
-// selection; rtl/variants.cmake lists them) behind ControlPins.
+// policy, NMax 8, each policy's default parameters, rvo with neighbour
+// selection and rvo with make way; rtl/variants.cmake lists them) behind ControlPins.
 // Robot r's channels are byte-aligned slices of flattened ports: its TDATA
 // at byte r * W/8, its TVALID/TREADY/TLAST at bit r, its TUSER at bits
 // [16r +: 16] (control_port_bits.hpp). No SystemC here. With shared
@@ -57,24 +57,26 @@ class SchedulerPins final : public detail::ControlPinsOver<Model> {
     }
 };
 
-// A run's choice among the Verilated schedulers: the policy and the neighbour
-// selection, as the scheduler's parameters spell it.
+// A run's choice among the Verilated schedulers: the policy, the neighbour
+// selection and make way, as the scheduler's parameters spell them.
 struct SchedulerKey {
-    int rvo, select, k, radius, none;
+    int rvo, select, k, radius, none, make_way;
     explicit SchedulerKey(const golden::ControllerParams& p)
         : rvo(p.policy == golden::Policy::rvo ? 1 : 0),
           select(golden::selects_all(p.nbr) ? 0 : 1),
           k(select ? p.nbr.max_neighbours : 8),
           radius(select && p.nbr.limit_radius ? p.nbr.radius.raw() : 0),
-          none(select && p.nbr.limit_radius ? 0 : 1) {}
-    bool is(int policy, int nbr_select, int nbr_k, int nbr_radius, int nbr_none) const {
-        return rvo == policy && select == nbr_select && k == nbr_k && radius == nbr_radius && none == nbr_none;
+          none(select && p.nbr.limit_radius ? 0 : 1),
+          make_way(rvo && p.make_way.enabled ? 1 : 0) {}  // thesis ignores it, as golden does
+    bool is(int policy, int nbr_select, int nbr_k, int nbr_radius, int nbr_none, int mw) const {
+        return rvo == policy && select == nbr_select && k == nbr_k && radius == nbr_radius && none == nbr_none &&
+               make_way == mw;
     }
 };
 
 bool built(const SchedulerKey& key) {
-#define MRCA_BUILT(Model, Root, params, Policy, NbrSelect, NbrK, NbrRadius, NbrNone) \
-    if (key.is(Policy, NbrSelect, NbrK, NbrRadius, NbrNone)) return true;
+#define MRCA_BUILT(Model, Root, params, Policy, NbrSelect, NbrK, NbrRadius, NbrNone, MakeWay) \
+    if (key.is(Policy, NbrSelect, NbrK, NbrRadius, NbrNone, MakeWay)) return true;
     MRCA_RTL_VARIANTS_scheduler(MRCA_BUILT)
 #undef MRCA_BUILT
     return false;
@@ -111,15 +113,25 @@ std::string control_params_difference(const golden::ControllerParams& given, con
         if (p.detour_steps != d.detour_steps) return differs("detour_steps", p.detour_steps, d.detour_steps);
         if (p.planner.detour_bias.raw() != d.planner.detour_bias.raw())
             return differs("detour_bias", p.planner.detour_bias.raw(), d.planner.detour_bias.raw());
-        if (p.make_way.enabled) return "make_way (the RTL robot controller has no make-way phase)";
+        if (p.make_way.enabled) {  // the variants with MakeWay = 1 take its defaults
+            const golden::MakeWayParams mw;
+            if (p.make_way.reach_r2.raw() != mw.reach_r2.raw())
+                return differs("make_way.reach_r2", p.make_way.reach_r2.raw(), mw.reach_r2.raw());
+            if (p.make_way.line_r2.raw() != mw.line_r2.raw())
+                return differs("make_way.line_r2", p.make_way.line_r2.raw(), mw.line_r2.raw());
+            if (p.make_way.offset.raw() != mw.offset.raw())
+                return differs("make_way.offset", p.make_way.offset.raw(), mw.offset.raw());
+        }
     }
     if (golden::rvo_candidate_rom(p.vs.rvo).size() != golden::rvo_candidate_rom(d.vs.rvo).size())
         return "the rvo candidate table (the RTL scheduler is verilated with the default one)";
     const SchedulerKey key(p);
-    if (arch.controllers == 0 && key.select && !built(key))
-        return "neighbour selection max_neighbours " + std::to_string(key.k) + ", neighbour_radius " +
-               (key.none ? std::string("none") : std::to_string(key.radius)) + " with policy " +
-               (key.rvo ? "rvo" : "thesis") + ": no Verilated scheduler has it (built: " +
+    if (arch.controllers == 0 && (key.select || key.make_way) && !built(key))
+        return (key.select ? "neighbour selection max_neighbours " + std::to_string(key.k) + ", neighbour_radius " +
+                                 (key.none ? std::string("none") : std::to_string(key.radius)) + " with policy " +
+                                 (key.rvo ? "rvo" : "thesis")
+                           : std::string("policy rvo")) +
+               (key.make_way ? " with make_way" : "") + ": no Verilated scheduler has it (built: " +
                MRCA_RTL_VARIANTS_scheduler_BUILT + ")";
     return {};
 }
@@ -130,8 +142,8 @@ std::unique_ptr<ControlPins> make_control_pins(const golden::ControllerParams& p
     if (!why.empty()) throw std::invalid_argument(why);
     if (arch.controllers != 0) return make_shared_control_pins(p, arch, n);
     const SchedulerKey key(p);
-#define MRCA_PICK(Model, Root, params, Policy, NbrSelect, NbrK, NbrRadius, NbrNone) \
-    if (key.is(Policy, NbrSelect, NbrK, NbrRadius, NbrNone))                        \
+#define MRCA_PICK(Model, Root, params, Policy, NbrSelect, NbrK, NbrRadius, NbrNone, MakeWay) \
+    if (key.is(Policy, NbrSelect, NbrK, NbrRadius, NbrNone, MakeWay))                        \
         return std::make_unique<SchedulerPins<Model>>(std::string(#Model).substr(1));
     MRCA_RTL_VARIANTS_scheduler(MRCA_PICK)
 #undef MRCA_PICK

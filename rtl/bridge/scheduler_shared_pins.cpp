@@ -89,7 +89,7 @@ struct SharedKey {
     unsigned controllers, read;
     int select, k, radius, none;
     unsigned lanes, grid;
-    int next_free;
+    int next_free, make_way;
     SharedKey(const golden::ControllerParams& p, const system::ArchitectureConfig& arch)
         : rvo(p.policy == golden::Policy::rvo ? 1 : 0),
           controllers(arch.controllers),
@@ -100,21 +100,22 @@ struct SharedKey {
           none(select && p.nbr.limit_radius ? 0 : 1),
           lanes(select ? arch.neighbour_lanes : 1),
           grid(select ? arch.neighbour_grid_bits : 0),
-          next_free(arch.dispatch_next_free ? 1 : 0) {}
+          next_free(arch.dispatch_next_free ? 1 : 0),
+          make_way(rvo && p.make_way.enabled ? 1 : 0) {}  // (its parameters: control_params_difference)
     bool is(int policy, unsigned c, unsigned r, int s, int nk, int nr, int nn, unsigned nl, unsigned ng,
-            int nf) const {
+            int nf, int mw) const {
         return rvo == policy && controllers == c && read == r && select == s && k == nk && radius == nr &&
-               none == nn && lanes == nl && grid == ng && next_free == nf;
+               none == nn && lanes == nl && grid == ng && next_free == nf && make_way == mw;
     }
 };
-#define MRCA_SHARED_IS(Policy, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree) \
-    key.is(Policy, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree)
+#define MRCA_SHARED_IS(Policy, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree, MakeWay) \
+    key.is(Policy, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree, MakeWay)
 
 // The largest NMax built with this shape (0: none).
 std::size_t largest(const SharedKey& key) {
     std::size_t best = 0;
-#define MRCA_LARGEST(Model, Root, params, Policy, NMax, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree) \
-    if (MRCA_SHARED_IS(Policy, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree) && NMax > best) best = NMax;
+#define MRCA_LARGEST(Model, Root, params, Policy, NMax, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree, MakeWay) \
+    if (MRCA_SHARED_IS(Policy, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree, MakeWay) && NMax > best) best = NMax;
     MRCA_RTL_VARIANTS_scheduler_shared(MRCA_LARGEST)
 #undef MRCA_LARGEST
     return best;
@@ -135,6 +136,7 @@ std::string shared_control_difference(const golden::ControllerParams& given, con
                  (key.none ? std::string("none") : std::to_string(key.radius)) + ", " +
                  (key.grid ? "grid_bits " + std::to_string(key.grid) : "lanes " + std::to_string(key.lanes));
     shape += std::string(", controller_dispatch ") + (key.next_free ? "next_free" : "interleaved");
+    if (key.make_way) shape += ", make_way";
     if (most == 0)
         return shape + ": no Verilated shared scheduler has it (built: " MRCA_RTL_VARIANTS_scheduler_shared_BUILT ")";
     if (n > most)
@@ -154,14 +156,14 @@ std::unique_ptr<ControlPins> make_shared_control_pins(const golden::ControllerPa
     const SharedKey key(p, arch);
     // The smallest model that holds n robots: the least to simulate.
     std::size_t best = 0;
-#define MRCA_FIT(Model, Root, params, Policy, NMax, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree) \
-    if (MRCA_SHARED_IS(Policy, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree) && NMax >= n &&      \
+#define MRCA_FIT(Model, Root, params, Policy, NMax, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree, MakeWay) \
+    if (MRCA_SHARED_IS(Policy, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree, MakeWay) && NMax >= n &&      \
         (best == 0 || NMax < best))                                                                       \
         best = NMax;
     MRCA_RTL_VARIANTS_scheduler_shared(MRCA_FIT)
 #undef MRCA_FIT
-#define MRCA_PICK(Model, Root, params, Policy, NMax, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree) \
-    if (MRCA_SHARED_IS(Policy, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree) && NMax == best)   \
+#define MRCA_PICK(Model, Root, params, Policy, NMax, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree, MakeWay) \
+    if (MRCA_SHARED_IS(Policy, Controllers, ReadCycles, Sel, K, Rad, None, Lanes, Grid, NextFree, MakeWay) && NMax == best)   \
         return std::make_unique<SharedSchedulerPins<Model>>(std::string(#Model).substr(1), NMax, Controllers);
     MRCA_RTL_VARIANTS_scheduler_shared(MRCA_PICK)
 #undef MRCA_PICK
