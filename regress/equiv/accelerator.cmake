@@ -46,7 +46,12 @@ foreach(_v IN ITEMS "rvo ${_rvo} ${_thesis_parallel}"
                     "rvo_cd_pool2 ${_rvo} -GUmPipelined=0 -GCdShared=1 -GCdPipelined=0 -GCdUnits=2 -GCordicSerial=0"
                     "rvo_fast_3 ${_rvo} ${_fast_3}"
                     "thesis_fast_3 ${_thesis} ${_fast_3}"
-                    "rvo_all_shared_overlap ${_rvo} ${_all_shared} -GCtrlOverlap=1")
+                    "rvo_all_shared_overlap ${_rvo} ${_all_shared} -GCtrlOverlap=1"
+                    # make way on (golden make_way.enabled): thesis_parallel,
+                    # all_shared's pools, fast_3's overlapped schedule.
+                    "rvo_mw ${_rvo} ${_thesis_parallel} -GMakeWay=1"
+                    "rvo_mw_all_shared ${_rvo} ${_all_shared} -GMakeWay=1"
+                    "rvo_mw_fast_3 ${_rvo} ${_fast_3} -GMakeWay=1")
   separate_arguments(_f UNIX_COMMAND "${_v}")
   list(POP_FRONT _f _name)
   verilate(accelerator_top SOURCES ${TOP_RTL_DIR}/accelerator.v TOP_MODULE accelerator
@@ -71,7 +76,8 @@ foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GR2Reached=20300
     "${_rvo} ${_pipelined_shared}" "${_thesis} ${_pipelined_shared}"
     "-GUmShared=1 -GUmUnits=2 -GCdShared=1 -GCdUnits=3 -GVsShared=1 -GVsUnits=2 -GCordicShared=1 -GCordicUnits=2 -GCordicSerial=1"
     "-GNMax=1 ${_all_shared}" "-GNMax=2 -GPolicy=0 ${_all_shared}"
-    "${_rvo} ${_fast_3}" "${_thesis} ${_fast_3}" "-GNMax=1 ${_fast_3}" "${_rvo} ${_all_shared} -GCtrlOverlap=1")
+    "${_rvo} ${_fast_3}" "${_thesis} ${_fast_3}" "-GNMax=1 ${_fast_3}" "${_rvo} ${_all_shared} -GCtrlOverlap=1"
+    "${_rvo} -GMakeWay=1" "${_rvo} ${_fast_3} -GMakeWay=1" "${_rvo} ${_all_shared} -GMakeWay=1")
   string(APPEND _cmd "${TOP_VERILATOR} --lint-only -Wall --assert -y ${TOP_RTL_DIR} --top-module accelerator ${_p} "
                      "${TOP_RTL_DIR}/accelerator.v && ")
 endforeach()

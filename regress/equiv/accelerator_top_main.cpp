@@ -15,13 +15,15 @@
 //     (pools of 1 pipelined UM, 2 pipelined CDs, 1 parallel CORDIC per
 //     channel; a selector per robot);
 //   rvo_cd_pool2: thesis_parallel with one pool of 2 iterative CDs shared by
-//     all robots instead of the private ones.
+//     all robots instead of the private ones;
+//   rvo_mw, rvo_mw_all_shared, rvo_mw_fast_3: rvo, rvo_all_shared and
+//     rvo_fast_3 with make way on (MakeWay = 1, golden make_way.enabled).
 //
 // Input: `mrca eval step` lines, {"robots":[{"x","y","vx","vy","ax","ay",
 // "tx","ty","free_steps"?}, ...]} (raw integers, at most 8 robots).
 // Output per line: {"commands":[{vx vy reached avoided fallback biased
-// overflow iterations free_steps}...],"overflows":TUSER,"cycles":C}, the
-// command keys those of `mrca eval step`. C counts edges from the step's
+// overflow made_way? iterations free_steps}...],"overflows":TUSER,"cycles":C}, the
+// command keys those of `mrca eval step` (made_way only when set). C counts edges from the step's
 // handshake edge A to the edge after which the commands TVALID is high (what
 // `mrca eval step --impl tlm` reports as cycles). The commands beat is taken
 // one edge later; the next step is offered from then on.
@@ -44,6 +46,9 @@
 #include "Vaccelerator_rvo_all_shared_overlap.h"
 #include "Vaccelerator_rvo_cd_pool2.h"
 #include "Vaccelerator_rvo_fast_3.h"
+#include "Vaccelerator_rvo_mw.h"
+#include "Vaccelerator_rvo_mw_all_shared.h"
+#include "Vaccelerator_rvo_mw_fast_3.h"
 #include "Vaccelerator_rvo_pipelined_shared.h"
 #include "Vaccelerator_thesis_all_shared.h"
 #include "Vaccelerator_thesis_fast_3.h"
@@ -152,6 +157,7 @@ class Top {
             c["fallback"] = (flags & 4u) != 0;
             c["biased"] = (flags & 8u) != 0;
             c["overflow"] = (flags & 16u) != 0;
+            if ((flags & 32u) != 0) c["made_way"] = true;  // as `mrca eval step`: only when set
             c["iterations"] = get(d, b + 32, 16);
             c["free_steps"] = get(d, b + 48, 16);
             out["commands"].push_back(c);
@@ -208,7 +214,8 @@ int run() {
 int main(int argc, char** argv) {
     const std::string usage =
         "usage: accelerator_top --model rvo|thesis|rvo_cd2|rvo_serial_cordic|thesis_serial_cordic|"
-        "rvo_all_shared|thesis_all_shared|rvo_pipelined_shared|thesis_pipelined_shared|rvo_cd_pool2 < steps.jsonl";
+        "rvo_all_shared|thesis_all_shared|rvo_pipelined_shared|thesis_pipelined_shared|rvo_cd_pool2|rvo_fast_3|"
+        "thesis_fast_3|rvo_all_shared_overlap|rvo_mw|rvo_mw_all_shared|rvo_mw_fast_3 < steps.jsonl";
     if (argc != 3 || std::string(argv[1]) != "--model") {
         std::cerr << usage << "\n";
         return 2;
@@ -227,6 +234,9 @@ int main(int argc, char** argv) {
     if (model == "rvo_fast_3") return run<Vaccelerator_rvo_fast_3>();
     if (model == "thesis_fast_3") return run<Vaccelerator_thesis_fast_3>();
     if (model == "rvo_all_shared_overlap") return run<Vaccelerator_rvo_all_shared_overlap>();
+    if (model == "rvo_mw") return run<Vaccelerator_rvo_mw>();
+    if (model == "rvo_mw_all_shared") return run<Vaccelerator_rvo_mw_all_shared>();
+    if (model == "rvo_mw_fast_3") return run<Vaccelerator_rvo_mw_fast_3>();
     std::cerr << usage << "\n";
     return 2;
 }

@@ -16,14 +16,18 @@ arch/all_shared.json and arch/pipelined_shared.json (both policies) and one
 pool of 2 iterative collision units shared by all robots (rvo),
 arch/fast_3.json (both policies: 3-stage collision units, four
 micro-rotations per CORDIC stage, the overlapped controller schedule) and all_shared with the overlapped schedule
-(rvo). The TLM's
+(rvo); rvo make way (`--config` {"make_way": {"enabled": true}}, the top
+built with MakeWay = 1) on thesis_parallel, all_shared and fast_3, over steps
+in which parked robots stand in detouring robots' way. The TLM's
 commands are the golden model's (regress/tlm checks that), and so is its
 overflow counter, which the top reports as the commands beat's TUSER.
 MRCA_EQUIV_SEED replays another seed. Python standard library only.
 """
 
 import json
+import math
 import os
+import random
 import subprocess
 import sys
 import unittest
@@ -69,7 +73,56 @@ MODELS = {
     "rvo_fast_3": ("rvo", os.path.join(ARCH, "fast_3.json")),
     "thesis_fast_3": ("thesis", os.path.join(ARCH, "fast_3.json")),
     "rvo_all_shared_overlap": ("rvo", "all_shared_overlap"),
+    "rvo_mw": ("rvo", None),
+    "rvo_mw_all_shared": ("rvo", os.path.join(ARCH, "all_shared.json")),
+    "rvo_mw_fast_3": ("rvo", os.path.join(ARCH, "fast_3.json")),
 }
+# Models whose TLM side takes a --config (the top is built to match).
+CONFIGS = {m: {"make_way": {"enabled": True}} for m in ("rvo_mw", "rvo_mw_all_shared", "rvo_mw_fast_3")}
+ONE_M = 2048  # Q5.11
+
+
+def make_way_steps(seed, n, count):
+    """`count` steps of `n` robots in which make way has work: about a third
+    of the robots parked at their targets (1.6 m apart), each other robot
+    0.15..0.7 m from one of them heading past it (its target 0.1..1.5 m
+    beyond, up to 0.4 m off the line), half of those on a detour
+    (free_steps 5..14), now and then one at its own target."""
+    rng = random.Random(seed)
+
+    def m(v):
+        return int(round(v * ONE_M))
+
+    lines = []
+    for _ in range(count):
+        parked = rng.sample(range(n), max(1, n // 3))
+        robots = [None] * n
+        for k, p in enumerate(parked):
+            x, y = 1.6 * k - 1.6, rng.uniform(-0.3, 0.3)
+            still = rng.random() < 0.5
+            robots[p] = {"x": m(x), "y": m(y), "vx": 0 if still else rng.randint(-100, 100),
+                         "vy": 0 if still else rng.randint(-100, 100), "ax": 0, "ay": 0,
+                         "tx": m(x) + rng.randint(-50, 50), "ty": m(y) + rng.randint(-50, 50),
+                         "free_steps": rng.randint(0, 15)}
+        for j in range(n):
+            if robots[j] is not None:
+                continue
+            c = robots[rng.choice(parked)]
+            cx, cy = c["x"] / ONE_M, c["y"] / ONE_M
+            a = rng.uniform(-math.pi, math.pi)
+            d = rng.uniform(0.15, 0.7)
+            ux, uy = -math.cos(a), -math.sin(a)  # towards the parked robot
+            beyond, off = rng.uniform(0.1, 1.5), rng.uniform(-0.4, 0.4)
+            sp = rng.uniform(0.0, 0.35)
+            r = {"x": m(cx - d * ux), "y": m(cy - d * uy), "vx": m(sp * ux), "vy": m(sp * uy),
+                 "ax": rng.randint(-100, 100), "ay": rng.randint(-100, 100),
+                 "tx": m(cx + beyond * ux - off * uy), "ty": m(cy + beyond * uy + off * ux),
+                 "free_steps": rng.randint(5, 14) if rng.random() < 0.5 else rng.randint(0, 4)}
+            if rng.random() < 0.1:
+                r["tx"], r["ty"] = r["x"], r["y"]
+            robots[j] = r
+        lines.append(json.dumps({"robots": robots}) + "\n")
+    return "".join(lines)
 
 
 def _arch(name, cd_mapping, cd_count):
@@ -91,6 +144,19 @@ with open(os.path.join(ARCH, "all_shared.json")) as _f:
 def tlm(model, text):
     policy, arch = MODELS[model]
     cmd = [MRCA, "eval", "step", "--impl", "tlm", "--policy", policy]
+    if model in CONFIGS:
+        path = os.path.join(os.environ.get("TMPDIR", "/tmp"),
+                            "mrca-accelerator-top-config-%s-%d.json" % (model, os.getpid()))
+        with open(path, "w") as f:
+            json.dump(CONFIGS[model], f)
+        try:
+            return tlm_run(cmd + ["--config", path], arch, text)
+        finally:
+            os.remove(path)
+    return tlm_run(cmd, arch, text)
+
+
+def tlm_run(cmd, arch, text):
     if arch in INLINE:
         path = os.path.join(os.environ.get("TMPDIR", "/tmp"), "mrca-accelerator-top-%s-%d.json" % (arch, os.getpid()))
         with open(path, "w") as f:
@@ -132,6 +198,29 @@ class AcceleratorTop(unittest.TestCase):
             want = self.compare(model, n, seed, random_steps(seed, n, STEPS))
             total += len(want)
         self.assertEqual(total, 3 * STEPS)
+
+    def make_way(self, model):
+        # Parked robots in detouring robots' way: a good share of the
+        # commands must make way (else the comparison proves nothing), and
+        # the ordinary random steps must agree with make way on too.
+        made = total = 0
+        for n in (2, 3, 8):
+            seed = SEED + 10 * n
+            want = self.compare(model, n, seed, make_way_steps(seed, n, 150))
+            for w in want:
+                made += sum(1 for c in w["commands"] if c.get("made_way"))
+                total += len(w["commands"])
+            self.compare(model, n, seed + 1, random_steps(seed + 1, n, 50))
+        self.assertGreater(made, total // 12, "too few make-way commands: %d of %d" % (made, total))
+
+    def test_rvo_make_way_thesis_parallel_cycles_and_commands_equal_tlm(self):
+        self.make_way("rvo_mw")
+
+    def test_rvo_make_way_all_shared_pools_cycles_and_commands_equal_tlm(self):
+        self.make_way("rvo_mw_all_shared")
+
+    def test_rvo_make_way_fast_3_overlapped_schedule_cycles_and_commands_equal_tlm(self):
+        self.make_way("rvo_mw_fast_3")
 
     def test_rvo_cycles_and_commands_equal_tlm(self):
         self.random("rvo")
