@@ -28,6 +28,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <random>
@@ -37,6 +38,7 @@
 #include "Vscheduler_shared_n16c1r2.h"
 #include "Vscheduler_shared_n16c16.h"
 #include "Vscheduler_shared_n16c4.h"
+#include "Vscheduler_shared_n16c4_mw.h"
 #include "Vscheduler_shared_n16c4_nbr.h"
 #include "Vscheduler_shared_n16c4_nf.h"
 #include "Vscheduler_shared_n256c16.h"
@@ -79,7 +81,17 @@ SHARED_SHAPE(Vscheduler_shared_n9c3_nbr_g2, 9, 3, 1, Policy::rvo, 4, 1, 2, false
 SHARED_SHAPE(Vscheduler_shared_n256c16_nbr_l8, 256, 16, 1, Policy::rvo, 8, 8, 0, false)
 SHARED_SHAPE(Vscheduler_shared_n16c4_nf, 16, 4, 1, Policy::rvo, 0, 1, 0, true)
 SHARED_SHAPE(Vscheduler_shared_n256c16_nbr_l8_nf, 256, 16, 1, Policy::rvo, 8, 8, 0, true)
+SHARED_SHAPE(Vscheduler_shared_n16c4_mw, 16, 4, 1, Policy::rvo, 0, 1, 0, false)
 #undef SHARED_SHAPE
+// Models built with MakeWay = 1 (golden make_way.enabled at its defaults).
+template <class M>
+struct MakeWayOn {
+    static constexpr bool value = false;
+};
+template <>
+struct MakeWayOn<Vscheduler_shared_n16c4_mw> {
+    static constexpr bool value = true;
+};
 
 template <class M>
 golden::ControllerParams shape_params() {
@@ -89,6 +101,7 @@ golden::ControllerParams shape_params() {
         p.nbr.limit_radius = true;
         p.nbr.radius = mrca::fixed::Q5_11::from_raw(4096);
     }
+    p.make_way.enabled = MakeWayOn<M>::value;
     return p;
 }
 
@@ -341,18 +354,22 @@ class Bench : public SlotBench<M, Bench<M>> {
             uint64_t t = pred_taken + 1;            // the barrier
             for (std::size_t r = c; r < n; r += kC) {
                 const uint64_t decided = t + kR;
-                if (e.reached[r]) {
+                // Make way: a reached robot's calls start with a CD batch,
+                // which waits R more (its words are read again).
+                const bool makes_calls = !e.reached[r] || (MakeWayOn<M>::value && n > 1);
+                if (!makes_calls) {
                     t = decided;
                     continue;
                 }
                 const std::string rr = rc + "robot " + std::to_string(r) + ": ";
                 uint64_t prev_result = 0;
                 bool first = true;
+                const uint64_t first_valid = decided + (e.reached[r] ? kR : 0) + 1;
                 for (; k < seq[c].size() && seq[c][k].robot == r; ++k) {
                     const Beat& b = seq[c][k];
-                    if (first && b.b->valid_edge != decided + 1)
+                    if (first && b.b->valid_edge != first_valid)
                         fail(rr + "first request valid at edge " + std::to_string(b.b->valid_edge) + ", want " +
-                             std::to_string(decided + 1) + " (R after " + std::to_string(t) + ")");
+                             std::to_string(first_valid) + " (R after " + std::to_string(t) + ")");
                     const bool batch_start = b.channel == eq::kCd && (first || seq[c][k - 1].channel != eq::kCd);
                     if (batch_start && !first && b.b->valid_edge != prev_result + kR + 1)
                         fail(rr + "CD batch first valid at edge " + std::to_string(b.b->valid_edge) + ", want " +
@@ -439,6 +456,64 @@ void run_random(std::size_t n, uint64_t count, uint64_t seed) {
     report(b, name);
 }
 
+// Step k with make way's work: a third of the robots parked at their
+// targets 1.6 m apart, each other one 0.15..0.7 m from one of them heading
+// past it (its target 0.1..1.5 m beyond, up to 0.4 m off the line), half of
+// those on a detour (free_steps 5..14).
+std::vector<RobotState> make_way_states(uint64_t seed, uint64_t k, std::size_t n) {
+    std::mt19937_64 r(mix(seed ^ mix(k)));
+    std::vector<RobotState> s = mrca::test::random_states(r, n);
+    const std::size_t parked = std::max<std::size_t>(1, n / 3);
+    for (std::size_t i = 0; i < n; ++i) {
+        RobotState& x = s[i];
+        if (i < parked) {
+            x.x = mrca::test::metres(1.6 * static_cast<double>(i) - 1.6);
+            x.y = mrca::test::metres(mrca::test::uniform(r, -0.3, 0.3));
+            x.tx = mrca::fixed::Q5_11::from_raw(static_cast<int16_t>(x.x.raw() + int(r() % 101) - 50));
+            x.ty = mrca::fixed::Q5_11::from_raw(static_cast<int16_t>(x.y.raw() + int(r() % 101) - 50));
+            if (r() % 2) x.vx = x.vy = x.ax = x.ay = mrca::fixed::Q5_11{};
+            continue;
+        }
+        const RobotState& c = s[r() % parked];
+        const double a = mrca::test::uniform(r, -3.14159, 3.14159), d = mrca::test::uniform(r, 0.15, 0.7);
+        const double ux = -std::cos(a), uy = -std::sin(a);
+        const double beyond = mrca::test::uniform(r, 0.1, 1.5), off = mrca::test::uniform(r, -0.4, 0.4);
+        x.x = mrca::test::metres(c.x.to_real() - d * ux);
+        x.y = mrca::test::metres(c.y.to_real() - d * uy);
+        x.tx = mrca::test::metres(c.x.to_real() + beyond * ux - off * uy);
+        x.ty = mrca::test::metres(c.y.to_real() + beyond * uy + off * ux);
+        x.free_steps = static_cast<uint16_t>(r() % 2 ? 5 + r() % 10 : r() % 5);
+    }
+    // Shuffled: the parked robots land on every controller.
+    std::shuffle(s.begin(), s.end(), r);
+    return s;
+}
+
+// `count` make-way steps of n robots; a good share of the commands must
+// make way (else the test proves nothing).
+template <class M>
+void run_make_way(std::size_t n, uint64_t count, uint64_t seed) {
+    seed = seed_or(seed);
+    const std::string name = "rvo make_way C=" + std::to_string(Shape<M>::kControllers) + " N=" + std::to_string(n) +
+                             " seed " + hex(seed);
+    Bench<M> b(name.c_str(), seed);
+    uint64_t made = 0, commands = 0;
+    for (uint64_t k = 0; k < count && b.ok(); ++k) {
+        const Traffic& t = *kProfiles[k % 3];
+        b.set_traffic(t, mix(seed + k));
+        const std::vector<RobotState> s = make_way_states(seed, k, n);
+        b.step(s, name + " step " + std::to_string(k) + " (" + t.name + ")");
+        for (const golden::RobotCommand& c : golden::accelerator_step(s, shape_params<M>()).commands) {
+            made += c.made_way;
+            ++commands;
+        }
+    }
+    report(b, name);
+    std::printf("  %s: %llu of %llu commands made way\n", name.c_str(), static_cast<unsigned long long>(made),
+                static_cast<unsigned long long>(commands));
+    EXPECT_GT(made, commands / 12) << name << ": " << made << " of " << commands << " commands made way";
+}
+
 // Every n in 1..NMax in random order: fewer robots than controllers, and the
 // banks' stale words of a larger step, must not count.
 template <class M>
@@ -486,6 +561,10 @@ TEST(SharedRvoC4, RandomN16MatchesGoldenCommandsAndReadTiming) { run_random<Vsch
 TEST(SharedRvoC4, RandomN5FewerRobotsThanMultipleOfC) { run_random<Vscheduler_shared_n16c4>(5, 300, 0x5ca4ed02); }
 TEST(SharedRvoC4, MixedNStaleBanksDoNotCount) { mixed_n<Vscheduler_shared_n16c4>(0x5ca4ed03, 300); }
 TEST(SharedRvoC4, RefusedStepsAndResetRecover) { refused_and_reset<Vscheduler_shared_n16c4>(0x5ca4ed04); }
+TEST(SharedRvoMakeWayC4, ParkedRobotsStepAsideForDetouringOnesN16) { run_make_way<Vscheduler_shared_n16c4_mw>(16, 300, 0x3a4e3a01); }
+TEST(SharedRvoMakeWayC4, ParkedRobotsStepAsideN5FewerRobotsThanMultipleOfC) { run_make_way<Vscheduler_shared_n16c4_mw>(5, 300, 0x3a4e3a02); }
+TEST(SharedRvoMakeWayC4, RandomN16MatchesGoldenWithMakeWayOn) { run_random<Vscheduler_shared_n16c4_mw>(16, 200, 0x3a4e3a03); }
+TEST(SharedRvoMakeWayC4, MixedN) { mixed_n<Vscheduler_shared_n16c4_mw>(0x3a4e3a04, 200); }
 TEST(SharedRvoC16, OneRobotPerControllerRandomN16) { run_random<Vscheduler_shared_n16c16>(16, 300, 0x5ca4ed11); }
 TEST(SharedRvoC16, MixedNIdleControllersStaySilent) { mixed_n<Vscheduler_shared_n16c16>(0x5ca4ed12, 200); }
 TEST(SharedRvoC1R2, OneControllerTwoCycleReadRandomN16) { run_random<Vscheduler_shared_n16c1r2>(16, 150, 0x5ca4ed21); }
