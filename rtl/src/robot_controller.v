@@ -659,6 +659,9 @@ module robot_controller #(
   wire [CollisionUnitPairW-1:0] cd_near = pack_pair(st_j[15:0], st_j[31:16], ux, uy, me_x, me_y, 16'd0, 16'd0,
                                                      NearR2);
   wire sensing = (state_q == S_NEAR) | (state_q == S_PLAN);  // the right-hand rule's batch
+  // Make way's batches (constant 0 without MakeWay: none of its logic is built).
+  wire mw_sense = (MakeWay != 0) && (state_q == S_MWSENSE);
+  wire mw_side  = (MakeWay != 0) && (state_q == S_MWSIDE);
   // CD, make way: j moving along its line against me standing still (r2 =
   // MakeWayLineR2); then j moving along its line turned 90 degrees left.
   wire [CollisionUnitPairW-1:0] cd_mw_sense = pack_pair(st_j[15:0], st_j[31:16], j_dx, j_dy, me_x, me_y,
@@ -666,8 +669,8 @@ module robot_controller #(
   wire [CollisionUnitPairW-1:0] cd_mw_side = pack_pair(st_j[15:0], st_j[31:16], 16'd0 - j_dy, j_dx, me_x, me_y,
                                                         16'd0, 16'd0, MakeWayLineR2);
   assign m_axis_cd_tdata = sensing ? cd_near :
-                           (state_q == S_MWSENSE) ? cd_mw_sense :
-                           (state_q == S_MWSIDE) ? cd_mw_side : cd_pair;
+                           mw_sense ? cd_mw_sense :
+                           mw_side ? cd_mw_side : cd_pair;
 
   // VS: thesis the collided candidate; rvo the preferred velocity in polar
   // form and the candidate index.
@@ -722,8 +725,6 @@ module robot_controller #(
   // Results count only in the state that waits for them (none else is
   // outstanding: a batch ends when its last result is in).
   wire um_res  = s_axis_um_tvalid & ((state_q == S_PRED) | (state_q == S_UM));
-  wire mw_sense = (state_q == S_MWSENSE);
-  wire mw_side  = (state_q == S_MWSIDE);
   wire cd_res  = s_axis_cd_tvalid & (sensing | (state_q == S_CD) | mw_sense | mw_side);
   wire vs_res  = s_axis_vs_tvalid & (state_q == S_VS);
   wire tr_res  = s_axis_translate_tvalid & ((state_q == S_TRANS) | (state_q == S_PLAN));
@@ -1095,7 +1096,7 @@ module robot_controller #(
         end
 
         S_MWSENSE: begin
-          if (cd_res && !mw_found_q && mw_cond) begin
+          if (cd_res && mw_sense && !mw_found_q && mw_cond) begin
             mw_found_q <= 1'b1;
             mw_j_r     <= idw(mw_res_j);
           end
@@ -1107,11 +1108,11 @@ module robot_controller #(
         end
 
         S_MWSIDE: begin
-          if (cd_hs) begin
+          if (cd_hs && mw_side) begin
             mw_dx_q <= j_dx[12:0];
             mw_dy_q <= j_dy[12:0];
           end
-          if (cd_last) begin
+          if (cd_last && mw_side) begin
             mw_left_q <= s_axis_cd_tdata[CollisionUnitResultApproachingLsb];
             mw_q      <= 1'b1;
             tr_v_q    <= 1'b1;  // the translate of j's offset
