@@ -59,10 +59,10 @@ string(APPEND _cmd "true")
 add_test(NAME lint.robot_controller COMMAND sh -c "${_cmd}")
 set_tests_properties(lint.robot_controller PROPERTIES LABELS lint TIMEOUT 120)
 
-# Synthesis: each policy (NMax 8) maps to Xilinx 7-series cells, no latch;
+# Synthesis: each policy (NMax 8), and rvo with make way, maps to Xilinx 7-series cells, no latch;
 # statistics in robot_controller_synth_<policy>.txt.
 if(RC_YOSYS)
-  foreach(_v IN ITEMS "thesis 0 -set T 1 -set R2 203004 -set RightHandRule 0" "rvo 1")
+  foreach(_v IN ITEMS "thesis 0 -set T 1 -set R2 203004 -set RightHandRule 0" "rvo 1" "rvo_make_way 1 -set MakeWay 1")
     separate_arguments(_f UNIX_COMMAND "${_v}")
     list(GET _f 0 _name)
     list(GET _f 1 _policy)
