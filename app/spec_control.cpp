@@ -277,6 +277,8 @@ std::vector<BitField> command_map() {
     m.push_back(probe("fallback", "flag: no free candidate, stop", one([](golden::RobotCommand& c) { c.fallback = true; })));
     m.push_back(probe("biased", "flag: rvo right-hand rule applied", one([](golden::RobotCommand& c) { c.biased = true; })));
     m.push_back(probe("overflow", "flag: a result saturated", one([](golden::RobotCommand& c) { c.overflow = true; })));
+    m.push_back(probe("made_way", "flag: rvo make way, a robot at its target stepping aside (0 unless make_way is on)",
+                      one([](golden::RobotCommand& c) { c.made_way = true; })));
     return m;
 }
 

@@ -507,6 +507,13 @@ std::vector<std::pair<std::string, long>> controller_params(const golden::Contro
         v.emplace_back("DetourSteps", p.detour_steps);
         v.emplace_back("DetourBias", p.planner.detour_bias.raw());
     }
+    // Make way, only when on (off is the RTL's default): the phase and its constants.
+    if (p.policy == golden::Policy::rvo && p.make_way.enabled) {
+        v.emplace_back("MakeWay", 1);
+        v.emplace_back("MakeWayReachR2", static_cast<long>(p.make_way.reach_r2.raw()));
+        v.emplace_back("MakeWayLineR2", static_cast<long>(p.make_way.line_r2.raw()));
+        v.emplace_back("MakeWayOffset", p.make_way.offset.raw());
+    }
     return v;
 }
 

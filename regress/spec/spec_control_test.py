@@ -213,6 +213,7 @@ class DatasheetTest(ControlCase):
                 covered += int(hi) - int(lo or hi) + 1
             self.assertEqual(covered, bits, channel)
         self.assertIn("| 68 | `overflow` | 1 |", text)
+        self.assertIn("| 69 | `made_way` | 1 |", text)  # rvo make way's flag
         for page in ["README.md", "index.html"] + [os.path.join("blocks", b + ".md")
                                                    for b in ["accelerator", "scheduler", "robot_controller"]]:
             body = open(os.path.join(pkg, page)).read()
