@@ -52,7 +52,7 @@ foreach(_p IN ITEMS "-GPolicy=1" "-GPolicy=0 -GT=1 -GR2=203004 -GR2Reached=20300
 endforeach()
 string(APPEND _cmd "true")
 add_test(NAME lint.scheduler COMMAND sh -c "${_cmd}")
-set_tests_properties(lint.scheduler PROPERTIES LABELS lint TIMEOUT 120)
+set_tests_properties(lint.scheduler PROPERTIES LABELS lint TIMEOUT 300)  # its two 255-robot lines take ~35 s each alone
 
 # Synthesis: the scheduler with NMax = 4 controllers maps to Xilinx
 # 7-series cells, no latch, checks pass (about 40 s per policy with Yosys
