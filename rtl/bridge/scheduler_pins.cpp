@@ -114,7 +114,7 @@ std::string control_params_difference(const golden::ControllerParams& given, con
         if (p.planner.detour_bias.raw() != d.planner.detour_bias.raw())
             return differs("detour_bias", p.planner.detour_bias.raw(), d.planner.detour_bias.raw());
         if (p.make_way.enabled) {  // the variants with MakeWay = 1 take its defaults
-            const golden::MakeWayParams mw;
+            const golden::MakeWayParams& mw = d.make_way;
             if (p.make_way.reach_r2.raw() != mw.reach_r2.raw())
                 return differs("make_way.reach_r2", p.make_way.reach_r2.raw(), mw.reach_r2.raw());
             if (p.make_way.line_r2.raw() != mw.line_r2.raw())

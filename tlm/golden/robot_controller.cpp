@@ -399,7 +399,7 @@ class Controller {
     }
 
     static constexpr std::size_t kNone = SIZE_MAX;
-    static constexpr int16_t kQuarterTurn = 12868;  // pi/2 in Fix16_13
+    static constexpr int16_t kQuarterTurn = fixed::kPiRaw / 2;  // pi/2 in Fix16_13
 
     std::size_t i_;
     const RobotState& me_;
