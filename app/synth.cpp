@@ -39,6 +39,9 @@ namespace mrca::app {
 
 namespace {
 
+// scheduler_shared.v's default Controllers parameter.
+constexpr unsigned kSharedDefaultControllers = 4;
+
 struct SynthOptions {
     std::string block = "all", target = "xilinx", arch_file, config_file, policy = "rvo", yosys = "yosys", cache_dir;
     unsigned robots = 0;  // --robots N: the accelerator's total for N robots (0: none)
@@ -213,7 +216,14 @@ std::vector<Job> jobs_for(const std::string& block, const golden::ControllerPara
             if (kv.first != "SchedulerCycles" && kv.first != "TargetCheckers" && kv.first != "CtrlOverlap")
                 keep.push_back(kv);
         sched = keep;
-        sched.emplace_back("Controllers", controllers);
+        // Yosys elaborates the module at every chparam, and each shape on the
+        // way must pass scheduler_shared.v's check: below its default of 4
+        // controllers, Controllers goes before NMax. (Only then: the order
+        // moves ABC's mapping a little, and recorded areas are of this one.)
+        if (slots < kSharedDefaultControllers)
+            sched.insert(sched.begin(), {"Controllers", static_cast<long>(controllers)});
+        else
+            sched.emplace_back("Controllers", controllers);
         sched.emplace_back("ReadCycles", a.state_read_cycles);
         if (a.dispatch_next_free) sched.emplace_back("NextFree", 1);
     }

@@ -4,7 +4,7 @@
 # rtl/src/pool_arbiter.v): the whole accelerator in Verilog against
 # `mrca eval step --impl tlm` (cycles; thesis_parallel, serial_cordic,
 # all_shared, pipelined_shared, fast_3, ...) and the golden commands (label equiv),
-# Verilator lint (label lint) and a Yosys synth_xilinx check (label synth).
+# Verilator lint (label lint) and a Yosys elaboration check of the top (label synth).
 set(TOP_RTL_DIR ${PROJECT_SOURCE_DIR}/rtl/src)
 find_program(TOP_VERILATOR verilator HINTS ${VERILATOR_ROOT}/bin /usr/bin REQUIRED)
 find_program(TOP_YOSYS yosys)
@@ -85,30 +85,48 @@ string(APPEND _cmd "true")
 add_test(NAME lint.accelerator COMMAND sh -c "${_cmd}")
 set_tests_properties(lint.accelerator PROPERTIES LABELS lint TIMEOUT 300)
 
-# Synthesis: NMax 2 (one collision unit per robot), rvo, maps to Xilinx
-# 7-series cells, no latch, checks pass; statistics in
-# accelerator_synth_rvo.txt. (About 2.5 min; the thesis policy's blocks are
-# synthesised one by one in their own tests.)
+# Synthesis check of the whole top: Yosys elaborates and flattens it
+# (`prep`: hierarchy, processes, no latch, no multiple or missing driver,
+# check -assert), NMax 2, rvo, once with every unit wired to its robot and
+# once with every unit in a shared pool behind its arbiter; ~10 s each.
+# Each block's own tests map it to Xilinx 7-series cells (synth.<block>.*,
+# cordic_synth, and `mrca synth` in the explore and spec suites); the top
+# adds only wiring, so its full synth_xilinx (~2-4 min) is a target, not a
+# test: `cmake --build build --target accelerator_synth` writes
+# accelerator_synth_rvo.txt.
 if(TOP_YOSYS)
   file(GLOB _top_srcs ${TOP_RTL_DIR}/*.v)
-  foreach(_v IN ITEMS "rvo -set Policy 1")
+  set(_top_read "")
+  foreach(_src IN LISTS _top_srcs)
+    string(APPEND _top_read "read_verilog -defer -I${TOP_RTL_DIR} ${_src}\n")
+  endforeach()
+  foreach(_v IN ITEMS "rvo_wired -set Policy 1"
+                      "rvo_pooled -set Policy 1 -set UmShared 1 -set CdShared 1 -set VsShared 1 -set CordicShared 1")
     separate_arguments(_f UNIX_COMMAND "${_v}")
     list(POP_FRONT _f _name)
     list(JOIN _f " " _chp)
-    set(_ys "")
-    foreach(_src IN LISTS _top_srcs)
-      string(APPEND _ys "read_verilog -defer -I${TOP_RTL_DIR} ${_src}\n")
-    endforeach()
+    set(_ys "${_top_read}")
     string(APPEND _ys "chparam ${_chp} -set NMax 2 -set CdUnits 1 accelerator\n")
-    string(APPEND _ys "synth_xilinx -flatten -top accelerator\n")
+    string(APPEND _ys "prep -flatten -top accelerator\n")
     string(APPEND _ys "check -assert\n")
-    string(APPEND _ys "select -assert-none t:LD*\n")
-    string(APPEND _ys "select -assert-min 100 t:FD*\n")
-    string(APPEND _ys "tee -o ${CMAKE_CURRENT_BINARY_DIR}/accelerator_synth_${_name}.txt stat\n")
-    file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/accelerator_synth_${_name}.ys CONTENT "${_ys}")
-    add_test(NAME synth.accelerator.${_name}
-      COMMAND ${TOP_YOSYS} -q -l ${CMAKE_CURRENT_BINARY_DIR}/accelerator_synth_${_name}.log
-              -s ${CMAKE_CURRENT_BINARY_DIR}/accelerator_synth_${_name}.ys)
-    set_tests_properties(synth.accelerator.${_name} PROPERTIES LABELS "synth;lint" TIMEOUT 900)
+    string(APPEND _ys "select -assert-none t:$dlatch t:$adlatch t:$dlatchsr t:$_DLATCH_* t:$_DLATCHSR_*\n")
+    string(APPEND _ys "select -assert-min 100 t:$*dff*\n")
+    file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/accelerator_check_${_name}.ys CONTENT "${_ys}")
+    add_test(NAME synth.accelerator.${_name}_elaborates
+      COMMAND ${TOP_YOSYS} -q -l ${CMAKE_CURRENT_BINARY_DIR}/accelerator_check_${_name}.log
+              -s ${CMAKE_CURRENT_BINARY_DIR}/accelerator_check_${_name}.ys)
+    set_tests_properties(synth.accelerator.${_name}_elaborates PROPERTIES LABELS "synth;lint" TIMEOUT 300)
   endforeach()
+  # The full mapping: LUT, FF, DSP of the flattened top.
+  set(_ys "${_top_read}")
+  string(APPEND _ys "chparam -set Policy 1 -set NMax 2 -set CdUnits 1 accelerator\n")
+  string(APPEND _ys "synth_xilinx -flatten -top accelerator\n")
+  string(APPEND _ys "check -assert\n")
+  string(APPEND _ys "select -assert-none t:LD*\n")
+  string(APPEND _ys "tee -o ${CMAKE_CURRENT_BINARY_DIR}/accelerator_synth_rvo.txt stat\n")
+  file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/accelerator_synth_rvo.ys CONTENT "${_ys}")
+  add_custom_target(accelerator_synth
+    COMMAND ${TOP_YOSYS} -q -l ${CMAKE_CURRENT_BINARY_DIR}/accelerator_synth_rvo.log
+            -s ${CMAKE_CURRENT_BINARY_DIR}/accelerator_synth_rvo.ys
+    COMMENT "Yosys synth_xilinx of the whole accelerator (NMax 2, rvo; a few minutes)" VERBATIM)
 endif()

@@ -336,18 +336,13 @@ class ExploreTest(unittest.TestCase):
         self.assertLess(int(rows[("4", "sequential")]["ff"]), int(rows[("1", "sequential")]["ff"]))
 
     def test_shared_controllers_axis_trades_luts_for_cycles_as_mrca_accel_and_synth_say(self):
-        # 4 robots on shared pools: a controller each, 2 or 1 shared ones
-        # (rtl/src/scheduler_shared.v). Fewer controllers: fewer LUTs in the
-        # control plane, more cycles; each point's figures are mrca accel's
-        # and mrca synth's for its arch.json. (4 robots, not more: every
-        # point synthesises its scheduler and pool arbiters.)
-        base = {"name": "controllers", "clock_ns": 5,
-                "update_unit": {"mapping": "shared", "count": 2, "micro_architecture": "pipelined"},
-                "collision_unit": {"mapping": "shared", "count": 4, "micro_architecture": "pipelined"},
-                "velocity_selector": {"mapping": "shared", "count": 2, "micro_architecture": "fsm"},
-                "cordic": {"mapping": "shared", "count": 2, "micro_architecture": "parallel"}}
-        doc = {"name": "controllers", "base": base, "robots": 4, "axes": {"controllers": [0, 2, 1]},
-               "workload": {"generate": "random", "steps": 10, "seed": 5}}
+        # 3 robots of thesis_parallel: a controller each (the fixture's own
+        # point, from the cache), 2 or 1 shared ones (rtl/src/scheduler_shared.v,
+        # with fewer controllers than its default 4). Fewer controllers: fewer
+        # LUTs in the control plane, more cycles; each point's figures are
+        # mrca accel's and mrca synth's for its arch.json.
+        doc = {"name": "controllers", "base": os.path.join(ARCH, "thesis_parallel.json"), "robots": 3,
+               "axes": {"controllers": [0, 2, 1]}, "workload": {"generate": "random", "steps": 10, "seed": 5}}
         _, out, _ = self.sweep(doc)
         rows = {int(r["controllers"]): r for r in read_csv(os.path.join(out, "points.csv"))}
         self.assertEqual(sorted(rows), [0, 1, 2])

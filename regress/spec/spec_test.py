@@ -553,19 +553,21 @@ class DatasheetTest(SpecCase):
 
     def test_an_architectures_own_lane_count_is_a_variant_marked_as_its(self):
         arch = json.load(open(os.path.join(REPO, "arch", "thesis_parallel.json")))
-        arch["neighbour_select"] = {"lanes": 8}
-        arch_file = os.path.join(self.tmp, "lanes8.json")
+        # 5 lanes: no variant of the package's own (1, 3, 4), and a last
+        # group of one lane
+        arch["neighbour_select"] = {"lanes": 5}
+        arch_file = os.path.join(self.tmp, "lanes5.json")
         with open(arch_file, "w") as f:
             json.dump(arch, f)
-        pkg = self.spec("--arch", arch_file, out="pkg_lanes8")
+        pkg = self.spec("--arch", arch_file, out="pkg_lanes5")
         text = open(os.path.join(pkg, "blocks", "neighbour_select.md")).read()
-        self.assertRegex(text, r"(?m)^\| nmax16_lanes8 \| 8 distance lanes, .* \| `NMax=16` `Lanes=8` \| yes \|$")
+        self.assertRegex(text, r"(?m)^\| nmax16_lanes5 \| 5 distance lanes, .* \| `NMax=16` `Lanes=5` \| yes \|$")
         self.assertRegex(text, r"(?m)^\| nmax16 \| .* \| `NMax=16` `Lanes=1` \|  \|$")
-        self.assertRegex(text, r"(?m)^\| 16 \| 8 \| 19 \| 57 \| 59 \|$")  # (n - 1) + 3 + 2 n + 7
+        self.assertRegex(text, r"(?m)^\| 16 \| 5 \| 19 \| 82 \| 84 \|$")  # (n - 1) + 3 + ceil(n / 5) n, + 2
         manifest = json.load(open(os.path.join(pkg, "manifest.json")))
         names = [v["name"] for v in manifest["blocks"]["neighbour_select"]["variants"]]
-        self.assertEqual(names, VARIANTS["neighbour_select"] + ["nmax16_lanes8"])
-        self.assertTrue(self.icarus(pkg, "neighbour_select", {"NMax": 16, "Lanes": 8})[0])
+        self.assertEqual(names, VARIANTS["neighbour_select"] + ["nmax16_lanes5"])
+        self.assertTrue(self.icarus(pkg, "neighbour_select", {"NMax": 16, "Lanes": 5})[0])
 
     def test_an_architectures_grid_is_its_variant(self):
         # arch/swarm_256_grid.json: the 16 x 16 grid, one of the package's own

@@ -392,11 +392,14 @@ class TimedCli(unittest.TestCase):
             os.remove(cfg)
 
     def test_synth_scheduler_with_shared_controllers_is_the_state_memory_scheduler(self):
-        # 16 robots on 4 shared controllers: rtl/src/scheduler_shared.v, whose
+        # 3 robots on 2 shared controllers: rtl/src/scheduler_shared.v, whose
         # one target checker takes 2 DSPs (a controller per robot: 2 each).
-        arch = write_temp(json.dumps({"name": "four-controllers", "controllers": 4}), ".json")
+        # The explore suite's point of thesis_parallel with 2 controllers:
+        # one synthesis for both.
+        doc = dict(json.load(open(os.path.join(ARCH, "thesis_parallel.json"))), controllers=2)
+        arch = write_temp(json.dumps(doc), ".json")
         try:
-            p = run(["synth", "scheduler", "--arch", arch, "--robots", "16"], timeout=900)
+            p = synth(["scheduler", "--arch", arch, "--robots", "3"])
             self.assertEqual(p.returncode, 0, p.stderr)
             blocks = {b["block"]: b for b in json.loads(p.stdout)["blocks"]}
             self.assertEqual(blocks["scheduler"]["dsp"], 2, blocks["scheduler"])
