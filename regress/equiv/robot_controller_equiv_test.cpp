@@ -491,6 +491,7 @@ StepOptions random_options(std::mt19937_64& rng) {
 
 struct Coverage {
     std::size_t steps = 0, avoided = 0, fallback = 0, biased = 0, overflow = 0, reached = 0, made_way = 0;
+    std::size_t backed = 0;  // rvo: commands whose candidate heads a quarter turn or more off the preferred
     uint64_t cycles = 0;
     std::size_t ops[kChannels] = {};
     void add(const StepStats& s) {
@@ -508,7 +509,7 @@ struct Coverage {
         std::ostringstream o;
         o << steps << " steps, " << cycles << " cycles; avoided " << avoided << ", fallback " << fallback
           << ", biased " << biased << ", overflow " << overflow << ", reached " << reached << ", made_way "
-          << made_way << "; ops um " << ops[kUm]
+          << made_way << ", backed " << backed << "; ops um " << ops[kUm]
           << " cd " << ops[kCd] << " vs " << ops[kVs] << " translate " << ops[kTranslate] << " rotate "
           << ops[kRotate];
         return o.str();
@@ -539,6 +540,10 @@ Coverage run_steps_with(const golden::ControllerParams& p, std::size_t index, st
             return cov;
         }
         cov.add(st);
+        if (policy == golden::Policy::rvo && st.cmd.avoided && !st.cmd.fallback && !st.cmd.reached) {
+            const int h = golden::rvo_candidate_rom(p.vs.rvo)[st.cmd.iterations].heading_offset;
+            cov.backed += (h >= mrca::fixed::kPiRaw / 2 || h <= -mrca::fixed::kPiRaw / 2) ? 1 : 0;
+        }
     }
     std::printf("[ %s%s N=%zu Index=%zu ] %s\n", policy_name(policy), p.make_way.enabled ? " make_way" : "", n,
                 index, cov.str().c_str());
@@ -799,9 +804,12 @@ TEST(MakeWay, ReachedRobotStepsAsideForDetouringRobotsAsGoldenOver1000RandomStep
 }
 
 // The ordinary random steps with make way on: a robot that has not reached
-// is unchanged, a reached one idles or makes way.
+// searches as without it, and counts a backing-off step as waited (some
+// steps must back off, else the count is not checked); a reached one idles
+// or makes way.
 TEST(MakeWay, CommandsEqualGoldenOver1000RandomCrowdedStepsN8) {
-    run_steps_with<Vrobot_controller_rvo_mw_i2>(make_way_params(), 2, 8, Kind::crowded, 1000, 0x14000);
+    const Coverage c = run_steps_with<Vrobot_controller_rvo_mw_i2>(make_way_params(), 2, 8, Kind::crowded, 1000, 0x14000);
+    EXPECT_GT(c.backed, c.steps / 100) << c.str();
 }
 TEST(MakeWay, CommandsEqualGoldenWithInt16ExtremeStates) {
     for (std::size_t n : {1, 2, 8})

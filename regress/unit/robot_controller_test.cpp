@@ -594,6 +594,32 @@ TEST(RobotController, MakeWayOffLeavesEveryCommandAndUnitCallAsBefore) {
     EXPECT_EQ(c.counters.cordic_ops, d.counters.cordic_ops);
 }
 
+// Robot 1 comes head-on at 0.3 m/s, 0.35 m ahead, robots 2 and 3 beside
+// it 0.3 m to either side: the stop and every candidate ahead or abeam
+// collide, and robot 0 backs off. With make way
+// that step counts as waited, as a stop does (so one that shuttles to and
+// fro in front of a parked robot starts its detour and gets made way for);
+// without, moving clears the count.
+TEST(RobotController, MakeWayCountsABackingOffStepAsWaitedAndOffClearsIt) {
+    auto backing = [](uint16_t count, const ControllerParams& p) {
+        std::vector<RobotState> s = {at(0, 0, 0, 0, 3, 0), at(0.35, 0, -0.3, 0, -3, 0), at(0.05, 0.3, -0.3, 0, -3, 0.3),
+                                     at(0.05, -0.3, -0.3, 0, -3, -0.3)};
+        s[0].free_steps = count;
+        return accelerator_step(s, p).commands[0];
+    };
+    const ControllerParams on = make_way_on();
+    for (uint16_t count : {0, 2, 4}) {
+        const RobotCommand c = backing(count, on);
+        ASSERT_TRUE(c.avoided) << count;
+        ASSERT_FALSE(c.fallback) << count;
+        const int h = rvo_candidate_rom(on.vs.rvo)[c.iterations].heading_offset;
+        ASSERT_GE(std::abs(h), mrca::fixed::kPiRaw / 2) << count << ": the candidate it takes backs off";
+        EXPECT_LT(c.vx.raw(), 0) << count;
+        EXPECT_EQ(c.free_steps, count + 1) << count;
+        EXPECT_EQ(backing(count, default_params(Policy::rvo)).free_steps, 0) << count;
+    }
+}
+
 // A target inside a ring of five parked robots 0.45 m from it: the gaps
 // are wider than a robot (0.31 m against 0.22 m) but narrower than the
 // policy's margin against parked robots (r2_reached: 0.29 m from each

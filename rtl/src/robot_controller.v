@@ -637,7 +637,10 @@ module robot_controller #(
   wire signed [15:0] lvl_heading;
   wire        lvl_hit;
   velocity_selector_rom u_level (.index(iter_q), .speed_num(lvl_num), .heading_offset(lvl_heading), .hit(lvl_hit));
-  wire        unused_lvl = ^{lvl_heading, lvl_hit};
+  wire        unused_lvl = lvl_hit;
+  // Make way: a candidate a quarter turn or more off the preferred heading
+  // counts as waited, as the stop does (golden backing_candidate()).
+  wire        lvl_back = (MakeWay != 0) && (lvl_heading >= 16'sd12868 || lvl_heading <= -16'sd12868);
   reg  [31:0] lvl_r2;
   always @* begin
     case (lvl_num)
@@ -790,12 +793,13 @@ module robot_controller #(
   wire        avoided = (iter_q != 16'd0);
   // rvo: the count a command carries (golden waited()): on a detour it
   // counts on and wraps to 0 at WaitSteps + DetourSteps; otherwise a stop
-  // (the table's speed level 0, or the fallback) counts and moving clears it.
+  // (the table's speed level 0, or the fallback) counts and moving clears it;
+  // with make way, backing off counts too.
   wire [16:0] fs_next = {1'b0, me_fs} + 17'd1;
   wire [15:0] fs_detour = (fs_next >= WaitEnd[16:0]) ? 16'd0 : fs_next[15:0];
   // (Thesis, and rvo with WaitSteps 0: the collision-free count.)
   wire [15:0] fs_commit = !waits ? (avoided ? 16'd1 : fs_inc) :
-                          detour ? fs_detour : (avoided && lvl_num == 16'd0) ? fs_inc : 16'd0;
+                          detour ? fs_detour : (avoided && (lvl_num == 16'd0 || lvl_back)) ? fs_inc : 16'd0;
   wire [15:0] fs_fallback = !waits ? 16'd0 : detour ? fs_detour : fs_inc;
   // The last CD request may transfer at the edge that takes the batch's last
   // result (a unit with a combinational path): its saturation still counts.

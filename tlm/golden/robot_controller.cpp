@@ -294,7 +294,9 @@ class Controller {
                               : cmd_.biased      ? p_.planner.bias
                                                  : Fix16_13{};
         const std::size_t hit = search(plan(bias));
-        if (p_.wait_steps != 0) cmd_.free_steps = waited(hit == kNone || stop_candidate(hit));
+        if (p_.wait_steps != 0)
+            cmd_.free_steps =
+                waited(hit == kNone || stop_candidate(hit) || (p_.make_way.enabled && backing_candidate(hit)));
     }
 
     // rvo make way (robot_controller.hpp): I have reached my target.
@@ -352,6 +354,11 @@ class Controller {
     }
 
     bool stop_candidate(std::size_t k) const { return k > 0 && rvo_candidate_rom(p_.vs.rvo)[k].speed_num == 0; }
+    // Make way's count: a candidate a quarter turn or more off the preferred heading.
+    bool backing_candidate(std::size_t k) const {
+        const int32_t h = rvo_candidate_rom(p_.vs.rvo)[k].heading_offset;
+        return k > 0 && (h >= kQuarterTurn || h <= -kQuarterTurn);
+    }
 
     // The rvo candidate search from the preferred velocity: commits the
     // first free candidate and returns its index, or falls back and

@@ -43,6 +43,10 @@
 //     turned 90 degrees, and the candidate search. Its command has
 //     made_way set, reached clear, free_steps unchanged; the scheduler still
 //     predicts it as standing still. No j in the way: the idle command.
+//     With make way, a robot that backs off (its candidate heads a quarter
+//     turn or more from its preferred velocity) counts that step as waited,
+//     as it counts a stop: one that shuttles to and fro in front of a parked
+//     robot then starts its detour, and the parked robot makes way.
 //   neighbours: the CD checks candidates against robot i's neighbours only
 //     (neighbour_select.hpp: the k nearest within a radius, from the sampled
 //     positions), in id order; the defaults select every other robot.
