@@ -16,8 +16,9 @@ import tempfile
 SHARED = os.environ.get("MRCA_SPEC_PACKAGES") or os.path.join(tempfile.gettempdir(), "mrca-spec-test-packages")
 
 
-def package(mrca, args, dest, timeout=300):
-    """Copies the package of `mrca spec --out DIR args` to dest (absent); returns (returncode, stderr)."""
+def package(mrca, args, dest, timeout=600):
+    """Copies the package of `mrca spec --out DIR args` to dest (absent); returns (returncode, stderr).
+    A cold synthesis cache makes the first package synthesise every variant: minutes."""
     st = os.stat(mrca)
     key = hashlib.sha1(repr((os.path.realpath(mrca), st.st_mtime_ns, st.st_size, list(args))).encode()).hexdigest()
     os.makedirs(SHARED, exist_ok=True)
