@@ -640,7 +640,8 @@ module robot_controller #(
   wire        unused_lvl = lvl_hit;
   // Make way: a candidate a quarter turn or more off the preferred heading
   // counts as waited, as the stop does (golden backing_candidate()).
-  wire        lvl_back = (MakeWay != 0) && (lvl_heading >= 16'sd12868 || lvl_heading <= -16'sd12868);
+  wire signed [17:0] lvl_heading18 = {{2{lvl_heading[15]}}, lvl_heading};
+  wire        lvl_back = (MakeWay != 0) && (lvl_heading18 >= Quarter || lvl_heading18 <= -Quarter);
   reg  [31:0] lvl_r2;
   always @* begin
     case (lvl_num)
