@@ -2,7 +2,8 @@
 // with the architecture's and the parameters' settings, through Yosys
 // (synth_xilinx / synth_ice40; seconds to minutes). Prints one JSON object:
 // LUT, FF, DSP and BRAM per block (Yosys' cell counts: LUT1-6 or SB_LUT4;
-// FD* or SB_DFF*; DSP48E1 or SB_MAC16; RAMB* or SB_RAM40_4K).
+// FD* or SB_DFF*; DSP48E1 or SB_MAC16; RAMB* or SB_RAM40_4K). A netlist
+// with a latch or a failing `check -assert` is an error, not an area.
 // --cache DIR keeps each block variant's result, keyed by everything that
 // decides it (module, sources, parameters, target, Yosys version), so that a
 // sweep (mrca explore) synthesises each variant once; concurrent processes
@@ -297,9 +298,19 @@ uint64_t fnv1a(const std::string& text, uint64_t h = 14695981039346656037ULL) {
     return h;
 }
 
+// The passes after the sources and parameters: the mapping, then read-only
+// checks, so that a netlist with a latch, a logic loop or a conflicting
+// driver fails instead of reporting an area (Xilinx latches map to LDCE/LDPE;
+// iCE40 has none and makes them loops, which check finds).
+std::string yosys_passes(const Job& job, const SynthOptions& o) {
+    std::string s = "synth_" + o.target + " -flatten -top " + job.top + "\ncheck -assert\n";
+    if (o.target == "xilinx") s += "select -assert-none t:LD*\n";
+    return s;
+}
+
 std::string cache_key(const Job& job, const SynthOptions& o, const std::string& version) {
     namespace fs = std::filesystem;
-    std::string text = job.name + "\n" + job.top + "\n" + o.target + "\n" + version + "\n";
+    std::string text = job.name + "\n" + job.top + "\n" + o.target + "\n" + version + "\n" + yosys_passes(job, o);
     for (const auto& [k, v] : job.params) text += k + "=" + std::to_string(v) + "\n";
     std::vector<std::string> files = job.files;
     for (const std::string& h : rtl_headers()) files.push_back(h);
@@ -365,12 +376,18 @@ nlohmann::ordered_json synthesise(const Job& job, const SynthOptions& o) {
         for (const std::string& f : job.files)
             ys << "read_verilog -sv -I" << MRCA_RTL_DIR << " " << (fs::path(MRCA_RTL_DIR) / f).string() << "\n";
         for (const auto& [k, v] : job.params) ys << "chparam -set " << k << " " << v << " " << job.top << "\n";
-        ys << "synth_" << o.target << " -flatten -top " << job.top << "\n";
+        ys << yosys_passes(job, o);
         ys << "tee -q -o " << stat.string() << " stat -json\n";
     }
     const std::string cmd = o.yosys + " -q -l " + log.string() + " -s " + script.string() + " > /dev/null 2>&1";
-    if (std::system(cmd.c_str()) != 0)
-        throw UsageError(job.name + ": yosys failed (log: " + log.string() + ")");
+    if (std::system(cmd.c_str()) != 0) {
+        // Yosys' first ERROR line says which check or pass failed.
+        std::string why;
+        std::ifstream in(log);
+        for (std::string line; std::getline(in, line);)
+            if (line.rfind("ERROR:", 0) == 0) { why = ": " + line; break; }
+        throw UsageError(job.name + ": yosys failed" + why + " (log: " + log.string() + ")");
+    }
     std::ifstream in(stat);
     const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
     if (j.is_discarded() || !j.contains("design"))
@@ -474,7 +491,12 @@ int run_synth(const SynthOptions& o) {
         for (const Job& job : jobs_for(o.block, p, a, slots)) {
             std::cerr << "mrca synth: " << job.name << " (synth_" << o.target << ") ...";
             bool hit = false;
-            out["blocks"].push_back(synthesise_cached(job, o, version, &hit));
+            try {
+                out["blocks"].push_back(synthesise_cached(job, o, version, &hit));
+            } catch (const UsageError&) {
+                std::cerr << " failed\n";  // the error follows on its own line
+                throw;
+            }
             std::cerr << (hit ? " cached\n" : " done\n");
         }
         if (o.robots > 0) out["accelerator"] = accelerator_total(out["blocks"], a, o.robots);

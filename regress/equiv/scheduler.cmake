@@ -54,14 +54,16 @@ string(APPEND _cmd "true")
 add_test(NAME lint.scheduler COMMAND sh -c "${_cmd}")
 set_tests_properties(lint.scheduler PROPERTIES LABELS lint TIMEOUT 300)  # its two 255-robot lines take ~35 s each alone
 
-# Synthesis: the scheduler with NMax = 4 controllers maps to Xilinx
-# 7-series cells, no latch, checks pass (about 40 s per policy with Yosys
-# 0.23; 8 controllers take twice as long and check nothing more: the lint
-# above covers the widths), with and without neighbour selection;
-# statistics in scheduler_synth_<name>.txt.
+# Synthesis: the thesis scheduler with NMax = 4 controllers maps to Xilinx
+# 7-series cells, no latch, checks pass (about 40 s with Yosys 0.23; 8
+# controllers take twice as long and check nothing more: the lint above
+# covers the widths); statistics in scheduler_synth_thesis.txt. The rvo
+# scheduler, with and without neighbour selection, is `mrca synth`'s in the
+# cli tests (NMax 3, from the explore suite's cache), whose script asserts
+# the same: no latch, `check -assert`.
 set(SCH_SYNTH_NMAX 4)
 if(SCH_YOSYS)
-  foreach(_v IN ITEMS "thesis 0" "rvo 1" "rvo_nbr 1 -set NbrSelect 1 -set NbrMaxNeighbours 4 -set NbrRadius 4096 -set NbrRadiusNone 0")
+  foreach(_v IN ITEMS "thesis 0")
     separate_arguments(_f UNIX_COMMAND "${_v}")
     list(POP_FRONT _f _name _policy)
     set(_ys "")

@@ -10,6 +10,7 @@ Python standard library only; ctest runs each test method on its own
 import json
 import os
 import random
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -415,6 +416,34 @@ class TimedCli(unittest.TestCase):
                 os.remove(bad)
         finally:
             os.remove(arch)
+
+    def test_synth_refuses_a_netlist_with_a_latch_naming_yosys_error(self):
+        # mrca synth's own script, run by the real Yosys on a module with a
+        # latch instead of the block: no area, one line with Yosys' error.
+        tmp = tempfile.mkdtemp()
+        try:
+            latch = os.path.join(tmp, "latchy.v")
+            with open(latch, "w") as f:
+                f.write("module latchy(input en, input d, output reg q);\n"
+                        "  always @* if (en) q = d;\nendmodule\n")
+            wrapper = os.path.join(tmp, "yosys")
+            with open(wrapper, "w") as f:
+                # mrca calls `yosys -V`, then `yosys -q -l LOG -s SCRIPT`.
+                f.write("#!/bin/sh\n"
+                        "for a in \"$@\"; do s=\"$a\"; done\n"
+                        f"case \"$s\" in *.ys) sed -i -e '1i read_verilog {latch}' -e '/^read_verilog -sv/d' "
+                        "-e '/^chparam/d' -e 's/-top [a-z_]*/-top latchy/' \"$s\";; esac\n"
+                        f"exec {shutil.which('yosys')} \"$@\"\n")
+            os.chmod(wrapper, 0o755)
+            p = run(["synth", "update_unit", "--yosys", wrapper], timeout=300)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            progress, error = p.stderr.splitlines()
+            self.assertEqual(progress, "mrca synth: update_unit (synth_xilinx) ... failed")
+            self.assertIn("mrca synth: update_unit: yosys failed: ERROR: Assertion failed: selection is not empty: "
+                          "t:LD*", error)
+            self.assertEqual(p.stdout, "", "no area for a netlist that fails its checks")
+        finally:
+            shutil.rmtree(tmp)
 
     def test_synth_unknown_block_is_one_error_line(self):
         p = run(["synth", "warp_drive"])
