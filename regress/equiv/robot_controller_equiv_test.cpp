@@ -541,8 +541,7 @@ Coverage run_steps_with(const golden::ControllerParams& p, std::size_t index, st
         }
         cov.add(st);
         if (policy == golden::Policy::rvo && st.cmd.avoided && !st.cmd.fallback && !st.cmd.reached) {
-            const int h = golden::rvo_candidate_rom(p.vs.rvo)[st.cmd.iterations].heading_offset;
-            cov.backed += (h >= mrca::fixed::kPiRaw / 2 || h <= -mrca::fixed::kPiRaw / 2) ? 1 : 0;
+            cov.backed += golden::rvo_candidate_rom(p.vs.rvo)[st.cmd.iterations].backs_off() ? 1 : 0;
         }
     }
     std::printf("[ %s%s N=%zu Index=%zu ] %s\n", policy_name(policy), p.make_way.enabled ? " make_way" : "", n,

@@ -612,8 +612,7 @@ TEST(RobotController, MakeWayCountsABackingOffStepAsWaitedAndOffClearsIt) {
         const RobotCommand c = backing(count, on);
         ASSERT_TRUE(c.avoided) << count;
         ASSERT_FALSE(c.fallback) << count;
-        const int h = rvo_candidate_rom(on.vs.rvo)[c.iterations].heading_offset;
-        ASSERT_GE(std::abs(h), mrca::fixed::kPiRaw / 2) << count << ": the candidate it takes backs off";
+        ASSERT_TRUE(rvo_candidate_rom(on.vs.rvo)[c.iterations].backs_off()) << count << ": the candidate it takes";
         EXPECT_LT(c.vx.raw(), 0) << count;
         EXPECT_EQ(c.free_steps, count + 1) << count;
         EXPECT_EQ(backing(count, default_params(Policy::rvo)).free_steps, 0) << count;

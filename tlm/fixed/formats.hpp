@@ -111,6 +111,8 @@ inline Fix16_13 radians(double r, Overflow& ovf) { return Fix16_13::from_real(r,
 
 // pi in Fix16_13, rounded to nearest: the phase range is [-kPiRaw, kPiRaw].
 constexpr int16_t kPiRaw = 25736;
+// pi/2 in Fix16_13 (12868): a quarter turn.
+constexpr int16_t kQuarterTurnRaw = kPiRaw / 2;
 
 // Velocity selector boundary (thesis section 3.2.3): Q5.11 -> Fix16_14 is a
 // left shift by 3, so only |v| <= 1 m/s fits the CORDIC's [-1, 1]. Larger

@@ -25,7 +25,8 @@ struct PathPlannerParams {
     fixed::Q5_11 v_max = fixed::Q5_11::from_raw(819);     // 0.40 m/s; wheels top out at 0.42
     uint16_t gain_q8_8 = 256;                              // 1/s: speed = gain * distance near the target
     fixed::Fix16_13 bias = fixed::Fix16_13::from_raw(2860);  // 20 degrees, right-hand rule
-    fixed::Fix16_13 detour_bias = fixed::Fix16_13::from_raw(12868);  // 90 degrees: rvo detour (robot_controller.hpp)
+    // 90 degrees: the rvo detour (robot_controller.hpp).
+    fixed::Fix16_13 detour_bias = fixed::Fix16_13::from_raw(fixed::kQuarterTurnRaw);
 };
 
 struct PlannerDirection {

@@ -322,7 +322,7 @@ class Controller {
         PlannerDirection aside;
         aside.distance = Fix16_14::from_raw(static_cast<int16_t>(p_.make_way.offset.raw() * 8));
         aside.bearing = polar.phase;
-        const Fix16_13 quarter = Fix16_13::from_raw(side.approaching ? -kQuarterTurn : kQuarterTurn);
+        const Fix16_13 quarter = Fix16_13::from_raw(side.approaching ? -fixed::kQuarterTurnRaw : fixed::kQuarterTurnRaw);
         const PlannerVelocity v = path_planner_velocity(aside, quarter, p_.planner, dp_);
         if (v.overflow) ovf_.raise();
         cmd_.reached = false;
@@ -355,10 +355,7 @@ class Controller {
 
     bool stop_candidate(std::size_t k) const { return k > 0 && rvo_candidate_rom(p_.vs.rvo)[k].speed_num == 0; }
     // Make way's count: a candidate a quarter turn or more off the preferred heading.
-    bool backing_candidate(std::size_t k) const {
-        const int32_t h = rvo_candidate_rom(p_.vs.rvo)[k].heading_offset;
-        return k > 0 && (h >= kQuarterTurn || h <= -kQuarterTurn);
-    }
+    bool backing_candidate(std::size_t k) const { return k > 0 && rvo_candidate_rom(p_.vs.rvo)[k].backs_off(); }
 
     // The rvo candidate search from the preferred velocity: commits the
     // first free candidate and returns its index, or falls back and
@@ -406,7 +403,6 @@ class Controller {
     }
 
     static constexpr std::size_t kNone = SIZE_MAX;
-    static constexpr int16_t kQuarterTurn = fixed::kPiRaw / 2;  // pi/2 in Fix16_13
 
     std::size_t i_;
     const RobotState& me_;

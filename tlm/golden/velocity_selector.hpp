@@ -35,6 +35,12 @@ struct RvoCandidateParams {
 struct RvoCandidate {
     uint16_t speed_num = 0;     // speed = preferred * speed_num / speeds; 0 = stop
     int16_t heading_offset = 0; // Fix16_13 raw, in (-pi, pi]
+
+    // Heads a quarter turn (pi/2) or more off the preferred velocity: the
+    // robot backs off (make way counts such a step as waited).
+    bool backs_off() const {
+        return heading_offset >= fixed::kQuarterTurnRaw || heading_offset <= -fixed::kQuarterTurnRaw;
+    }
 };
 
 // The whole table, nearest-to-preferred first. Entry 0 is (speeds, 0).
