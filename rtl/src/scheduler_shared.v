@@ -185,6 +185,7 @@ module scheduler_shared #(
   localparam integer AW    = (NMax > 1) ? $clog2(NMax) : 1;
   localparam integer EW    = (E > 1) ? $clog2(E) : 1;
   localparam integer ECW   = (EC > 1) ? $clog2(EC) : 1;
+  localparam integer ECP   = 1 << ECW;                     // entries an ECW-bit index reaches
   localparam integer BW    = (C > 1) ? $clog2(C) : 1;
   localparam [31:0]  NMax32 = NMax;
   localparam [31:0]  C32    = C;
@@ -593,8 +594,7 @@ module scheduler_shared #(
   wire [BW-1:0]  ob_next = ob_wrap ? {BW{1'b0}} : ob_q + {{(BW-1){1'b0}}, 1'b1};
   wire [ECW-1:0] oe_next = (NextFree != 0 || ob_wrap) ? oe_q + {{(ECW-1){1'b0}}, 1'b1} : oe_q;
   wire [ECW-1:0] oe_rd   = adv ? oe_next : oe_q;
-  reg  [C*EC-1:0] cvalid_q;  // next_free: bank w holds robot o's command
-  wire [C-1:0]   holds;     // ... robot oe_rd's (the write forwarded)
+  wire [C-1:0]   holds;     // next_free: bank w holds robot oe_rd's command (the write forwarded)
   reg  [BW-1:0]  holder;
   integer        hb;
   always @(*) begin
@@ -617,7 +617,20 @@ module scheduler_shared #(
         word_q <= (cmd_we[w] && wk == oe_rd) ? cmd_wdata[w*80 +: 80] : mem_cmd[oe_rd];
       end
       assign cmd_words[w*80 +: 80] = word_q;
-      assign holds[w] = (NextFree != 0) && (cvalid_q[w*EC + {{(32-ECW){1'b0}}, oe_rd}] || (cmd_we[w] && wk == oe_rd));
+      // next_free: a valid bit per robot entry, cleared with each step and
+      // set by this bank's own controller only. (One vector of all banks'
+      // bits, indexed by writer, made each write decode every bank's bits:
+      // about 300 LUTs a robot at 16 controllers.)
+      if (NextFree != 0) begin : g_valid
+        reg [ECP-1:0] valid_q;
+        always @(posedge aclk) begin
+          if (!aresetn || state_q == S_CHECK) valid_q <= {ECP{1'b0}};
+          else if (cmd_we[w]) valid_q[wk] <= 1'b1;
+        end
+        assign holds[w] = valid_q[oe_rd] || (cmd_we[w] && wk == oe_rd);
+      end else begin : g_no_valid
+        assign holds[w] = 1'b0;
+      end
       wire unused_wr = ^wr16;
     end
   endgenerate
@@ -639,14 +652,12 @@ module scheduler_shared #(
       pk_q    <= {(C*EW){1'b0}};
       ck_q    <= {(C*ECW){1'b0}};
       next_q  <= 16'd0;
-      cvalid_q <= {(C*EC){1'b0}};
     end else begin
       start_q <= 1'b0;
       next_q  <= next_q + claims;
       for (i = 0; i < C; i = i + 1) begin
         if (pred_we[i]) pk_q[i*EW +: EW] <= pk_q[i*EW +: EW] + {{(EW-1){1'b0}}, 1'b1};
         if (cmd_we[i])  ck_q[i*ECW +: ECW] <= ck_q[i*ECW +: ECW] + {{(ECW-1){1'b0}}, 1'b1};
-        if (cmd_we[i] && NextFree != 0) cvalid_q[i*EC + {{(32-ECW){1'b0}}, cmd_robot[i*16 +: ECW]}] <= 1'b1;
       end
       ovf_q <= ovf_q + ovf_now;
       case (state_q)
@@ -672,7 +683,6 @@ module scheduler_shared #(
           ob_q    <= {BW{1'b0}};
           oe_q    <= {ECW{1'b0}};
           next_q  <= 16'd0;
-          cvalid_q <= {(C*EC){1'b0}};
         end
         S_START: state_q <= (NbrSelect != 0) ? S_NBR : S_RUN;
         S_NBR:   if (nbr_done) state_q <= S_RUN;
